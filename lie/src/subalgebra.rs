@@ -1,0 +1,325 @@
+//! Subspaces of se(3): symmetry subalgebras 𝒢0 and their complements 𝓜0 (thesis §4.2).
+//!
+//! A [`Subalgebra`] keeps a basis that is orthonormal under the metric
+//! ⟨ξ1, ξ2⟩_L = v1·v2 + L² ω1·ω2, where the characteristic length L (for instance the part size)
+//! makes translations (mm) and rotations (rad) commensurate. All rank decisions (span,
+//! intersection, membership) are made in these scaled coordinates against a dimensionless
+//! tolerance (default [`Subalgebra::DEFAULT_TOLERANCE`]), so they do not depend on the units.
+
+use crate::error::{check_finite, unit_vector, to_f64, Error, Result};
+use crate::twist::Twist;
+use crate::{lit, Real, SE3};
+use nalgebra::{DVector, Matrix6, Matrix6xX, Vector3, Vector6};
+
+/// A linear subspace of se(3) with a metric-orthonormal basis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Subalgebra<T: Real> {
+    /// Orthonormal basis in scaled coordinates (v, L ω).
+    scaled: Vec<Vector6<T>>,
+    length_scale: T,
+    tolerance: T,
+}
+
+fn scale_twist<T: Real>(xi: &Twist<T>, l: T) -> Vector6<T> {
+    Vector6::new(xi.v.x, xi.v.y, xi.v.z, l * xi.omega.x, l * xi.omega.y, l * xi.omega.z)
+}
+
+fn unscale<T: Real>(s: &Vector6<T>, l: T) -> Twist<T> {
+    Twist::new(Vector3::new(s[0], s[1], s[2]), Vector3::new(s[3] / l, s[4] / l, s[5] / l))
+}
+
+fn to_matrix<T: Real>(cols: &[Vector6<T>]) -> Matrix6xX<T> {
+    Matrix6xX::from_columns(cols)
+}
+
+/// An orthonormal basis of the span of the given (scaled) vectors.
+fn orthonormalize<T: Real>(vectors: &[Vector6<T>], tol: T) -> Vec<Vector6<T>> {
+    let cols: Vec<Vector6<T>> = vectors
+        .iter()
+        .filter_map(|c| {
+            let n = c.norm();
+            (n > T::zero()).then(|| c / n)
+        })
+        .collect();
+    if cols.is_empty() {
+        return Vec::new();
+    }
+    let svd = to_matrix(&cols).svd(true, false);
+    let Some(u) = svd.u else { return Vec::new() };
+    svd.singular_values
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| **s > tol)
+        .map(|(i, _)| u.column(i).into_owned())
+        .collect()
+}
+
+impl<T: Real> Subalgebra<T> {
+    /// Default dimensionless tolerance for rank decisions (a principal angle of about 1e-9).
+    pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+
+    fn check_length(length_scale: T) -> Result<()> {
+        if !(length_scale.is_finite() && length_scale > T::zero()) {
+            return Err(Error::NotPositive { what: "length scale", value: to_f64(length_scale) });
+        }
+        Ok(())
+    }
+
+    fn from_scaled(scaled: Vec<Vector6<T>>, length_scale: T, tolerance: T) -> Self {
+        Self { scaled, length_scale, tolerance }
+    }
+
+    /// The span of `twists`, with characteristic length `length_scale` (> 0).
+    pub fn span(twists: &[Twist<T>], length_scale: T) -> Result<Self> {
+        Self::check_length(length_scale)?;
+        if twists.iter().any(|t| !t.is_finite()) {
+            return Err(Error::NonFinite { what: "subalgebra basis twist" });
+        }
+        let tol = lit::<T>(Self::DEFAULT_TOLERANCE);
+        let scaled: Vec<_> = twists.iter().map(|t| scale_twist(t, length_scale)).collect();
+        Ok(Self::from_scaled(orthonormalize(&scaled, tol), length_scale, tol))
+    }
+
+    /// The zero subalgebra {0} (a sculptured surface without symmetry: G0 = {I}).
+    pub fn trivial(length_scale: T) -> Result<Self> {
+        Self::span(&[], length_scale)
+    }
+
+    /// All of se(3).
+    pub fn full(length_scale: T) -> Result<Self> {
+        let basis: Vec<Twist<T>> = (0..6).map(Twist::basis).collect();
+        Self::span(&basis, length_scale)
+    }
+
+    /// The same subspace with another rank tolerance (dimensionless, > 0).
+    pub fn with_tolerance(mut self, tolerance: T) -> Result<Self> {
+        if !(tolerance.is_finite() && tolerance > T::zero()) {
+            return Err(Error::NotPositive { what: "subalgebra tolerance", value: to_f64(tolerance) });
+        }
+        self.tolerance = tolerance;
+        let scaled = orthonormalize(&self.scaled, tolerance);
+        self.scaled = scaled;
+        Ok(self)
+    }
+
+    /// The same subspace expressed with another characteristic length.
+    pub fn with_length_scale(&self, length_scale: T) -> Result<Self> {
+        Self::check_length(length_scale)?;
+        let twists = self.basis();
+        let scaled: Vec<_> = twists.iter().map(|t| scale_twist(t, length_scale)).collect();
+        Ok(Self::from_scaled(orthonormalize(&scaled, self.tolerance), length_scale, self.tolerance))
+    }
+
+    /// The dimension.
+    pub fn dim(&self) -> usize {
+        self.scaled.len()
+    }
+
+    /// 6 − dim: the dimension of the homogeneous space SE(3)/G0 (the "Dimension" column of
+    /// thesis Fig. 4.1).
+    pub fn quotient_dim(&self) -> usize {
+        6 - self.dim()
+    }
+
+    /// The characteristic length L of the metric.
+    pub fn length_scale(&self) -> T {
+        self.length_scale
+    }
+
+    /// The rank tolerance.
+    pub fn tolerance(&self) -> T {
+        self.tolerance
+    }
+
+    /// A basis of twists, orthonormal under ⟨·,·⟩_L.
+    pub fn basis(&self) -> Vec<Twist<T>> {
+        self.scaled.iter().map(|s| unscale(s, self.length_scale)).collect()
+    }
+
+    /// The basis as the columns of a 6×dim matrix of twist coordinates (v, ω).
+    pub fn basis_matrix(&self) -> Matrix6xX<T> {
+        let cols: Vec<Vector6<T>> = self.basis().iter().map(|t| t.to_vector()).collect();
+        Matrix6xX::from_columns(&cols)
+    }
+
+    fn projector_scaled(&self, s: &Vector6<T>) -> Vector6<T> {
+        self.scaled.iter().fold(Vector6::zeros(), |acc, b| acc + b * b.dot(s))
+    }
+
+    /// The orthogonal projection (under ⟨·,·⟩_L) of a twist onto this subspace.
+    pub fn project(&self, xi: &Twist<T>) -> Twist<T> {
+        unscale(&self.projector_scaled(&scale_twist(xi, self.length_scale)), self.length_scale)
+    }
+
+    /// The coordinates of the projection of ξ in the orthonormal basis [`Self::basis`].
+    pub fn coordinates(&self, xi: &Twist<T>) -> DVector<T> {
+        let s = scale_twist(xi, self.length_scale);
+        DVector::from_iterator(self.dim(), self.scaled.iter().map(|b| b.dot(&s)))
+    }
+
+    /// Σ c_i b_i for coordinates `c` in the orthonormal basis (extra entries are ignored).
+    pub fn from_coordinates(&self, c: &[T]) -> Twist<T> {
+        let s = self.scaled.iter().zip(c.iter()).fold(Vector6::zeros(), |acc, (b, ci)| acc + b * *ci);
+        unscale(&s, self.length_scale)
+    }
+
+    /// True when ξ lies in the subspace: its distance from it is at most `tolerance`·‖ξ‖_L.
+    pub fn contains(&self, xi: &Twist<T>) -> bool {
+        let s = scale_twist(xi, self.length_scale);
+        let n = s.norm();
+        n == T::zero() || (s - self.projector_scaled(&s)).norm() <= self.tolerance * n
+    }
+
+    /// True when every twist of `other` lies in this subspace.
+    pub fn contains_subspace(&self, other: &Self) -> bool {
+        other.basis().iter().all(|b| self.contains(b))
+    }
+
+    /// True when both subspaces are equal.
+    pub fn same_subspace(&self, other: &Self) -> bool {
+        self.dim() == other.dim() && self.contains_subspace(other)
+    }
+
+    /// Ad_g(𝒢): the subalgebra of the feature moved by g (thesis §4.2, G_{P'} = g0 G_P g0⁻¹).
+    pub fn conjugate(&self, g: &SE3<T>) -> Self {
+        let moved: Vec<Vector6<T>> = self
+            .basis()
+            .iter()
+            .map(|b| scale_twist(&g.adjoint_act(b), self.length_scale))
+            .collect();
+        Self::from_scaled(orthonormalize(&moved, self.tolerance), self.length_scale, self.tolerance)
+    }
+
+    fn scaled_in_my_metric(&self, other: &Self) -> Vec<Vector6<T>> {
+        let v: Vec<Vector6<T>> =
+            other.basis().iter().map(|b| scale_twist(b, self.length_scale)).collect();
+        orthonormalize(&v, self.tolerance)
+    }
+
+    /// The intersection of two subspaces: the symmetry of several features together is the
+    /// intersection of their symmetries (thesis §4.2). Computed from the null space of
+    /// (I − P_B) A (sines of the principal angles), so it is accurate for nearly-equal subspaces;
+    /// the characteristic length and tolerance of `self` are used.
+    pub fn intersection(&self, other: &Self) -> Result<Self> {
+        let b = self.scaled_in_my_metric(other);
+        if self.dim() == 0 || b.is_empty() {
+            return Ok(Self::from_scaled(Vec::new(), self.length_scale, self.tolerance));
+        }
+        let a = to_matrix(&self.scaled);
+        let bm = to_matrix(&b);
+        let c = &a - &bm * (bm.transpose() * &a);
+        let svd = c.svd(false, true);
+        let Some(vt) = svd.v_t else {
+            return Err(Error::NonFinite { what: "subalgebra intersection (SVD failed)" });
+        };
+        let vectors: Vec<Vector6<T>> = svd
+            .singular_values
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| **s <= self.tolerance)
+            .map(|(i, _)| &a * vt.row(i).transpose())
+            .map(|col| Vector6::from_iterator(col.iter().copied()))
+            .collect();
+        Ok(Self::from_scaled(orthonormalize(&vectors, self.tolerance), self.length_scale, self.tolerance))
+    }
+
+    /// The sum of two subspaces.
+    pub fn sum(&self, other: &Self) -> Self {
+        let mut v = self.scaled.clone();
+        v.extend(self.scaled_in_my_metric(other));
+        Self::from_scaled(orthonormalize(&v, self.tolerance), self.length_scale, self.tolerance)
+    }
+
+    /// The complement 𝓜0, orthogonal under ⟨·,·⟩_L, so that 𝓜0 ⊕ 𝒢0 = se(3) (thesis eq. 4.6).
+    pub fn complement(&self) -> Self {
+        let mut q = Matrix6::<T>::identity();
+        for b in &self.scaled {
+            q -= b * b.transpose();
+        }
+        let eig = q.symmetric_eigen();
+        let half: T = lit(0.5);
+        let vectors: Vec<Vector6<T>> = eig
+            .eigenvalues
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| **e > half)
+            .map(|(i, _)| eig.eigenvectors.column(i).into_owned())
+            .collect();
+        Self::from_scaled(orthonormalize(&vectors, self.tolerance), self.length_scale, self.tolerance)
+    }
+
+    /// True when the subspace is closed under the Lie bracket (a true Lie subalgebra, as every
+    /// symmetry subalgebra is; a complement 𝓜0 usually is not).
+    pub fn is_closed_under_bracket(&self) -> bool {
+        let b = self.basis();
+        b.iter().all(|x| b.iter().all(|y| self.contains(&x.bracket(y))))
+    }
+
+    // ---- placed features (model frame) -------------------------------------------------
+
+    /// The plane through `origin` with normal `normal`: translations in the plane and the
+    /// rotation about the normal (thesis eq. 4.1, 4.7).
+    pub fn plane(origin: &Vector3<T>, normal: &Vector3<T>, length_scale: T) -> Result<Self> {
+        let n = unit_vector("plane normal", normal)?;
+        check_finite("plane origin", origin.as_slice())?;
+        let (t1, t2) = tangents(&n);
+        Self::span(
+            &[
+                Twist::new(t1, Vector3::zeros()),
+                Twist::new(t2, Vector3::zeros()),
+                Twist::new(-n.cross(origin), n),
+            ],
+            length_scale,
+        )
+    }
+
+    /// A sphere (or a point feature): the rotations about its center.
+    pub fn sphere(center: &Vector3<T>, length_scale: T) -> Result<Self> {
+        check_finite("sphere center", center.as_slice())?;
+        let e = [Vector3::x(), Vector3::y(), Vector3::z()];
+        let b: Vec<Twist<T>> = e.iter().map(|w| Twist::new(-w.cross(center), *w)).collect();
+        Self::span(&b, length_scale)
+    }
+
+    /// A cylinder: rotation about and translation along its axis (thesis eq. 4.5).
+    pub fn cylinder(point: &Vector3<T>, axis: &Vector3<T>, length_scale: T) -> Result<Self> {
+        let a = unit_vector("cylinder axis", axis)?;
+        check_finite("cylinder axis point", point.as_slice())?;
+        Self::span(&[Twist::new(a, Vector3::zeros()), Twist::new(-a.cross(point), a)], length_scale)
+    }
+
+    /// A surface of revolution (cone, torus, paraboloid, asphere): rotation about the axis.
+    pub fn revolution(point: &Vector3<T>, axis: &Vector3<T>, length_scale: T) -> Result<Self> {
+        Self::helicoid(point, axis, T::zero(), length_scale)
+    }
+
+    /// An extrusion (tabulated surface) or two intersecting planes: translation along `direction`
+    /// (thesis eq. 4.4).
+    pub fn extrusion(direction: &Vector3<T>, length_scale: T) -> Result<Self> {
+        let d = unit_vector("extrusion direction", direction)?;
+        Self::span(&[Twist::new(d, Vector3::zeros())], length_scale)
+    }
+
+    /// A helicoid: the screw about the axis with pitch `pitch` (advance per radian).
+    pub fn helicoid(point: &Vector3<T>, axis: &Vector3<T>, pitch: T, length_scale: T) -> Result<Self> {
+        let a = unit_vector("helicoid axis", axis)?;
+        check_finite("helicoid axis point", point.as_slice())?;
+        check_finite("helicoid pitch", &[pitch])?;
+        Self::span(&[Twist::new(-a.cross(point) + a * pitch, a)], length_scale)
+    }
+}
+
+
+/// Two unit vectors completing `n` (unit) to a right-handed orthonormal frame (t1, t2, n).
+pub fn tangents<T: Real>(n: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {
+    let pick = if n.x.abs() <= n.y.abs() && n.x.abs() <= n.z.abs() {
+        Vector3::x()
+    } else if n.y.abs() <= n.z.abs() {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let t1 = (pick - n * n.dot(&pick)).normalize();
+    let t2 = n.cross(&t1);
+    (t1, t2)
+}

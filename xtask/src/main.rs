@@ -1,0 +1,48 @@
+//! Developer tasks: `cargo xtask ci` runs the checks CI runs (fmt, clippy with warnings denied,
+//! the README's test command, and the docs with warnings as errors).
+
+use std::process::{Command, ExitCode};
+
+fn run(name: &str, args: &[&str], env: &[(&str, &str)]) -> bool {
+    eprintln!("xtask: cargo {}", args.join(" "));
+    let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    cmd.args(args);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    match cmd.status() {
+        Ok(s) if s.success() => true,
+        Ok(s) => {
+            eprintln!("xtask: {name} failed ({s})");
+            false
+        }
+        Err(e) => {
+            eprintln!("xtask: could not start cargo for {name}: {e}");
+            false
+        }
+    }
+}
+
+fn ci() -> bool {
+    run("fmt", &["fmt", "--all", "--", "--check"], &[])
+        && run("clippy", &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"], &[])
+        && run("tests", &["test", "--workspace"], &[])
+        && run("docs", &["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("ci") => {
+            if ci() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+        _ => {
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci    fmt check, clippy -D warnings, tests, docs with warnings as errors");
+            ExitCode::from(2)
+        }
+    }
+}
