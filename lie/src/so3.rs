@@ -21,6 +21,16 @@ pub fn vee<T: Real>(m: &Matrix3<T>) -> Vector3<T> {
     )
 }
 
+/// ‖v‖ without underflow for tiny vectors (scaled by the largest component).
+fn robust_norm<T: Real>(v: &Vector3<T>) -> T {
+    let m = v.amax();
+    if m == T::zero() {
+        T::zero()
+    } else {
+        (v / m).norm() * m
+    }
+}
+
 /// A rotation R ∈ SO(3), stored as its 3×3 matrix.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SO3<T: Real> {
@@ -201,7 +211,7 @@ impl<T: Real> SO3<T> {
     pub fn log(&self) -> Vector3<T> {
         let [w, x, y, z] = self.quaternion_components();
         let v = Vector3::new(x, y, z);
-        let s = v.norm();
+        let s = robust_norm(&v);
         if s == T::zero() {
             return Vector3::zeros();
         }
@@ -211,7 +221,7 @@ impl<T: Real> SO3<T> {
     /// The rotation angle θ ∈ [0, π].
     pub fn angle(&self) -> T {
         let [w, x, y, z] = self.quaternion_components();
-        lit::<T>(2.0) * (x * x + y * y + z * z).sqrt().atan2(w)
+        lit::<T>(2.0) * robust_norm(&Vector3::new(x, y, z)).atan2(w)
     }
 
     /// The unit axis and angle (angle in [0, π]); `None` for the identity.

@@ -19,24 +19,22 @@ pub enum Regime {
     Adversarial,
 }
 
-/// A random unit vector (normalized Gaussian-like triple from uniforms; never zero).
+/// A uniformly random unit vector (z uniform in [−1, 1], azimuth uniform; no rejection).
 pub fn unit_vector() -> impl Strategy<Value = Vector3<f64>> {
-    (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0)
-        .prop_filter("non-zero", |(x, y, z)| x * x + y * y + z * z > 1e-6)
-        .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
+    (-1.0f64..=1.0, 0.0f64..core::f64::consts::TAU).prop_map(|(z, phi)| {
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        Vector3::new(r * phi.cos(), r * phi.sin(), z)
+    })
 }
 
-/// A uniformly random unit quaternion (w, x, y, z) with either sign of w.
+/// A uniformly random unit quaternion (w, x, y, z) with either sign of w (Shoemake's method).
 pub fn quaternion() -> impl Strategy<Value = [f64; 4]> {
-    (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0)
-        .prop_filter("inside the unit ball", |(a, b, c, d)| {
-            let n = a * a + b * b + c * c + d * d;
-            n > 1e-4 && n <= 1.0
-        })
-        .prop_map(|(a, b, c, d)| {
-            let n = (a * a + b * b + c * c + d * d).sqrt();
-            [a / n, b / n, c / n, d / n]
-        })
+    (0.0f64..1.0, 0.0f64..core::f64::consts::TAU, 0.0f64..core::f64::consts::TAU).prop_map(
+        |(u, a, b)| {
+            let (s1, s2) = ((1.0 - u).sqrt(), u.sqrt());
+            [s2 * b.cos(), s1 * a.sin(), s1 * a.cos(), s2 * b.sin()]
+        },
+    )
 }
 
 /// Rotations of one regime.
