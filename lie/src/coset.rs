@@ -61,32 +61,51 @@ impl<T: Real> CosetSpace<T> {
     pub fn new(g0: Subalgebra<T>) -> Self {
         let m0 = g0.complement();
         let l = g0.length_scale();
-        let cols: Vec<Vector6<T>> =
-            m0.basis().iter().chain(g0.basis().iter()).map(|b| scaled(b, l)).collect();
+        let cols: Vec<Vector6<T>> = m0
+            .basis()
+            .iter()
+            .chain(g0.basis().iter())
+            .map(|b| scaled(b, l))
+            .collect();
         // Both bases are orthonormal in the scaled coordinates and mutually orthogonal, so the
         // frame is an orthogonal matrix and its inverse is its transpose.
         let frame_inverse = Matrix6::from_columns(&cols).transpose();
-        Self { g0, m0, frame_inverse }
+        Self {
+            g0,
+            m0,
+            frame_inverse,
+        }
     }
 
     /// SE(3)/G0 with a given complement; errors unless 𝓜0 ⊕ 𝒢0 = se(3).
     pub fn with_complement(g0: Subalgebra<T>, m0: Subalgebra<T>) -> Result<Self> {
         let m0 = m0.with_length_scale(g0.length_scale())?;
-        let err = Error::NotComplementary { m0: m0.dim(), g0: g0.dim() };
+        let err = Error::NotComplementary {
+            m0: m0.dim(),
+            g0: g0.dim(),
+        };
         if m0.dim() + g0.dim() != 6 {
             return Err(err);
         }
         let l = g0.length_scale();
-        let cols: Vec<Vector6<T>> =
-            m0.basis().iter().chain(g0.basis().iter()).map(|b| scaled(b, l)).collect();
+        let cols: Vec<Vector6<T>> = m0
+            .basis()
+            .iter()
+            .chain(g0.basis().iter())
+            .map(|b| scaled(b, l))
+            .collect();
         let frame = Matrix6::from_columns(&cols);
         let svd = frame.svd(false, false);
         let smin = svd.singular_values.min();
-        if !(smin > g0.tolerance()) {
+        if !smin.is_finite() || smin <= g0.tolerance() {
             return Err(err);
         }
         let frame_inverse = frame.try_inverse().ok_or(err)?;
-        Ok(Self { g0, m0, frame_inverse })
+        Ok(Self {
+            g0,
+            m0,
+            frame_inverse,
+        })
     }
 
     /// 𝒢0.
@@ -153,7 +172,9 @@ impl<T: Real> CosetSpace<T> {
                     jac[(i, j)] = coeff[r + i];
                 }
             }
-            let Some(step) = jac.lu().solve(&f) else { break };
+            let Some(step) = jac.lu().solve(&f) else {
+                break;
+            };
             c -= step;
             if !c.iter().all(|x| x.is_finite()) {
                 break;
@@ -163,7 +184,8 @@ impl<T: Real> CosetSpace<T> {
             what: "coset split g = exp(m)exp(λ)",
             iterations: 60,
             residual: to_f64(last),
-            hint: "the pose is far from the identity coset; split g0⁻¹g relative to a nearby pose g0",
+            hint:
+                "the pose is far from the identity coset; split g0⁻¹g relative to a nearby pose g0",
         })
     }
 
@@ -211,8 +233,16 @@ impl<T: Real> CosetSpace<T> {
         let l = self.g0.length_scale();
         let np = if two_sided { 2 * n } else { n };
         let eval = |c: &DVector<T>| -> Vector6<T> {
-            let (c1, c2) = if two_sided { (&c.as_slice()[..n], &c.as_slice()[n..]) } else { (&[][..], c.as_slice()) };
-            let left = if two_sided { SE3::exp(&(-self.g0.from_coordinates(c1))) } else { SE3::identity() };
+            let (c1, c2) = if two_sided {
+                (&c.as_slice()[..n], &c.as_slice()[n..])
+            } else {
+                (&[][..], c.as_slice())
+            };
+            let left = if two_sided {
+                SE3::exp(&(-self.g0.from_coordinates(c1)))
+            } else {
+                SE3::identity()
+            };
             pose_residual(&(left * *k * SE3::exp(&self.g0.from_coordinates(c2))), l)
         };
         if n == 0 {
@@ -276,7 +306,9 @@ fn gauss_newton<T: Real>(
         let svd = jac.svd(true, true);
         let smax = svd.singular_values.max();
         let eps = smax * lit::<T>(1e-10);
-        let Ok(step) = svd.solve(&DVector::from_column_slice(r.as_slice()), eps) else { break };
+        let Ok(step) = svd.solve(&DVector::from_column_slice(r.as_slice()), eps) else {
+            break;
+        };
         let mut t = T::one();
         let mut improved = false;
         for _ in 0..40 {

@@ -54,7 +54,9 @@ pub enum Error {
         g0: usize,
     },
     /// An iterative computation (coset split, coset distance) did not converge.
-    #[error("{what} did not converge after {iterations} iterations (residual {residual:.3e}); {hint}")]
+    #[error(
+        "{what} did not converge after {iterations} iterations (residual {residual:.3e}); {hint}"
+    )]
     NoConvergence {
         /// Which computation.
         what: &'static str,

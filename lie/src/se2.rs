@@ -29,7 +29,10 @@ impl<T: Real> Twist2<T> {
 
     /// From the coordinate vector (v_x, v_y, ω).
     pub fn from_vector(x: &Vector3<T>) -> Self {
-        Self { v: Vector2::new(x[0], x[1]), omega: x[2] }
+        Self {
+            v: Vector2::new(x[0], x[1]),
+            omega: x[2],
+        }
     }
 
     /// The 3×3 hat [[0, −ω, v_x], [ω, 0, v_y], [0, 0, 0]].
@@ -55,17 +58,26 @@ impl<T: Real> Default for SE2<T> {
 impl<T: Real> SE2<T> {
     /// The identity.
     pub fn identity() -> Self {
-        Self { rotation: SO2::identity(), translation: Vector2::zeros() }
+        Self {
+            rotation: SO2::identity(),
+            translation: Vector2::zeros(),
+        }
     }
 
     /// From the rotation angle and the translation.
     pub fn new(theta: T, p: Vector2<T>) -> Self {
-        Self { rotation: SO2::from_angle(theta), translation: p }
+        Self {
+            rotation: SO2::from_angle(theta),
+            translation: p,
+        }
     }
 
     /// From parts.
     pub fn from_parts(rotation: SO2<T>, translation: Vector2<T>) -> Self {
-        Self { rotation, translation }
+        Self {
+            rotation,
+            translation,
+        }
     }
 
     /// The rotation.
@@ -84,7 +96,10 @@ impl<T: Real> SE2<T> {
         let a = sinc(xi.omega);
         let b = one_minus_cos_over_sq(xi.omega) * xi.omega;
         let p = Vector2::new(a * xi.v.x - b * xi.v.y, b * xi.v.x + a * xi.v.y);
-        Self { rotation: SO2::from_angle(xi.omega), translation: p }
+        Self {
+            rotation: SO2::from_angle(xi.omega),
+            translation: p,
+        }
     }
 
     /// The logarithm, ω ∈ (−π, π], v = V⁻¹ p with V⁻¹ = [[h, ω/2], [−ω/2, h]], h = (ω/2)cot(ω/2).
@@ -93,13 +108,19 @@ impl<T: Real> SE2<T> {
         let h = half_cot(w);
         let hw = w * lit::<T>(0.5);
         let p = self.translation;
-        Twist2 { v: Vector2::new(h * p.x + hw * p.y, -hw * p.x + h * p.y), omega: w }
+        Twist2 {
+            v: Vector2::new(h * p.x + hw * p.y, -hw * p.x + h * p.y),
+            omega: w,
+        }
     }
 
     /// The inverse.
     pub fn inverse(&self) -> Self {
         let ri = self.rotation.inverse();
-        Self { translation: -ri.act(&self.translation), rotation: ri }
+        Self {
+            translation: -ri.act(&self.translation),
+            rotation: ri,
+        }
     }
 
     /// g·x.
@@ -118,14 +139,34 @@ impl<T: Real> SE2<T> {
     pub fn adjoint(&self) -> Matrix3<T> {
         let r = self.rotation.matrix();
         let p = self.translation;
-        Matrix3::new(r[(0, 0)], r[(0, 1)], p.y, r[(1, 0)], r[(1, 1)], -p.x, T::zero(), T::zero(), T::one())
+        Matrix3::new(
+            r[(0, 0)],
+            r[(0, 1)],
+            p.y,
+            r[(1, 0)],
+            r[(1, 1)],
+            -p.x,
+            T::zero(),
+            T::zero(),
+            T::one(),
+        )
     }
 
     /// The 3×3 homogeneous matrix.
     pub fn to_homogeneous(&self) -> Matrix3<T> {
         let r = self.rotation.matrix();
         let p = self.translation;
-        Matrix3::new(r[(0, 0)], r[(0, 1)], p.x, r[(1, 0)], r[(1, 1)], p.y, T::zero(), T::zero(), T::one())
+        Matrix3::new(
+            r[(0, 0)],
+            r[(0, 1)],
+            p.x,
+            r[(1, 0)],
+            r[(1, 1)],
+            p.y,
+            T::zero(),
+            T::zero(),
+            T::one(),
+        )
     }
 
     /// The planar motion as a motion of space: rotation about z and translation in the xy-plane

@@ -20,7 +20,10 @@ impl<T: Real> Default for SO2<T> {
 impl<T: Real> SO2<T> {
     /// The identity.
     pub fn identity() -> Self {
-        Self { c: T::one(), s: T::zero() }
+        Self {
+            c: T::one(),
+            s: T::zero(),
+        }
     }
 
     /// The rotation by `theta` radians (= exp(θ)).
@@ -34,7 +37,9 @@ impl<T: Real> SO2<T> {
         check_finite("rotation (cos, sin)", &[c, s])?;
         let n = (c * c + s * s).sqrt();
         if n == T::zero() {
-            return Err(Error::ZeroDirection { what: "rotation (cos, sin)" });
+            return Err(Error::ZeroDirection {
+                what: "rotation (cos, sin)",
+            });
         }
         Ok(Self { c: c / n, s: s / n })
     }
@@ -61,7 +66,10 @@ impl<T: Real> SO2<T> {
 
     /// The inverse rotation.
     pub fn inverse(&self) -> Self {
-        Self { c: self.c, s: -self.s }
+        Self {
+            c: self.c,
+            s: -self.s,
+        }
     }
 
     /// Rotates a vector.
@@ -74,6 +82,9 @@ impl<T: Real> SO2<T> {
 impl<T: Real> core::ops::Mul for SO2<T> {
     type Output = Self;
     fn mul(self, o: Self) -> Self {
-        Self { c: self.c * o.c - self.s * o.s, s: self.s * o.c + self.c * o.s }
+        Self {
+            c: self.c * o.c - self.s * o.s,
+            s: self.s * o.c + self.c * o.s,
+        }
     }
 }

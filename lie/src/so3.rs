@@ -46,7 +46,9 @@ impl<T: Real> Default for SO3<T> {
 impl<T: Real> SO3<T> {
     /// The identity rotation.
     pub fn identity() -> Self {
-        Self { m: Matrix3::identity() }
+        Self {
+            m: Matrix3::identity(),
+        }
     }
 
     /// Wraps a matrix that the caller guarantees to be a rotation (no check).
@@ -60,7 +62,7 @@ impl<T: Real> SO3<T> {
         check_finite("rotation matrix", m.as_slice())?;
         let orth = (m.transpose() * m - Matrix3::identity()).norm();
         let det = m.determinant();
-        if !(orth <= tolerance) || det <= T::zero() {
+        if !orth.is_finite() || orth > tolerance || det <= T::zero() {
             return Err(Error::NotARotation {
                 orthogonality_error: to_f64(orth),
                 determinant: to_f64(det),
@@ -76,7 +78,9 @@ impl<T: Real> SO3<T> {
         check_finite("matrix", m.as_slice())?;
         let svd = m.svd(true, true);
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-            return Err(Error::NonFinite { what: "matrix (SVD failed)" });
+            return Err(Error::NonFinite {
+                what: "matrix (SVD failed)",
+            });
         };
         let mut d = Matrix3::identity();
         if (u * vt).determinant() < T::zero() {
@@ -91,7 +95,9 @@ impl<T: Real> SO3<T> {
         check_finite("rotation angle", &[angle])?;
         let n = axis.norm();
         if n == T::zero() {
-            return Err(Error::ZeroDirection { what: "rotation axis" });
+            return Err(Error::ZeroDirection {
+                what: "rotation axis",
+            });
         }
         Ok(Self::exp(&(axis * (angle / n))))
     }
@@ -139,7 +145,9 @@ impl<T: Real> SO3<T> {
     pub fn exp(w: &Vector3<T>) -> Self {
         let theta = w.norm();
         let wh = hat(w);
-        Self { m: Matrix3::identity() + wh * sinc(theta) + wh * wh * one_minus_cos_over_sq(theta) }
+        Self {
+            m: Matrix3::identity() + wh * sinc(theta) + wh * wh * one_minus_cos_over_sq(theta),
+        }
     }
 
     /// A unit quaternion (w, x, y, z) of this rotation by Shepperd's method (the largest of
@@ -155,19 +163,39 @@ impl<T: Real> SO3<T> {
         let mut q = if tr >= m00 && tr >= m11 && tr >= m22 {
             let w = half * (one + tr).sqrt();
             let f = quarter / w;
-            [w, (m[(2, 1)] - m[(1, 2)]) * f, (m[(0, 2)] - m[(2, 0)]) * f, (m[(1, 0)] - m[(0, 1)]) * f]
+            [
+                w,
+                (m[(2, 1)] - m[(1, 2)]) * f,
+                (m[(0, 2)] - m[(2, 0)]) * f,
+                (m[(1, 0)] - m[(0, 1)]) * f,
+            ]
         } else if m00 >= m11 && m00 >= m22 {
             let x = half * (one + m00 - m11 - m22).sqrt();
             let f = quarter / x;
-            [(m[(2, 1)] - m[(1, 2)]) * f, x, (m[(0, 1)] + m[(1, 0)]) * f, (m[(0, 2)] + m[(2, 0)]) * f]
+            [
+                (m[(2, 1)] - m[(1, 2)]) * f,
+                x,
+                (m[(0, 1)] + m[(1, 0)]) * f,
+                (m[(0, 2)] + m[(2, 0)]) * f,
+            ]
         } else if m11 >= m22 {
             let y = half * (one - m00 + m11 - m22).sqrt();
             let f = quarter / y;
-            [(m[(0, 2)] - m[(2, 0)]) * f, (m[(0, 1)] + m[(1, 0)]) * f, y, (m[(1, 2)] + m[(2, 1)]) * f]
+            [
+                (m[(0, 2)] - m[(2, 0)]) * f,
+                (m[(0, 1)] + m[(1, 0)]) * f,
+                y,
+                (m[(1, 2)] + m[(2, 1)]) * f,
+            ]
         } else {
             let z = half * (one - m00 - m11 + m22).sqrt();
             let f = quarter / z;
-            [(m[(1, 0)] - m[(0, 1)]) * f, (m[(0, 2)] + m[(2, 0)]) * f, (m[(1, 2)] + m[(2, 1)]) * f, z]
+            [
+                (m[(1, 0)] - m[(0, 1)]) * f,
+                (m[(0, 2)] + m[(2, 0)]) * f,
+                (m[(1, 2)] + m[(2, 1)]) * f,
+                z,
+            ]
         };
         if q[0] < T::zero() {
             for c in q.iter_mut() {
@@ -238,7 +266,9 @@ impl<T: Real> SO3<T> {
 
     /// R⁻¹ = Rᵀ.
     pub fn inverse(&self) -> Self {
-        Self { m: self.m.transpose() }
+        Self {
+            m: self.m.transpose(),
+        }
     }
 
     /// Rotates a vector.

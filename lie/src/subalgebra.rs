@@ -6,7 +6,7 @@
 //! intersection, membership) are made in these scaled coordinates against a dimensionless
 //! tolerance (default [`Subalgebra::DEFAULT_TOLERANCE`]), so they do not depend on the units.
 
-use crate::error::{check_finite, unit_vector, to_f64, Error, Result};
+use crate::error::{check_finite, to_f64, unit_vector, Error, Result};
 use crate::twist::Twist;
 use crate::{lit, Real, SE3};
 use nalgebra::{DVector, Matrix6, Matrix6xX, Vector3, Vector6};
@@ -21,11 +21,21 @@ pub struct Subalgebra<T: Real> {
 }
 
 fn scale_twist<T: Real>(xi: &Twist<T>, l: T) -> Vector6<T> {
-    Vector6::new(xi.v.x, xi.v.y, xi.v.z, l * xi.omega.x, l * xi.omega.y, l * xi.omega.z)
+    Vector6::new(
+        xi.v.x,
+        xi.v.y,
+        xi.v.z,
+        l * xi.omega.x,
+        l * xi.omega.y,
+        l * xi.omega.z,
+    )
 }
 
 fn unscale<T: Real>(s: &Vector6<T>, l: T) -> Twist<T> {
-    Twist::new(Vector3::new(s[0], s[1], s[2]), Vector3::new(s[3] / l, s[4] / l, s[5] / l))
+    Twist::new(
+        Vector3::new(s[0], s[1], s[2]),
+        Vector3::new(s[3] / l, s[4] / l, s[5] / l),
+    )
 }
 
 fn to_matrix<T: Real>(cols: &[Vector6<T>]) -> Matrix6xX<T> {
@@ -60,24 +70,40 @@ impl<T: Real> Subalgebra<T> {
 
     fn check_length(length_scale: T) -> Result<()> {
         if !(length_scale.is_finite() && length_scale > T::zero()) {
-            return Err(Error::NotPositive { what: "length scale", value: to_f64(length_scale) });
+            return Err(Error::NotPositive {
+                what: "length scale",
+                value: to_f64(length_scale),
+            });
         }
         Ok(())
     }
 
     fn from_scaled(scaled: Vec<Vector6<T>>, length_scale: T, tolerance: T) -> Self {
-        Self { scaled, length_scale, tolerance }
+        Self {
+            scaled,
+            length_scale,
+            tolerance,
+        }
     }
 
     /// The span of `twists`, with characteristic length `length_scale` (> 0).
     pub fn span(twists: &[Twist<T>], length_scale: T) -> Result<Self> {
         Self::check_length(length_scale)?;
         if twists.iter().any(|t| !t.is_finite()) {
-            return Err(Error::NonFinite { what: "subalgebra basis twist" });
+            return Err(Error::NonFinite {
+                what: "subalgebra basis twist",
+            });
         }
         let tol = lit::<T>(Self::DEFAULT_TOLERANCE);
-        let scaled: Vec<_> = twists.iter().map(|t| scale_twist(t, length_scale)).collect();
-        Ok(Self::from_scaled(orthonormalize(&scaled, tol), length_scale, tol))
+        let scaled: Vec<_> = twists
+            .iter()
+            .map(|t| scale_twist(t, length_scale))
+            .collect();
+        Ok(Self::from_scaled(
+            orthonormalize(&scaled, tol),
+            length_scale,
+            tol,
+        ))
     }
 
     /// The zero subalgebra {0} (a sculptured surface without symmetry: G0 = {I}).
@@ -94,7 +120,10 @@ impl<T: Real> Subalgebra<T> {
     /// The same subspace with another rank tolerance (dimensionless, > 0).
     pub fn with_tolerance(mut self, tolerance: T) -> Result<Self> {
         if !(tolerance.is_finite() && tolerance > T::zero()) {
-            return Err(Error::NotPositive { what: "subalgebra tolerance", value: to_f64(tolerance) });
+            return Err(Error::NotPositive {
+                what: "subalgebra tolerance",
+                value: to_f64(tolerance),
+            });
         }
         self.tolerance = tolerance;
         let scaled = orthonormalize(&self.scaled, tolerance);
@@ -106,8 +135,15 @@ impl<T: Real> Subalgebra<T> {
     pub fn with_length_scale(&self, length_scale: T) -> Result<Self> {
         Self::check_length(length_scale)?;
         let twists = self.basis();
-        let scaled: Vec<_> = twists.iter().map(|t| scale_twist(t, length_scale)).collect();
-        Ok(Self::from_scaled(orthonormalize(&scaled, self.tolerance), length_scale, self.tolerance))
+        let scaled: Vec<_> = twists
+            .iter()
+            .map(|t| scale_twist(t, length_scale))
+            .collect();
+        Ok(Self::from_scaled(
+            orthonormalize(&scaled, self.tolerance),
+            length_scale,
+            self.tolerance,
+        ))
     }
 
     /// The dimension.
@@ -133,7 +169,10 @@ impl<T: Real> Subalgebra<T> {
 
     /// A basis of twists, orthonormal under ⟨·,·⟩_L.
     pub fn basis(&self) -> Vec<Twist<T>> {
-        self.scaled.iter().map(|s| unscale(s, self.length_scale)).collect()
+        self.scaled
+            .iter()
+            .map(|s| unscale(s, self.length_scale))
+            .collect()
     }
 
     /// The basis as the columns of a 6×dim matrix of twist coordinates (v, ω).
@@ -143,12 +182,17 @@ impl<T: Real> Subalgebra<T> {
     }
 
     fn projector_scaled(&self, s: &Vector6<T>) -> Vector6<T> {
-        self.scaled.iter().fold(Vector6::zeros(), |acc, b| acc + b * b.dot(s))
+        self.scaled
+            .iter()
+            .fold(Vector6::zeros(), |acc, b| acc + b * b.dot(s))
     }
 
     /// The orthogonal projection (under ⟨·,·⟩_L) of a twist onto this subspace.
     pub fn project(&self, xi: &Twist<T>) -> Twist<T> {
-        unscale(&self.projector_scaled(&scale_twist(xi, self.length_scale)), self.length_scale)
+        unscale(
+            &self.projector_scaled(&scale_twist(xi, self.length_scale)),
+            self.length_scale,
+        )
     }
 
     /// The coordinates of the projection of ξ in the orthonormal basis [`Self::basis`].
@@ -159,7 +203,11 @@ impl<T: Real> Subalgebra<T> {
 
     /// Σ c_i b_i for coordinates `c` in the orthonormal basis (extra entries are ignored).
     pub fn from_coordinates(&self, c: &[T]) -> Twist<T> {
-        let s = self.scaled.iter().zip(c.iter()).fold(Vector6::zeros(), |acc, (b, ci)| acc + b * *ci);
+        let s = self
+            .scaled
+            .iter()
+            .zip(c.iter())
+            .fold(Vector6::zeros(), |acc, (b, ci)| acc + b * *ci);
         unscale(&s, self.length_scale)
     }
 
@@ -187,12 +235,19 @@ impl<T: Real> Subalgebra<T> {
             .iter()
             .map(|b| scale_twist(&g.adjoint_act(b), self.length_scale))
             .collect();
-        Self::from_scaled(orthonormalize(&moved, self.tolerance), self.length_scale, self.tolerance)
+        Self::from_scaled(
+            orthonormalize(&moved, self.tolerance),
+            self.length_scale,
+            self.tolerance,
+        )
     }
 
     fn scaled_in_my_metric(&self, other: &Self) -> Vec<Vector6<T>> {
-        let v: Vec<Vector6<T>> =
-            other.basis().iter().map(|b| scale_twist(b, self.length_scale)).collect();
+        let v: Vec<Vector6<T>> = other
+            .basis()
+            .iter()
+            .map(|b| scale_twist(b, self.length_scale))
+            .collect();
         orthonormalize(&v, self.tolerance)
     }
 
@@ -203,14 +258,20 @@ impl<T: Real> Subalgebra<T> {
     pub fn intersection(&self, other: &Self) -> Result<Self> {
         let b = self.scaled_in_my_metric(other);
         if self.dim() == 0 || b.is_empty() {
-            return Ok(Self::from_scaled(Vec::new(), self.length_scale, self.tolerance));
+            return Ok(Self::from_scaled(
+                Vec::new(),
+                self.length_scale,
+                self.tolerance,
+            ));
         }
         let a = to_matrix(&self.scaled);
         let bm = to_matrix(&b);
         let c = &a - &bm * (bm.transpose() * &a);
         let svd = c.svd(false, true);
         let Some(vt) = svd.v_t else {
-            return Err(Error::NonFinite { what: "subalgebra intersection (SVD failed)" });
+            return Err(Error::NonFinite {
+                what: "subalgebra intersection (SVD failed)",
+            });
         };
         let vectors: Vec<Vector6<T>> = svd
             .singular_values
@@ -220,14 +281,22 @@ impl<T: Real> Subalgebra<T> {
             .map(|(i, _)| &a * vt.row(i).transpose())
             .map(|col| Vector6::from_iterator(col.iter().copied()))
             .collect();
-        Ok(Self::from_scaled(orthonormalize(&vectors, self.tolerance), self.length_scale, self.tolerance))
+        Ok(Self::from_scaled(
+            orthonormalize(&vectors, self.tolerance),
+            self.length_scale,
+            self.tolerance,
+        ))
     }
 
     /// The sum of two subspaces.
     pub fn sum(&self, other: &Self) -> Self {
         let mut v = self.scaled.clone();
         v.extend(self.scaled_in_my_metric(other));
-        Self::from_scaled(orthonormalize(&v, self.tolerance), self.length_scale, self.tolerance)
+        Self::from_scaled(
+            orthonormalize(&v, self.tolerance),
+            self.length_scale,
+            self.tolerance,
+        )
     }
 
     /// The complement 𝓜0, orthogonal under ⟨·,·⟩_L, so that 𝓜0 ⊕ 𝒢0 = se(3) (thesis eq. 4.6).
@@ -245,14 +314,27 @@ impl<T: Real> Subalgebra<T> {
             .filter(|(_, e)| **e > half)
             .map(|(i, _)| eig.eigenvectors.column(i).into_owned())
             .collect();
-        Self::from_scaled(orthonormalize(&vectors, self.tolerance), self.length_scale, self.tolerance)
+        Self::from_scaled(
+            orthonormalize(&vectors, self.tolerance),
+            self.length_scale,
+            self.tolerance,
+        )
     }
 
     /// True when the subspace is closed under the Lie bracket (a true Lie subalgebra, as every
-    /// symmetry subalgebra is; a complement 𝓜0 usually is not).
+    /// symmetry subalgebra is; a complement 𝓜0 usually is not). The bracket of two basis twists
+    /// must lie in the span up to `tolerance`·‖x‖‖y‖/L (the bracket is bilinear, so its rounding
+    /// scales with both factors, not with its own, possibly vanishing, size).
     pub fn is_closed_under_bracket(&self) -> bool {
+        let l = self.length_scale;
         let b = self.basis();
-        b.iter().all(|x| b.iter().all(|y| self.contains(&x.bracket(y))))
+        b.iter().all(|x| {
+            b.iter().all(|y| {
+                let s = scale_twist(&x.bracket(y), l);
+                let residual = (s - self.projector_scaled(&s)).norm();
+                residual <= self.tolerance * x.norm_with_length(l) * y.norm_with_length(l) / l
+            })
+        })
     }
 
     // ---- placed features (model frame) -------------------------------------------------
@@ -285,7 +367,13 @@ impl<T: Real> Subalgebra<T> {
     pub fn cylinder(point: &Vector3<T>, axis: &Vector3<T>, length_scale: T) -> Result<Self> {
         let a = unit_vector("cylinder axis", axis)?;
         check_finite("cylinder axis point", point.as_slice())?;
-        Self::span(&[Twist::new(a, Vector3::zeros()), Twist::new(-a.cross(point), a)], length_scale)
+        Self::span(
+            &[
+                Twist::new(a, Vector3::zeros()),
+                Twist::new(-a.cross(point), a),
+            ],
+            length_scale,
+        )
     }
 
     /// A surface of revolution (cone, torus, paraboloid, asphere): rotation about the axis.
@@ -301,14 +389,18 @@ impl<T: Real> Subalgebra<T> {
     }
 
     /// A helicoid: the screw about the axis with pitch `pitch` (advance per radian).
-    pub fn helicoid(point: &Vector3<T>, axis: &Vector3<T>, pitch: T, length_scale: T) -> Result<Self> {
+    pub fn helicoid(
+        point: &Vector3<T>,
+        axis: &Vector3<T>,
+        pitch: T,
+        length_scale: T,
+    ) -> Result<Self> {
         let a = unit_vector("helicoid axis", axis)?;
         check_finite("helicoid axis point", point.as_slice())?;
         check_finite("helicoid pitch", &[pitch])?;
         Self::span(&[Twist::new(-a.cross(point) + a * pitch, a)], length_scale)
     }
 }
-
 
 /// Two unit vectors completing `n` (unit) to a right-handed orthonormal frame (t1, t2, n).
 pub fn tangents<T: Real>(n: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {

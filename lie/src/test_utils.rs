@@ -29,12 +29,15 @@ pub fn unit_vector() -> impl Strategy<Value = Vector3<f64>> {
 
 /// A uniformly random unit quaternion (w, x, y, z) with either sign of w (Shoemake's method).
 pub fn quaternion() -> impl Strategy<Value = [f64; 4]> {
-    (0.0f64..1.0, 0.0f64..core::f64::consts::TAU, 0.0f64..core::f64::consts::TAU).prop_map(
-        |(u, a, b)| {
+    (
+        0.0f64..1.0,
+        0.0f64..core::f64::consts::TAU,
+        0.0f64..core::f64::consts::TAU,
+    )
+        .prop_map(|(u, a, b)| {
             let (s1, s2) = ((1.0 - u).sqrt(), u.sqrt());
             [s2 * b.cos(), s1 * a.sin(), s1 * a.cos(), s2 * b.sin()]
-        },
-    )
+        })
 }
 
 /// Rotations of one regime.

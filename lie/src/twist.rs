@@ -28,7 +28,10 @@ impl<T: Real> Twist<T> {
 
     /// The zero twist.
     pub fn zero() -> Self {
-        Self { v: Vector3::zeros(), omega: Vector3::zeros() }
+        Self {
+            v: Vector3::zeros(),
+            omega: Vector3::zeros(),
+        }
     }
 
     /// The i-th canonical basis twist ξ_{i+1} of the thesis (0..3 translations, 3..6 rotations).
@@ -43,12 +46,22 @@ impl<T: Real> Twist<T> {
 
     /// From the coordinate vector (v1, v2, v3, ω1, ω2, ω3).
     pub fn from_vector(x: &Vector6<T>) -> Self {
-        Self { v: Vector3::new(x[0], x[1], x[2]), omega: Vector3::new(x[3], x[4], x[5]) }
+        Self {
+            v: Vector3::new(x[0], x[1], x[2]),
+            omega: Vector3::new(x[3], x[4], x[5]),
+        }
     }
 
     /// The coordinate vector (v1, v2, v3, ω1, ω2, ω3).
     pub fn to_vector(&self) -> Vector6<T> {
-        Vector6::new(self.v.x, self.v.y, self.v.z, self.omega.x, self.omega.y, self.omega.z)
+        Vector6::new(
+            self.v.x,
+            self.v.y,
+            self.v.z,
+            self.omega.x,
+            self.omega.y,
+            self.omega.z,
+        )
     }
 
     /// The hat ξ̂ = [[ω̂, v], [0, 0]] ∈ se(3) (4×4).
@@ -62,7 +75,10 @@ impl<T: Real> Twist<T> {
     /// The vee of a 4×4 matrix of se(3) (uses its skew rotational block and last column).
     pub fn vee(m: &Matrix4<T>) -> Self {
         let r = m.fixed_view::<3, 3>(0, 0).into_owned();
-        Self { v: m.fixed_view::<3, 1>(0, 3).into_owned(), omega: crate::so3::vee(&r) }
+        Self {
+            v: m.fixed_view::<3, 1>(0, 3).into_owned(),
+            omega: crate::so3::vee(&r),
+        }
     }
 
     /// ad_ξ = [[ω̂, v̂], [0, ω̂]]: the Lie bracket as a matrix, ad_ξ η = [ξ, η].
@@ -85,7 +101,10 @@ impl<T: Real> Twist<T> {
 
     /// Scales the twist.
     pub fn scale(&self, s: T) -> Self {
-        Self { v: self.v * s, omega: self.omega * s }
+        Self {
+            v: self.v * s,
+            omega: self.omega * s,
+        }
     }
 
     /// The norm under the metric ‖ξ‖² = ‖v‖² + L²‖ω‖² with characteristic length L.
@@ -101,28 +120,40 @@ impl<T: Real> Twist<T> {
 
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
-        self.v.iter().chain(self.omega.iter()).all(|x| x.is_finite())
+        self.v
+            .iter()
+            .chain(self.omega.iter())
+            .all(|x| x.is_finite())
     }
 }
 
 impl<T: Real> core::ops::Add for Twist<T> {
     type Output = Self;
     fn add(self, o: Self) -> Self {
-        Self { v: self.v + o.v, omega: self.omega + o.omega }
+        Self {
+            v: self.v + o.v,
+            omega: self.omega + o.omega,
+        }
     }
 }
 
 impl<T: Real> core::ops::Sub for Twist<T> {
     type Output = Self;
     fn sub(self, o: Self) -> Self {
-        Self { v: self.v - o.v, omega: self.omega - o.omega }
+        Self {
+            v: self.v - o.v,
+            omega: self.omega - o.omega,
+        }
     }
 }
 
 impl<T: Real> core::ops::Neg for Twist<T> {
     type Output = Self;
     fn neg(self) -> Self {
-        Self { v: -self.v, omega: -self.omega }
+        Self {
+            v: -self.v,
+            omega: -self.omega,
+        }
     }
 }
 

@@ -52,7 +52,11 @@ fn exp_log_roundtrip_on_1e5_rotations_is_within_1e_14() {
             }
             _ => {
                 // Exactly π, or quaternions with |w| ≈ 1e-13.
-                let theta = if rng.uniform() < 0.5 { pi } else { pi - 2e-13 * rng.uniform() };
+                let theta = if rng.uniform() < 0.5 {
+                    pi
+                } else {
+                    pi - 2e-13 * rng.uniform()
+                };
                 (3, with_angle(&mut rng, theta))
             }
         };
@@ -61,15 +65,32 @@ fn exp_log_roundtrip_on_1e5_rotations_is_within_1e_14() {
         let back = SO3::exp(&r.log());
         let err = (back.matrix() - m).norm();
         worst[class] = worst[class].max(err);
-        assert!(err <= 1e-14, "rotation {i} (class {class}, q = {q:?}): error {err:e}");
+        assert!(
+            err <= 1e-14,
+            "rotation {i} (class {class}, q = {q:?}): error {err:e}"
+        );
     }
-    eprintln!("worst ‖exp(log R) − R‖_F: random {:e}, near π {:e}, tiny {:e}, at π {:e}", worst[0], worst[1], worst[2], worst[3]);
+    eprintln!(
+        "worst ‖exp(log R) − R‖_F: random {:e}, near π {:e}, tiny {:e}, at π {:e}",
+        worst[0], worst[1], worst[2], worst[3]
+    );
 }
 
 #[test]
 fn log_angle_is_accurate_at_both_ends() {
     let mut rng = Rng::new(7);
-    for &theta in &[0.0, 1e-300, 1e-12, 1e-10, 1e-8, 1e-4, 1.0, 3.0, core::f64::consts::PI - 1e-9, core::f64::consts::PI] {
+    for &theta in &[
+        0.0,
+        1e-300,
+        1e-12,
+        1e-10,
+        1e-8,
+        1e-4,
+        1.0,
+        3.0,
+        core::f64::consts::PI - 1e-9,
+        core::f64::consts::PI,
+    ] {
         for _ in 0..100 {
             let m = textbook(with_angle(&mut rng, theta));
             let w = SO3::from_matrix_unchecked(m).log();
@@ -94,12 +115,19 @@ fn se3_exp_log_roundtrip_near_pi_and_zero() {
             _ => pi * rng.uniform(),
         };
         let r = SO3::from_matrix_unchecked(textbook(with_angle(&mut rng, theta)));
-        let p = Vector3::new(rng.range(-500.0, 500.0), rng.range(-500.0, 500.0), rng.range(-500.0, 500.0));
+        let p = Vector3::new(
+            rng.range(-500.0, 500.0),
+            rng.range(-500.0, 500.0),
+            rng.range(-500.0, 500.0),
+        );
         let g = SE3::from_parts(r, p);
         let back = SE3::exp(&g.log());
         let er = (back.rotation().matrix() - r.matrix()).norm();
         let ep = (back.translation() - p).norm();
         assert!(er <= 1e-14, "θ = {theta:e}: rotation error {er:e}");
-        assert!(ep <= 1e-12 * 500.0, "θ = {theta:e}: translation error {ep:e}");
+        assert!(
+            ep <= 1e-12 * 500.0,
+            "θ = {theta:e}: translation error {ep:e}"
+        );
     }
 }

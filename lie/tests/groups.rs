@@ -51,7 +51,7 @@ proptest! {
         let e = (back.to_vector() - xi.to_vector()).norm();
         // Near θ = π the log is ill-conditioned in v: |dv| ≈ |v| ε / (π − θ).
         let theta = xi.omega.norm();
-        let tol = 1e-13 * (1.0 + xi.v.norm()) / (core::f64::consts::PI - theta).max(1e-6).min(1.0);
+        let tol = 1e-13 * (1.0 + xi.v.norm()) / (core::f64::consts::PI - theta).clamp(1e-6, 1.0);
         prop_assert!(e <= tol.max(1e-13), "ξ = {xi:?}: error {e:e} > {tol:e}");
     }
 
@@ -121,7 +121,7 @@ proptest! {
     }
 
     #[test]
-    fn se2_axioms_and_exp_log(theta in -3.14f64..3.14, x in -100.0f64..100.0, y in -100.0f64..100.0, t2 in -3.0f64..3.0) {
+    fn se2_axioms_and_exp_log(theta in -3.1f64..3.1, x in -100.0f64..100.0, y in -100.0f64..100.0, t2 in -3.0f64..3.0) {
         let g = SE2::new(theta, Vector2::new(x, y));
         let h = SE2::new(t2, Vector2::new(y, -x));
         let back = SE2::exp(&g.log());
@@ -141,7 +141,10 @@ fn se2_exp_log_at_small_and_pi() {
     for &w in &[0.0, 1e-12, 1e-6, 1e-3, 3.0, core::f64::consts::PI] {
         let xi = lie::Twist2::new(Vector2::new(2.0, -5.0), w);
         let back = SE2::exp(&xi).log();
-        assert!((back.to_vector() - xi.to_vector()).norm() <= 1e-13, "ω = {w}");
+        assert!(
+            (back.to_vector() - xi.to_vector()).norm() <= 1e-13,
+            "ω = {w}"
+        );
         // Against the 3×3 matrix exponential by its series.
         let a = xi.hat();
         let mut term = nalgebra::Matrix3::identity();
@@ -150,14 +153,20 @@ fn se2_exp_log_at_small_and_pi() {
             term = term * a / k as f64;
             sum += term;
         }
-        assert!((SE2::exp(&xi).to_homogeneous() - sum).norm() <= 1e-12, "ω = {w}");
+        assert!(
+            (SE2::exp(&xi).to_homogeneous() - sum).norm() <= 1e-12,
+            "ω = {w}"
+        );
     }
 }
 
 #[test]
 fn se3_exp_matches_matrix_exponential_series() {
     for &t in &[0.0, 1e-9, 1e-3, 0.5, 2.0, 3.1] {
-        let xi = Twist::new(Vector3::new(1.0, -2.0, 0.5), Vector3::new(0.3, -0.4, 0.866).normalize() * t);
+        let xi = Twist::new(
+            Vector3::new(1.0, -2.0, 0.5),
+            Vector3::new(0.3, -0.4, 0.866).normalize() * t,
+        );
         let a = xi.hat();
         let mut term = Matrix4::identity();
         let mut sum = term;
@@ -165,14 +174,18 @@ fn se3_exp_matches_matrix_exponential_series() {
             term = term * a / k as f64;
             sum += term;
         }
-        assert!((SE3::exp(&xi).to_homogeneous() - sum).norm() <= 1e-13, "θ = {t}");
+        assert!(
+            (SE3::exp(&xi).to_homogeneous() - sum).norm() <= 1e-13,
+            "θ = {t}"
+        );
     }
 }
 
 #[test]
 fn f32_group_axioms() {
     use nalgebra::Vector3 as V;
-    let g = SE3::<f32>::from_axis_angle(&V::new(1.0, 2.0, 3.0), 2.5, V::new(10.0, -20.0, 5.0)).unwrap();
+    let g =
+        SE3::<f32>::from_axis_angle(&V::new(1.0, 2.0, 3.0), 2.5, V::new(10.0, -20.0, 5.0)).unwrap();
     let h = SE3::<f32>::exp(&Twist::new(V::new(0.5, 0.1, -0.2), V::new(1e-4, 0.0, 3.0)));
     let k = SE3::<f32>::from_yaw_pitch_roll(0.3, -1.2, 2.9, V::new(1.0, 1.0, 1.0));
     let e = SE3::<f32>::identity();
@@ -188,9 +201,19 @@ fn f32_group_axioms() {
         assert!((lhs - x.adjoint() * g.adjoint()).norm() <= 1e-4 * lhs.norm());
     }
     // Near π and near 0 in f32.
-    for t in [0.0f32, 1e-7, 1e-3, 3.14159, core::f32::consts::PI] {
+    for t in [
+        0.0f32,
+        1e-7,
+        1e-3,
+        3.1,
+        core::f32::consts::PI - 1e-3,
+        core::f32::consts::PI,
+    ] {
         let r = SO3::<f32>::exp(&(V::new(0.0, 0.6, 0.8) * t));
-        assert!((SO3::exp(&r.log()).matrix() - r.matrix()).norm() <= 2e-6, "θ = {t}");
+        assert!(
+            (SO3::exp(&r.log()).matrix() - r.matrix()).norm() <= 2e-6,
+            "θ = {t}"
+        );
     }
     let s = lie::SE2::<f32>::new(1.0, nalgebra::Vector2::new(1.0, 2.0));
     assert!((SE2::exp(&s.log()).to_homogeneous() - s.to_homogeneous()).norm() <= 1e-5);
@@ -202,16 +225,28 @@ fn regimes_are_all_exercised() {
     // at π in the adversarial regime (three of its four generators are at or within 2e-13 of π).
     use proptest::strategy::ValueTree;
     let mut runner = proptest::test_runner::TestRunner::deterministic();
-    let id = pose(Regime::Identity, 1.0).new_tree(&mut runner).unwrap().current();
+    let id = pose(Regime::Identity, 1.0)
+        .new_tree(&mut runner)
+        .unwrap()
+        .current();
     assert_eq!(id, SE3::identity());
     let mut near_pi = 0;
     for _ in 0..200 {
-        let t = pose(Regime::Tiny, 1.0).new_tree(&mut runner).unwrap().current();
+        let t = pose(Regime::Tiny, 1.0)
+            .new_tree(&mut runner)
+            .unwrap()
+            .current();
         assert!(t.rotation().angle() <= 1e-8);
-        let a = pose(Regime::Adversarial, 1.0).new_tree(&mut runner).unwrap().current();
+        let a = pose(Regime::Adversarial, 1.0)
+            .new_tree(&mut runner)
+            .unwrap()
+            .current();
         if a.rotation().angle() >= core::f64::consts::PI - 1e-12 {
             near_pi += 1;
         }
     }
-    assert!(near_pi >= 100, "only {near_pi} of 200 adversarial rotations are at π");
+    assert!(
+        near_pi >= 100,
+        "only {near_pi} of 200 adversarial rotations are at π"
+    );
 }

@@ -20,13 +20,18 @@ struct Big {
 
 impl Big {
     fn new() -> Self {
-        Self { cc: Consts::new().expect("constants cache") }
+        Self {
+            cc: Consts::new().expect("constants cache"),
+        }
     }
     fn f(&self, x: f64) -> BigFloat {
         BigFloat::from_f64(x, P)
     }
-    fn to_f64(&mut self, x: &BigFloat) -> f64 {
-        x.format(Radix::Dec, RM, &mut self.cc).expect("format").parse().expect("parse")
+    fn rounded(&mut self, x: &BigFloat) -> f64 {
+        x.format(Radix::Dec, RM, &mut self.cc)
+            .expect("format")
+            .parse()
+            .expect("parse")
     }
     /// The closed forms, evaluated with 320 bits (≈ 96 digits): cancellation at θ = 1e-12 costs
     /// at most 48 digits for the θ⁵ denominators, leaving more than f64 needs.
@@ -47,19 +52,29 @@ impl Big {
         let a = t.sub(&s, P, RM).div(&t3, P, RM);
         // 1/θ² − (1 + cos θ)/(2θ sin θ)
         let d = one.div(&t2, P, RM).sub(
-            &one.add(&c, P, RM).div(&two.mul(&t, P, RM).mul(&s, P, RM), P, RM),
+            &one.add(&c, P, RM)
+                .div(&two.mul(&t, P, RM).mul(&s, P, RM), P, RM),
             P,
             RM,
         );
         // (θ² + 2cos θ − 2)/(2θ⁴)
-        let qb = t2.add(&two.mul(&c, P, RM), P, RM).sub(&two, P, RM).div(&two.mul(&t4, P, RM), P, RM);
+        let qb =
+            t2.add(&two.mul(&c, P, RM), P, RM)
+                .sub(&two, P, RM)
+                .div(&two.mul(&t4, P, RM), P, RM);
         // (2θ − 3 sin θ + θ cos θ)/(2θ⁵)
         let qc = two
             .mul(&t, P, RM)
             .sub(&three.mul(&s, P, RM), P, RM)
             .add(&t.mul(&c, P, RM), P, RM)
             .div(&two.mul(&t5, P, RM), P, RM);
-        [self.to_f64(&b), self.to_f64(&a), self.to_f64(&d), self.to_f64(&qb), self.to_f64(&qc)]
+        [
+            self.rounded(&b),
+            self.rounded(&a),
+            self.rounded(&d),
+            self.rounded(&qb),
+            self.rounded(&qc),
+        ]
     }
 }
 
@@ -99,7 +114,13 @@ fn angles() -> Vec<f64> {
 #[test]
 fn coefficients_match_320_bit_closed_forms_to_1e_12_relative() {
     let mut big = Big::new();
-    let names = ["(1-cos)/θ²", "(θ-sin)/θ³", "(1-(θ/2)cot(θ/2))/θ²", "Q b", "Q c"];
+    let names = [
+        "(1-cos)/θ²",
+        "(θ-sin)/θ³",
+        "(1-(θ/2)cot(θ/2))/θ²",
+        "Q b",
+        "Q c",
+    ];
     let mut worst = [0.0f64; 5];
     for theta in angles() {
         let r = big.coefficients(theta);
@@ -107,7 +128,13 @@ fn coefficients_match_320_bit_closed_forms_to_1e_12_relative() {
         for k in 0..5 {
             let rel = ((o[k] - r[k]) / r[k]).abs();
             worst[k] = worst[k].max(rel);
-            assert!(rel <= 1e-12, "{} at θ = {theta:e}: ours {:e}, 320-bit {:e}, rel {rel:e}", names[k], o[k], r[k]);
+            assert!(
+                rel <= 1e-12,
+                "{} at θ = {theta:e}: ours {:e}, 320-bit {:e}, rel {rel:e}",
+                names[k],
+                o[k],
+                r[k]
+            );
         }
     }
     eprintln!("worst relative errors: {worst:?}");
@@ -131,7 +158,10 @@ fn coefficients_at_zero_are_the_limits() {
 fn se3_jacobian_series_branch_matches_high_precision() {
     let mut big = Big::new();
     let mut rng = Rng::new(3);
-    for &theta in &[1e-10, 1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 0.1, 0.29, 0.31, 0.49, 0.51, 0.99, 1.01, 1.49, 1.51, 3.0] {
+    for &theta in &[
+        1e-10, 1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 0.1, 0.29, 0.31, 0.49, 0.51, 0.99, 1.01, 1.49, 1.51,
+        3.0,
+    ] {
         for _ in 0..20 {
             let w = rng.unit_vector() * theta;
             let v = rng.unit_vector() * rng.range(0.1, 100.0);
@@ -158,8 +188,12 @@ fn fd_right_se3(xi: &Twist<f64>, h: f64) -> Matrix6<f64> {
     for i in 0..6 {
         let mut e = Vector6::zeros();
         e[i] = h;
-        let plus = (g_inv * SE3::exp(&Twist::from_vector(&(xi.to_vector() + e)))).log().to_vector();
-        let minus = (g_inv * SE3::exp(&Twist::from_vector(&(xi.to_vector() - e)))).log().to_vector();
+        let plus = (g_inv * SE3::exp(&Twist::from_vector(&(xi.to_vector() + e))))
+            .log()
+            .to_vector();
+        let minus = (g_inv * SE3::exp(&Twist::from_vector(&(xi.to_vector() - e))))
+            .log()
+            .to_vector();
         m.set_column(i, &((plus - minus) / (2.0 * h)));
     }
     m
@@ -171,8 +205,12 @@ fn fd_left_se3(xi: &Twist<f64>, h: f64) -> Matrix6<f64> {
     for i in 0..6 {
         let mut e = Vector6::zeros();
         e[i] = h;
-        let plus = (SE3::exp(&Twist::from_vector(&(xi.to_vector() + e))) * g_inv).log().to_vector();
-        let minus = (SE3::exp(&Twist::from_vector(&(xi.to_vector() - e))) * g_inv).log().to_vector();
+        let plus = (SE3::exp(&Twist::from_vector(&(xi.to_vector() + e))) * g_inv)
+            .log()
+            .to_vector();
+        let minus = (SE3::exp(&Twist::from_vector(&(xi.to_vector() - e))) * g_inv)
+            .log()
+            .to_vector();
         m.set_column(i, &((plus - minus) / (2.0 * h)));
     }
     m
@@ -187,7 +225,10 @@ fn se3_jacobians_match_finite_differences() {
             1 => rng.range(0.0, 3.0),
             _ => rng.range(2.5, 3.1),
         };
-        let xi = Twist::new(rng.unit_vector() * rng.range(0.0, 10.0), rng.unit_vector() * theta);
+        let xi = Twist::new(
+            rng.unit_vector() * rng.range(0.0, 10.0),
+            rng.unit_vector() * theta,
+        );
         let jr = se3_right(&xi);
         let jl = se3_left(&xi);
         let er = (fd_right_se3(&xi, 1e-5) - jr).norm() / jr.norm();
@@ -206,7 +247,11 @@ fn se3_jacobians_match_finite_differences() {
 fn so3_jacobians_match_finite_differences() {
     let mut rng = Rng::new(6);
     for i in 0..300 {
-        let theta = if i % 2 == 0 { rng.range(0.0, 1e-7) } else { rng.range(0.0, 3.1) };
+        let theta = if i % 2 == 0 {
+            rng.range(0.0, 1e-7)
+        } else {
+            rng.range(0.0, 3.1)
+        };
         let w = rng.unit_vector() * theta;
         let r_inv = SO3::exp(&w).inverse();
         let h = 1e-6;
@@ -214,7 +259,8 @@ fn so3_jacobians_match_finite_differences() {
         for k in 0..3 {
             let mut e = Vector3::zeros();
             e[k] = h;
-            let d = ((r_inv * SO3::exp(&(w + e))).log() - (r_inv * SO3::exp(&(w - e))).log()) / (2.0 * h);
+            let d = ((r_inv * SO3::exp(&(w + e))).log() - (r_inv * SO3::exp(&(w - e))).log())
+                / (2.0 * h);
             fd.set_column(k, &d);
         }
         let jr = so3_right(&w);

@@ -25,9 +25,24 @@ fn run(name: &str, args: &[&str], env: &[(&str, &str)]) -> bool {
 
 fn ci() -> bool {
     run("fmt", &["fmt", "--all", "--", "--check"], &[])
-        && run("clippy", &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"], &[])
+        && run(
+            "clippy",
+            &[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+            &[],
+        )
         && run("tests", &["test", "--workspace"], &[])
-        && run("docs", &["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])
+        && run(
+            "docs",
+            &["doc", "--workspace", "--no-deps"],
+            &[("RUSTDOCFLAGS", "-D warnings")],
+        )
 }
 
 fn main() -> ExitCode {

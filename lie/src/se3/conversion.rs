@@ -10,7 +10,8 @@ impl<T: Real> SE3<T> {
     /// The 4×4 homogeneous matrix [[R, p], [0, 1]].
     pub fn to_homogeneous(&self) -> Matrix4<T> {
         let mut m = Matrix4::identity();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(self.rotation.matrix());
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(self.rotation.matrix());
         m.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.translation);
         m
     }
@@ -21,17 +22,29 @@ impl<T: Real> SE3<T> {
         check_finite("homogeneous matrix", m.as_slice())?;
         let row = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
         let expected = [T::zero(), T::zero(), T::zero(), T::one()];
-        if row.iter().zip(expected.iter()).any(|(a, b)| (*a - *b).abs() > tolerance) {
-            return Err(Error::NotHomogeneous { row: row.map(to_f64) });
+        if row
+            .iter()
+            .zip(expected.iter())
+            .any(|(a, b)| (*a - *b).abs() > tolerance)
+        {
+            return Err(Error::NotHomogeneous {
+                row: row.map(to_f64),
+            });
         }
         let r: Matrix3<T> = m.fixed_view::<3, 3>(0, 0).into_owned();
         let p: Vector3<T> = m.fixed_view::<3, 1>(0, 3).into_owned();
-        Ok(Self { rotation: SO3::try_from_matrix(&r, tolerance)?, translation: p })
+        Ok(Self {
+            rotation: SO3::try_from_matrix(&r, tolerance)?,
+            translation: p,
+        })
     }
 
     /// Conversion to nalgebra's `Isometry3`.
     pub fn to_isometry(&self) -> Isometry3<T> {
-        Isometry3::from_parts(Translation3::from(self.translation), self.rotation.to_unit_quaternion())
+        Isometry3::from_parts(
+            Translation3::from(self.translation),
+            self.rotation.to_unit_quaternion(),
+        )
     }
 
     /// Conversion from nalgebra's `Isometry3`.
@@ -44,7 +57,10 @@ impl<T: Real> SE3<T> {
 
     /// From a unit quaternion and a translation.
     pub fn from_quaternion(q: &UnitQuaternion<T>, p: Vector3<T>) -> Self {
-        Self { rotation: SO3::from_unit_quaternion(q), translation: p }
+        Self {
+            rotation: SO3::from_unit_quaternion(q),
+            translation: p,
+        }
     }
 }
 

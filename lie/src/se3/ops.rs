@@ -32,7 +32,10 @@ impl<T: Real> SE3<T> {
     #[inline]
     pub fn inverse(&self) -> Self {
         let rt = self.rotation.inverse();
-        Self { translation: -(rt.act(&self.translation)), rotation: rt }
+        Self {
+            translation: -(rt.act(&self.translation)),
+            rotation: rt,
+        }
     }
 
     /// g·x = R x + p for a point (given as a vector of coordinates).
@@ -68,7 +71,10 @@ impl<T: Real> SE3<T> {
     /// The logarithm SE(3) → se(3): ω = log R, v = V(ω)⁻¹ p, with θ ∈ [0, π].
     pub fn log(&self) -> Twist<T> {
         let omega = self.rotation.log();
-        Twist { v: v_inverse(&omega) * self.translation, omega }
+        Twist {
+            v: v_inverse(&omega) * self.translation,
+            omega,
+        }
     }
 
     /// The adjoint Ad_g = [[R, p̂R], [0, R]] on twists (v, ω): g exp(ξ̂) g⁻¹ = exp((Ad_g ξ)^).
@@ -77,14 +83,18 @@ impl<T: Real> SE3<T> {
         let mut m = Matrix6::zeros();
         m.fixed_view_mut::<3, 3>(0, 0).copy_from(r);
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(r);
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(hat(&self.translation) * r));
+        m.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(hat(&self.translation) * r));
         m
     }
 
     /// Ad_g ξ without forming the 6×6 matrix: (R v + p × R ω, R ω).
     pub fn adjoint_act(&self, xi: &Twist<T>) -> Twist<T> {
         let rw = self.rotation.act(&xi.omega);
-        Twist { v: self.rotation.act(&xi.v) + self.translation.cross(&rw), omega: rw }
+        Twist {
+            v: self.rotation.act(&xi.v) + self.translation.cross(&rw),
+            omega: rw,
+        }
     }
 
     /// The errors of thesis §2.8 with `self` the actual pose g_a and `estimate` the estimate g_e.
