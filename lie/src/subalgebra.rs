@@ -56,11 +56,20 @@ fn orthonormalize<T: Real>(vectors: &[Vector6<T>], tol: T) -> Vec<Vector6<T>> {
     }
     let svd = to_matrix(&cols).svd(true, false);
     let Some(u) = svd.u else { return Vec::new() };
+    // Components at the rounding level (≤ 8ε of a unit vector) are set to zero, so that
+    // exact directions such as a pure translation come out exact.
+    let noise = lit::<T>(8.0) * T::default_epsilon();
     svd.singular_values
         .iter()
         .enumerate()
         .filter(|(_, s)| **s > tol)
-        .map(|(i, _)| u.column(i).into_owned())
+        .map(|(i, _)| {
+            let c = u
+                .column(i)
+                .map(|x| if x.abs() <= noise { T::zero() } else { x });
+            let n = c.norm();
+            c / n
+        })
         .collect()
 }
 
