@@ -32,7 +32,7 @@
 //! let bore = model.face("bore")?;
 //! let x = bore.point(0.3, 5.0);                      // a point of the bore, model frame
 //! let n = bore.outward_normal(0.3, 5.0).unwrap();    // out of the material: into the hole
-//! let axis = nalgebra::Vector3::new(60.0, 30.0, x.z);
+//! let axis = nalgebra::Vector3::new(65.0, 30.0, x.z);
 //! assert!((n.dot(&(axis - x).normalize()) - 1.0).abs() < 1e-12);
 //! // Round trip through the model JSON format.
 //! let again = Model::from_json_str(&model.to_json_string())?;
