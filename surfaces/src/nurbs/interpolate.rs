@@ -113,6 +113,8 @@ pub fn interpolate_grid(grid: &[Vec<Vector3<f64>>], pu: usize, pv: usize) -> Res
             *a += b / nu as f64;
         }
     }
+    // Averages of values that each run from exactly 0 to 1 may round at the ends.
+    (uk[0], vk[0], uk[nu - 1], vk[nv - 1]) = (0.0, 0.0, 1.0, 1.0);
     interpolate_grid_at(grid, pu, pv, &uk, &vk)
 }
 

@@ -1,0 +1,84 @@
+//! Batches of foot points over a model, parallel (rayon) above a size threshold.
+
+use crate::error::{Error, Result};
+use crate::foot::FootPoint;
+use crate::home_surface::HomeSurface;
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use surfaces::Model;
+
+/// The foot-point solvers of every face of a model.
+#[derive(Debug, Clone)]
+pub struct ModelHoming {
+    faces: Vec<HomeSurface>,
+    /// Batches at least this long run in parallel.
+    pub parallel_threshold: usize,
+}
+
+impl ModelHoming {
+    /// Prepares every face of the model.
+    pub fn new(model: &Model) -> Self {
+        Self {
+            faces: model.faces().iter().map(HomeSurface::new).collect(),
+            parallel_threshold: 2048,
+        }
+    }
+
+    /// The solver of face `index`.
+    pub fn face(&self, index: usize) -> Result<&HomeSurface> {
+        self.faces.get(index).ok_or(Error::NoSuchFace {
+            index,
+            count: self.faces.len(),
+        })
+    }
+
+    /// The number of faces.
+    pub fn len(&self) -> usize {
+        self.faces.len()
+    }
+
+    /// True when there are no faces.
+    pub fn is_empty(&self) -> bool {
+        self.faces.is_empty()
+    }
+
+    /// Foot points of `points[i]` on face `faces[i]`, warm-started from `warm[i]` when given
+    /// (`warm` may be empty). Every input is checked before any work is done.
+    pub fn foot_points(
+        &self,
+        points: &[Vector3<f64>],
+        faces: &[usize],
+        warm: &[Option<(f64, f64)>],
+    ) -> Result<Vec<FootPoint>> {
+        if faces.len() != points.len() {
+            return Err(Error::LengthMismatch {
+                what: "face indices",
+                got: faces.len(),
+                expected: points.len(),
+            });
+        }
+        if !warm.is_empty() && warm.len() != points.len() {
+            return Err(Error::LengthMismatch {
+                what: "warm starts",
+                got: warm.len(),
+                expected: points.len(),
+            });
+        }
+        if let Some(index) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+            return Err(Error::NonFinite { index });
+        }
+        if let Some(&index) = faces.iter().find(|&&f| f >= self.faces.len()) {
+            return Err(Error::NoSuchFace {
+                index,
+                count: self.faces.len(),
+            });
+        }
+        let one =
+            |i: usize| self.faces[faces[i]].foot_point(&points[i], warm.get(i).copied().flatten());
+        if points.len() >= self.parallel_threshold {
+            (0..points.len()).into_par_iter().map(one).collect()
+        } else {
+            (0..points.len()).map(one).collect()
+        }
+    }
+}

@@ -1,0 +1,146 @@
+//! Closed-form foot points on the untrimmed analytic surfaces, in their local frames.
+//!
+//! Every surface of revolution reduces to the meridian half-plane through q (coordinates
+//! (ρ, z), ρ = √(x² + y²) ≥ 0, φ = atan2(y, x)): the nearest point lies in it, on the same side
+//! of the axis as q. A query on the axis (ρ = 0) or at a center leaves a whole circle or sphere of
+//! equally near points: the status is then [`Status::NonUnique`] and u = 0 is returned.
+
+use crate::foot::Status;
+use core::f64::consts::TAU;
+use nalgebra::Vector3;
+use surfaces::analytic::{Cone, Cylinder, Paraboloid, Sphere, Torus};
+use surfaces::AnySurface;
+
+/// The unconstrained foot point: (u, v, status), or `None` for surfaces without a closed form.
+pub fn closed_form(s: &AnySurface, q: &Vector3<f64>) -> Option<(f64, f64, Status)> {
+    match s {
+        AnySurface::Plane(_) => Some((q.x, q.y, Status::Unique)),
+        AnySurface::Sphere(sp) => Some(sphere(sp, q)),
+        AnySurface::Cylinder(c) => Some(cylinder(c, q)),
+        AnySurface::Cone(c) => Some(cone(c, q)),
+        AnySurface::Torus(t) => Some(torus(t, q)),
+        AnySurface::Paraboloid(p) => Some(paraboloid(p, q)),
+        _ => None,
+    }
+}
+
+fn angle(y: f64, x: f64) -> f64 {
+    let a = y.atan2(x);
+    if a < 0.0 {
+        a + TAU
+    } else {
+        a
+    }
+}
+
+fn sphere(_s: &Sphere, q: &Vector3<f64>) -> (f64, f64, Status) {
+    let rho = q.xy().norm();
+    if rho == 0.0 && q.z == 0.0 {
+        return (0.0, 0.0, Status::NonUnique);
+    }
+    (angle(q.y, q.x), q.z.atan2(rho), Status::Unique)
+}
+
+fn cylinder(_c: &Cylinder, q: &Vector3<f64>) -> (f64, f64, Status) {
+    if q.x == 0.0 && q.y == 0.0 {
+        return (0.0, q.z, Status::NonUnique);
+    }
+    (angle(q.y, q.x), q.z, Status::Unique)
+}
+
+fn cone(c: &Cone, q: &Vector3<f64>) -> (f64, f64, Status) {
+    let (sa, ca) = c.half_angle().sin_cos();
+    let rho = q.xy().norm();
+    // Projection of (ρ, z) onto the generator (sin α, cos α), clamped to the apex.
+    let t = (rho * sa + q.z * ca).max(0.0);
+    if rho == 0.0 {
+        // On the axis: inside the cone every generator is equally near; below the apex the
+        // apex itself is the unique foot.
+        return (
+            0.0,
+            t,
+            if t > 0.0 {
+                Status::NonUnique
+            } else {
+                Status::Unique
+            },
+        );
+    }
+    (angle(q.y, q.x), t, Status::Unique)
+}
+
+fn torus(t: &Torus, q: &Vector3<f64>) -> (f64, f64, Status) {
+    let rho = q.xy().norm();
+    let (dr, dz) = (rho - t.major_radius(), q.z);
+    let unique_u = rho > 0.0;
+    let unique_v = dr != 0.0 || dz != 0.0;
+    let u = if unique_u { angle(q.y, q.x) } else { 0.0 };
+    let v = if unique_v { angle(dz, dr) } else { 0.0 };
+    (
+        u,
+        v,
+        if unique_u && unique_v {
+            Status::Unique
+        } else {
+            Status::NonUnique
+        },
+    )
+}
+
+/// Meridian problem for z = s²/(2p): stationary points solve the cubic
+/// s³ + 2p(p − z) s − 2p²ρ = 0; for ρ > 0 its only positive root is the global minimum.
+fn paraboloid(par: &Paraboloid, q: &Vector3<f64>) -> (f64, f64, Status) {
+    let p = par.p();
+    let rho = q.xy().norm();
+    let a = 2.0 * p * (p - q.z);
+    let b = -2.0 * p * p * rho;
+    let (s, status) = if rho == 0.0 {
+        if a < 0.0 {
+            ((-a).sqrt(), Status::NonUnique) // a circle of feet around the axis
+        } else {
+            (0.0, Status::Unique) // the vertex
+        }
+    } else {
+        (largest_cubic_root(a, b), Status::Unique)
+    };
+    let (c, sn) = if rho > 0.0 {
+        (q.x / rho, q.y / rho)
+    } else {
+        (1.0, 0.0)
+    };
+    (s * c, s * sn, status)
+}
+
+/// The largest real root of s³ + a s + b = 0 with b < 0 (so that root is positive), by the
+/// trigonometric or Cardano formula, polished by Newton's method.
+fn largest_cubic_root(a: f64, b: f64) -> f64 {
+    let disc = (b / 2.0).powi(2) + (a / 3.0).powi(3);
+    let mut s = if disc < 0.0 {
+        // Three real roots (a < 0).
+        let m = 2.0 * (-a / 3.0).sqrt();
+        let arg = (3.0 * b / (a * m)).clamp(-1.0, 1.0);
+        m * (arg.acos() / 3.0).cos()
+    } else {
+        let sq = disc.sqrt();
+        // Avoid cancellation: compute the larger-magnitude cube root first.
+        let w = (-b / 2.0 + sq).cbrt();
+        if w != 0.0 {
+            w - a / (3.0 * w)
+        } else {
+            (-b).cbrt()
+        }
+    };
+    for _ in 0..4 {
+        let f = s * s * s + a * s + b;
+        let df = 3.0 * s * s + a;
+        if df <= 0.0 {
+            break;
+        }
+        let step = f / df;
+        s -= step;
+        if step.abs() <= 1e-17 * s.abs() {
+            break;
+        }
+    }
+    s
+}

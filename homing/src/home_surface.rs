@@ -1,0 +1,322 @@
+//! [`HomeSurface`]: the foot-point solver of one face (thesis §2.5, Fig. 2.3-2.5).
+//!
+//! 1. Analytic surfaces: the closed form of [`crate::closed_form`] on the untrimmed surface; if
+//!    it lands inside the trim box it is the answer.
+//! 2. Otherwise (NURBS, swept surfaces, helicoids, aspheres, or a closed form outside the trim):
+//!    [`crate::refine::refine`] from several seeds — the nearest reference points of a sampled
+//!    grid found with a k-d tree (Fig. 2.5), plus the projected closed form — and the nearest
+//!    result wins. The active set of the refinement handles edges and corners, so a query
+//!    beyond an edge gets the true nearest boundary point, not a perpendicular foot.
+//! 3. Warm start: from the previous parameters, accepted only if the result is at least as near
+//!    as the nearest reference point (which proves it is not a worse local minimum than one the
+//!    cold search would reach); otherwise the cold search runs.
+
+use crate::closed_form::closed_form;
+use crate::error::{Error, Result};
+use crate::foot::{FootPoint, Location, Side, Status};
+use crate::kdtree::KdTree;
+use crate::refine::{refine, ParamBox, Refined};
+use lie::SE3;
+use nalgebra::Vector3;
+use surfaces::{AnySurface, Face, Surface};
+
+/// Reference points of a face: parameters and local-frame points of a grid, in a k-d tree.
+#[derive(Debug, Clone)]
+struct Samples {
+    params: Vec<(f64, f64)>,
+    tree: KdTree,
+}
+
+/// The foot-point solver of one face. Build it once per face and query it many times.
+#[derive(Debug, Clone)]
+pub struct HomeSurface {
+    face: Face,
+    to_local: SE3<f64>,
+    bounds: ParamBox,
+    samples: Option<Samples>,
+    scale: f64,
+    /// Number of reference points used as seeds in a cold search.
+    seeds: usize,
+}
+
+fn grid_counts(s: &AnySurface) -> (usize, usize) {
+    match s {
+        AnySurface::Nurbs(n) => {
+            let spans = |k: &[f64]| k.windows(2).filter(|w| w[1] > w[0]).count();
+            let c = |n: usize| (4 * n + 1).clamp(17, 65);
+            (c(spans(n.knots_u())), c(spans(n.knots_v())))
+        }
+        AnySurface::Extrusion(e) => ((8 * (e.curve().control_points().len())).clamp(33, 129), 1),
+        AnySurface::Revolution(r) => (33, (8 * r.profile().control_points().len()).clamp(33, 129)),
+        _ => (33, 33),
+    }
+}
+
+impl HomeSurface {
+    /// Prepares the solver of a face (samples the reference grid where one is needed).
+    pub fn new(face: &Face) -> Self {
+        let d = face.domain();
+        let bounds = ParamBox {
+            u: d.u,
+            v: d.v,
+            periodic_u: d.periodic_u,
+            periodic_v: d.periodic_v,
+        };
+        let surface = face.surface();
+        let scale = face.size().max(surface.size()).max(1e-9);
+        let (nu, nv) = grid_counts(surface);
+        let samples = sample(surface, &bounds, nu, nv, scale);
+        Self {
+            face: face.clone(),
+            to_local: face.placement().inverse(),
+            bounds,
+            samples,
+            scale,
+            seeds: 4,
+        }
+    }
+
+    /// The face.
+    pub fn face(&self) -> &Face {
+        &self.face
+    }
+
+    /// The length scale used for tolerances.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The nearest point of the face to `q` (model frame), optionally warm-started from the
+    /// parameters of a previous foot point.
+    pub fn foot_point(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint> {
+        if !q.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite { index: 0 });
+        }
+        let ql = self.to_local.act_point(q);
+        let surface = self.face.surface();
+        if let Some((u, v, status)) = closed_form(surface, &ql) {
+            let (pu, pv) = self.bounds.project(u, v);
+            let inside = (self.bounds.periodic_u || (pu - u).abs() <= 0.0)
+                && (self.bounds.periodic_v || (pv - v).abs() <= 0.0);
+            if inside {
+                let point = surface.point(pu, pv);
+                let r = Refined {
+                    u: pu,
+                    v: pv,
+                    point,
+                    dist2: (point - ql).norm_squared(),
+                    at_u: None,
+                    at_v: None,
+                    degenerate: false,
+                    iterations: 0,
+                };
+                return Ok(self.finish(q, &r, status));
+            }
+        }
+        let nearest_sample = self.samples.as_ref().map(|s| {
+            let mut out = Vec::with_capacity(self.seeds);
+            s.tree.nearest(&ql, self.seeds, &mut out);
+            out
+        });
+        if let Some((u, v)) = warm {
+            let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
+            let bound = nearest_sample
+                .as_ref()
+                .and_then(|n| n.first())
+                .map_or(f64::INFINITY, |x| x.0);
+            if r.dist2 <= bound * (1.0 + 1e-12) {
+                return Ok(self.finish(
+                    q,
+                    &r,
+                    if r.degenerate {
+                        Status::NonUnique
+                    } else {
+                        Status::Unique
+                    },
+                ));
+            }
+        }
+        let mut seeds: Vec<(f64, f64)> = Vec::with_capacity(self.seeds + 8);
+        if let (Some(n), Some(s)) = (&nearest_sample, &self.samples) {
+            seeds.extend(n.iter().map(|(_, i)| s.params[*i]));
+        }
+        seeds.extend(self.custom_seeds(&ql));
+        if seeds.is_empty() {
+            seeds.push(self.bounds.project(0.0, 0.0));
+        }
+        let mut best: Option<Refined> = None;
+        let mut tie = false;
+        for (u, v) in seeds {
+            let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
+            match &best {
+                None => best = Some(r),
+                Some(b) => {
+                    let eps = 1e-12 * (b.dist2 + self.scale * self.scale * 1e-12);
+                    if r.dist2 < b.dist2 - eps {
+                        tie = false;
+                        best = Some(r);
+                    } else if (r.dist2 - b.dist2).abs() <= eps
+                        && (r.point - b.point).norm() > 1e-6 * self.scale
+                    {
+                        tie = true;
+                    }
+                }
+            }
+        }
+        let best = best.unwrap_or_else(|| refine(surface, &ql, 0.0, 0.0, &self.bounds, self.scale));
+        let status = if tie || best.degenerate {
+            Status::NonUnique
+        } else {
+            Status::Unique
+        };
+        Ok(self.finish(q, &best, status))
+    }
+
+    /// Seeds that the reference grid cannot give: projected closed forms, the meridian of
+    /// surfaces of revolution, the turns of a helicoid, the section of an extrusion.
+    fn custom_seeds(&self, ql: &Vector3<f64>) -> Vec<(f64, f64)> {
+        let surface = self.face.surface();
+        let mut out = Vec::new();
+        if let Some((u, v, _)) = closed_form(surface, ql) {
+            out.push(self.bounds.project(u, v));
+        }
+        let phi = ql.y.atan2(ql.x).rem_euclid(core::f64::consts::TAU);
+        match surface {
+            AnySurface::Helicoid(h) => {
+                // |z − h u*| ≤ ρ at the minimum: sample that range of turns.
+                let rho = ql.xy().norm();
+                let c = ql.z / h.pitch();
+                let half = rho / h.pitch().abs() + core::f64::consts::PI;
+                let n = ((2.0 * half) / (core::f64::consts::PI / 8.0))
+                    .ceil()
+                    .min(256.0) as usize;
+                for k in 0..=n {
+                    let u = c - half + 2.0 * half * k as f64 / n as f64;
+                    out.push(self.bounds.project(u, rho * (phi - u).cos()));
+                }
+            }
+            AnySurface::Extrusion(_) => {
+                if let Some(s) = &self.samples {
+                    let mut near = Vec::new();
+                    s.tree
+                        .nearest(&Vector3::new(ql.x, ql.y, 0.0), self.seeds, &mut near);
+                    out.extend(
+                        near.iter()
+                            .map(|(_, i)| self.bounds.project(s.params[*i].0, ql.z)),
+                    );
+                }
+            }
+            AnySurface::Revolution(_) => {
+                if let Some(s) = &self.samples {
+                    let mut near = Vec::new();
+                    let rho = ql.xy().norm();
+                    s.tree
+                        .nearest(&Vector3::new(rho, 0.0, ql.z), self.seeds, &mut near);
+                    out.extend(
+                        near.iter()
+                            .map(|(_, i)| self.bounds.project(phi, s.params[*i].1)),
+                    );
+                }
+            }
+            _ => {}
+        }
+        out
+    }
+
+    fn finish(&self, q: &Vector3<f64>, r: &Refined, status: Status) -> FootPoint {
+        let g = self.face.placement();
+        let point = g.act_point(&r.point);
+        let diff = q - point;
+        let dist = diff.norm();
+        let normal = self.face.outward_normal(r.u, r.v).unwrap_or_else(|| {
+            if dist > 0.0 {
+                diff / dist
+            } else {
+                g.act_vector(&Vector3::z())
+            }
+        });
+        let sign = if diff.dot(&normal) < 0.0 { -1.0 } else { 1.0 };
+        let b = &self.bounds;
+        let side_u = r
+            .at_u
+            .map(|m| if m { Side::UMax } else { Side::UMin })
+            .or_else(|| {
+                (!b.periodic_u).then_some(()).and_then(|_| {
+                    if r.u <= b.u.min {
+                        Some(Side::UMin)
+                    } else if r.u >= b.u.max {
+                        Some(Side::UMax)
+                    } else {
+                        None
+                    }
+                })
+            });
+        let side_v = r
+            .at_v
+            .map(|m| if m { Side::VMax } else { Side::VMin })
+            .or_else(|| {
+                (!b.periodic_v).then_some(()).and_then(|_| {
+                    if r.v <= b.v.min {
+                        Some(Side::VMin)
+                    } else if r.v >= b.v.max {
+                        Some(Side::VMax)
+                    } else {
+                        None
+                    }
+                })
+            });
+        let location = match (side_u, side_v) {
+            (None, None) => Location::Interior,
+            (Some(s), None) | (None, Some(s)) => Location::Edge(s),
+            (Some(a), Some(c)) => Location::Corner(a, c),
+        };
+        FootPoint {
+            point,
+            normal,
+            u: r.u,
+            v: r.v,
+            signed_distance: sign * dist,
+            location,
+            status,
+            iterations: r.iterations,
+        }
+    }
+}
+
+/// Samples the reference grid of a face: a bounded box in both directions, or for an
+/// extrusion the section curve (v = 0), or for a surface of revolution the profile (u = 0).
+fn sample(s: &AnySurface, b: &ParamBox, nu: usize, nv: usize, _scale: f64) -> Option<Samples> {
+    let lin = |i: usize, n: usize, lo: f64, hi: f64| {
+        if n <= 1 {
+            lo
+        } else {
+            lo + (hi - lo) * i as f64 / (n - 1) as f64
+        }
+    };
+    let mut params = Vec::new();
+    match s {
+        AnySurface::Extrusion(_) if b.u.is_bounded() => {
+            for i in 0..nu {
+                params.push((lin(i, nu, b.u.min, b.u.max), 0.0));
+            }
+        }
+        AnySurface::Revolution(_) if b.v.is_bounded() => {
+            for j in 0..nv {
+                params.push((0.0, lin(j, nv, b.v.min, b.v.max)));
+            }
+        }
+        _ if b.u.is_bounded() && b.v.is_bounded() => {
+            for i in 0..nu {
+                for j in 0..nv {
+                    params.push((lin(i, nu, b.u.min, b.u.max), lin(j, nv, b.v.min, b.v.max)));
+                }
+            }
+        }
+        _ => return None,
+    }
+    let points: Vec<Vector3<f64>> = params.iter().map(|(u, v)| s.point(*u, *v)).collect();
+    Some(Samples {
+        tree: KdTree::new(&points),
+        params,
+    })
+}

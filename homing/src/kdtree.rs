@@ -1,0 +1,88 @@
+//! A static 3-D k-d tree over sample points, for seeding foot-point searches (thesis Fig. 2.5:
+//! reference points on a sampled grid, so that the global nearest point is found and not only
+//! a perpendicular one).
+
+use nalgebra::Vector3;
+
+/// A balanced k-d tree stored as a permuted array (median splits, cycling axes).
+#[derive(Debug, Clone)]
+pub struct KdTree {
+    points: Vec<Vector3<f64>>,
+    /// Original index of each stored point.
+    ids: Vec<usize>,
+}
+
+impl KdTree {
+    /// Builds the tree.
+    pub fn new(points: &[Vector3<f64>]) -> Self {
+        let mut items: Vec<(Vector3<f64>, usize)> = points.iter().copied().zip(0..).collect();
+        build(&mut items, 0);
+        Self {
+            points: items.iter().map(|x| x.0).collect(),
+            ids: items.iter().map(|x| x.1).collect(),
+        }
+    }
+
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The k nearest points to q as (squared distance, original index), nearest first.
+    pub fn nearest(&self, q: &Vector3<f64>, k: usize, out: &mut Vec<(f64, usize)>) {
+        out.clear();
+        if k == 0 || self.points.is_empty() {
+            return;
+        }
+        self.search(q, 0, self.points.len(), 0, k, out);
+    }
+
+    fn search(
+        &self,
+        q: &Vector3<f64>,
+        lo: usize,
+        hi: usize,
+        axis: usize,
+        k: usize,
+        out: &mut Vec<(f64, usize)>,
+    ) {
+        if lo >= hi {
+            return;
+        }
+        let mid = lo + (hi - lo) / 2;
+        let p = &self.points[mid];
+        let d2 = (p - q).norm_squared();
+        if out.len() < k || d2 < out[out.len() - 1].0 {
+            let pos = out.partition_point(|x| x.0 <= d2);
+            out.insert(pos, (d2, self.ids[mid]));
+            out.truncate(k);
+        }
+        let diff = q[axis] - p[axis];
+        let next = (axis + 1) % 3;
+        let (first, second) = if diff < 0.0 {
+            ((lo, mid), (mid + 1, hi))
+        } else {
+            ((mid + 1, hi), (lo, mid))
+        };
+        self.search(q, first.0, first.1, next, k, out);
+        if out.len() < k || diff * diff < out[out.len() - 1].0 {
+            self.search(q, second.0, second.1, next, k, out);
+        }
+    }
+}
+
+fn build(items: &mut [(Vector3<f64>, usize)], axis: usize) {
+    if items.len() <= 1 {
+        return;
+    }
+    let mid = items.len() / 2;
+    items.select_nth_unstable_by(mid, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+    let (left, right) = items.split_at_mut(mid);
+    build(left, (axis + 1) % 3);
+    build(&mut right[1..], (axis + 1) % 3);
+}

@@ -1,0 +1,50 @@
+//! # `homing`: foot points on CAD surfaces
+//!
+//! Localization alternates between a rigid update and the computation of the *home surface
+//! points* x_i: the nearest points of the CAD faces to the transformed measurements (thesis
+//! §2.5, eq. 2.20-2.22, Fig. 2.3-2.5). This crate computes them, exactly and fast.
+//!
+//! For a query q and a face ψ(u, v), the foot point minimizes ‖ψ(u, v) − q‖ over the face's
+//! parameter box; at an interior minimum (ψ − q)·ψ_u = (ψ − q)·ψ_v = 0 (eq. 2.20).
+//!
+//! - Closed forms for plane, sphere, cylinder, cone, torus and paraboloid (a cubic in the
+//!   meridian plane), [`closed_form`]; queries on an axis or at a center, where every direction
+//!   is a foot, get a valid foot and [`Status::NonUnique`], never NaN.
+//! - Everything else (NURBS, extrusions, surfaces of revolution, helicoids, aspheres, and
+//!   closed forms that land outside a trim): Newton's method with step control, an active set
+//!   for the domain bounds (edges and corners), wrap-around on closed and periodic surfaces,
+//!   seeded from the nearest reference points of a sampled grid found with a k-d tree
+//!   ([`refine`], [`HomeSurface`]). Convergence is measured as the tangential residual
+//!   |(ψ − q)·ψ_u| / ‖ψ_u‖ in length units.
+//! - Warm starts from the previous parameters (localization calls this every iteration with
+//!   nearly the same points), and a batch API over a model, parallel above a size threshold
+//!   ([`ModelHoming`]).
+//!
+//! ## Example
+//! ```
+//! use homing::{HomeSurface, Location};
+//! use surfaces::Model;
+//! use nalgebra::Vector3;
+//! let model = Model::catalog("bracket")?;
+//! let top = HomeSurface::new(model.face("base-top")?);
+//! // A point 2 mm above the top face, beyond its edge x = 100 by 5 mm.
+//! let foot = top.foot_point(&Vector3::new(105.0, 30.0, 14.0), None)?;
+//! assert_eq!(foot.location, homing::Location::Edge(homing::Side::UMax));
+//! assert!((foot.point - Vector3::new(100.0, 30.0, 12.0)).norm() < 1e-12);
+//! assert!(foot.signed_distance > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
+
+mod batch;
+pub mod closed_form;
+pub mod error;
+pub mod foot;
+mod home_surface;
+pub mod kdtree;
+pub mod refine;
+
+pub use batch::ModelHoming;
+pub use error::{Error, Result};
+pub use foot::{FootPoint, Location, Side, Status};
+pub use home_surface::HomeSurface;
