@@ -1,1 +1,162 @@
-fn main() {}
+//! Foot-point benchmarks (figures in the crate README): analytic closed forms, a bicubic B-spline
+//! patch cold (k-d tree seeding) and warm-started, and a batch of 10⁶ points on the bracket.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use homing::{HomeSurface, ModelHoming};
+use lie::SE3;
+use nalgebra::Vector3;
+use std::hint::black_box;
+use surfaces::analytic::{Cylinder, Paraboloid, Sphere};
+use surfaces::nurbs::interpolate_grid;
+use surfaces::{AnySurface, Face, Interval, Model, Surface};
+
+fn queries(n: usize, f: impl Fn(f64, f64) -> Vector3<f64>) -> Vec<Vector3<f64>> {
+    (0..n)
+        .map(|i| {
+            let t = i as f64 * 0.618_033_988_75;
+            f(t.fract(), (t * 1.7).fract())
+        })
+        .collect()
+}
+
+fn bench_analytic(c: &mut Criterion) {
+    let g = SE3::from_axis_angle(
+        &Vector3::new(1.0, 2.0, 3.0),
+        0.7,
+        Vector3::new(10.0, -5.0, 3.0),
+    )
+    .unwrap();
+    let cases = vec![
+        (
+            "plane",
+            Face::new("f", AnySurface::Plane(surfaces::analytic::Plane), g)
+                .trimmed(Interval::new(-50.0, 50.0), Interval::new(-50.0, 50.0))
+                .unwrap(),
+        ),
+        (
+            "sphere",
+            Face::new("f", AnySurface::Sphere(Sphere::new(20.0).unwrap()), g),
+        ),
+        (
+            "cylinder",
+            Face::new("f", AnySurface::Cylinder(Cylinder::new(8.0).unwrap()), g),
+        ),
+        (
+            "paraboloid",
+            Face::new(
+                "f",
+                AnySurface::Paraboloid(Paraboloid::new(1000.0).unwrap()),
+                g,
+            ),
+        ),
+    ];
+    let mut grp = c.benchmark_group("analytic_foot_point");
+    for (name, face) in cases {
+        let solver = HomeSurface::new(&face);
+        let qs = queries(1024, |a, b| {
+            g.act_point(&Vector3::new(
+                60.0 * a - 30.0,
+                60.0 * b - 30.0,
+                25.0 * a * b,
+            ))
+        });
+        let mut i = 0;
+        grp.bench_function(name, |bch| {
+            bch.iter(|| {
+                i = (i + 1) & 1023;
+                solver.foot_point(black_box(&qs[i]), None).unwrap()
+            })
+        });
+    }
+    grp.finish();
+}
+
+fn bicubic() -> Face {
+    let grid: Vec<Vec<Vector3<f64>>> = (0..8)
+        .map(|i| {
+            (0..8)
+                .map(|j| {
+                    let (x, y) = (10.0 * i as f64, 10.0 * j as f64);
+                    Vector3::new(x, y, 6.0 * (x / 20.0).sin() * (y / 25.0).cos())
+                })
+                .collect()
+        })
+        .collect();
+    Face::new(
+        "nurbs",
+        AnySurface::Nurbs(interpolate_grid(&grid, 3, 3).unwrap()),
+        SE3::identity(),
+    )
+}
+
+fn bench_nurbs(c: &mut Criterion) {
+    let face = bicubic();
+    let solver = HomeSurface::new(&face);
+    let d = face.domain();
+    let params: Vec<(f64, f64)> = queries(1024, |a, b| Vector3::new(a, b, 0.0))
+        .iter()
+        .map(|p| (d.u.min + p.x * d.u.length(), d.v.min + p.y * d.v.length()))
+        .collect();
+    let qs: Vec<Vector3<f64>> = params
+        .iter()
+        .enumerate()
+        .map(|(k, (u, v))| {
+            let dd = face.derivatives(*u, *v);
+            dd.point + dd.du.cross(&dd.dv).normalize() * (((k % 7) as f64) - 3.0)
+        })
+        .collect();
+    // Warm starts as localization gives them: the previous iteration's parameters, a small
+    // distance away from the answer.
+    let warm: Vec<(f64, f64)> = params.iter().map(|(u, v)| (u + 2e-3, v - 2e-3)).collect();
+    let mut grp = c.benchmark_group("bicubic_nurbs_foot_point");
+    let mut i = 0;
+    grp.bench_function("cold", |bch| {
+        bch.iter(|| {
+            i = (i + 1) & 1023;
+            solver.foot_point(black_box(&qs[i]), None).unwrap()
+        })
+    });
+    grp.bench_function("warm", |bch| {
+        bch.iter(|| {
+            i = (i + 1) & 1023;
+            solver.foot_point(black_box(&qs[i]), Some(warm[i])).unwrap()
+        })
+    });
+    grp.finish();
+}
+
+fn bench_batch(c: &mut Criterion) {
+    let model = Model::catalog("bracket").unwrap();
+    let homing = ModelHoming::new(&model);
+    let n = 1_000_000;
+    let nf = model.faces().len();
+    let faces: Vec<usize> = (0..n).map(|i| i % nf).collect();
+    let points: Vec<Vector3<f64>> = faces
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| {
+            let face = &model.faces()[f];
+            let d = face.domain();
+            let t = k as f64 * 0.618_033_988_75;
+            face.point(
+                d.u.min + t.fract() * d.u.length(),
+                d.v.min + (t * 1.7).fract() * d.v.length(),
+            ) + Vector3::new(0.01, -0.02, 0.015)
+        })
+        .collect();
+    let mut grp = c.benchmark_group("batch_1e6_bracket");
+    grp.throughput(Throughput::Elements(n as u64));
+    grp.sample_size(10);
+    grp.bench_function("foot_points (2 threads)", |bch| {
+        bch.iter(|| {
+            homing
+                .foot_points(black_box(&points), &faces, &[])
+                .unwrap()
+                .len()
+        })
+    });
+    grp.finish();
+}
+
+criterion_group!(benches, bench_analytic, bench_nurbs, bench_batch);
+criterion_main!(benches);

@@ -11,6 +11,102 @@ use nalgebra::Vector3;
 use surfaces::analytic::{Cone, Cylinder, Paraboloid, Sphere, Torus};
 use surfaces::AnySurface;
 
+/// A closed-form foot point in the local frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalFoot {
+    /// Parameter u.
+    pub u: f64,
+    /// Parameter v.
+    pub v: f64,
+    /// ψ(u, v).
+    pub point: Vector3<f64>,
+    /// The natural unit normal at (u, v).
+    pub normal: Vector3<f64>,
+    /// Unique or not.
+    pub status: Status,
+}
+
+/// The unconstrained foot point with its point and natural normal, computed without the
+/// trigonometric re-evaluation of ψ(u, v) (the fast path of analytic faces).
+pub fn closed_form_foot(s: &AnySurface, q: &Vector3<f64>) -> Option<LocalFoot> {
+    let foot = |u: f64, v: f64, point: Vector3<f64>, normal: Vector3<f64>, status: Status| {
+        Some(LocalFoot {
+            u,
+            v,
+            point,
+            normal,
+            status,
+        })
+    };
+    match s {
+        AnySurface::Plane(_) => foot(
+            q.x,
+            q.y,
+            Vector3::new(q.x, q.y, 0.0),
+            Vector3::z(),
+            Status::Unique,
+        ),
+        AnySurface::Sphere(sp) => {
+            let n = q.norm();
+            if n == 0.0 {
+                return foot(
+                    0.0,
+                    0.0,
+                    Vector3::x() * sp.radius(),
+                    Vector3::x(),
+                    Status::NonUnique,
+                );
+            }
+            let dir = q / n;
+            foot(
+                angle(q.y, q.x),
+                q.z.atan2(q.xy().norm()),
+                dir * sp.radius(),
+                dir,
+                Status::Unique,
+            )
+        }
+        AnySurface::Cylinder(c) => {
+            let rho = q.xy().norm();
+            if rho == 0.0 {
+                return foot(
+                    0.0,
+                    q.z,
+                    Vector3::new(c.radius(), 0.0, q.z),
+                    Vector3::x(),
+                    Status::NonUnique,
+                );
+            }
+            let (cx, cy) = (q.x / rho, q.y / rho);
+            foot(
+                angle(q.y, q.x),
+                q.z,
+                Vector3::new(c.radius() * cx, c.radius() * cy, q.z),
+                Vector3::new(cx, cy, 0.0),
+                Status::Unique,
+            )
+        }
+        AnySurface::Paraboloid(p) => {
+            let (u, v, status) = paraboloid(p, q);
+            let k = 1.0 / p.p();
+            foot(
+                u,
+                v,
+                Vector3::new(u, v, (u * u + v * v) * 0.5 * k),
+                Vector3::new(u * k, v * k, -1.0).normalize(),
+                status,
+            )
+        }
+        _ => {
+            let (u, v, status) = closed_form(s, q)?;
+            let d = surfaces::Surface::derivatives(s, u, v);
+            let n =
+                surfaces::Surface::normal(s, u, v).unwrap_or_else(|| d.du.cross(&d.dv).normalize());
+            foot(u, v, d.point, n, status)
+        }
+    }
+}
+
 /// The unconstrained foot point: (u, v, status), or `None` for surfaces without a closed form.
 pub fn closed_form(s: &AnySurface, q: &Vector3<f64>) -> Option<(f64, f64, Status)> {
     match s {

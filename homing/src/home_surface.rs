@@ -11,7 +11,7 @@
 //!    as the nearest reference point (which proves it is not a worse local minimum than one the
 //!    cold search would reach); otherwise the cold search runs.
 
-use crate::closed_form::closed_form;
+use crate::closed_form::{closed_form, closed_form_foot, LocalFoot};
 use crate::error::{Error, Result};
 use crate::foot::{FootPoint, Location, Side, Status};
 use crate::kdtree::KdTree;
@@ -65,7 +65,7 @@ impl HomeSurface {
         let surface = face.surface();
         let scale = face.size().max(surface.size()).max(1e-9);
         let (nu, nv) = grid_counts(surface);
-        let samples = sample(surface, &bounds, nu, nv, scale);
+        let samples = sample(surface, &bounds, nu, nv);
         Self {
             face: face.clone(),
             to_local: face.placement().inverse(),
@@ -86,6 +86,14 @@ impl HomeSurface {
         self.scale
     }
 
+    fn samples_near(&self, ql: &Vector3<f64>, k: usize) -> Option<Vec<(f64, usize)>> {
+        self.samples.as_ref().map(|s| {
+            let mut out = Vec::with_capacity(k);
+            s.tree.nearest(ql, k, &mut out);
+            out
+        })
+    }
+
     /// The nearest point of the face to `q` (model frame), optionally warm-started from the
     /// parameters of a previous foot point.
     pub fn foot_point(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint> {
@@ -94,36 +102,18 @@ impl HomeSurface {
         }
         let ql = self.to_local.act_point(q);
         let surface = self.face.surface();
-        if let Some((u, v, status)) = closed_form(surface, &ql) {
-            let (pu, pv) = self.bounds.project(u, v);
-            let inside = (self.bounds.periodic_u || (pu - u).abs() <= 0.0)
-                && (self.bounds.periodic_v || (pv - v).abs() <= 0.0);
-            if inside {
-                let point = surface.point(pu, pv);
-                let r = Refined {
-                    u: pu,
-                    v: pv,
-                    point,
-                    dist2: (point - ql).norm_squared(),
-                    at_u: None,
-                    at_v: None,
-                    degenerate: false,
-                    iterations: 0,
-                };
-                return Ok(self.finish(q, &r, status));
+        if let Some(lf) = closed_form_foot(surface, &ql) {
+            let (pu, pv) = self.bounds.project(lf.u, lf.v);
+            if (self.bounds.periodic_u || pu == lf.u) && (self.bounds.periodic_v || pv == lf.v) {
+                return Ok(self.finish_closed(&ql, &lf, pu, pv));
             }
         }
-        let nearest_sample = self.samples.as_ref().map(|s| {
-            let mut out = Vec::with_capacity(self.seeds);
-            s.tree.nearest(&ql, self.seeds, &mut out);
-            out
-        });
         if let Some((u, v)) = warm {
             let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
-            let bound = nearest_sample
-                .as_ref()
-                .and_then(|n| n.first())
-                .map_or(f64::INFINITY, |x| x.0);
+            let bound = self
+                .samples_near(&ql, 1)
+                .and_then(|n| n.first().map(|x| x.0))
+                .unwrap_or(f64::INFINITY);
             if r.dist2 <= bound * (1.0 + 1e-12) {
                 return Ok(self.finish(
                     q,
@@ -137,7 +127,7 @@ impl HomeSurface {
             }
         }
         let mut seeds: Vec<(f64, f64)> = Vec::with_capacity(self.seeds + 8);
-        if let (Some(n), Some(s)) = (&nearest_sample, &self.samples) {
+        if let (Some(n), Some(s)) = (self.samples_near(&ql, self.seeds), &self.samples) {
             seeds.extend(n.iter().map(|(_, i)| s.params[*i]));
         }
         seeds.extend(self.custom_seeds(&ql));
@@ -223,6 +213,54 @@ impl HomeSurface {
         out
     }
 
+    /// A closed-form foot inside the box: no re-evaluation of the surface.
+    fn finish_closed(&self, ql: &Vector3<f64>, lf: &LocalFoot, u: f64, v: f64) -> FootPoint {
+        let g = self.face.placement();
+        let o = self.face.orientation();
+        let diff = ql - lf.point;
+        let dist = diff.norm();
+        let sign = if diff.dot(&lf.normal) * o < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        let location = self.location(None, None, u, v);
+        FootPoint {
+            point: g.act_point(&lf.point),
+            normal: g.act_vector(&lf.normal) * o,
+            u,
+            v,
+            signed_distance: sign * dist,
+            location,
+            status: lf.status,
+            iterations: 0,
+        }
+    }
+
+    fn location(&self, at_u: Option<bool>, at_v: Option<bool>, u: f64, v: f64) -> Location {
+        let b = &self.bounds;
+        let side = |at: Option<bool>,
+                    t: f64,
+                    i: &surfaces::Interval,
+                    periodic: bool,
+                    lo: Side,
+                    hi: Side| match at {
+            Some(m) => Some(if m { hi } else { lo }),
+            None if periodic => None,
+            None if t <= i.min => Some(lo),
+            None if t >= i.max => Some(hi),
+            None => None,
+        };
+        match (
+            side(at_u, u, &b.u, b.periodic_u, Side::UMin, Side::UMax),
+            side(at_v, v, &b.v, b.periodic_v, Side::VMin, Side::VMax),
+        ) {
+            (None, None) => Location::Interior,
+            (Some(s), None) | (None, Some(s)) => Location::Edge(s),
+            (Some(a), Some(c)) => Location::Corner(a, c),
+        }
+    }
+
     fn finish(&self, q: &Vector3<f64>, r: &Refined, status: Status) -> FootPoint {
         let g = self.face.placement();
         let point = g.act_point(&r.point);
@@ -236,40 +274,7 @@ impl HomeSurface {
             }
         });
         let sign = if diff.dot(&normal) < 0.0 { -1.0 } else { 1.0 };
-        let b = &self.bounds;
-        let side_u = r
-            .at_u
-            .map(|m| if m { Side::UMax } else { Side::UMin })
-            .or_else(|| {
-                (!b.periodic_u).then_some(()).and_then(|_| {
-                    if r.u <= b.u.min {
-                        Some(Side::UMin)
-                    } else if r.u >= b.u.max {
-                        Some(Side::UMax)
-                    } else {
-                        None
-                    }
-                })
-            });
-        let side_v = r
-            .at_v
-            .map(|m| if m { Side::VMax } else { Side::VMin })
-            .or_else(|| {
-                (!b.periodic_v).then_some(()).and_then(|_| {
-                    if r.v <= b.v.min {
-                        Some(Side::VMin)
-                    } else if r.v >= b.v.max {
-                        Some(Side::VMax)
-                    } else {
-                        None
-                    }
-                })
-            });
-        let location = match (side_u, side_v) {
-            (None, None) => Location::Interior,
-            (Some(s), None) | (None, Some(s)) => Location::Edge(s),
-            (Some(a), Some(c)) => Location::Corner(a, c),
-        };
+        let location = self.location(r.at_u, r.at_v, r.u, r.v);
         FootPoint {
             point,
             normal,
@@ -285,7 +290,7 @@ impl HomeSurface {
 
 /// Samples the reference grid of a face: a bounded box in both directions, or for an
 /// extrusion the section curve (v = 0), or for a surface of revolution the profile (u = 0).
-fn sample(s: &AnySurface, b: &ParamBox, nu: usize, nv: usize, _scale: f64) -> Option<Samples> {
+fn sample(s: &AnySurface, b: &ParamBox, nu: usize, nv: usize) -> Option<Samples> {
     let lin = |i: usize, n: usize, lo: f64, hi: f64| {
         if n <= 1 {
             lo

@@ -33,8 +33,9 @@ fn symmetry_motions_keep_every_catalog_face_on_its_surface() {
                 let off = solver.foot_point(&y, None).unwrap().signed_distance.abs();
                 assert!(
                     off <= 1e-12 * l.max(1.0),
-                    "{name}/{}: moved point is {off:e} off the surface",
-                    face.id()
+                    "{name}/{}: moved point is {off:e} off the surface: {:?} from ({u}, {v})",
+                    face.id(),
+                    solver.foot_point(&y, None)
                 );
                 checked += 1;
             }

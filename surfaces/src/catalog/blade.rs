@@ -18,13 +18,15 @@ const ROOT_Z: f64 = 20.0;
 const SPAN: f64 = 150.0;
 
 /// A point of the section at span fraction s: chordwise parameter ξ ∈ [0, 1] (0 at the leading
-/// edge, cosine spacing), upper (suction) or lower (pressure) side. Returns the point and the
+/// edge, half-cosine spacing), upper (suction) or lower (pressure) side. Returns the point and the
 /// camber-line point it belongs to.
 fn section_point(s: f64, xi: f64, upper: bool) -> (Vector3<f64>, Vector3<f64>) {
     let (m, p, t) = (0.04, 0.4, 0.12);
     let chord = 60.0 - 20.0 * s;
     let twist = 35f64.to_radians() * s;
-    let x = 0.5 * (1.0 - (core::f64::consts::PI * xi).cos());
+    // Half-cosine spacing: points cluster at the leading edge, while dx/dξ stays non-zero at the
+    // trailing edge (full cosine spacing makes it vanish there and the interpolant folds back).
+    let x = 1.0 - (core::f64::consts::FRAC_PI_2 * xi).cos();
     let yt = 5.0
         * t
         * (0.2969 * x.sqrt() - 0.1260 * x - 0.3516 * x * x + 0.2843 * x.powi(3)
