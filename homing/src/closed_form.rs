@@ -234,7 +234,7 @@ fn largest_cubic_root(a: f64, b: f64) -> f64 {
         }
         let step = f / df;
         s -= step;
-        if step.abs() <= 1e-17 * s.abs() {
+        if step.abs() <= 4.0 * f64::EPSILON * s.abs() {
             break;
         }
     }

@@ -24,6 +24,8 @@ use surfaces::{AnySurface, Face, Surface};
 #[derive(Debug, Clone)]
 struct Samples {
     params: Vec<(f64, f64)>,
+    /// Grid indices (i, j) of each sample.
+    cells: Vec<(i32, i32)>,
     tree: KdTree,
 }
 
@@ -127,8 +129,21 @@ impl HomeSurface {
             }
         }
         let mut seeds: Vec<(f64, f64)> = Vec::with_capacity(self.seeds + 8);
-        if let (Some(n), Some(s)) = (self.samples_near(&ql, self.seeds), &self.samples) {
-            seeds.extend(n.iter().map(|(_, i)| s.params[*i]));
+        if let (Some(n), Some(s)) = (self.samples_near(&ql, 2 * self.seeds), &self.samples) {
+            // Distinct basins only: a reference point next to (within one grid cell of) a
+            // nearer one would lead Newton to the same minimum.
+            let mut chosen: Vec<(i32, i32)> = Vec::with_capacity(self.seeds);
+            for (_, i) in &n {
+                let c = s.cells[*i];
+                if chosen.len() < self.seeds
+                    && chosen
+                        .iter()
+                        .all(|d| (d.0 - c.0).abs() > 1 || (d.1 - c.1).abs() > 1)
+                {
+                    chosen.push(c);
+                    seeds.push(s.params[*i]);
+                }
+            }
         }
         seeds.extend(self.custom_seeds(&ql));
         if seeds.is_empty() {
@@ -266,7 +281,15 @@ impl HomeSurface {
         let point = g.act_point(&r.point);
         let diff = q - point;
         let dist = diff.norm();
-        let normal = self.face.outward_normal(r.u, r.v).unwrap_or_else(|| {
+        // NURBS normals are ψ_u × ψ_v: reuse the last derivatives instead of evaluating again.
+        let natural = match self.face.surface() {
+            AnySurface::Nurbs(_) => {
+                let n = r.cross.norm();
+                (n > 0.0).then(|| g.act_vector(&(r.cross / n)) * self.face.orientation())
+            }
+            _ => self.face.outward_normal(r.u, r.v),
+        };
+        let normal = natural.unwrap_or_else(|| {
             if dist > 0.0 {
                 diff / dist
             } else {
@@ -299,21 +322,25 @@ fn sample(s: &AnySurface, b: &ParamBox, nu: usize, nv: usize) -> Option<Samples>
         }
     };
     let mut params = Vec::new();
+    let mut cells = Vec::new();
     match s {
         AnySurface::Extrusion(_) if b.u.is_bounded() => {
             for i in 0..nu {
                 params.push((lin(i, nu, b.u.min, b.u.max), 0.0));
+                cells.push((i as i32, 0));
             }
         }
         AnySurface::Revolution(_) if b.v.is_bounded() => {
             for j in 0..nv {
                 params.push((0.0, lin(j, nv, b.v.min, b.v.max)));
+                cells.push((0, j as i32));
             }
         }
         _ if b.u.is_bounded() && b.v.is_bounded() => {
             for i in 0..nu {
                 for j in 0..nv {
                     params.push((lin(i, nu, b.u.min, b.u.max), lin(j, nv, b.v.min, b.v.max)));
+                    cells.push((i as i32, j as i32));
                 }
             }
         }
@@ -323,5 +350,6 @@ fn sample(s: &AnySurface, b: &ParamBox, nu: usize, nv: usize) -> Option<Samples>
     Some(Samples {
         tree: KdTree::new(&points),
         params,
+        cells,
     })
 }

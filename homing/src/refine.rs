@@ -58,6 +58,8 @@ pub struct Refined {
     pub v: f64,
     /// The point ψ(u, v).
     pub point: Vector3<f64>,
+    /// ψ_u × ψ_v at (u, v) (not normalized).
+    pub cross: Vector3<f64>,
     /// ‖ψ(u, v) − q‖².
     pub dist2: f64,
     /// u is held at a bound.
@@ -228,6 +230,7 @@ pub fn refine<S: Surface + ?Sized>(
         u,
         v,
         point: d.point,
+        cross: d.du.cross(&d.dv),
         dist2: f,
         at_u,
         at_v,

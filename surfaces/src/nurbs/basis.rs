@@ -48,10 +48,22 @@ pub fn basis_functions_with_derivatives(
     knots: &[f64],
     out: &mut [BasisRow],
 ) {
+    basis_with_derivatives::<{ MAX_DEGREE + 1 }>(span, u, p, knots, out)
+}
+
+/// [`basis_functions_with_derivatives`] with work arrays of N entries (N ≥ p + 1): small degrees
+/// use small arrays, which keeps the evaluation of bicubic patches cheap.
+pub(crate) fn basis_with_derivatives<const N: usize>(
+    span: usize,
+    u: f64,
+    p: usize,
+    knots: &[f64],
+    out: &mut [[f64; N]],
+) {
     let n = out.len().saturating_sub(1);
-    let mut ndu = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
-    let mut left = [0.0; MAX_DEGREE + 1];
-    let mut right = [0.0; MAX_DEGREE + 1];
+    let mut ndu = [[0.0; N]; N];
+    let mut left = [0.0; N];
+    let mut right = [0.0; N];
     ndu[0][0] = 1.0;
     for j in 1..=p {
         left[j] = u - knots[span + 1 - j];
@@ -72,7 +84,7 @@ pub fn basis_functions_with_derivatives(
     for j in 0..=p {
         out[0][j] = ndu[j][p];
     }
-    let mut a = [[0.0; MAX_DEGREE + 1]; 2];
+    let mut a = [[0.0; N]; 2];
     for r in 0..=p {
         let (mut s1, mut s2) = (0usize, 1usize);
         a[0][0] = 1.0;

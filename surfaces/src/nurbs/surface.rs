@@ -1,6 +1,6 @@
 //! NURBS surfaces with derivatives up to second order.
 
-use super::basis::{basis_functions_with_derivatives, find_span, BasisRow, MAX_DEGREE};
+use super::basis::{basis_with_derivatives, find_span, MAX_DEGREE};
 use super::curve::bounding_size;
 use super::knots::validate_knots;
 use crate::error::{Error, Result};
@@ -187,15 +187,42 @@ impl Surface for NurbsSurface {
     /// S^(k,l) from the homogeneous derivatives A^(k,l), w^(k,l) by the quotient rule
     /// (The NURBS Book eq. 4.20).
     fn derivatives(&self, u: f64, v: f64) -> Derivatives {
+        if self.degree_u <= 3 && self.degree_v <= 3 {
+            self.derivatives_with::<4>(u, v)
+        } else {
+            self.derivatives_with::<{ MAX_DEGREE + 1 }>(u, v)
+        }
+    }
+
+    fn domain(&self) -> Domain {
+        Domain {
+            periodic_u: self.closed_u,
+            periodic_v: self.closed_v,
+            ..self.domain_unflagged()
+        }
+    }
+
+    fn symmetry(&self, l: f64) -> lie::Result<Subalgebra<f64>> {
+        Subalgebra::trivial(l)
+    }
+
+    fn size(&self) -> f64 {
+        self.size
+    }
+}
+
+/// Pure-B-spline convenience: all weights 1, clamped uniform knots.
+impl NurbsSurface {
+    fn derivatives_with<const N: usize>(&self, u: f64, v: f64) -> Derivatives {
         let (p, q) = (self.degree_u, self.degree_v);
         let d = self.domain_unflagged();
         let (u, v) = (d.u.clamp(u), d.v.clamp(v));
         let su = find_span(self.nu, p, u, &self.knots_u);
         let sv = find_span(self.nv, q, v, &self.knots_v);
-        let mut nu: [BasisRow; 3] = [[0.0; MAX_DEGREE + 1]; 3];
-        let mut nv: [BasisRow; 3] = [[0.0; MAX_DEGREE + 1]; 3];
-        basis_functions_with_derivatives(su, u, p, &self.knots_u, &mut nu);
-        basis_functions_with_derivatives(sv, v, q, &self.knots_v, &mut nv);
+        let mut nu = [[0.0; N]; 3];
+        let mut nv = [[0.0; N]; 3];
+        basis_with_derivatives::<N>(su, u, p, &self.knots_u, &mut nu);
+        basis_with_derivatives::<N>(sv, v, q, &self.knots_v, &mut nv);
         // a[k][l] = Σ_i Σ_j N_i^(k) N_j^(l) Pw_ij, k + l ≤ 2.
         let mut a = [[Vector4::zeros(); 3]; 3];
         for i in 0..=p {
@@ -233,25 +260,6 @@ impl Surface for NurbsSurface {
         }
     }
 
-    fn domain(&self) -> Domain {
-        Domain {
-            periodic_u: self.closed_u,
-            periodic_v: self.closed_v,
-            ..self.domain_unflagged()
-        }
-    }
-
-    fn symmetry(&self, l: f64) -> lie::Result<Subalgebra<f64>> {
-        Subalgebra::trivial(l)
-    }
-
-    fn size(&self) -> f64 {
-        self.size
-    }
-}
-
-/// Pure-B-spline convenience: all weights 1, clamped uniform knots.
-impl NurbsSurface {
     /// A clamped uniform B-spline surface on the unit square with the given control grid.
     pub fn clamped_uniform(
         degree_u: usize,
