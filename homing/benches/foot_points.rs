@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use std::hint::black_box;
 use surfaces::analytic::{Cylinder, Paraboloid, Sphere};
 use surfaces::nurbs::interpolate_grid;
-use surfaces::{AnySurface, Face, Interval, Model, Surface};
+use surfaces::{AnySurface, Face, Interval, Model};
 
 fn queries(n: usize, f: impl Fn(f64, f64) -> Vector3<f64>) -> Vec<Vector3<f64>> {
     (0..n)
@@ -128,6 +128,8 @@ fn bench_nurbs(c: &mut Criterion) {
 fn bench_batch(c: &mut Criterion) {
     let model = Model::catalog("bracket").unwrap();
     let homing = ModelHoming::new(&model);
+    let mut serial = ModelHoming::new(&model);
+    serial.parallel_threshold = usize::MAX;
     let n = 1_000_000;
     let nf = model.faces().len();
     let faces: Vec<usize> = (0..n).map(|i| i % nf).collect();
@@ -150,6 +152,14 @@ fn bench_batch(c: &mut Criterion) {
     grp.bench_function("foot_points (2 threads)", |bch| {
         bch.iter(|| {
             homing
+                .foot_points(black_box(&points), &faces, &[])
+                .unwrap()
+                .len()
+        })
+    });
+    grp.bench_function("foot_points (1 thread)", |bch| {
+        bch.iter(|| {
+            serial
                 .foot_points(black_box(&points), &faces, &[])
                 .unwrap()
                 .len()

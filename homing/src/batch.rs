@@ -76,7 +76,9 @@ impl ModelHoming {
         let one =
             |i: usize| self.faces[faces[i]].foot_point(&points[i], warm.get(i).copied().flatten());
         if points.len() >= self.parallel_threshold {
-            (0..points.len()).into_par_iter().map(one).collect()
+            // Indexed collection (a Result collect would make the iterator unindexed).
+            let all: Vec<Result<FootPoint>> = (0..points.len()).into_par_iter().map(one).collect();
+            all.into_iter().collect()
         } else {
             (0..points.len()).map(one).collect()
         }

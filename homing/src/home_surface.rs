@@ -20,6 +20,18 @@ use lie::SE3;
 use nalgebra::Vector3;
 use surfaces::{AnySurface, Face, Surface};
 
+/// A foot-point solver: the nearest point of a face to a query point (model frame).
+pub trait FootPointSolver {
+    /// The foot point of `q`, optionally warm-started from previous parameters (u, v).
+    fn foot_point(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint>;
+}
+
+impl FootPointSolver for HomeSurface {
+    fn foot_point(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint> {
+        HomeSurface::foot_point(self, q, warm)
+    }
+}
+
 /// Reference points of a face: parameters and local-frame points of a grid, in a k-d tree.
 #[derive(Debug, Clone)]
 struct Samples {

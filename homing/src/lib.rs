@@ -47,4 +47,4 @@ pub mod refine;
 pub use batch::ModelHoming;
 pub use error::{Error, Result};
 pub use foot::{FootPoint, Location, Side, Status};
-pub use home_surface::HomeSurface;
+pub use home_surface::{FootPointSolver, HomeSurface};

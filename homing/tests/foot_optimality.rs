@@ -12,7 +12,7 @@ use nalgebra::Vector3;
 use surfaces::analytic::*;
 use surfaces::nurbs::{interpolate_grid, NurbsCurve, NurbsSurface};
 use surfaces::swept::{Extrusion, Revolution};
-use surfaces::{AnySurface, Face, Interval, Surface};
+use surfaces::{AnySurface, Face, Interval};
 
 fn placed(rng: &mut Rng) -> SE3<f64> {
     SE3::from_parts(

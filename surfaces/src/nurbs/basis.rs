@@ -6,7 +6,7 @@ pub const MAX_DEGREE: usize = 9;
 /// One row of basis-function values (only the first p + 1 entries are used).
 pub type BasisRow = [f64; MAX_DEGREE + 1];
 
-/// The knot span index i with U[i] ≤ u < U[i+1] (A2.1), for `n_ctrl` control points of
+/// The knot span index i with `U[i] ≤ u < U[i+1]` (A2.1), for `n_ctrl` control points of
 /// degree `p`; u at or beyond the last knot maps to the last non-empty span.
 pub fn find_span(n_ctrl: usize, p: usize, u: f64, knots: &[f64]) -> usize {
     let n = n_ctrl - 1;

@@ -153,11 +153,11 @@ impl NurbsSurface {
     pub fn grid_size(&self) -> (usize, usize) {
         (self.nu, self.nv)
     }
-    /// Control point [i][j].
+    /// Control point `[i][j]`.
     pub fn control_point(&self, i: usize, j: usize) -> Vector3<f64> {
         self.points[i * self.nv + j]
     }
-    /// Weight [i][j].
+    /// Weight `[i][j]`.
     pub fn weight(&self, i: usize, j: usize) -> f64 {
         self.weights[i * self.nv + j]
     }
