@@ -56,20 +56,25 @@ fn pose_residual<T: Real>(h: &SE3<T>, l: T) -> Vector6<T> {
     Vector6::new(p.x, p.y, p.z, w.x, w.y, w.z)
 }
 
+/// The 6×6 matrix whose columns are the scaled bases of 𝓜0 then 𝒢0.
+fn frame<T: Real>(g0: &Subalgebra<T>, m0: &Subalgebra<T>) -> Matrix6<T> {
+    let l = g0.length_scale();
+    let cols: Vec<Vector6<T>> = m0
+        .basis()
+        .iter()
+        .chain(g0.basis().iter())
+        .map(|b| scaled(b, l))
+        .collect();
+    Matrix6::from_columns(&cols)
+}
+
 impl<T: Real> CosetSpace<T> {
     /// SE(3)/G0 with the metric-orthogonal complement 𝓜0 = 𝒢0^⊥.
     pub fn new(g0: Subalgebra<T>) -> Self {
         let m0 = g0.complement();
-        let l = g0.length_scale();
-        let cols: Vec<Vector6<T>> = m0
-            .basis()
-            .iter()
-            .chain(g0.basis().iter())
-            .map(|b| scaled(b, l))
-            .collect();
         // Both bases are orthonormal in the scaled coordinates and mutually orthogonal, so the
         // frame is an orthogonal matrix and its inverse is its transpose.
-        let frame_inverse = Matrix6::from_columns(&cols).transpose();
+        let frame_inverse = frame(&g0, &m0).transpose();
         Self {
             g0,
             m0,
@@ -87,14 +92,7 @@ impl<T: Real> CosetSpace<T> {
         if m0.dim() + g0.dim() != 6 {
             return Err(err);
         }
-        let l = g0.length_scale();
-        let cols: Vec<Vector6<T>> = m0
-            .basis()
-            .iter()
-            .chain(g0.basis().iter())
-            .map(|b| scaled(b, l))
-            .collect();
-        let frame = Matrix6::from_columns(&cols);
+        let frame = frame(&g0, &m0);
         let svd = frame.svd(false, false);
         let smin = svd.singular_values.min();
         if !smin.is_finite() || smin <= g0.tolerance() {

@@ -83,6 +83,18 @@ pub struct Domain {
     pub periodic_v: bool,
 }
 
+impl Domain {
+    /// The whole (u, v)-plane, not periodic.
+    pub const fn unbounded() -> Self {
+        Domain {
+            u: Interval::unbounded(),
+            v: Interval::unbounded(),
+            periodic_u: false,
+            periodic_v: false,
+        }
+    }
+}
+
 /// A regular parametric surface in its local frame.
 ///
 /// Its natural unit normal (see [`Surface::normal`]) points out of the material of a face unless

@@ -1,5 +1,5 @@
 use crate::error::{Error, Result};
-use crate::surface::{Derivatives, Domain, Interval, Surface};
+use crate::surface::{Derivatives, Domain, Surface};
 use lie::Subalgebra;
 use nalgebra::Vector3;
 
@@ -41,12 +41,7 @@ impl Surface for Helicoid {
         }
     }
     fn domain(&self) -> Domain {
-        Domain {
-            u: Interval::unbounded(),
-            v: Interval::unbounded(),
-            periodic_u: false,
-            periodic_v: false,
-        }
+        Domain::unbounded()
     }
     fn symmetry(&self, l: f64) -> lie::Result<Subalgebra<f64>> {
         Subalgebra::helicoid(&Vector3::zeros(), &Vector3::z(), self.pitch, l)

@@ -1,6 +1,6 @@
 use super::positive;
 use crate::error::Result;
-use crate::surface::{Derivatives, Domain, Interval, Surface};
+use crate::surface::{Derivatives, Domain, Surface};
 use lie::Subalgebra;
 use nalgebra::Vector3;
 
@@ -42,12 +42,7 @@ impl Surface for Paraboloid {
         Some(Vector3::new(u / self.p, v / self.p, -1.0).normalize())
     }
     fn domain(&self) -> Domain {
-        Domain {
-            u: Interval::unbounded(),
-            v: Interval::unbounded(),
-            periodic_u: false,
-            periodic_v: false,
-        }
+        Domain::unbounded()
     }
     fn symmetry(&self, l: f64) -> lie::Result<Subalgebra<f64>> {
         Subalgebra::revolution(&Vector3::zeros(), &Vector3::z(), l)

@@ -1,4 +1,4 @@
-use crate::surface::{Derivatives, Domain, Interval, Surface};
+use crate::surface::{Derivatives, Domain, Surface};
 use lie::Subalgebra;
 use nalgebra::Vector3;
 
@@ -22,12 +22,7 @@ impl Surface for Plane {
         Some(Vector3::z())
     }
     fn domain(&self) -> Domain {
-        Domain {
-            u: Interval::unbounded(),
-            v: Interval::unbounded(),
-            periodic_u: false,
-            periodic_v: false,
-        }
+        Domain::unbounded()
     }
     fn symmetry(&self, l: f64) -> lie::Result<Subalgebra<f64>> {
         Subalgebra::plane(&Vector3::zeros(), &Vector3::z(), l)
