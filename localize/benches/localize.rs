@@ -1,0 +1,2 @@
+//! Benchmarks (placeholder until the localize benches are written).
+fn main() {}

@@ -1,0 +1,68 @@
+//! # `localize`: workpiece localization on SE(3)
+//!
+//! Given points y_i measured in the machine frame, each on a known home face S_i of the CAD
+//! model, find the pose g = (R, p) ∈ SE(3) of the model in the machine frame minimizing
+//! Σ w_i ‖g⁻¹y_i − x_i‖² over g and the home surface points x_i ∈ S_i (thesis eq. 2.7-2.8), or
+//! the point-to-tangent-plane objective Σ w_i ⟨g⁻¹y_i − x_i, n_i⟩² (eq. 2.28).
+//!
+//! One driver, many strategies ([`localize`], thesis Algorithm 1): foot points with g fixed
+//! (the `homing` crate, warm-started), then a transform update with the foot points fixed, by
+//! one of the five [`UpdateStrategy`] implementations of thesis §2.6:
+//! [`Variational`] (SVD, eq. 2.23), [`Tangent`] (eq. 2.24-2.25), [`Icp`] (Horn's quaternion,
+//! eq. 2.19), [`Menq`] (generalized inverse plus Euler angles, eq. 2.26) and [`HongTan`]
+//! (eq. 2.27-2.29). Updates are right perturbations g_k = g_{k−1} exp(ξ̂). An optional
+//! line-search safeguard makes any strategy monotone (eq. 2.30). Points that cannot determine
+//! some motions are reported as [`Status::Degenerate`] with the undetermined twists.
+//! [`global`] runs the driver from the 16 orientations of thesis Table 2.1 (Algorithm 7) and a
+//! deterministic cover of SO(3), so that any initial orientation works.
+//!
+//! Where the printed equations and their derivations disagree, this crate follows the
+//! derivation and says so in the strategy's docs (the reflection guard of eq. 2.10, the
+//! transposed rotation matrix printed in Algorithm 4).
+//!
+//! ## Example
+//! ```
+//! use localize::{localize, LocalizeOptions, Measurement, Problem, HongTan};
+//! use lie::SE3;
+//! use nalgebra::Vector3;
+//! use surfaces::Model;
+//!
+//! let model = Model::catalog("bracket")?;
+//! // A hidden true pose, and points of three faces moved by it.
+//! let truth = SE3::from_yaw_pitch_roll(0.3, -0.1, 0.2, Vector3::new(250.0, 100.0, 20.0));
+//! let mut m = Vec::new();
+//! for (face, u, v) in [("base-bottom", 10.0, 20.0), ("base-bottom", 50.0, 80.0), ("base-bottom", 30.0, 50.0),
+//!                      ("upright-back", 20.0, 10.0), ("upright-back", 60.0, 50.0), ("left-base", 40.0, 5.0),
+//!                      ("left-base", 90.0, 8.0), ("base-top", 30.0, 30.0), ("upright-front", 20.0, 40.0)] {
+//!     let x = model.face(face)?.point(u, v);
+//!     m.push(Measurement::new(truth.act_point(&x), face));
+//! }
+//! let problem = Problem::new(model, &m)?;
+//! let start = truth * SE3::from_axis_angle(&Vector3::new(1.0, 2.0, 0.5), 0.3, Vector3::new(2.0, -3.0, 1.0))?;
+//! let result = localize(&problem, &HongTan, &start, &LocalizeOptions::default(), None)?;
+//! let e = truth.error_to(&result.pose);
+//! assert!(e.rotation < 1e-9 && e.translation < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
+
+mod driver;
+pub mod error;
+pub mod global;
+pub mod linear;
+pub mod options;
+pub mod problem;
+pub mod result;
+pub mod strategies;
+pub mod strategy;
+
+pub use driver::{localize, undetermined_twists};
+pub use error::{Error, Result};
+pub use options::LocalizeOptions;
+pub use problem::{Measurement, Problem};
+pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
+pub use strategies::{HongTan, Icp, Menq, Tangent, Variational};
+pub use strategy::{Correspondences, Objective, Update, UpdateStrategy};
+
+/// Default relative singular-value threshold below which a motion counts as undetermined.
+pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-6;

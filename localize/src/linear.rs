@@ -1,0 +1,92 @@
+//! The linearized least-squares step shared by the Tangent and Hong-Tan updates and by the
+//! degeneracy test.
+//!
+//! Rows J ξ ≈ r in twist coordinates are accumulated as the 6×6 normal matrix in *centered and
+//! scaled* coordinates: the twist is expressed about the weighted centroid c of the points
+//! (v' = v + ω × c), where translations and rotations decouple best, and rotations are scaled by
+//! the characteristic length L (ω' = L ω). There the normal matrix is well conditioned (its
+//! condition number is that of the point geometry, not of the coordinate origin or the units),
+//! so a symmetric eigendecomposition solves it accurately and tells its rank: eigenvalues below
+//! `rank_tolerance²`·λ_max belong to motions the data cannot determine, which are left out of the
+//! step (minimum-norm solution) and reported.
+
+use lie::Twist;
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+/// An accumulator of weighted rows.
+#[derive(Debug, Clone)]
+pub struct NormalEquations {
+    h: Matrix6<f64>,
+    g: Vector6<f64>,
+    center: Vector3<f64>,
+    length: f64,
+}
+
+/// The solution of a linearized step.
+#[derive(Debug, Clone)]
+pub struct Step {
+    /// The minimum-norm twist (model frame, about the model origin).
+    pub twist: Twist<f64>,
+    /// The twists the rows cannot determine (model frame, unit ‖·‖_L).
+    pub free: Vec<Twist<f64>>,
+}
+
+impl NormalEquations {
+    /// An empty system centered at `center`, with rotations scaled by `length`.
+    pub fn new(center: Vector3<f64>, length: f64) -> Self {
+        Self {
+            h: Matrix6::zeros(),
+            g: Vector6::zeros(),
+            center,
+            length,
+        }
+    }
+
+    /// Adds a row whose coefficients are those of the translation `a_v` and of the rotation
+    /// `a_w` as functions of (v, ω) *about the center*, with right-hand side r and weight w.
+    #[inline]
+    pub fn add(&mut self, a_v: &Vector3<f64>, a_w: &Vector3<f64>, r: f64, w: f64) {
+        let l = self.length;
+        let j = Vector6::new(a_v.x, a_v.y, a_v.z, a_w.x / l, a_w.y / l, a_w.z / l);
+        self.h.ger(w, &j, &j, 1.0);
+        self.g.axpy(w * r, &j, 1.0);
+    }
+
+    /// The centering point c.
+    pub fn center(&self) -> &Vector3<f64> {
+        &self.center
+    }
+
+    /// Solves H ξ' = g for the minimum-norm ξ' over the determined subspace.
+    pub fn solve(&self, rank_tolerance: f64) -> Step {
+        let eig = self.h.symmetric_eigen();
+        let lmax = eig.eigenvalues.iter().fold(0.0f64, |a, b| a.max(*b));
+        let cut = rank_tolerance * rank_tolerance * lmax;
+        let mut x = Vector6::zeros();
+        let mut free = Vec::new();
+        for i in 0..6 {
+            let e = eig.eigenvectors.column(i).into_owned();
+            let lam = eig.eigenvalues[i];
+            if lam > cut && lam > 0.0 {
+                x += e * (e.dot(&self.g) / lam);
+            } else {
+                free.push(self.to_twist(&e));
+            }
+        }
+        let free = free
+            .iter()
+            .map(|t| t.scale(1.0 / t.norm_with_length(self.length).max(f64::MIN_POSITIVE)))
+            .collect();
+        Step {
+            twist: self.to_twist(&x),
+            free,
+        }
+    }
+
+    /// From centered, scaled coordinates (v', ω') to a twist about the origin.
+    fn to_twist(&self, x: &Vector6<f64>) -> Twist<f64> {
+        let w = Vector3::new(x[3], x[4], x[5]) / self.length;
+        let vp = Vector3::new(x[0], x[1], x[2]);
+        Twist::new(vp - w.cross(&self.center), w)
+    }
+}

@@ -1,0 +1,169 @@
+//! The measurement problem: points y_i measured in the machine frame, each on a known home face
+//! of the CAD model, with optional weights (thesis §2.3, Problem 2.3.1).
+
+use crate::error::{Error, Result};
+use homing::ModelHoming;
+use lie::SE3;
+use nalgebra::Vector3;
+use surfaces::Model;
+
+/// One measured point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// y_i, machine frame.
+    pub point: Vector3<f64>,
+    /// The id of its home face.
+    pub face: String,
+    /// Its weight (> 0; 1 by default).
+    pub weight: f64,
+}
+
+impl Measurement {
+    /// A measurement of weight 1.
+    pub fn new(point: Vector3<f64>, face: impl Into<String>) -> Self {
+        Self {
+            point,
+            face: face.into(),
+            weight: 1.0,
+        }
+    }
+}
+
+/// A validated localization problem: the model with its foot-point solvers and the points.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    model: Model,
+    homing: ModelHoming,
+    points: Vec<Vector3<f64>>,
+    faces: Vec<usize>,
+    weights: Vec<f64>,
+    length_scale: f64,
+}
+
+impl Problem {
+    /// Validates the measurements against the model (finite coordinates, positive weights, known
+    /// faces, at least three points) and prepares the foot-point solvers.
+    pub fn new(model: Model, measurements: &[Measurement]) -> Result<Self> {
+        let mut faces = Vec::with_capacity(measurements.len());
+        for (i, m) in measurements.iter().enumerate() {
+            if !m.point.iter().all(|x| x.is_finite()) {
+                return Err(Error::NonFinite {
+                    index: i,
+                    what: "coordinate",
+                });
+            }
+            if !m.weight.is_finite() {
+                return Err(Error::NonFinite {
+                    index: i,
+                    what: "weight",
+                });
+            }
+            if m.weight <= 0.0 {
+                return Err(Error::BadWeight {
+                    index: i,
+                    weight: m.weight,
+                });
+            }
+            let f = model
+                .face_index(&m.face)
+                .ok_or_else(|| Error::UnknownFace {
+                    index: i,
+                    face: m.face.clone(),
+                    available: model
+                        .faces()
+                        .iter()
+                        .map(|f| f.id())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                })?;
+            faces.push(f);
+        }
+        if measurements.len() < 3 {
+            return Err(Error::TooFewPoints {
+                got: measurements.len(),
+                needed: 3,
+            });
+        }
+        let homing = ModelHoming::new(&model);
+        let length_scale = model.size().max(1e-9);
+        Ok(Self {
+            points: measurements.iter().map(|m| m.point).collect(),
+            weights: measurements.iter().map(|m| m.weight).collect(),
+            faces,
+            homing,
+            model,
+            length_scale,
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    /// The foot-point solvers.
+    pub fn homing(&self) -> &ModelHoming {
+        &self.homing
+    }
+    /// The measured points y_i (machine frame).
+    pub fn points(&self) -> &[Vector3<f64>] {
+        &self.points
+    }
+    /// The face index of each point.
+    pub fn faces(&self) -> &[usize] {
+        &self.faces
+    }
+    /// The weights.
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+    /// The characteristic length L (the model size): rotations count as L·θ in step sizes and
+    /// rank decisions.
+    pub fn length_scale(&self) -> f64 {
+        self.length_scale
+    }
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+    /// True when there are no points (never, for a validated problem).
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The weighted centroid of the measured points.
+    pub fn centroid(&self) -> Vector3<f64> {
+        let w: f64 = self.weights.iter().sum();
+        self.points
+            .iter()
+            .zip(&self.weights)
+            .fold(Vector3::zeros(), |a, (p, wi)| a + p * *wi)
+            / w
+    }
+
+    /// The default initial pose (thesis Remark 2(i)): R0 = I, with the centroid of the points
+    /// matched to the weighted centroid of the centers of their home faces.
+    pub fn initial_pose(&self) -> SE3<f64> {
+        let w: f64 = self.weights.iter().sum();
+        let centers: Vec<Vector3<f64>> = self.model.faces().iter().map(face_center).collect();
+        let xbar = self
+            .faces
+            .iter()
+            .zip(&self.weights)
+            .fold(Vector3::zeros(), |a, (f, wi)| a + centers[*f] * *wi)
+            / w;
+        SE3::from_translation(self.centroid() - xbar)
+    }
+}
+
+/// The point at the middle of a face's parameter box (the origin of unbounded directions).
+pub(crate) fn face_center(f: &surfaces::Face) -> Vector3<f64> {
+    let d = f.domain();
+    let mid = |i: surfaces::Interval| {
+        if i.is_bounded() {
+            0.5 * (i.min + i.max)
+        } else {
+            0.0
+        }
+    };
+    f.point(mid(d.u), mid(d.v))
+}

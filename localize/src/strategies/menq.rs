@@ -1,0 +1,51 @@
+use crate::strategy::{Correspondences, Objective, Update, UpdateStrategy};
+use lie::{SE3, SO3};
+use nalgebra::Matrix3;
+
+/// Menq's update (thesis Algorithm 5, eq. 2.26), kept faithful as a baseline: the generalized
+/// inverse R = (YYᵀ)⁻¹(YXᵀ) with Y, X the centered measured and home points as columns (a
+/// general 3×3 matrix, not a rotation), then the Euler angles β = atan2(−r31, √(r11² + r21²)),
+/// α = atan2(r21/cos β, r11/cos β), γ = atan2(r32/cos β, r33/cos β), R = R_z(α)R_y(β)R_x(γ), and
+/// p = ȳ − R x̄. Coplanar points make YYᵀ singular: the update then reports
+/// [`Update::Singular`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Menq;
+
+impl UpdateStrategy for Menq {
+    fn name(&self) -> &'static str {
+        "menq"
+    }
+    fn objective(&self) -> Objective {
+        Objective::PointToPoint
+    }
+    fn update(&self, c: &Correspondences<'_>) -> Update {
+        let ybar = c.centroid(c.measured);
+        let xbar = c.centroid(c.feet);
+        let mut yy = Matrix3::zeros();
+        let mut yx = Matrix3::zeros();
+        for ((y, x), w) in c.measured.iter().zip(c.feet).zip(c.weights) {
+            let (yt, xt) = (y - ybar, x - xbar);
+            yy += yt * yt.transpose() * *w;
+            yx += yt * xt.transpose() * *w;
+        }
+        // Relative conditioning test before inverting.
+        let svd = yy.svd(false, false);
+        let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
+        if !(smin > 1e-12 * smax) {
+            return Update::Singular;
+        }
+        let Some(inv) = yy.try_inverse() else {
+            return Update::Singular;
+        };
+        let m = inv * yx;
+        let beta = (-m[(2, 0)]).atan2((m[(0, 0)].powi(2) + m[(1, 0)].powi(2)).sqrt());
+        let cb = beta.cos();
+        let alpha = (m[(1, 0)] / cb).atan2(m[(0, 0)] / cb);
+        let gamma = (m[(2, 1)] / cb).atan2(m[(2, 2)] / cb);
+        let r = SO3::from_yaw_pitch_roll(alpha, beta, gamma);
+        if !r.matrix().iter().all(|x| x.is_finite()) {
+            return Update::Singular;
+        }
+        Update::Pose(SE3::from_parts(r, ybar - r.act(&xbar)))
+    }
+}

@@ -1,0 +1,33 @@
+use super::cross_covariance;
+use crate::strategy::{Correspondences, Objective, Update, UpdateStrategy};
+use lie::{SE3, SO3};
+use nalgebra::Matrix3;
+
+/// The Variational update (thesis Algorithm 2, eq. 2.23, Theorem 2.4.1): with W = UΣVᵀ,
+/// R = U diag(1, 1, det(UVᵀ)) Vᵀ and p = ȳ − R x̄. The determinant factor, missing from the
+/// printed eq. (2.10), keeps R a rotation when UVᵀ would be a reflection (nearly planar or noisy
+/// data); it does not change R when rank(W) = 3 and UVᵀ is already proper.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Variational;
+
+impl UpdateStrategy for Variational {
+    fn name(&self) -> &'static str {
+        "variational"
+    }
+    fn objective(&self) -> Objective {
+        Objective::PointToPoint
+    }
+    fn update(&self, c: &Correspondences<'_>) -> Update {
+        let (ybar, xbar, w) = cross_covariance(c);
+        let svd = w.svd(true, true);
+        let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
+            return Update::Singular;
+        };
+        let mut d = Matrix3::identity();
+        if (u * vt).determinant() < 0.0 {
+            d[(2, 2)] = -1.0;
+        }
+        let r = SO3::from_matrix_unchecked(u * d * vt);
+        Update::Pose(SE3::from_parts(r, ybar - r.act(&xbar)))
+    }
+}
