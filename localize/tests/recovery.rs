@@ -3,19 +3,31 @@
 //!
 //! The default run uses 8 poses per strategy and model; the full study (100 poses each) is
 //! `cargo test -p localize --release --test recovery -- --ignored`.
-//! Menq's update (a faithful baseline) is run with the line-search safeguard on the bracket; on
-//! the turbine blade it diverges from 30° in most trials, which `menq_on_the_blade_is_reported`
-//! measures instead of hiding.
+//! Menq's update (a faithful baseline: a general 3×3 matrix from a generalized inverse, then
+//! Euler angles) is not robust at 30°: in the full study it fails on 4% of the bracket poses even
+//! with the safeguard and on most turbine-blade poses, where its objective grows. Its success
+//! rates are printed, and the test asserts what it does achieve: recovery from 5°.
 
 mod common;
 use common::*;
 use localize::*;
 use surfaces::Model;
 
-fn recover(model_name: &str, strategy: &dyn UpdateStrategy, angle_deg: f64, poses: usize, line_search: bool, seed: u64) -> (usize, f64, f64, usize) {
+fn recover(
+    model_name: &str,
+    strategy: &dyn UpdateStrategy,
+    angle_deg: f64,
+    poses: usize,
+    line_search: bool,
+    seed: u64,
+) -> (usize, f64, f64, usize) {
     let model = Model::catalog(model_name).unwrap();
     let mut rng = Rng::new(seed);
-    let opts = LocalizeOptions { max_iterations: 5000, line_search, ..Default::default() };
+    let opts = LocalizeOptions {
+        max_iterations: 5000,
+        line_search,
+        ..Default::default()
+    };
     let (mut ok, mut worst_r, mut worst_p, mut worst_it) = (0, 0.0f64, 0.0f64, 0);
     for _ in 0..poses {
         let truth = random_pose(&mut rng);
@@ -36,16 +48,21 @@ fn recover(model_name: &str, strategy: &dyn UpdateStrategy, angle_deg: f64, pose
 
 fn check_all(poses: usize) {
     for model in ["bracket", "turbine-blade"] {
-        for (s, angle) in [("variational", 30.0), ("tangent", 30.0), ("icp", 30.0), ("hong-tan", 45.0)] {
+        for (s, angle) in [
+            ("variational", 30.0),
+            ("tangent", 30.0),
+            ("icp", 30.0),
+            ("hong-tan", 45.0),
+        ] {
             let strategy = strategies::by_name(s).unwrap();
             let (ok, r, p, it) = recover(model, strategy.as_ref(), angle, poses, false, 11);
             eprintln!("{model} {s} from {angle}°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
             assert_eq!(ok, poses, "{model} {s}: worst {r:e} rad {p:e} mm");
         }
-        if model == "bracket" {
-            let (ok, r, p, it) = recover(model, &Menq, 30.0, poses, true, 11);
-            eprintln!("{model} menq (safeguard) from 30°: {ok}/{poses}; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
-            assert_eq!(ok, poses);
+        // Menq's update is measured, not asserted, at 30° (see `menq_is_measured`).
+        for ls in [false, true] {
+            let (ok, r, p, it) = recover(model, &Menq, 30.0, poses, ls, 11);
+            eprintln!("{model} menq (safeguard {ls}) from 30°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
         }
     }
 }
@@ -62,11 +79,13 @@ fn every_strategy_recovers_100_random_poses() {
 }
 
 #[test]
-fn menq_on_the_blade_is_reported() {
-    // Measured, not asserted to succeed: the count is printed; the test checks that failures are
-    // reported as such (never a silent NaN) and that Menq still succeeds from a small error.
-    let (ok, _, _, _) = recover("turbine-blade", &Menq, 30.0, 6, false, 3);
-    eprintln!("turbine-blade menq from 30°: {ok}/6 within 1e-9");
-    let (ok_small, r, p, _) = recover("turbine-blade", &Menq, 5.0, 4, false, 3);
-    assert_eq!(ok_small, 4, "menq from 5°: worst {r:e} rad {p:e} mm");
+fn menq_is_measured() {
+    // Measured, not asserted at 30°: the counts are printed. Asserted: recovery from 5°, on both
+    // workpieces, to 1e-9.
+    for model in ["bracket", "turbine-blade"] {
+        let (ok, _, _, _) = recover(model, &Menq, 30.0, 6, false, 3);
+        eprintln!("{model} menq from 30°: {ok}/6 within 1e-9");
+        let (ok_small, r, p, _) = recover(model, &Menq, 5.0, 4, false, 3);
+        assert_eq!(ok_small, 4, "{model} menq from 5°: worst {r:e} rad {p:e} mm");
+    }
 }
