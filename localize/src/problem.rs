@@ -42,7 +42,8 @@ pub struct Problem {
 
 impl Problem {
     /// Validates the measurements against the model (finite coordinates, positive weights, known
-    /// faces, at least three points) and prepares the foot-point solvers.
+    /// faces, at least as many points as the motions the measured faces can determine, and at
+    /// least three) and prepares the foot-point solvers.
     pub fn new(model: Model, measurements: &[Measurement]) -> Result<Self> {
         let mut faces = Vec::with_capacity(measurements.len());
         for (i, m) in measurements.iter().enumerate() {
@@ -78,14 +79,30 @@ impl Problem {
                 })?;
             faces.push(f);
         }
-        if measurements.len() < 3 {
+        let length_scale = model.size().max(1e-9);
+        // Each point fixes at most one motion (its normal distance): at least as many points as
+        // the motions the measured faces can determine, 6 − dim G0 (G0 the intersection of their
+        // symmetry subalgebras, thesis §4.2), and at least three.
+        let mut used: Vec<usize> = faces.clone();
+        used.sort_unstable();
+        used.dedup();
+        let mut g0: Option<lie::Subalgebra<f64>> = None;
+        for &f in &used {
+            if let Ok(s) = model.faces()[f].symmetry(length_scale) {
+                g0 = Some(match g0 {
+                    None => s,
+                    Some(a) => a.intersection(&s).unwrap_or(a),
+                });
+            }
+        }
+        let needed = (6 - g0.map_or(0, |g| g.dim())).max(3);
+        if measurements.len() < needed {
             return Err(Error::TooFewPoints {
                 got: measurements.len(),
-                needed: 3,
+                needed,
             });
         }
         let homing = ModelHoming::new(&model);
-        let length_scale = model.size().max(1e-9);
         Ok(Self {
             points: measurements.iter().map(|m| m.point).collect(),
             weights: measurements.iter().map(|m| m.weight).collect(),

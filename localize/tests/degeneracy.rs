@@ -145,16 +145,28 @@ fn bad_inputs_are_errors() {
         &[w, m([1.0; 3], "base-top"), m([2.0; 3], "base-top")]
     )
     .is_err());
-    let p = Problem::new(
-        model,
+    // Four points on faces that together fix all six motions: too few.
+    let four = [
+        m([0.0; 3], "base-top"),
+        m([1.0; 3], "upright-back"),
+        m([2.0; 3], "left-base"),
+        m([3.0; 3], "bore"),
+    ];
+    let e = Problem::new(model.clone(), &four).unwrap_err();
+    assert!(e.to_string().contains("at least 6"), "{e}");
+    // Three points on one plane fix its three motions: enough.
+    assert!(Problem::new(
+        model.clone(),
         &[
             m([0.0; 3], "base-top"),
-            m([1.0; 3], "upright-back"),
-            m([2.0; 3], "left-base"),
-            m([3.0; 3], "bore"),
-        ],
+            m([1.0, 0.0, 0.0], "base-top"),
+            m([0.0, 1.0, 0.0], "base-top")
+        ]
     )
-    .unwrap();
+    .is_ok());
+    let mut six = four.to_vec();
+    six.extend([m([4.0; 3], "bore"), m([5.0; 3], "base-end")]);
+    let p = Problem::new(model, &six).unwrap();
     let bad = LocalizeOptions {
         max_iterations: 0,
         ..Default::default()

@@ -86,6 +86,9 @@ fn menq_is_measured() {
         let (ok, _, _, _) = recover(model, &Menq, 30.0, 6, false, 3);
         eprintln!("{model} menq from 30°: {ok}/6 within 1e-9");
         let (ok_small, r, p, _) = recover(model, &Menq, 5.0, 4, false, 3);
-        assert_eq!(ok_small, 4, "{model} menq from 5°: worst {r:e} rad {p:e} mm");
+        assert_eq!(
+            ok_small, 4,
+            "{model} menq from 5°: worst {r:e} rad {p:e} mm"
+        );
     }
 }
