@@ -41,7 +41,7 @@ enum Command {
         /// The model JSON file (or the name of a catalog model).
         #[arg(long)]
         model: String,
-        /// The measured points: CSV with columns x,y,z,face[,weight].
+        /// The measured points: CSV with columns x,y,z,face and optionally weight.
         #[arg(long)]
         points: String,
         /// The update strategy.
