@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use lie::test_utils::Rng;
-use lie::{SE3, SO3, Twist};
+use lie::{Twist, SE3, SO3};
 use localize::{localize, strategies, LocalizeOptions, Measurement, Problem};
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -16,7 +16,10 @@ fn sample(model: &Model, truth: &SE3<f64>, n: usize, rng: &mut Rng) -> Vec<Measu
         .map(|i| {
             let f = &faces[i % faces.len()];
             let d = f.domain();
-            let x = f.point(d.u.min + rng.uniform() * d.u.length(), d.v.min + rng.uniform() * d.v.length());
+            let x = f.point(
+                d.u.min + rng.uniform() * d.u.length(),
+                d.v.min + rng.uniform() * d.v.length(),
+            );
             Measurement::new(truth.act_point(&x), f.id())
         })
         .collect()
@@ -25,14 +28,39 @@ fn sample(model: &Model, truth: &SE3<f64>, n: usize, rng: &mut Rng) -> Vec<Measu
 fn bench_blade(c: &mut Criterion) {
     let model = Model::catalog("turbine-blade").unwrap();
     let mut rng = Rng::new(9);
-    let truth = SE3::from_parts(SO3::from_quaternion_components(rng.quaternion()).unwrap(), Vector3::new(120.0, -40.0, 300.0));
-    let problem = Problem::new(model, &sample(&Model::catalog("turbine-blade").unwrap(), &truth, 70, &mut rng)).unwrap();
-    let start = truth * SE3::exp(&Twist::new(Vector3::new(2.0, -1.0, 3.0), Vector3::new(1.0, 2.0, -1.0).normalize() * 20f64.to_radians()));
+    let truth = SE3::from_parts(
+        SO3::from_quaternion_components(rng.quaternion()).unwrap(),
+        Vector3::new(120.0, -40.0, 300.0),
+    );
+    let problem = Problem::new(
+        model,
+        &sample(
+            &Model::catalog("turbine-blade").unwrap(),
+            &truth,
+            70,
+            &mut rng,
+        ),
+    )
+    .unwrap();
+    let start = truth
+        * SE3::exp(&Twist::new(
+            Vector3::new(2.0, -1.0, 3.0),
+            Vector3::new(1.0, 2.0, -1.0).normalize() * 20f64.to_radians(),
+        ));
     let mut g = c.benchmark_group("turbine_blade_70_points_from_20deg");
     for name in strategies::NAMES {
         let s = strategies::by_name(name).unwrap();
-        let opts = LocalizeOptions { max_iterations: 2000, ..Default::default() };
-        g.bench_function(name, |b| b.iter(|| localize(black_box(&problem), s.as_ref(), &start, &opts, None).unwrap().iterations));
+        let opts = LocalizeOptions {
+            max_iterations: 2000,
+            ..Default::default()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                localize(black_box(&problem), s.as_ref(), &start, &opts, None)
+                    .unwrap()
+                    .iterations
+            })
+        });
     }
     g.finish();
 }
@@ -40,18 +68,36 @@ fn bench_blade(c: &mut Criterion) {
 fn bench_iteration(c: &mut Criterion) {
     let model = Model::catalog("bracket").unwrap();
     let mut rng = Rng::new(10);
-    let truth = SE3::from_axis_angle(&Vector3::new(0.3, 1.0, 0.2), 0.4, Vector3::new(200.0, 50.0, 10.0)).unwrap();
+    let truth = SE3::from_axis_angle(
+        &Vector3::new(0.3, 1.0, 0.2),
+        0.4,
+        Vector3::new(200.0, 50.0, 10.0),
+    )
+    .unwrap();
     let n = 1_000_000;
     let problem = Problem::new(model.clone(), &sample(&model, &truth, n, &mut rng)).unwrap();
-    let start = truth * SE3::exp(&Twist::new(Vector3::new(0.05, -0.02, 0.03), Vector3::new(1e-3, -2e-3, 5e-4)));
+    let start = truth
+        * SE3::exp(&Twist::new(
+            Vector3::new(0.05, -0.02, 0.03),
+            Vector3::new(1e-3, -2e-3, 5e-4),
+        ));
     // One iteration = the initial foot points, one update, the foot points of the new pose.
-    let opts = LocalizeOptions { max_iterations: 1, ..Default::default() };
+    let opts = LocalizeOptions {
+        max_iterations: 1,
+        ..Default::default()
+    };
     let mut g = c.benchmark_group("bracket_1e6_points_one_iteration");
     g.throughput(Throughput::Elements(n as u64));
     g.sample_size(10);
     for name in ["hong-tan", "variational"] {
         let s = strategies::by_name(name).unwrap();
-        g.bench_function(name, |b| b.iter(|| localize(black_box(&problem), s.as_ref(), &start, &opts, None).unwrap().iterations));
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                localize(black_box(&problem), s.as_ref(), &start, &opts, None)
+                    .unwrap()
+                    .iterations
+            })
+        });
     }
     g.finish();
 }

@@ -37,7 +37,7 @@ fn objective_is_non_increasing() {
                 (&Tangent, true),
                 (&Variational, true),
                 (&HongTan, true),
-                (&Menq, true),
+                (&Menq::default(), true),
             ] {
                 let h = history(&p, s, &start, ls);
                 for w in h.windows(2) {
@@ -157,7 +157,12 @@ fn icp_and_variational_solve_the_same_problem() {
             transformed: &tx,
             ..c
         };
-        for s in [&Variational as &dyn UpdateStrategy, &Icp, &Menq] {
+        for s in [
+            &Variational as &dyn UpdateStrategy,
+            &Icp,
+            &Menq::default(),
+            &Menq { linearized: true },
+        ] {
             let Update::Pose(r) = s.update(&c) else {
                 panic!("{} singular", s.name())
             };

@@ -60,9 +60,9 @@ fn check_all(poses: usize) {
             assert_eq!(ok, poses, "{model} {s}: worst {r:e} rad {p:e} mm");
         }
         // Menq's update is measured, not asserted, at 30° (see `menq_is_measured`).
-        for ls in [false, true] {
-            let (ok, r, p, it) = recover(model, &Menq, 30.0, poses, ls, 11);
-            eprintln!("{model} menq (safeguard {ls}) from 30°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
+        for (linearized, ls) in [(false, false), (false, true), (true, false), (true, true)] {
+            let (ok, r, p, it) = recover(model, &Menq { linearized }, 30.0, poses, ls, 11);
+            eprintln!("{model} menq (linearized {linearized}, safeguard {ls}) from 30°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
         }
     }
 }
@@ -83,9 +83,9 @@ fn menq_is_measured() {
     // Measured, not asserted at 30°: the counts are printed. Asserted: recovery from 5°, on both
     // workpieces, to 1e-9.
     for model in ["bracket", "turbine-blade"] {
-        let (ok, _, _, _) = recover(model, &Menq, 30.0, 6, false, 3);
+        let (ok, _, _, _) = recover(model, &Menq::default(), 30.0, 6, false, 3);
         eprintln!("{model} menq from 30°: {ok}/6 within 1e-9");
-        let (ok_small, r, p, _) = recover(model, &Menq, 5.0, 4, false, 3);
+        let (ok_small, r, p, _) = recover(model, &Menq::default(), 5.0, 4, false, 3);
         assert_eq!(
             ok_small, 4,
             "{model} menq from 5°: worst {r:e} rad {p:e} mm"

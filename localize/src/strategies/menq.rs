@@ -8,8 +8,19 @@ use nalgebra::Matrix3;
 /// α = atan2(r21/cos β, r11/cos β), γ = atan2(r32/cos β, r33/cos β), R = R_z(α)R_y(β)R_x(γ), and
 /// p = ȳ − R x̄. Coplanar points make YYᵀ singular: the update then reports
 /// [`Update::Singular`].
+///
+/// As printed, Y holds the measured points y_i (machine frame) and the result is the new pose
+/// itself (the default). With `linearized`, Y holds y_i^{k−1} = (g^{k−1})⁻¹y_i instead — the
+/// Gauss-Newton reading, linearized about the current estimate — so the generalized inverse is a
+/// near-identity matrix, its Euler angles are a small correction, and g^k = g^{k−1}·(ΔR, Δp).
+/// (With a general 3×3 matrix the two are not equivalent, because Euler-angle extraction of a
+/// non-orthogonal matrix does not commute with rotations.) The crate README gives the measured
+/// success rates of both.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Menq;
+pub struct Menq {
+    /// Linearize about the current estimate (see above); `false` is the update as printed.
+    pub linearized: bool,
+}
 
 impl UpdateStrategy for Menq {
     fn name(&self) -> &'static str {
@@ -19,11 +30,16 @@ impl UpdateStrategy for Menq {
         Objective::PointToPoint
     }
     fn update(&self, c: &Correspondences<'_>) -> Update {
-        let ybar = c.centroid(c.measured);
+        let ys = if self.linearized {
+            c.transformed
+        } else {
+            c.measured
+        };
+        let ybar = c.centroid(ys);
         let xbar = c.centroid(c.feet);
         let mut yy = Matrix3::zeros();
         let mut yx = Matrix3::zeros();
-        for ((y, x), w) in c.measured.iter().zip(c.feet).zip(c.weights) {
+        for ((y, x), w) in ys.iter().zip(c.feet).zip(c.weights) {
             let (yt, xt) = (y - ybar, x - xbar);
             yy += yt * yt.transpose() * *w;
             yx += yt * xt.transpose() * *w;
@@ -46,6 +62,7 @@ impl UpdateStrategy for Menq {
         if !r.matrix().iter().all(|x| x.is_finite()) {
             return Update::Singular;
         }
-        Update::Pose(SE3::from_parts(r, ybar - r.act(&xbar)))
+        let g = SE3::from_parts(r, ybar - r.act(&xbar));
+        Update::Pose(if self.linearized { *c.pose * g } else { g })
     }
 }

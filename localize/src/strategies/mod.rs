@@ -21,7 +21,7 @@ pub fn by_name(name: &str) -> Option<Box<dyn UpdateStrategy>> {
         "variational" => Box::new(Variational),
         "tangent" => Box::new(Tangent),
         "icp" => Box::new(Icp),
-        "menq" => Box::new(Menq),
+        "menq" => Box::new(Menq::default()),
         "hong-tan" => Box::new(HongTan),
         _ => return None,
     })
