@@ -124,11 +124,14 @@ impl HomeSurface {
         }
         if let Some((u, v)) = warm {
             let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
+            // Accepted only if at least as near as the nearest reference point: then it is not a
+            // worse local minimum than one the cold search would start from.
             let bound = self
                 .samples_near(&ql, 1)
                 .and_then(|n| n.first().map(|x| x.0))
                 .unwrap_or(f64::INFINITY);
-            if r.dist2 <= bound * (1.0 + 1e-12) {
+            let accept = r.dist2 <= bound * (1.0 + 1e-12);
+            if accept {
                 return Ok(self.finish(
                     q,
                     &r,

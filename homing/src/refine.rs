@@ -87,6 +87,8 @@ pub fn refine<S: Surface + ?Sized>(
     let mut d = s.derivatives(u, v);
     let mut r = d.point - q;
     let mut f = r.norm_squared();
+    // Rounding level: a looser 1e-12·scale saves a Newton iteration but leaves enough noise in
+    // the objective to stop the linearly converging least-squares updates early (measured).
     let tol = 4.0 * f64::EPSILON * (scale + q.norm());
     let mut iterations = 0;
     let mut at_u = None;

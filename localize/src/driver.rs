@@ -27,7 +27,9 @@ struct Workspace<'a> {
 }
 
 impl Workspace<'_> {
-    fn frame(&mut self, pose: SE3<f64>, warm: Option<&[FootPoint]>) -> Result<Frame> {
+    /// The frame of `pose`, warm-starting each foot point from `previous` (a warm start that does
+    /// not prove itself falls back to the cold search inside `homing`).
+    fn frame(&mut self, pose: SE3<f64>, previous: Option<&Frame>) -> Result<Frame> {
         let t = Instant::now();
         let transformed: Vec<Vector3<f64>> = self
             .problem
@@ -35,8 +37,9 @@ impl Workspace<'_> {
             .iter()
             .map(|y| pose.inverse_act_point(y))
             .collect();
-        let warm: Vec<Option<(f64, f64)>> =
-            warm.map_or_else(Vec::new, |w| w.iter().map(|f| Some((f.u, f.v))).collect());
+        let warm: Vec<Option<(f64, f64)>> = previous.map_or_else(Vec::new, |p| {
+            p.feet.iter().map(|f| Some((f.u, f.v))).collect()
+        });
         let feet = self
             .problem
             .homing()
@@ -150,14 +153,14 @@ pub fn localize(
         }
         // The new frame, with the line-search safeguard if asked.
         let mut factor = 1.0;
-        let mut next = ws.frame(proposal, Some(&cur.feet))?;
+        let mut next = ws.frame(proposal, Some(&cur))?;
         if options.line_search && !(next.objective <= cur.objective) {
             let dir = (cur.pose.inverse() * proposal).log();
             let mut accepted = false;
             for _ in 0..30 {
                 factor *= 0.5;
                 let trial = cur.pose * SE3::exp(&dir.scale(factor));
-                next = ws.frame(trial, Some(&cur.feet))?;
+                next = ws.frame(trial, Some(&cur))?;
                 if next.objective <= cur.objective {
                     accepted = true;
                     break;
