@@ -1,5 +1,9 @@
 //! Developer tasks: `cargo xtask ci` runs the checks CI runs (fmt, clippy with warnings denied,
-//! the README's test command, and the docs with warnings as errors).
+//! the README's test command, and the docs with warnings as errors); `cargo xtask reproduce
+//! localize` regenerates the localization study under docs/localize/.
+
+mod localize_study;
+mod svg;
 
 use std::process::{Command, ExitCode};
 
@@ -55,8 +59,21 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
+        Some("reproduce") if args.get(1).map(String::as_str) == Some("localize") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            match localize_study::run(&root) {
+                Ok(()) => {
+                    eprintln!("xtask: wrote docs/localize/");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("xtask: could not write docs/localize: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci    fmt check, clippy -D warnings, tests, docs with warnings as errors");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/ (run with --release speed: cargo run --release -p xtask -- reproduce localize)");
             ExitCode::from(2)
         }
     }
