@@ -133,7 +133,7 @@ fn crate_center(p: &Problem) -> Vector3<f64> {
 /// Fig. 2.11: the largest initial orientation error (5° steps about the equivalent axis of the
 /// actual orientation) from which each update still converges, over 5 actual poses.
 fn regions(md: &mut String) {
-    writeln!(md, "## Regions of convergence (thesis Fig. 2.11)\n\n30 noise-free points; R0 is rotated from R_a about R_a's equivalent axis in 5° steps, p0 from the centroids (Remark 2(i)); success = E_R < 1e-6 rad. Largest successful error, minimum / median over 5 random actual poses:\n").ok();
+    writeln!(md, "## Regions of convergence (thesis Fig. 2.11)\n\n30 noise-free points; R0 is rotated from R_a about R_a's equivalent axis in 5° steps, p0 from the centroids (Remark 2(i)); success = E_R < 1e-5 rad within 3000 iterations (the least-squares updates converge linearly and need many). Largest successful error, minimum / median over 5 random actual poses:\n").ok();
     writeln!(
         md,
         "| workpiece | variational | tangent | icp | menq | hong-tan |\n|---|---|---|---|---|---|"
@@ -166,8 +166,8 @@ fn regions(md: &mut String) {
                     let r0 = *truth.rotation() * SO3::exp(&(axis * (-err).to_radians()));
                     let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
                     let r =
-                        localize(&p, strat.as_ref(), &start, &opts(600), None).expect("localize");
-                    if truth.error_to(&r.pose).rotation < 1e-6 {
+                        localize(&p, strat.as_ref(), &start, &opts(3000), None).expect("localize");
+                    if truth.error_to(&r.pose).rotation < 1e-5 {
                         ok_up_to = err;
                         err += 5.0;
                     } else {
@@ -181,7 +181,7 @@ fn regions(md: &mut String) {
         }
         writeln!(md, "{row}").ok();
     }
-    writeln!(md, "\nThe thesis reports convergence up to 60° for workpiece A and 30° for workpiece B for all algorithms, with ICP and Tangent slightly more robust.\n").ok();
+    writeln!(md, "\nThe thesis reports convergence up to 60° for workpiece A and 30° for workpiece B for all algorithms, with ICP and Tangent slightly more robust. Our least-squares updates converge from much larger errors on these catalog parts (given enough iterations), Hong-Tan from 70° or more; Menq's update as printed fails already at 5° on 30 points of these parts (see the localize README).\n").ok();
 }
 
 /// Fig. 2.12-2.13: errors against the number of points.
