@@ -60,12 +60,14 @@ impl Workspace<'_> {
 }
 
 /// The twists that points with these feet cannot determine: the null space of the rows
-/// (n_i, x_i × n_i) of the point-to-plane Jacobian, in centered and scaled coordinates.
+/// (n_i, x_i × n_i) of the point-to-plane Jacobian, in centered and scaled coordinates, inside
+/// `subspace` when given.
 pub fn undetermined_twists(
     feet: &[FootPoint],
     weights: &[f64],
     length_scale: f64,
     rank_tolerance: f64,
+    subspace: Option<&[Twist<f64>]>,
 ) -> Vec<Twist<f64>> {
     let w: f64 = weights.iter().sum();
     let center = feet
@@ -77,7 +79,10 @@ pub fn undetermined_twists(
     for (f, wi) in feet.iter().zip(weights) {
         ne.add(&f.normal, &(f.point - center).cross(&f.normal), 0.0, *wi);
     }
-    ne.solve(rank_tolerance).free
+    match subspace {
+        Some(b) => ne.solve_in(b, rank_tolerance).free,
+        None => ne.solve(rank_tolerance).free,
+    }
 }
 
 fn step_size(a: &SE3<f64>, b: &SE3<f64>, l: f64) -> f64 {
@@ -113,7 +118,13 @@ pub fn localize(
     let mut cur = ws.frame(*initial, None)?;
     let e0 = cur.objective;
     let mut history = vec![e0];
-    let mut free = undetermined_twists(&cur.feet, problem.weights(), l, options.rank_tolerance);
+    let mut free = undetermined_twists(
+        &cur.feet,
+        problem.weights(),
+        l,
+        options.rank_tolerance,
+        strategy.subspace(),
+    );
     let mut status = Status::MaxIterations;
     let mut iterations = 0;
     if !e0.is_finite() {
@@ -137,7 +148,9 @@ pub fn localize(
             weights: problem.weights(),
             length_scale: l,
         };
-        let fallback = |c: &Correspondences<'_>| *c.pose * SE3::exp(&point_to_plane_step(c).twist);
+        let fallback = |c: &Correspondences<'_>| {
+            *c.pose * SE3::exp(&point_to_plane_step(c, strategy.subspace()).twist)
+        };
         let proposal = if free.is_empty() {
             match strategy.update(&c) {
                 Update::Pose(g) => g,
@@ -209,10 +222,22 @@ pub fn localize(
             };
         }
         if free.is_empty() && iterations % 8 == 0 {
-            free = undetermined_twists(&cur.feet, problem.weights(), l, options.rank_tolerance);
+            free = undetermined_twists(
+                &cur.feet,
+                problem.weights(),
+                l,
+                options.rank_tolerance,
+                strategy.subspace(),
+            );
         }
     }
-    let final_free = undetermined_twists(&cur.feet, problem.weights(), l, options.rank_tolerance);
+    let final_free = undetermined_twists(
+        &cur.feet,
+        problem.weights(),
+        l,
+        options.rank_tolerance,
+        strategy.subspace(),
+    );
     if !final_free.is_empty() && status != Status::Diverged {
         status = Status::Degenerate;
     }

@@ -47,6 +47,9 @@ pub enum Error {
         /// Why it is invalid.
         reason: &'static str,
     },
+    /// An invalid setup (2.5D contact face, faces that 2.5D localization cannot use).
+    #[error("{0}")]
+    Setup(String),
     /// An error from the foot-point layer.
     #[error(transparent)]
     Homing(#[from] homing::Error),

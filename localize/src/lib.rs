@@ -14,7 +14,8 @@
 //! line-search safeguard makes any strategy monotone (eq. 2.30). Points that cannot determine
 //! some motions are reported as [`Status::Degenerate`] with the undetermined twists.
 //! [`global`] runs the driver from the 16 orientations of thesis Table 2.1 (Algorithm 7) and a
-//! deterministic cover of SO(3), so that any initial orientation works.
+//! deterministic cover of SO(3), so that any initial orientation works. [`planar`] is 2.5D
+//! localization on SE(2) (thesis Chapter 5), by the same driver.
 //!
 //! Where the printed equations and their derivations disagree, this crate follows the
 //! derivation and says so in the strategy's docs (the reflection guard of eq. 2.10, the
@@ -51,6 +52,7 @@ pub mod error;
 pub mod global;
 pub mod linear;
 pub mod options;
+pub mod planar;
 pub mod problem;
 pub mod result;
 pub mod strategies;

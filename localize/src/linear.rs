@@ -83,6 +83,68 @@ impl NormalEquations {
         }
     }
 
+    /// Solves the system restricted to the span of `basis` (twists about the model origin): the
+    /// minimum-norm step inside that subspace, and the directions of it the rows cannot determine.
+    /// With an empty basis the step is zero.
+    pub fn solve_in(&self, basis: &[Twist<f64>], rank_tolerance: f64) -> Step {
+        // The basis in centered, scaled coordinates, orthonormalized (modified Gram-Schmidt).
+        let mut q: Vec<Vector6<f64>> = Vec::new();
+        for b in basis {
+            let w = b.omega;
+            let mut x = Vector6::new(
+                0.0,
+                0.0,
+                0.0,
+                w.x * self.length,
+                w.y * self.length,
+                w.z * self.length,
+            );
+            let vp = b.v + w.cross(&self.center);
+            x[0] = vp.x;
+            x[1] = vp.y;
+            x[2] = vp.z;
+            for e in &q {
+                x -= e * e.dot(&x);
+            }
+            let n = x.norm();
+            if n > 1e-12 {
+                q.push(x / n);
+            }
+        }
+        let k = q.len();
+        let mut hb = nalgebra::DMatrix::<f64>::zeros(k, k);
+        let mut gb = nalgebra::DVector::<f64>::zeros(k);
+        for i in 0..k {
+            gb[i] = q[i].dot(&self.g);
+            for j in 0..k {
+                hb[(i, j)] = q[i].dot(&(self.h * q[j]));
+            }
+        }
+        let eig = hb.symmetric_eigen();
+        let lmax = eig.eigenvalues.iter().fold(0.0f64, |a, b| a.max(*b));
+        let cut = rank_tolerance * rank_tolerance * lmax;
+        let mut x = Vector6::zeros();
+        let mut free = Vec::new();
+        for i in 0..k {
+            let e = eig.eigenvectors.column(i);
+            let dir = q
+                .iter()
+                .zip(e.iter())
+                .fold(Vector6::zeros(), |a, (qi, ei)| a + qi * *ei);
+            let lam = eig.eigenvalues[i];
+            if lam > cut && lam > 0.0 {
+                x += dir * (dir.dot(&self.g) / lam);
+            } else {
+                let t = self.to_twist(&dir);
+                free.push(t.scale(1.0 / t.norm_with_length(self.length).max(f64::MIN_POSITIVE)));
+            }
+        }
+        Step {
+            twist: self.to_twist(&x),
+            free,
+        }
+    }
+
     /// From centered, scaled coordinates (v', ω') to a twist about the origin.
     fn to_twist(&self, x: &Vector6<f64>) -> Twist<f64> {
         let w = Vector3::new(x[3], x[4], x[5]) / self.length;

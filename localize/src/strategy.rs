@@ -68,4 +68,10 @@ pub trait UpdateStrategy: Send + Sync + core::fmt::Debug {
     fn objective(&self) -> Objective;
     /// g^k from the correspondences.
     fn update(&self, c: &Correspondences<'_>) -> Update;
+    /// The subspace of twists (model frame) the strategy moves in, when it is restricted (2.5D
+    /// localization moves only in the plane of the machine table); `None` for all of se(3). The
+    /// driver then tests degeneracy, and takes its fallback steps, inside this subspace.
+    fn subspace(&self) -> Option<&[lie::Twist<f64>]> {
+        None
+    }
 }

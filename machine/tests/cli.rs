@@ -324,3 +324,82 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn planar_localization_from_the_command_line() {
+    let (model, mpath) = model_file("workpiece-a");
+    // Bottom on a table at z = 25, rotated by 1 rad and moved in the table plane.
+    let truth = {
+        let pts: Vec<localize::Measurement> =
+            ["front", "left", "ellipse", "parabola", "hyperbola", "front"]
+                .iter()
+                .map(|f| localize::Measurement::new(model.face(f).unwrap().point(0.5, 8.0), *f))
+                .collect();
+        let p0 = localize::Problem::new(model.clone(), &pts).unwrap();
+        localize::planar::PlanarFrame::new(&p0, "bottom", 25.0)
+            .unwrap()
+            .pose(1.0, nalgebra::Vector2::new(120.0, -60.0))
+    };
+    let mut s = String::from("x,y,z,face\n");
+    for f in ["front", "ellipse", "parabola", "hyperbola", "left"] {
+        let face = model.face(f).unwrap();
+        let d = face.domain();
+        for k in 1..7 {
+            let y = truth.act_point(&face.point(d.u.min + d.u.length() * k as f64 / 7.0, 8.0));
+            s.push_str(&format!("{:.17},{:.17},{:.17},{f}\n", y.x, y.y, y.z));
+        }
+    }
+    let ppath = temp("plate.csv", &s);
+    for algorithm in ["hong-tan", "variational", "tangent"] {
+        let out = cas(&[
+            "localize",
+            "--model",
+            mpath.to_str().unwrap(),
+            "--points",
+            ppath.to_str().unwrap(),
+            "--contact-face",
+            "bottom",
+            "--table-height",
+            "25",
+            "--algorithm",
+            algorithm,
+            "--max-iterations",
+            "3000",
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["algorithm"], format!("{algorithm}-2.5d"));
+        let e = truth.error_to(&machine::io::parse_pose(&v.to_string(), "out").unwrap());
+        assert!(
+            e.rotation < 1e-8 && e.translation < 1e-6,
+            "{algorithm}: {e:?}"
+        );
+    }
+    let out = cas(&[
+        "localize",
+        "--model",
+        mpath.to_str().unwrap(),
+        "--points",
+        ppath.to_str().unwrap(),
+        "--contact-face",
+        "bottom",
+        "--algorithm",
+        "icp",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = cas(&[
+        "localize",
+        "--model",
+        mpath.to_str().unwrap(),
+        "--points",
+        ppath.to_str().unwrap(),
+        "--contact-face",
+        "ellipse",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

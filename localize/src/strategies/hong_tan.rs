@@ -17,12 +17,12 @@ impl UpdateStrategy for HongTan {
         Objective::PointToPlane
     }
     fn update(&self, c: &Correspondences<'_>) -> Update {
-        Update::Pose(*c.pose * SE3::exp(&point_to_plane_step(c).twist))
+        Update::Pose(*c.pose * SE3::exp(&point_to_plane_step(c, None).twist))
     }
 }
 
-/// The minimum-norm point-to-plane step (also the driver's fallback for degenerate data).
-pub(crate) fn point_to_plane_step(c: &Correspondences<'_>) -> crate::linear::Step {
+/// The rows ⟨d_i − v − ω × y_i, n_i⟩ of the linearized point-to-plane residuals (eq. 2.29).
+pub(crate) fn point_to_plane_equations(c: &Correspondences<'_>) -> NormalEquations {
     let center = c.centroid(c.transformed);
     let mut ne = NormalEquations::new(center, c.length_scale);
     for (((y, x), n), w) in c
@@ -34,5 +34,18 @@ pub(crate) fn point_to_plane_step(c: &Correspondences<'_>) -> crate::linear::Ste
     {
         ne.add(n, &(y - center).cross(n), n.dot(&(y - x)), *w);
     }
-    ne.solve(crate::DEFAULT_RANK_TOLERANCE)
+    ne
+}
+
+/// The minimum-norm point-to-plane step, in `subspace` when given (also the driver's fallback
+/// for degenerate data).
+pub(crate) fn point_to_plane_step(
+    c: &Correspondences<'_>,
+    subspace: Option<&[lie::Twist<f64>]>,
+) -> crate::linear::Step {
+    let ne = point_to_plane_equations(c);
+    match subspace {
+        Some(b) => ne.solve_in(b, crate::DEFAULT_RANK_TOLERANCE),
+        None => ne.solve(crate::DEFAULT_RANK_TOLERANCE),
+    }
 }

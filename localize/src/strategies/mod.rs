@@ -3,7 +3,7 @@
 pub(crate) mod hong_tan;
 mod icp;
 mod menq;
-mod tangent;
+pub(crate) mod tangent;
 mod variational;
 
 pub use hong_tan::HongTan;

@@ -19,17 +19,22 @@ impl UpdateStrategy for Tangent {
         Objective::PointToPoint
     }
     fn update(&self, c: &Correspondences<'_>) -> Update {
-        let center = c.centroid(c.transformed);
-        let mut ne = NormalEquations::new(center, c.length_scale);
-        let e = [Vector3::x(), Vector3::y(), Vector3::z()];
-        for ((y, x), w) in c.transformed.iter().zip(c.feet).zip(c.weights) {
-            let d = y - x;
-            let yc = y - center;
-            for ek in &e {
-                ne.add(ek, &yc.cross(ek), ek.dot(&d), *w);
-            }
-        }
-        let step = ne.solve(crate::DEFAULT_RANK_TOLERANCE);
+        let step = point_to_point_equations(c).solve(crate::DEFAULT_RANK_TOLERANCE);
         Update::Pose(*c.pose * SE3::exp(&step.twist))
     }
+}
+
+/// The 3n rows d_i − v − ω × y_i of the linearized point-to-point residuals (eq. 2.25).
+pub(crate) fn point_to_point_equations(c: &Correspondences<'_>) -> NormalEquations {
+    let center = c.centroid(c.transformed);
+    let mut ne = NormalEquations::new(center, c.length_scale);
+    let e = [Vector3::x(), Vector3::y(), Vector3::z()];
+    for ((y, x), w) in c.transformed.iter().zip(c.feet).zip(c.weights) {
+        let d = y - x;
+        let yc = y - center;
+        for ek in &e {
+            ne.add(ek, &yc.cross(ek), ek.dot(&d), *w);
+        }
+    }
+    ne
 }

@@ -2,13 +2,15 @@
 //!
 //! - `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON.
 //! - `cas localize --model MODEL.json --points POINTS.csv [--algorithm …] [--init INIT.json]
-//!   [--global] [--max-iterations N] [--tolerance DELTA] [--json]` localizes measured points.
+//!   [--global] [--max-iterations N] [--tolerance DELTA] [--json] [--contact-face FACE
+//!   [--table-height Z]]` localizes measured points (in 2.5D with a contact face).
 //!
 //! Bad input exits with status 2 and a one-line message on stderr naming the file, line and
 //! problem. A run that diverges or is degenerate is a result (exit 0, `status` says so).
 
 use clap::{Parser, Subcommand};
 use localize::global::{global_localize, GlobalOptions};
+use localize::planar::{Planar, PlanarFrame, PlanarKind};
 use localize::{localize, LocalizeOptions, LocalizeResult, Problem};
 use machine::io::{parse_points, parse_pose, pose_json};
 use serde_json::json;
@@ -62,6 +64,13 @@ enum Command {
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// 2.5D localization (thesis Chapter 5): the plane face resting on the table; the
+        /// algorithm must then be variational, tangent or hong-tan.
+        #[arg(long)]
+        contact_face: Option<String>,
+        /// The machine z of the table surface, for 2.5D localization.
+        #[arg(long, default_value_t = 0.0)]
+        table_height: f64,
     },
 }
 
@@ -104,14 +113,33 @@ fn run(cli: Cli) -> Result<(), Failure> {
             max_iterations,
             tolerance,
             json,
+            contact_face,
+            table_height,
         } => {
             let m = load_model(&model)?;
             let measurements =
                 parse_points(&input(&points)?, &points).map_err(|e| Failure(2, e.to_string()))?;
             let problem =
                 Problem::new(m, &measurements).map_err(|e| Failure(2, format!("{points}: {e}")))?;
-            let strategy = localize::strategies::by_name(&algorithm)
-                .ok_or_else(|| Failure(2, format!("unknown algorithm '{algorithm}'")))?;
+            let planar = match &contact_face {
+                None => None,
+                Some(face) => {
+                    let kind = match algorithm.as_str() {
+                        "variational" => PlanarKind::Variational,
+                        "tangent" => PlanarKind::Tangent,
+                        "hong-tan" => PlanarKind::HongTan,
+                        other => return Err(Failure(2, format!("--contact-face: 2.5D localization has the variational, tangent and hong-tan updates, not '{other}'"))),
+                    };
+                    let frame = PlanarFrame::new(&problem, face, table_height)
+                        .map_err(|e| Failure(2, format!("{points}: {e}")))?;
+                    Some(Planar { kind, frame })
+                }
+            };
+            let strategy: Box<dyn localize::UpdateStrategy> = match &planar {
+                Some(p) => Box::new(p.clone()),
+                None => localize::strategies::by_name(&algorithm)
+                    .ok_or_else(|| Failure(2, format!("unknown algorithm '{algorithm}'")))?,
+            };
             let mut options = LocalizeOptions::default();
             if let Some(n) = max_iterations {
                 options.max_iterations = n;
@@ -124,7 +152,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 Some(path) => {
                     parse_pose(&input(path)?, path).map_err(|e| Failure(2, e.to_string()))?
                 }
-                None => problem.initial_pose(),
+                None => planar.as_ref().map_or_else(
+                    || problem.initial_pose(),
+                    |p| p.frame.initial_pose(&problem),
+                ),
             };
             let result: LocalizeResult = if global {
                 let g = GlobalOptions {
