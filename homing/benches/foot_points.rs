@@ -129,7 +129,7 @@ fn bench_batch(c: &mut Criterion) {
     let model = Model::catalog("bracket").unwrap();
     let homing = ModelHoming::new(&model);
     let mut serial = ModelHoming::new(&model);
-    serial.parallel_threshold = usize::MAX;
+    serial.parallel_work = usize::MAX;
     let n = 1_000_000;
     let nf = model.faces().len();
     let faces: Vec<usize> = (0..n).map(|i| i % nf).collect();

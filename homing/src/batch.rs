@@ -1,4 +1,4 @@
-//! Batches of foot points over a model, parallel (rayon) above a size threshold.
+//! Batches of foot points over a model, parallel (rayon) above a work threshold.
 
 use crate::error::{Error, Result};
 use crate::foot::FootPoint;
@@ -11,8 +11,10 @@ use surfaces::Model;
 #[derive(Debug, Clone)]
 pub struct ModelHoming {
     faces: Vec<HomeSurface>,
-    /// Batches at least this long run in parallel.
-    pub parallel_threshold: usize,
+    /// Batches whose estimated work reaches this many units run in parallel. A query on a face
+    /// with a closed form counts 1 unit (≈ 50 ns), any other 25 (≈ 1.5-3 µs); the default 1000
+    /// (≈ 50-100 µs of work) is where splitting over threads starts to pay on this machine.
+    pub parallel_work: usize,
 }
 
 impl ModelHoming {
@@ -20,7 +22,7 @@ impl ModelHoming {
     pub fn new(model: &Model) -> Self {
         Self {
             faces: model.faces().iter().map(HomeSurface::new).collect(),
-            parallel_threshold: 2048,
+            parallel_work: 1000,
         }
     }
 
@@ -75,7 +77,8 @@ impl ModelHoming {
         }
         let one =
             |i: usize| self.faces[faces[i]].foot_point(&points[i], warm.get(i).copied().flatten());
-        if points.len() >= self.parallel_threshold {
+        let work: usize = faces.iter().map(|&f| self.faces[f].work_units()).sum();
+        if work >= self.parallel_work {
             // Indexed collection (a Result collect would make the iterator unindexed).
             let all: Vec<Result<FootPoint>> = (0..points.len()).into_par_iter().map(one).collect();
             all.into_iter().collect()

@@ -90,6 +90,20 @@ impl HomeSurface {
         }
     }
 
+    /// The estimated cost of one query in units of a closed-form query (1), for batching: 25 for
+    /// faces solved by Newton's method.
+    pub fn work_units(&self) -> usize {
+        match self.face.surface() {
+            AnySurface::Plane(_)
+            | AnySurface::Sphere(_)
+            | AnySurface::Cylinder(_)
+            | AnySurface::Cone(_)
+            | AnySurface::Torus(_)
+            | AnySurface::Paraboloid(_) => 1,
+            _ => 25,
+        }
+    }
+
     /// The face.
     pub fn face(&self) -> &Face {
         &self.face

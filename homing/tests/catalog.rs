@@ -99,7 +99,7 @@ fn batch_agrees_with_single_queries_and_rejects_bad_input() {
     let m = Model::catalog("turbine-blade").unwrap();
     let homing = ModelHoming::new(&m);
     let mut rng = Rng::new(4);
-    let n = 5000; // above the parallel threshold
+    let n = 5000; // above the parallel work threshold
     let faces: Vec<usize> = (0..n).map(|i| i % m.faces().len()).collect();
     let points: Vec<Vector3<f64>> = faces
         .iter()
