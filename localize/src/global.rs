@@ -166,22 +166,20 @@ pub fn global_localize(
         while let Some((s, g)) = candidates.pop() {
             let r = localize(problem, strategy, &g, &options.local, None)?;
             tried += 1;
-            let better = best
-                .as_ref()
-                .is_none_or(|(b, _)| r.objective() < b.objective());
-            let accepted = accept(&r);
             let end = r.pose;
-            if better {
-                best = Some((r, s));
-            }
-            if accepted {
-                let (b, s) = best.take().expect("set above");
+            if accept(&r) {
                 return Ok(GlobalResult {
-                    best: b,
+                    best: r,
                     start: s,
                     tried,
                     accepted: true,
                 });
+            }
+            if best
+                .as_ref()
+                .is_none_or(|(b, _)| r.objective() < b.objective())
+            {
+                best = Some((r, s));
             }
             // Perturb a start that settled in an unacceptable minimum (only with a threshold).
             if options.acceptance_rms.is_some()
@@ -195,11 +193,15 @@ pub fn global_localize(
             }
         }
     }
-    let (best, start) = best.expect("at least one start");
-    Ok(GlobalResult {
-        best,
-        start,
-        tried,
-        accepted: false,
-    })
+    match best {
+        Some((best, start)) => Ok(GlobalResult {
+            best,
+            start,
+            tried,
+            accepted: false,
+        }),
+        None => Err(crate::error::Error::Setup(
+            "global localization had no start to run".into(),
+        )),
+    }
 }
