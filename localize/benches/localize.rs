@@ -5,25 +5,11 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use lie::test_utils::Rng;
 use lie::{Twist, SE3, SO3};
-use localize::{localize, strategies, LocalizeOptions, Measurement, Problem};
+use localize::simulate::sample;
+use localize::{localize, strategies, LocalizeOptions, Problem};
 use nalgebra::Vector3;
 use std::hint::black_box;
 use surfaces::Model;
-
-fn sample(model: &Model, truth: &SE3<f64>, n: usize, rng: &mut Rng) -> Vec<Measurement> {
-    let faces = model.faces();
-    (0..n)
-        .map(|i| {
-            let f = &faces[i % faces.len()];
-            let d = f.domain();
-            let x = f.point(
-                d.u.min + rng.uniform() * d.u.length(),
-                d.v.min + rng.uniform() * d.v.length(),
-            );
-            Measurement::new(truth.act_point(&x), f.id())
-        })
-        .collect()
-}
 
 fn bench_blade(c: &mut Criterion) {
     let model = Model::catalog("turbine-blade").unwrap();
@@ -39,6 +25,8 @@ fn bench_blade(c: &mut Criterion) {
             &truth,
             70,
             &mut rng,
+            0.0,
+            0.0,
         ),
     )
     .unwrap();
@@ -75,7 +63,11 @@ fn bench_iteration(c: &mut Criterion) {
     )
     .unwrap();
     let n = 1_000_000;
-    let problem = Problem::new(model.clone(), &sample(&model, &truth, n, &mut rng)).unwrap();
+    let problem = Problem::new(
+        model.clone(),
+        &sample(&model, &truth, n, &mut rng, 0.0, 0.0),
+    )
+    .unwrap();
     let start = truth
         * SE3::exp(&Twist::new(
             Vector3::new(0.05, -0.02, 0.03),

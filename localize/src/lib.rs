@@ -55,6 +55,7 @@ pub mod options;
 pub mod planar;
 pub mod problem;
 pub mod result;
+pub mod simulate;
 pub mod strategies;
 pub mod strategy;
 

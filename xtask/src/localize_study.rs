@@ -8,8 +8,10 @@ use crate::svg::{line_plot, Series};
 use lie::test_utils::Rng;
 use lie::{SE3, SO3};
 use localize::global::{global_localize, GlobalOptions};
-use localize::{localize, strategies, Iteration, LocalizeOptions, Measurement, Problem};
+use localize::simulate::sample;
+use localize::{localize, strategies, Iteration, LocalizeOptions, Problem};
 use nalgebra::Vector3;
+use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -19,36 +21,6 @@ const MODELS: [(&str, &str); 2] = [
     ("workpiece-a", "Workpiece A"),
     ("turbine-blade", "Workpiece B (turbine blade)"),
 ];
-
-/// `n` points spread over the faces (round robin), moved by `truth`, with noise N(mu, sigma²)
-/// along the outward normals.
-fn sample(
-    model: &Model,
-    truth: &SE3<f64>,
-    n: usize,
-    rng: &mut Rng,
-    mu: f64,
-    sigma: f64,
-) -> Vec<Measurement> {
-    let faces = model.faces();
-    (0..n)
-        .map(|i| {
-            let f = &faces[i % faces.len()];
-            let d = f.domain();
-            let (u, v) = (
-                d.u.min + rng.uniform() * d.u.length(),
-                d.v.min + rng.uniform() * d.v.length(),
-            );
-            let nrm = f.outward_normal(u, v).unwrap_or_else(Vector3::z);
-            let noise = if sigma > 0.0 {
-                mu + sigma * rng.normal()
-            } else {
-                0.0
-            };
-            Measurement::new(truth.act_point(&(f.point(u, v) + nrm * noise)), f.id())
-        })
-        .collect()
-}
 
 fn deg(x: f64) -> f64 {
     x.to_degrees()
@@ -62,7 +34,7 @@ fn opts(max: usize) -> LocalizeOptions {
 }
 
 /// Fig. 2.10: E_R and E_p per iteration, 30 points, 25° initial orientation error.
-fn convergence(out: &Path, md: &mut String) -> std::io::Result<()> {
+fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
     writeln!(md, "## Convergence profiles (thesis Fig. 2.10)\n\n30 noise-free points, actual pose yaw-pitch-roll (30°, −20°, 40°), p = (100, −100, 100); start: 25° off about a fixed axis, translation from the centroids. Iterations until E_R < 1e-9 rad:\n").ok();
     writeln!(
         md,
@@ -70,7 +42,7 @@ fn convergence(out: &Path, md: &mut String) -> std::io::Result<()> {
     )
     .ok();
     for (name, title) in MODELS {
-        let model = Model::catalog(name).expect("catalog");
+        let model = Model::catalog(name)?;
         let mut rng = Rng::new(210);
         let truth = SE3::from_yaw_pitch_roll(
             30f64.to_radians(),
@@ -81,22 +53,20 @@ fn convergence(out: &Path, md: &mut String) -> std::io::Result<()> {
         let p = Problem::new(
             model.clone(),
             &sample(&model, &truth, 30, &mut rng, 0.0, 0.0),
-        )
-        .expect("problem");
+        )?;
         let r0 = *truth.rotation()
             * SO3::exp(&(Vector3::new(1.0, -1.0, 0.5).normalize() * 25f64.to_radians()));
         let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
         let mut series = Vec::new();
         let mut row = format!("| {title} |");
         for s in strategies::NAMES {
-            let strat = strategies::by_name(s).expect("strategy");
+            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let mut hist = Vec::new();
             let mut obs = |it: &Iteration| {
                 let e = truth.error_to(&it.pose);
                 hist.push((it.k as f64, e.rotation.max(1e-16)));
             };
-            let r =
-                localize(&p, strat.as_ref(), &start, &opts(400), Some(&mut obs)).expect("localize");
+            let r = localize(&p, strat.as_ref(), &start, &opts(400), Some(&mut obs))?;
             let conv = hist
                 .iter()
                 .position(|(_, e)| *e < 1e-9)
@@ -132,7 +102,7 @@ fn crate_center(p: &Problem) -> Vector3<f64> {
 
 /// Fig. 2.11: the largest initial orientation error (5° steps about the equivalent axis of the
 /// actual orientation) from which each update still converges, over 5 actual poses.
-fn regions(md: &mut String) {
+fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
     writeln!(md, "## Regions of convergence (thesis Fig. 2.11)\n\n30 noise-free points; R0 is rotated from R_a about R_a's equivalent axis in 5° steps, p0 from the centroids (Remark 2(i)); success = E_R < 1e-5 rad within 3000 iterations (the least-squares updates converge linearly and need many). Largest successful error, minimum / median over 5 random actual poses:\n").ok();
     writeln!(
         md,
@@ -140,22 +110,21 @@ fn regions(md: &mut String) {
     )
     .ok();
     for (name, title) in MODELS {
-        let model = Model::catalog(name).expect("catalog");
+        let model = Model::catalog(name)?;
         let mut row = format!("| {title} |");
         for s in strategies::NAMES {
-            let strat = strategies::by_name(s).expect("strategy");
+            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let mut rng = Rng::new(211);
             let mut best = Vec::new();
             for _ in 0..5 {
                 let truth = SE3::from_parts(
-                    SO3::from_quaternion_components(rng.quaternion()).expect("q"),
+                    SO3::from_quaternion_components(rng.quaternion())?,
                     Vector3::new(100.0, -100.0, 100.0),
                 );
                 let p = Problem::new(
                     model.clone(),
                     &sample(&model, &truth, 30, &mut rng, 0.0, 0.0),
-                )
-                .expect("problem");
+                )?;
                 let axis = truth
                     .rotation()
                     .axis_angle()
@@ -165,8 +134,7 @@ fn regions(md: &mut String) {
                 while err <= 180.0 {
                     let r0 = *truth.rotation() * SO3::exp(&(axis * (-err).to_radians()));
                     let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
-                    let r =
-                        localize(&p, strat.as_ref(), &start, &opts(3000), None).expect("localize");
+                    let r = localize(&p, strat.as_ref(), &start, &opts(3000), None)?;
                     if truth.error_to(&r.pose).rotation < 1e-5 {
                         ok_up_to = err;
                         err += 5.0;
@@ -182,14 +150,15 @@ fn regions(md: &mut String) {
         writeln!(md, "{row}").ok();
     }
     writeln!(md, "\nThe thesis reports convergence up to 60° for workpiece A and 30° for workpiece B for all algorithms, with ICP and Tangent slightly more robust. Our least-squares updates converge from much larger errors on these catalog parts (given enough iterations), Hong-Tan from 70° or more; Menq's update as printed fails already at 5° on 30 points of these parts (see the localize README).\n").ok();
+    Ok(())
 }
 
 /// Fig. 2.12-2.13: errors against the number of points.
-fn accuracy(out: &Path, md: &mut String) -> std::io::Result<()> {
+fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
     writeln!(md, "## Accuracy against the number of points (thesis Fig. 2.12-2.13)\n\nNoise N(0.002, σ²) along the normals, start 10° off the actual pose, 20 trials per point count; mean E_R (degrees) and E_p (mm).\n").ok();
     let counts = [10usize, 20, 30, 40, 50, 60, 70];
     for (name, title) in MODELS {
-        let model = Model::catalog(name).expect("catalog");
+        let model = Model::catalog(name)?;
         writeln!(
             md,
             "### {title}, σ = 0.01\n\n| points | {} |\n|---|{}",
@@ -202,28 +171,26 @@ fn accuracy(out: &Path, md: &mut String) -> std::io::Result<()> {
         let mut series = Vec::new();
         let mut table: Vec<Vec<(f64, f64)>> = vec![Vec::new(); counts.len()];
         for s in strategies::NAMES {
-            let strat = strategies::by_name(s).expect("strategy");
+            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let mut pts = Vec::new();
             for (ci, &n) in counts.iter().enumerate() {
                 let (mut er, mut ep) = (0.0, 0.0);
                 let mut rng = Rng::new(212 + n as u64);
                 for _ in 0..20 {
                     let truth = SE3::from_parts(
-                        SO3::from_quaternion_components(rng.quaternion()).expect("q"),
+                        SO3::from_quaternion_components(rng.quaternion())?,
                         Vector3::new(100.0, -100.0, 100.0),
                     );
                     let p = Problem::new(
                         model.clone(),
                         &sample(&model, &truth, n, &mut rng, 0.002, 0.01),
-                    )
-                    .expect("problem");
+                    )?;
                     let start = truth
                         * SE3::exp(&lie::Twist::new(
                             rng.unit_vector() * 2.0,
                             rng.unit_vector() * 10f64.to_radians(),
                         ));
-                    let r =
-                        localize(&p, strat.as_ref(), &start, &opts(600), None).expect("localize");
+                    let r = localize(&p, strat.as_ref(), &start, &opts(600), None)?;
                     let e = truth.error_to(&r.pose);
                     er += deg(e.rotation) / 20.0;
                     ep += e.translation / 20.0;
@@ -268,16 +235,14 @@ fn accuracy(out: &Path, md: &mut String) -> std::io::Result<()> {
                 let mut rng = Rng::new(300 + n as u64);
                 for _ in 0..20 {
                     let truth = SE3::from_parts(
-                        SO3::from_quaternion_components(rng.quaternion()).expect("q"),
+                        SO3::from_quaternion_components(rng.quaternion())?,
                         Vector3::new(100.0, -100.0, 100.0),
                     );
                     let p = Problem::new(
                         model.clone(),
                         &sample(&model, &truth, n, &mut rng, 0.002, sigma),
-                    )
-                    .expect("problem");
-                    let r = localize(&p, &localize::HongTan, &truth, &opts(100), None)
-                        .expect("localize");
+                    )?;
+                    let r = localize(&p, &localize::HongTan, &truth, &opts(100), None)?;
                     ep += truth.error_to(&r.pose).translation / 20.0;
                 }
                 pts.push((n as f64, ep));
@@ -303,7 +268,7 @@ fn accuracy(out: &Path, md: &mut String) -> std::io::Result<()> {
 }
 
 /// Table 2.2: the thesis's eight actual transformations of workpiece B, global localization.
-fn table_2_2(md: &mut String) {
+fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
     let rows = [
         (
             50.0f64,
@@ -356,7 +321,7 @@ fn table_2_2(md: &mut String) {
     ];
     writeln!(md, "## Table 2.2: global localization of workpiece B\n\n70 points, noise N(0.002, 0.01²), p = (100, −100, 100), global localization (Table 2.1 starts, SO(3) cover) with each update. E_R in degrees, E_p in mm; ours / thesis.\n").ok();
     writeln!(md, "| α | β | γ | HTA E_R | HTA E_p | VA E_R | VA E_p | TA E_R | TA E_p |\n|---|---|---|---|---|---|---|---|---|").ok();
-    let model = Model::catalog("turbine-blade").expect("catalog");
+    let model = Model::catalog("turbine-blade")?;
     let mut rng = Rng::new(222);
     for (a, b, g, paper) in rows {
         let truth = SE3::from_yaw_pitch_roll(
@@ -368,17 +333,16 @@ fn table_2_2(md: &mut String) {
         let p = Problem::new(
             model.clone(),
             &sample(&model, &truth, 70, &mut rng, 0.002, 0.01),
-        )
-        .expect("problem");
+        )?;
         let mut row = format!("| {a} | {b} | {g} |");
         for (k, s) in ["hong-tan", "variational", "tangent"].iter().enumerate() {
-            let strat = strategies::by_name(s).expect("strategy");
+            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let go = GlobalOptions {
                 acceptance_rms: Some(0.03),
                 local: opts(300),
                 ..Default::default()
             };
-            let r = global_localize(&p, strat.as_ref(), &go).expect("global");
+            let r = global_localize(&p, strat.as_ref(), &go)?;
             let e = truth.error_to(&r.best.pose);
             write!(
                 row,
@@ -393,10 +357,11 @@ fn table_2_2(md: &mut String) {
         writeln!(md, "{row}").ok();
     }
     writeln!(md, "\nOur errors are smaller than the thesis's and the three updates agree: with exact foot points all three converge to the same least-squares optimum (the thesis's differences between HTA, VA and TA reflect its termination tolerances and home-point accuracy, not the optimum).\n").ok();
+    Ok(())
 }
 
 /// Tables 2.3-2.4: computation time against the number of points.
-fn timing(out: &Path, md: &mut String) -> std::io::Result<()> {
+fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
     let paper_a = [
         [3.35, 3.24, 3.08, 0.10, 90.4],
         [1.1, 1.1, 1.37, 0.05, 0.98],
@@ -422,7 +387,7 @@ fn timing(out: &Path, md: &mut String) -> std::io::Result<()> {
     let order = ["variational", "icp", "tangent", "hong-tan", "menq"];
     writeln!(md, "## Computation time (thesis Tables 2.3-2.4)\n\nStart (α0, β0, γ0) = (−20°, −20°, −20°) from the actual orientation (identity), p0 from the centroids; noise N(0.002, 0.01²); median of 5 runs on this machine (2-core AMD EPYC) in **milliseconds**, beside the thesis's **seconds** (Pentium 166 MHz). `**` in the thesis: no convergence.\n").ok();
     for ((name, title), paper) in MODELS.iter().zip([paper_a, paper_b]) {
-        let model = Model::catalog(name).expect("catalog");
+        let model = Model::catalog(name)?;
         writeln!(
             md,
             "### {title}\n\n| points | {} |\n|---|{}",
@@ -443,8 +408,7 @@ fn timing(out: &Path, md: &mut String) -> std::io::Result<()> {
             let p = Problem::new(
                 model.clone(),
                 &sample(&model, &truth, n.max(6), &mut rng, 0.002, 0.01),
-            )
-            .expect("problem");
+            )?;
             let r0 = SO3::from_yaw_pitch_roll(
                 (-20f64).to_radians(),
                 (-20f64).to_radians(),
@@ -453,7 +417,7 @@ fn timing(out: &Path, md: &mut String) -> std::io::Result<()> {
             let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
             let mut cells = Vec::new();
             for (k, s) in order.iter().enumerate() {
-                let strat = strategies::by_name(s).expect("strategy");
+                let strat = strategies::by_name(s).ok_or("unknown strategy")?;
                 let mut times: Vec<f64> = (0..5)
                     .map(|_| {
                         let t = Instant::now();
@@ -493,7 +457,7 @@ fn timing(out: &Path, md: &mut String) -> std::io::Result<()> {
 }
 
 /// Runs every study and writes docs/localize/.
-pub fn run(root: &Path) -> std::io::Result<()> {
+pub fn run(root: &Path) -> Result<(), Box<dyn Error>> {
     let out = root.join("docs").join("localize");
     std::fs::create_dir_all(&out)?;
     let t = Instant::now();
@@ -503,13 +467,14 @@ pub fn run(root: &Path) -> std::io::Result<()> {
         "xtask: convergence profiles done ({:.0} s)",
         t.elapsed().as_secs_f64()
     );
-    regions(&mut md);
+    regions(&mut md)?;
     eprintln!("xtask: regions done ({:.0} s)", t.elapsed().as_secs_f64());
     accuracy(&out, &mut md)?;
     eprintln!("xtask: accuracy done ({:.0} s)", t.elapsed().as_secs_f64());
-    table_2_2(&mut md);
+    table_2_2(&mut md)?;
     eprintln!("xtask: table 2.2 done ({:.0} s)", t.elapsed().as_secs_f64());
     timing(&out, &mut md)?;
     eprintln!("xtask: timing done ({:.0} s)", t.elapsed().as_secs_f64());
-    std::fs::write(out.join("README.md"), md)
+    std::fs::write(out.join("README.md"), md)?;
+    Ok(())
 }
