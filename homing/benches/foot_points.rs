@@ -109,6 +109,17 @@ fn bench_nurbs(c: &mut Criterion) {
     // distance away from the answer.
     let warm: Vec<(f64, f64)> = params.iter().map(|(u, v)| (u + 2e-3, v - 2e-3)).collect();
     let mut grp = c.benchmark_group("bicubic_nurbs_foot_point");
+    let mut k = 0;
+    grp.bench_function("derivatives (one evaluation)", |bch| {
+        bch.iter(|| {
+            k = (k + 1) & 1023;
+            surfaces::Surface::derivatives(
+                face.surface(),
+                black_box(params[k].0),
+                black_box(params[k].1),
+            )
+        })
+    });
     let mut i = 0;
     grp.bench_function("cold", |bch| {
         bch.iter(|| {

@@ -197,7 +197,11 @@ fn paraboloid(par: &Paraboloid, q: &Vector3<f64>) -> (f64, f64, Status) {
             (0.0, Status::Unique) // the vertex
         }
     } else {
-        (largest_cubic_root(a, b), Status::Unique)
+        // Newton from the right of the root: at s0 = max(ρ, √(2p·z⁺)) the cubic is ≥ 0
+        // (f(ρ) = ρ(ρ² − 2pz), f(√(2pz)) = 2p²(√(2pz) − ρ)), and it is convex and increasing
+        // beyond its largest root, so the iterates decrease monotonically onto it.
+        let s0 = rho.max((2.0 * p * q.z.max(0.0)).sqrt());
+        (largest_cubic_root(a, b, s0), Status::Unique)
     };
     let (c, sn) = if rho > 0.0 {
         (q.x / rho, q.y / rho)
@@ -207,36 +211,43 @@ fn paraboloid(par: &Paraboloid, q: &Vector3<f64>) -> (f64, f64, Status) {
     (s * c, s * sn, status)
 }
 
-/// The largest real root of s³ + a s + b = 0 with b < 0 (so that root is positive), by the
-/// trigonometric or Cardano formula, polished by Newton's method.
-fn largest_cubic_root(a: f64, b: f64) -> f64 {
+/// The largest real root of s³ + a s + b = 0 with b < 0 (so that root is positive), by Newton's
+/// method from `s0`, a point at or to the right of it; the trigonometric or Cardano formula if
+/// Newton has not converged after 60 steps.
+fn largest_cubic_root(a: f64, b: f64, s0: f64) -> f64 {
+    let newton = |mut s: f64, steps: usize| -> (f64, bool) {
+        for _ in 0..steps {
+            let f = s * s * s + a * s + b;
+            let df = 3.0 * s * s + a;
+            if !(df > 0.0) {
+                return (s, false);
+            }
+            let step = f / df;
+            s -= step;
+            if step.abs() <= 4.0 * f64::EPSILON * s.abs() {
+                return (s, true);
+            }
+        }
+        (s, false)
+    };
+    let (s, ok) = newton(s0, 60);
+    if ok {
+        return s;
+    }
     let disc = (b / 2.0).powi(2) + (a / 3.0).powi(3);
-    let mut s = if disc < 0.0 {
+    let start = if disc < 0.0 {
         // Three real roots (a < 0).
         let m = 2.0 * (-a / 3.0).sqrt();
         let arg = (3.0 * b / (a * m)).clamp(-1.0, 1.0);
         m * (arg.acos() / 3.0).cos()
     } else {
-        let sq = disc.sqrt();
-        // Avoid cancellation: compute the larger-magnitude cube root first.
-        let w = (-b / 2.0 + sq).cbrt();
+        // Avoid cancellation: the larger-magnitude cube root first.
+        let w = (-b / 2.0 + disc.sqrt()).cbrt();
         if w != 0.0 {
             w - a / (3.0 * w)
         } else {
             (-b).cbrt()
         }
     };
-    for _ in 0..4 {
-        let f = s * s * s + a * s + b;
-        let df = 3.0 * s * s + a;
-        if df <= 0.0 {
-            break;
-        }
-        let step = f / df;
-        s -= step;
-        if step.abs() <= 4.0 * f64::EPSILON * s.abs() {
-            break;
-        }
-    }
-    s
+    newton(start, 4).0
 }

@@ -141,9 +141,10 @@ impl HomeSurface {
             // Accepted only if at least as near as the nearest reference point: then it is not a
             // worse local minimum than one the cold search would start from.
             let bound = self
-                .samples_near(&ql, 1)
-                .and_then(|n| n.first().map(|x| x.0))
-                .unwrap_or(f64::INFINITY);
+                .samples
+                .as_ref()
+                .and_then(|s| s.tree.nearest_one(&ql))
+                .map_or(f64::INFINITY, |x| x.0);
             let accept = r.dist2 <= bound * (1.0 + 1e-12);
             if accept {
                 return Ok(self.finish(

@@ -42,6 +42,43 @@ impl KdTree {
         self.search(q, 0, self.points.len(), 0, k, out);
     }
 
+    /// The nearest point to q as (squared distance, original index), without allocating.
+    pub fn nearest_one(&self, q: &Vector3<f64>) -> Option<(f64, usize)> {
+        let mut best = (f64::INFINITY, usize::MAX);
+        self.search_one(q, 0, self.points.len(), 0, &mut best);
+        (best.1 != usize::MAX).then_some(best)
+    }
+
+    fn search_one(
+        &self,
+        q: &Vector3<f64>,
+        lo: usize,
+        hi: usize,
+        axis: usize,
+        best: &mut (f64, usize),
+    ) {
+        if lo >= hi {
+            return;
+        }
+        let mid = lo + (hi - lo) / 2;
+        let p = &self.points[mid];
+        let d2 = (p - q).norm_squared();
+        if d2 < best.0 {
+            *best = (d2, self.ids[mid]);
+        }
+        let diff = q[axis] - p[axis];
+        let next = (axis + 1) % 3;
+        let (first, second) = if diff < 0.0 {
+            ((lo, mid), (mid + 1, hi))
+        } else {
+            ((mid + 1, hi), (lo, mid))
+        };
+        self.search_one(q, first.0, first.1, next, best);
+        if diff * diff < best.0 {
+            self.search_one(q, second.0, second.1, next, best);
+        }
+    }
+
     fn search(
         &self,
         q: &Vector3<f64>,

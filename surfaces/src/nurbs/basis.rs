@@ -53,6 +53,11 @@ pub fn basis_functions_with_derivatives(
 
 /// [`basis_functions_with_derivatives`] with work arrays of N entries (N ≥ p + 1): small degrees
 /// use small arrays, which keeps the evaluation of bicubic patches cheap.
+///
+/// The values come from the triangular scheme of A2.2; derivatives of order k ≤ 2 from the
+/// derivative recurrence (The NURBS Book eq. 2.9) applied to the basis of degree p − k, whose
+/// values the same scheme leaves behind; terms over a zero knot span are zero. Orders above 2 are
+/// not computed (zero), nor are derivatives of order above p (zero by definition).
 pub(crate) fn basis_with_derivatives<const N: usize>(
     span: usize,
     u: f64,
@@ -60,66 +65,69 @@ pub(crate) fn basis_with_derivatives<const N: usize>(
     knots: &[f64],
     out: &mut [[f64; N]],
 ) {
-    let n = out.len().saturating_sub(1);
-    let mut ndu = [[0.0; N]; N];
+    for row in out.iter_mut() {
+        row.iter_mut().for_each(|x| *x = 0.0);
+    }
+    let orders = out.len().saturating_sub(1).min(2).min(p);
+    // b[j] = N_{span−d+j, d} after degree d; keep the degrees p − 1 and p − 2.
+    let mut b = [0.0; N];
+    let mut d1 = [0.0; N];
+    let mut d2 = [0.0; N];
     let mut left = [0.0; N];
     let mut right = [0.0; N];
-    ndu[0][0] = 1.0;
+    b[0] = 1.0;
+    if p == 2 {
+        d2[0] = 1.0; // the degree-0 basis, which the loop below never leaves behind
+    }
     for j in 1..=p {
+        if j == p {
+            d1[..p].copy_from_slice(&b[..p]);
+        }
         left[j] = u - knots[span + 1 - j];
         right[j] = knots[span + j] - u;
         let mut saved = 0.0;
         for r in 0..j {
-            // Lower triangle: knot differences; upper: basis functions.
-            ndu[j][r] = right[r + 1] + left[j - r];
-            let temp = ndu[r][j - 1] / ndu[j][r];
-            ndu[r][j] = saved + right[r + 1] * temp;
+            let den = right[r + 1] + left[j - r];
+            let temp = if den != 0.0 { b[r] / den } else { 0.0 };
+            b[r] = saved + right[r + 1] * temp;
             saved = left[j - r] * temp;
         }
-        ndu[j][j] = saved;
-    }
-    for row in out.iter_mut() {
-        row.iter_mut().for_each(|x| *x = 0.0);
-    }
-    for j in 0..=p {
-        out[0][j] = ndu[j][p];
-    }
-    let mut a = [[0.0; N]; 2];
-    for r in 0..=p {
-        let (mut s1, mut s2) = (0usize, 1usize);
-        a[0][0] = 1.0;
-        for k in 1..=n.min(p) {
-            let mut d = 0.0;
-            let rk = r as isize - k as isize;
-            let pk = p - k;
-            if r >= k {
-                a[s2][0] = a[s1][0] / ndu[pk + 1][rk as usize];
-                d = a[s2][0] * ndu[rk as usize][pk];
-            }
-            let j1 = if rk >= -1 { 1 } else { (-rk) as usize };
-            let j2 = if (r as isize - 1) <= pk as isize {
-                k - 1
-            } else {
-                p - r
-            };
-            for j in j1..=j2 {
-                let idx = (rk + j as isize) as usize;
-                a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][idx];
-                d += a[s2][j] * ndu[idx][pk];
-            }
-            if r <= pk {
-                a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
-                d += a[s2][k] * ndu[r][pk];
-            }
-            out[k][r] = d;
-            core::mem::swap(&mut s1, &mut s2);
+        b[j] = saved;
+        if p >= 2 && j == p - 2 {
+            d2[..=j].copy_from_slice(&b[..=j]);
         }
     }
-    let mut factor = p as f64;
-    for k in 1..=n.min(p) {
-        for j in 0..=p {
-            out[k][j] *= factor;
+    out[0][..=p].copy_from_slice(&b[..=p]);
+    // N_{i,k} for i = span − p + idx, from an array holding N_{span−k+j, k}.
+    let lower = |arr: &[f64; N], k: usize, i: isize| -> f64 {
+        let j = i - (span as isize - k as isize);
+        if j >= 0 && (j as usize) <= k {
+            arr[j as usize]
+        } else {
+            0.0
         }
-        factor *= (p - k) as f64;
+    };
+    let ratio = |num: f64, den: f64| if den != 0.0 { num / den } else { 0.0 };
+    let kn = |i: isize| knots[i as usize];
+    let pf = p as f64;
+    for idx in 0..=p {
+        let i = (span - p + idx) as isize;
+        if orders >= 1 {
+            let a = ratio(lower(&d1, p - 1, i), kn(i + p as isize) - kn(i));
+            let c = ratio(lower(&d1, p - 1, i + 1), kn(i + p as isize + 1) - kn(i + 1));
+            out[1][idx] = pf * (a - c);
+        }
+        if orders >= 2 {
+            // N'' = p(p−1)[N_{i,p−2}/((u_{i+p}−u_i)(u_{i+p−1}−u_i))
+            //   − N_{i+1,p−2}(1/((u_{i+p}−u_i)(u_{i+p}−u_{i+1})) + 1/((u_{i+p+1}−u_{i+1})(u_{i+p}−u_{i+1})))
+            //   + N_{i+2,p−2}/((u_{i+p+1}−u_{i+1})(u_{i+p+1}−u_{i+2}))]
+            let q = p as isize;
+            let (a0, a1) = (kn(i + q) - kn(i), kn(i + q + 1) - kn(i + 1));
+            let t0 = ratio(lower(&d2, p - 2, i), a0 * (kn(i + q - 1) - kn(i)));
+            let mid = kn(i + q) - kn(i + 1);
+            let t1 = lower(&d2, p - 2, i + 1) * (ratio(1.0, a0 * mid) + ratio(1.0, a1 * mid));
+            let t2 = ratio(lower(&d2, p - 2, i + 2), a1 * (kn(i + q + 1) - kn(i + 2)));
+            out[2][idx] = pf * (pf - 1.0) * (t0 - t1 + t2);
+        }
     }
 }
