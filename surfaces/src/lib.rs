@@ -11,7 +11,8 @@
 //!   swept surfaces ([`swept`]): extrusion of a planar curve and surface of revolution.
 //! - B-spline and NURBS curves and surfaces of any degree up to [`nurbs::MAX_DEGREE`]
 //!   ([`nurbs`]), evaluated with the algorithms of The NURBS Book (basis functions with
-//!   derivatives A2.3; rational derivatives by the quotient rule, eq. 4.20), and global
+//!   derivatives by A2.2 and the recurrence eq. 2.9; rational derivatives by the quotient rule,
+//!   eq. 4.20), and global
 //!   interpolation of point grids.
 //! - [`Face`]: a surface placed in the model frame (an [`lie::SE3`] from local to model frame),
 //!   with its outward-normal orientation (normals point out of the material), an optional

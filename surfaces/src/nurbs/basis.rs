@@ -1,4 +1,5 @@
-//! B-spline basis functions and their derivatives (The NURBS Book, A2.1 and A2.3).
+//! B-spline basis functions and their first two derivatives (The NURBS Book: the span search
+//! A2.1, the triangular scheme A2.2 and the derivative recurrence eq. 2.9).
 
 /// The highest degree supported (work arrays live on the stack).
 pub const MAX_DEGREE: usize = 9;
@@ -38,9 +39,10 @@ pub fn find_span(n_ctrl: usize, p: usize, u: f64, knots: &[f64]) -> usize {
     mid
 }
 
-/// The non-zero basis functions N_{span−p..=span, p}(u) and their derivatives up to order `n`
-/// (A2.3): `out[k][j]` is the k-th derivative of N_{span−p+j, p}, for k < `out.len()`;
-/// derivatives above p are zero. The degree must be at most [`MAX_DEGREE`].
+/// The non-zero basis functions N_{span−p..=span, p}(u) and their derivatives of order 1 and 2:
+/// `out[k][j]` is the k-th derivative of N_{span−p+j, p}, for k < `out.len()`; rows for orders
+/// above 2, and derivatives of order above p, are zero. The degree must be at most
+/// [`MAX_DEGREE`].
 pub fn basis_functions_with_derivatives(
     span: usize,
     u: f64,

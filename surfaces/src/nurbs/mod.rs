@@ -1,5 +1,6 @@
 //! B-spline and NURBS curves and surfaces of any degree (The NURBS Book, Piegl and Tiller):
-//! basis functions with derivatives (A2.1-A2.3), rational derivatives by the quotient rule
+//! basis functions with derivatives (A2.1, A2.2 and the derivative recurrence eq. 2.9), rational
+//! derivatives by the quotient rule
 //! (eq. 4.8, 4.20), knot-vector validation, and interpolation of point grids (A9.1, §9.2.5).
 
 mod basis;
