@@ -175,3 +175,48 @@ fn icp_and_variational_solve_the_same_problem() {
         }
     }
 }
+
+#[test]
+fn a_weight_of_two_equals_a_point_given_twice() {
+    // Weighted versions: weight w on a point is the same least-squares problem as the point
+    // repeated w times (for integer w), so both give the same pose, for every update.
+    let model = Model::catalog("bracket").unwrap();
+    let mut rng = Rng::new(34);
+    let truth = random_pose(&mut rng);
+    let m = sample(&model, &truth, 40, &mut rng, 0.0, 0.02);
+    let mut weighted = m.clone();
+    let mut repeated = m.clone();
+    for (i, p) in m.iter().enumerate().filter(|(i, _)| i % 3 == 0) {
+        weighted[i].weight = 2.0;
+        repeated.push(p.clone());
+    }
+    let start = perturbed(&truth, &mut rng, 15f64.to_radians(), 2.0);
+    let (pw, pr) = (
+        Problem::new(model.clone(), &weighted).unwrap(),
+        Problem::new(model.clone(), &repeated).unwrap(),
+    );
+    let opts = LocalizeOptions {
+        max_iterations: 3000,
+        ..Default::default()
+    };
+    for s in strategies::NAMES.iter().filter(|s| **s != "menq") {
+        let strat = strategies::by_name(s).unwrap();
+        let a = localize(&pw, strat.as_ref(), &start, &opts, None).unwrap();
+        let b = localize(&pr, strat.as_ref(), &start, &opts, None).unwrap();
+        let e = a.pose.error_to(&b.pose);
+        assert!(e.rotation < 1e-9 && e.translation < 1e-7, "{s}: {e:?}");
+        // And the weights matter: the unweighted fit differs.
+        let c = localize(
+            &Problem::new(model.clone(), &m).unwrap(),
+            strat.as_ref(),
+            &start,
+            &opts,
+            None,
+        )
+        .unwrap();
+        assert!(
+            a.pose.error_to(&c.pose).translation > 1e-6,
+            "{s}: weights had no effect"
+        );
+    }
+}
