@@ -76,8 +76,8 @@ impl NurbsCurve {
         })
     }
 
-    /// A clamped uniform B-spline through nothing in particular: control points with uniform
-    /// interior knots.
+    /// A non-rational B-spline with the given control points and a clamped, uniform knot vector
+    /// on [0, 1] (it starts and ends at the first and last control points).
     pub fn clamped_uniform(degree: usize, points: Vec<Vector3<f64>>) -> Result<Self> {
         let n = points.len();
         if n < degree + 1 || degree == 0 || degree > MAX_DEGREE {

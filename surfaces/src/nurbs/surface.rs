@@ -211,8 +211,9 @@ impl Surface for NurbsSurface {
     }
 }
 
-/// Pure-B-spline convenience: all weights 1, clamped uniform knots.
+/// Evaluation with work arrays sized for the degree, and the B-spline convenience constructor.
 impl NurbsSurface {
+    /// S^(k,l) (k + l ≤ 2) with basis work arrays of N ≥ degree + 1 entries.
     fn derivatives_with<const N: usize>(&self, u: f64, v: f64) -> Derivatives {
         let (p, q) = (self.degree_u, self.degree_v);
         let d = self.domain_unflagged();
