@@ -39,66 +39,48 @@ impl KdTree {
         if k == 0 || self.points.is_empty() {
             return;
         }
-        self.search(q, 0, self.points.len(), 0, k, out);
+        self.search(q, 0, self.points.len(), 0, &mut |d2, id| {
+            if out.len() < k || d2 < out[out.len() - 1].0 {
+                let pos = out.partition_point(|x| x.0 <= d2);
+                out.insert(pos, (d2, id));
+                out.truncate(k);
+            }
+            if out.len() < k {
+                f64::INFINITY
+            } else {
+                out[out.len() - 1].0
+            }
+        });
     }
 
     /// The nearest point to q as (squared distance, original index), without allocating.
     pub fn nearest_one(&self, q: &Vector3<f64>) -> Option<(f64, usize)> {
         let mut best = (f64::INFINITY, usize::MAX);
-        self.search_one(q, 0, self.points.len(), 0, &mut best);
+        self.search(q, 0, self.points.len(), 0, &mut |d2, id| {
+            if d2 < best.0 {
+                best = (d2, id);
+            }
+            best.0
+        });
         (best.1 != usize::MAX).then_some(best)
     }
 
-    fn search_one(
-        &self,
-        q: &Vector3<f64>,
-        lo: usize,
-        hi: usize,
-        axis: usize,
-        best: &mut (f64, usize),
-    ) {
-        if lo >= hi {
-            return;
-        }
-        let mid = lo + (hi - lo) / 2;
-        let p = &self.points[mid];
-        let d2 = (p - q).norm_squared();
-        if d2 < best.0 {
-            *best = (d2, self.ids[mid]);
-        }
-        let diff = q[axis] - p[axis];
-        let next = (axis + 1) % 3;
-        let (first, second) = if diff < 0.0 {
-            ((lo, mid), (mid + 1, hi))
-        } else {
-            ((mid + 1, hi), (lo, mid))
-        };
-        self.search_one(q, first.0, first.1, next, best);
-        if diff * diff < best.0 {
-            self.search_one(q, second.0, second.1, next, best);
-        }
-    }
-
+    /// Visits the nodes of [lo, hi) nearest first; `visit(d², id)` records a candidate and
+    /// returns the squared distance beyond which the search may prune.
     fn search(
         &self,
         q: &Vector3<f64>,
         lo: usize,
         hi: usize,
         axis: usize,
-        k: usize,
-        out: &mut Vec<(f64, usize)>,
-    ) {
+        visit: &mut dyn FnMut(f64, usize) -> f64,
+    ) -> f64 {
         if lo >= hi {
-            return;
+            return f64::INFINITY;
         }
         let mid = lo + (hi - lo) / 2;
         let p = &self.points[mid];
-        let d2 = (p - q).norm_squared();
-        if out.len() < k || d2 < out[out.len() - 1].0 {
-            let pos = out.partition_point(|x| x.0 <= d2);
-            out.insert(pos, (d2, self.ids[mid]));
-            out.truncate(k);
-        }
+        let mut bound = visit((p - q).norm_squared(), self.ids[mid]);
         let diff = q[axis] - p[axis];
         let next = (axis + 1) % 3;
         let (first, second) = if diff < 0.0 {
@@ -106,10 +88,15 @@ impl KdTree {
         } else {
             ((mid + 1, hi), (lo, mid))
         };
-        self.search(q, first.0, first.1, next, k, out);
-        if out.len() < k || diff * diff < out[out.len() - 1].0 {
-            self.search(q, second.0, second.1, next, k, out);
+        let b = self.search(q, first.0, first.1, next, visit);
+        if b < f64::INFINITY {
+            bound = bound.min(b);
         }
+        if diff * diff < bound {
+            let b = self.search(q, second.0, second.1, next, visit);
+            bound = bound.min(b);
+        }
+        bound
     }
 }
 
