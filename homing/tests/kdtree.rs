@@ -8,12 +8,18 @@ use nalgebra::Vector3;
 fn nearest_points_match_brute_force() {
     let mut rng = Rng::new(91);
     for n in [1usize, 2, 7, 100, 1000] {
-        let pts: Vec<Vector3<f64>> = (0..n).map(|_| Vector3::new(rng.normal(), rng.normal(), rng.normal()) * 10.0).collect();
+        let pts: Vec<Vector3<f64>> = (0..n)
+            .map(|_| Vector3::new(rng.normal(), rng.normal(), rng.normal()) * 10.0)
+            .collect();
         let tree = KdTree::new(&pts);
         let mut out = Vec::new();
         for _ in 0..200 {
             let q = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * 12.0;
-            let mut brute: Vec<(f64, usize)> = pts.iter().enumerate().map(|(i, p)| ((p - q).norm_squared(), i)).collect();
+            let mut brute: Vec<(f64, usize)> = pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| ((p - q).norm_squared(), i))
+                .collect();
             brute.sort_by(|a, b| a.0.total_cmp(&b.0));
             for k in [1usize, 4, 9] {
                 tree.nearest(&q, k, &mut out);
