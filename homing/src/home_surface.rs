@@ -11,7 +11,7 @@
 //!    as the nearest reference point (which proves it is not a worse local minimum than one the
 //!    cold search would reach); otherwise the cold search runs.
 
-use crate::closed_form::{closed_form, closed_form_foot, LocalFoot};
+use crate::closed_form::{closed_form_foot, LocalFoot};
 use crate::error::{Error, Result};
 use crate::foot::{FootPoint, Location, Side, Status};
 use crate::kdtree::KdTree;
@@ -130,11 +130,15 @@ impl HomeSurface {
         }
         let ql = self.to_local.act_point(q);
         let surface = self.face.surface();
+        // The closed form on the untrimmed surface: the answer when it lands inside the box,
+        // else (projected into the box) one more seed.
+        let mut projected_closed_form = None;
         if let Some(lf) = closed_form_foot(surface, &ql) {
             let (pu, pv) = self.bounds.project(lf.u, lf.v);
             if (self.bounds.periodic_u || pu == lf.u) && (self.bounds.periodic_v || pv == lf.v) {
                 return Ok(self.finish_closed(&ql, &lf, pu, pv));
             }
+            projected_closed_form = Some((pu, pv));
         }
         if let Some((u, v)) = warm {
             let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
@@ -175,6 +179,7 @@ impl HomeSurface {
                 }
             }
         }
+        seeds.extend(projected_closed_form);
         seeds.extend(self.custom_seeds(&ql));
         if seeds.is_empty() {
             seeds.push(self.bounds.project(0.0, 0.0));
@@ -207,14 +212,11 @@ impl HomeSurface {
         Ok(self.finish(q, &best, status))
     }
 
-    /// Seeds that the reference grid cannot give: projected closed forms, the meridian of
+    /// Seeds that the reference grid cannot give: the meridian of
     /// surfaces of revolution, the turns of a helicoid, the section of an extrusion.
     fn custom_seeds(&self, ql: &Vector3<f64>) -> Vec<(f64, f64)> {
         let surface = self.face.surface();
         let mut out = Vec::new();
-        if let Some((u, v, _)) = closed_form(surface, ql) {
-            out.push(self.bounds.project(u, v));
-        }
         let phi = ql.y.atan2(ql.x).rem_euclid(core::f64::consts::TAU);
         match surface {
             AnySurface::Helicoid(h) => {

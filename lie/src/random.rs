@@ -54,4 +54,9 @@ impl Rng {
             }
         }
     }
+
+    /// A uniformly random rotation (from [`Rng::quaternion`]).
+    pub fn rotation(&mut self) -> crate::SO3<f64> {
+        crate::SO3::from_quaternion_components(self.quaternion()).unwrap_or_default()
+    }
 }

@@ -116,7 +116,7 @@ proptest! {
         let f = b.error_to(&a);
         prop_assert!((e.rotation - f.rotation).abs() <= 1e-12);
         prop_assert!((e.translation - f.translation).abs() <= 1e-12);
-        prop_assert!(a.error_to(&a).rotation <= 1e-7); // √ε: the angle of a near-identity
+        prop_assert!(a.error_to(&a).rotation <= 1e-14); // RᵀR = I to rounding; the quaternion log keeps its angle at that level
         prop_assert!(a.error_to(&a).translation == 0.0);
     }
 

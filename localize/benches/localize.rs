@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use lie::test_utils::Rng;
-use lie::{Twist, SE3, SO3};
+use lie::{Twist, SE3};
 use localize::simulate::sample;
 use localize::{localize, strategies, LocalizeOptions, Problem};
 use nalgebra::Vector3;
@@ -14,10 +14,7 @@ use surfaces::Model;
 fn bench_blade(c: &mut Criterion) {
     let model = Model::catalog("turbine-blade").unwrap();
     let mut rng = Rng::new(9);
-    let truth = SE3::from_parts(
-        SO3::from_quaternion_components(rng.quaternion()).unwrap(),
-        Vector3::new(120.0, -40.0, 300.0),
-    );
+    let truth = SE3::from_parts(rng.rotation(), Vector3::new(120.0, -40.0, 300.0));
     let problem = Problem::new(
         model,
         &sample(

@@ -1,6 +1,6 @@
 //! Where the time of a Hong-Tan run on the turbine blade goes (foot points vs updates).
 use lie::test_utils::Rng;
-use lie::{Twist, SE3, SO3};
+use lie::{Twist, SE3};
 use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
 use nalgebra::Vector3;
 use surfaces::Model;
@@ -8,10 +8,7 @@ use surfaces::Model;
 fn main() {
     let model = Model::catalog("turbine-blade").unwrap();
     let mut rng = Rng::new(9);
-    let truth = SE3::from_parts(
-        SO3::from_quaternion_components(rng.quaternion()).unwrap(),
-        Vector3::new(120.0, -40.0, 300.0),
-    );
+    let truth = SE3::from_parts(rng.rotation(), Vector3::new(120.0, -40.0, 300.0));
     let faces = model.faces();
     let m: Vec<Measurement> = (0..70)
         .map(|i| {

@@ -59,28 +59,10 @@ impl NormalEquations {
 
     /// Solves H ξ' = g for the minimum-norm ξ' over the determined subspace.
     pub fn solve(&self, rank_tolerance: f64) -> Step {
-        let eig = self.h.symmetric_eigen();
-        let lmax = eig.eigenvalues.iter().fold(0.0f64, |a, b| a.max(*b));
-        let cut = rank_tolerance * rank_tolerance * lmax;
-        let mut x = Vector6::zeros();
-        let mut free = Vec::new();
-        for i in 0..6 {
-            let e = eig.eigenvectors.column(i).into_owned();
-            let lam = eig.eigenvalues[i];
-            if lam > cut && lam > 0.0 {
-                x += e * (e.dot(&self.g) / lam);
-            } else {
-                free.push(self.to_twist(&e));
-            }
-        }
-        let free = free
-            .iter()
-            .map(|t| t.scale(1.0 / t.norm_with_length(self.length).max(f64::MIN_POSITIVE)))
+        let identity: Vec<Vector6<f64>> = (0..6)
+            .map(|i| Vector6::from_fn(|r, _| if r == i { 1.0 } else { 0.0 }))
             .collect();
-        Step {
-            twist: self.to_twist(&x),
-            free,
-        }
+        self.solve_on(&identity, rank_tolerance)
     }
 
     /// Solves the system restricted to the span of `basis` (twists about the model origin): the
@@ -90,19 +72,9 @@ impl NormalEquations {
         // The basis in centered, scaled coordinates, orthonormalized (modified Gram-Schmidt).
         let mut q: Vec<Vector6<f64>> = Vec::new();
         for b in basis {
-            let w = b.omega;
-            let mut x = Vector6::new(
-                0.0,
-                0.0,
-                0.0,
-                w.x * self.length,
-                w.y * self.length,
-                w.z * self.length,
-            );
-            let vp = b.v + w.cross(&self.center);
-            x[0] = vp.x;
-            x[1] = vp.y;
-            x[2] = vp.z;
+            let w = b.omega * self.length;
+            let vp = b.v + b.omega.cross(&self.center);
+            let mut x = Vector6::new(vp.x, vp.y, vp.z, w.x, w.y, w.z);
             for e in &q {
                 x -= e * e.dot(&x);
             }
@@ -111,15 +83,15 @@ impl NormalEquations {
                 q.push(x / n);
             }
         }
+        self.solve_on(&q, rank_tolerance)
+    }
+
+    /// The minimum-norm solution over the span of the orthonormal columns `q` (centered, scaled
+    /// coordinates): eigendecomposition of QᵀHQ, eigenvalues below `rank_tolerance²`·λ_max left
+    /// out and reported as free directions.
+    fn solve_on(&self, q: &[Vector6<f64>], rank_tolerance: f64) -> Step {
         let k = q.len();
-        let mut hb = nalgebra::DMatrix::<f64>::zeros(k, k);
-        let mut gb = nalgebra::DVector::<f64>::zeros(k);
-        for i in 0..k {
-            gb[i] = q[i].dot(&self.g);
-            for j in 0..k {
-                hb[(i, j)] = q[i].dot(&(self.h * q[j]));
-            }
-        }
+        let hb = nalgebra::DMatrix::<f64>::from_fn(k, k, |i, j| q[i].dot(&(self.h * q[j])));
         let eig = hb.symmetric_eigen();
         let lmax = eig.eigenvalues.iter().fold(0.0f64, |a, b| a.max(*b));
         let cut = rank_tolerance * rank_tolerance * lmax;

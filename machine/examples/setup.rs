@@ -6,7 +6,7 @@
 //! `cargo run --release -p machine --example setup [-- SEED]`
 
 use lie::test_utils::Rng;
-use lie::{SE3, SO3};
+use lie::SE3;
 use localize::global::{global_localize, GlobalOptions};
 use localize::{localize, strategies, LocalizeOptions, Measurement, Problem};
 use std::time::Instant;
@@ -19,10 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or(2026);
     let mut rng = Rng::new(seed);
     let model = Model::catalog("turbine-blade")?;
-    let truth = SE3::from_parts(
-        SO3::from_quaternion_components(rng.quaternion())?,
-        rng.unit_vector() * 250.0,
-    );
+    let truth = SE3::from_parts(rng.rotation(), rng.unit_vector() * 250.0);
     // 70 points, 5 on each face, noise along the outward normal.
     let mut points = Vec::new();
     for face in model.faces() {

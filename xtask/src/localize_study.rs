@@ -117,10 +117,7 @@ fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
             let mut rng = Rng::new(211);
             let mut best = Vec::new();
             for _ in 0..5 {
-                let truth = SE3::from_parts(
-                    SO3::from_quaternion_components(rng.quaternion())?,
-                    Vector3::new(100.0, -100.0, 100.0),
-                );
+                let truth = SE3::from_parts(rng.rotation(), Vector3::new(100.0, -100.0, 100.0));
                 let p = Problem::new(
                     model.clone(),
                     &sample(&model, &truth, 30, &mut rng, 0.0, 0.0),
@@ -177,10 +174,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                 let (mut er, mut ep) = (0.0, 0.0);
                 let mut rng = Rng::new(212 + n as u64);
                 for _ in 0..20 {
-                    let truth = SE3::from_parts(
-                        SO3::from_quaternion_components(rng.quaternion())?,
-                        Vector3::new(100.0, -100.0, 100.0),
-                    );
+                    let truth = SE3::from_parts(rng.rotation(), Vector3::new(100.0, -100.0, 100.0));
                     let p = Problem::new(
                         model.clone(),
                         &sample(&model, &truth, n, &mut rng, 0.002, 0.01),
@@ -234,10 +228,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                 let mut ep = 0.0;
                 let mut rng = Rng::new(300 + n as u64);
                 for _ in 0..20 {
-                    let truth = SE3::from_parts(
-                        SO3::from_quaternion_components(rng.quaternion())?,
-                        Vector3::new(100.0, -100.0, 100.0),
-                    );
+                    let truth = SE3::from_parts(rng.rotation(), Vector3::new(100.0, -100.0, 100.0));
                     let p = Problem::new(
                         model.clone(),
                         &sample(&model, &truth, n, &mut rng, 0.002, sigma),

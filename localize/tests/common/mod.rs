@@ -2,17 +2,14 @@
 #![allow(dead_code)]
 
 pub use lie::test_utils::Rng;
-use lie::{SE3, SO3};
+use lie::SE3;
 
 #[allow(unused_imports)]
 pub use localize::simulate::sample;
 
 /// A random pose: any orientation, translation within 300 mm.
 pub fn random_pose(rng: &mut Rng) -> SE3<f64> {
-    SE3::from_parts(
-        SO3::from_quaternion_components(rng.quaternion()).unwrap(),
-        rng.unit_vector() * rng.range(0.0, 300.0),
-    )
+    SE3::from_parts(rng.rotation(), rng.unit_vector() * rng.range(0.0, 300.0))
 }
 
 /// truth·exp(ξ) with a rotation of exactly `angle` about a random axis and a translation of up
