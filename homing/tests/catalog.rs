@@ -24,8 +24,11 @@ fn symmetry_motions_keep_every_catalog_face_on_its_surface() {
             let solver = HomeSurface::new(&untrimmed);
             let d = face.domain();
             for _ in 0..40 {
-                let u = d.u.min + rng.uniform() * d.u.length();
-                let v = d.v.min + rng.uniform() * d.v.length();
+                // Unbounded directions (the untrimmed paraboloid) are sampled over ±5% of L.
+                let (u0, du) = span(d.u, l);
+                let (v0, dv) = span(d.v, l);
+                let u = u0 + rng.uniform() * du;
+                let v = v0 + rng.uniform() * dv;
                 let x = face.point(u, v);
                 let c: Vec<f64> = (0..g0.dim()).map(|_| rng.range(-0.5, 0.5) * l).collect();
                 let g = SE3::exp(&g0.from_coordinates(&c));
@@ -137,4 +140,12 @@ fn batch_agrees_with_single_queries_and_rejects_bad_input() {
         homing.foot_points(&points, &wrong, &[]),
         Err(homing::Error::NoSuchFace { index: 99, .. })
     ));
+}
+
+fn span(i: surfaces::Interval, l: f64) -> (f64, f64) {
+    if i.is_bounded() {
+        (i.min, i.length())
+    } else {
+        (-0.05 * l, 0.1 * l)
+    }
 }

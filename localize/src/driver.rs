@@ -3,7 +3,7 @@
 
 use crate::error::Result;
 use crate::linear::NormalEquations;
-use crate::options::LocalizeOptions;
+use crate::options::{LocalizeOptions, RelativeTest};
 use crate::problem::Problem;
 use crate::result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
 use crate::strategies::hong_tan::point_to_plane_step;
@@ -108,7 +108,7 @@ pub fn localize(
     let total_weight: f64 = problem.weights().iter().sum();
     let floor = options
         .objective_floor
-        .unwrap_or(total_weight * (1e-12 * l).powi(2));
+        .unwrap_or(total_weight * (1e-12 * l.min(problem.spread())).powi(2));
     let step_tol = options.step_tolerance.unwrap_or(1e-13 * l);
     let mut ws = Workspace {
         problem,
@@ -151,7 +151,7 @@ pub fn localize(
         let fallback = |c: &Correspondences<'_>| {
             *c.pose * SE3::exp(&point_to_plane_step(c, strategy.subspace()).twist)
         };
-        let proposal = if free.is_empty() {
+        let proposal = if free.is_empty() || strategy.handles_degeneracy() {
             match strategy.update(&c) {
                 Update::Pose(g) => g,
                 Update::Singular => fallback(&c),
@@ -213,15 +213,21 @@ pub fn localize(
             status = Status::Converged {
                 by: ConvergedBy::StepSize,
             };
-        } else if previous > 0.0
-            && cur.objective <= previous
-            && 1.0 - cur.objective / previous < options.relative_decrease
-        {
+        } else if previous > 0.0 && {
+            let change = 1.0 - cur.objective / previous;
+            match options.relative_test {
+                RelativeTest::Decrease => change >= 0.0 && change < options.relative_decrease,
+                RelativeTest::Change => change.abs() <= options.relative_decrease,
+            }
+        } {
             status = Status::Converged {
                 by: ConvergedBy::RelativeDecrease,
             };
         }
-        if free.is_empty() && iterations % 8 == 0 {
+        // A degenerate configuration can be transient (far from the optimum the foot points may
+        // all lie on one curve): test again at every iteration while it lasts, and every eighth
+        // otherwise.
+        if !free.is_empty() || iterations % 8 == 0 {
             free = undetermined_twists(
                 &cur.feet,
                 problem.weights(),

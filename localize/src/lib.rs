@@ -61,8 +61,8 @@ pub mod strategy;
 
 pub use driver::{localize, undetermined_twists};
 pub use error::{Error, Result};
-pub use options::LocalizeOptions;
-pub use problem::{Measurement, Problem};
+pub use options::{LocalizeOptions, RelativeTest};
+pub use problem::{measured_symmetry, Measurement, Problem};
 pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
 pub use strategies::{HongTan, Icp, Menq, Tangent, Variational};
 pub use strategy::{Correspondences, Objective, Update, UpdateStrategy};

@@ -2,6 +2,18 @@
 
 use crate::error::{Error, Result};
 
+/// The relative termination test with δ1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RelativeTest {
+    /// Stop when the objective decreased by less than δ1 relatively: 0 ≤ 1 − E_k/E_{k−1} < δ1
+    /// (thesis Algorithm 1 Step 1(e)); an increase never stops the run.
+    #[default]
+    Decrease,
+    /// Stop when the objective changed by less than δ1 relatively in either direction,
+    /// |1 − E_k/E_{k−1}| ≤ δ1 (`symmetric-localization-convergence.txt`, Algorithm 2 step 6).
+    Change,
+}
+
 /// Options of the alternating driver. Every tolerance left at `None` is chosen from the problem:
 /// L is the model size and W = Σ w_i the total weight.
 #[derive(Debug, Clone, PartialEq)]
@@ -10,7 +22,10 @@ pub struct LocalizeOptions {
     pub max_iterations: usize,
     /// δ1 of Algorithm 1 Step 1(e): stop when 1 − E_k/E_{k−1} < δ1 (default 1e-12).
     pub relative_decrease: f64,
-    /// δ2 of Remark 2(iii): stop when E_k < δ2 (default W·(1e-12·L)²: with exact data the
+    /// Which relative test δ1 applies to (default [`RelativeTest::Decrease`]).
+    pub relative_test: RelativeTest,
+    /// δ2 of Remark 2(iii): stop when E_k < δ2 (default W·(1e-12·min(L, s))², s the points'
+    /// [`crate::Problem::spread`]: with exact data the
     /// objective falls to ~1e-25 and the relative test alone never stops).
     pub objective_floor: Option<f64>,
     /// Stop when the step ‖(v, L ω)‖ of the update falls below this length (default 1e-13·L).
@@ -24,7 +39,7 @@ pub struct LocalizeOptions {
     /// of the largest marks an undetermined motion (default 1e-6).
     pub rank_tolerance: f64,
     /// The run is `Diverged` when the objective exceeds this factor times its initial value
-    /// (default 1e8), or any value becomes non-finite.
+    /// (default 1e4, a hundredfold root-mean-square distance), or any value becomes non-finite.
     pub divergence_factor: f64,
 }
 
@@ -33,11 +48,12 @@ impl Default for LocalizeOptions {
         Self {
             max_iterations: 500,
             relative_decrease: 1e-12,
+            relative_test: RelativeTest::Decrease,
             objective_floor: None,
             step_tolerance: None,
             line_search: false,
             rank_tolerance: crate::DEFAULT_RANK_TOLERANCE,
-            divergence_factor: 1e8,
+            divergence_factor: 1e4,
         }
     }
 }

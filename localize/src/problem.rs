@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use homing::ModelHoming;
-use lie::SE3;
+use lie::{Subalgebra, SE3};
 use nalgebra::Vector3;
 use surfaces::Model;
 
@@ -38,6 +38,7 @@ pub struct Problem {
     faces: Vec<usize>,
     weights: Vec<f64>,
     length_scale: f64,
+    symmetry: Subalgebra<f64>,
 }
 
 impl Problem {
@@ -81,21 +82,10 @@ impl Problem {
         }
         let length_scale = model.size().max(1e-9);
         // Each point fixes at most one motion (its normal distance): at least as many points as
-        // the motions the measured faces can determine, 6 − dim G0 (G0 the intersection of their
-        // symmetry subalgebras, thesis §4.2), and at least three.
-        let mut used: Vec<usize> = faces.clone();
-        used.sort_unstable();
-        used.dedup();
-        let mut g0: Option<lie::Subalgebra<f64>> = None;
-        for &f in &used {
-            if let Ok(s) = model.faces()[f].symmetry(length_scale) {
-                g0 = Some(match g0 {
-                    None => s,
-                    Some(a) => a.intersection(&s).unwrap_or(a),
-                });
-            }
-        }
-        let needed = (6 - g0.map_or(0, |g| g.dim())).max(3);
+        // the motions the measured faces can determine, 6 − dim G0, and at least three.
+        let symmetry = measured_symmetry(&model, &faces, length_scale)
+            .map_err(|e| Error::Setup(format!("the model's size gives no metric: {e}")))?;
+        let needed = (6 - symmetry.dim()).max(3);
         if measurements.len() < needed {
             return Err(Error::TooFewPoints {
                 got: measurements.len(),
@@ -110,6 +100,7 @@ impl Problem {
             homing,
             model,
             length_scale,
+            symmetry,
         })
     }
 
@@ -138,6 +129,12 @@ impl Problem {
     pub fn length_scale(&self) -> f64 {
         self.length_scale
     }
+    /// 𝒢0: the motions that leave every measured face on itself, the intersection of their
+    /// symmetry subalgebras in the model frame (thesis §4.2, Fig. 4.1). {0} when the measured
+    /// faces fix the pose; the points cannot determine these motions whatever their number.
+    pub fn symmetry(&self) -> &Subalgebra<f64> {
+        &self.symmetry
+    }
     /// The number of points.
     pub fn len(&self) -> usize {
         self.points.len()
@@ -145,6 +142,21 @@ impl Problem {
     /// True when there are no points (never, for a validated problem).
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
+    }
+
+    /// The spread of the points: their weighted root-mean-square distance from their centroid
+    /// (pose-invariant). It scales the default objective floor where it is smaller than L, as
+    /// on an unbounded surface probed over a small region.
+    pub fn spread(&self) -> f64 {
+        let c = self.centroid();
+        let w: f64 = self.weights.iter().sum();
+        let s: f64 = self
+            .points
+            .iter()
+            .zip(&self.weights)
+            .map(|(p, wi)| wi * (p - c).norm_squared())
+            .sum();
+        (s / w).sqrt()
     }
 
     /// The weighted centroid of the measured points.
@@ -183,4 +195,37 @@ pub(crate) fn face_center(f: &surfaces::Face) -> Vector3<f64> {
         }
     };
     f.point(mid(d.u), mid(d.v))
+}
+
+/// 𝒢0 of the faces with the given indices: the intersection of their symmetry subalgebras
+/// (model frame, metric length `length_scale`). A face whose symmetry cannot be formed counts as
+/// having none, and so does an empty list. Errors only for a length scale that is not a positive
+/// number.
+pub fn measured_symmetry(
+    model: &Model,
+    faces: &[usize],
+    length_scale: f64,
+) -> lie::Result<Subalgebra<f64>> {
+    let trivial = Subalgebra::trivial(length_scale)?;
+    let mut used: Vec<usize> = faces.to_vec();
+    used.sort_unstable();
+    used.dedup();
+    let mut g0: Option<Subalgebra<f64>> = None;
+    for &f in &used {
+        let Some(s) = model
+            .faces()
+            .get(f)
+            .and_then(|face| face.symmetry(length_scale).ok())
+        else {
+            return Ok(trivial);
+        };
+        g0 = Some(match g0 {
+            None => s,
+            Some(a) => match a.intersection(&s) {
+                Ok(i) => i,
+                Err(_) => return Ok(trivial),
+            },
+        });
+    }
+    Ok(g0.unwrap_or(trivial))
 }

@@ -74,4 +74,10 @@ pub trait UpdateStrategy: Send + Sync + core::fmt::Debug {
     fn subspace(&self) -> Option<&[lie::Twist<f64>]> {
         None
     }
+    /// True when the update itself takes a minimum-norm step on rank-deficient data (leaving the
+    /// undetermined motions alone), so that the driver need not replace it by its point-to-plane
+    /// fallback while the points are degenerate. Default false.
+    fn handles_degeneracy(&self) -> bool {
+        false
+    }
 }

@@ -3,7 +3,7 @@
 //!
 //! | name | what it is | where it comes from |
 //! |---|---|---|
-//! | `paraboloid` | the patch x, y ∈ [−20, 20] of the paraboloid x² + y² = 2pz, p = 1000 | `symmetric-localization-convergence.txt`, Section 4 and Table 1 |
+//! | `paraboloid` | the paraboloid x² + y² = 2pz, p = 1000, untrimmed (probed in x, y ∈ [−20, 20]) | `symmetric-localization-convergence.txt`, Section 4 and Table 1 |
 //! | `bracket` | an L-shaped machined bracket of twelve plane patches and a cylindrical bore | thesis Fig. 6.10 (the setup experiment) |
 //! | `workpiece-a` | a 2.5D plate whose outline has three conic arcs (an ellipse, a parabola and a hyperbola, as rational quadratic NURBS extrusions), two line segments, and top and bottom planes | thesis Fig. 2.8 (workpiece A) |
 //! | `turbine-blade` | a twisted, tapered, cambered blade of 10 bicubic B-spline patches (suction and pressure sides in five span bands) standing on a root block with three planar faces | thesis Fig. 2.9 (workpiece B) |
@@ -56,14 +56,16 @@ impl Model {
     }
 }
 
-/// The paraboloid patch of the paper's Section 4: x² + y² = 2pz, p = 1000, x, y ∈ [−20, 20].
+/// The paraboloid of the paper's Section 4: x² + y² = 2pz, p = 1000, untrimmed. The paper
+/// samples its points in x, y ∈ [−20, 20], but the surface is the whole paraboloid: a square trim
+/// would break its rotational symmetry (G0 must map the face onto itself), and the paper's TSL
+/// run (Table 1) is reproduced digit for digit only on the untrimmed surface.
 fn paraboloid() -> Result<Model> {
     let face = Face::new(
         "paraboloid",
         AnySurface::Paraboloid(Paraboloid::new(1000.0)?),
         SE3::identity(),
     )
-    .trimmed(Interval::new(-20.0, 20.0), Interval::new(-20.0, 20.0))?
     .with_tolerance(0.01)?;
     Model::new("paraboloid", "mm", vec![face])
 }
