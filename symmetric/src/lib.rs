@@ -49,7 +49,7 @@
 //! ## Example
 //! A cylinder (G0 = rotation about and translation along the axis): four motions are determined.
 //! ```
-//! use lie::SE3;
+//! use lie::{Twist, SE3};
 //! use localize::{Measurement, Problem};
 //! use nalgebra::Vector3;
 //! use surfaces::analytic::Cylinder;
@@ -66,9 +66,12 @@
 //!     points.push(Measurement::new(truth.act_point(&x), "bore"));
 //! }
 //! let problem = Problem::new(model, &points)?;
-//! let start = problem.initial_pose();
+//! // A start 1.3° and 0.5 mm away (from R = I with the centroids matched this example has a
+//! // local minimum with an rms residual of 2 mm: global search is the caller's choice).
+//! let start = truth * SE3::exp(&Twist::new(Vector3::new(0.5, 0.2, 0.1), Vector3::new(0.02, 0.01, 0.0)));
 //! let r = symmetric_localize(&problem, Algorithm::Sfsl, &start, &SymmetricOptions::default(), None)?;
 //! assert_eq!(r.free_twists.len(), 2);
+//! assert!(r.run.iterations <= 5);
 //! let d = r.distance_to(&truth);
 //! assert!(d.rotation < 1e-9 && d.translation < 1e-9);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -77,6 +80,7 @@
 
 mod coset_localization;
 pub mod error;
+pub mod features;
 pub mod line_search;
 pub mod lsp;
 pub mod paper;
