@@ -12,7 +12,9 @@ use surfaces::{AnySurface, Face, Model};
 use symmetric::{symmetric_localize, Algorithm, SymmetricOptions};
 
 fn numbers(text: &str) -> Vec<f64> {
-    text.split_whitespace().map(|t| t.parse().unwrap()).collect()
+    text.split_whitespace()
+        .map(|t| t.parse().unwrap())
+        .collect()
 }
 
 fn data_set(path: &Path) -> Vec<Vector3<f64>> {
@@ -58,14 +60,22 @@ fn symmetric_localization_of_a_plane_is_the_reference_least_squares_fit() {
                 None,
             )
             .unwrap();
-            assert!(matches!(r.run.status, Status::Converged { .. }), "{}", ds.display());
+            assert!(
+                matches!(r.run.status, Status::Converged { .. }),
+                "{}",
+                ds.display()
+            );
             // The fitted plane in the machine frame: normal R e_z through p.
             let g = r.representative;
             let n = g.rotation().matrix().column(2).into_owned();
             let n = if n.dot(&n_ref) < 0.0 { -n } else { n };
             let angle = n.cross(&n_ref).norm().atan2(n.dot(&n_ref));
             let offset_error = n.dot(&(c_ref - g.translation()));
-            assert!(angle < 1e-9, "{} {alg:?}: normal off by {angle:e} rad", ds.display());
+            assert!(
+                angle < 1e-9,
+                "{} {alg:?}: normal off by {angle:e} rad",
+                ds.display()
+            );
             assert!(
                 offset_error.abs() < 1e-9,
                 "{} {alg:?}: offset off by {offset_error:e} mm",

@@ -3,7 +3,8 @@
 //! - `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON.
 //! - `cas localize --model MODEL.json --points POINTS.csv [--algorithm …] [--init INIT.json]
 //!   [--global] [--max-iterations N] [--tolerance DELTA] [--json] [--contact-face FACE
-//!   [--table-height Z]]` localizes measured points (in 2.5D with a contact face).
+//!   [--table-height Z]] [--ball-radius A] [--symmetry auto|none]` localizes measured points (in
+//!   2.5D with a contact face; on SE(3)/G0 with tsl, fsl, stsl, sfsl).
 //!
 //! Bad input exits with status 2 and a one-line message on stderr naming the file, line and
 //! problem. A run that diverges or is degenerate is a result (exit 0, `status` says so).
@@ -11,11 +12,12 @@
 use clap::{Parser, Subcommand};
 use localize::global::{global_localize, GlobalOptions};
 use localize::planar::{Planar, PlanarFrame, PlanarKind};
-use localize::{localize, LocalizeOptions, LocalizeResult, Problem};
+use localize::{localize, LocalizeOptions, LocalizeResult, Problem, RelativeTest};
 use machine::io::{parse_points, parse_pose, pose_json};
 use serde_json::json;
 use std::process::ExitCode;
 use surfaces::{catalog, Model};
+use symmetric::{symmetric_localize, Algorithm, SymmetricOptions, SymmetricResult, Symmetry};
 
 #[derive(Parser)]
 #[command(
@@ -47,8 +49,18 @@ enum Command {
         #[arg(long)]
         points: String,
         /// The update strategy.
-        #[arg(long, default_value = "hong-tan", value_parser = ["variational", "tangent", "icp", "menq", "hong-tan"])]
+        #[arg(long, default_value = "hong-tan", value_parser = ["variational", "tangent", "icp", "menq", "hong-tan", "tsl", "fsl", "stsl", "sfsl"])]
         algorithm: String,
+        /// Symmetric localization (tsl, fsl, stsl, sfsl): the ball radius α of the
+        /// ball-constrained step, in model units (the largest RMS displacement of the points per
+        /// iteration); with fsl it gives FSL with bound constraints. Default for sfsl: half the
+        /// RMS distance of the points from their centroid.
+        #[arg(long, allow_hyphen_values = true)]
+        ball_radius: Option<f64>,
+        /// Symmetric localization: `auto` derives G0 from the measured faces; `none` localizes on
+        /// all of SE(3) and reports the symmetric motions as degenerate.
+        #[arg(long, default_value = "auto", value_parser = ["auto", "none"])]
+        symmetry: String,
         /// Initial pose: a JSON object with a `transform` field (4×4 rows).
         #[arg(long)]
         init: Option<String>,
@@ -115,7 +127,22 @@ fn run(cli: Cli) -> Result<(), Failure> {
             json,
             contact_face,
             table_height,
+            ball_radius,
+            symmetry,
         } => {
+            let symmetric_algorithm = Algorithm::from_name(&algorithm);
+            if symmetric_algorithm.is_none() && ball_radius.is_some() {
+                return Err(Failure(
+                    2,
+                    format!("--ball-radius applies to the symmetric algorithms fsl and sfsl, not '{algorithm}'"),
+                ));
+            }
+            if symmetric_algorithm.is_some() && (global || contact_face.is_some()) {
+                return Err(Failure(
+                    2,
+                    format!("--algorithm {algorithm}: symmetric localization does not take --global or --contact-face; use a regular algorithm (variational, tangent, icp, menq, hong-tan) for those"),
+                ));
+            }
             let m = load_model(&model)?;
             let measurements =
                 parse_points(&input(&points)?, &points).map_err(|e| Failure(2, e.to_string()))?;
@@ -135,11 +162,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     Some(Planar { kind, frame })
                 }
             };
-            let strategy: Box<dyn localize::UpdateStrategy> = match &planar {
-                Some(p) => Box::new(p.clone()),
-                None => localize::strategies::by_name(&algorithm)
-                    .ok_or_else(|| Failure(2, format!("unknown algorithm '{algorithm}'")))?,
-            };
+
             let mut options = LocalizeOptions::default();
             if let Some(n) = max_iterations {
                 options.max_iterations = n;
@@ -157,6 +180,35 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     |p| p.frame.initial_pose(&problem),
                 ),
             };
+            if let Some(alg) = symmetric_algorithm {
+                let o = SymmetricOptions {
+                    local: LocalizeOptions {
+                        relative_test: RelativeTest::Change,
+                        ..options
+                    },
+                    symmetry: if symmetry == "none" {
+                        Symmetry::None
+                    } else {
+                        Symmetry::Auto
+                    },
+                    ball_radius,
+                    line_search: None,
+                };
+                let r = symmetric_localize(&problem, alg, &start, &o, None)
+                    .map_err(|e| Failure(2, e.to_string()))?;
+                let result = LocalizeResult {
+                    pose: r.representative,
+                    free_twists: r.free_twists.clone(),
+                    ..r.run.clone()
+                };
+                report(&result, json, Some(&r));
+                return Ok(());
+            }
+            let strategy: Box<dyn localize::UpdateStrategy> = match &planar {
+                Some(p) => Box::new(p.clone()),
+                None => localize::strategies::by_name(&algorithm)
+                    .ok_or_else(|| Failure(2, format!("unknown algorithm '{algorithm}'")))?,
+            };
             let result: LocalizeResult = if global {
                 let g = GlobalOptions {
                     local: options,
@@ -169,13 +221,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 localize(&problem, strategy.as_ref(), &start, &options, None)
                     .map_err(|e| Failure(2, e.to_string()))?
             };
-            report(&result, json);
+            report(&result, json, None);
             Ok(())
         }
     }
 }
 
-fn report(r: &LocalizeResult, as_json: bool) {
+/// Prints a result; `symmetric` adds the coset fields (the last iterate, dim G0).
+fn report(r: &LocalizeResult, as_json: bool, symmetric: Option<&SymmetricResult>) {
     let free: Vec<[f64; 6]> = r
         .free_twists
         .iter()
@@ -185,7 +238,7 @@ fn report(r: &LocalizeResult, as_json: bool) {
         })
         .collect();
     if as_json {
-        let out = json!({
+        let mut out = json!({
             "transform": pose_json(&r.pose),
             "algorithm": r.algorithm,
             "status": r.status.as_str(),
@@ -195,12 +248,22 @@ fn report(r: &LocalizeResult, as_json: bool) {
             "free_twists": free,
             "residuals": r.residuals,
         });
+        if let Some(s) = symmetric {
+            out["g0_dim"] = json!(s.g0().dim());
+            out["last_iterate"] = json!(pose_json(&s.run.pose));
+        }
         println!("{out}");
         return;
     }
     let (yaw, pitch, roll) = r.pose.rotation().yaw_pitch_roll();
     let p = r.pose.translation();
     println!("algorithm   {}", r.algorithm);
+    if let Some(s) = symmetric {
+        println!(
+            "symmetry    dim G0 = {}: the pose is a coset; the transform is its representative",
+            s.g0().dim()
+        );
+    }
     println!(
         "status      {} after {} iterations",
         r.status.as_str(),
@@ -228,7 +291,28 @@ fn report(r: &LocalizeResult, as_json: bool) {
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
+                || matches!(
+                    e.kind(),
+                    ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+                )
+            {
+                let _ = e.print();
+                return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+            }
+            // One line: clap's first line, without its "error: " prefix.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("cas: {first} (see cas --help)");
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure(code, message)) => {
             eprintln!("cas: {message}");
