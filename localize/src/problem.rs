@@ -135,6 +135,26 @@ impl Problem {
     pub fn symmetry(&self) -> &Subalgebra<f64> {
         &self.symmetry
     }
+    /// The measurements back (point, face id, weight), in input order.
+    pub fn measurements(&self) -> Vec<Measurement> {
+        self.points
+            .iter()
+            .zip(&self.faces)
+            .zip(&self.weights)
+            .map(|((p, f), w)| Measurement {
+                point: *p,
+                face: self.model.faces()[*f].id().to_string(),
+                weight: *w,
+            })
+            .collect()
+    }
+
+    /// The same measurements against another model with the same face ids (e.g. the model with
+    /// its symmetric faces untrimmed).
+    pub fn with_model(&self, model: Model) -> Result<Self> {
+        Self::new(model, &self.measurements())
+    }
+
     /// The number of points.
     pub fn len(&self) -> usize {
         self.points.len()

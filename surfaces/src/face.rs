@@ -122,6 +122,14 @@ impl Face {
         Ok(self)
     }
 
+    /// The same face without its trim box: the whole surface (over the surface's own domain).
+    pub fn untrimmed(&self) -> Self {
+        Self {
+            trim: None,
+            ..self.clone()
+        }
+    }
+
     /// Sets the role.
     pub fn with_role(mut self, role: Role) -> Self {
         self.role = role;
@@ -315,6 +323,26 @@ impl Model {
             faces,
         })
     }
+    /// The model with the trims removed from every face whose surface has a symmetry (dim 𝒢0 > 0
+    /// in Fig. 4.1): a trim box breaks the symmetry (a plane patch is not invariant under the
+    /// translations of its plane), while symmetric localization needs the faces' symmetric
+    /// extensions. Sculptured faces keep their trims.
+    pub fn with_symmetric_faces_untrimmed(&self, length_scale: f64) -> Self {
+        let faces = self
+            .faces
+            .iter()
+            .map(|f| match f.symmetry(length_scale) {
+                Ok(g) if g.dim() > 0 => f.untrimmed(),
+                _ => f.clone(),
+            })
+            .collect();
+        Self {
+            name: self.name.clone(),
+            units: self.units.clone(),
+            faces,
+        }
+    }
+
     /// The model name.
     pub fn name(&self) -> &str {
         &self.name

@@ -34,6 +34,10 @@ pub struct SymmetricOptions {
     pub ball_radius: Option<f64>,
     /// Overrides the algorithm's line search.
     pub line_search: Option<LineSearch>,
+    /// Compute foot points on the untrimmed surfaces of the symmetric faces (default true): the
+    /// symmetry G0 belongs to the whole surface, and a trim box breaks it (points beyond a plane
+    /// patch's edge would be pulled onto the edge, which creates false minima along G0).
+    pub untrim_symmetric_faces: bool,
 }
 
 impl Default for SymmetricOptions {
@@ -46,6 +50,7 @@ impl Default for SymmetricOptions {
             symmetry: Symmetry::Auto,
             ball_radius: None,
             line_search: None,
+            untrim_symmetric_faces: true,
         }
     }
 }
@@ -117,6 +122,17 @@ pub fn symmetric_localize(
     observer: Option<&mut dyn Observer>,
 ) -> Result<SymmetricResult> {
     options.validate()?;
+    let extended;
+    let problem = if options.untrim_symmetric_faces {
+        extended = problem.with_model(
+            problem
+                .model()
+                .with_symmetric_faces_untrimmed(problem.length_scale()),
+        )?;
+        &extended
+    } else {
+        problem
+    };
     let l = problem.length_scale();
     let g0 = match &options.symmetry {
         Symmetry::Auto => problem.symmetry().clone(),

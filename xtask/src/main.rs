@@ -1,9 +1,11 @@
 //! Developer tasks: `cargo xtask ci` runs the checks CI runs (fmt, clippy with warnings denied,
 //! the README's test command, and the docs with warnings as errors); `cargo xtask reproduce
-//! localize` regenerates the localization study under docs/localize/.
+//! localize` regenerates the localization study under docs/localize/, `cargo xtask reproduce
+//! symmetric` the symmetric-localization reproduction under docs/symmetric/.
 
 mod localize_study;
 mod svg;
+mod symmetric_study;
 
 use std::process::{Command, ExitCode};
 
@@ -72,8 +74,21 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("reproduce") if args.get(1).map(String::as_str) == Some("symmetric") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            match symmetric_study::run(&root) {
+                Ok(()) => {
+                    eprintln!("xtask: wrote docs/symmetric/");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("xtask: could not write docs/symmetric: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/ (run with --release speed: cargo run --release -p xtask -- reproduce localize)");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/");
             ExitCode::from(2)
         }
     }

@@ -192,7 +192,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         Symmetry::Auto
                     },
                     ball_radius,
-                    line_search: None,
+                    ..SymmetricOptions::default()
                 };
                 let r = symmetric_localize(&problem, alg, &start, &o, None)
                     .map_err(|e| Failure(2, e.to_string()))?;
