@@ -18,7 +18,7 @@ use crate::error::{to_f64, Error, Result};
 use crate::jacobian::{se3_right, se3_right_inverse};
 use crate::twist::Twist;
 use crate::{lit, Real, Subalgebra, SE3};
-use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 /// The coset space SE(3)/G0 with a chosen complement 𝓜0.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,6 +79,16 @@ impl<T: Real> CosetSpace<T> {
             g0,
             m0,
             frame_inverse,
+        }
+    }
+
+    /// SE(3)/G0 with the reductive complement of [`Subalgebra::reductive_complement`] about the
+    /// point nearest `near` (falling back to the metric-orthogonal complement of [`Self::new`]
+    /// when there is none).
+    pub fn reductive(g0: Subalgebra<T>, near: &Vector3<T>) -> Self {
+        match g0.reductive_complement(near) {
+            Some(m0) => Self::with_complement(g0.clone(), m0).unwrap_or_else(|_| Self::new(g0)),
+            None => Self::new(g0),
         }
     }
 

@@ -330,6 +330,92 @@ impl<T: Real> Subalgebra<T> {
         )
     }
 
+    /// A complement 𝓜0 that Ad(G0) maps onto itself, [𝒢0, 𝓜0] ⊆ 𝓜0 (a reductive complement),
+    /// when one of the metric-orthogonal kind exists: the complement orthogonal under ⟨·,·⟩_L
+    /// about a point c instead of the origin, with c the point nearest `near` on the symmetry's
+    /// axes, i.e. where every motion of 𝒢0 moves c only along its own axis or along 𝒢0's
+    /// translations (the center of a sphere, any point of a plane's axis of rotation, the axis of
+    /// a cylinder, cone or helicoid; for translation groups c = `near`). Steps taken in such a
+    /// complement commute with the symmetry: starting from g·exp(λ̂), λ ∈ 𝒢0, gives the iterates
+    /// g_k·exp(λ̂). Returns `None` when no such point makes the complement reductive (a 𝒢0 that is
+    /// not the symmetry of a feature), or `near` is not finite.
+    pub fn reductive_complement(&self, near: &Vector3<T>) -> Option<Self> {
+        if !near.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let basis = self.basis();
+        // The pure translations of 𝒢0.
+        let translations: Vec<Twist<T>> = (0..3)
+            .map(|i| {
+                let mut e = Vector3::zeros();
+                e[i] = T::one();
+                Twist::new(e, Vector3::zeros())
+            })
+            .collect();
+        let t_alg = Self::span(&translations, self.length_scale).ok()?;
+        let t_dirs: Vec<Vector3<T>> = self
+            .intersection(&t_alg)
+            .ok()?
+            .basis()
+            .iter()
+            .map(|b| b.v.normalize())
+            .collect();
+        // Rows P_j [ω_j]× δ = −P_j (v_j + ω_j × near), P_j the projector off span(ω_j, T).
+        let mut rows: Vec<(nalgebra::Matrix3<T>, Vector3<T>)> = Vec::new();
+        for b in &basis {
+            let wn = b.omega.norm();
+            if wn <= self.tolerance / self.length_scale {
+                continue;
+            }
+            let mut dirs: Vec<Vector3<T>> = vec![b.omega / wn];
+            for t in &t_dirs {
+                let mut x = *t;
+                for d in &dirs {
+                    x -= d * d.dot(&x);
+                }
+                let n = x.norm();
+                if n > lit(1e-9) {
+                    dirs.push(x / n);
+                }
+            }
+            let mut p = nalgebra::Matrix3::<T>::identity();
+            for d in &dirs {
+                p -= d * d.transpose();
+            }
+            let a = p * b.omega.cross_matrix();
+            let r = -(p * (b.v + b.omega.cross(near)));
+            rows.push((a, r));
+        }
+        let center = if rows.is_empty() {
+            *near
+        } else {
+            let m = nalgebra::DMatrix::<T>::from_fn(3 * rows.len(), 3, |i, j| {
+                rows[i / 3].0[(i % 3, j)]
+            });
+            let r = nalgebra::DVector::<T>::from_fn(3 * rows.len(), |i, _| rows[i / 3].1[i % 3]);
+            let delta = m.svd(true, true).solve(&r, self.tolerance).ok()?;
+            near + Vector3::new(delta[0], delta[1], delta[2])
+        };
+        let to = SE3::from_translation(-center);
+        let back = SE3::from_translation(center);
+        let m0 = self.conjugate(&to).complement().conjugate(&back);
+        // Accept only a reductive result: every [x, y], x ∈ 𝒢0, y ∈ 𝓜0, lies in 𝓜0.
+        let l = self.length_scale;
+        let reductive = basis.iter().all(|x| {
+            m0.basis().iter().all(|y| {
+                let s = scale_twist(&x.bracket(y), l);
+                let residual = (s - m0.projector_scaled(&s)).norm();
+                residual
+                    <= lit::<T>(1e3)
+                        * self.tolerance
+                        * x.norm_with_length(l)
+                        * y.norm_with_length(l)
+                        / l
+            })
+        });
+        reductive.then_some(m0)
+    }
+
     /// True when the subspace is closed under the Lie bracket (a true Lie subalgebra, as every
     /// symmetry subalgebra is; a complement 𝓜0 usually is not). The bracket of two basis twists
     /// must lie in the span up to `tolerance`·‖x‖‖y‖/L (the bracket is bilinear, so its rounding

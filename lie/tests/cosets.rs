@@ -161,3 +161,44 @@ fn invalid_complement_is_rejected() {
     let back = SE3::exp(&m) * SE3::exp(&l);
     assert!(g.error_to(&back).translation <= 1e-12);
 }
+
+#[test]
+fn reductive_complements_are_invariant_under_the_symmetry_group() {
+    // For every Fig. 4.1 feature placed by a random pose, the complement about the point of the
+    // symmetry axes nearest a random point is mapped onto itself by Ad(exp λ̂), λ ∈ 𝒢0 (checked
+    // at the group level, independently of the bracket test inside), and 𝓜0 ⊕ 𝒢0 = se(3).
+    let mut rng = Rng::new(808);
+    for kind in SymmetryKind::ALL {
+        for _ in 0..10 {
+            let place = random_pose(&mut rng, 3.0, 200.0);
+            let g0 = kind.canonical_subalgebra(L).unwrap().conjugate(&place);
+            let near = rng.unit_vector() * rng.range(0.0, 300.0);
+            let m0 = g0
+                .reductive_complement(&near)
+                .unwrap_or_else(|| panic!("{kind:?}: no reductive complement"));
+            assert_eq!(m0.dim() + g0.dim(), 6, "{kind:?}");
+            assert!(CosetSpace::with_complement(g0.clone(), m0.clone()).is_ok());
+            for _ in 0..5 {
+                let c: Vec<f64> = (0..g0.dim()).map(|_| rng.range(-1.0, 1.0) * L).collect();
+                let h = SE3::exp(&g0.from_coordinates(&c));
+                for b in m0.basis() {
+                    let moved = h.adjoint_act(&b);
+                    assert!(
+                        m0.contains(&moved),
+                        "{kind:?}: Ad(G0) moves a complement twist out of M0"
+                    );
+                }
+            }
+        }
+    }
+    // The metric complement about the origin is not invariant when the axis misses the origin.
+    let g0 = SymmetryKind::Revolution
+        .canonical_subalgebra(L)
+        .unwrap()
+        .conjugate(&SE3::from_translation(nalgebra::Vector3::new(
+            100.0, 0.0, 0.0,
+        )));
+    let m0 = g0.complement();
+    let h = SE3::exp(&g0.from_coordinates(&[0.5 * L]));
+    assert!(m0.basis().iter().any(|b| !m0.contains(&h.adjoint_act(b))));
+}

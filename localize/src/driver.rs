@@ -116,6 +116,9 @@ pub fn localize(
     };
     let mut update_time = Duration::ZERO;
     let mut cur = ws.frame(*initial, None)?;
+    let far = options.divergence_distance.unwrap_or(10.0 * l);
+    let centroid = problem.centroid();
+    let start_centroid = initial.inverse_act_point(&centroid);
     let e0 = cur.objective;
     let mut history = vec![e0];
     let mut free = undetermined_twists(
@@ -246,6 +249,11 @@ pub fn localize(
     );
     if !final_free.is_empty() && status != Status::Diverged {
         status = Status::Degenerate;
+    }
+    // A run that ends with the points carried far away has run off (along an unbounded surface),
+    // whatever stopped it; one that wandered and came back has not.
+    if (cur.pose.inverse_act_point(&centroid) - start_centroid).norm() > far {
+        status = Status::Diverged;
     }
     Ok(LocalizeResult {
         pose: cur.pose,

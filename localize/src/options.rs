@@ -39,8 +39,15 @@ pub struct LocalizeOptions {
     /// of the largest marks an undetermined motion (default 1e-6).
     pub rank_tolerance: f64,
     /// The run is `Diverged` when the objective exceeds this factor times its initial value
-    /// (default 1e4, a hundredfold root-mean-square distance), or any value becomes non-finite.
+    /// (default 1e8), or any value becomes non-finite.
     pub divergence_factor: f64,
+    /// The run is also `Diverged` when it ends with the centroid of the points, in the model
+    /// frame, farther than this from where it started (default 10·L: a converging run moves the
+    /// points by about the initial error, while a diverging one carries them away along an
+    /// unbounded surface, as FSL does on the paraboloid of
+    /// `symmetric-localization-convergence.txt`). Runs that wander off and come back are not
+    /// affected.
+    pub divergence_distance: Option<f64>,
 }
 
 impl Default for LocalizeOptions {
@@ -53,7 +60,8 @@ impl Default for LocalizeOptions {
             step_tolerance: None,
             line_search: false,
             rank_tolerance: crate::DEFAULT_RANK_TOLERANCE,
-            divergence_factor: 1e4,
+            divergence_factor: 1e8,
+            divergence_distance: None,
         }
     }
 }
@@ -85,6 +93,7 @@ impl LocalizeOptions {
         for (name, v) in [
             ("objective_floor", self.objective_floor),
             ("step_tolerance", self.step_tolerance),
+            ("divergence_distance", self.divergence_distance),
         ] {
             if let Some(v) = v {
                 if !(v.is_finite() && v >= 0.0) {

@@ -110,9 +110,11 @@ impl SymmetricResult {
 
 /// Localizes the problem's points on SE(3)/G0 with `algorithm`, from `initial`.
 ///
-/// 𝒢0 is derived from the measured faces unless `options.symmetry` says otherwise; its
-/// metric-orthogonal complement 𝓜0 is the subspace the update moves in, and the driver tests
-/// degeneracy inside 𝓜0. With 𝒢0 = {0} this is regular localization with a TSL (Tangent-like)
+/// 𝒢0 is derived from the measured faces unless `options.symmetry` says otherwise. The update
+/// moves in a complement 𝓜0 that Ad(G0) maps onto itself (the metric-orthogonal complement about
+/// the point of the symmetry axes nearest the points, [`lie::Subalgebra::reductive_complement`]),
+/// so that starting from g·exp(λ̂), λ ∈ 𝒢0, gives the iterates g_k·exp(λ̂) exactly; the driver
+/// tests degeneracy inside 𝓜0. With 𝒢0 = {0} this is regular localization with a TSL (Tangent-like)
 /// or FSL (Hong-Tan-like) update.
 pub fn symmetric_localize(
     problem: &Problem,
@@ -139,7 +141,10 @@ pub fn symmetric_localize(
         Symmetry::None => Subalgebra::trivial(l)?,
         Symmetry::Given(g) => g.with_length_scale(l)?,
     };
-    let coset = CosetSpace::new(g0);
+    // 𝓜0: the complement that Ad(G0) maps onto itself (about the symmetry axis nearest the
+    // points), so that the iterates commute with the symmetry; the metric complement otherwise.
+    let near = initial.inverse_act_point(&problem.centroid());
+    let coset = CosetSpace::reductive(g0, &near);
     let mut update = SymmetricUpdate::new(algorithm, coset.m0().basis(), options.ball_radius);
     if let Some(ls) = options.line_search {
         update = update.with_line_search(ls);

@@ -1,10 +1,9 @@
 //! Properties on random poses of the paraboloid, a cylinder and two intersecting planes:
-//! STSL and SFSL decrease the objective monotonically (paper eq. 11), and the converged results
-//! do not depend on the initial pose's component along G0: starting from g·exp(λ̂), λ ∈ 𝒢0,
-//! gives the same coset. (Tested on the converging SFSL and FSL runs. STSL needs thousands of
-//! iterations on the paraboloid's weak direction; its unconverged iterates are not exactly
-//! equivariant, because 𝓜0, the metric complement about the model origin, is not Ad(G0)-invariant
-//! when the symmetry axis misses the origin.)
+//! STSL and SFSL decrease the objective monotonically (paper eq. 11), and the results do not
+//! depend on the initial pose's component along G0: starting from g·exp(λ̂), λ ∈ 𝒢0, gives the
+//! same coset, for SFSL, FSL and STSL (STSL after the same 60 iterations, unconverged on the
+//! paraboloid's weak direction: the iterates themselves commute with the symmetry because 𝓜0 is
+//! a reductive complement).
 
 use lie::random::Rng;
 use lie::SE3;
@@ -69,7 +68,7 @@ proptest! {
         let l = problem.length_scale();
         let c: Vec<f64> = (0..g0.dim()).map(|_| rng.range(-0.3, 0.3) * l).collect();
         let moved = start * SE3::exp(&g0.from_coordinates(&c));
-        for alg in [Algorithm::Sfsl, Algorithm::Fsl] {
+        for alg in [Algorithm::Sfsl, Algorithm::Fsl, Algorithm::Stsl] {
             let a = symmetric_localize(&problem, alg, &start, &options(), None).unwrap();
             let b = symmetric_localize(&problem, alg, &moved, &options(), None).unwrap();
             let d = a.distance_to(&b.run.pose);

@@ -19,7 +19,13 @@ use symmetric::{symmetric_localize, Algorithm, LineSearch, SymmetricOptions, Sym
 type Res<T> = Result<T, Box<dyn Error>>;
 
 /// A Table 1 run: the paper's row name, our label, the algorithm, α and the line search.
-type Run = (&'static str, &'static str, Algorithm, Option<f64>, Option<LineSearch>);
+type Run = (
+    &'static str,
+    &'static str,
+    Algorithm,
+    Option<f64>,
+    Option<LineSearch>,
+);
 
 fn run4(alg: Algorithm, ball: Option<f64>, search: Option<LineSearch>) -> Res<SymmetricResult> {
     let problem = section4_problem()?;
@@ -166,7 +172,13 @@ fn table1(out: &Path, md: &mut String) -> Res<()> {
     let stsl = run4(Algorithm::Stsl, None, Some(LineSearch::Exact))?;
     writeln!(md, "What the numbers say:\n").ok();
     writeln!(md, "- **TSL** converges falsely, exactly as printed (every digit of the matrix, and 6 iterations): its axis is the true axis reversed (coset distance to the truth {:.4} rad) with ε = {:.3} mm². The paper's run is reproduced only on the *untrimmed* paraboloid: on the square patch x, y ∈ [−20, 20] (which breaks the rotational symmetry, so the catalog model is untrimmed) TSL ends 0.02 mm away from the printed p after 34 iterations.", tsl.distance_to(&truth).rotation, tsl.run.objective()).ok();
-    writeln!(md, "- **FSL** diverges: the points run away along the unbounded paraboloid; the run is `diverged` when ε exceeds 10⁴ times its initial value (here at iteration {}), the driver's default.", run4(Algorithm::Fsl, None, None)?.run.iterations).ok();
+    let fsl = run4(Algorithm::Fsl, None, None)?;
+    let peak = fsl
+        .run
+        .objective_history
+        .iter()
+        .fold(0.0f64, |a, b| a.max(*b));
+    writeln!(md, "- **FSL** diverges: the points run away along the unbounded paraboloid (ε peaks at {:.0e}, {:.0e} times its start); the run is `diverged` because it ends with the points' centroid more than 10 L (L = 1000 here) from where it started, the driver's default; it stopped after {} iterations.", peak, peak / fsl.run.objective_history[0], fsl.run.iterations).ok();
     writeln!(md, "- **STSL** stops at the paper's configuration: the axis is right, but p is {:.3} mm off along the weakly determined motion (a rotation about the paraboloid's center of curvature, 1000 mm away: over a ±20 mm patch the surface is nearly a sphere), where ε is already {:.1e} mm². Where it stops along that motion depends on the first step length: the exact line search lands within 1e-4 of every printed digit; our default strong-Wolfe search (c₂ = 0.01) within 1e-3; with c₂ = 0.1 it stopped 7e-3 mm away. The paper counts 2 iterations; with δ = 1e-6 the relative change after the second iteration is still ≈ 1 (ε falls from 0.12 to 2e-8), so we cannot see how a run could stop there, and ours take 5.", stsl.distance_to(&truth).translation, stsl.run.objective()).ok();
     writeln!(md, "- **FSL with bound constraints** and **SFSL** recover the truth; the paper does not give α, we use α = ρ/2 = 10 mm (ρ the RMS distance of the points from their centroid; a step then rotates by at most about half a radian). The paper prints identical results and iteration counts for the two, i.e. SFSL's line search accepted every full step; our SFSL guards the step with the true objective and, like the paper's, coincides with FSL with bound constraints.\n").ok();
     Ok(())
