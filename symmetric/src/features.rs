@@ -279,3 +279,34 @@ pub fn perturb(g: &SE3<f64>, angle: f64, shift: f64, rng: &mut Rng) -> SE3<f64> 
         rng.unit_vector() * angle,
     ))
 }
+
+/// A scan of `n` points on a bore (cylinder of radius 50, 200 long, one face "bore") with
+/// N(0, 0.002²) noise along random directions, placed by a fixed true pose, and a start 3.9° and
+/// 1.9 mm from it: the benchmark and demonstration of a large symmetric data set. Returns the
+/// problem, the true pose and the start.
+pub fn cylinder_scan(n: usize, seed: u64) -> Result<(localize::Problem, SE3<f64>, SE3<f64>)> {
+    let face = Face::new(
+        "bore",
+        AnySurface::Cylinder(Cylinder::new(50.0).map_err(setup)?),
+        SE3::identity(),
+    )
+    .trimmed(Interval::new(0.0, 6.2), Interval::new(-100.0, 100.0))
+    .map_err(setup)?;
+    let model = Model::new("bore", "mm", vec![face]).map_err(setup)?;
+    let truth = SE3::from_yaw_pitch_roll(0.4, -0.2, 0.3, Vector3::new(120.0, -40.0, 15.0));
+    let mut rng = Rng::new(seed);
+    let m: Vec<localize::Measurement> = (0..n)
+        .map(|_| {
+            let x = model.faces()[0].point(rng.range(0.0, 6.2), rng.range(-100.0, 100.0));
+            let noise = rng.unit_vector() * (0.002 * rng.normal());
+            localize::Measurement::new(truth.act_point(&x) + noise, "bore")
+        })
+        .collect();
+    let problem = localize::Problem::new(model, &m)?;
+    let start = truth
+        * SE3::exp(&Twist::new(
+            Vector3::new(1.5, -1.0, 0.5),
+            Vector3::new(0.05, -0.04, 0.02),
+        ));
+    Ok((problem, truth, start))
+}
