@@ -78,3 +78,21 @@ fn derived_g0_has_the_figures_dimension_and_localization_recovers_the_coset() {
         }
     }
 }
+
+#[test]
+fn translation_groups_skip_the_line_search() {
+    // A sphere: SE(3)/G0 = T(3), e^{m̂} = I + m̂ exactly, the line search is skipped (paper
+    // Remark 3); a cylinder's 𝓜0 has rotations and keeps it.
+    use lie::{CosetSpace, Subalgebra};
+    use symmetric::{LineSearch, SymmetricUpdate};
+    let c = Vector3::new(10.0, -5.0, 3.0);
+    let sphere = CosetSpace::reductive(Subalgebra::sphere(&c, 50.0).unwrap(), &Vector3::zeros());
+    let u = SymmetricUpdate::new(Algorithm::Stsl, sphere.m0().basis(), None);
+    assert_eq!(u.line_search(), LineSearch::None);
+    let cyl = CosetSpace::reductive(
+        Subalgebra::cylinder(&c, &Vector3::z(), 50.0).unwrap(),
+        &Vector3::zeros(),
+    );
+    let u = SymmetricUpdate::new(Algorithm::Stsl, cyl.m0().basis(), None);
+    assert_eq!(u.line_search(), LineSearch::Wolfe);
+}
