@@ -1,0 +1,29 @@
+//! Errors of the `tolerance` crate.
+
+/// What was wrong with a reliability request, and what to do about it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A confidence outside (0, 1).
+    #[error("confidence {0}: it must lie strictly between 0 and 1 (e.g. 0.99)")]
+    BadConfidence(f64),
+    /// Too few points for the motions to determine: no degrees of freedom are left for the noise.
+    #[error("no degrees of freedom left for the noise (F({d1}, {d2})): measure more points than the {d1} motions to determine")]
+    TooFewDegreesOfFreedom {
+        /// Numerator degrees of freedom.
+        d1: i64,
+        /// Denominator degrees of freedom.
+        d2: i64,
+    },
+    /// A numerical failure.
+    #[error("numerical failure: {0}")]
+    Numerical(&'static str),
+    /// An error forming the subalgebras.
+    #[error(transparent)]
+    Lie(#[from] lie::Error),
+    /// An error of the problem or of the foot points.
+    #[error(transparent)]
+    Localize(#[from] localize::Error),
+}
+
+/// Result alias of this crate.
+pub type Result<T> = core::result::Result<T, Error>;
