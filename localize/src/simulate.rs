@@ -19,14 +19,34 @@ pub fn sample(
     mu: f64,
     sigma: f64,
 ) -> Vec<Measurement> {
+    sample_clustered(model, truth, n, rng, mu, sigma, 1.0)
+}
+
+/// As [`sample`], but with the parameters drawn from the corner `fraction` ∈ (0, 1] of each
+/// face's box (u and v each from the first `fraction` of their range): clustered instead of
+/// spread-out points (thesis §3.3.4, Fig. 3.2).
+pub fn sample_clustered(
+    model: &Model,
+    truth: &SE3<f64>,
+    n: usize,
+    rng: &mut Rng,
+    mu: f64,
+    sigma: f64,
+    fraction: f64,
+) -> Vec<Measurement> {
     let faces = model.faces();
+    let fraction = if fraction > 0.0 && fraction <= 1.0 {
+        fraction
+    } else {
+        1.0
+    };
     (0..n)
         .map(|i| {
             let f = &faces[i % faces.len()];
             let d = f.domain();
             let (u, v) = (
-                d.u.min + rng.uniform() * d.u.length(),
-                d.v.min + rng.uniform() * d.v.length(),
+                d.u.min + rng.uniform() * fraction * d.u.length(),
+                d.v.min + rng.uniform() * fraction * d.v.length(),
             );
             let normal = f.outward_normal(u, v).unwrap_or_else(Vector3::z);
             let noise = if sigma > 0.0 || mu != 0.0 {

@@ -4,6 +4,7 @@
 //! symmetric` the symmetric-localization reproduction under docs/symmetric/.
 
 mod localize_study;
+mod reliability_study;
 mod svg;
 mod symmetric_study;
 
@@ -74,6 +75,19 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("reproduce") if args.get(1).map(String::as_str) == Some("reliability") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            match reliability_study::run(&root) {
+                Ok(()) => {
+                    eprintln!("xtask: wrote docs/reliability/");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("xtask: could not write docs/reliability: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Some("reproduce") if args.get(1).map(String::as_str) == Some("symmetric") => {
             let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
             match symmetric_study::run(&root) {
@@ -88,7 +102,7 @@ fn main() -> ExitCode {
             }
         }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/");
             ExitCode::from(2)
         }
     }

@@ -6,6 +6,10 @@
 //!   [--table-height Z]] [--ball-radius A] [--symmetry auto|none]` localizes measured points (in
 //!   2.5D with a contact face; on SE(3)/G0 with tsl, fsl, stsl, sfsl).
 //!
+//! With `--confidence C` the result gains the error bounds (`reliability`) and the tolerance
+//! zones of the finished faces (`faces`); `--require-translation D` and `--require-rotation-deg
+//! A` make a result whose bounds (either method) exceed the requirement exit with status 3.
+//!
 //! Bad input exits with status 2 and a one-line message on stderr naming the file, line and
 //! problem. A run that diverges or is degenerate is a result (exit 0, `status` says so).
 
@@ -15,9 +19,11 @@ use localize::planar::{Planar, PlanarFrame, PlanarKind};
 use localize::{localize, LocalizeOptions, LocalizeResult, Problem, RelativeTest};
 use machine::io::{parse_points, parse_pose, pose_json};
 use serde_json::json;
+use serde_json::Value;
 use std::process::ExitCode;
 use surfaces::{catalog, Model};
 use symmetric::{symmetric_localize, Algorithm, SymmetricOptions, SymmetricResult, Symmetry};
+use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
 
 #[derive(Parser)]
 #[command(
@@ -30,6 +36,8 @@ struct Cli {
     command: Command,
 }
 
+// One value per run: the size difference between the variants costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Command {
     /// Print a catalog model as JSON, or list the catalog.
@@ -61,6 +69,19 @@ enum Command {
         /// all of SE(3) and reports the symmetric motions as degenerate.
         #[arg(long, default_value = "auto", value_parser = ["auto", "none"])]
         symmetry: String,
+        /// Report the reliability of the result at this confidence (0 < C < 1, e.g. 0.99): the
+        /// thesis's F-test bounds and the covariance bounds of the translation and rotation
+        /// errors, and the least-squares tolerance zones of the finished faces.
+        #[arg(long)]
+        confidence: Option<f64>,
+        /// Exit with status 3 (after printing the result) when a translation bound exceeds this
+        /// (model units); implies --confidence 0.99 unless given.
+        #[arg(long)]
+        require_translation: Option<f64>,
+        /// Exit with status 3 (after printing the result) when a rotation bound exceeds this
+        /// (degrees); implies --confidence 0.99 unless given.
+        #[arg(long)]
+        require_rotation_deg: Option<f64>,
         /// Initial pose: a JSON object with a `transform` field (4×4 rows).
         #[arg(long)]
         init: Option<String>,
@@ -100,20 +121,121 @@ fn load_model(arg: &str) -> Result<Model, Failure> {
     Model::from_json_str(&input(arg)?).map_err(|e| Failure(2, format!("{arg}: {e}")))
 }
 
-fn run(cli: Cli) -> Result<(), Failure> {
+/// The reliability request of `cas localize`.
+struct Check {
+    confidence: Option<f64>,
+    translation: Option<f64>,
+    rotation_deg: Option<f64>,
+}
+
+/// The reliability and the zones of a result.
+struct Extra {
+    reliability: Reliability,
+    zones: Vec<FaceZone>,
+    met: bool,
+}
+
+impl Check {
+    fn evaluate(
+        &self,
+        problem: &Problem,
+        r: &LocalizeResult,
+        g0: &lie::Subalgebra<f64>,
+    ) -> Result<Option<Extra>, Failure> {
+        let Some(c) = self.confidence else {
+            return Ok(None);
+        };
+        let rel = reliability(problem, &r.pose, g0, c)
+            .map_err(|e| Failure(2, format!("cannot bound the errors: {e}")))?;
+        let zones = tolerance_zones(problem, &r.pose).map_err(|e| Failure(2, e.to_string()))?;
+        let worst_t = rel
+            .f_test
+            .translation_bound
+            .max(rel.covariance.bounds.translation_bound);
+        let worst_r = rel
+            .f_test
+            .rotation_bound_deg
+            .max(rel.covariance.bounds.rotation_bound_deg);
+        let met = self.translation.is_none_or(|d| worst_t <= d)
+            && self.rotation_deg.is_none_or(|a| worst_r <= a);
+        Ok(Some(Extra {
+            reliability: rel,
+            zones,
+            met,
+        }))
+    }
+
+    fn exit_code(&self, extra: Option<&Extra>) -> u8 {
+        match extra {
+            Some(e) if !e.met => 3,
+            _ => 0,
+        }
+    }
+}
+
+/// A finite number, or null (an unbounded error).
+fn num(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+fn bounds_json(b: &tolerance::Bounds) -> Value {
+    json!({
+        "translation_bound": num(b.translation_bound),
+        "rotation_bound_deg": num(b.rotation_bound_deg),
+        "worst_translation_direction": b.worst_translation_direction.as_slice(),
+        "worst_rotation_axis": b.worst_rotation_axis.as_slice(),
+    })
+}
+
+fn extra_json(e: &Extra) -> (Value, Value) {
+    let r = &e.reliability;
+    let mut cov = bounds_json(&r.covariance.bounds);
+    let m = &r.covariance.matrix;
+    cov["matrix"] = json!((0..6)
+        .map(|i| (0..6).map(|j| m[(i, j)]).collect::<Vec<f64>>())
+        .collect::<Vec<_>>());
+    cov["sigma"] = json!(r.covariance.sigma);
+    let rel = json!({
+        "confidence": r.confidence,
+        "dof": r.dof,
+        "determined": r.determined,
+        "determined_only": r.determined_only,
+        "f_test": bounds_json(&r.f_test),
+        "covariance": cov,
+        "requirements_met": e.met,
+    });
+    let faces: Vec<Value> = e
+        .zones
+        .iter()
+        .map(|z| {
+            json!({
+                "id": z.id, "points": z.points, "min": z.min, "max": z.max,
+                "form_zone": z.form_zone, "profile_zone": z.profile_zone,
+                "tolerance": z.tolerance, "within_tolerance": z.within_tolerance,
+            })
+        })
+        .collect();
+    (rel, Value::Array(faces))
+}
+
+fn run(cli: Cli) -> Result<u8, Failure> {
     match cli.command {
         Command::Model { list: true, .. } => {
             for n in catalog::NAMES {
                 println!("{n}");
             }
-            Ok(())
+            Ok(0)
         }
         Command::Model {
             name: Some(name), ..
         } => {
             let json = catalog::json(&name).map_err(|e| Failure(2, e.to_string()))?;
             println!("{json}");
-            Ok(())
+            Ok(0)
         }
         Command::Model { .. } => Err(Failure(2, "cas model: give a model name or --list".into())),
         Command::Localize {
@@ -129,7 +251,43 @@ fn run(cli: Cli) -> Result<(), Failure> {
             table_height,
             ball_radius,
             symmetry,
+            confidence,
+            require_translation,
+            require_rotation_deg,
         } => {
+            for (name, v) in [
+                ("--require-translation", require_translation),
+                ("--require-rotation-deg", require_rotation_deg),
+            ] {
+                if let Some(x) = v {
+                    if !(x.is_finite() && x > 0.0) {
+                        return Err(Failure(
+                            2,
+                            format!("{name} {x}: the requirement must be a positive number"),
+                        ));
+                    }
+                }
+            }
+            let confidence = match confidence {
+                Some(c) if !(c > 0.0 && c < 1.0) => {
+                    return Err(Failure(
+                        2,
+                        format!(
+                            "--confidence {c}: it must lie strictly between 0 and 1 (e.g. 0.99)"
+                        ),
+                    ));
+                }
+                Some(c) => Some(c),
+                None if require_translation.is_some() || require_rotation_deg.is_some() => {
+                    Some(0.99)
+                }
+                None => None,
+            };
+            let check = Check {
+                confidence,
+                translation: require_translation,
+                rotation_deg: require_rotation_deg,
+            };
             let symmetric_algorithm = Algorithm::from_name(&algorithm);
             if symmetric_algorithm.is_none() && ball_radius.is_some() {
                 return Err(Failure(
@@ -201,8 +359,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     free_twists: r.free_twists.clone(),
                     ..r.run.clone()
                 };
-                report(&result, json, Some(&r));
-                return Ok(());
+                let g0 = if symmetry == "none" {
+                    lie::Subalgebra::trivial(problem.length_scale())
+                        .map_err(|e| Failure(2, e.to_string()))?
+                } else {
+                    problem.symmetry().clone()
+                };
+                let extra = check.evaluate(&problem, &result, &g0)?;
+                report(&result, json, Some(&r), extra.as_ref());
+                return Ok(check.exit_code(extra.as_ref()));
             }
             let strategy: Box<dyn localize::UpdateStrategy> = match &planar {
                 Some(p) => Box::new(p.clone()),
@@ -221,14 +386,20 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 localize(&problem, strategy.as_ref(), &start, &options, None)
                     .map_err(|e| Failure(2, e.to_string()))?
             };
-            report(&result, json, None);
-            Ok(())
+            let extra = check.evaluate(&problem, &result, problem.symmetry())?;
+            report(&result, json, None, extra.as_ref());
+            Ok(check.exit_code(extra.as_ref()))
         }
     }
 }
 
 /// Prints a result; `symmetric` adds the coset fields (the last iterate, dim G0).
-fn report(r: &LocalizeResult, as_json: bool, symmetric: Option<&SymmetricResult>) {
+fn report(
+    r: &LocalizeResult,
+    as_json: bool,
+    symmetric: Option<&SymmetricResult>,
+    extra: Option<&Extra>,
+) {
     let free: Vec<[f64; 6]> = r
         .free_twists
         .iter()
@@ -251,6 +422,11 @@ fn report(r: &LocalizeResult, as_json: bool, symmetric: Option<&SymmetricResult>
         if let Some(s) = symmetric {
             out["g0_dim"] = json!(s.g0().dim());
             out["last_iterate"] = json!(pose_json(&s.run.pose));
+        }
+        if let Some(e) = extra {
+            let (rel, faces) = extra_json(e);
+            out["reliability"] = rel;
+            out["faces"] = faces;
         }
         println!("{out}");
         return;
@@ -288,6 +464,47 @@ fn report(r: &LocalizeResult, as_json: bool, symmetric: Option<&SymmetricResult>
             t[0], t[1], t[2], t[3], t[4], t[5]
         );
     }
+    if let Some(e) = extra {
+        let rel = &e.reliability;
+        println!(
+            "reliability {:.1}% confidence, {} degrees of freedom{}",
+            100.0 * rel.confidence,
+            rel.dof,
+            if rel.determined_only {
+                " (determined directions only)"
+            } else {
+                ""
+            }
+        );
+        for (name, b) in [
+            ("F-test", &rel.f_test),
+            ("covariance", &rel.covariance.bounds),
+        ] {
+            println!(
+                "  {name:<10} translation ≤ {:.6}  rotation ≤ {:.6}°",
+                b.translation_bound, b.rotation_bound_deg
+            );
+        }
+        for z in &e.zones {
+            println!(
+                "face {:<12} {:>4} points  deviation [{:+.6}, {:+.6}]  form {:.6}  profile {:.6}{}",
+                z.id,
+                z.points,
+                z.min,
+                z.max,
+                z.form_zone,
+                z.profile_zone,
+                match z.within_tolerance {
+                    Some(true) => "  within tolerance",
+                    Some(false) => "  OUT OF TOLERANCE",
+                    None => "",
+                }
+            );
+        }
+        if !e.met {
+            println!("requirement NOT met: a bound exceeds the required accuracy (exit status 3)");
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -313,7 +530,7 @@ fn main() -> ExitCode {
         }
     };
     match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => ExitCode::from(code),
         Err(Failure(code, message)) => {
             eprintln!("cas: {message}");
             ExitCode::from(code)

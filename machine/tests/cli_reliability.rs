@@ -1,0 +1,146 @@
+//! `cas localize --confidence C`: the `reliability` and `faces` fields of the contract, and exit
+//! status 3 when a bound misses `--require-translation` / `--require-rotation-deg`.
+
+use lie::random::Rng;
+use lie::SE3;
+use localize::simulate::sample;
+use machine::io::pose_json;
+use nalgebra::Vector3;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use surfaces::Model;
+
+fn cas(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cas"))
+        .args(args)
+        .output()
+        .expect("run cas")
+}
+
+fn temp(name: &str, content: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cas-rel-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, content).unwrap();
+    p
+}
+
+fn setup() -> (PathBuf, PathBuf) {
+    let model = Model::catalog("bracket").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(0.4, -0.1, 0.2, Vector3::new(200.0, 100.0, 30.0));
+    let mut rng = Rng::new(9);
+    let m = sample(&model, &truth, 70, &mut rng, 0.0, 0.01);
+    let mut csv = String::from("x,y,z,face\n");
+    for p in &m {
+        csv.push_str(&format!(
+            "{:.17},{:.17},{:.17},{}\n",
+            p.point.x, p.point.y, p.point.z, p.face
+        ));
+    }
+    let init = json!({"transform": pose_json(&(truth * SE3::from_translation(Vector3::new(1.0, -1.0, 0.5))))});
+    (
+        temp("points.csv", &csv),
+        temp("init.json", &init.to_string()),
+    )
+}
+
+fn run(extra: &[&str]) -> (Option<i32>, Value, String) {
+    let (points, init) = setup();
+    let mut args = vec![
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        points.to_str().unwrap(),
+        "--init",
+        init.to_str().unwrap(),
+        "--json",
+    ];
+    args.extend(extra);
+    let out = cas(&args);
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    let v = serde_json::from_str(&stdout).unwrap_or(Value::Null);
+    (
+        out.status.code(),
+        v,
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+#[test]
+fn confidence_adds_the_reliability_and_face_fields() {
+    let (code, v, err) = run(&["--confidence", "0.99"]);
+    assert_eq!(code, Some(0), "{err}");
+    let r = &v["reliability"];
+    assert_eq!(r["confidence"], 0.99);
+    assert_eq!(r["dof"], 64);
+    for method in ["f_test", "covariance"] {
+        let b = &r[method];
+        for f in ["translation_bound", "rotation_bound_deg"] {
+            let x = b[f].as_f64().unwrap();
+            assert!(x > 0.0 && x < 1.0, "{method}.{f} = {x}");
+        }
+        for f in ["worst_translation_direction", "worst_rotation_axis"] {
+            let d: Vec<f64> = b[f]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            assert_eq!(d.len(), 3);
+            assert!(((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - 1.0).abs() < 1e-9);
+        }
+    }
+    let m = r["covariance"]["matrix"].as_array().unwrap();
+    assert_eq!(m.len(), 6);
+    assert!(m.iter().all(|row| row.as_array().unwrap().len() == 6));
+    let faces = v["faces"].as_array().unwrap();
+    assert!(!faces.is_empty());
+    let mut total = 0;
+    for f in faces {
+        for k in ["min", "max", "form_zone", "profile_zone"] {
+            assert!(f[k].as_f64().is_some(), "{k}");
+        }
+        let (min, max) = (f["min"].as_f64().unwrap(), f["max"].as_f64().unwrap());
+        assert!((f["form_zone"].as_f64().unwrap() - (max - min)).abs() < 1e-12);
+        assert!(
+            (f["profile_zone"].as_f64().unwrap() - 2.0 * min.abs().max(max.abs())).abs() < 1e-12
+        );
+        total += f["points"].as_u64().unwrap();
+        assert!(f["id"].as_str().is_some());
+    }
+    assert_eq!(
+        total, 70,
+        "every point is on a finished face of the bracket"
+    );
+    // Without --confidence the fields are absent.
+    let (_, v, _) = run(&[]);
+    assert!(v.get("reliability").is_none() && v.get("faces").is_none());
+}
+
+#[test]
+fn a_missed_requirement_exits_3_after_printing_the_result() {
+    let (code, v, _) = run(&["--require-translation", "1e-6"]);
+    assert_eq!(code, Some(3));
+    assert_eq!(v["reliability"]["requirements_met"], false);
+    assert!(v["transform"].is_array(), "the result is printed first");
+    let (code, _, _) = run(&["--require-rotation-deg", "1e-7"]);
+    assert_eq!(code, Some(3));
+    let (code, v, _) = run(&["--require-translation", "5", "--require-rotation-deg", "5"]);
+    assert_eq!(code, Some(0));
+    assert_eq!(v["reliability"]["requirements_met"], true);
+    assert_eq!(
+        v["reliability"]["confidence"], 0.99,
+        "requirements imply 0.99"
+    );
+    for bad in [
+        ["--confidence", "1.5"],
+        ["--confidence", "0"],
+        ["--require-translation", "-1"],
+    ] {
+        let (code, _, err) = run(&bad);
+        assert_eq!(code, Some(2), "{bad:?}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}
