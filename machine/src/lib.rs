@@ -16,3 +16,8 @@
 #![deny(missing_docs)]
 
 pub mod io;
+pub mod pipeline;
+pub mod plan;
+pub mod probe;
+pub mod replay;
+pub mod simulated;

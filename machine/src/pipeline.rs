@@ -1,0 +1,624 @@
+//! The computer-aided setup pipeline (thesis Fig. 6.6): preliminary probing from a rough guess,
+//! preliminary pose, automatic probing of the full plan, stylus-radius compensation, final pose,
+//! reliability bounds, adaptive probing until the bounds meet the requirement (thesis §7.2).
+
+use crate::plan::{face_plan, PlannedPoint, Sampling};
+use crate::probe::{Machine, MachineError, ProbeOutcome};
+use homing::{HomeSurface, ModelHoming};
+use lie::SE3;
+use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
+use nalgebra::{Matrix6, Vector3, Vector6};
+use std::time::Instant;
+use surfaces::{AnySurface, Model};
+use tolerance::{reliability, Reliability};
+
+/// Errors of the setup pipeline.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetupError {
+    /// A machine error.
+    #[error(transparent)]
+    Machine(#[from] MachineError),
+    /// A localization error.
+    #[error(transparent)]
+    Localize(#[from] localize::Error),
+    /// A reliability error.
+    #[error(transparent)]
+    Tolerance(#[from] tolerance::Error),
+    /// The preliminary probing found too few points.
+    #[error("preliminary probing touched only {touched} of {planned} points: give a closer guess of the pose or a larger clearance")]
+    Preliminary {
+        /// Points planned.
+        planned: usize,
+        /// Points touched.
+        touched: usize,
+    },
+    /// An invalid option.
+    #[error("setup option {0}: {1}")]
+    BadOption(&'static str, &'static str),
+}
+
+/// Options of the pipeline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetupOptions {
+    /// Confidence of the reliability bounds (default 0.99).
+    pub confidence: f64,
+    /// Required accuracy: translation bound (model units) and rotation bound (degrees); both
+    /// methods' bounds must meet it. `None`: no adaptive probing.
+    pub requirement: Option<(f64, f64)>,
+    /// The full plan: a grid per face (default 3 × 3).
+    pub grid: (usize, usize),
+    /// Skip the full plan: after the preliminary pose, add points adaptively only (default false).
+    pub adaptive_only: bool,
+    /// Adaptive probing candidates: a grid per face (default 6 × 6).
+    pub candidates: (usize, usize),
+    /// The largest total number of probe points (default 400).
+    pub budget: usize,
+    /// Approach clearance of the full plan (default 5).
+    pub clearance: f64,
+    /// Approach clearance of the preliminary probing, which must exceed the error of the guess
+    /// (default 15).
+    pub preliminary_clearance: f64,
+    /// Parameter margin kept free along the faces' edges (default 0.1).
+    pub margin: f64,
+    /// Stylus-radius compensation (default true; off shows what it is worth).
+    pub compensate: bool,
+    /// Compensation stops when the pose changes by less than ε1 (translation, default 1e-7) and
+    /// ε2 (rotation in radians, default 1e-9), or after 20 rounds.
+    pub epsilon: (f64, f64),
+}
+
+impl Default for SetupOptions {
+    fn default() -> Self {
+        Self {
+            confidence: 0.99,
+            requirement: None,
+            grid: (3, 3),
+            adaptive_only: false,
+            candidates: (6, 6),
+            budget: 400,
+            clearance: 5.0,
+            preliminary_clearance: 15.0,
+            margin: 0.1,
+            compensate: true,
+            epsilon: (1e-7, 1e-9),
+        }
+    }
+}
+
+/// What one stage did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    /// "preliminary", "full plan", "adaptive".
+    pub name: &'static str,
+    /// Points probed in this stage (touches).
+    pub probed: usize,
+    /// Probe moves that missed (or started in contact).
+    pub missed: usize,
+    /// Touches rejected as gross outliers (another face touched than planned).
+    pub rejected: usize,
+    /// Total points after the stage.
+    pub points: usize,
+    /// Localization iterations over the compensation rounds.
+    pub iterations: usize,
+    /// Compensation rounds.
+    pub compensation_rounds: usize,
+    /// The objective per iteration, over all rounds.
+    pub objective_history: Vec<f64>,
+    /// The pose after the stage.
+    pub pose: SE3<f64>,
+    /// Wall time.
+    pub seconds: f64,
+}
+
+/// Observers get each stage as it ends (progress on the command line).
+pub trait StageObserver {
+    /// A stage ended.
+    fn stage(&mut self, stage: &Stage);
+}
+
+/// The result of a setup.
+#[derive(Debug, Clone)]
+pub struct SetupResult {
+    /// The final pose (model → machine).
+    pub pose: SE3<f64>,
+    /// The stages in order.
+    pub stages: Vec<Stage>,
+    /// The probed stylus centers (machine frame) with their planned faces.
+    pub centers: Vec<(Vector3<f64>, usize)>,
+    /// The compensated surface points of the final localization.
+    pub measurements: Vec<Measurement>,
+    /// Signed distances of the compensated points at the final pose.
+    pub residuals: Vec<f64>,
+    /// Reliability of the final pose.
+    pub reliability: Reliability,
+    /// Whether the bounds meet the requirement (None without one).
+    pub requirement_met: Option<bool>,
+}
+
+/// The compensated points y_i = c_i − r R n_i, n_i the outward normal at the foot point of
+/// g⁻¹c_i on its face: the stylus center lies on the offset surface, g⁻¹c = x + r n(x), and the
+/// foot point of g⁻¹c on the face is the contact point x (for r below the radii of curvature on
+/// the side of the stylus). Both c and the result are in the machine frame; the normal is
+/// rotated by R into it (the printed formula applies the model-frame normal directly).
+pub fn compensate(
+    homing: &ModelHoming,
+    centers: &[(Vector3<f64>, usize)],
+    radius: f64,
+    pose: &SE3<f64>,
+) -> Result<Vec<Vector3<f64>>, SetupError> {
+    if radius == 0.0 {
+        return Ok(centers.iter().map(|(c, _)| *c).collect());
+    }
+    let q: Vec<Vector3<f64>> = centers
+        .iter()
+        .map(|(c, _)| pose.inverse_act_point(c))
+        .collect();
+    let faces: Vec<usize> = centers.iter().map(|(_, f)| *f).collect();
+    let feet = homing
+        .foot_points(&q, &faces, &[])
+        .map_err(localize::Error::from)?;
+    Ok(centers
+        .iter()
+        .zip(&feet)
+        .map(|((c, _), f)| c - pose.rotation().act(&f.normal) * radius)
+        .collect())
+}
+
+/// A localization of the probed centers.
+struct Fit {
+    pose: SE3<f64>,
+    problem: Problem,
+    iterations: usize,
+    rounds: usize,
+    history: Vec<f64>,
+    rejected: usize,
+}
+
+/// Touches with their planned faces (machine frame stylus centers).
+type Touches = Vec<(Vector3<f64>, usize)>;
+
+/// The signed distances of the fit's points at its pose.
+fn fit_residuals(homing: &ModelHoming, fit: &Fit) -> Result<Vec<f64>, SetupError> {
+    let q: Vec<Vector3<f64>> = fit
+        .problem
+        .points()
+        .iter()
+        .map(|y| fit.pose.inverse_act_point(y))
+        .collect();
+    Ok(homing
+        .foot_points(&q, fit.problem.faces(), &[])
+        .map_err(localize::Error::from)?
+        .iter()
+        .map(|f| f.signed_distance)
+        .collect())
+}
+
+/// Drops the touches whose residual at the fitted pose is a gross outlier (a probe that touched
+/// another face than planned, e.g. near an edge): |d| > 8 max(1.4826·median |d|, 1e-6·L). Returns
+/// how many were dropped (none when too few would be left).
+fn reject_outliers(centers: &mut Touches, residuals: &[f64], l: f64) -> usize {
+    let mut a: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
+    a.sort_by(f64::total_cmp);
+    let sigma = (1.4826 * a[a.len() / 2]).max(1e-6 * l);
+    let keep: Vec<bool> = residuals.iter().map(|r| r.abs() <= 8.0 * sigma).collect();
+    let dropped = keep.iter().filter(|k| !**k).count();
+    if dropped == 0 || centers.len() - dropped < 7 {
+        return 0;
+    }
+    let mut i = 0;
+    centers.retain(|_| {
+        i += 1;
+        keep[i - 1]
+    });
+    dropped
+}
+
+/// Localization with the compensation iteration and gross-outlier rejection (up to three times).
+fn localize_robust(
+    model: &Model,
+    homing: &ModelHoming,
+    centers: &mut Touches,
+    radius: f64,
+    start: &SE3<f64>,
+    options: &SetupOptions,
+) -> Result<Fit, SetupError> {
+    let mut fit = localize_compensated(model, homing, centers, radius, start, options)?;
+    for _ in 0..3 {
+        let res = fit_residuals(homing, &fit)?;
+        let dropped = reject_outliers(centers, &res, model.size());
+        if dropped == 0 {
+            break;
+        }
+        let next = localize_compensated(model, homing, centers, radius, &fit.pose, options)?;
+        let mut history = std::mem::take(&mut fit.history);
+        history.extend(next.history.iter().copied());
+        fit = Fit {
+            iterations: fit.iterations + next.iterations,
+            rounds: fit.rounds + next.rounds,
+            rejected: fit.rejected + dropped,
+            history,
+            ..next
+        };
+    }
+    Ok(fit)
+}
+
+/// Localization with the iteration of thesis §6.4.2: compensate at the current pose, localize,
+/// repeat until the pose change is below ε1, ε2 (at most 20 rounds).
+fn localize_compensated(
+    model: &Model,
+    homing: &ModelHoming,
+    centers: &[(Vector3<f64>, usize)],
+    radius: f64,
+    start: &SE3<f64>,
+    options: &SetupOptions,
+) -> Result<Fit, SetupError> {
+    let r = if options.compensate { radius } else { 0.0 };
+    let ids: Vec<String> = model.faces().iter().map(|f| f.id().to_string()).collect();
+    let local = LocalizeOptions {
+        max_iterations: 200,
+        ..Default::default()
+    };
+    let problem_at = |g: &SE3<f64>| -> Result<Problem, SetupError> {
+        let ys = compensate(homing, centers, r, g)?;
+        let m: Vec<Measurement> = ys
+            .iter()
+            .zip(centers)
+            .map(|(y, (_, f))| Measurement::new(*y, ids[*f].as_str()))
+            .collect();
+        Ok(Problem::new(model.clone(), &m)?)
+    };
+    let mut fit = Fit {
+        pose: *start,
+        problem: problem_at(start)?,
+        iterations: 0,
+        rounds: 0,
+        history: Vec::new(),
+        rejected: 0,
+    };
+    while fit.rounds < 20 {
+        fit.rounds += 1;
+        let res = localize(&fit.problem, &HongTan, &fit.pose, &local, None)?;
+        fit.iterations += res.iterations;
+        fit.history.extend(res.objective_history.iter().copied());
+        let change = fit.pose.error_to(&res.pose);
+        fit.pose = res.pose;
+        if r == 0.0 {
+            break;
+        }
+        fit.problem = problem_at(&fit.pose)?;
+        if change.translation < options.epsilon.0 && change.rotation < options.epsilon.1 {
+            break;
+        }
+    }
+    Ok(fit)
+}
+
+/// The preliminary plan: three points on each of three plane faces with independent normals
+/// (|det| > 0.3; the triple with the largest |det| times the smallest face width, so that a rough
+/// guess still lands on the faces), or else six Hammersley points on the largest face.
+pub fn preliminary_plan(
+    model: &Model,
+    solvers: &[HomeSurface],
+    options: &SetupOptions,
+) -> Vec<PlannedPoint> {
+    let extent = |i: usize| {
+        let d = model.faces()[i].domain();
+        let len = |x: surfaces::Interval| if x.is_bounded() { x.length() } else { 1e3 };
+        len(d.u).min(len(d.v))
+    };
+    let planes: Vec<(usize, Vector3<f64>)> = model
+        .faces()
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| matches!(f.surface(), AnySurface::Plane(_)))
+        .filter_map(|(i, f)| {
+            let d = f.domain();
+            let mid = |i: surfaces::Interval| {
+                if i.is_bounded() {
+                    0.5 * (i.min + i.max)
+                } else {
+                    0.0
+                }
+            };
+            f.outward_normal(mid(d.u), mid(d.v)).map(|n| (i, n))
+        })
+        .collect();
+    let mut best: Option<(f64, [usize; 3])> = None;
+    for a in 0..planes.len() {
+        for b in a + 1..planes.len() {
+            for c in b + 1..planes.len() {
+                let det = planes[a].1.dot(&planes[b].1.cross(&planes[c].1)).abs();
+                if det <= 0.3 {
+                    continue;
+                }
+                // Independent normals on faces wide enough for a rough guess.
+                let score = det
+                    * extent(planes[a].0)
+                        .min(extent(planes[b].0))
+                        .min(extent(planes[c].0));
+                if best.is_none_or(|(d, _)| score > d + 1e-9) {
+                    best = Some((score, [planes[a].0, planes[b].0, planes[c].0]));
+                }
+            }
+        }
+    }
+    let pc = options.preliminary_clearance;
+    match best {
+        Some((_, faces)) => faces
+            .iter()
+            .flat_map(|&f| face_plan(model, solvers, f, Sampling::Hammersley(3), 0.2, pc))
+            .collect(),
+        _ => {
+            let largest = (0..model.faces().len())
+                .max_by(|a, b| {
+                    model.faces()[*a]
+                        .size()
+                        .total_cmp(&model.faces()[*b].size())
+                })
+                .unwrap_or(0);
+            face_plan(model, solvers, largest, Sampling::Hammersley(6), 0.15, pc)
+        }
+    }
+}
+
+/// One probe move; a miss, or a stylus already in contact at the start (a point too close to
+/// another face for the current pose), gives `None`.
+fn probe_one(
+    machine: &mut dyn Machine,
+    p: &PlannedPoint,
+    pose: &SE3<f64>,
+    tag: usize,
+) -> Result<Option<Vector3<f64>>, SetupError> {
+    match machine.probe(&p.request(pose, 2.0 * machine.stylus_radius() + 1.0, tag)) {
+        Ok(ProbeOutcome::Touch(c)) => Ok(Some(c)),
+        Ok(ProbeOutcome::Miss) | Err(MachineError::StartsInContact(_)) => Ok(None),
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// Probes the plan with the workpiece assumed at `pose`; returns the touches with their faces.
+fn probe_plan(
+    machine: &mut dyn Machine,
+    plan: &[PlannedPoint],
+    pose: &SE3<f64>,
+) -> Result<(Touches, usize), SetupError> {
+    let mut touches = Vec::new();
+    let mut missed = 0;
+    for (tag, p) in plan.iter().enumerate() {
+        match probe_one(machine, p, pose, tag)? {
+            Some(c) => touches.push((c, p.face)),
+            None => missed += 1,
+        }
+    }
+    Ok((touches, missed))
+}
+
+fn requirement_met(rel: &Reliability, req: Option<(f64, f64)>) -> Option<bool> {
+    req.map(|(t, r)| {
+        rel.f_test
+            .translation_bound
+            .max(rel.covariance.bounds.translation_bound)
+            <= t
+            && rel
+                .f_test
+                .rotation_bound_deg
+                .max(rel.covariance.bounds.rotation_bound_deg)
+                <= r
+    })
+}
+
+/// The information row of a point for the 6 motions: (n, (x − c) × n / ρ) in centered, scaled
+/// coordinates.
+fn info_row(x: &Vector3<f64>, n: &Vector3<f64>, c: &Vector3<f64>, rho: f64) -> Vector6<f64> {
+    let m = (x - c).cross(n) / rho;
+    Vector6::new(n.x, n.y, n.z, m.x, m.y, m.z)
+}
+
+/// Runs the setup of `model` on `machine` from the operator's rough `guess` of the pose.
+pub fn run_setup(
+    machine: &mut dyn Machine,
+    model: &Model,
+    guess: &SE3<f64>,
+    options: &SetupOptions,
+    mut observer: Option<&mut dyn StageObserver>,
+) -> Result<SetupResult, SetupError> {
+    if !(options.confidence > 0.0 && options.confidence < 1.0) {
+        return Err(SetupError::BadOption(
+            "confidence",
+            "must lie strictly between 0 and 1",
+        ));
+    }
+    if !(options.clearance > 0.0 && options.preliminary_clearance > 0.0) {
+        return Err(SetupError::BadOption("clearance", "must be positive"));
+    }
+    let solvers: Vec<HomeSurface> = model.faces().iter().map(HomeSurface::new).collect();
+    let homing = ModelHoming::new(model);
+    let radius = machine.stylus_radius();
+    let mut stages = Vec::new();
+    let mut emit = |s: Stage, stages: &mut Vec<Stage>| {
+        if let Some(o) = observer.as_deref_mut() {
+            o.stage(&s);
+        }
+        stages.push(s);
+    };
+
+    // Preliminary probing and pose.
+    let t = Instant::now();
+    let pre = preliminary_plan(model, &solvers, options);
+    let (mut centers, missed) = probe_plan(machine, &pre, guess)?;
+    if centers.len() < 6 {
+        return Err(SetupError::Preliminary {
+            planned: pre.len(),
+            touched: centers.len(),
+        });
+    }
+    let fit = localize_robust(model, &homing, &mut centers, radius, guess, options)?;
+    let (mut pose, mut problem) = (fit.pose, fit.problem);
+    emit(
+        Stage {
+            name: "preliminary",
+            probed: centers.len(),
+            missed,
+            rejected: fit.rejected,
+            points: centers.len(),
+            iterations: fit.iterations,
+            compensation_rounds: fit.rounds,
+            objective_history: fit.history,
+            pose,
+            seconds: t.elapsed().as_secs_f64(),
+        },
+        &mut stages,
+    );
+
+    // The full plan.
+    if !options.adaptive_only {
+        let t = Instant::now();
+        let (nu, nv) = options.grid;
+        let plan: Vec<PlannedPoint> = (0..model.faces().len())
+            .flat_map(|f| {
+                face_plan(
+                    model,
+                    &solvers,
+                    f,
+                    Sampling::Grid(nu, nv),
+                    options.margin,
+                    options.clearance,
+                )
+            })
+            .collect();
+        let (more, missed) = probe_plan(machine, &plan, &pose)?;
+        let probed = more.len();
+        centers.extend(more);
+        let fit = localize_robust(model, &homing, &mut centers, radius, &pose, options)?;
+        pose = fit.pose;
+        problem = fit.problem;
+        emit(
+            Stage {
+                name: "full plan",
+                probed,
+                missed,
+                rejected: fit.rejected,
+                points: centers.len(),
+                iterations: fit.iterations,
+                compensation_rounds: fit.rounds,
+                objective_history: fit.history,
+                pose,
+                seconds: t.elapsed().as_secs_f64(),
+            },
+            &mut stages,
+        );
+    }
+    let g0 = problem.symmetry().clone();
+    let mut rel = reliability(&problem, &pose, &g0, options.confidence)?;
+
+    // Adaptive probing: the candidate that raises the smallest eigenvalue of JᵀJ most.
+    if requirement_met(&rel, options.requirement) == Some(false) && centers.len() < options.budget {
+        let t = Instant::now();
+        let (cu, cv) = options.candidates;
+        let mut candidates: Vec<PlannedPoint> = (0..model.faces().len())
+            .flat_map(|f| {
+                face_plan(
+                    model,
+                    &solvers,
+                    f,
+                    Sampling::Grid(cu, cv),
+                    options.margin,
+                    options.clearance,
+                )
+            })
+            .collect();
+        let mut probed = 0;
+        let mut missed = 0;
+        let mut iterations = 0;
+        let mut rounds = 0;
+        let mut rejected = 0;
+        let mut history = Vec::new();
+        while requirement_met(&rel, options.requirement) == Some(false)
+            && centers.len() < options.budget
+            && !candidates.is_empty()
+        {
+            // Current information about the centroid of the points (model frame).
+            let q: Vec<Vector3<f64>> = problem
+                .points()
+                .iter()
+                .map(|y| pose.inverse_act_point(y))
+                .collect();
+            let feet = homing
+                .foot_points(&q, problem.faces(), &[])
+                .map_err(localize::Error::from)?;
+            let c = q.iter().sum::<Vector3<f64>>() / q.len() as f64;
+            let rho = (q.iter().map(|p| (p - c).norm_squared()).sum::<f64>() / q.len() as f64)
+                .sqrt()
+                .max(1e-9);
+            let mut h = Matrix6::zeros();
+            for f in &feet {
+                let j = info_row(&f.point, &f.normal, &c, rho);
+                h += j * j.transpose();
+            }
+            let (best, _) = candidates
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    let j = info_row(&p.point, &p.normal, &c, rho);
+                    let lam = (h + j * j.transpose()).symmetric_eigen().eigenvalues.min();
+                    (i, lam)
+                })
+                .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+            let p = candidates.swap_remove(best);
+            match probe_one(machine, &p, &pose, centers.len())? {
+                Some(x) => {
+                    centers.push((x, p.face));
+                    probed += 1;
+                }
+                None => {
+                    missed += 1;
+                    continue;
+                }
+            }
+            let fit = localize_robust(model, &homing, &mut centers, radius, &pose, options)?;
+            rejected += fit.rejected;
+            pose = fit.pose;
+            problem = fit.problem;
+            iterations += fit.iterations;
+            rounds += fit.rounds;
+            history.extend(fit.history);
+            rel = reliability(&problem, &pose, &g0, options.confidence)?;
+        }
+        emit(
+            Stage {
+                name: "adaptive",
+                probed,
+                missed,
+                rejected,
+                points: centers.len(),
+                iterations,
+                compensation_rounds: rounds,
+                objective_history: history,
+                pose,
+                seconds: t.elapsed().as_secs_f64(),
+            },
+            &mut stages,
+        );
+    }
+    let q: Vec<Vector3<f64>> = problem
+        .points()
+        .iter()
+        .map(|y| pose.inverse_act_point(y))
+        .collect();
+    let residuals = homing
+        .foot_points(&q, problem.faces(), &[])
+        .map_err(localize::Error::from)?
+        .iter()
+        .map(|f| f.signed_distance)
+        .collect();
+    Ok(SetupResult {
+        pose,
+        requirement_met: requirement_met(&rel, options.requirement),
+        measurements: problem.measurements(),
+        stages,
+        centers,
+        residuals,
+        reliability: rel,
+    })
+}
