@@ -1,9 +1,22 @@
 //! # `machine`: the computer-aided setup system
 //!
-//! This crate will hold the machine and probe abstraction, the simulated machine, probing plans,
-//! stylus-radius compensation and toolpath transformation (thesis Chapter 6). It now holds the
-//! file formats of the `cas` command line ([`io`]: measured points as CSV, poses as JSON) and the
-//! `cas` binary itself (`cas model`, `cas localize`).
+//! The system the algorithms exist for (thesis Chapter 6, §7.2): a workpiece clamped anywhere on
+//! the table, a touch probe measures it, the pose is computed with its reliability, and the
+//! toolpath is rewritten so that the part is cut as if it were fixtured exactly.
+//!
+//! - [`probe::Machine`], with [`simulated::SimulatedMachine`] and [`replay::ReplayMachine`];
+//! - [`plan`]: probing plans; [`pipeline::run_setup`]: the setup pipeline of thesis Fig. 6.6
+//!   with stylus-radius compensation ([`pipeline::compensate`]) and adaptive probing;
+//! - [`toolpath`]: G-code and CL data in the machine frame;
+//! - [`demo`]: `cas demo`; [`io`]: the file formats of `cas`; [`svg`]: plots.
+//!
+//! Stylus compensation: a probe triggers with the stylus center c on the offset surface of the
+//! part, g⁻¹c = x + r n(x) in the model frame, and the foot point of g⁻¹c on the face is the
+//! contact point x itself (for a stylus radius below the radii of curvature on its side). The
+//! surface point in the machine frame is therefore y = c − r R n(foot(g⁻¹c)), with the normal
+//! rotated into the machine frame by the current estimate R; the thesis's printed formula
+//! applies the model-frame normal to machine coordinates. Since n depends on g, localization and
+//! compensation alternate until the pose changes by less than ε1 (translation) and ε2 (rotation).
 //!
 //! ## Example
 //! ```
@@ -15,9 +28,12 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod demo;
 pub mod io;
 pub mod pipeline;
 pub mod plan;
 pub mod probe;
 pub mod replay;
 pub mod simulated;
+pub mod svg;
+pub mod toolpath;

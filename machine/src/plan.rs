@@ -45,6 +45,7 @@ impl PlannedPoint {
             direction: -(pose.rotation().act(&self.normal)),
             max_travel: 2.0 * self.clearance + overtravel,
             tag,
+            face: Some(self.face),
         }
     }
 }

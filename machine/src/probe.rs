@@ -12,8 +12,11 @@ pub struct ProbeRequest {
     pub direction: Vector3<f64>,
     /// The largest travel before the move counts as a miss.
     pub max_travel: f64,
-    /// The planned point's index in its plan (lets a replayed log answer the same request).
+    /// The planned point's index in its plan.
     pub tag: usize,
+    /// The index of the face the point is planned on, when known (a replayed log answers with a
+    /// point of that face).
+    pub face: Option<usize>,
 }
 
 /// The outcome of a probe move.

@@ -8,24 +8,33 @@ use nalgebra::Vector3;
 /// A machine that replays recorded probe points.
 ///
 /// Each request is answered with the unused recorded point nearest to the request's line (the
-/// approach ray extended both ways), or a miss when none is within `capture` of it. A log of
+/// approach ray extended both ways) among the records of the request's face (all records when
+/// the request names none), or a miss when none is within `capture` of it. A log of
 /// surface points (already compensated, as most CMM software writes them) replays with stylus
 /// radius 0; a log of stylus centers with the stylus radius used.
 #[derive(Debug, Clone)]
 pub struct ReplayMachine {
     records: Vec<Measurement>,
+    faces: Vec<Option<usize>>,
     used: Vec<bool>,
     radius: f64,
     capture: f64,
 }
 
 impl ReplayMachine {
-    /// A replay of `records` for a stylus of radius `stylus_radius`; requests farther than
-    /// `capture` from every unused record miss.
-    pub fn new(records: Vec<Measurement>, stylus_radius: f64, capture: f64) -> Self {
+    /// A replay of `records` (their face ids resolved in `model`) for a stylus of radius
+    /// `stylus_radius`; requests farther than `capture` from every unused record miss.
+    pub fn new(
+        records: Vec<Measurement>,
+        model: &surfaces::Model,
+        stylus_radius: f64,
+        capture: f64,
+    ) -> Self {
         let used = vec![false; records.len()];
+        let faces = records.iter().map(|m| model.face_index(&m.face)).collect();
         Self {
             records,
+            faces,
             used,
             radius: stylus_radius.max(0.0),
             capture: capture.abs(),
@@ -67,6 +76,7 @@ impl Machine for ReplayMachine {
             .iter()
             .enumerate()
             .filter(|(i, _)| !self.used[*i])
+            .filter(|(i, _)| r.face.is_none() || self.faces[*i] == r.face)
             .map(|(i, m)| (i, line_distance(&m.point)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         match best {

@@ -4,12 +4,12 @@
 //! Table 2.2) and computation time against the number of points (Tables 2.3-2.4). Writes markdown
 //! and SVG under docs/localize/.
 
-use crate::svg::{line_plot, Series};
 use lie::test_utils::Rng;
 use lie::{SE3, SO3};
 use localize::global::{global_localize, GlobalOptions};
 use localize::simulate::sample;
 use localize::{localize, strategies, Iteration, LocalizeOptions, Problem};
+use machine::svg::{line_plot, Series};
 use nalgebra::Vector3;
 use std::error::Error;
 use std::fmt::Write as _;

@@ -5,7 +5,6 @@
 
 mod localize_study;
 mod reliability_study;
-mod svg;
 mod symmetric_study;
 
 use std::process::{Command, ExitCode};

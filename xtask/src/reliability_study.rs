@@ -3,11 +3,11 @@
 //! unbiased noise), and the thesis Fig. 3.2 curves (bounds against the number of points, spread
 //! out and clustered). Writes docs/reliability/.
 
-use crate::svg::{line_plot, Series};
 use lie::random::Rng;
 use lie::{Subalgebra, SE3};
 use localize::simulate::sample_clustered;
 use localize::{localize, HongTan, LocalizeOptions, Problem};
+use machine::svg::{line_plot, Series};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;

@@ -3,11 +3,11 @@
 //! and the line search, and thesis §4.3.5 (the FSL stage of Examples 4.3.1 and 4.3.2 and the
 //! robustness study from −100° to +100°). Writes docs/symmetric/.
 
-use crate::svg::{line_plot, Series};
 use lie::random::Rng;
 use lie::{CosetSpace, Subalgebra, Twist, SE3};
 use localize::simulate::sample;
 use localize::{Problem, Status};
+use machine::svg::{line_plot, Series};
 use nalgebra::{Matrix3, Matrix3x4, Vector3};
 use std::error::Error;
 use std::fmt::Write as _;

@@ -1,5 +1,10 @@
 //! `cas`: the computer-aided setup command line.
 //!
+//! - `cas demo [--workpiece NAME] [--seed S] [--noise SIGMA] [--stylus-radius R] [--out DIR]
+//!   [--json]`: the computer-aided setup on a simulated machine, with its report and plots.
+//! - `cas probe-plan --model M --face ID --grid NxM [--init POSE.json]`: planned probe points.
+//! - `cas toolpath --transform RESULT.json --in PART.nc --out PART_MACHINE.nc [--chord-tol T]
+//!   [--decimals D]`: a part program in the machine frame.
 //! - `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON.
 //! - `cas localize --model MODEL.json --points POINTS.csv [--algorithm …] [--init INIT.json]
 //!   [--global] [--max-iterations N] [--tolerance DELTA] [--json] [--contact-face FACE
@@ -17,7 +22,13 @@ use clap::{Parser, Subcommand};
 use localize::global::{global_localize, GlobalOptions};
 use localize::planar::{Planar, PlanarFrame, PlanarKind};
 use localize::{localize, LocalizeOptions, LocalizeResult, Problem, RelativeTest};
+use machine::demo::{report_json, report_text, run_demo, write_outputs, DemoOptions};
 use machine::io::{parse_points, parse_pose, pose_json};
+use machine::pipeline::{Stage, StageObserver};
+use machine::plan::{face_plan, Sampling};
+use machine::toolpath::cl::transform_cl;
+use machine::toolpath::gcode::transform_gcode;
+use machine::toolpath::ToolpathOptions;
 use serde_json::json;
 use serde_json::Value;
 use std::process::ExitCode;
@@ -47,6 +58,66 @@ enum Command {
         /// List the catalog models.
         #[arg(long)]
         list: bool,
+    },
+    /// The computer-aided setup on a simulated machine: a workpiece clamped at a hidden pose,
+    /// probed, localized with stylus compensation, its bounds checked (adaptive probing), and
+    /// its sample toolpath transformed.
+    Demo {
+        /// The catalog workpiece.
+        #[arg(long, default_value = "turbine-blade")]
+        workpiece: String,
+        /// The seed of the hidden pose, the operator's guess and the noise.
+        #[arg(long, default_value_t = 2026)]
+        seed: u64,
+        /// Probe noise σ (mm).
+        #[arg(long, default_value_t = 0.002)]
+        noise: f64,
+        /// Stylus ball radius (mm).
+        #[arg(long, default_value_t = 1.0)]
+        stylus_radius: f64,
+        /// Directory for report.json, deviations.svg, convergence.svg and the toolpath.
+        #[arg(long, default_value = "cas-demo-out")]
+        out: String,
+        /// Print report.json on stdout instead of the readable report.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Plan probe points on a face: CSV of points, outward normals and approach starts (machine
+    /// frame by --init, model frame without).
+    ProbePlan {
+        /// The model JSON file (or a catalog model name).
+        #[arg(long)]
+        model: String,
+        /// The face id.
+        #[arg(long)]
+        face: String,
+        /// The grid, e.g. 4x3.
+        #[arg(long)]
+        grid: String,
+        /// The pose estimate: a JSON object with a `transform` field.
+        #[arg(long)]
+        init: Option<String>,
+        /// Approach clearance outside the material.
+        #[arg(long, default_value_t = 5.0)]
+        clearance: f64,
+    },
+    /// Rewrite a part program (G-code, or CL data as .csv) in the machine frame of a result.
+    Toolpath {
+        /// A JSON object with a `transform` field (e.g. the output of cas localize --json).
+        #[arg(long)]
+        transform: String,
+        /// The program in the model frame.
+        #[arg(long = "in")]
+        input: String,
+        /// Where to write the program in the machine frame.
+        #[arg(long)]
+        out: String,
+        /// Chordal tolerance of linearized arcs (program units).
+        #[arg(long, default_value_t = 0.001)]
+        chord_tol: f64,
+        /// Decimals of the coordinates written.
+        #[arg(long, default_value_t = 4)]
+        decimals: usize,
     },
     /// Localize measured points against a model.
     Localize {
@@ -238,6 +309,123 @@ fn run(cli: Cli) -> Result<u8, Failure> {
             Ok(0)
         }
         Command::Model { .. } => Err(Failure(2, "cas model: give a model name or --list".into())),
+        Command::Demo {
+            workpiece,
+            seed,
+            noise,
+            stylus_radius,
+            out,
+            json,
+        } => {
+            let options = DemoOptions {
+                workpiece,
+                seed,
+                noise,
+                stylus_radius,
+                ..DemoOptions::default()
+            };
+            struct Progress;
+            impl StageObserver for Progress {
+                fn stage(&mut self, s: &Stage) {
+                    eprintln!(
+                        "cas demo: {:<12} done: {} points, {:.1} ms",
+                        s.name,
+                        s.points,
+                        s.seconds * 1e3
+                    );
+                }
+            }
+            let run =
+                run_demo(&options, Some(&mut Progress)).map_err(|e| Failure(2, e.to_string()))?;
+            let files = write_outputs(&run, &options, std::path::Path::new(&out))
+                .map_err(|e| Failure(2, format!("{out}: cannot write: {e}")))?;
+            if json {
+                println!("{}", report_json(&run, &options));
+            } else {
+                print!("{}", report_text(&run, &options));
+                for f in files {
+                    println!("  wrote {}", f.display());
+                }
+            }
+            Ok(0)
+        }
+        Command::ProbePlan {
+            model,
+            face,
+            grid,
+            init,
+            clearance,
+        } => {
+            let m = load_model(&model)?;
+            let index = m
+                .face_index(&face)
+                .ok_or_else(|| Failure(2, format!("{model}: no face '{face}'")))?;
+            let (nu, nv) = grid
+                .split_once(['x', 'X'])
+                .and_then(|(a, b)| {
+                    Some((
+                        a.trim().parse::<usize>().ok()?,
+                        b.trim().parse::<usize>().ok()?,
+                    ))
+                })
+                .filter(|(a, b)| *a > 0 && *b > 0)
+                .ok_or_else(|| {
+                    Failure(
+                        2,
+                        format!("--grid {grid}: expected NxM with positive N and M, e.g. 4x3"),
+                    )
+                })?;
+            if !(clearance > 0.0 && clearance.is_finite()) {
+                return Err(Failure(
+                    2,
+                    format!("--clearance {clearance}: must be a positive number"),
+                ));
+            }
+            let pose = match &init {
+                Some(path) => {
+                    parse_pose(&input(path)?, path).map_err(|e| Failure(2, e.to_string()))?
+                }
+                None => lie::SE3::identity(),
+            };
+            let solvers: Vec<homing::HomeSurface> =
+                m.faces().iter().map(homing::HomeSurface::new).collect();
+            let plan = face_plan(&m, &solvers, index, Sampling::Grid(nu, nv), 0.1, clearance);
+            println!("x,y,z,nx,ny,nz,start_x,start_y,start_z,face");
+            for (k, p) in plan.iter().enumerate() {
+                let x = pose.act_point(&p.point);
+                let n = pose.rotation().act(&p.normal);
+                let r = p.request(&pose, 0.0, k);
+                println!(
+                    "{:.6},{:.6},{:.6},{:.9},{:.9},{:.9},{:.6},{:.6},{:.6},{face}",
+                    x.x, x.y, x.z, n.x, n.y, n.z, r.start.x, r.start.y, r.start.z
+                );
+            }
+            Ok(0)
+        }
+        Command::Toolpath {
+            transform,
+            input: program,
+            out,
+            chord_tol,
+            decimals,
+        } => {
+            let pose = parse_pose(&input(&transform)?, &transform)
+                .map_err(|e| Failure(2, e.to_string()))?;
+            let text = input(&program)?;
+            let options = ToolpathOptions {
+                chord_tolerance: chord_tol,
+                decimals,
+            };
+            let result = if program.to_ascii_lowercase().ends_with(".csv") {
+                transform_cl(&text, &pose, &options)
+            } else {
+                transform_gcode(&text, &pose, &options)
+            }
+            .map_err(|e| Failure(2, format!("{program}: {e}")))?;
+            std::fs::write(&out, result)
+                .map_err(|e| Failure(2, format!("{out}: cannot write: {e}")))?;
+            Ok(0)
+        }
         Command::Localize {
             model,
             points,

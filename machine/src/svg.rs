@@ -1,4 +1,5 @@
-//! A minimal SVG line-plot writer for the studies (no plotting dependency).
+//! A minimal SVG plot writer for reports and studies (no plotting dependency): line plots and
+//! scatter plots with a linear x axis and a linear or log10 y axis.
 
 /// One series of a plot.
 pub struct Series {
@@ -8,8 +9,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-const COLORS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+const COLORS: [&str; 14] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf", "#000080", "#808000", "#00a86b", "#ff1493",
 ];
 
 fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
@@ -25,6 +27,28 @@ pub fn line_plot(
     y_label: &str,
     series: &[Series],
     log_y: bool,
+) -> String {
+    plot(title, x_label, y_label, series, log_y, true)
+}
+
+/// A scatter plot (markers only) with a linear x axis and a linear or log10 y axis.
+pub fn scatter_plot(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    log_y: bool,
+) -> String {
+    plot(title, x_label, y_label, series, log_y, false)
+}
+
+fn plot(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    log_y: bool,
+    lines: bool,
 ) -> String {
     let (w, h, ml, mr, mt, mb) = (720.0, 440.0, 80.0, 180.0, 40.0, 60.0);
     let ty = |y: f64| if log_y { y.max(1e-300).log10() } else { y };
@@ -92,13 +116,18 @@ pub fn line_plot(
             .map(|(x, y)| format!("{:.1},{:.1}", sx(*x), sy(y)))
             .collect();
         if !path.is_empty() {
-            s += &format!(
-                "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>\n",
-                path.join(" ")
-            );
-            for p in &path {
-                let (a, b) = p.split_once(',').unwrap_or(("0", "0"));
-                s += &format!("<circle cx=\"{a}\" cy=\"{b}\" r=\"2.5\" fill=\"{c}\"/>");
+            if lines {
+                s += &format!(
+                    "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>\n",
+                    path.join(" ")
+                );
+            }
+            // Markers unless a line has too many points to show them apart.
+            if !lines || path.len() <= 80 {
+                for p in &path {
+                    let (a, b) = p.split_once(',').unwrap_or(("0", "0"));
+                    s += &format!("<circle cx=\"{a}\" cy=\"{b}\" r=\"2.5\" fill=\"{c}\"/>");
+                }
             }
             s += "\n";
         }

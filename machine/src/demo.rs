@@ -1,0 +1,335 @@
+//! `cas demo`: the whole computer-aided setup on a simulated machine, with its report and plots.
+
+use crate::io::pose_json;
+use crate::pipeline::{run_setup, SetupError, SetupOptions, SetupResult, Stage, StageObserver};
+use crate::simulated::SimulatedMachine;
+use crate::svg::{line_plot, scatter_plot, Series};
+use crate::toolpath::gcode::transform_gcode;
+use crate::toolpath::samples::sample_program;
+use crate::toolpath::ToolpathOptions;
+use lie::random::Rng;
+use lie::{Twist, SE3, SO3};
+use nalgebra::Vector3;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use surfaces::Model;
+
+/// Options of the demonstration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoOptions {
+    /// The catalog workpiece (default `turbine-blade`).
+    pub workpiece: String,
+    /// The seed of the hidden pose, the operator's guess and the probe noise (default 2026).
+    pub seed: u64,
+    /// Probe noise σ along the probe direction (default 0.002).
+    pub noise: f64,
+    /// Stylus radius (default 1.0).
+    pub stylus_radius: f64,
+    /// The required accuracy: translation bound and rotation bound in degrees (default 0.005 and
+    /// 0.005°).
+    pub requirement: (f64, f64),
+    /// Stylus-radius compensation (default on).
+    pub compensate: bool,
+}
+
+impl Default for DemoOptions {
+    fn default() -> Self {
+        Self {
+            workpiece: "turbine-blade".into(),
+            seed: 2026,
+            noise: 0.002,
+            stylus_radius: 1.0,
+            requirement: (0.005, 0.005),
+            compensate: true,
+        }
+    }
+}
+
+/// A demonstration run.
+#[derive(Debug, Clone)]
+pub struct DemoRun {
+    /// The model.
+    pub model: Model,
+    /// The hidden true pose.
+    pub truth: SE3<f64>,
+    /// The operator's rough guess.
+    pub guess: SE3<f64>,
+    /// The setup result.
+    pub setup: SetupResult,
+    /// The sample toolpath in the machine frame, if the workpiece has one.
+    pub toolpath: Option<String>,
+    /// Seconds for the whole run.
+    pub seconds: f64,
+}
+
+impl DemoRun {
+    /// The translation error ‖p̂ − p‖ and the rotation error in degrees.
+    pub fn errors(&self) -> (f64, f64) {
+        let e = self.truth.error_to(&self.setup.pose);
+        (e.translation, e.rotation.to_degrees())
+    }
+}
+
+/// The hidden pose of a seed: any turn about the table normal, a tilt of up to 2° from wedges or
+/// chips under the part, anywhere on a 600 × 400 table and up to 30 high; and the operator's
+/// guess: 3° and 5 off.
+pub fn hidden_pose_and_guess(seed: u64) -> (SE3<f64>, SE3<f64>) {
+    let mut rng = Rng::new(seed);
+    let yaw = SO3::exp(&(Vector3::z() * rng.range(-std::f64::consts::PI, std::f64::consts::PI)));
+    let tilt = SO3::exp(&(rng.unit_vector() * rng.range(0.0, 2f64.to_radians())));
+    let truth = SE3::from_parts(
+        tilt * yaw,
+        Vector3::new(
+            rng.range(-300.0, 300.0),
+            rng.range(-200.0, 200.0),
+            rng.range(0.0, 30.0),
+        ),
+    );
+    let guess = truth
+        * SE3::exp(&Twist::new(
+            rng.unit_vector() * 5.0,
+            rng.unit_vector() * 3f64.to_radians(),
+        ));
+    (truth, guess)
+}
+
+/// Runs the demonstration (no files written).
+pub fn run_demo(
+    options: &DemoOptions,
+    observer: Option<&mut dyn StageObserver>,
+) -> Result<DemoRun, SetupError> {
+    let start = Instant::now();
+    let model = Model::catalog(&options.workpiece).map_err(|_| {
+        SetupError::BadOption("workpiece", "not a catalog model (see cas model --list)")
+    })?;
+    if !(options.noise >= 0.0 && options.noise.is_finite()) {
+        return Err(SetupError::BadOption(
+            "noise",
+            "must be a non-negative number",
+        ));
+    }
+    if !(options.stylus_radius >= 0.0 && options.stylus_radius.is_finite()) {
+        return Err(SetupError::BadOption(
+            "stylus radius",
+            "must be a non-negative number",
+        ));
+    }
+    let (truth, guess) = hidden_pose_and_guess(options.seed);
+    let mut machine = SimulatedMachine::new(
+        &model,
+        truth,
+        options.stylus_radius,
+        0.0,
+        options.noise,
+        options.seed ^ 0x9e37_79b9,
+    );
+    let setup_options = SetupOptions {
+        requirement: Some(options.requirement),
+        compensate: options.compensate,
+        ..Default::default()
+    };
+    let setup = run_setup(&mut machine, &model, &guess, &setup_options, observer)?;
+    let toolpath = sample_program(&options.workpiece)
+        .map(|p| transform_gcode(p, &setup.pose, &ToolpathOptions::default()))
+        .transpose()
+        .map_err(|_| SetupError::BadOption("toolpath", "the sample program did not transform"))?;
+    Ok(DemoRun {
+        model,
+        truth,
+        guess,
+        setup,
+        toolpath,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+fn stage_json(s: &Stage) -> Value {
+    json!({
+        "name": s.name, "probed": s.probed, "missed": s.missed, "rejected": s.rejected,
+        "points": s.points, "iterations": s.iterations,
+        "compensation_rounds": s.compensation_rounds, "seconds": s.seconds,
+        "objective_history": s.objective_history,
+    })
+}
+
+/// The report as JSON (`report.json`).
+pub fn report_json(run: &DemoRun, options: &DemoOptions) -> Value {
+    let (et, er) = run.errors();
+    let rel = &run.setup.reliability;
+    let b = |x: &tolerance::Bounds| {
+        json!({
+            "translation_bound": x.translation_bound, "rotation_bound_deg": x.rotation_bound_deg,
+            "worst_translation_direction": x.worst_translation_direction.as_slice(),
+            "worst_rotation_axis": x.worst_rotation_axis.as_slice(),
+        })
+    };
+    json!({
+        "workpiece": options.workpiece,
+        "seed": options.seed,
+        "noise_sigma": options.noise,
+        "stylus_radius": options.stylus_radius,
+        "true_transform": pose_json(&run.truth),
+        "guess_transform": pose_json(&run.guess),
+        "transform": pose_json(&run.setup.pose),
+        "rotation_error_deg": er,
+        "translation_error": et,
+        "points": run.setup.centers.len(),
+        "reliability": {
+            "confidence": rel.confidence, "dof": rel.dof,
+            "f_test": b(&rel.f_test), "covariance": b(&rel.covariance.bounds),
+        },
+        "requirement": {
+            "translation": options.requirement.0, "rotation_deg": options.requirement.1,
+            "met": run.setup.requirement_met,
+        },
+        "stages": run.setup.stages.iter().map(stage_json).collect::<Vec<_>>(),
+        "seconds": run.seconds,
+    })
+}
+
+/// Writes `report.json`, `deviations.svg`, `convergence.svg` and the transformed toolpath
+/// (`part_machine.nc`) into `dir`; returns the files written.
+pub fn write_outputs(
+    run: &DemoRun,
+    options: &DemoOptions,
+    dir: &Path,
+) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let mut files = Vec::new();
+    let report = dir.join("report.json");
+    std::fs::write(&report, format!("{:#}\n", report_json(run, options)))?;
+    files.push(report);
+    // Deviations after the final localization, per face, in micrometres.
+    let faces = run.model.faces();
+    let mut per_face: Vec<Series> = Vec::new();
+    for (i, ((_, f), d)) in run
+        .setup
+        .centers
+        .iter()
+        .zip(&run.setup.residuals)
+        .enumerate()
+    {
+        let id = faces[*f].id();
+        match per_face.iter_mut().find(|s| s.label == id) {
+            Some(s) => s.points.push((i as f64, d * 1e3)),
+            None => per_face.push(Series {
+                label: id.to_string(),
+                points: vec![(i as f64, d * 1e3)],
+            }),
+        }
+    }
+    let dev = dir.join("deviations.svg");
+    std::fs::write(
+        &dev,
+        scatter_plot(
+            &format!(
+                "{}: deviation of each probed point after localization",
+                options.workpiece
+            ),
+            "probe point (in probing order)",
+            "signed deviation from the CAD surface (µm)",
+            &per_face,
+            false,
+        ),
+    )?;
+    files.push(dev);
+    let mut offset = 0.0;
+    let conv: Vec<Series> = run
+        .setup
+        .stages
+        .iter()
+        .map(|s| {
+            let pts: Vec<(f64, f64)> = s
+                .objective_history
+                .iter()
+                .enumerate()
+                .map(|(k, e)| (offset + k as f64, e.max(1e-30)))
+                .collect();
+            offset += s.objective_history.len() as f64;
+            Series {
+                label: s.name.to_string(),
+                points: pts,
+            }
+        })
+        .collect();
+    let cv = dir.join("convergence.svg");
+    std::fs::write(
+        &cv,
+        line_plot(
+            &format!(
+                "{}: objective per iteration, all compensation rounds",
+                options.workpiece
+            ),
+            "iteration (stages in order)",
+            "objective Σ d² (mm²)",
+            &conv,
+            true,
+        ),
+    )?;
+    files.push(cv);
+    if let Some(tp) = &run.toolpath {
+        let p = dir.join("part_machine.nc");
+        std::fs::write(&p, tp)?;
+        files.push(p);
+    }
+    Ok(files)
+}
+
+/// A readable report.
+pub fn report_text(run: &DemoRun, options: &DemoOptions) -> String {
+    let (et, er) = run.errors();
+    let rel = &run.setup.reliability;
+    let mut s = String::new();
+    let pose_line = |g: &SE3<f64>| {
+        let (y, p, r) = g.rotation().yaw_pitch_roll();
+        let t = g.translation();
+        format!(
+            "yaw {:9.4}°  pitch {:8.4}°  roll {:8.4}°  p = ({:9.4}, {:9.4}, {:8.4})",
+            y.to_degrees(),
+            p.to_degrees(),
+            r.to_degrees(),
+            t.x,
+            t.y,
+            t.z
+        )
+    };
+    s += &format!(
+        "computer-aided setup of '{}' on a simulated machine (seed {}, probe noise σ = {} mm, stylus radius {} mm)\n",
+        options.workpiece, options.seed, options.noise, options.stylus_radius
+    );
+    s += &format!("  hidden true pose  {}\n", pose_line(&run.truth));
+    s += &format!("  operator's guess  {}\n", pose_line(&run.guess));
+    s += &format!("  found pose        {}\n", pose_line(&run.setup.pose));
+    s += &format!("  error             {et:.6} mm, {er:.6}°\n");
+    s += &format!(
+        "  bounds ({:.0}%)     F-test {:.6} mm, {:.6}°; covariance {:.6} mm, {:.6}° (required {} mm, {}°: {})\n",
+        100.0 * rel.confidence,
+        rel.f_test.translation_bound,
+        rel.f_test.rotation_bound_deg,
+        rel.covariance.bounds.translation_bound,
+        rel.covariance.bounds.rotation_bound_deg,
+        options.requirement.0,
+        options.requirement.1,
+        match run.setup.requirement_met {
+            Some(true) => "met",
+            Some(false) => "NOT met",
+            None => "-",
+        }
+    );
+    for st in &run.setup.stages {
+        s += &format!(
+            "  stage {:<12} {:3} probed, {} missed, {} rejected, {} points in all, {} iterations over {} compensation rounds, {:.1} ms\n",
+            st.name,
+            st.probed,
+            st.missed,
+            st.rejected,
+            st.points,
+            st.iterations,
+            st.compensation_rounds,
+            st.seconds * 1e3
+        );
+    }
+    s += &format!("  total {:.1} ms\n", run.seconds * 1e3);
+    s
+}
