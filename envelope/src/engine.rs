@@ -1,0 +1,237 @@
+//! The sequential convex-programming engine: linearize the signed distances at g_k over a
+//! subspace of se(3), solve one LP (or QP) with a trust-region box on the step, update
+//! g_{k+1} = g_k·exp(ξ̂), recompute the foot points, repeat (thesis Algorithms 9-11, eq. 4.21,
+//! 4.33-4.34, 4.36-4.37; the "appropriately chosen limits" m⁺, λ⁺ of the thesis are a trust
+//! region here: halved when a step does not improve the true merit, doubled when a step that
+//! reached the box does).
+
+use crate::error::{Error, Result};
+use crate::lp::Subproblem;
+use lie::{Twist, SE3};
+use localize::Problem;
+use nalgebra::{DVector, Vector3, Vector6};
+
+/// The signed distances and their derivatives at a pose.
+#[derive(Debug, Clone)]
+pub struct Linearization {
+    /// d_i = signed distance of g⁻¹y_i to its face (positive outside the material).
+    pub d: Vec<f64>,
+    /// ∂d_i/∂m for the step coordinates m (r entries): d_i(g·exp(m̂)) ≈ d_i + J_i·m.
+    pub j: Vec<DVector<f64>>,
+    /// The face index of each point.
+    pub faces: Vec<usize>,
+}
+
+/// The coordinates of steps: an orthonormal basis of the subspace in centered, scaled
+/// coordinates (v + ω × c, ρ ω) about the centroid c of the points, ρ their RMS radius; a unit
+/// coordinate moves the points by about one length unit.
+#[derive(Debug, Clone)]
+pub struct StepBasis {
+    basis: Vec<Vector6<f64>>,
+    center: Vector3<f64>,
+    rho: f64,
+}
+
+impl StepBasis {
+    /// The basis of `subspace` (twists about the model origin) at the points `q` (model frame).
+    pub fn new(subspace: &[Twist<f64>], q: &[Vector3<f64>]) -> Self {
+        let n = q.len().max(1) as f64;
+        let center = q.iter().sum::<Vector3<f64>>() / n;
+        let rho = (q.iter().map(|p| (p - center).norm_squared()).sum::<f64>() / n)
+            .sqrt()
+            .max(1e-9);
+        let mut basis: Vec<Vector6<f64>> = Vec::new();
+        for t in subspace {
+            let vc = t.v + t.omega.cross(&center);
+            let mut x = Vector6::new(
+                vc.x,
+                vc.y,
+                vc.z,
+                rho * t.omega.x,
+                rho * t.omega.y,
+                rho * t.omega.z,
+            );
+            for e in &basis {
+                x -= e * e.dot(&x);
+            }
+            for e in &basis {
+                x -= e * e.dot(&x);
+            }
+            if x.norm() > 1e-10 {
+                basis.push(x.normalize());
+            }
+        }
+        Self { basis, center, rho }
+    }
+    /// r.
+    pub fn dim(&self) -> usize {
+        self.basis.len()
+    }
+    /// The velocity of the model point p under coordinate j.
+    fn velocity(&self, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        let e = &self.basis[j];
+        let v = Vector3::new(e[0], e[1], e[2]);
+        let w = Vector3::new(e[3], e[4], e[5]) / self.rho;
+        v + w.cross(&(p - self.center))
+    }
+    /// The twist (about the model origin) of coordinates m.
+    pub fn twist(&self, m: &[f64]) -> Twist<f64> {
+        let x = self
+            .basis
+            .iter()
+            .zip(m)
+            .fold(Vector6::zeros(), |a, (e, mi)| a + e * *mi);
+        let w = Vector3::new(x[3], x[4], x[5]) / self.rho;
+        Twist::new(Vector3::new(x[0], x[1], x[2]) - w.cross(&self.center), w)
+    }
+}
+
+/// The signed distances at `pose` and their rows in `basis`.
+pub fn linearize(problem: &Problem, pose: &SE3<f64>, basis: &StepBasis) -> Result<Linearization> {
+    let q: Vec<Vector3<f64>> = problem
+        .points()
+        .iter()
+        .map(|y| pose.inverse_act_point(y))
+        .collect();
+    let feet = problem
+        .homing()
+        .foot_points(&q, problem.faces(), &[])
+        .map_err(localize::Error::from)?;
+    let r = basis.dim();
+    let j = feet
+        .iter()
+        .zip(&q)
+        .map(|(f, qi)| {
+            // d(g exp(m̂)) = ⟨exp(−m̂)g⁻¹y − x, n⟩ ≈ d − ⟨m̂ q, n⟩.
+            DVector::from_fn(r, |k, _| -f.normal.dot(&basis.velocity(k, qi)))
+        })
+        .collect();
+    Ok(Linearization {
+        d: feet.iter().map(|f| f.signed_distance).collect(),
+        j,
+        faces: problem.faces().to_vec(),
+    })
+}
+
+/// One problem of the engine.
+pub trait SlpStrategy {
+    /// Its name.
+    fn name(&self) -> &'static str;
+    /// The number of extra scalar variables after the r step coordinates.
+    fn extra(&self) -> usize;
+    /// The convex subproblem in x = (m, s) at the linearization (without the trust box).
+    fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem;
+    /// The true merit to minimize at signed distances d of points on the faces `faces`.
+    fn merit(&self, d: &[f64], faces: &[usize]) -> f64;
+}
+
+/// Options of the engine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlpOptions {
+    /// Maximum iterations (default 100).
+    pub max_iterations: usize,
+    /// Initial trust radius of the step coordinates, in length units (default 0.05·L).
+    pub trust: Option<f64>,
+    /// Stop when the trust radius falls below this (default 1e-12·L).
+    pub min_trust: Option<f64>,
+}
+
+impl Default for SlpOptions {
+    fn default() -> Self {
+        Self {
+            max_iterations: 100,
+            trust: None,
+            min_trust: None,
+        }
+    }
+}
+
+/// The engine's result.
+#[derive(Debug, Clone)]
+pub struct SlpResult {
+    /// The final pose.
+    pub pose: SE3<f64>,
+    /// The extra variables of the last accepted subproblem (zone widths, clearance, slack).
+    pub extra: Vec<f64>,
+    /// The signed distances at the final pose.
+    pub residuals: Vec<f64>,
+    /// The true merit per accepted iterate.
+    pub merit_history: Vec<f64>,
+    /// Iterations run.
+    pub iterations: usize,
+}
+
+/// Runs the engine from `start` over the span of `subspace`.
+pub fn slp(
+    problem: &Problem,
+    subspace: &[Twist<f64>],
+    strategy: &dyn SlpStrategy,
+    start: &SE3<f64>,
+    options: &SlpOptions,
+) -> Result<SlpResult> {
+    let l = problem.length_scale();
+    let mut trust = options.trust.unwrap_or(0.05 * l);
+    let min_trust = options.min_trust.unwrap_or(1e-12 * l);
+    let mut pose = *start;
+    let q: Vec<Vector3<f64>> = problem
+        .points()
+        .iter()
+        .map(|y| pose.inverse_act_point(y))
+        .collect();
+    let basis = StepBasis::new(subspace, &q);
+    let r = basis.dim();
+    let mut lin = linearize(problem, &pose, &basis)?;
+    let mut merit = strategy.merit(&lin.d, &lin.faces);
+    let mut history = vec![merit];
+    let mut extra = vec![0.0; strategy.extra()];
+    let mut iterations = 0;
+    while iterations < options.max_iterations && trust > min_trust {
+        iterations += 1;
+        let mut sub = strategy.subproblem(&lin, r);
+        for k in 0..r {
+            let mut e = DVector::zeros(r + strategy.extra());
+            e[k] = 1.0;
+            sub.leq(e.clone(), trust);
+            sub.leq(-e, trust);
+        }
+        let x = sub.solve().map_err(|status| Error::Solver {
+            iteration: iterations,
+            status,
+        })?;
+        let m: Vec<f64> = x.iter().take(r).copied().collect();
+        let step = m.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let trial = pose * SE3::exp(&basis.twist(&m));
+        let trial_lin = linearize(problem, &trial, &basis)?;
+        let trial_merit = strategy.merit(&trial_lin.d, &trial_lin.faces);
+        let predicted = sub.objective(&DVector::zeros(r + strategy.extra())) - sub.objective(&x);
+        if trial_merit <= merit - 1e-15 * (1.0 + merit.abs())
+            || (step == 0.0 && trial_merit <= merit)
+        {
+            let improvement = merit - trial_merit;
+            pose = trial;
+            lin = trial_lin;
+            merit = trial_merit;
+            history.push(merit);
+            extra = x.iter().skip(r).copied().collect();
+            let on_box = m.iter().any(|v| v.abs() >= 0.99 * trust);
+            if on_box {
+                trust *= 2.0;
+            }
+            if step <= min_trust || improvement <= 1e-14 * (1.0 + merit.abs()) {
+                break;
+            }
+        } else {
+            if predicted.abs() <= 1e-15 * (1.0 + merit.abs()) {
+                break;
+            }
+            trust = 0.5 * step.min(trust);
+        }
+    }
+    Ok(SlpResult {
+        pose,
+        extra,
+        residuals: lin.d,
+        merit_history: history,
+        iterations,
+    })
+}

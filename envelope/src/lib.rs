@@ -1,0 +1,8 @@
+//! # envelope (in progress)
+#![deny(missing_docs)]
+pub mod engine;
+pub mod error;
+pub mod lp;
+pub mod strategies;
+pub mod zones;
+pub use error::{Error, Result};

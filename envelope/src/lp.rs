@@ -1,0 +1,82 @@
+//! The convex subproblem of one engine iteration, solved by clarabel:
+//! minimize ½ xᵀPx + cᵀx subject to G x ≤ h.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use nalgebra::{DMatrix, DVector};
+
+/// A convex QP/LP with inequality constraints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Subproblem {
+    /// The quadratic term P (n × n, symmetric positive semidefinite), or `None` for an LP.
+    pub p: Option<DMatrix<f64>>,
+    /// The linear term c.
+    pub c: DVector<f64>,
+    /// Rows of G.
+    pub g: Vec<DVector<f64>>,
+    /// Right-hand sides h.
+    pub h: Vec<f64>,
+}
+
+impl Subproblem {
+    /// An empty problem in n variables.
+    pub fn new(n: usize) -> Self {
+        Self {
+            p: None,
+            c: DVector::zeros(n),
+            g: Vec::new(),
+            h: Vec::new(),
+        }
+    }
+
+    /// Adds the constraint aᵀx ≤ b.
+    pub fn leq(&mut self, a: DVector<f64>, b: f64) {
+        self.g.push(a);
+        self.h.push(b);
+    }
+
+    /// The objective at x.
+    pub fn objective(&self, x: &DVector<f64>) -> f64 {
+        let q = self.p.as_ref().map_or(0.0, |p| 0.5 * x.dot(&(p * x)));
+        q + self.c.dot(x)
+    }
+
+    /// Solves it; `Err` carries the solver status when it is not solved.
+    pub fn solve(&self) -> Result<DVector<f64>, String> {
+        let n = self.c.len();
+        let p = match &self.p {
+            Some(p) => {
+                let rows: Vec<Vec<f64>> = (0..n)
+                    .map(|i| {
+                        (0..n)
+                            .map(|j| if j >= i { p[(i, j)] } else { 0.0 })
+                            .collect()
+                    })
+                    .collect();
+                CscMatrix::from(&rows)
+            }
+            None => CscMatrix::zeros((n, n)),
+        };
+        let a_rows: Vec<Vec<f64>> = self.g.iter().map(|r| r.iter().copied().collect()).collect();
+        let a = CscMatrix::from(&a_rows);
+        let cones = [SupportedConeT::NonnegativeConeT(self.h.len())];
+        let settings = DefaultSettings {
+            verbose: false,
+            tol_gap_abs: 1e-12,
+            tol_gap_rel: 1e-12,
+            tol_feas: 1e-12,
+            max_iter: 400,
+            ..DefaultSettings::default()
+        };
+        let c: Vec<f64> = self.c.iter().copied().collect();
+        let mut solver = DefaultSolver::new(&p, &c, &a, &self.h, &cones, settings)
+            .map_err(|e| format!("{e:?}"))?;
+        solver.solve();
+        match solver.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                Ok(DVector::from_vec(solver.solution.x.clone()))
+            }
+            s => Err(format!("{s:?}")),
+        }
+    }
+}
