@@ -117,12 +117,19 @@ pub fn linearize(problem: &Problem, pose: &SE3<f64>, basis: &StepBasis) -> Resul
 pub trait SlpStrategy {
     /// Its name.
     fn name(&self) -> &'static str;
-    /// The number of extra scalar variables after the r step coordinates.
-    fn extra(&self) -> usize;
+    /// The number of extra scalar variables after the r step coordinates (fixed for a problem:
+    /// the points' faces do not change).
+    fn extra(&self, lin: &Linearization) -> usize;
     /// The convex subproblem in x = (m, s) at the linearization (without the trust box).
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem;
     /// The true merit to minimize at signed distances d of points on the faces `faces`.
     fn merit(&self, d: &[f64], faces: &[usize]) -> f64;
+    /// A second-order correction at a rejected trial (a subproblem in the r step coordinates
+    /// that moves the trial back onto the constraints), for problems whose constraints curve
+    /// away from their linearization (the Maratos effect). Default: none.
+    fn correction(&self, _lin: &Linearization, _r: usize) -> Option<Subproblem> {
+        None
+    }
 }
 
 /// Options of the engine.
@@ -183,13 +190,14 @@ pub fn slp(
     let mut lin = linearize(problem, &pose, &basis)?;
     let mut merit = strategy.merit(&lin.d, &lin.faces);
     let mut history = vec![merit];
-    let mut extra = vec![0.0; strategy.extra()];
+    let q_extra = strategy.extra(&lin);
+    let mut extra = vec![0.0; q_extra];
     let mut iterations = 0;
     while iterations < options.max_iterations && trust > min_trust {
         iterations += 1;
         let mut sub = strategy.subproblem(&lin, r);
         for k in 0..r {
-            let mut e = DVector::zeros(r + strategy.extra());
+            let mut e = DVector::zeros(r + q_extra);
             e[k] = 1.0;
             sub.leq(e.clone(), trust);
             sub.leq(-e, trust);
@@ -203,7 +211,16 @@ pub fn slp(
         let trial = pose * SE3::exp(&basis.twist(&m));
         let trial_lin = linearize(problem, &trial, &basis)?;
         let trial_merit = strategy.merit(&trial_lin.d, &trial_lin.faces);
-        let predicted = sub.objective(&DVector::zeros(r + strategy.extra())) - sub.objective(&x);
+        let predicted = sub.objective(&DVector::zeros(r + q_extra)) - sub.objective(&x);
+        // A rejected trial gets one second-order correction.
+        let (trial, trial_lin, trial_merit) = if trial_merit > merit {
+            match corrected(problem, strategy, &basis, &trial, &trial_lin, r)? {
+                Some((g, l2, m2)) if m2 < trial_merit => (g, l2, m2),
+                _ => (trial, trial_lin, trial_merit),
+            }
+        } else {
+            (trial, trial_lin, trial_merit)
+        };
         if trial_merit <= merit - 1e-15 * (1.0 + merit.abs())
             || (step == 0.0 && trial_merit <= merit)
         {
@@ -234,4 +251,57 @@ pub fn slp(
         merit_history: history,
         iterations,
     })
+}
+
+/// The trial moved by the strategy's correction, with its linearization and merit.
+fn corrected(
+    problem: &Problem,
+    strategy: &dyn SlpStrategy,
+    basis: &StepBasis,
+    trial: &SE3<f64>,
+    lin: &Linearization,
+    r: usize,
+) -> Result<Option<(SE3<f64>, Linearization, f64)>> {
+    let Some(sub) = strategy.correction(lin, r) else {
+        return Ok(None);
+    };
+    let Ok(x) = sub.solve() else {
+        return Ok(None);
+    };
+    let m: Vec<f64> = x.iter().take(r).copied().collect();
+    let g = *trial * SE3::exp(&basis.twist(&m));
+    let l2 = linearize(problem, &g, basis)?;
+    let merit = strategy.merit(&l2.d, &l2.faces);
+    Ok(Some((g, l2, merit)))
+}
+
+/// Moves `pose` back onto the strategy's constraints by its correction, repeated while that
+/// lowers the merit (at most 5 times): the last step of a run, so that the result keeps the
+/// constraints to rounding rather than to the second-order error of the last step.
+pub fn restore(
+    problem: &Problem,
+    subspace: &[Twist<f64>],
+    strategy: &dyn SlpStrategy,
+    pose: &SE3<f64>,
+) -> Result<SE3<f64>> {
+    let q: Vec<Vector3<f64>> = problem
+        .points()
+        .iter()
+        .map(|y| pose.inverse_act_point(y))
+        .collect();
+    let basis = StepBasis::new(subspace, &q);
+    let mut g = *pose;
+    let mut lin = linearize(problem, &g, &basis)?;
+    let mut merit = strategy.merit(&lin.d, &lin.faces);
+    for _ in 0..5 {
+        match corrected(problem, strategy, &basis, &g, &lin, basis.dim())? {
+            Some((g2, l2, m2)) if m2 < merit => {
+                g = g2;
+                lin = l2;
+                merit = m2;
+            }
+            _ => break,
+        }
+    }
+    Ok(g)
 }

@@ -2,6 +2,7 @@
 #![deny(missing_docs)]
 pub mod engine;
 pub mod error;
+pub mod hybrid;
 pub mod lp;
 pub mod strategies;
 pub mod zones;

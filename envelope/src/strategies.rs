@@ -55,11 +55,11 @@ impl SlpStrategy for MinimumZone {
     fn name(&self) -> &'static str {
         "minimum zone"
     }
-    fn extra(&self) -> usize {
+    fn extra(&self, _lin: &Linearization) -> usize {
         self.weights.len()
     }
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem {
-        let q = self.extra();
+        let q = self.weights.len();
         let mut s = Subproblem::new(r + q);
         for (j, w) in self.weights.iter().enumerate() {
             s.c[r + j] = *w;
@@ -82,6 +82,9 @@ impl SlpStrategy for MinimumZone {
     }
 }
 
+/// μ of the exact penalty of [`Envelopment`] (length units).
+const PENALTY: f64 = 1e3;
+
 /// The smallest margin d_i − δ_i over the points of faces with an allowance δ.
 pub fn min_margin(allowance_of_face: &[Option<f64>], d: &[f64], faces: &[usize]) -> f64 {
     d.iter()
@@ -103,7 +106,7 @@ impl SlpStrategy for Machinability {
     fn name(&self) -> &'static str {
         "machinability"
     }
-    fn extra(&self) -> usize {
+    fn extra(&self, _lin: &Linearization) -> usize {
         1
     }
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem {
@@ -122,46 +125,95 @@ impl SlpStrategy for Machinability {
     }
 }
 
-/// Envelopment (thesis Algorithm 9, eq. 4.12-4.13): minimize Σ d_i² over the points of faces
-/// with an allowance, subject to d_i ≥ δ_i. Each iteration solves the linearized least squares
-/// with the linearized constraints (a convex QP, the Gauss-Newton form of eq. 4.21, which
-/// converges in a few iterations where the gradient LP of eq. 4.21 creeps). Start it from a
-/// pose that keeps every allowance (see [`Machinability`]); infeasible trial poses are rejected.
+/// Envelopment (thesis Algorithm 9, eq. 4.12-4.13): subject to d_i ≥ δ_i on every point of a
+/// face with an allowance, minimize Σ (d_i − δ_i)², the squared stock beyond the allowance (the
+/// least-squares fit of the allowance-offset surfaces), or with `from_surface` the printed
+/// Σ d_i² (eq. 4.12, distances from the CAD surfaces). The printed objective rewards tilting the
+/// part about its lowest points (every d falls while the lowest stays at its bound), which on
+/// the thesis's Example 4.3.1 leaves the pose 0.71 mm and 0.37° from the exact one where the
+/// excess objective leaves 0.03 mm and 0.01° (docs/envelope); the excess is the default.
+///
+/// Each iteration solves the linearized least squares with the linearized constraints (a convex
+/// QP, the Gauss-Newton form of eq. 4.21, which converges in a few iterations where the
+/// gradient LP of eq. 4.21 creeps). Start it from a pose that keeps every allowance
+/// ([`Machinability`] finds one).
 #[derive(Debug, Clone)]
 pub struct Envelopment {
     /// δ_i per face (`None`: the face takes no part).
     pub allowance_of_face: Vec<Option<f64>>,
+    /// Minimize the printed Σ d² instead of Σ (d − δ)².
+    pub from_surface: bool,
+}
+
+impl Envelopment {
+    fn target(&self, a: f64) -> f64 {
+        if self.from_surface {
+            0.0
+        } else {
+            a
+        }
+    }
 }
 
 impl SlpStrategy for Envelopment {
     fn name(&self) -> &'static str {
         "envelopment"
     }
-    fn extra(&self) -> usize {
-        0
+    fn extra(&self, lin: &Linearization) -> usize {
+        lin.faces
+            .iter()
+            .filter(|f| self.allowance_of_face[**f].is_some())
+            .count()
     }
+    /// The Sℓ1QP subproblem: min Σ (e_i + J_i m)² + μ Σ s_i with d_i + J_i m + s_i ≥ δ_i,
+    /// s_i ≥ 0 (μ as in the merit). Soft constraints let the step follow the curved feasible set
+    /// (at the optimum every allowance may be active at once); the merit decides acceptance.
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem {
-        let mut s = Subproblem::new(r);
-        let mut p = DMatrix::zeros(r, r);
+        let q = self.extra(lin);
+        let mut s = Subproblem::new(r + q);
+        let mut p = DMatrix::zeros(r + q, r + q);
+        let mut k = 0;
         for ((d, jr), f) in lin.d.iter().zip(&lin.j).zip(&lin.faces) {
             if let Some(a) = self.allowance_of_face[*f] {
-                // ½ mᵀ(2JᵀJ)m + (2dJ)ᵀm; a − d − J m ≤ 0.
-                p += jr * jr.transpose() * 2.0;
-                s.c += jr * (2.0 * d);
-                s.leq(-jr.clone(), d - a);
+                let e = d - self.target(a);
+                for i in 0..r {
+                    for j in 0..r {
+                        p[(i, j)] += 2.0 * jr[i] * jr[j];
+                    }
+                    s.c[i] += 2.0 * e * jr[i];
+                }
+                s.c[r + k] = PENALTY;
+                // a − d − J m − s ≤ 0 and −s ≤ 0.
+                s.leq(row(r, q, Some(jr), -1.0, &[(k, -1.0)]), d - a);
+                s.leq(row(r, q, None, 0.0, &[(k, -1.0)]), 0.0);
+                k += 1;
             }
         }
         s.p = Some(p);
         s
     }
-    fn merit(&self, d: &[f64], faces: &[usize]) -> f64 {
-        if min_margin(&self.allowance_of_face, d, faces) < -1e-9 {
-            return f64::INFINITY;
+    /// The least-norm step back onto the linearized allowances, min ½‖m‖² with
+    /// d_i + J_i m ≥ δ_i (a second-order correction of a trial that broke some by the rotation's
+    /// curvature).
+    fn correction(&self, lin: &Linearization, r: usize) -> Option<Subproblem> {
+        let mut s = Subproblem::new(r);
+        s.p = Some(DMatrix::identity(r, r));
+        for ((d, jr), f) in lin.d.iter().zip(&lin.j).zip(&lin.faces) {
+            if let Some(a) = self.allowance_of_face[*f] {
+                s.leq(-jr.clone(), d - a);
+            }
         }
+        Some(s)
+    }
+    /// The exact-penalty merit Σ (d − target)² + μ Σ max(0, δ − d), μ = 10³ (length units):
+    /// above the Lagrange multipliers, so the merit's minimizer is the constrained one.
+    fn merit(&self, d: &[f64], faces: &[usize]) -> f64 {
         d.iter()
             .zip(faces)
-            .filter(|(_, f)| self.allowance_of_face[**f].is_some())
-            .map(|(di, _)| di * di)
+            .filter_map(|(di, f)| {
+                self.allowance_of_face[*f]
+                    .map(|a| (di - self.target(a)).powi(2) + PENALTY * (a - di).max(0.0))
+            })
             .sum()
     }
 }
@@ -198,7 +250,7 @@ impl SlpStrategy for Satisfactory {
     fn name(&self) -> &'static str {
         "satisfactory transformation"
     }
-    fn extra(&self) -> usize {
+    fn extra(&self, _lin: &Linearization) -> usize {
         1
     }
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem {

@@ -3,6 +3,7 @@
 //! localize` regenerates the localization study under docs/localize/, `cargo xtask reproduce
 //! symmetric` the symmetric-localization reproduction under docs/symmetric/.
 
+mod envelope_study;
 mod localize_study;
 mod reliability_study;
 mod symmetric_study;
@@ -74,6 +75,19 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("reproduce") if args.get(1).map(String::as_str) == Some("envelope") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            match envelope_study::run(&root) {
+                Ok(()) => {
+                    eprintln!("xtask: wrote docs/envelope/");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("xtask: could not write docs/envelope: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Some("reproduce") if args.get(1).map(String::as_str) == Some("reliability") => {
             let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
             match reliability_study::run(&root) {
@@ -101,7 +115,7 @@ fn main() -> ExitCode {
             }
         }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/");
             ExitCode::from(2)
         }
     }

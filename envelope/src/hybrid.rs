@@ -1,0 +1,337 @@
+//! The hybrid localization/envelopment algorithm (thesis Fig. 4.3, Algorithm 9) and the hybrid
+//! localization/inspection/machinability algorithm (Algorithm 12), with the satisfactory
+//! transformation (Problem 4.4.2) when the finished faces fix the pose.
+
+use crate::engine::{restore, slp, SlpOptions};
+use crate::error::{Error, Result};
+use crate::strategies::{min_margin, Envelopment, Machinability, Satisfactory};
+use crate::zones::minimum_zone;
+use lie::{CosetSpace, Subalgebra, Twist, SE3};
+use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
+use surfaces::{Model, Role};
+use symmetric::{symmetric_localize, Algorithm, SymmetricOptions};
+
+/// How the finished faces are fitted and the unfinished ones enveloped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Least squares: symmetric localization (SFSL), then envelopment (the least squared stock
+    /// beyond the allowances with every allowance kept; thesis Fig. 4.3).
+    LeastSquares,
+    /// Minimax: minimum-zone localization (SMZL), then machinability (the largest smallest
+    /// clearance; thesis Algorithm 12), ties broken by the least stock beyond the raised
+    /// allowances.
+    Minimax,
+}
+
+impl Method {
+    /// `ls` or `minimax`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "ls" => Some(Self::LeastSquares),
+            "minimax" => Some(Self::Minimax),
+            _ => None,
+        }
+    }
+}
+
+/// The outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HybridStatus {
+    /// Every finished face within its tolerance and every unfinished face keeping its allowance.
+    Satisfactory,
+    /// A finished face exceeds its tolerance (at the fit of the finished faces).
+    OutOfTolerance,
+    /// No motion along G0 keeps every allowance.
+    InsufficientAllowance,
+    /// With G0 = {I}: no pose meets every tolerance and allowance.
+    Infeasible,
+}
+
+impl HybridStatus {
+    /// The JSON name.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Satisfactory => "satisfactory",
+            Self::OutOfTolerance => "out_of_tolerance",
+            Self::InsufficientAllowance => "insufficient_allowance",
+            Self::Infeasible => "infeasible",
+        }
+    }
+}
+
+/// One face at the final pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceReport {
+    /// Face id.
+    pub id: String,
+    /// Finished or unfinished.
+    pub role: Role,
+    /// Points on it.
+    pub points: usize,
+    /// Smallest signed deviation.
+    pub min: f64,
+    /// Largest signed deviation.
+    pub max: f64,
+    /// Finished faces: the profile zone 2·max |d| (by the method's fit); unfinished: `None`.
+    pub zone: Option<f64>,
+    /// The face's allowance (unfinished) or tolerance (finished), if the model gives one.
+    pub limit: Option<f64>,
+    /// Whether the zone is within the tolerance / the smallest deviation keeps the allowance.
+    pub met: Option<bool>,
+}
+
+/// The result.
+#[derive(Debug, Clone)]
+pub struct HybridResult {
+    /// The fit of the finished faces (the coset representative g0).
+    pub representative: SE3<f64>,
+    /// The final pose.
+    pub pose: SE3<f64>,
+    /// The outcome.
+    pub status: HybridStatus,
+    /// A basis of 𝒢0 of the finished faces (model frame).
+    pub free_twists: Vec<Twist<f64>>,
+    /// Per face with points, in model order.
+    pub faces: Vec<FaceReport>,
+    /// The smallest clearance above the allowance over the unfinished points (None without).
+    pub min_clearance: Option<f64>,
+    /// The faces whose constraint is violated.
+    pub violated: Vec<String>,
+}
+
+fn subset(problem: &Problem, role: Role) -> Vec<Measurement> {
+    let faces = problem.model().faces();
+    problem
+        .measurements()
+        .into_iter()
+        .zip(problem.faces())
+        .filter(|(_, f)| faces[**f].role() == role)
+        .map(|(m, _)| m)
+        .collect()
+}
+
+fn allowances(model: &Model) -> Vec<Option<f64>> {
+    model
+        .faces()
+        .iter()
+        .map(|f| (f.role() == Role::Unfinished).then(|| f.allowance().unwrap_or(0.0)))
+        .collect()
+}
+
+/// The face reports of the problem's points at `pose`.
+pub fn face_reports(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceReport>> {
+    let q: Vec<_> = problem
+        .points()
+        .iter()
+        .map(|y| pose.inverse_act_point(y))
+        .collect();
+    let feet = problem
+        .homing()
+        .foot_points(&q, problem.faces(), &[])
+        .map_err(localize::Error::from)?;
+    let mut out = Vec::new();
+    for (i, face) in problem.model().faces().iter().enumerate() {
+        let d: Vec<f64> = feet
+            .iter()
+            .zip(problem.faces())
+            .filter(|(_, f)| **f == i)
+            .map(|(fp, _)| fp.signed_distance)
+            .collect();
+        if d.is_empty() {
+            continue;
+        }
+        let min = d.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (zone, limit, met) = match face.role() {
+            Role::Finished => {
+                let z = 2.0 * min.abs().max(max.abs());
+                (
+                    Some(z),
+                    face.tolerance(),
+                    face.tolerance().map(|t| z <= t + 1e-12),
+                )
+            }
+            Role::Unfinished => {
+                let a = face.allowance().unwrap_or(0.0);
+                (None, Some(a), Some(min >= a - 1e-9))
+            }
+        };
+        out.push(FaceReport {
+            id: face.id().to_string(),
+            role: face.role(),
+            points: d.len(),
+            min,
+            max,
+            zone,
+            limit,
+            met,
+        });
+    }
+    Ok(out)
+}
+
+/// Runs the hybrid algorithm on the problem's points (finished and unfinished faces by their
+/// roles in the model) from the initial pose.
+///
+/// Foot points are computed on the untrimmed surfaces of the faces that have a symmetry (planes,
+/// cylinders, …): G0 belongs to the whole surface, and a motion along it must not drag points
+/// onto a patch's edge; sculptured faces keep their trims.
+///
+/// Every check is made and reported: the status is `out_of_tolerance` when a finished face
+/// misses its tolerance (the pose is still enveloped, so that it is useful), otherwise
+/// `insufficient_allowance` (or `infeasible` when G0 = {I}) when no pose keeps every
+/// allowance, otherwise `satisfactory`.
+pub fn hybrid(problem: &Problem, method: Method, initial: &SE3<f64>) -> Result<HybridResult> {
+    let l = problem.length_scale();
+    let extended = problem.with_model(problem.model().with_symmetric_faces_untrimmed(l))?;
+    let problem = &extended;
+    let model = problem.model();
+    let finished = subset(problem, Role::Finished);
+    let unfinished = subset(problem, Role::Unfinished);
+    let allowance = allowances(model);
+    let opts = SlpOptions::default();
+    // The fit of the finished faces, and their symmetry.
+    let (g0_alg, representative) = if finished.is_empty() {
+        (Subalgebra::full(l)?, *initial)
+    } else {
+        let f = Problem::new(model.clone(), &finished)?;
+        let g0 = f.symmetry().clone();
+        let fit = if g0.dim() == 0 {
+            localize(&f, &HongTan, initial, &LocalizeOptions::default(), None)?.pose
+        } else {
+            symmetric_localize(
+                &f,
+                Algorithm::Sfsl,
+                initial,
+                &SymmetricOptions::default(),
+                None,
+            )?
+            .representative
+        };
+        let fit = match method {
+            Method::LeastSquares => fit,
+            Method::Minimax => minimum_zone(&f, &fit, &g0)?.pose,
+        };
+        (g0, fit)
+    };
+    let free_twists = g0_alg.basis();
+    let done = |pose: SE3<f64>,
+                status: HybridStatus,
+                min_clearance: Option<f64>|
+     -> Result<HybridResult> {
+        let faces = face_reports(problem, &pose)?;
+        let violated = faces
+            .iter()
+            .filter(|f| f.met == Some(false))
+            .map(|f| f.id.clone())
+            .collect();
+        Ok(HybridResult {
+            representative,
+            pose,
+            status,
+            free_twists: free_twists.clone(),
+            faces,
+            min_clearance,
+            violated,
+        })
+    };
+    // G0 = {I}: the satisfactory transformation over all of se(3) (Problem 4.4.2).
+    if g0_alg.dim() == 0 {
+        let reports = face_reports(problem, &representative)?;
+        if reports.iter().all(|f| f.met != Some(false)) {
+            let mc = clearance(problem, &representative, &allowance, &unfinished)?;
+            return done(representative, HybridStatus::Satisfactory, mc);
+        }
+        let half: Vec<Option<f64>> = model
+            .faces()
+            .iter()
+            .map(|f| {
+                (f.role() == Role::Finished)
+                    .then(|| f.tolerance().map(|t| 0.5 * t))
+                    .flatten()
+            })
+            .collect();
+        let strategy = Satisfactory {
+            half_tolerance_of_face: half,
+            allowance_of_face: allowance.clone(),
+        };
+        let full = Subalgebra::full(l)?.basis();
+        let r = slp(problem, &full, &strategy, &representative, &opts)?;
+        let slack = strategy.slack(&r.residuals, problem.faces());
+        let status = if slack >= -1e-9 {
+            HybridStatus::Satisfactory
+        } else {
+            HybridStatus::Infeasible
+        };
+        let mc = clearance(problem, &r.pose, &allowance, &unfinished)?;
+        return done(r.pose, status, mc);
+    }
+    // The tolerance check of the finished faces at their fit (motions along G0 do not change it).
+    let at_fit = face_reports(problem, &representative)?;
+    let tolerance_ok = !at_fit
+        .iter()
+        .any(|f| f.role == Role::Finished && f.met == Some(false));
+    let ok = |s: HybridStatus| {
+        if tolerance_ok || s != HybridStatus::Satisfactory {
+            s
+        } else {
+            HybridStatus::OutOfTolerance
+        }
+    };
+    if unfinished.is_empty() {
+        return done(representative, ok(HybridStatus::Satisfactory), None);
+    }
+    // Along G0: machinability (the largest smallest clearance), then for least squares the
+    // envelopment from that feasible pose.
+    let u = Problem::new(model.clone(), &unfinished)
+        .map_err(|e| Error::Setup(format!("the unfinished points cannot be enveloped: {e}")))?;
+    let near = representative.inverse_act_point(&u.centroid());
+    let along = CosetSpace::reductive(g0_alg.clone(), &near).g0().basis();
+    let mach = Machinability {
+        allowance_of_face: allowance.clone(),
+    };
+    let best = slp(&u, &along, &mach, &representative, &opts)?;
+    let margin = min_margin(&allowance, &best.residuals, u.faces());
+    if margin < -1e-9 {
+        return done(best.pose, HybridStatus::InsufficientAllowance, Some(margin));
+    }
+    let _ = &ok;
+    // Least squares: envelopment from that feasible pose. Minimax: the largest smallest
+    // clearance δ* is often set by a face that G0 cannot move (the top of a part resting on its
+    // finished bottom), which leaves a whole set of optimal poses; among them, the one with the
+    // least squared stock beyond the allowances raised by δ* (an envelopment that keeps δ*).
+    let raise = match method {
+        Method::LeastSquares => 0.0,
+        Method::Minimax => margin.max(0.0),
+    };
+    let env = Envelopment {
+        allowance_of_face: allowance.iter().map(|a| a.map(|a| a + raise)).collect(),
+        from_surface: false,
+    };
+    let pose = slp(&u, &along, &env, &best.pose, &opts)?.pose;
+    let pose = restore(&u, &along, &env, &pose)?;
+    let mc = clearance(problem, &pose, &allowance, &unfinished)?;
+    done(pose, ok(HybridStatus::Satisfactory), mc)
+}
+
+fn clearance(
+    problem: &Problem,
+    pose: &SE3<f64>,
+    allowance: &[Option<f64>],
+    unfinished: &[Measurement],
+) -> Result<Option<f64>> {
+    if unfinished.is_empty() {
+        return Ok(None);
+    }
+    let q: Vec<_> = problem
+        .points()
+        .iter()
+        .map(|y| pose.inverse_act_point(y))
+        .collect();
+    let feet = problem
+        .homing()
+        .foot_points(&q, problem.faces(), &[])
+        .map_err(localize::Error::from)?;
+    let d: Vec<f64> = feet.iter().map(|f| f.signed_distance).collect();
+    Ok(Some(min_margin(allowance, &d, problem.faces())))
+}
