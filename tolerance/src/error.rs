@@ -20,6 +20,9 @@ pub enum Error {
     /// An error forming the subalgebras.
     #[error(transparent)]
     Lie(#[from] lie::Error),
+    /// An error of the minimum-zone engine.
+    #[error("minimum-zone fit: {0}")]
+    Envelope(String),
     /// An error of the problem or of the foot points.
     #[error(transparent)]
     Localize(#[from] localize::Error),

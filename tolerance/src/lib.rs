@@ -76,4 +76,4 @@ pub mod zones;
 
 pub use error::{Error, Result};
 pub use reliability::{reliability, Bounds, CovarianceRegion, Reliability};
-pub use zones::{tolerance_weighted, tolerance_zones, FaceZone};
+pub use zones::{minimum_zones, tolerance_weighted, tolerance_zones, FaceZone};

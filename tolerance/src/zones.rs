@@ -31,7 +31,22 @@ pub struct FaceZone {
 
 /// The zones of every finished face that carries points, in the model's face order, for the
 /// points placed by `pose` (the signed distances of g⁻¹y_i to their faces).
+///
+/// For a symmetric problem (G0 ≠ {I}) the deviations are taken from the untrimmed symmetric
+/// faces: the pose is then a coset representative, arbitrary along G0, and a trim box would
+/// measure the distance to a patch's edge instead of to its surface.
 pub fn tolerance_zones(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceZone>> {
+    let extended;
+    let problem = if problem.symmetry().dim() > 0 {
+        extended = problem.with_model(
+            problem
+                .model()
+                .with_symmetric_faces_untrimmed(problem.length_scale()),
+        )?;
+        &extended
+    } else {
+        problem
+    };
     let q: Vec<_> = problem
         .points()
         .iter()
@@ -98,4 +113,26 @@ pub fn tolerance_weighted(problem: &Problem) -> Result<Problem> {
         })
         .collect();
     Ok(Problem::new(problem.model().clone(), &measurements)?)
+}
+
+/// The minimum-zone (minimax, ISO 1101 Chebyshev) zones of the finished faces: the fit of
+/// `envelope`'s SMZL over the motions the faces determine (started from `start`, e.g. the
+/// least-squares pose), then the same per-face figures as [`tolerance_zones`] at that fit. The
+/// profile zones are never wider in sum than the least-squares ones at the least-squares pose
+/// (the minimax fit minimizes their sum).
+pub fn minimum_zones(problem: &Problem, start: &SE3<f64>) -> Result<(SE3<f64>, Vec<FaceZone>)> {
+    let extended;
+    let problem = if problem.symmetry().dim() > 0 {
+        extended = problem.with_model(
+            problem
+                .model()
+                .with_symmetric_faces_untrimmed(problem.length_scale()),
+        )?;
+        &extended
+    } else {
+        problem
+    };
+    let fit = envelope::zones::minimum_zone(problem, start, problem.symmetry())
+        .map_err(|e| crate::Error::Envelope(e.to_string()))?;
+    Ok((fit.pose, tolerance_zones(problem, &fit.pose)?))
 }

@@ -4,86 +4,21 @@
 //! §4.5, beside the thesis's values. Writes docs/envelope/.
 
 use envelope::hybrid::{hybrid, HybridResult, Method};
-use lie::random::Rng;
-use lie::{SE3, SO3};
-use localize::{Measurement, Problem};
-use nalgebra::{Matrix3, Vector3};
+use envelope::simulate::{measurements, Sampling};
+use lie::SE3;
+use localize::Problem;
+use nalgebra::Vector3;
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;
-use surfaces::{Model, Role};
+use surfaces::Model;
 
 type Res<T> = Result<T, Box<dyn Error>>;
 
-/// The thesis's exact transformation: 30° about z, p = (20, 10, 20).
-pub fn exact() -> SE3<f64> {
-    SE3::from_parts(
-        SO3::exp(&(Vector3::z() * 30f64.to_radians())),
-        Vector3::new(20.0, 10.0, 20.0),
-    )
-}
+use envelope::thesis::{exact_pose as exact, initial_pose};
 
-/// The thesis's initial condition (Table 4.1).
-pub fn initial() -> Res<SE3<f64>> {
-    let r = Matrix3::new(
-        0.749825, 0.124110, 0.649892, 0.433698, 0.649600, -0.624441, -0.499669, 0.750078, 0.433260,
-    );
-    Ok(SE3::from_parts(
-        SO3::from_matrix_nearest(&r)?,
-        Vector3::new(-40.0, 50.0, 80.0),
-    ))
-}
-
-/// Points on the faces of a model, as in thesis §4.3.5: uniform on each face, the unfinished
-/// faces offset outward by `stock` (a function of the face's allowance), moved by `truth`, and
-/// noise N(μ, σ²) along the normals.
-pub fn simulate(
-    model: &Model,
-    truth: &SE3<f64>,
-    finished: usize,
-    unfinished: usize,
-    stock: impl Fn(f64) -> f64,
-    mu: f64,
-    sigma: f64,
-    seed: u64,
-) -> Vec<Measurement> {
-    let mut rng = Rng::new(seed);
-    let fin: Vec<_> = model
-        .faces()
-        .iter()
-        .filter(|f| f.role() == Role::Finished)
-        .collect();
-    let unf: Vec<_> = model
-        .faces()
-        .iter()
-        .filter(|f| f.role() == Role::Unfinished)
-        .collect();
-    let mut out = Vec::new();
-    for (faces, n, offset) in [(&fin, finished, false), (&unf, unfinished, true)] {
-        for i in 0..n {
-            if faces.is_empty() {
-                break;
-            }
-            let f = faces[i % faces.len()];
-            let d = f.domain();
-            let (u, v) = (
-                d.u.min + (0.05 + 0.9 * rng.uniform()) * d.u.length(),
-                d.v.min + (0.05 + 0.9 * rng.uniform()) * d.v.length(),
-            );
-            let n = f.outward_normal(u, v).unwrap_or_else(Vector3::z);
-            let s = if offset {
-                stock(f.allowance().unwrap_or(0.0))
-            } else {
-                0.0
-            };
-            let e = mu + sigma * rng.normal();
-            out.push(Measurement::new(
-                truth.act_point(&(f.point(u, v) + n * (s + e))),
-                f.id(),
-            ));
-        }
-    }
-    out
+fn initial() -> Res<SE3<f64>> {
+    Ok(initial_pose()?)
 }
 
 fn pose_md(g: &SE3<f64>) -> String {
@@ -120,7 +55,14 @@ fn run_case(
     thesis: &str,
 ) -> Res<HybridResult> {
     let model = Model::catalog(model)?;
-    let m = simulate(&model, &exact(), fin, unf, |a| a, 0.02, 0.01, 431);
+    let sampling = Sampling {
+        finished: fin,
+        unfinished: unf,
+        extra_stock: 0.0,
+        mu: 0.02,
+        sigma: 0.01,
+    };
+    let m = measurements(&model, &exact(), &sampling, 431);
     let problem = Problem::new(model, &m)?;
     let r = hybrid(&problem, method, &initial()?)?;
     let (rt, rr) = err(&r.representative);
@@ -177,6 +119,101 @@ pub fn run(root: &Path) -> Res<()> {
         50,
         "Table 4.5",
     )?;
+    satisfactory(&mut md)?;
+    comparison(&mut md)?;
     std::fs::write(out.join("README.md"), md)?;
+    Ok(())
+}
+
+/// Example 4.3.3: the satisfactory transformation of the turbine blade (G0 = I).
+fn satisfactory(md: &mut String) -> Res<()> {
+    writeln!(md, "### Example 4.3.3: a satisfactory transformation of the turbine blade\n\nThe three root planes finished (|d| ≤ t), the suction side unfinished with 0.5 of allowance and the pressure side with none (stock 0.2 beyond the allowance on both), 50 points on each root plane and on each blade side, noise N(0.02, 0.01²): G0 = {{I}}, so the finished faces fix the pose and the engine searches all of se(3) for the pose with the largest slack in every tolerance and allowance (Problem 4.4.2).\n").ok();
+    writeln!(md, "| t | status (ours) | thesis | largest |d| on the root planes | smallest clearance above the allowance (blade sides) | from the exact pose |\n|---|---|---|---|---|---|---|").ok();
+    for (t, thesis) in [(0.03, "satisfactory"), (0.02, "none exists")] {
+        let model = envelope::thesis::blade_example_4_3_3(t)?;
+        let fin = model
+            .faces()
+            .iter()
+            .filter(|f| f.id().starts_with("root-"))
+            .count();
+        let sampling = Sampling {
+            finished: 50 * fin,
+            unfinished: 100,
+            extra_stock: 0.2,
+            mu: 0.02,
+            sigma: 0.01,
+        };
+        let truth = SE3::from_yaw_pitch_roll(0.4, -0.1, 0.2, Vector3::new(150.0, -80.0, 40.0));
+        let m = measurements(&model, &truth, &sampling, 433);
+        let problem = Problem::new(model, &m)?;
+        let r = hybrid(&problem, Method::LeastSquares, &truth)?;
+        let dmax = r
+            .faces
+            .iter()
+            .filter(|f| f.id.starts_with("root-"))
+            .map(|f| f.min.abs().max(f.max.abs()))
+            .fold(0.0, f64::max);
+        let e = truth.error_to(&r.pose);
+        writeln!(
+            md,
+            "| {t} | {} | {thesis} | {dmax:.4} | {:.4} | {:.4} mm, {:.4}° |",
+            r.status.as_str(),
+            r.min_clearance.unwrap_or(f64::NAN),
+            e.translation,
+            e.rotation.to_degrees()
+        )
+        .ok();
+    }
+    writeln!(md).ok();
+    Ok(())
+}
+
+/// §4.5 (Tables 4.6-4.9, shape only): profile zones of the finished faces by the least-squares
+/// fit and by the minimum-zone fit, on the two partially machined workpieces, four point sets
+/// each.
+fn comparison(md: &mut String) -> Res<()> {
+    writeln!(md, "### Least squares versus minimax (thesis §4.5)\n\nFinished faces only, 40 points, noise N(0, σ²); profile zone 2·max |d| per face after each fit (the minimax fit minimizes their sum over the motions the faces determine).\n").ok();
+    writeln!(
+        md,
+        "| workpiece | σ | set | face | LS zone | minimax zone |\n|---|---|---|---|---|---|"
+    )
+    .ok();
+    for name in ["one-finished-plane", "two-finished-planes"] {
+        let model = Model::catalog(name)?;
+        for sigma in [0.01, 0.03] {
+            for set in 0..4u64 {
+                let s = Sampling {
+                    finished: 40,
+                    unfinished: 0,
+                    extra_stock: 0.0,
+                    mu: 0.0,
+                    sigma,
+                };
+                let m = measurements(&model, &exact(), &s, 100 + set);
+                let problem = Problem::new(model.clone(), &m)?;
+                let ls = symmetric::symmetric_localize(
+                    &problem,
+                    symmetric::Algorithm::Sfsl,
+                    &initial()?,
+                    &Default::default(),
+                    None,
+                )?;
+                let lsz = tolerance::tolerance_zones(&problem, &ls.representative)?;
+                let (_, mz) = tolerance::minimum_zones(&problem, &ls.representative)?;
+                for (a, b) in lsz.iter().zip(&mz) {
+                    writeln!(
+                        md,
+                        "| {name} | {sigma} | {} | {} | {:.4} | {:.4} |",
+                        set + 1,
+                        a.id,
+                        a.profile_zone,
+                        b.profile_zone
+                    )
+                    .ok();
+                }
+            }
+        }
+    }
+    writeln!(md).ok();
     Ok(())
 }

@@ -5,6 +5,11 @@
 //! - `cas probe-plan --model M --face ID --grid NxM [--init POSE.json]`: planned probe points.
 //! - `cas toolpath --transform RESULT.json --in PART.nc --out PART_MACHINE.nc [--chord-tol T]
 //!   [--decimals D]`: a part program in the machine frame.
+//! - `cas hybrid --model M --points P [--method ls|minimax] [--init POSE.json] [--json]`: hybrid
+//!   localization/envelopment (status satisfactory, out_of_tolerance, insufficient_allowance or
+//!   infeasible; exit 0 for each: they are results).
+//! - `cas inspect --model M --points P [--method ls|minimax] [--json]`: zones of the finished
+//!   faces.
 //! - `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON.
 //! - `cas localize --model MODEL.json --points POINTS.csv [--algorithm …] [--init INIT.json]
 //!   [--global] [--max-iterations N] [--tolerance DELTA] [--json] [--contact-face FACE
@@ -118,6 +123,43 @@ enum Command {
         /// Decimals of the coordinates written.
         #[arg(long, default_value_t = 4)]
         decimals: usize,
+    },
+    /// Hybrid localization/envelopment of a partially machined part (thesis Fig. 4.3,
+    /// Algorithm 12): fit the finished faces, keep every unfinished face's allowance, check
+    /// tolerances.
+    Hybrid {
+        /// The model JSON file (or a catalog model name); roles, allowances and tolerances come
+        /// from it.
+        #[arg(long)]
+        model: String,
+        /// The measured points (CSV as for cas localize).
+        #[arg(long)]
+        points: String,
+        /// ls (least squares and envelopment) or minimax (minimum zone and machinability).
+        #[arg(long, default_value = "ls", value_parser = ["ls", "minimax"])]
+        method: String,
+        /// Initial pose: a JSON object with a `transform` field.
+        #[arg(long)]
+        init: Option<String>,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Form and profile zones of the finished faces after the matching localization
+    /// (least squares or minimum zone).
+    Inspect {
+        /// The model JSON file (or a catalog model name).
+        #[arg(long)]
+        model: String,
+        /// The measured points (CSV as for cas localize); points on unfinished faces are ignored.
+        #[arg(long)]
+        points: String,
+        /// ls or minimax.
+        #[arg(long, default_value = "ls", value_parser = ["ls", "minimax"])]
+        method: String,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Localize measured points against a model.
     Localize {
@@ -345,6 +387,169 @@ fn run(cli: Cli) -> Result<u8, Failure> {
                 print!("{}", report_text(&run, &options));
                 for f in files {
                     println!("  wrote {}", f.display());
+                }
+            }
+            Ok(0)
+        }
+        Command::Hybrid {
+            model,
+            points,
+            method,
+            init,
+            json,
+        } => {
+            let m = load_model(&model)?;
+            let measurements =
+                parse_points(&input(&points)?, &points).map_err(|e| Failure(2, e.to_string()))?;
+            let problem =
+                Problem::new(m, &measurements).map_err(|e| Failure(2, format!("{points}: {e}")))?;
+            let start = match &init {
+                Some(path) => {
+                    parse_pose(&input(path)?, path).map_err(|e| Failure(2, e.to_string()))?
+                }
+                None => problem.initial_pose(),
+            };
+            let method = envelope::hybrid::Method::from_name(&method)
+                .ok_or_else(|| Failure(2, format!("unknown method '{method}'")))?;
+            let r = envelope::hybrid::hybrid(&problem, method, &start)
+                .map_err(|e| Failure(2, e.to_string()))?;
+            let faces: Vec<Value> = r
+                .faces
+                .iter()
+                .map(|f| {
+                    let mut v = json!({
+                        "id": f.id, "role": f.role.as_str(), "points": f.points,
+                        "min": f.min, "max": f.max, "zone": f.zone, "met": f.met,
+                    });
+                    let key = if f.role == surfaces::Role::Finished {
+                        "tolerance"
+                    } else {
+                        "allowance"
+                    };
+                    v[key] = json!(f.limit);
+                    v
+                })
+                .collect();
+            let free: Vec<Vec<f64>> = r
+                .free_twists
+                .iter()
+                .map(|t| t.to_vector().iter().copied().collect())
+                .collect();
+            if json {
+                println!(
+                    "{}",
+                    json!({
+                        "representative": pose_json(&r.representative),
+                        "transform": pose_json(&r.pose),
+                        "status": r.status.as_str(),
+                        "free_twists": free,
+                        "faces": faces,
+                        "min_clearance": r.min_clearance,
+                        "violated": r.violated,
+                    })
+                );
+            } else {
+                println!("status      {}", r.status.as_str());
+                let p = r.pose.translation();
+                let (y, pi, ro) = r.pose.rotation().yaw_pitch_roll();
+                println!(
+                    "transform   yaw {:.6}°  pitch {:.6}°  roll {:.6}°  p = ({:.6}, {:.6}, {:.6})",
+                    y.to_degrees(),
+                    pi.to_degrees(),
+                    ro.to_degrees(),
+                    p.x,
+                    p.y,
+                    p.z
+                );
+                if let Some(c) = r.min_clearance {
+                    println!("clearance   smallest stock beyond the allowance {c:.6}");
+                }
+                for f in &r.faces {
+                    println!(
+                        "face {:<14} {:<10} {:>4} points  [{:+.6}, {:+.6}]{}{}",
+                        f.id,
+                        f.role.as_str(),
+                        f.points,
+                        f.min,
+                        f.max,
+                        f.zone.map_or(String::new(), |z| format!("  zone {z:.6}")),
+                        match f.met {
+                            Some(true) => "  ok",
+                            Some(false) => "  NOT MET",
+                            None => "",
+                        }
+                    );
+                }
+            }
+            Ok(0)
+        }
+        Command::Inspect {
+            model,
+            points,
+            method,
+            json,
+        } => {
+            let m = load_model(&model)?;
+            let measurements =
+                parse_points(&input(&points)?, &points).map_err(|e| Failure(2, e.to_string()))?;
+            let finished: Vec<localize::Measurement> = measurements
+                .into_iter()
+                .filter(|p| {
+                    m.face(&p.face)
+                        .map(|f| f.role() == surfaces::Role::Finished)
+                        .unwrap_or(true)
+                })
+                .collect();
+            let problem =
+                Problem::new(m, &finished).map_err(|e| Failure(2, format!("{points}: {e}")))?;
+            let ls = symmetric_localize(
+                &problem,
+                Algorithm::Sfsl,
+                &problem.initial_pose(),
+                &SymmetricOptions::default(),
+                None,
+            )
+            .map_err(|e| Failure(2, e.to_string()))?;
+            let (pose, zones) = if method == "minimax" {
+                tolerance::minimum_zones(&problem, &ls.representative)
+                    .map_err(|e| Failure(2, e.to_string()))?
+            } else {
+                (
+                    ls.representative,
+                    tolerance_zones(&problem, &ls.representative)
+                        .map_err(|e| Failure(2, e.to_string()))?,
+                )
+            };
+            if json {
+                let faces: Vec<Value> = zones
+                    .iter()
+                    .map(|z| {
+                        json!({
+                            "id": z.id, "points": z.points, "min": z.min, "max": z.max,
+                            "form_zone": z.form_zone, "profile_zone": z.profile_zone,
+                            "tolerance": z.tolerance, "within_tolerance": z.within_tolerance,
+                        })
+                    })
+                    .collect();
+                println!(
+                    "{}",
+                    json!({"method": method, "transform": pose_json(&pose), "faces": faces})
+                );
+            } else {
+                println!("method      {method}");
+                for z in &zones {
+                    println!(
+                        "face {:<14} {:>4} points  form {:.6}  profile {:.6}{}",
+                        z.id,
+                        z.points,
+                        z.form_zone,
+                        z.profile_zone,
+                        match z.within_tolerance {
+                            Some(true) => "  within tolerance",
+                            Some(false) => "  OUT OF TOLERANCE",
+                            None => "",
+                        }
+                    );
                 }
             }
             Ok(0)

@@ -1,0 +1,69 @@
+//! Simulated measurements of partially machined parts, as in thesis §4.3.5: points chosen
+//! uniformly on the CAD faces, the unfinished faces offset outward by their stock ("machine
+//! volumes"), moved by a known transformation, with noise N(μ, σ²) along the normals.
+
+use lie::random::Rng;
+use lie::SE3;
+use localize::Measurement;
+use nalgebra::Vector3;
+use surfaces::{Model, Role};
+
+/// How many points, how much stock and noise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sampling {
+    /// Points spread round robin over the finished faces.
+    pub finished: usize,
+    /// Points spread round robin over the unfinished faces.
+    pub unfinished: usize,
+    /// Stock on an unfinished face beyond its allowance (0: exactly the allowance).
+    pub extra_stock: f64,
+    /// Noise mean μ along the normals.
+    pub mu: f64,
+    /// Noise σ.
+    pub sigma: f64,
+}
+
+/// The measurements of `model` placed by `truth` (parameters within the middle 90% of each
+/// face's box; faces with unbounded parameters are skipped).
+pub fn measurements(model: &Model, truth: &SE3<f64>, s: &Sampling, seed: u64) -> Vec<Measurement> {
+    let mut rng = Rng::new(seed);
+    let bounded = |f: &&surfaces::Face| f.domain().u.is_bounded() && f.domain().v.is_bounded();
+    let fin: Vec<_> = model
+        .faces()
+        .iter()
+        .filter(|f| f.role() == Role::Finished)
+        .filter(bounded)
+        .collect();
+    let unf: Vec<_> = model
+        .faces()
+        .iter()
+        .filter(|f| f.role() == Role::Unfinished)
+        .filter(bounded)
+        .collect();
+    let mut out = Vec::new();
+    for (faces, n, offset) in [(&fin, s.finished, false), (&unf, s.unfinished, true)] {
+        if faces.is_empty() {
+            continue;
+        }
+        for i in 0..n {
+            let f = faces[i % faces.len()];
+            let d = f.domain();
+            let (u, v) = (
+                d.u.min + (0.05 + 0.9 * rng.uniform()) * d.u.length(),
+                d.v.min + (0.05 + 0.9 * rng.uniform()) * d.v.length(),
+            );
+            let normal = f.outward_normal(u, v).unwrap_or_else(Vector3::z);
+            let stock = if offset {
+                f.allowance().unwrap_or(0.0) + s.extra_stock
+            } else {
+                0.0
+            };
+            let e = s.mu + s.sigma * rng.normal();
+            out.push(Measurement::new(
+                truth.act_point(&(f.point(u, v) + normal * (stock + e))),
+                f.id(),
+            ));
+        }
+    }
+    out
+}

@@ -1,0 +1,178 @@
+//! `cas hybrid` and `cas inspect`: results (including infeasible ones) exit 0 with their status
+//! and the violated faces.
+
+use envelope::simulate::{measurements, Sampling};
+use envelope::thesis::{blade_example_4_3_3, exact_pose, initial_pose};
+use lie::SE3;
+use machine::io::pose_json;
+use nalgebra::Vector3;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+use std::process::Command;
+use surfaces::Model;
+
+fn temp(name: &str, content: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cas-hybrid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, content).unwrap();
+    p
+}
+
+fn csv(m: &[localize::Measurement]) -> String {
+    let mut s = String::from("x,y,z,face\n");
+    for p in m {
+        s.push_str(&format!(
+            "{:.17},{:.17},{:.17},{}\n",
+            p.point.x, p.point.y, p.point.z, p.face
+        ));
+    }
+    s
+}
+
+fn run(args: &[&str]) -> Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_cas"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
+    let init = temp(
+        "init.json",
+        &json!({"transform": pose_json(&initial_pose().unwrap())}).to_string(),
+    );
+    let model = Model::catalog("one-finished-plane").unwrap();
+    for (extra, status) in [(0.3, None), (-0.5, Some("insufficient_allowance"))] {
+        let s = Sampling {
+            finished: 30,
+            unfinished: 70,
+            extra_stock: extra,
+            mu: 0.0,
+            sigma: 0.002,
+        };
+        let pts = temp(
+            &format!("p{extra}.csv"),
+            &csv(&measurements(&model, &exact_pose(), &s, 3)),
+        );
+        let v = run(&[
+            "hybrid",
+            "--model",
+            "one-finished-plane",
+            "--points",
+            pts.to_str().unwrap(),
+            "--init",
+            init.to_str().unwrap(),
+            "--json",
+        ]);
+        for k in [
+            "representative",
+            "transform",
+            "status",
+            "free_twists",
+            "faces",
+        ] {
+            assert!(v.get(k).is_some(), "{k}");
+        }
+        assert_eq!(v["free_twists"].as_array().unwrap().len(), 3);
+        let faces = v["faces"].as_array().unwrap();
+        assert_eq!(faces.len(), 4);
+        for f in faces {
+            for k in ["id", "role", "points", "min", "max", "zone", "met"] {
+                assert!(f.get(k).is_some(), "{k}");
+            }
+            assert!(f.get("tolerance").is_some() || f.get("allowance").is_some());
+        }
+        match status {
+            Some(s) => {
+                assert_eq!(v["status"], s);
+                assert!(v["violated"].as_array().unwrap().iter().any(|x| x == "u1"));
+            }
+            None => {
+                assert_eq!(v["status"], "satisfactory", "{v}");
+                assert!(v["min_clearance"].as_f64().unwrap() >= -1e-9);
+            }
+        }
+    }
+    // The blade of Example 4.3.3 with t = 0.02: no satisfactory transformation.
+    let blade = blade_example_4_3_3(0.02).unwrap();
+    let mpath = temp("blade.json", &blade.to_json_string());
+    let truth = SE3::from_yaw_pitch_roll(0.4, -0.1, 0.2, Vector3::new(150.0, -80.0, 40.0));
+    let s = Sampling {
+        finished: 150,
+        unfinished: 100,
+        extra_stock: 0.2,
+        mu: 0.02,
+        sigma: 0.01,
+    };
+    let pts = temp("blade.csv", &csv(&measurements(&blade, &truth, &s, 433)));
+    let binit = temp(
+        "binit.json",
+        &json!({"transform": pose_json(&truth)}).to_string(),
+    );
+    let v = run(&[
+        "hybrid",
+        "--model",
+        mpath.to_str().unwrap(),
+        "--points",
+        pts.to_str().unwrap(),
+        "--init",
+        binit.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["status"], "infeasible");
+    assert!(!v["violated"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn inspect_gives_zones_by_either_method() {
+    let model = Model::catalog("two-finished-planes").unwrap();
+    let s = Sampling {
+        finished: 40,
+        unfinished: 10,
+        extra_stock: 0.0,
+        mu: 0.0,
+        sigma: 0.01,
+    };
+    let pts = temp("two.csv", &csv(&measurements(&model, &exact_pose(), &s, 5)));
+    let ls = run(&[
+        "inspect",
+        "--model",
+        "two-finished-planes",
+        "--points",
+        pts.to_str().unwrap(),
+        "--json",
+    ]);
+    let mm = run(&[
+        "inspect",
+        "--model",
+        "two-finished-planes",
+        "--points",
+        pts.to_str().unwrap(),
+        "--method",
+        "minimax",
+        "--json",
+    ]);
+    let sum = |v: &Value| -> f64 {
+        v["faces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["profile_zone"].as_f64().unwrap())
+            .sum()
+    };
+    assert_eq!(
+        ls["faces"].as_array().unwrap().len(),
+        2,
+        "the finished faces only"
+    );
+    assert!(sum(&mm) <= sum(&ls) + 1e-12, "{} vs {}", sum(&mm), sum(&ls));
+}
