@@ -8,8 +8,9 @@
 use crate::error::{Error, Result};
 use crate::lp::Subproblem;
 use lie::{Twist, SE3};
+use localize::linear::CenteredBasis;
 use localize::Problem;
-use nalgebra::{DVector, Vector3, Vector6};
+use nalgebra::{DVector, Vector3};
 
 /// The signed distances and their derivatives at a pose.
 #[derive(Debug, Clone)]
@@ -22,15 +23,11 @@ pub struct Linearization {
     pub faces: Vec<usize>,
 }
 
-/// The coordinates of steps: an orthonormal basis of the subspace in centered, scaled
-/// coordinates (v + ω × c, ρ ω) about the centroid c of the points, ρ their RMS radius; a unit
-/// coordinate moves the points by about one length unit.
+/// The coordinates of steps: the [`CenteredBasis`] of the subspace about the centroid c of the
+/// points with rotations scaled by their RMS radius ρ; a unit coordinate moves the points by
+/// about one length unit.
 #[derive(Debug, Clone)]
-pub struct StepBasis {
-    basis: Vec<Vector6<f64>>,
-    center: Vector3<f64>,
-    rho: f64,
-}
+pub struct StepBasis(CenteredBasis);
 
 impl StepBasis {
     /// The basis of `subspace` (twists about the model origin) at the points `q` (model frame).
@@ -40,70 +37,28 @@ impl StepBasis {
         let rho = (q.iter().map(|p| (p - center).norm_squared()).sum::<f64>() / n)
             .sqrt()
             .max(1e-9);
-        let mut basis: Vec<Vector6<f64>> = Vec::new();
-        for t in subspace {
-            let vc = t.v + t.omega.cross(&center);
-            let mut x = Vector6::new(
-                vc.x,
-                vc.y,
-                vc.z,
-                rho * t.omega.x,
-                rho * t.omega.y,
-                rho * t.omega.z,
-            );
-            for e in &basis {
-                x -= e * e.dot(&x);
-            }
-            for e in &basis {
-                x -= e * e.dot(&x);
-            }
-            if x.norm() > 1e-10 {
-                basis.push(x.normalize());
-            }
-        }
-        Self { basis, center, rho }
+        Self(CenteredBasis::new(subspace, center, rho))
     }
     /// r.
     pub fn dim(&self) -> usize {
-        self.basis.len()
-    }
-    /// The velocity of the model point p under coordinate j.
-    fn velocity(&self, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
-        let e = &self.basis[j];
-        let v = Vector3::new(e[0], e[1], e[2]);
-        let w = Vector3::new(e[3], e[4], e[5]) / self.rho;
-        v + w.cross(&(p - self.center))
+        self.0.dim()
     }
     /// The twist (about the model origin) of coordinates m.
     pub fn twist(&self, m: &[f64]) -> Twist<f64> {
-        let x = self
-            .basis
-            .iter()
-            .zip(m)
-            .fold(Vector6::zeros(), |a, (e, mi)| a + e * *mi);
-        let w = Vector3::new(x[3], x[4], x[5]) / self.rho;
-        Twist::new(Vector3::new(x[0], x[1], x[2]) - w.cross(&self.center), w)
+        self.0.twist(m)
     }
 }
 
 /// The signed distances at `pose` and their rows in `basis`.
 pub fn linearize(problem: &Problem, pose: &SE3<f64>, basis: &StepBasis) -> Result<Linearization> {
-    let q: Vec<Vector3<f64>> = problem
-        .points()
-        .iter()
-        .map(|y| pose.inverse_act_point(y))
-        .collect();
-    let feet = problem
-        .homing()
-        .foot_points(&q, problem.faces(), &[])
-        .map_err(localize::Error::from)?;
+    let (q, feet) = problem.feet_at(pose)?;
     let r = basis.dim();
     let j = feet
         .iter()
         .zip(&q)
         .map(|(f, qi)| {
             // d(g exp(m̂)) = ⟨exp(−m̂)g⁻¹y − x, n⟩ ≈ d − ⟨m̂ q, n⟩.
-            DVector::from_fn(r, |k, _| -f.normal.dot(&basis.velocity(k, qi)))
+            DVector::from_fn(r, |k, _| -f.normal.dot(&basis.0.velocity(k, qi)))
         })
         .collect();
     Ok(Linearization {

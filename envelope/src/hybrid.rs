@@ -120,15 +120,7 @@ fn allowances(model: &Model) -> Vec<Option<f64>> {
 
 /// The face reports of the problem's points at `pose`.
 pub fn face_reports(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceReport>> {
-    let q: Vec<_> = problem
-        .points()
-        .iter()
-        .map(|y| pose.inverse_act_point(y))
-        .collect();
-    let feet = problem
-        .homing()
-        .foot_points(&q, problem.faces(), &[])
-        .map_err(localize::Error::from)?;
+    let (_, feet) = problem.feet_at(pose)?;
     let mut out = Vec::new();
     for (i, face) in problem.model().faces().iter().enumerate() {
         let d: Vec<f64> = feet
@@ -183,7 +175,7 @@ pub fn face_reports(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceReport
 /// allowance, otherwise `satisfactory`.
 pub fn hybrid(problem: &Problem, method: Method, initial: &SE3<f64>) -> Result<HybridResult> {
     let l = problem.length_scale();
-    let extended = problem.with_model(problem.model().with_symmetric_faces_untrimmed(l))?;
+    let extended = problem.with_symmetric_faces_untrimmed()?;
     let problem = &extended;
     let model = problem.model();
     let finished = subset(problem, Role::Finished);
@@ -323,15 +315,7 @@ fn clearance(
     if unfinished.is_empty() {
         return Ok(None);
     }
-    let q: Vec<_> = problem
-        .points()
-        .iter()
-        .map(|y| pose.inverse_act_point(y))
-        .collect();
-    let feet = problem
-        .homing()
-        .foot_points(&q, problem.faces(), &[])
-        .map_err(localize::Error::from)?;
+    let (_, feet) = problem.feet_at(pose)?;
     let d: Vec<f64> = feet.iter().map(|f| f.signed_distance).collect();
     Ok(Some(min_margin(allowance, &d, problem.faces())))
 }

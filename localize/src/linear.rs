@@ -13,6 +13,84 @@
 use lie::Twist;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
+/// An orthonormal basis of a subspace of twists in *centered, scaled* coordinates: a twist
+/// (v, ω) about the model origin is written about a center c as (v + ω × c, s ω), s a length
+/// (the part size, or the RMS radius of the points), and the basis is orthonormalized there by
+/// modified Gram-Schmidt with one reorthogonalization; dependent twists are dropped. Unit
+/// coordinates then move the points by about one length unit, whatever the origin and units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CenteredBasis {
+    basis: Vec<Vector6<f64>>,
+    center: Vector3<f64>,
+    scale: f64,
+}
+
+impl CenteredBasis {
+    /// The basis of the span of `subspace` about `center` with rotations scaled by `scale`.
+    pub fn new(subspace: &[Twist<f64>], center: Vector3<f64>, scale: f64) -> Self {
+        let mut basis: Vec<Vector6<f64>> = Vec::new();
+        for t in subspace {
+            let vc = t.v + t.omega.cross(&center);
+            let w = t.omega * scale;
+            let mut x = Vector6::new(vc.x, vc.y, vc.z, w.x, w.y, w.z);
+            let n0 = x.norm();
+            for _ in 0..2 {
+                for e in &basis {
+                    x -= e * e.dot(&x);
+                }
+            }
+            let n = x.norm();
+            if n > 1e-10 * n0 && n > 0.0 {
+                basis.push(x / n);
+            }
+        }
+        Self {
+            basis,
+            center,
+            scale,
+        }
+    }
+    /// The dimension.
+    pub fn dim(&self) -> usize {
+        self.basis.len()
+    }
+    /// The center c.
+    pub fn center(&self) -> &Vector3<f64> {
+        &self.center
+    }
+    /// The rotation scale s.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+    /// The orthonormal vectors (v + ω × c, s ω).
+    pub fn vectors(&self) -> &[Vector6<f64>] {
+        &self.basis
+    }
+    /// Basis vector j as (v_c, ω): the velocity of the center and the angular velocity.
+    pub fn split(&self, j: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let e = &self.basis[j];
+        (
+            Vector3::new(e[0], e[1], e[2]),
+            Vector3::new(e[3], e[4], e[5]) / self.scale,
+        )
+    }
+    /// The velocity of the model point p under basis vector j.
+    pub fn velocity(&self, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        let (v, w) = self.split(j);
+        v + w.cross(&(p - self.center))
+    }
+    /// The twist about the model origin with coordinates m.
+    pub fn twist(&self, m: &[f64]) -> Twist<f64> {
+        let x = self
+            .basis
+            .iter()
+            .zip(m)
+            .fold(Vector6::zeros(), |a, (e, mi)| a + e * *mi);
+        let w = Vector3::new(x[3], x[4], x[5]) / self.scale;
+        Twist::new(Vector3::new(x[0], x[1], x[2]) - w.cross(&self.center), w)
+    }
+}
+
 /// An accumulator of weighted rows.
 #[derive(Debug, Clone)]
 pub struct NormalEquations {
@@ -69,21 +147,8 @@ impl NormalEquations {
     /// minimum-norm step inside that subspace, and the directions of it the rows cannot determine.
     /// With an empty basis the step is zero.
     pub fn solve_in(&self, basis: &[Twist<f64>], rank_tolerance: f64) -> Step {
-        // The basis in centered, scaled coordinates, orthonormalized (modified Gram-Schmidt).
-        let mut q: Vec<Vector6<f64>> = Vec::new();
-        for b in basis {
-            let w = b.omega * self.length;
-            let vp = b.v + b.omega.cross(&self.center);
-            let mut x = Vector6::new(vp.x, vp.y, vp.z, w.x, w.y, w.z);
-            for e in &q {
-                x -= e * e.dot(&x);
-            }
-            let n = x.norm();
-            if n > 1e-12 {
-                q.push(x / n);
-            }
-        }
-        self.solve_on(&q, rank_tolerance)
+        let q = CenteredBasis::new(basis, self.center, self.length);
+        self.solve_on(q.vectors(), rank_tolerance)
     }
 
     /// The minimum-norm solution over the span of the orthonormal columns `q` (centered, scaled

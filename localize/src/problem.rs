@@ -149,6 +149,24 @@ impl Problem {
             .collect()
     }
 
+    /// The points in the model frame, g⁻¹y_i, and their foot points on their faces at `pose`.
+    pub fn feet_at(&self, pose: &SE3<f64>) -> Result<(Vec<Vector3<f64>>, Vec<homing::FootPoint>)> {
+        let q: Vec<Vector3<f64>> = self
+            .points
+            .iter()
+            .map(|y| pose.inverse_act_point(y))
+            .collect();
+        let feet = self.homing.foot_points(&q, &self.faces, &[])?;
+        Ok((q, feet))
+    }
+
+    /// The same problem with the trims removed from its symmetric faces
+    /// ([`Model::with_symmetric_faces_untrimmed`]): the form symmetric localization, and
+    /// anything that evaluates a coset representative (arbitrary along G0), needs.
+    pub fn with_symmetric_faces_untrimmed(&self) -> Result<Self> {
+        self.with_model(self.model.with_symmetric_faces_untrimmed(self.length_scale))
+    }
+
     /// The same measurements against another model with the same face ids (e.g. the model with
     /// its symmetric faces untrimmed).
     pub fn with_model(&self, model: Model) -> Result<Self> {

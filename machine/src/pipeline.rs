@@ -178,16 +178,11 @@ struct Fit {
 type Touches = Vec<(Vector3<f64>, usize)>;
 
 /// The signed distances of the fit's points at its pose.
-fn fit_residuals(homing: &ModelHoming, fit: &Fit) -> Result<Vec<f64>, SetupError> {
-    let q: Vec<Vector3<f64>> = fit
+fn fit_residuals(fit: &Fit) -> Result<Vec<f64>, SetupError> {
+    Ok(fit
         .problem
-        .points()
-        .iter()
-        .map(|y| fit.pose.inverse_act_point(y))
-        .collect();
-    Ok(homing
-        .foot_points(&q, fit.problem.faces(), &[])
-        .map_err(localize::Error::from)?
+        .feet_at(&fit.pose)?
+        .1
         .iter()
         .map(|f| f.signed_distance)
         .collect())
@@ -224,7 +219,7 @@ fn localize_robust(
 ) -> Result<Fit, SetupError> {
     let mut fit = localize_compensated(model, homing, centers, radius, start, options)?;
     for _ in 0..3 {
-        let res = fit_residuals(homing, &fit)?;
+        let res = fit_residuals(&fit)?;
         let dropped = reject_outliers(centers, &res, model.size());
         if dropped == 0 {
             break;
@@ -539,14 +534,7 @@ pub fn run_setup(
             && !candidates.is_empty()
         {
             // Current information about the centroid of the points (model frame).
-            let q: Vec<Vector3<f64>> = problem
-                .points()
-                .iter()
-                .map(|y| pose.inverse_act_point(y))
-                .collect();
-            let feet = homing
-                .foot_points(&q, problem.faces(), &[])
-                .map_err(localize::Error::from)?;
+            let (q, feet) = problem.feet_at(&pose)?;
             let c = q.iter().sum::<Vector3<f64>>() / q.len() as f64;
             let rho = (q.iter().map(|p| (p - c).norm_squared()).sum::<f64>() / q.len() as f64)
                 .sqrt()
@@ -601,14 +589,9 @@ pub fn run_setup(
             &mut stages,
         );
     }
-    let q: Vec<Vector3<f64>> = problem
-        .points()
-        .iter()
-        .map(|y| pose.inverse_act_point(y))
-        .collect();
-    let residuals = homing
-        .foot_points(&q, problem.faces(), &[])
-        .map_err(localize::Error::from)?
+    let residuals = problem
+        .feet_at(&pose)?
+        .1
         .iter()
         .map(|f| f.signed_distance)
         .collect();

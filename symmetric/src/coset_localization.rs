@@ -126,11 +126,7 @@ pub fn symmetric_localize(
     options.validate()?;
     let extended;
     let problem = if options.untrim_symmetric_faces {
-        extended = problem.with_model(
-            problem
-                .model()
-                .with_symmetric_faces_untrimmed(problem.length_scale()),
-        )?;
+        extended = problem.with_symmetric_faces_untrimmed()?;
         &extended
     } else {
         problem

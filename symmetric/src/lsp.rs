@@ -22,8 +22,9 @@
 //! 1/‖m(μ)‖ − 1/α (nearly linear in μ) safeguarded by bisection.
 
 use lie::Twist;
+use localize::linear::CenteredBasis;
 use localize::Correspondences;
-use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Which linearization the rows come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,9 +39,7 @@ pub enum Linearization {
 #[derive(Debug, Clone)]
 pub struct ReducedSystem {
     /// Orthonormal basis of the subspace in centered, scaled coordinates.
-    basis: Vec<Vector6<f64>>,
-    center: Vector3<f64>,
-    length: f64,
+    basis: CenteredBasis,
     a: DMatrix<f64>,
     b: DVector<f64>,
 }
@@ -71,25 +70,8 @@ impl ReducedSystem {
     ) -> Self {
         let center = c.centroid(c.transformed);
         let length = rms_radius(c, &center).unwrap_or(c.length_scale);
-        let mut basis: Vec<Vector6<f64>> = Vec::new();
-        for t in subspace {
-            let vp = t.v + t.omega.cross(&center);
-            let w = t.omega * length;
-            let mut x = Vector6::new(vp.x, vp.y, vp.z, w.x, w.y, w.z);
-            let n0 = x.norm();
-            for e in &basis {
-                x -= e * e.dot(&x);
-            }
-            // Twice for numerical orthogonality (modified Gram-Schmidt with reorthogonalization).
-            for e in &basis {
-                x -= e * e.dot(&x);
-            }
-            let n = x.norm();
-            if n > 1e-10 * n0.max(f64::MIN_POSITIVE) && n > 0.0 {
-                basis.push(x / n);
-            }
-        }
-        let r = basis.len();
+        let basis = CenteredBasis::new(subspace, center, length);
+        let r = basis.dim();
         let per_point = match linearization {
             Linearization::PointToPoint => 3,
             Linearization::PointToPlane => 1,
@@ -97,12 +79,6 @@ impl ReducedSystem {
         let rows = per_point * c.transformed.len();
         let mut a = DMatrix::<f64>::zeros(rows, r);
         let mut b = DVector::<f64>::zeros(rows);
-        // The velocity of point p under basis twist j, in centered coordinates.
-        let velocity = |q: &Vector6<f64>, p: &Vector3<f64>| -> Vector3<f64> {
-            let v = Vector3::new(q[0], q[1], q[2]);
-            let w = Vector3::new(q[3], q[4], q[5]) / length;
-            v + w.cross(&(p - center))
-        };
         for (i, (((y, x), n), w)) in c
             .transformed
             .iter()
@@ -118,8 +94,8 @@ impl ReducedSystem {
                     for k in 0..3 {
                         b[3 * i + k] = sw * d[k];
                     }
-                    for (j, q) in basis.iter().enumerate() {
-                        let u = velocity(q, x);
+                    for j in 0..r {
+                        let u = basis.velocity(j, x);
                         for k in 0..3 {
                             a[(3 * i + k, j)] = sw * u[k];
                         }
@@ -127,29 +103,23 @@ impl ReducedSystem {
                 }
                 Linearization::PointToPlane => {
                     b[i] = sw * n.dot(&(y - x));
-                    for (j, q) in basis.iter().enumerate() {
-                        a[(i, j)] = sw * n.dot(&velocity(q, y));
+                    for j in 0..r {
+                        a[(i, j)] = sw * n.dot(&basis.velocity(j, y));
                     }
                 }
             }
         }
-        Self {
-            basis,
-            center,
-            length,
-            a,
-            b,
-        }
+        Self { basis, a, b }
     }
 
     /// The dimension r of the subspace.
     pub fn dim(&self) -> usize {
-        self.basis.len()
+        self.basis.dim()
     }
 
     /// ρ, the length that scales rotations in the coordinates (see the module docs).
     pub fn scale(&self) -> f64 {
-        self.length
+        self.basis.scale()
     }
 
     /// ‖b‖²: the linearized objective at m = 0.
@@ -164,14 +134,7 @@ impl ReducedSystem {
 
     /// The twist (about the model origin) with coordinates m.
     pub fn twist(&self, m: &DVector<f64>) -> Twist<f64> {
-        let x = self
-            .basis
-            .iter()
-            .zip(m.iter())
-            .fold(Vector6::zeros(), |acc, (q, mi)| acc + q * *mi);
-        let w = Vector3::new(x[3], x[4], x[5]) / self.length;
-        let vp = Vector3::new(x[0], x[1], x[2]);
-        Twist::new(vp - w.cross(&self.center), w)
+        self.basis.twist(m.as_slice())
     }
 
     /// The minimum-norm least-squares step with ‖m‖ ≤ `radius` (`None`: unconstrained). Singular

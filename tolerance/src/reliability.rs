@@ -3,10 +3,10 @@
 
 use crate::error::{Error, Result};
 use crate::quantiles::f_critical;
-use homing::FootPoint;
 use lie::{CosetSpace, Subalgebra, SE3};
+use localize::linear::CenteredBasis;
 use localize::Problem;
-use nalgebra::{DMatrix, Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix3, Matrix6, SymmetricEigen, Vector3};
 
 /// Error bounds in the form of thesis Prop. 3.3.1-3.3.2.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,20 +101,6 @@ fn smallest_in(j: &Matrix3<f64>, q: &[Vector3<f64>]) -> Option<(f64, Vector3<f64
     Some((lam, dir.normalize()))
 }
 
-/// The foot points of the problem's points at `pose`.
-fn feet_at(problem: &Problem, pose: &SE3<f64>) -> Result<(Vec<Vector3<f64>>, Vec<FootPoint>)> {
-    let q: Vec<Vector3<f64>> = problem
-        .points()
-        .iter()
-        .map(|y| pose.inverse_act_point(y))
-        .collect();
-    let feet = problem
-        .homing()
-        .foot_points(&q, problem.faces(), &[])
-        .map_err(localize::Error::from)?;
-    Ok((q, feet))
-}
-
 /// The reliability of `pose` as the localization of the problem's points, with 𝒢0 the motions
 /// the faces leave free ({0} for a regular problem; usually `problem.symmetry()`), at
 /// confidence 1 − ε (e.g. 0.99).
@@ -142,7 +128,7 @@ pub fn reliability(
         return Err(Error::BadConfidence(confidence));
     }
     let eps = 1.0 - confidence;
-    let (q, feet) = feet_at(problem, pose)?;
+    let (q, feet) = problem.feet_at(pose)?;
     let w = problem.weights();
     let n = q.len();
     let r = 6 - g0.dim();
@@ -218,36 +204,12 @@ pub fn reliability(
         .sqrt()
         .max(1e-9 * problem.length_scale());
     let m0 = CosetSpace::reductive(g0.clone(), &c).m0().basis();
-    let mut basis: Vec<Vector6<f64>> = Vec::new();
-    for b in &m0 {
-        let vc = b.v + b.omega.cross(&c);
-        let mut x = Vector6::new(
-            vc.x,
-            vc.y,
-            vc.z,
-            rho * b.omega.x,
-            rho * b.omega.y,
-            rho * b.omega.z,
-        );
-        for e in &basis {
-            x -= e * e.dot(&x);
-        }
-        if x.norm() > 1e-10 {
-            basis.push(x.normalize());
-        }
-    }
-    let rr = basis.len();
-    let split = |x: &Vector6<f64>| {
-        (
-            Vector3::new(x[0], x[1], x[2]),
-            Vector3::new(x[3], x[4], x[5]) / rho,
-        )
-    };
+    let basis = CenteredBasis::new(&m0, c, rho);
+    let rr = basis.dim();
     let mut jac = DMatrix::<f64>::zeros(n, rr);
     for (i, ((f, qi), wi)) in feet.iter().zip(&q).zip(w).enumerate() {
-        for (j, e) in basis.iter().enumerate() {
-            let (vc, om) = split(e);
-            jac[(i, j)] = wi.sqrt() * f.normal.dot(&(vc + om.cross(&(qi - c))));
+        for j in 0..rr {
+            jac[(i, j)] = wi.sqrt() * f.normal.dot(&basis.velocity(j, qi));
         }
     }
     let sigma2 = residual / dof as f64;
@@ -268,8 +230,8 @@ pub fn reliability(
     }
     // A: origin displacement, B: rotation vector, per coordinate (model frame), then machine.
     let mut ab = DMatrix::<f64>::zeros(6, rr);
-    for (j, e) in basis.iter().enumerate() {
-        let (vc, om) = split(e);
+    for j in 0..rr {
+        let (vc, om) = basis.split(j);
         let a = rot * (vc + om.cross(&(-c)));
         let b = rot * om;
         for k in 0..3 {

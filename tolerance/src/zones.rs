@@ -38,24 +38,12 @@ pub struct FaceZone {
 pub fn tolerance_zones(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceZone>> {
     let extended;
     let problem = if problem.symmetry().dim() > 0 {
-        extended = problem.with_model(
-            problem
-                .model()
-                .with_symmetric_faces_untrimmed(problem.length_scale()),
-        )?;
+        extended = problem.with_symmetric_faces_untrimmed()?;
         &extended
     } else {
         problem
     };
-    let q: Vec<_> = problem
-        .points()
-        .iter()
-        .map(|y| pose.inverse_act_point(y))
-        .collect();
-    let feet = problem
-        .homing()
-        .foot_points(&q, problem.faces(), &[])
-        .map_err(localize::Error::from)?;
+    let (_, feet) = problem.feet_at(pose)?;
     let mut out = Vec::new();
     for (index, face) in problem.model().faces().iter().enumerate() {
         if face.role() != Role::Finished {
@@ -123,11 +111,7 @@ pub fn tolerance_weighted(problem: &Problem) -> Result<Problem> {
 pub fn minimum_zones(problem: &Problem, start: &SE3<f64>) -> Result<(SE3<f64>, Vec<FaceZone>)> {
     let extended;
     let problem = if problem.symmetry().dim() > 0 {
-        extended = problem.with_model(
-            problem
-                .model()
-                .with_symmetric_faces_untrimmed(problem.length_scale()),
-        )?;
+        extended = problem.with_symmetric_faces_untrimmed()?;
         &extended
     } else {
         problem
