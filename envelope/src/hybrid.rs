@@ -14,8 +14,8 @@ use symmetric::{symmetric_localize, Algorithm, SymmetricOptions};
 /// How the finished faces are fitted and the unfinished ones enveloped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
-    /// Least squares: symmetric localization (SFSL), then envelopment (the least squared stock
-    /// beyond the allowances with every allowance kept; thesis Fig. 4.3).
+    /// Least squares: symmetric localization (SFSL), then envelopment (min Σ d² with every
+    /// allowance kept; thesis Fig. 4.3, eq. 4.12-4.13).
     LeastSquares,
     /// Minimax: minimum-zone localization (SMZL), then machinability (the largest smallest
     /// clearance; thesis Algorithm 12), ties broken by the least stock beyond the raised
@@ -174,6 +174,18 @@ pub fn face_reports(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceReport
 /// `insufficient_allowance` (or `infeasible` when G0 = {I}) when no pose keeps every
 /// allowance, otherwise `satisfactory`.
 pub fn hybrid(problem: &Problem, method: Method, initial: &SE3<f64>) -> Result<HybridResult> {
+    hybrid_with(problem, method, initial, true)
+}
+
+/// [`hybrid`] with the least-squares envelopment objective chosen: `from_surface` minimizes the
+/// printed Σ d² (thesis eq. 4.12, the default), otherwise the stock beyond the allowances
+/// Σ (d − δ)². The minimax method's tie-break always uses the latter.
+pub fn hybrid_with(
+    problem: &Problem,
+    method: Method,
+    initial: &SE3<f64>,
+    from_surface: bool,
+) -> Result<HybridResult> {
     let l = problem.length_scale();
     let extended = problem.with_symmetric_faces_untrimmed()?;
     let problem = &extended;
@@ -298,7 +310,7 @@ pub fn hybrid(problem: &Problem, method: Method, initial: &SE3<f64>) -> Result<H
     };
     let env = Envelopment {
         allowance_of_face: allowance.iter().map(|a| a.map(|a| a + raise)).collect(),
-        from_surface: false,
+        from_surface: from_surface && method == Method::LeastSquares,
     };
     let pose = slp(&u, &along, &env, &best.pose, &opts)?.pose;
     let pose = restore(&u, &along, &env, &pose)?;

@@ -16,11 +16,11 @@
 //!   tolerances ([`zones::minimum_zone`], used by `tolerance::minimum_zones`);
 //! - [`strategies::Machinability`] (Algorithm 11, eq. 4.27-4.28, 4.35-4.37): max δ subject to
 //!   δ ≤ d_i − δ_i along G0;
-//! - [`strategies::Envelopment`] (Algorithm 9, eq. 4.12-4.13, 4.21-4.22): the least stock beyond
-//!   the allowances subject to d_i ≥ δ_i along G0 — solved as an Sℓ1QP (Gauss-Newton objective,
-//!   soft linearized constraints with an exact penalty, a second-order correction for the
-//!   rotation's curvature): the printed gradient LP of eq. 4.21 creeps, and with every
-//!   allowance active at once the hard-constrained QP stalls (Maratos effect), both measured;
+//! - [`strategies::Envelopment`] (Algorithm 9, eq. 4.12-4.13, 4.21-4.22): min Σ d_i² subject to
+//!   d_i ≥ δ_i along G0 — solved as an Sℓ1QP (Gauss-Newton objective, soft linearized
+//!   constraints with an exact penalty, a second-order correction for the rotation's
+//!   curvature): the printed gradient LP of eq. 4.21 creeps, and with every allowance active at
+//!   once a hard-constrained QP stalls (the Maratos effect), both seen while building this;
 //! - [`strategies::Satisfactory`] (Example 4.3.3, Problem 4.4.2): the largest slack in every
 //!   tolerance and allowance over all of se(3).
 //!
@@ -32,10 +32,9 @@
 //! with G0 = {I} the satisfactory transformation (`satisfactory` or `infeasible`). Infeasibility
 //! is a result with the violated faces, never an error.
 //!
-//! Changed from the printed text, measured in docs/envelope: the envelopment objective is the
-//! stock beyond the allowance, Σ (d − δ)², rather than Σ d² (eq. 4.12, available as
-//! `from_surface`): the printed objective rewards tilting the part about its lowest points and
-//! left Example 4.3.1 0.67 mm and 0.33° from the exact pose, the excess 0.024 mm and 0.017°.
+//! Beyond the printed text: the minimax method's machinability optimum is often not unique (the
+//! smallest clearance belongs to a face that G0 cannot move), so ties are broken by the least
+//! stock beyond the allowances raised by the best clearance (docs/envelope).
 //!
 //! ## Example
 //! ```

@@ -126,12 +126,11 @@ impl SlpStrategy for Machinability {
 }
 
 /// Envelopment (thesis Algorithm 9, eq. 4.12-4.13): subject to d_i ≥ δ_i on every point of a
-/// face with an allowance, minimize Σ (d_i − δ_i)², the squared stock beyond the allowance (the
-/// least-squares fit of the allowance-offset surfaces), or with `from_surface` the printed
-/// Σ d_i² (eq. 4.12, distances from the CAD surfaces). The printed objective rewards tilting the
-/// part about its lowest points (every d falls while the lowest stays at its bound), which on
-/// the thesis's Example 4.3.1 leaves the pose 0.71 mm and 0.37° from the exact one where the
-/// excess objective leaves 0.03 mm and 0.01° (docs/envelope); the excess is the default.
+/// face with an allowance, minimize Σ d_i² (`from_surface`, the printed eq. 4.12: distances from
+/// the CAD surfaces) or Σ (d_i − δ_i)² (the squared stock beyond the allowance, the
+/// least-squares fit of the allowance-offset surfaces; the minimax method's tie-break). On the
+/// thesis's Example 4.3.1 the two end 0.044 mm / 0.029° and 0.024 mm / 0.017° from the exact
+/// pose (docs/envelope).
 ///
 /// Each iteration solves the linearized least squares with the linearized constraints (a convex
 /// QP, the Gauss-Newton form of eq. 4.21, which converges in a few iterations where the
@@ -141,7 +140,7 @@ impl SlpStrategy for Machinability {
 pub struct Envelopment {
     /// δ_i per face (`None`: the face takes no part).
     pub allowance_of_face: Vec<Option<f64>>,
-    /// Minimize the printed Σ d² instead of Σ (d − δ)².
+    /// Minimize the printed Σ d² (true) or Σ (d − δ)² (false).
     pub from_surface: bool,
 }
 
