@@ -46,6 +46,21 @@ impl Problem {
     /// faces, at least as many points as the motions the measured faces can determine, and at
     /// least three) and prepares the foot-point solvers.
     pub fn new(model: Model, measurements: &[Measurement]) -> Result<Self> {
+        Self::build(model, measurements, None)
+    }
+
+    /// A problem with other measurements on the same model, validated as by [`Problem::new`],
+    /// reusing this problem's foot-point solvers (their seeds and search trees are built once
+    /// per model, which dominates setting up a small problem).
+    pub fn with_measurements(&self, measurements: &[Measurement]) -> Result<Self> {
+        Self::build(self.model.clone(), measurements, Some(self.homing.clone()))
+    }
+
+    fn build(
+        model: Model,
+        measurements: &[Measurement],
+        homing: Option<ModelHoming>,
+    ) -> Result<Self> {
         let mut faces = Vec::with_capacity(measurements.len());
         for (i, m) in measurements.iter().enumerate() {
             if !m.point.iter().all(|x| x.is_finite()) {
@@ -92,7 +107,7 @@ impl Problem {
                 needed,
             });
         }
-        let homing = ModelHoming::new(&model);
+        let homing = homing.unwrap_or_else(|| ModelHoming::new(&model));
         Ok(Self {
             points: measurements.iter().map(|m| m.point).collect(),
             weights: measurements.iter().map(|m| m.weight).collect(),

@@ -254,6 +254,7 @@ fn localize_compensated(
         max_iterations: 200,
         ..Default::default()
     };
+    let template: std::cell::OnceCell<Problem> = std::cell::OnceCell::new();
     let problem_at = |g: &SE3<f64>| -> Result<Problem, SetupError> {
         let ys = compensate(homing, centers, r, g)?;
         let m: Vec<Measurement> = ys
@@ -261,7 +262,15 @@ fn localize_compensated(
             .zip(centers)
             .map(|(y, (_, f))| Measurement::new(*y, ids[*f].as_str()))
             .collect();
-        Ok(Problem::new(model.clone(), &m)?)
+        // The foot-point solvers are built once per run and reused.
+        Ok(match template.get() {
+            Some(t) => t.with_measurements(&m)?,
+            None => {
+                let p = Problem::new(model.clone(), &m)?;
+                let _ = template.set(p.clone());
+                p
+            }
+        })
     };
     let mut fit = Fit {
         pose: *start,
