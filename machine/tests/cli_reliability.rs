@@ -147,3 +147,47 @@ fn a_missed_requirement_exits_3_after_printing_the_result() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+#[test]
+fn symmetric_results_get_bounds_on_the_determined_directions() {
+    // Points on one finished plane (G0 = SE(2)) far from the patch's parameter box along G0
+    // after localization from the default start: the bounds must not see the patch's edges.
+    let model = Model::catalog("one-finished-plane").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(0.7, 0.02, -0.01, Vector3::new(300.0, -200.0, 15.0));
+    let only_bottom = Model::new("b", "mm", vec![model.face("s1").unwrap().clone()]).unwrap();
+    let mut rng = Rng::new(4);
+    let m = sample(&only_bottom, &truth, 30, &mut rng, 0.0, 0.01);
+    let mut csv = String::from("x,y,z,face\n");
+    for p in &m {
+        csv.push_str(&format!(
+            "{:.17},{:.17},{:.17},{}\n",
+            p.point.x, p.point.y, p.point.z, p.face
+        ));
+    }
+    let points = temp("plane.csv", &csv);
+    let out = cas(&[
+        "localize",
+        "--model",
+        "one-finished-plane",
+        "--points",
+        points.to_str().unwrap(),
+        "--algorithm",
+        "sfsl",
+        "--confidence",
+        "0.99",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["reliability"];
+    assert_eq!(r["determined_only"], true);
+    assert_eq!(r["dof"], 27);
+    // σ̂ from 30 points with σ = 0.01: the residuals are the plane's, not an edge's.
+    let sigma = r["covariance"]["sigma"].as_f64().unwrap();
+    assert!(sigma > 0.005 && sigma < 0.02, "σ̂ = {sigma}");
+    assert!(r["covariance"]["translation_bound"].as_f64().unwrap() < 0.1);
+}
