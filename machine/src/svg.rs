@@ -50,7 +50,7 @@ fn plot(
     log_y: bool,
     lines: bool,
 ) -> String {
-    let (w, h, ml, mr, mt, mb) = (720.0, 440.0, 80.0, 180.0, 40.0, 60.0);
+    let (w, h, ml, mr, mt, mb) = (720.0, 450.0, 80.0, 180.0, 50.0, 60.0);
     let ty = |y: f64| if log_y { y.max(1e-300).log10() } else { y };
     let pts: Vec<(f64, f64)> = series
         .iter()
@@ -105,7 +105,12 @@ fn plot(
         (ml + w - mr) / 2.0,
         h - 18.0
     );
-    s += &format!("<text x=\"18\" y=\"{0}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0})\">{y_label}</text>\n", (mt + h - mb) / 2.0);
+    // The y label above the axis, horizontal (renderers without text rotation show it too).
+    s += &format!(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"start\" font-size=\"11\">{y_label}</text>\n",
+        ml - 60.0,
+        mt - 9.0
+    );
     for (k, se) in series.iter().enumerate() {
         let c = COLORS[k % COLORS.len()];
         let path: Vec<String> = se
