@@ -123,7 +123,7 @@ pub fn run_demo(
         0.0,
         options.noise,
         options.seed ^ 0x9e37_79b9,
-    );
+    )?;
     let setup_options = SetupOptions {
         requirement: Some(options.requirement),
         compensate: options.compensate,

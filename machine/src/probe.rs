@@ -56,6 +56,9 @@ pub enum MachineError {
         "the stylus is already in contact at the start of probe move {0}: increase the clearance"
     )]
     StartsInContact(usize),
+    /// An invalid machine setup.
+    #[error("invalid machine setup: {0}")]
+    BadSetup(&'static str),
     /// An invalid request (non-finite numbers, zero direction, non-positive travel).
     #[error("invalid probe request {0}: {1}")]
     BadRequest(usize, &'static str),

@@ -33,7 +33,8 @@ pub struct SimulatedMachine {
 impl SimulatedMachine {
     /// `model` clamped at `true_pose` (model → machine), a stylus of radius `stylus_radius`,
     /// noise N(`noise_mean`, `noise_sigma`²) along the probe direction, seed `seed`. The travel is
-    /// ±2000 in every axis.
+    /// ±2000 in every axis. Errors for a negative or non-finite radius or noise, or a pose with
+    /// non-finite entries.
     pub fn new(
         model: &Model,
         true_pose: SE3<f64>,
@@ -41,13 +42,28 @@ impl SimulatedMachine {
         noise_mean: f64,
         noise_sigma: f64,
         seed: u64,
-    ) -> Self {
-        Self {
+    ) -> Result<Self, MachineError> {
+        if !(stylus_radius >= 0.0 && stylus_radius.is_finite()) {
+            return Err(MachineError::BadSetup(
+                "the stylus radius must be a non-negative number",
+            ));
+        }
+        if !(noise_mean.is_finite() && noise_sigma >= 0.0 && noise_sigma.is_finite()) {
+            return Err(MachineError::BadSetup(
+                "the noise mean must be finite and σ a non-negative number",
+            ));
+        }
+        if !true_pose.to_homogeneous().iter().all(|x| x.is_finite()) {
+            return Err(MachineError::BadSetup(
+                "the true pose has non-finite entries",
+            ));
+        }
+        Ok(Self {
             pose: true_pose,
             solvers: model.faces().iter().map(HomeSurface::new).collect(),
-            radius: stylus_radius.max(0.0),
+            radius: stylus_radius,
             noise_mean,
-            noise_sigma: noise_sigma.abs(),
+            noise_sigma,
             bias: Vector3::zeros(),
             travel: Travel {
                 min: Vector3::repeat(-2000.0),
@@ -56,7 +72,7 @@ impl SimulatedMachine {
             rng: Rng::new(seed),
             position: Vector3::zeros(),
             probes: 0,
-        }
+        })
     }
 
     /// A constant bias added to every trigger position (machine frame), e.g. a probe

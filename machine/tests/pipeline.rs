@@ -17,7 +17,7 @@ fn setup(
     options: &SetupOptions,
 ) -> (SE3<f64>, SE3<f64>, SetupResult) {
     let (truth, guess) = hidden_pose_and_guess(seed);
-    let mut m = SimulatedMachine::new(model, truth, radius, 0.0, 0.002, seed + 1000);
+    let mut m = SimulatedMachine::new(model, truth, radius, 0.0, 0.002, seed + 1000).unwrap();
     let r = run_setup(&mut m, model, &guess, options, None).unwrap();
     (truth, guess, r)
 }
@@ -155,4 +155,22 @@ fn a_replayed_log_gives_the_pose_of_cas_localize() {
         e.rotation,
         e.translation
     );
+}
+
+#[test]
+fn bad_machine_setups_are_errors() {
+    let model = Model::catalog("bracket").unwrap();
+    let g = SE3::identity();
+    for (r, mu, s) in [
+        (-1.0, 0.0, 0.0),
+        (f64::NAN, 0.0, 0.0),
+        (1.0, f64::INFINITY, 0.0),
+        (1.0, 0.0, -0.1),
+        (1.0, 0.0, f64::NAN),
+    ] {
+        assert!(
+            SimulatedMachine::new(&model, g, r, mu, s, 1).is_err(),
+            "{r} {mu} {s}"
+        );
+    }
 }
