@@ -161,7 +161,10 @@ fn icp_and_variational_solve_the_same_problem() {
             &Variational as &dyn UpdateStrategy,
             &Icp,
             &Menq::default(),
-            &Menq { linearized: true },
+            &Menq {
+                linearized: true,
+                orthogonalized: false,
+            },
         ] {
             let Update::Pose(r) = s.update(&c) else {
                 panic!("{} singular", s.name())

@@ -61,8 +61,36 @@ fn check_all(poses: usize) {
         }
         // Menq's update is measured, not asserted, at 30° (see `menq_is_measured`).
         for (linearized, ls) in [(false, false), (false, true), (true, false), (true, true)] {
-            let (ok, r, p, it) = recover(model, &Menq { linearized }, 30.0, poses, ls, 11);
+            let (ok, r, p, it) = recover(
+                model,
+                &Menq {
+                    linearized,
+                    orthogonalized: false,
+                },
+                30.0,
+                poses,
+                ls,
+                11,
+            );
             eprintln!("{model} menq (linearized {linearized}, safeguard {ls}) from 30°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
+        }
+        // The orthogonalized variant (not Menq's update), measured for the open decision.
+        for linearized in [false, true] {
+            let (ok, r, p, it) = recover(
+                model,
+                &Menq {
+                    linearized,
+                    orthogonalized: true,
+                },
+                30.0,
+                poses,
+                false,
+                11,
+            );
+            eprintln!("{model} menq orthogonalized (linearized {linearized}) from 30°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
+            // With the Euler-angle step replaced by the nearest rotation every pose is recovered:
+            // the Euler step is what fails (localize/README.md).
+            assert_eq!(ok, poses, "{model}: orthogonalized Menq {ok}/{poses}");
         }
     }
 }
@@ -85,9 +113,29 @@ fn menq_is_measured() {
     // (on the blade the printed update fails even from 5° for some point sets).
     for model in ["bracket", "turbine-blade"] {
         for linearized in [false, true] {
-            let (ok, _, _, _) = recover(model, &Menq { linearized }, 30.0, 6, false, 3);
+            let (ok, _, _, _) = recover(
+                model,
+                &Menq {
+                    linearized,
+                    orthogonalized: false,
+                },
+                30.0,
+                6,
+                false,
+                3,
+            );
             eprintln!("{model} menq (linearized {linearized}) from 30°: {ok}/6 within 1e-9");
-            let (ok_small, r, p, _) = recover(model, &Menq { linearized }, 5.0, 4, false, 3);
+            let (ok_small, r, p, _) = recover(
+                model,
+                &Menq {
+                    linearized,
+                    orthogonalized: false,
+                },
+                5.0,
+                4,
+                false,
+                3,
+            );
             eprintln!("{model} menq (linearized {linearized}) from 5°: {ok_small}/4 within 1e-9");
             if linearized || model == "bracket" {
                 assert_eq!(

@@ -16,10 +16,17 @@ use nalgebra::Matrix3;
 /// (With a general 3×3 matrix the two are not equivalent, because Euler-angle extraction of a
 /// non-orthogonal matrix does not commute with rotations.) The crate README gives the measured
 /// success rates of both.
+///
+/// With `orthogonalized` the rotation is the nearest rotation to the regression matrix (its
+/// polar factor, U diag(1, 1, det UVᵀ) Vᵀ from the SVD) instead of its Euler angles: **not
+/// Menq's update**, offered only so that the effect of the Euler-angle step can be measured
+/// (crate README).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Menq {
     /// Linearize about the current estimate (see above); `false` is the update as printed.
     pub linearized: bool,
+    /// Replace the Euler-angle extraction by the nearest rotation (not Menq's update).
+    pub orthogonalized: bool,
 }
 
 impl UpdateStrategy for Menq {
@@ -54,11 +61,18 @@ impl UpdateStrategy for Menq {
             return Update::Singular;
         };
         let m = inv * yx;
-        let beta = (-m[(2, 0)]).atan2((m[(0, 0)].powi(2) + m[(1, 0)].powi(2)).sqrt());
-        let cb = beta.cos();
-        let alpha = (m[(1, 0)] / cb).atan2(m[(0, 0)] / cb);
-        let gamma = (m[(2, 1)] / cb).atan2(m[(2, 2)] / cb);
-        let r = SO3::from_yaw_pitch_roll(alpha, beta, gamma);
+        let r = if self.orthogonalized {
+            match SO3::from_matrix_nearest(&m) {
+                Ok(r) => r,
+                Err(_) => return Update::Singular,
+            }
+        } else {
+            let beta = (-m[(2, 0)]).atan2((m[(0, 0)].powi(2) + m[(1, 0)].powi(2)).sqrt());
+            let cb = beta.cos();
+            let alpha = (m[(1, 0)] / cb).atan2(m[(0, 0)] / cb);
+            let gamma = (m[(2, 1)] / cb).atan2(m[(2, 2)] / cb);
+            SO3::from_yaw_pitch_roll(alpha, beta, gamma)
+        };
         if !r.matrix().iter().all(|x| x.is_finite()) {
             return Update::Singular;
         }
