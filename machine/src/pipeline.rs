@@ -174,6 +174,51 @@ struct Fit {
     rejected: usize,
 }
 
+/// What a stage reports of its localization.
+struct FitReport {
+    pose: SE3<f64>,
+    iterations: usize,
+    rounds: usize,
+    history: Vec<f64>,
+    rejected: usize,
+}
+
+impl Fit {
+    fn report(&self) -> FitReport {
+        FitReport {
+            pose: self.pose,
+            iterations: self.iterations,
+            rounds: self.rounds,
+            history: self.history.clone(),
+            rejected: self.rejected,
+        }
+    }
+}
+
+impl Stage {
+    fn of(
+        name: &'static str,
+        probed: usize,
+        missed: usize,
+        points: usize,
+        f: FitReport,
+        t: Instant,
+    ) -> Self {
+        Stage {
+            name,
+            probed,
+            missed,
+            rejected: f.rejected,
+            points,
+            iterations: f.iterations,
+            compensation_rounds: f.rounds,
+            objective_history: f.history,
+            pose: f.pose,
+            seconds: t.elapsed().as_secs_f64(),
+        }
+    }
+}
+
 /// Touches with their planned faces (machine frame stylus centers).
 type Touches = Vec<(Vector3<f64>, usize)>;
 
@@ -458,20 +503,18 @@ pub fn run_setup(
         });
     }
     let fit = localize_robust(model, &homing, &mut centers, radius, guess, options)?;
-    let (mut pose, mut problem) = (fit.pose, fit.problem);
+    let mut pose = fit.pose;
+    let preliminary = fit.report();
+    let mut problem = fit.problem;
     emit(
-        Stage {
-            name: "preliminary",
-            probed: centers.len(),
+        Stage::of(
+            "preliminary",
+            centers.len(),
             missed,
-            rejected: fit.rejected,
-            points: centers.len(),
-            iterations: fit.iterations,
-            compensation_rounds: fit.rounds,
-            objective_history: fit.history,
-            pose,
-            seconds: t.elapsed().as_secs_f64(),
-        },
+            centers.len(),
+            preliminary,
+            t,
+        ),
         &mut stages,
     );
 
@@ -496,20 +539,10 @@ pub fn run_setup(
         centers.extend(more);
         let fit = localize_robust(model, &homing, &mut centers, radius, &pose, options)?;
         pose = fit.pose;
+        let report = fit.report();
         problem = fit.problem;
         emit(
-            Stage {
-                name: "full plan",
-                probed,
-                missed,
-                rejected: fit.rejected,
-                points: centers.len(),
-                iterations: fit.iterations,
-                compensation_rounds: fit.rounds,
-                objective_history: fit.history,
-                pose,
-                seconds: t.elapsed().as_secs_f64(),
-            },
+            Stage::of("full plan", probed, missed, centers.len(), report, t),
             &mut stages,
         );
     }
@@ -582,19 +615,15 @@ pub fn run_setup(
             history.extend(fit.history);
             rel = reliability(&problem, &pose, &g0, options.confidence)?;
         }
+        let report = FitReport {
+            pose,
+            iterations,
+            rounds,
+            history,
+            rejected,
+        };
         emit(
-            Stage {
-                name: "adaptive",
-                probed,
-                missed,
-                rejected,
-                points: centers.len(),
-                iterations,
-                compensation_rounds: rounds,
-                objective_history: history,
-                pose,
-                seconds: t.elapsed().as_secs_f64(),
-            },
+            Stage::of("adaptive", probed, missed, centers.len(), report, t),
             &mut stages,
         );
     }
