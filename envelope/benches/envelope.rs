@@ -1,0 +1,72 @@
+//! Benchmarks: the hybrid algorithm on thesis Example 4.3.1 (100 points, least squares and
+//! minimax) and the minimum-zone fit of a 405-point plane (NIST data set pla8).
+use criterion::{criterion_group, criterion_main, Criterion};
+use envelope::hybrid::{hybrid, Method};
+use envelope::simulate::{measurements, Sampling};
+use envelope::thesis::{exact_pose, initial_pose};
+use lie::SE3;
+use localize::{Measurement, Problem};
+use nalgebra::Vector3;
+use std::hint::black_box;
+use surfaces::analytic::Plane;
+use surfaces::{AnySurface, Face, Model};
+
+fn pla8() -> Problem {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/nist-plane/pla8.ds"
+    ))
+    .unwrap();
+    let v: Vec<f64> = text
+        .split_whitespace()
+        .map(|t| t.parse().unwrap())
+        .collect();
+    let m: Vec<Measurement> = (0..v[0] as usize)
+        .map(|i| Measurement::new(Vector3::new(v[1 + 3 * i], v[2 + 3 * i], v[3 + 3 * i]), "p"))
+        .collect();
+    let model = Model::new(
+        "plane",
+        "mm",
+        vec![Face::new("p", AnySurface::Plane(Plane), SE3::identity())],
+    )
+    .unwrap();
+    Problem::new(model, &m).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let model = Model::catalog("one-finished-plane").unwrap();
+    let s = Sampling {
+        finished: 30,
+        unfinished: 70,
+        extra_stock: 0.0,
+        mu: 0.02,
+        sigma: 0.01,
+    };
+    let problem =
+        Problem::new(model.clone(), &measurements(&model, &exact_pose(), &s, 431)).unwrap();
+    let start = initial_pose().unwrap();
+    c.bench_function("hybrid ls, Example 4.3.1 (100 points)", |b| {
+        b.iter(|| hybrid(black_box(&problem), Method::LeastSquares, &start).unwrap())
+    });
+    c.bench_function("hybrid minimax, Example 4.3.1 (100 points)", |b| {
+        b.iter(|| hybrid(black_box(&problem), Method::Minimax, &start).unwrap())
+    });
+    let plane = pla8();
+    let ls = symmetric::symmetric_localize(
+        &plane,
+        symmetric::Algorithm::Sfsl,
+        &plane.initial_pose(),
+        &Default::default(),
+        None,
+    )
+    .unwrap();
+    c.bench_function("minimum zone, NIST pla8 (405 points)", |b| {
+        b.iter(|| {
+            envelope::zones::minimum_zone(black_box(&plane), &ls.representative, plane.symmetry())
+                .unwrap()
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
