@@ -50,7 +50,14 @@ fn plot(
     log_y: bool,
     lines: bool,
 ) -> String {
-    let (w, h, ml, mr, mt, mb) = (720.0, 450.0, 80.0, 180.0, 50.0, 60.0);
+    // The legend's width follows its longest label (about 6.5 px per character at 12 px).
+    let longest = series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0) as f64;
+    let mr = (50.0 + 6.5 * longest).max(180.0);
+    let (w, h, ml, mt, mb) = (540.0 + mr, 450.0, 80.0, 50.0, 60.0);
     let ty = |y: f64| if log_y { y.max(1e-300).log10() } else { y };
     let pts: Vec<(f64, f64)> = series
         .iter()
