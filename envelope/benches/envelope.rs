@@ -14,7 +14,7 @@ use surfaces::{AnySurface, Face, Model};
 fn pla8() -> Problem {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/fixtures/nist-plane/pla8.ds"
+        "/../symmetric/tests/fixtures/nist-plane/pla8.ds"
     ))
     .unwrap();
     let v: Vec<f64> = text

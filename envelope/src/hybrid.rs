@@ -219,11 +219,14 @@ pub fn hybrid_with(
         (g0, fit)
     };
     let free_twists = g0_alg.basis();
-    let done = |pose: SE3<f64>,
-                status: HybridStatus,
-                min_clearance: Option<f64>|
-     -> Result<HybridResult> {
+    // The result at a pose; the smallest clearance is read off the face reports.
+    let done = |pose: SE3<f64>, status: HybridStatus| -> Result<HybridResult> {
         let faces = face_reports(problem, &pose)?;
+        let min_clearance = faces
+            .iter()
+            .filter(|f| f.role == Role::Unfinished)
+            .map(|f| f.min - f.limit.unwrap_or(0.0))
+            .reduce(f64::min);
         let violated = faces
             .iter()
             .filter(|f| f.met == Some(false))
@@ -243,8 +246,7 @@ pub fn hybrid_with(
     if g0_alg.dim() == 0 {
         let reports = face_reports(problem, &representative)?;
         if reports.iter().all(|f| f.met != Some(false)) {
-            let mc = clearance(problem, &representative, &allowance, &unfinished)?;
-            return done(representative, HybridStatus::Satisfactory, mc);
+            return done(representative, HybridStatus::Satisfactory);
         }
         let half: Vec<Option<f64>> = model
             .faces()
@@ -267,8 +269,7 @@ pub fn hybrid_with(
         } else {
             HybridStatus::Infeasible
         };
-        let mc = clearance(problem, &r.pose, &allowance, &unfinished)?;
-        return done(r.pose, status, mc);
+        return done(r.pose, status);
     }
     // The tolerance check of the finished faces at their fit (motions along G0 do not change it).
     let at_fit = face_reports(problem, &representative)?;
@@ -283,7 +284,7 @@ pub fn hybrid_with(
         }
     };
     if unfinished.is_empty() {
-        return done(representative, ok(HybridStatus::Satisfactory), None);
+        return done(representative, ok(HybridStatus::Satisfactory));
     }
     // Along G0: machinability (the largest smallest clearance), then for least squares the
     // envelopment from that feasible pose.
@@ -297,7 +298,7 @@ pub fn hybrid_with(
     let best = slp(&u, &along, &mach, &representative, &opts)?;
     let margin = min_margin(&allowance, &best.residuals, u.faces());
     if margin < -1e-9 {
-        return done(best.pose, HybridStatus::InsufficientAllowance, Some(margin));
+        return done(best.pose, HybridStatus::InsufficientAllowance);
     }
     let _ = &ok;
     // Least squares: envelopment from that feasible pose. Minimax: the largest smallest
@@ -314,20 +315,5 @@ pub fn hybrid_with(
     };
     let pose = slp(&u, &along, &env, &best.pose, &opts)?.pose;
     let pose = restore(&u, &along, &env, &pose)?;
-    let mc = clearance(problem, &pose, &allowance, &unfinished)?;
-    done(pose, ok(HybridStatus::Satisfactory), mc)
-}
-
-fn clearance(
-    problem: &Problem,
-    pose: &SE3<f64>,
-    allowance: &[Option<f64>],
-    unfinished: &[Measurement],
-) -> Result<Option<f64>> {
-    if unfinished.is_empty() {
-        return Ok(None);
-    }
-    let (_, feet) = problem.feet_at(pose)?;
-    let d: Vec<f64> = feet.iter().map(|f| f.signed_distance).collect();
-    Ok(Some(min_margin(allowance, &d, problem.faces())))
+    done(pose, ok(HybridStatus::Satisfactory))
 }

@@ -1,7 +1,8 @@
 //! Minimum-zone flatness of the NIST plane data sets: the engine's SMZL fit against an
 //! independent computation (a sequence of vertical-distance LPs, each solved by clarabel in the
 //! frame of the previous plane, converging to the minimum normal-distance zone), and never wider
-//! than the least-squares zone.
+//! than the least-squares zone. The data sets are the fixtures of `symmetric` (one copy, with its
+//! provenance README).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SupportedConeT};
@@ -101,7 +102,7 @@ fn independent_flatness(points: &[Vector3<f64>]) -> f64 {
 
 #[test]
 fn minimum_zone_flatness_matches_an_independent_lp_and_is_never_wider_than_least_squares() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/nist-plane");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../symmetric/tests/fixtures/nist-plane");
     let mut names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .filter_map(|e| {

@@ -182,6 +182,17 @@ impl Problem {
         self.with_model(self.model.with_symmetric_faces_untrimmed(self.length_scale))
     }
 
+    /// This problem where its pose may be a coset representative (G0 ≠ {I}): then the same
+    /// problem on the untrimmed symmetric faces, for the representative is arbitrary along G0
+    /// and a trim box would measure the distance to a patch's edge; otherwise this problem.
+    pub fn for_coset_poses(&self) -> Result<std::borrow::Cow<'_, Self>> {
+        Ok(if self.symmetry.dim() > 0 {
+            std::borrow::Cow::Owned(self.with_symmetric_faces_untrimmed()?)
+        } else {
+            std::borrow::Cow::Borrowed(self)
+        })
+    }
+
     /// The same measurements against another model with the same face ids (e.g. the model with
     /// its symmetric faces untrimmed).
     pub fn with_model(&self, model: Model) -> Result<Self> {

@@ -1,28 +1,15 @@
 //! The `cas` command line: `cas model`, `cas localize` with JSON output, and each bad input of the
 //! contract (exit status 2, a one-line message naming the file, the line and the problem).
 
+mod common;
+use common::{cas, temp};
+
 use lie::test_utils::Rng;
 use lie::SE3;
 use nalgebra::Vector3;
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::{Command, Output};
 use surfaces::Model;
-
-fn cas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cas"))
-        .args(args)
-        .output()
-        .expect("run cas")
-}
-
-fn temp(name: &str, content: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cas-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, content).unwrap();
-    p
-}
 
 /// Exact points of the given faces moved by `truth`, as a points CSV.
 fn points_csv(

@@ -1,40 +1,19 @@
 //! `cas hybrid` and `cas inspect`: results (including infeasible ones) exit 0 with their status
 //! and the violated faces.
 
+mod common;
+use common::{cas, points_csv, temp};
+
 use envelope::simulate::{measurements, Sampling};
 use envelope::thesis::{blade_example_4_3_3, exact_pose, initial_pose};
 use lie::SE3;
 use machine::io::pose_json;
 use nalgebra::Vector3;
 use serde_json::{json, Value};
-use std::path::PathBuf;
-use std::process::Command;
 use surfaces::Model;
 
-fn temp(name: &str, content: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cas-hybrid-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, content).unwrap();
-    p
-}
-
-fn csv(m: &[localize::Measurement]) -> String {
-    let mut s = String::from("x,y,z,face\n");
-    for p in m {
-        s.push_str(&format!(
-            "{:.17},{:.17},{:.17},{}\n",
-            p.point.x, p.point.y, p.point.z, p.face
-        ));
-    }
-    s
-}
-
 fn run(args: &[&str]) -> Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_cas"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = cas(args);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -61,7 +40,7 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
         };
         let pts = temp(
             &format!("p{extra}.csv"),
-            &csv(&measurements(&model, &exact_pose(), &s, 3)),
+            &points_csv(&measurements(&model, &exact_pose(), &s, 3)),
         );
         let v = run(&[
             "hybrid",
@@ -113,7 +92,10 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
         mu: 0.02,
         sigma: 0.01,
     };
-    let pts = temp("blade.csv", &csv(&measurements(&blade, &truth, &s, 433)));
+    let pts = temp(
+        "blade.csv",
+        &points_csv(&measurements(&blade, &truth, &s, 433)),
+    );
     let binit = temp(
         "binit.json",
         &json!({"transform": pose_json(&truth)}).to_string(),
@@ -142,7 +124,10 @@ fn inspect_gives_zones_by_either_method() {
         mu: 0.0,
         sigma: 0.01,
     };
-    let pts = temp("two.csv", &csv(&measurements(&model, &exact_pose(), &s, 5)));
+    let pts = temp(
+        "two.csv",
+        &points_csv(&measurements(&model, &exact_pose(), &s, 5)),
+    );
     let ls = run(&[
         "inspect",
         "--model",

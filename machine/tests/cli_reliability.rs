@@ -1,6 +1,9 @@
 //! `cas localize --confidence C`: the `reliability` and `faces` fields of the contract, and exit
 //! status 3 when a bound misses `--require-translation` / `--require-rotation-deg`.
 
+mod common;
+use common::{cas, points_csv, temp};
+
 use lie::random::Rng;
 use lie::SE3;
 use localize::simulate::sample;
@@ -8,39 +11,14 @@ use machine::io::pose_json;
 use nalgebra::Vector3;
 use serde_json::{json, Value};
 use std::path::PathBuf;
-use std::process::{Command, Output};
 use surfaces::Model;
-
-fn cas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cas"))
-        .args(args)
-        .output()
-        .expect("run cas")
-}
-
-fn temp(name: &str, content: &str) -> PathBuf {
-    // One directory per call: the tests run in parallel threads of one process.
-    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!("cas-rel-test-{}-{k}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, content).unwrap();
-    p
-}
 
 fn setup() -> (PathBuf, PathBuf) {
     let model = Model::catalog("bracket").unwrap();
     let truth = SE3::from_yaw_pitch_roll(0.4, -0.1, 0.2, Vector3::new(200.0, 100.0, 30.0));
     let mut rng = Rng::new(9);
     let m = sample(&model, &truth, 70, &mut rng, 0.0, 0.01);
-    let mut csv = String::from("x,y,z,face\n");
-    for p in &m {
-        csv.push_str(&format!(
-            "{:.17},{:.17},{:.17},{}\n",
-            p.point.x, p.point.y, p.point.z, p.face
-        ));
-    }
+    let csv = points_csv(&m);
     let init = json!({"transform": pose_json(&(truth * SE3::from_translation(Vector3::new(1.0, -1.0, 0.5))))});
     (
         temp("points.csv", &csv),
@@ -157,13 +135,7 @@ fn symmetric_results_get_bounds_on_the_determined_directions() {
     let only_bottom = Model::new("b", "mm", vec![model.face("s1").unwrap().clone()]).unwrap();
     let mut rng = Rng::new(4);
     let m = sample(&only_bottom, &truth, 30, &mut rng, 0.0, 0.01);
-    let mut csv = String::from("x,y,z,face\n");
-    for p in &m {
-        csv.push_str(&format!(
-            "{:.17},{:.17},{:.17},{}\n",
-            p.point.x, p.point.y, p.point.z, p.face
-        ));
-    }
+    let csv = points_csv(&m);
     let points = temp("plane.csv", &csv);
     let out = cas(&[
         "localize",

@@ -1,14 +1,9 @@
 //! `cas demo`, `cas probe-plan` and `cas toolpath` from the command line.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
+use common::cas;
 
-fn cas(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_cas"))
-        .args(args)
-        .output()
-        .expect("run cas")
-}
+use serde_json::Value;
 
 fn dir(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("cas-setup-{}-{name}", std::process::id()));
@@ -96,9 +91,14 @@ fn probe_plan_and_toolpath() {
     assert_eq!(lines.len(), 13);
     for l in &lines[1..] {
         let v: Vec<f64> = l.split(',').take(9).map(|x| x.parse().unwrap()).collect();
-        // The start is the clearance (5) outside the point along the normal.
+        // The start lies on the outward normal at the clearance (5, halved near other faces).
         let d = ((v[6] - v[0]).powi(2) + (v[7] - v[1]).powi(2) + (v[8] - v[2]).powi(2)).sqrt();
-        assert!((d - 5.0).abs() < 1e-6 || d < 5.0, "{l}");
+        assert!(
+            [5.0, 2.5, 1.25, 0.625].iter().any(|c| (d - c).abs() < 1e-6),
+            "{l}: {d}"
+        );
+        let along = ((v[6] - v[0]) * v[3] + (v[7] - v[1]) * v[4] + (v[8] - v[2]) * v[5]) / d;
+        assert!((along - 1.0).abs() < 1e-9, "{l}");
     }
     for bad in [
         vec![

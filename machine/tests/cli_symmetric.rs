@@ -3,30 +3,16 @@
 //! degenerate, a divergent run (FSL on the paper's Section 4 data) exits 0 with
 //! `"status": "diverged"`, and bad symmetric options exit 2.
 
+mod common;
+use common::{cas, points_csv, temp};
+
 use lie::random::Rng;
 use lie::{Subalgebra, Twist, SE3};
 use localize::{Measurement, Problem};
 use machine::io::pose_json;
 use nalgebra::{Vector3, Vector6};
 use serde_json::{json, Value};
-use std::path::PathBuf;
-use std::process::{Command, Output};
 use symmetric::features::{catalog, perturb, sample};
-
-fn cas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cas"))
-        .args(args)
-        .output()
-        .expect("run cas")
-}
-
-fn temp(name: &str, content: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cas-sym-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name.replace(' ', "-"));
-    std::fs::write(&p, content).unwrap();
-    p
-}
 
 fn twist(v: &Value) -> Twist<f64> {
     let a: Vec<f64> = v
@@ -135,13 +121,7 @@ fn free_twists_are_a_basis_of_g0_for_every_feature() {
 
 #[test]
 fn divergence_is_a_result_and_bad_symmetric_options_are_errors() {
-    let mut csv = String::from("x,y,z,face\n");
-    for m in symmetric::paper::section4_measurements() {
-        csv.push_str(&format!(
-            "{:.17},{:.17},{:.17},{}\n",
-            m.point.x, m.point.y, m.point.z, m.face
-        ));
-    }
+    let csv = points_csv(&symmetric::paper::section4_measurements());
     let points = temp("section4.csv", &csv);
     let identity = temp(
         "identity.json",

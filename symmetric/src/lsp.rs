@@ -55,9 +55,6 @@ pub struct ReducedStep {
     pub multiplier: f64,
     /// The number of singular values kept (the rest are below the rank tolerance).
     pub rank: usize,
-    /// d/dλ of the linearized objective ‖A λm − b‖² at λ = 0, which is −2 bᵀA m: the slope the
-    /// line search uses (negative for a descent direction).
-    pub slope: f64,
 }
 
 impl ReducedSystem {
@@ -146,7 +143,6 @@ impl ReducedSystem {
             coordinates: DVector::zeros(r),
             multiplier: 0.0,
             rank: 0,
-            slope: 0.0,
         };
         if r == 0 || self.a.nrows() == 0 {
             return zero();
@@ -189,10 +185,8 @@ impl ReducedSystem {
                 m = coords(mu);
             }
         }
-        let am = &self.a * &m;
         ReducedStep {
             twist: self.twist(&m),
-            slope: -2.0 * self.b.dot(&am),
             coordinates: m,
             multiplier: mu,
             rank: kept.len(),

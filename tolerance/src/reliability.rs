@@ -128,15 +128,8 @@ pub fn reliability(
         return Err(Error::BadConfidence(confidence));
     }
     let eps = 1.0 - confidence;
-    // A symmetric problem's pose is a coset representative, arbitrary along G0: measure on the
-    // untrimmed symmetric faces, as the localization did.
-    let extended;
-    let problem = if g0.dim() > 0 {
-        extended = problem.with_symmetric_faces_untrimmed()?;
-        &extended
-    } else {
-        problem
-    };
+    // A symmetric problem's pose is a coset representative: measure as the localization did.
+    let problem = &*problem.for_coset_poses()?;
     let (q, feet) = problem.feet_at(pose)?;
     let w = problem.weights();
     let n = q.len();

@@ -36,13 +36,7 @@ pub struct FaceZone {
 /// faces: the pose is then a coset representative, arbitrary along G0, and a trim box would
 /// measure the distance to a patch's edge instead of to its surface.
 pub fn tolerance_zones(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceZone>> {
-    let extended;
-    let problem = if problem.symmetry().dim() > 0 {
-        extended = problem.with_symmetric_faces_untrimmed()?;
-        &extended
-    } else {
-        problem
-    };
+    let problem = &*problem.for_coset_poses()?;
     let (_, feet) = problem.feet_at(pose)?;
     let mut out = Vec::new();
     for (index, face) in problem.model().faces().iter().enumerate() {
@@ -109,13 +103,7 @@ pub fn tolerance_weighted(problem: &Problem) -> Result<Problem> {
 /// profile zones are never wider in sum than the least-squares ones at the least-squares pose
 /// (the minimax fit minimizes their sum).
 pub fn minimum_zones(problem: &Problem, start: &SE3<f64>) -> Result<(SE3<f64>, Vec<FaceZone>)> {
-    let extended;
-    let problem = if problem.symmetry().dim() > 0 {
-        extended = problem.with_symmetric_faces_untrimmed()?;
-        &extended
-    } else {
-        problem
-    };
+    let problem = &*problem.for_coset_poses()?;
     let fit = envelope::zones::minimum_zone(problem, start, problem.symmetry())
         .map_err(|e| crate::Error::Envelope(e.to_string()))?;
     Ok((fit.pose, tolerance_zones(problem, &fit.pose)?))
