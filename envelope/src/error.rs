@@ -2,14 +2,15 @@
 
 /// What went wrong, and what to do about it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The convex subproblem solver failed (not an infeasible problem: those are results).
     #[error("the LP/QP solver failed at iteration {iteration}: {status}; the problem may be badly scaled")]
     Solver {
         /// SLP iteration.
         iteration: usize,
-        /// The solver's status.
-        status: String,
+        /// Why: clarabel's [`clarabel::solver::SolverStatus`], or its refusal of the data.
+        status: crate::lp::SubproblemError,
     },
     /// A request that cannot be posed.
     #[error("{0}")]

@@ -201,7 +201,7 @@ pub fn hybrid_with(
         let f = Problem::new(model.clone(), &finished)?;
         let g0 = f.symmetry().clone();
         let fit = if g0.dim() == 0 {
-            localize(&f, &HongTan, initial, &LocalizeOptions::default(), None)?.pose
+            localize(&f, &mut HongTan, initial, &LocalizeOptions::default(), None)?.pose
         } else {
             symmetric_localize(
                 &f,

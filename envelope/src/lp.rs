@@ -5,6 +5,29 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector};
 
+/// A solution of a subproblem and the status clarabel reached: [`SolverStatus::Solved`], or
+/// [`SolverStatus::AlmostSolved`] (reduced accuracy), which callers count and report.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Solution {
+    /// x.
+    pub x: DVector<f64>,
+    /// Solved or AlmostSolved.
+    pub status: SolverStatus,
+}
+
+/// Why a subproblem has no solution.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SubproblemError {
+    /// clarabel refused the problem data (dimensions, settings).
+    #[error("clarabel refused the subproblem: {0}")]
+    Setup(String),
+    /// clarabel ended with this status (infeasible, iteration limit, numerical error, …).
+    #[error("clarabel ended with {0:?}")]
+    Status(SolverStatus),
+}
+
 /// A convex QP/LP with inequality constraints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Subproblem {
@@ -41,8 +64,8 @@ impl Subproblem {
         q + self.c.dot(x)
     }
 
-    /// Solves it; `Err` carries the solver status when it is not solved.
-    pub fn solve(&self) -> Result<DVector<f64>, String> {
+    /// Solves it; `Err` carries clarabel's status when it is neither solved nor almost solved.
+    pub fn solve(&self) -> Result<Solution, SubproblemError> {
         let n = self.c.len();
         let p = match &self.p {
             Some(p) => {
@@ -70,13 +93,14 @@ impl Subproblem {
         };
         let c: Vec<f64> = self.c.iter().copied().collect();
         let mut solver = DefaultSolver::new(&p, &c, &a, &self.h, &cones, settings)
-            .map_err(|e| format!("{e:?}"))?;
+            .map_err(|e| SubproblemError::Setup(format!("{e:?}")))?;
         solver.solve();
         match solver.solution.status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => {
-                Ok(DVector::from_vec(solver.solution.x.clone()))
-            }
-            s => Err(format!("{s:?}")),
+            status @ (SolverStatus::Solved | SolverStatus::AlmostSolved) => Ok(Solution {
+                x: DVector::from_vec(solver.solution.x.clone()),
+                status,
+            }),
+            s => Err(SubproblemError::Status(s)),
         }
     }
 }

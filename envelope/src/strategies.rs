@@ -2,7 +2,7 @@
 //! satisfactory transformation. Each point's face decides its role: a face in a zone group
 //! (finished), or a face with an allowance (unfinished).
 
-use crate::engine::{Linearization, SlpStrategy};
+use crate::engine::{Linearization, SlpProblem};
 use crate::lp::Subproblem;
 use nalgebra::{DMatrix, DVector};
 
@@ -51,7 +51,7 @@ impl MinimumZone {
     }
 }
 
-impl SlpStrategy for MinimumZone {
+impl SlpProblem for MinimumZone {
     fn name(&self) -> &'static str {
         "minimum zone"
     }
@@ -102,7 +102,7 @@ pub struct Machinability {
     pub allowance_of_face: Vec<Option<f64>>,
 }
 
-impl SlpStrategy for Machinability {
+impl SlpProblem for Machinability {
     fn name(&self) -> &'static str {
         "machinability"
     }
@@ -154,7 +154,7 @@ impl Envelopment {
     }
 }
 
-impl SlpStrategy for Envelopment {
+impl SlpProblem for Envelopment {
     fn name(&self) -> &'static str {
         "envelopment"
     }
@@ -245,7 +245,7 @@ impl Satisfactory {
     }
 }
 
-impl SlpStrategy for Satisfactory {
+impl SlpProblem for Satisfactory {
     fn name(&self) -> &'static str {
         "satisfactory transformation"
     }

@@ -1,7 +1,7 @@
 //! The hybrid algorithm on the thesis's examples, the infeasible cases, and the engine's
 //! guarantees on random feasible problems.
 
-use envelope::engine::{restore, slp, SlpOptions, SlpStrategy};
+use envelope::engine::{restore, slp, SlpOptions, SlpProblem};
 use envelope::hybrid::{hybrid, HybridStatus, Method};
 use envelope::simulate::{measurements, Sampling};
 use envelope::strategies::{min_margin, Envelopment, Machinability};
@@ -149,7 +149,7 @@ proptest! {
         let env = Envelopment { allowance_of_face: allow.clone(), from_surface: false };
         let r = slp(&u, &g0, &env, &feasible.pose, &SlpOptions::default()).unwrap();
         let pose = restore(&u, &g0, &env, &r.pose).unwrap();
-        let res = envelope::engine::linearize(&u, &pose, &envelope::engine::StepBasis::new(&g0, u.points())).unwrap().d;
+        let res: Vec<f64> = u.feet_at(&pose).unwrap().1.iter().map(|f| f.signed_distance).collect();
         let margin = min_margin(&allow, &res, u.faces());
         prop_assert!(margin >= -1e-9, "constraint broken by {margin:e}");
         let before = env.merit(&feasible.residuals, u.faces());

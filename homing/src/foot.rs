@@ -4,6 +4,8 @@ use nalgebra::Vector3;
 
 /// A side of the parameter box.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Side {
     /// u = u_min.
     UMin,
@@ -17,6 +19,9 @@ pub enum Side {
 
 /// Where on the face the foot point landed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Location {
     /// Inside the parameter box: q − x is normal to the surface.
     Interior,
@@ -28,6 +33,9 @@ pub enum Location {
 
 /// Whether the nearest point is unique.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Status {
     /// A unique nearest point.
     Unique,
@@ -39,6 +47,7 @@ pub enum Status {
 /// The nearest point x of a face to a query point q (thesis §2.5, eq. 2.20-2.22: the home
 /// surface point), in the model frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct FootPoint {
     /// The foot point x.
     pub point: Vector3<f64>,
@@ -57,4 +66,27 @@ pub struct FootPoint {
     pub status: Status,
     /// Newton iterations spent (0 for a closed form).
     pub iterations: u32,
+}
+
+impl FootPoint {
+    /// A unique foot point x with outward normal n at parameters (u, v), signed distance d and
+    /// location (e.g. for strategies tested on hand-made correspondences).
+    pub fn new(
+        point: Vector3<f64>,
+        normal: Vector3<f64>,
+        (u, v): (f64, f64),
+        signed_distance: f64,
+        location: Location,
+    ) -> Self {
+        Self {
+            point,
+            normal,
+            u,
+            v,
+            signed_distance,
+            location,
+            status: Status::Unique,
+            iterations: 0,
+        }
+    }
 }

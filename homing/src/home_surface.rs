@@ -8,8 +8,9 @@
 //!    result wins. The active set of the refinement handles edges and corners, so a query
 //!    beyond an edge gets the true nearest boundary point, not a perpendicular foot.
 //! 3. Warm start: from the previous parameters, accepted only if the result is at least as near
-//!    as the nearest reference point (which proves it is not a worse local minimum than one the
-//!    cold search would reach); otherwise the cold search runs.
+//!    as the nearest reference point (it is then not a worse local minimum than one the cold
+//!    search would start from) and lies inside the box; a warm result held at a bound competes
+//!    with the cold search, and otherwise the cold search runs.
 
 use crate::closed_form::{closed_form_foot, LocalFoot};
 use crate::error::{Error, Result};
@@ -140,26 +141,33 @@ impl HomeSurface {
             }
             projected_closed_form = Some((pu, pv));
         }
+        let mut warm_result = None;
         if let Some((u, v)) = warm {
             let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
-            // Accepted only if at least as near as the nearest reference point: then it is not a
-            // worse local minimum than one the cold search would start from.
+            // Accepted only if at least as near as the nearest reference point (then it is not a
+            // worse local minimum than one the cold search would start from) and inside the box:
+            // a minimum held at a bound is often a constrained local minimum beside a nearer
+            // interior one (seen on the blade's patches and workpiece A's extrusion when the
+            // points move by degrees per iteration), so it competes with the cold search.
             let bound = self
                 .samples
                 .as_ref()
                 .and_then(|s| s.tree.nearest_one(&ql))
                 .map_or(f64::INFINITY, |x| x.0);
-            let accept = r.dist2 <= bound * (1.0 + 1e-12);
-            if accept {
-                return Ok(self.finish(
-                    q,
-                    &r,
-                    if r.degenerate {
-                        Status::NonUnique
-                    } else {
-                        Status::Unique
-                    },
-                ));
+            let interior = r.at_u.is_none() && r.at_v.is_none();
+            if r.dist2 <= bound * (1.0 + 1e-12) {
+                if interior {
+                    return Ok(self.finish(
+                        q,
+                        &r,
+                        if r.degenerate {
+                            Status::NonUnique
+                        } else {
+                            Status::Unique
+                        },
+                    ));
+                }
+                warm_result = Some(r);
             }
         }
         let mut seeds: Vec<(f64, f64)> = Vec::with_capacity(self.seeds + 8);
@@ -186,6 +194,10 @@ impl HomeSurface {
         }
         let mut best: Option<Refined> = None;
         let mut tie = false;
+        if let Some(r) = warm_result {
+            seeds.retain(|&(u, v)| (u, v) != (r.u, r.v));
+            best = Some(r);
+        }
         for (u, v) in seeds {
             let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
             match &best {

@@ -68,6 +68,8 @@ pub mod random;
 pub mod screw;
 pub mod se2;
 pub mod se3;
+#[cfg(feature = "serde")]
+mod serde_impls;
 pub mod series;
 pub mod so2;
 pub mod so3;

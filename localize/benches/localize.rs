@@ -34,14 +34,11 @@ fn bench_blade(c: &mut Criterion) {
         ));
     let mut g = c.benchmark_group("turbine_blade_70_points_from_20deg");
     for name in strategies::NAMES {
-        let s = strategies::by_name(name).unwrap();
-        let opts = LocalizeOptions {
-            max_iterations: 2000,
-            ..Default::default()
-        };
+        let mut s = strategies::by_name(name).unwrap();
+        let opts = LocalizeOptions::new().with_max_iterations(2000);
         g.bench_function(name, |b| {
             b.iter(|| {
-                localize(black_box(&problem), s.as_ref(), &start, &opts, None)
+                localize(black_box(&problem), s.as_mut(), &start, &opts, None)
                     .unwrap()
                     .iterations
             })
@@ -71,18 +68,15 @@ fn bench_iteration(c: &mut Criterion) {
             Vector3::new(1e-3, -2e-3, 5e-4),
         ));
     // One iteration = the initial foot points, one update, the foot points of the new pose.
-    let opts = LocalizeOptions {
-        max_iterations: 1,
-        ..Default::default()
-    };
+    let opts = LocalizeOptions::new().with_max_iterations(1);
     let mut g = c.benchmark_group("bracket_1e6_points_one_iteration");
     g.throughput(Throughput::Elements(n as u64));
     g.sample_size(10);
     for name in ["hong-tan", "variational"] {
-        let s = strategies::by_name(name).unwrap();
+        let mut s = strategies::by_name(name).unwrap();
         g.bench_function(name, |b| {
             b.iter(|| {
-                localize(black_box(&problem), s.as_ref(), &start, &opts, None)
+                localize(black_box(&problem), s.as_mut(), &start, &opts, None)
                     .unwrap()
                     .iterations
             })

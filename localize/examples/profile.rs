@@ -35,7 +35,7 @@ fn main() {
     for _ in 0..n {
         let r = localize(
             &problem,
-            &HongTan,
+            &mut HongTan,
             &start,
             &LocalizeOptions::default(),
             None,

@@ -1,24 +1,51 @@
-//! The alternating driver (thesis Algorithm 1): foot points with g fixed, then a transform update
-//! with the foot points fixed, until a termination criterion holds.
+//! The executor (thesis Algorithm 1, generalized after argmin's `Executor`): foot points with g
+//! fixed, then a proposal of the strategy with the foot points fixed; the executor decides
+//! whether the proposal becomes the next pose ([`Acceptance`]), when to stop, tells observers,
+//! applies the degenerate-data policy ([`crate::degeneracy`]) and reports the termination
+//! reason.
 
+use crate::degeneracy::Degeneracy;
 use crate::error::Result;
-use crate::linear::NormalEquations;
-use crate::options::{LocalizeOptions, RelativeTest};
+use crate::options::{Acceptance, LocalizeOptions, RelativeTest};
 use crate::problem::Problem;
 use crate::result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
-use crate::strategies::hong_tan::point_to_plane_step;
-use crate::strategy::{Correspondences, Update, UpdateStrategy};
+use crate::strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
 use homing::FootPoint;
-use lie::{Twist, SE3};
+use lie::SE3;
 use nalgebra::Vector3;
 use std::time::{Duration, Instant};
+
+/// Backtracking halves the step at most this many times.
+const MAX_HALVINGS: usize = 30;
+
+/// A trust-region trial must lower the merit by more than this relative rounding level.
+const ROUNDING: f64 = 1e-15;
 
 /// The foot points of g⁻¹ y_i and the quantities the strategies need, for one pose.
 struct Frame {
     pose: SE3<f64>,
     transformed: Vec<Vector3<f64>>,
-    feet: Vec<FootPoint>,
+    foot_points: Vec<FootPoint>,
+    feet: Vec<Vector3<f64>>,
+    normals: Vec<Vector3<f64>>,
+    /// E = Σ w d² (the merit of least-squares strategies, and the divergence guard).
     objective: f64,
+}
+
+impl Frame {
+    fn correspondences<'a>(&'a self, problem: &'a Problem) -> Correspondences<'a> {
+        Correspondences {
+            pose: &self.pose,
+            measured: problem.points(),
+            transformed: &self.transformed,
+            feet: &self.feet,
+            normals: &self.normals,
+            foot_points: &self.foot_points,
+            faces: problem.faces(),
+            weights: problem.weights(),
+            length_scale: problem.length_scale(),
+        }
+    }
 }
 
 struct Workspace<'a> {
@@ -38,50 +65,28 @@ impl Workspace<'_> {
             .map(|y| pose.inverse_act_point(y))
             .collect();
         let warm: Vec<Option<(f64, f64)>> = previous.map_or_else(Vec::new, |p| {
-            p.feet.iter().map(|f| Some((f.u, f.v))).collect()
+            p.foot_points.iter().map(|f| Some((f.u, f.v))).collect()
         });
-        let feet = self
-            .problem
-            .homing()
-            .foot_points(&transformed, self.problem.faces(), &warm)?;
-        let objective = feet
+        let foot_points =
+            self.problem
+                .homing()
+                .foot_points(&transformed, self.problem.faces(), &warm)?;
+        let objective = foot_points
             .iter()
             .zip(self.problem.weights())
             .map(|(f, w)| w * f.signed_distance * f.signed_distance)
             .sum();
+        let feet = foot_points.iter().map(|f| f.point).collect();
+        let normals = foot_points.iter().map(|f| f.normal).collect();
         self.foot_time += t.elapsed();
         Ok(Frame {
             pose,
             transformed,
+            foot_points,
             feet,
+            normals,
             objective,
         })
-    }
-}
-
-/// The twists that points with these feet cannot determine: the null space of the rows
-/// (n_i, x_i × n_i) of the point-to-plane Jacobian, in centered and scaled coordinates, inside
-/// `subspace` when given.
-pub fn undetermined_twists(
-    feet: &[FootPoint],
-    weights: &[f64],
-    length_scale: f64,
-    rank_tolerance: f64,
-    subspace: Option<&[Twist<f64>]>,
-) -> Vec<Twist<f64>> {
-    let w: f64 = weights.iter().sum();
-    let center = feet
-        .iter()
-        .zip(weights)
-        .fold(Vector3::zeros(), |a, (f, wi)| a + f.point * *wi)
-        / w;
-    let mut ne = NormalEquations::new(center, length_scale);
-    for (f, wi) in feet.iter().zip(weights) {
-        ne.add(&f.normal, &(f.point - center).cross(&f.normal), 0.0, *wi);
-    }
-    match subspace {
-        Some(b) => ne.solve_in(b, rank_tolerance).free,
-        None => ne.solve(rank_tolerance).free,
     }
 }
 
@@ -89,15 +94,28 @@ fn step_size(a: &SE3<f64>, b: &SE3<f64>, l: f64) -> f64 {
     (a.inverse() * *b).log().norm_with_length(l)
 }
 
+/// A frame and the strategy's merit there.
+struct Trial {
+    frame: Frame,
+    merit: f64,
+    factor: f64,
+}
+
 /// Localizes the problem's points from the initial pose `initial` with `strategy`.
+///
+/// Each iteration computes the foot points at the current pose, asks the strategy for a
+/// proposal, and lets [`LocalizeOptions::acceptance`] decide whether it becomes the next pose.
+/// The run stops by the tests of thesis Algorithm 1 (relative decrease δ1, objective floor δ2,
+/// step size, iteration limit), by divergence, or by the strategy's own termination
+/// ([`UpdateStrategy::terminate`]); the result says which ([`Status`]).
 ///
 /// Degenerate data (points that cannot determine every motion, e.g. all on one plane) are
 /// detected from the foot points; the run then takes minimum-norm point-to-plane steps, which do
 /// not move along the undetermined twists, and ends with [`Status::Degenerate`] and the
-/// `free_twists`.
+/// `free_twists` ([`crate::degeneracy`]).
 pub fn localize(
     problem: &Problem,
-    strategy: &dyn UpdateStrategy,
+    strategy: &mut dyn UpdateStrategy,
     initial: &SE3<f64>,
     options: &LocalizeOptions,
     mut observer: Option<&mut dyn Observer>,
@@ -110,105 +128,168 @@ pub fn localize(
         .objective_floor
         .unwrap_or(total_weight * (1e-12 * l.min(problem.spread())).powi(2));
     let step_tol = options.step_tolerance.unwrap_or(1e-13 * l);
+    let far = options.divergence_distance.unwrap_or(10.0 * l);
     let mut ws = Workspace {
         problem,
         foot_time: Duration::ZERO,
     };
     let mut update_time = Duration::ZERO;
     let mut cur = ws.frame(*initial, None)?;
-    let far = options.divergence_distance.unwrap_or(10.0 * l);
+    strategy.init(&cur.correspondences(problem))?;
+    let kind = strategy.merit_kind();
+    let squares = kind == MeritKind::SumOfSquares;
+    let mut merit = strategy.merit(&cur.correspondences(problem));
+    let e0 = merit;
     let centroid = problem.centroid();
     let start_centroid = initial.inverse_act_point(&centroid);
-    let e0 = cur.objective;
-    let mut history = vec![e0];
-    let mut free = undetermined_twists(
-        &cur.feet,
+    let mut history = vec![merit];
+    let mut degeneracy = Degeneracy::new(
+        &cur.foot_points,
         problem.weights(),
         l,
         options.rank_tolerance,
-        strategy.subspace(),
+        strategy,
     );
     let mut status = Status::MaxIterations;
     let mut iterations = 0;
-    if !e0.is_finite() {
+    let mut rejected = 0;
+    if !(merit.is_finite() && cur.objective.is_finite()) {
         status = Status::Diverged;
-    } else if e0 <= floor {
+    } else if squares && merit <= floor {
         status = Status::Converged {
             by: ConvergedBy::ObjectiveFloor,
         };
     }
     while matches!(status, Status::MaxIterations) && iterations < options.max_iterations {
+        if let Some(s) = strategy.terminate() {
+            status = s;
+            break;
+        }
         iterations += 1;
         let t = Instant::now();
-        let feet: Vec<Vector3<f64>> = cur.feet.iter().map(|f| f.point).collect();
-        let normals: Vec<Vector3<f64>> = cur.feet.iter().map(|f| f.normal).collect();
-        let c = Correspondences {
-            pose: &cur.pose,
-            measured: problem.points(),
-            transformed: &cur.transformed,
-            feet: &feet,
-            normals: &normals,
-            weights: problem.weights(),
-            length_scale: l,
-        };
-        let fallback = |c: &Correspondences<'_>| {
-            *c.pose * SE3::exp(&point_to_plane_step(c, strategy.subspace()).twist)
-        };
-        let proposal = if free.is_empty() || strategy.handles_degeneracy() {
-            match strategy.update(&c) {
-                Update::Pose(g) => g,
-                Update::Singular => fallback(&c),
-            }
+        let c = cur.correspondences(problem);
+        let (target, predicted) = if degeneracy.overrides(strategy) {
+            (Degeneracy::fallback(&c, strategy), None)
         } else {
-            fallback(&c)
+            match strategy.propose(&c)? {
+                Proposal::Pose(g) => (g, None),
+                Proposal::Step {
+                    pose,
+                    predicted_decrease,
+                } => (pose, Some(predicted_decrease)),
+                Proposal::Singular => (Degeneracy::fallback(&c, strategy), None),
+            }
         };
         update_time += t.elapsed();
-        if !proposal.to_homogeneous().iter().all(|x| x.is_finite()) {
+        if !target.to_homogeneous().iter().all(|x| x.is_finite()) {
             status = Status::Diverged;
             break;
         }
-        // The new frame, with the line-search safeguard if asked.
-        let mut factor = 1.0;
-        let mut next = ws.frame(proposal, Some(&cur))?;
-        if options.line_search && !(next.objective <= cur.objective) {
-            let dir = (cur.pose.inverse() * proposal).log();
-            let mut accepted = false;
-            for _ in 0..30 {
-                factor *= 0.5;
-                let trial = cur.pose * SE3::exp(&dir.scale(factor));
-                next = ws.frame(trial, Some(&cur))?;
-                if next.objective <= cur.objective {
-                    accepted = true;
-                    break;
+        let mut trial = {
+            let frame = ws.frame(target, Some(&cur))?;
+            let m = strategy.merit(&frame.correspondences(problem));
+            Trial {
+                frame,
+                merit: m,
+                factor: 1.0,
+            }
+        };
+        let rounding = ROUNDING * (1.0 + merit.abs());
+        let accepted = match options.acceptance {
+            Acceptance::None => true,
+            Acceptance::Backtracking => {
+                if trial.merit <= merit {
+                    true
+                } else {
+                    let dir = (cur.pose.inverse() * target).log();
+                    let mut found = false;
+                    let mut factor = 1.0;
+                    for _ in 0..MAX_HALVINGS {
+                        factor *= 0.5;
+                        let frame =
+                            ws.frame(cur.pose * SE3::exp(&dir.scale(factor)), Some(&cur))?;
+                        let m = strategy.merit(&frame.correspondences(problem));
+                        if m <= merit {
+                            trial = Trial {
+                                frame,
+                                merit: m,
+                                factor,
+                            };
+                            found = true;
+                            break;
+                        }
+                    }
+                    if !found {
+                        // No descent along the update: the current pose stays, unproven.
+                        strategy.feedback(Feedback::Rejected);
+                        status = Status::NoDescent;
+                        break;
+                    }
+                    true
                 }
             }
-            if !accepted {
-                // No descent along the update: the current pose is a stationary point.
-                status = Status::Converged {
-                    by: ConvergedBy::StepSize,
-                };
-                break;
+            Acceptance::TrustRegion => {
+                if trial.merit > merit {
+                    if let Some(g) = strategy.correct(&trial.frame.correspondences(problem))? {
+                        let frame = ws.frame(g, Some(&cur))?;
+                        let m = strategy.merit(&frame.correspondences(problem));
+                        if m < trial.merit {
+                            trial = Trial {
+                                frame,
+                                merit: m,
+                                factor: 1.0,
+                            };
+                        }
+                    }
+                }
+                let unmoved = trial.frame.pose == cur.pose;
+                trial.merit <= merit - rounding || (unmoved && trial.merit <= merit)
             }
+        };
+        if !accepted {
+            rejected += 1;
+            strategy.feedback(Feedback::Rejected);
+            if let Some(o) = observer.as_deref_mut() {
+                o.observe(&Iteration {
+                    k: iterations,
+                    pose: cur.pose,
+                    objective: merit,
+                    step: 0.0,
+                    step_factor: 0.0,
+                    accepted: false,
+                });
+            }
+            if predicted.is_some_and(|p| p.abs() <= rounding) {
+                status = Status::Converged {
+                    by: ConvergedBy::Stationary,
+                };
+            }
+            continue;
         }
-        let step = step_size(&cur.pose, &next.pose, l);
-        let previous = cur.objective;
-        cur = next;
-        history.push(cur.objective);
+        strategy.feedback(Feedback::Accepted {
+            factor: trial.factor,
+        });
+        let step = step_size(&cur.pose, &trial.frame.pose, l);
+        let previous = merit;
+        cur = trial.frame;
+        merit = trial.merit;
+        history.push(merit);
         if let Some(o) = observer.as_deref_mut() {
             o.observe(&Iteration {
                 k: iterations,
                 pose: cur.pose,
-                objective: cur.objective,
+                objective: merit,
                 step,
-                step_factor: factor,
+                step_factor: trial.factor,
+                accepted: true,
             });
         }
-        if !cur.objective.is_finite()
-            || cur.objective > options.divergence_factor * e0.max(floor)
+        if !(merit.is_finite() && cur.objective.is_finite())
+            || (squares && merit > options.divergence_factor * e0.max(floor))
             || cur.pose.translation().norm() > 1e6 * l
         {
             status = Status::Diverged;
-        } else if cur.objective <= floor {
+        } else if squares && merit <= floor {
             status = Status::Converged {
                 by: ConvergedBy::ObjectiveFloor,
             };
@@ -216,37 +297,14 @@ pub fn localize(
             status = Status::Converged {
                 by: ConvergedBy::StepSize,
             };
-        } else if previous > 0.0 && {
-            let change = 1.0 - cur.objective / previous;
-            match options.relative_test {
-                RelativeTest::Decrease => change >= 0.0 && change < options.relative_decrease,
-                RelativeTest::Change => change.abs() <= options.relative_decrease,
-            }
-        } {
+        } else if relative_test(options, kind, previous, merit) {
             status = Status::Converged {
                 by: ConvergedBy::RelativeDecrease,
             };
         }
-        // A degenerate configuration can be transient (far from the optimum the foot points may
-        // all lie on one curve): test again at every iteration while it lasts, and every eighth
-        // otherwise.
-        if !free.is_empty() || iterations % 8 == 0 {
-            free = undetermined_twists(
-                &cur.feet,
-                problem.weights(),
-                l,
-                options.rank_tolerance,
-                strategy.subspace(),
-            );
-        }
+        degeneracy.retest(iterations, &cur.foot_points, problem.weights(), strategy);
     }
-    let final_free = undetermined_twists(
-        &cur.feet,
-        problem.weights(),
-        l,
-        options.rank_tolerance,
-        strategy.subspace(),
-    );
+    let final_free = degeneracy.finish(&cur.foot_points, problem.weights(), strategy);
     if !final_free.is_empty() && status != Status::Diverged {
         status = Status::Degenerate;
     }
@@ -258,16 +316,41 @@ pub fn localize(
     Ok(LocalizeResult {
         pose: cur.pose,
         status,
-        algorithm: strategy.name(),
+        algorithm: strategy.name().to_string(),
         iterations,
         objective_history: history,
-        residuals: cur.feet.iter().map(|f| f.signed_distance).collect(),
+        residuals: cur.foot_points.iter().map(|f| f.signed_distance).collect(),
         free_twists: final_free,
-        parameters: cur.feet.iter().map(|f| (f.u, f.v)).collect(),
+        parameters: cur.foot_points.iter().map(|f| (f.u, f.v)).collect(),
+        rejected,
         timings: Timings {
             foot_points: ws.foot_time,
             updates: update_time,
             total: start.elapsed(),
         },
     })
+}
+
+/// The relative test with δ1 on the merit's change from `previous` to `current`.
+fn relative_test(options: &LocalizeOptions, kind: MeritKind, previous: f64, current: f64) -> bool {
+    let delta = options.relative_decrease;
+    match kind {
+        MeritKind::SumOfSquares => {
+            previous > 0.0 && {
+                let change = 1.0 - current / previous;
+                match options.relative_test {
+                    RelativeTest::Decrease => change >= 0.0 && change < delta,
+                    RelativeTest::Change => change.abs() <= delta,
+                }
+            }
+        }
+        MeritKind::General => {
+            let decrease = previous - current;
+            let scale = delta * (1.0 + current.abs());
+            match options.relative_test {
+                RelativeTest::Decrease => decrease >= 0.0 && decrease <= scale,
+                RelativeTest::Change => decrease.abs() <= scale,
+            }
+        }
+    }
 }

@@ -2,6 +2,7 @@
 
 /// What was wrong with a localization problem, and what to do about it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// Not enough points for the motions to determine.
     #[error("{got} measurement points cannot determine a pose: at least {needed} are needed")]
@@ -50,6 +51,15 @@ pub enum Error {
     /// An invalid setup (2.5D contact face, faces that 2.5D localization cannot use).
     #[error("{0}")]
     Setup(String),
+    /// A strategy could not propose a step (e.g. its convex subproblem has no solution); the
+    /// strategy keeps the typed cause (e.g. `envelope::Error::Solver` with clarabel's status).
+    #[error("strategy {strategy}: {message}")]
+    Strategy {
+        /// The strategy's name.
+        strategy: &'static str,
+        /// What went wrong.
+        message: String,
+    },
     /// An error from the foot-point layer.
     #[error(transparent)]
     Homing(#[from] homing::Error),

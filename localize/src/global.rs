@@ -115,7 +115,7 @@ pub fn so3_cover(n: usize) -> Vec<SO3<f64>> {
 /// Global localization: see the module docs.
 pub fn global_localize(
     problem: &Problem,
-    strategy: &dyn UpdateStrategy,
+    strategy: &mut dyn UpdateStrategy,
     options: &GlobalOptions,
 ) -> Result<GlobalResult> {
     options.local.validate()?;

@@ -40,13 +40,14 @@
 //! }
 //! let problem = Problem::new(model, &m)?;
 //! let start = truth * SE3::from_axis_angle(&Vector3::new(1.0, 2.0, 0.5), 0.3, Vector3::new(2.0, -3.0, 1.0))?;
-//! let result = localize(&problem, &HongTan, &start, &LocalizeOptions::default(), None)?;
+//! let result = localize(&problem, &mut HongTan, &start, &LocalizeOptions::default(), None)?;
 //! let e = truth.error_to(&result.pose);
 //! assert!(e.rotation < 1e-9 && e.translation < 1e-9);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]
 
+pub mod degeneracy;
 mod driver;
 pub mod error;
 pub mod global;
@@ -59,13 +60,14 @@ pub mod simulate;
 pub mod strategies;
 pub mod strategy;
 
-pub use driver::{localize, undetermined_twists};
+pub use degeneracy::undetermined_twists;
+pub use driver::localize;
 pub use error::{Error, Result};
-pub use options::{LocalizeOptions, RelativeTest};
+pub use options::{Acceptance, LocalizeOptions, RelativeTest};
 pub use problem::{measured_symmetry, Measurement, Problem};
 pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
 pub use strategies::{HongTan, Icp, Menq, Tangent, Variational};
-pub use strategy::{Correspondences, Objective, Update, UpdateStrategy};
+pub use strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
 
 /// Default relative singular-value threshold below which a motion counts as undetermined.
 pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-6;

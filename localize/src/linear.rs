@@ -1,5 +1,8 @@
-//! The linearized least-squares step shared by the Tangent and Hong-Tan updates and by the
-//! degeneracy test.
+//! The linear-algebra builders of the strategies, public so that third-party strategies can use
+//! them: the point-to-plane and point-to-point normal equations ([`point_to_plane_equations`],
+//! [`point_to_point_equations`]), their minimum-norm solution with the undetermined motions
+//! ([`NormalEquations`], [`Step`]), and bases of twist subspaces in centered, scaled coordinates
+//! ([`CenteredBasis`]).
 //!
 //! Rows J ξ ≈ r in twist coordinates are accumulated as the 6×6 normal matrix in *centered and
 //! scaled* coordinates: the twist is expressed about the weighted centroid c of the points
@@ -10,8 +13,43 @@
 //! `rank_tolerance²`·λ_max belong to motions the data cannot determine, which are left out of the
 //! step (minimum-norm solution) and reported.
 
+use crate::strategy::Correspondences;
 use lie::Twist;
 use nalgebra::{Matrix6, Vector3, Vector6};
+
+/// The rows ⟨d_i − v − ω × y_i, n_i⟩ of the linearized point-to-plane residuals (thesis
+/// eq. 2.29, d_i = y_i^{k−1} − x_i), centered at the weighted centroid of y_i^{k−1} and scaled
+/// by L: the Hong-Tan system.
+pub fn point_to_plane_equations(c: &Correspondences<'_>) -> NormalEquations {
+    let center = c.centroid(c.transformed);
+    let mut ne = NormalEquations::new(center, c.length_scale);
+    for (((y, x), n), w) in c
+        .transformed
+        .iter()
+        .zip(c.feet)
+        .zip(c.normals)
+        .zip(c.weights)
+    {
+        ne.add(n, &(y - center).cross(n), n.dot(&(y - x)), *w);
+    }
+    ne
+}
+
+/// The 3n rows d_i − v − ω × y_i of the linearized point-to-point residuals (thesis eq. 2.25),
+/// centered and scaled as [`point_to_plane_equations`]: the Tangent system.
+pub fn point_to_point_equations(c: &Correspondences<'_>) -> NormalEquations {
+    let center = c.centroid(c.transformed);
+    let mut ne = NormalEquations::new(center, c.length_scale);
+    let e = [Vector3::x(), Vector3::y(), Vector3::z()];
+    for ((y, x), w) in c.transformed.iter().zip(c.feet).zip(c.weights) {
+        let d = y - x;
+        let yc = y - center;
+        for ek in &e {
+            ne.add(ek, &yc.cross(ek), ek.dot(&d), *w);
+        }
+    }
+    ne
+}
 
 /// An orthonormal basis of a subspace of twists in *centered, scaled* coordinates: a twist
 /// (v, ω) about the model origin is written about a center c as (v + ω × c, s ω), s a length
@@ -91,7 +129,9 @@ impl CenteredBasis {
     }
 }
 
-/// An accumulator of weighted rows.
+/// An accumulator of weighted rows a·ξ' ≈ r of a linearized least-squares step, as the 6×6
+/// normal matrix H = Σ w aaᵀ and right-hand side g = Σ w r a in centered, scaled coordinates
+/// ξ' = (v + ω × c, L ω).
 #[derive(Debug, Clone)]
 pub struct NormalEquations {
     h: Matrix6<f64>,
@@ -102,6 +142,7 @@ pub struct NormalEquations {
 
 /// The solution of a linearized step.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct Step {
     /// The minimum-norm twist (model frame, about the model origin).
     pub twist: Twist<f64>,
@@ -133,6 +174,28 @@ impl NormalEquations {
     /// The centering point c.
     pub fn center(&self) -> &Vector3<f64> {
         &self.center
+    }
+
+    /// The accumulated normal matrix H (centered, scaled coordinates), e.g. to damp it
+    /// (Levenberg–Marquardt) before [`NormalEquations::solve_system`].
+    pub fn matrix(&self) -> &Matrix6<f64> {
+        &self.h
+    }
+
+    /// The accumulated right-hand side g.
+    pub fn rhs(&self) -> &Vector6<f64> {
+        &self.g
+    }
+
+    /// Solves (H + D) ξ' = g for a given symmetric matrix D added to H (e.g. λ·diag(H) for a
+    /// Levenberg–Marquardt step), minimum-norm over the determined subspace of H + D, and
+    /// returns the twist about the model origin.
+    pub fn solve_system(&self, damping: &Matrix6<f64>, rank_tolerance: f64) -> Step {
+        let damped = Self {
+            h: self.h + damping,
+            ..self.clone()
+        };
+        damped.solve(rank_tolerance)
     }
 
     /// Solves H ξ' = g for the minimum-norm ξ' over the determined subspace.

@@ -4,6 +4,9 @@ use crate::error::{Error, Result};
 
 /// The relative termination test with δ1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum RelativeTest {
     /// Stop when the objective decreased by less than δ1 relatively: 0 ≤ 1 − E_k/E_{k−1} < δ1
     /// (thesis Algorithm 1 Step 1(e)); an increase never stops the run.
@@ -14,9 +17,37 @@ pub enum RelativeTest {
     Change,
 }
 
+/// How the executor decides whether a proposal becomes the next pose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum Acceptance {
+    /// Every proposal is taken: each algorithm runs as published (the default).
+    #[default]
+    None,
+    /// The line-search safeguard (after `symmetric-localization-convergence.txt` §3): backtrack
+    /// along the geodesic g·exp(t log(g⁻¹g_new)), t = 1, ½, ¼, … (at most 30 halvings), until
+    /// the merit (with the foot points of the trial pose) does not increase, which makes every
+    /// strategy monotone (thesis eq. 2.30). When no t gives descent the run ends with
+    /// [`crate::Status::NoDescent`].
+    Backtracking,
+    /// Trust region: a proposal is taken only when it lowers the merit by more than rounding,
+    /// E_new ≤ E − 10⁻¹⁵(1 + |E|) (or leaves the pose unchanged without raising it); a rejected
+    /// trial first gets the strategy's second-order correction
+    /// ([`crate::UpdateStrategy::correct`]); otherwise the pose stays and the strategy is told
+    /// ([`crate::Feedback::Rejected`]) so that it shrinks its region. A rejected step whose
+    /// predicted decrease is at the level of rounding ends the run as converged
+    /// ([`crate::ConvergedBy::Stationary`]).
+    TrustRegion,
+}
+
 /// Options of the alternating driver. Every tolerance left at `None` is chosen from the problem:
 /// L is the model size and W = Σ w_i the total weight.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+#[non_exhaustive]
 pub struct LocalizeOptions {
     /// Maximum number of iterations (default 500).
     pub max_iterations: usize,
@@ -30,11 +61,9 @@ pub struct LocalizeOptions {
     pub objective_floor: Option<f64>,
     /// Stop when the step ‖(v, L ω)‖ of the update falls below this length (default 1e-13·L).
     pub step_tolerance: Option<f64>,
-    /// Line-search safeguard (after `symmetric-localization-convergence.txt` §3): backtrack along
-    /// the geodesic g·exp(t log(g⁻¹g_new)), t = 1, ½, ¼, …, until the objective (with the foot
-    /// points of the trial pose) does not increase, which makes every strategy monotone
-    /// (thesis eq. 2.30). Default off, so that each algorithm runs as published.
-    pub line_search: bool,
+    /// How proposals are accepted (default [`Acceptance::None`], so that each algorithm runs
+    /// as published; [`Acceptance::Backtracking`] is the line-search safeguard).
+    pub acceptance: Acceptance,
     /// A singular value of the point-to-plane Jacobian (centered and scaled) below this fraction
     /// of the largest marks an undetermined motion (default 1e-6).
     pub rank_tolerance: f64,
@@ -58,7 +87,7 @@ impl Default for LocalizeOptions {
             relative_test: RelativeTest::Decrease,
             objective_floor: None,
             step_tolerance: None,
-            line_search: false,
+            acceptance: Acceptance::None,
             rank_tolerance: crate::DEFAULT_RANK_TOLERANCE,
             divergence_factor: 1e8,
             divergence_distance: None,
@@ -67,6 +96,56 @@ impl Default for LocalizeOptions {
 }
 
 impl LocalizeOptions {
+    /// The defaults (the same as [`Default::default`]), as the start of a builder chain.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// With this iteration limit.
+    pub fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = n;
+        self
+    }
+    /// With this δ1.
+    pub fn with_relative_decrease(mut self, delta: f64) -> Self {
+        self.relative_decrease = delta;
+        self
+    }
+    /// With this relative test.
+    pub fn with_relative_test(mut self, test: RelativeTest) -> Self {
+        self.relative_test = test;
+        self
+    }
+    /// With this objective floor δ2.
+    pub fn with_objective_floor(mut self, floor: f64) -> Self {
+        self.objective_floor = Some(floor);
+        self
+    }
+    /// With this step tolerance.
+    pub fn with_step_tolerance(mut self, tolerance: f64) -> Self {
+        self.step_tolerance = Some(tolerance);
+        self
+    }
+    /// With this acceptance rule.
+    pub fn with_acceptance(mut self, acceptance: Acceptance) -> Self {
+        self.acceptance = acceptance;
+        self
+    }
+    /// With this rank tolerance.
+    pub fn with_rank_tolerance(mut self, tolerance: f64) -> Self {
+        self.rank_tolerance = tolerance;
+        self
+    }
+    /// With this divergence factor.
+    pub fn with_divergence_factor(mut self, factor: f64) -> Self {
+        self.divergence_factor = factor;
+        self
+    }
+    /// With this divergence distance.
+    pub fn with_divergence_distance(mut self, distance: f64) -> Self {
+        self.divergence_distance = Some(distance);
+        self
+    }
+
     /// Rejects nonsense before solving: zero iterations, negative or non-finite tolerances.
     pub fn validate(&self) -> Result<()> {
         let bad = |name: &'static str, value: String, reason: &'static str| {

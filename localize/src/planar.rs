@@ -21,10 +21,9 @@
 //! h0 and the 3-D foot points are the 2.5D ones. Other faces are rejected with an error.
 
 use crate::error::{Error, Result};
+use crate::linear::{point_to_plane_equations, point_to_point_equations};
 use crate::problem::Problem;
-use crate::strategies::hong_tan::point_to_plane_equations;
-use crate::strategies::tangent::point_to_point_equations;
-use crate::strategy::{Correspondences, Objective, Update, UpdateStrategy};
+use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
 use lie::{Twist, SE3, SO3};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
@@ -145,16 +144,10 @@ impl UpdateStrategy for Planar {
             PlanarKind::HongTan => "hong-tan-2.5d",
         }
     }
-    fn objective(&self) -> Objective {
-        match self.kind {
-            PlanarKind::HongTan => Objective::PointToPlane,
-            _ => Objective::PointToPoint,
-        }
-    }
     fn subspace(&self) -> Option<&[Twist<f64>]> {
         Some(&self.frame.basis)
     }
-    fn update(&self, c: &Correspondences<'_>) -> Update {
+    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
         match self.kind {
             PlanarKind::Variational => {
                 // Table coordinates: measured points relative to the table height; home points in
@@ -182,7 +175,7 @@ impl UpdateStrategy for Planar {
                 }
                 let svd = m.svd(true, true);
                 let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-                    return Update::Singular;
+                    return Ok(Proposal::Singular);
                 };
                 let mut d = Matrix2::identity();
                 if (u * vt).determinant() < 0.0 {
@@ -190,17 +183,17 @@ impl UpdateStrategy for Planar {
                 }
                 let r = u * d * vt;
                 let theta = r[(1, 0)].atan2(r[(0, 0)]);
-                Update::Pose(self.frame.pose(theta, yb - r * xb))
+                Ok(Proposal::Pose(self.frame.pose(theta, yb - r * xb)))
             }
             PlanarKind::Tangent => {
                 let step = point_to_point_equations(c)
                     .solve_in(&self.frame.basis, crate::DEFAULT_RANK_TOLERANCE);
-                Update::Pose(*c.pose * SE3::exp(&step.twist))
+                Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
             }
             PlanarKind::HongTan => {
                 let step = point_to_plane_equations(c)
                     .solve_in(&self.frame.basis, crate::DEFAULT_RANK_TOLERANCE);
-                Update::Pose(*c.pose * SE3::exp(&step.twist))
+                Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
             }
         }
     }

@@ -5,17 +5,42 @@ use std::time::Duration;
 
 /// Why a converged run stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum ConvergedBy {
     /// 1 − E_k/E_{k−1} < δ1.
     RelativeDecrease,
     /// E_k < δ2.
     ObjectiveFloor,
-    /// The update step fell below the step tolerance (or no descent was possible).
+    /// The accepted step fell below the step tolerance.
     StepSize,
+    /// A trust-region step was rejected while its model predicted no decrease beyond rounding:
+    /// the pose is stationary for the strategy's model (first-order optimality of the
+    /// subproblem).
+    Stationary,
+}
+
+impl ConvergedBy {
+    /// The name used in JSON output: relative_decrease, objective_floor, step_size, stationary.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ConvergedBy::RelativeDecrease => "relative_decrease",
+            ConvergedBy::ObjectiveFloor => "objective_floor",
+            ConvergedBy::StepSize => "step_size",
+            ConvergedBy::Stationary => "stationary",
+        }
+    }
 }
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "snake_case", tag = "status", content = "by")
+)]
+#[non_exhaustive]
 pub enum Status {
     /// Converged.
     Converged {
@@ -29,33 +54,56 @@ pub enum Status {
     /// The points cannot determine some motions (see `free_twists`); the pose is determined only
     /// modulo them and keeps the initial pose's component along them.
     Degenerate,
+    /// The acceptance rule found no descent: backtracking along the proposed step never lowered
+    /// the merit, or a trust region collapsed below its smallest radius. The pose is the last
+    /// accepted one; it is not certified as converged.
+    NoDescent,
 }
 
 impl Status {
-    /// The name used in JSON output: converged, max_iterations, diverged, degenerate.
+    /// The name used in JSON output: converged, max_iterations, diverged, degenerate,
+    /// no_descent.
     pub fn as_str(&self) -> &'static str {
         match self {
             Status::Converged { .. } => "converged",
             Status::MaxIterations => "max_iterations",
             Status::Diverged => "diverged",
             Status::Degenerate => "degenerate",
+            Status::NoDescent => "no_descent",
         }
+    }
+
+    /// The termination reason in one word: the status, or for a converged run the criterion
+    /// (relative_decrease, objective_floor, step_size, stationary).
+    pub fn reason(&self) -> &'static str {
+        match self {
+            Status::Converged { by } => by.as_str(),
+            other => other.as_str(),
+        }
+    }
+
+    /// True for [`Status::Converged`].
+    pub fn is_converged(&self) -> bool {
+        matches!(self, Status::Converged { .. })
     }
 }
 
 /// What one iteration did (for observers: traces, plots, progress).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Iteration {
     /// k (1-based).
     pub k: usize,
-    /// g^k.
+    /// g^k (the current pose: unchanged when the proposal was rejected).
     pub pose: SE3<f64>,
-    /// E_k = Σ w d_i².
+    /// The merit E_k at g^k (for least-squares strategies E_k = Σ w d_i²).
     pub objective: f64,
-    /// ‖(v, L ω)‖ of the step.
+    /// ‖(v, L ω)‖ of the accepted step (0 when rejected).
     pub step: f64,
-    /// The line-search factor t accepted (1 without the safeguard).
+    /// The backtracking factor t accepted (1 without backtracking).
     pub step_factor: f64,
+    /// Whether the proposal was accepted (always under [`crate::Acceptance::None`]).
+    pub accepted: bool,
 }
 
 /// Receives every iteration.
@@ -72,6 +120,8 @@ impl<F: FnMut(&Iteration)> Observer for F {
 
 /// Time spent in the two halves of the alternating loop.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Timings {
     /// Foot points.
     pub foot_points: Duration,
@@ -83,16 +133,18 @@ pub struct Timings {
 
 /// The result of [`crate::localize`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct LocalizeResult {
     /// g = (R, p): model points x appear at y = R x + p.
     pub pose: SE3<f64>,
     /// How the run ended.
     pub status: Status,
     /// The strategy's name.
-    pub algorithm: &'static str,
+    pub algorithm: String,
     /// Iterations performed.
     pub iterations: usize,
-    /// E_0, E_1, …, E_k.
+    /// The merit of the initial pose and of every accepted iterate: E_0, E_1, …, E_k.
     pub objective_history: Vec<f64>,
     /// Signed distances of g⁻¹ y_i to their faces, in input order (positive outside).
     pub residuals: Vec<f64>,
@@ -100,12 +152,15 @@ pub struct LocalizeResult {
     pub free_twists: Vec<Twist<f64>>,
     /// Foot-point parameters at the end (warm starts for a next run).
     pub parameters: Vec<(f64, f64)>,
+    /// Proposals the acceptance rule rejected (trust region), over the run.
+    pub rejected: usize,
     /// Timings.
     pub timings: Timings,
 }
 
 impl LocalizeResult {
-    /// The final objective E = Σ w d².
+    /// The final merit (for least-squares strategies E = Σ w d²); NaN only for a result built
+    /// by hand with an empty history.
     pub fn objective(&self) -> f64 {
         self.objective_history.last().copied().unwrap_or(f64::NAN)
     }

@@ -24,7 +24,7 @@ fn run(model: &Model, faces: &[&str], truth: &SE3<f64>, rng: &mut Rng) -> Locali
     }
     let p = Problem::new(model.clone(), &m).unwrap();
     let start = perturbed(truth, rng, 0.1, 2.0);
-    localize(&p, &HongTan, &start, &LocalizeOptions::default(), None).unwrap()
+    localize(&p, &mut HongTan, &start, &LocalizeOptions::default(), None).unwrap()
 }
 
 #[test]
@@ -90,7 +90,7 @@ fn every_strategy_reports_degeneracy() {
     for s in strategies::NAMES {
         let r = localize(
             &p,
-            strategies::by_name(s).unwrap().as_ref(),
+            strategies::by_name(s).unwrap().as_mut(),
             &perturbed(&truth, &mut rng, 0.2, 3.0),
             &LocalizeOptions::default(),
             None,
@@ -167,17 +167,11 @@ fn bad_inputs_are_errors() {
     let mut six = four.to_vec();
     six.extend([m([4.0; 3], "bore"), m([5.0; 3], "base-end")]);
     let p = Problem::new(model, &six).unwrap();
-    let bad = LocalizeOptions {
-        max_iterations: 0,
-        ..Default::default()
-    };
-    assert!(localize(&p, &HongTan, &SE3::identity(), &bad, None)
+    let bad = LocalizeOptions::new().with_max_iterations(0);
+    assert!(localize(&p, &mut HongTan, &SE3::identity(), &bad, None)
         .unwrap_err()
         .to_string()
         .contains("max_iterations"));
-    let bad = LocalizeOptions {
-        relative_decrease: -1.0,
-        ..Default::default()
-    };
-    assert!(localize(&p, &HongTan, &SE3::identity(), &bad, None).is_err());
+    let bad = LocalizeOptions::new().with_relative_decrease(-1.0);
+    assert!(localize(&p, &mut HongTan, &SE3::identity(), &bad, None).is_err());
 }

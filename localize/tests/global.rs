@@ -22,8 +22,9 @@ fn run(poses: usize) {
         let truth = random_pose(&mut rng);
         let m = sample(&model, &truth, 50, &mut rng, 0.0, 0.01);
         let p = Problem::new(model.clone(), &m).unwrap();
-        let g = global_localize(&p, &HongTan, &options).unwrap();
-        let reference = localize(&p, &HongTan, &truth, &LocalizeOptions::default(), None).unwrap();
+        let g = global_localize(&p, &mut HongTan, &options).unwrap();
+        let reference =
+            localize(&p, &mut HongTan, &truth, &LocalizeOptions::default(), None).unwrap();
         let e = reference.pose.error_to(&g.best.pose);
         assert!(
             g.accepted,

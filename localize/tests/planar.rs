@@ -60,18 +60,15 @@ fn each_planar_update_recovers_random_planar_poses() {
             let frame = PlanarFrame::new(&p, "bottom", 40.0).unwrap();
             let (_, pt) = frame.planar(&truth);
             let start = frame.pose(theta + 30f64.to_radians(), pt + Vector2::new(3.0, -4.0));
-            let strategy = Planar {
+            let mut strategy = Planar {
                 kind,
                 frame: frame.clone(),
             };
             let r = localize(
                 &p,
-                &strategy,
+                &mut strategy,
                 &start,
-                &LocalizeOptions {
-                    max_iterations: 3000,
-                    ..Default::default()
-                },
+                &LocalizeOptions::new().with_max_iterations(3000),
                 None,
             )
             .unwrap();
@@ -124,7 +121,7 @@ fn non_vertical_faces_are_rejected_and_a_line_of_points_is_degenerate() {
     let start = frame.initial_pose(&p);
     let r = localize(
         &p,
-        &Planar {
+        &mut Planar {
             kind: PlanarKind::HongTan,
             frame,
         },

@@ -1,7 +1,9 @@
-//! Invariants of the driver and the updates: monotone objective (thesis eq. 2.30) for the
-//! Variational and ICP updates, and for the Tangent update with the safeguard; equivariance
-//! (localizing h·y gives h·g); invariance under reordering the points; ICP and Variational agree
-//! for fixed correspondences (they solve the same problem, eq. 2.10 and 2.19).
+//! Invariants of the executor and the updates: monotone objective (thesis eq. 2.30) for the
+//! Variational and ICP updates, whose every step solves the least-squares problem of its
+//! correspondences exactly; the backtracking acceptance rule checked against an independent
+//! evaluation of the objective at every accepted pose; equivariance (localizing h·y gives h·g);
+//! invariance under reordering the points; ICP and Variational agree for fixed correspondences
+//! (they solve the same problem, eq. 2.10 and 2.19).
 
 mod common;
 use common::*;
@@ -10,19 +12,46 @@ use localize::*;
 use nalgebra::Vector3;
 use surfaces::Model;
 
-fn history(p: &Problem, s: &dyn UpdateStrategy, start: &SE3<f64>, line_search: bool) -> Vec<f64> {
-    let opts = LocalizeOptions {
-        max_iterations: 60,
-        line_search,
-        ..Default::default()
+/// E(g) = Σ w d² by cold foot points (no warm start, no state of the run).
+fn independent_objective(p: &Problem, g: &SE3<f64>) -> f64 {
+    let (_, feet) = p.feet_at(g).unwrap();
+    feet.iter()
+        .zip(p.weights())
+        .map(|(f, w)| w * f.signed_distance * f.signed_distance)
+        .sum()
+}
+
+/// The objective history of a run and the poses its observer saw accepted.
+fn run(
+    p: &Problem,
+    s: &mut dyn UpdateStrategy,
+    start: &SE3<f64>,
+    acceptance: Acceptance,
+) -> (Vec<f64>, Vec<SE3<f64>>) {
+    let opts = LocalizeOptions::new()
+        .with_max_iterations(60)
+        .with_acceptance(acceptance);
+    let mut poses = vec![*start];
+    let mut seen = |it: &Iteration| {
+        if it.accepted {
+            poses.push(it.pose)
+        }
     };
-    localize(p, s, start, &opts, None)
-        .unwrap()
-        .objective_history
+    let r = localize(p, s, start, &opts, Some(&mut seen)).unwrap();
+    (r.objective_history, poses)
+}
+
+fn non_increasing(h: &[f64]) -> Option<(f64, f64)> {
+    // Allow rounding of the sum itself.
+    h.windows(2)
+        .find(|w| w[1] > w[0] * (1.0 + 1e-12) + 1e-18)
+        .map(|w| (w[0], w[1]))
 }
 
 #[test]
-fn objective_is_non_increasing() {
+fn exact_least_squares_updates_are_monotone_without_a_safeguard() {
+    // The Variational and ICP steps minimize Σ w‖g⁻¹y − x‖² exactly for fixed x, and new foot
+    // points cannot be farther: E never increases (thesis eq. 2.30), with acceptance off.
     let mut rng = Rng::new(31);
     for name in ["bracket", "turbine-blade", "workpiece-a"] {
         let model = Model::catalog(name).unwrap();
@@ -31,28 +60,61 @@ fn objective_is_non_increasing() {
             let m = sample(&model, &truth, 50, &mut rng, 0.01, 0.02);
             let p = Problem::new(model.clone(), &m).unwrap();
             let start = perturbed(&truth, &mut rng, 25f64.to_radians(), 5.0);
-            for (s, ls) in [
-                (&Variational as &dyn UpdateStrategy, false),
-                (&Icp, false),
-                (&Tangent, true),
-                (&Variational, true),
-                (&HongTan, true),
-                (&Menq::default(), true),
-            ] {
-                let h = history(&p, s, &start, ls);
-                for w in h.windows(2) {
-                    // Allow rounding of the sum itself.
-                    assert!(
-                        w[1] <= w[0] * (1.0 + 1e-12) + 1e-18,
-                        "{name} {} (safeguard {ls}): {} -> {}",
-                        s.name(),
-                        w[0],
-                        w[1]
-                    );
+            for s in [&mut Variational as &mut dyn UpdateStrategy, &mut Icp] {
+                let (h, _) = run(&p, s, &start, Acceptance::None);
+                assert!(h.len() > 2, "{name}: the run must take steps");
+                if let Some((a, b)) = non_increasing(&h) {
+                    panic!("{name} {}: {a} -> {b}", s.name());
                 }
             }
         }
     }
+}
+
+#[test]
+fn backtracking_accepts_only_poses_that_truly_do_not_increase_the_objective() {
+    // The rule is checked against an independent evaluation: E at every accepted pose with cold
+    // foot points equals what the executor recorded, and does not increase. Menq from 25° on
+    // the blade and the Tangent update on workpiece A take steps that the rule must shorten.
+    let mut rng = Rng::new(31);
+    let mut backtracked = 0;
+    for name in ["bracket", "turbine-blade", "workpiece-a"] {
+        let model = Model::catalog(name).unwrap();
+        for _ in 0..6 {
+            let truth = random_pose(&mut rng);
+            let m = sample(&model, &truth, 50, &mut rng, 0.01, 0.02);
+            let p = Problem::new(model.clone(), &m).unwrap();
+            let start = perturbed(&truth, &mut rng, 25f64.to_radians(), 5.0);
+            for s in [
+                &mut Tangent as &mut dyn UpdateStrategy,
+                &mut Variational,
+                &mut HongTan,
+                &mut Menq::default(),
+            ] {
+                let (h, poses) = run(&p, s, &start, Acceptance::Backtracking);
+                let plain = run(&p, s, &start, Acceptance::None).0;
+                if h.len() > 1 && plain.len() > 1 && plain[1] > plain[0] {
+                    backtracked += 1;
+                }
+                let e: Vec<f64> = poses.iter().map(|g| independent_objective(&p, g)).collect();
+                assert_eq!(e.len(), h.len());
+                for (a, b) in e.iter().zip(&h) {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * a.max(1e-12),
+                        "{name} {}: recorded {b}, independent {a}",
+                        s.name()
+                    );
+                }
+                if let Some((a, b)) = non_increasing(&e) {
+                    panic!("{name} {}: independent objective {a} -> {b}", s.name());
+                }
+            }
+        }
+    }
+    assert!(
+        backtracked > 0,
+        "no run needed the rule: the test would not catch a broken one"
+    );
 }
 
 #[test]
@@ -72,7 +134,7 @@ fn localization_is_equivariant_and_order_independent() {
         for i in (1..shuffled.len()).rev() {
             shuffled.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
         }
-        for s in [&HongTan as &dyn UpdateStrategy, &Variational] {
+        for s in [&mut HongTan as &mut dyn UpdateStrategy, &mut Variational] {
             let o = LocalizeOptions::default();
             let a = localize(
                 &Problem::new(model.clone(), &m).unwrap(),
@@ -135,16 +197,24 @@ fn icp_and_variational_solve_the_same_problem() {
         let t: Vec<Vector3<f64>> = y.iter().map(|p| g.inverse_act_point(p)).collect();
         let n = vec![Vector3::z(); 12];
         let w = vec![1.0; 12];
-        let c = Correspondences {
-            pose: &g,
-            measured: &y,
-            transformed: &t,
-            feet: &x,
-            normals: &n,
-            weights: &w,
-            length_scale: 100.0,
-        };
-        let (Update::Pose(a), Update::Pose(b)) = (Variational.update(&c), Icp.update(&c)) else {
+        let faces = vec![0; 12];
+        let fp: Vec<homing::FootPoint> = x
+            .iter()
+            .zip(&t)
+            .map(|(xi, ti)| {
+                homing::FootPoint::new(
+                    *xi,
+                    Vector3::z(),
+                    (0.0, 0.0),
+                    (ti - xi).z,
+                    homing::Location::Interior,
+                )
+            })
+            .collect();
+        let c = Correspondences::new(&g, &y, &t, &x, &n, &fp, &faces, &w, 100.0);
+        let (Proposal::Pose(a), Proposal::Pose(b)) =
+            (Variational.propose(&c).unwrap(), Icp.propose(&c).unwrap())
+        else {
             panic!("singular")
         };
         let e = a.error_to(&b);
@@ -152,21 +222,17 @@ fn icp_and_variational_solve_the_same_problem() {
         // Exact correspondences give the exact pose for the closed forms and Menq.
         let yx: Vec<Vector3<f64>> = x.iter().map(|p| g.act_point(p)).collect();
         let tx = x.clone();
-        let c = Correspondences {
-            measured: &yx,
-            transformed: &tx,
-            ..c
-        };
+        let c = Correspondences::new(&g, &yx, &tx, &x, &n, &fp, &faces, &w, 100.0);
         for s in [
-            &Variational as &dyn UpdateStrategy,
-            &Icp,
-            &Menq::default(),
-            &Menq {
+            &mut Variational as &mut dyn UpdateStrategy,
+            &mut Icp,
+            &mut Menq::default(),
+            &mut Menq {
                 linearized: true,
                 orthogonalized: false,
             },
         ] {
-            let Update::Pose(r) = s.update(&c) else {
+            let Proposal::Pose(r) = s.propose(&c).unwrap() else {
                 panic!("{} singular", s.name())
             };
             let e = g.error_to(&r);
@@ -198,20 +264,17 @@ fn a_weight_of_two_equals_a_point_given_twice() {
         Problem::new(model.clone(), &weighted).unwrap(),
         Problem::new(model.clone(), &repeated).unwrap(),
     );
-    let opts = LocalizeOptions {
-        max_iterations: 3000,
-        ..Default::default()
-    };
+    let opts = LocalizeOptions::new().with_max_iterations(3000);
     for s in strategies::NAMES.iter().filter(|s| **s != "menq") {
-        let strat = strategies::by_name(s).unwrap();
-        let a = localize(&pw, strat.as_ref(), &start, &opts, None).unwrap();
-        let b = localize(&pr, strat.as_ref(), &start, &opts, None).unwrap();
+        let mut strat = strategies::by_name(s).unwrap();
+        let a = localize(&pw, strat.as_mut(), &start, &opts, None).unwrap();
+        let b = localize(&pr, strat.as_mut(), &start, &opts, None).unwrap();
         let e = a.pose.error_to(&b.pose);
         assert!(e.rotation < 1e-9 && e.translation < 1e-7, "{s}: {e:?}");
         // And the weights matter: the unweighted fit differs.
         let c = localize(
             &Problem::new(model.clone(), &m).unwrap(),
-            strat.as_ref(),
+            strat.as_mut(),
             &start,
             &opts,
             None,

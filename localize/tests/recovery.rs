@@ -15,7 +15,7 @@ use surfaces::Model;
 
 fn recover(
     model_name: &str,
-    strategy: &dyn UpdateStrategy,
+    strategy: &mut dyn UpdateStrategy,
     angle_deg: f64,
     poses: usize,
     line_search: bool,
@@ -23,11 +23,13 @@ fn recover(
 ) -> (usize, f64, f64, usize) {
     let model = Model::catalog(model_name).unwrap();
     let mut rng = Rng::new(seed);
-    let opts = LocalizeOptions {
-        max_iterations: 5000,
-        line_search,
-        ..Default::default()
-    };
+    let opts = LocalizeOptions::new()
+        .with_max_iterations(5000)
+        .with_acceptance(if line_search {
+            Acceptance::Backtracking
+        } else {
+            Acceptance::None
+        });
     let (mut ok, mut worst_r, mut worst_p, mut worst_it) = (0, 0.0f64, 0.0f64, 0);
     for _ in 0..poses {
         let truth = random_pose(&mut rng);
@@ -54,8 +56,8 @@ fn check_all(poses: usize) {
             ("icp", 30.0),
             ("hong-tan", 45.0),
         ] {
-            let strategy = strategies::by_name(s).unwrap();
-            let (ok, r, p, it) = recover(model, strategy.as_ref(), angle, poses, false, 11);
+            let mut strategy = strategies::by_name(s).unwrap();
+            let (ok, r, p, it) = recover(model, strategy.as_mut(), angle, poses, false, 11);
             eprintln!("{model} {s} from {angle}°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
             assert_eq!(ok, poses, "{model} {s}: worst {r:e} rad {p:e} mm");
         }
@@ -63,7 +65,7 @@ fn check_all(poses: usize) {
         for (linearized, ls) in [(false, false), (false, true), (true, false), (true, true)] {
             let (ok, r, p, it) = recover(
                 model,
-                &Menq {
+                &mut Menq {
                     linearized,
                     orthogonalized: false,
                 },
@@ -78,7 +80,7 @@ fn check_all(poses: usize) {
         for linearized in [false, true] {
             let (ok, r, p, it) = recover(
                 model,
-                &Menq {
+                &mut Menq {
                     linearized,
                     orthogonalized: true,
                 },
@@ -115,7 +117,7 @@ fn menq_is_measured() {
         for linearized in [false, true] {
             let (ok, _, _, _) = recover(
                 model,
-                &Menq {
+                &mut Menq {
                     linearized,
                     orthogonalized: false,
                 },
@@ -127,7 +129,7 @@ fn menq_is_measured() {
             eprintln!("{model} menq (linearized {linearized}) from 30°: {ok}/6 within 1e-9");
             let (ok_small, r, p, _) = recover(
                 model,
-                &Menq {
+                &mut Menq {
                     linearized,
                     orthogonalized: false,
                 },

@@ -44,7 +44,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let g = global_localize(
         &problem,
-        &localize::HongTan,
+        &mut localize::HongTan,
         &GlobalOptions {
             acceptance_rms: Some(0.05),
             ..Default::default()
@@ -66,11 +66,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("from the global result, each update (thesis §2.6):");
     for name in strategies::NAMES {
-        let s = strategies::by_name(name).ok_or("strategy")?;
+        let mut s = strategies::by_name(name).ok_or("strategy")?;
         let t = Instant::now();
         let r = localize(
             &problem,
-            s.as_ref(),
+            s.as_mut(),
             &g.best.pose,
             &LocalizeOptions::default(),
             None,

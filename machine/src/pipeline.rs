@@ -295,10 +295,7 @@ fn localize_compensated(
 ) -> Result<Fit, SetupError> {
     let r = if options.compensate { radius } else { 0.0 };
     let ids: Vec<String> = model.faces().iter().map(|f| f.id().to_string()).collect();
-    let local = LocalizeOptions {
-        max_iterations: 200,
-        ..Default::default()
-    };
+    let local = LocalizeOptions::new().with_max_iterations(200);
     let template: std::cell::OnceCell<Problem> = std::cell::OnceCell::new();
     let problem_at = |g: &SE3<f64>| -> Result<Problem, SetupError> {
         let ys = compensate(homing, centers, r, g)?;
@@ -327,7 +324,7 @@ fn localize_compensated(
     };
     while fit.rounds < 20 {
         fit.rounds += 1;
-        let res = localize(&fit.problem, &HongTan, &fit.pose, &local, None)?;
+        let res = localize(&fit.problem, &mut HongTan, &fit.pose, &local, None)?;
         fit.iterations += res.iterations;
         fit.history.extend(res.objective_history.iter().copied());
         let change = fit.pose.error_to(&res.pose);

@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::line_search::LineSearch;
 use crate::update::{Algorithm, SymmetricUpdate};
 use lie::{CosetDistance, CosetSpace, Subalgebra, Twist, SE3};
-use localize::{LocalizeOptions, LocalizeResult, Observer, Problem, RelativeTest};
+use localize::{Acceptance, LocalizeOptions, LocalizeResult, Observer, Problem, RelativeTest};
 
 /// Where 𝒢0 comes from.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -43,10 +43,7 @@ pub struct SymmetricOptions {
 impl Default for SymmetricOptions {
     fn default() -> Self {
         Self {
-            local: LocalizeOptions {
-                relative_test: RelativeTest::Change,
-                ..LocalizeOptions::default()
-            },
+            local: LocalizeOptions::new().with_relative_test(RelativeTest::Change),
             symmetry: Symmetry::Auto,
             ball_radius: None,
             line_search: None,
@@ -147,9 +144,9 @@ pub fn symmetric_localize(
     }
     let mut local = options.local.clone();
     if update.line_search() == LineSearch::Safeguard {
-        local.line_search = true;
+        local.acceptance = Acceptance::Backtracking;
     }
-    let run = localize::localize(problem, &update, initial, &local, observer)?;
+    let run = localize::localize(problem, &mut update, initial, &local, observer)?;
     let representative = match coset.split(&(initial.inverse() * run.pose)) {
         Ok((m, _)) => *initial * SE3::exp(&m),
         Err(_) => run.pose,

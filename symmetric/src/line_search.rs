@@ -30,10 +30,10 @@ pub enum LineSearch {
     Wolfe,
     /// The minimizer of f over (0, 1] to about 1e-10.
     Exact,
-    /// No search on eq. 12/13: the driver's safeguard instead (`localize`'s
-    /// [`LocalizeOptions::line_search`](localize::LocalizeOptions::line_search)), which halves
-    /// the step until the *true* objective, with the foot points of the trial pose, does not
-    /// increase (eq. 11 by construction).
+    /// No search on eq. 12/13: the executor's safeguard instead (`localize`'s
+    /// [`Acceptance::Backtracking`](localize::Acceptance::Backtracking)), which halves the step
+    /// until the *true* objective, with the foot points of the trial pose, does not increase
+    /// (eq. 11 by construction).
     Safeguard,
 }
 

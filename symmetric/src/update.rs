@@ -3,7 +3,7 @@
 use crate::line_search::{step_length, Along, LineSearch};
 use crate::lsp::{Linearization, ReducedSystem};
 use lie::Twist;
-use localize::{Correspondences, Objective, Update, UpdateStrategy};
+use localize::{Correspondences, Proposal, UpdateStrategy};
 
 /// The algorithms of `symmetric-localization-convergence.txt`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -120,13 +120,7 @@ impl UpdateStrategy for SymmetricUpdate {
     fn name(&self) -> &'static str {
         self.algorithm.as_str()
     }
-    fn objective(&self) -> Objective {
-        match self.algorithm.linearization() {
-            Linearization::PointToPoint => Objective::PointToPoint,
-            Linearization::PointToPlane => Objective::PointToPlane,
-        }
-    }
-    fn update(&self, c: &Correspondences<'_>) -> Update {
+    fn propose(&mut self, c: &Correspondences<'_>) -> localize::Result<Proposal> {
         let linearization = self.algorithm.linearization();
         let system = ReducedSystem::new(c, &self.m0, linearization);
         let radius = match (self.algorithm, self.ball_radius) {
@@ -140,7 +134,9 @@ impl UpdateStrategy for SymmetricUpdate {
             Linearization::PointToPlane => Along::PointToPlane,
         };
         let lambda = step_length(self.line_search(), c, &step.twist, along);
-        Update::Pose(*c.pose * lie::SE3::exp(&step.twist.scale(lambda)))
+        Ok(Proposal::Pose(
+            *c.pose * lie::SE3::exp(&step.twist.scale(lambda)),
+        ))
     }
     fn subspace(&self) -> Option<&[Twist<f64>]> {
         Some(&self.m0)

@@ -32,15 +32,22 @@ fn random_system(
         .collect();
     let normals: Vec<Vector3<f64>> = (0..n).map(|_| rng.unit_vector()).collect();
     let w: Vec<f64> = (0..n).map(|_| rng.range(0.5, 2.0)).collect();
-    let c = Correspondences {
-        pose: &pose,
-        measured: &y,
-        transformed: &y,
-        feet: &x,
-        normals: &normals,
-        weights: &w,
-        length_scale: 100.0,
-    };
+    let fp: Vec<homing::FootPoint> = x
+        .iter()
+        .zip(&y)
+        .zip(&normals)
+        .map(|((xi, yi), ni)| {
+            homing::FootPoint::new(
+                *xi,
+                *ni,
+                (0.0, 0.0),
+                (yi - xi).dot(ni),
+                homing::Location::Interior,
+            )
+        })
+        .collect();
+    let faces = vec![0; n];
+    let c = Correspondences::new(&pose, &y, &y, &x, &normals, &fp, &faces, &w, 100.0);
     ReducedSystem::new(&c, basis, lin)
 }
 

@@ -57,7 +57,7 @@
 //! let truth = SE3::from_yaw_pitch_roll(0.3, 0.1, -0.2, Vector3::new(100.0, 50.0, 20.0));
 //! let points = sample(&model, &truth, 70, &mut Rng::new(1), 0.0, 0.01);
 //! let problem = Problem::new(model, &points)?;
-//! let fit = localize(&problem, &HongTan, &truth, &LocalizeOptions::default(), None)?;
+//! let fit = localize(&problem, &mut HongTan, &truth, &LocalizeOptions::default(), None)?;
 //! let rel = tolerance::reliability(&problem, &fit.pose, problem.symmetry(), 0.99)?;
 //! assert_eq!(rel.dof, 64);
 //! let error = (fit.pose.translation() - truth.translation()).norm();

@@ -110,7 +110,7 @@ fn corner_of_a_cube_matches_closed_forms_and_an_independent_jacobian() {
     // Localize (Hong-Tan) so that the pose is the least-squares optimum.
     let res = localize::localize(
         &problem,
-        &localize::HongTan,
+        &mut localize::HongTan,
         &SE3::identity(),
         &localize::LocalizeOptions::default(),
         None,

@@ -27,10 +27,7 @@ fn deg(x: f64) -> f64 {
 }
 
 fn opts(max: usize) -> LocalizeOptions {
-    LocalizeOptions {
-        max_iterations: max,
-        ..Default::default()
-    }
+    LocalizeOptions::new().with_max_iterations(max)
 }
 
 /// Fig. 2.10: E_R and E_p per iteration, 30 points, 25° initial orientation error.
@@ -60,13 +57,13 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         let mut series = Vec::new();
         let mut row = format!("| {title} |");
         for s in strategies::NAMES {
-            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
+            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let mut hist = Vec::new();
             let mut obs = |it: &Iteration| {
                 let e = truth.error_to(&it.pose);
                 hist.push((it.k as f64, e.rotation.max(1e-16)));
             };
-            let r = localize(&p, strat.as_ref(), &start, &opts(400), Some(&mut obs))?;
+            let r = localize(&p, strat.as_mut(), &start, &opts(400), Some(&mut obs))?;
             let conv = hist
                 .iter()
                 .position(|(_, e)| *e < 1e-9)
@@ -113,7 +110,7 @@ fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
         let model = Model::catalog(name)?;
         let mut row = format!("| {title} |");
         for s in strategies::NAMES {
-            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
+            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let mut rng = Rng::new(211);
             let mut best = Vec::new();
             for _ in 0..5 {
@@ -131,7 +128,7 @@ fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
                 while err <= 180.0 {
                     let r0 = *truth.rotation() * SO3::exp(&(axis * (-err).to_radians()));
                     let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
-                    let r = localize(&p, strat.as_ref(), &start, &opts(3000), None)?;
+                    let r = localize(&p, strat.as_mut(), &start, &opts(3000), None)?;
                     if truth.error_to(&r.pose).rotation < 1e-5 {
                         ok_up_to = err;
                         err += 5.0;
@@ -168,7 +165,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         let mut series = Vec::new();
         let mut table: Vec<Vec<(f64, f64)>> = vec![Vec::new(); counts.len()];
         for s in strategies::NAMES {
-            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
+            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let mut pts = Vec::new();
             for (ci, &n) in counts.iter().enumerate() {
                 let (mut er, mut ep) = (0.0, 0.0);
@@ -184,7 +181,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                             rng.unit_vector() * 2.0,
                             rng.unit_vector() * 10f64.to_radians(),
                         ));
-                    let r = localize(&p, strat.as_ref(), &start, &opts(600), None)?;
+                    let r = localize(&p, strat.as_mut(), &start, &opts(600), None)?;
                     let e = truth.error_to(&r.pose);
                     er += deg(e.rotation) / 20.0;
                     ep += e.translation / 20.0;
@@ -233,7 +230,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                         model.clone(),
                         &sample(&model, &truth, n, &mut rng, 0.002, sigma),
                     )?;
-                    let r = localize(&p, &localize::HongTan, &truth, &opts(100), None)?;
+                    let r = localize(&p, &mut localize::HongTan, &truth, &opts(100), None)?;
                     ep += truth.error_to(&r.pose).translation / 20.0;
                 }
                 pts.push((n as f64, ep));
@@ -327,13 +324,13 @@ fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
         )?;
         let mut row = format!("| {a} | {b} | {g} |");
         for (k, s) in ["hong-tan", "variational", "tangent"].iter().enumerate() {
-            let strat = strategies::by_name(s).ok_or("unknown strategy")?;
+            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let go = GlobalOptions {
                 acceptance_rms: Some(0.03),
                 local: opts(300),
                 ..Default::default()
             };
-            let r = global_localize(&p, strat.as_ref(), &go)?;
+            let r = global_localize(&p, strat.as_mut(), &go)?;
             let e = truth.error_to(&r.best.pose);
             write!(
                 row,
@@ -408,11 +405,11 @@ fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
             let mut cells = Vec::new();
             for (k, s) in order.iter().enumerate() {
-                let strat = strategies::by_name(s).ok_or("unknown strategy")?;
+                let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
                 let mut times: Vec<f64> = (0..5)
                     .map(|_| {
                         let t = Instant::now();
-                        let _ = localize(&p, strat.as_ref(), &start, &opts(3000), None);
+                        let _ = localize(&p, strat.as_mut(), &start, &opts(3000), None);
                         t.elapsed().as_secs_f64() * 1e3
                     })
                     .collect();

@@ -32,11 +32,8 @@ fn trial(model: &Model, n: usize, mu: f64, sigma: f64, fraction: f64, rng: &mut 
     let truth = SE3::from_parts(rng.rotation(), rng.unit_vector() * rng.range(0.0, 500.0));
     let m = sample_clustered(model, &truth, n, rng, mu, sigma, fraction);
     let problem = Problem::new(model.clone(), &m)?;
-    let options = LocalizeOptions {
-        max_iterations: 100,
-        ..Default::default()
-    };
-    let r = localize(&problem, &HongTan, &truth, &options, None)?;
+    let options = LocalizeOptions::new().with_max_iterations(100);
+    let r = localize(&problem, &mut HongTan, &truth, &options, None)?;
     let g0 = Subalgebra::trivial(problem.length_scale())?;
     let rel = reliability(&problem, &r.pose, &g0, CONFIDENCE)?;
     let e = truth.error_to(&r.pose);

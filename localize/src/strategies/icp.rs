@@ -1,5 +1,5 @@
 use super::cross_covariance;
-use crate::strategy::{Correspondences, Objective, Update, UpdateStrategy};
+use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
 use lie::{SE3, SO3};
 use nalgebra::Matrix4;
 
@@ -16,10 +16,7 @@ impl UpdateStrategy for Icp {
     fn name(&self) -> &'static str {
         "icp"
     }
-    fn objective(&self) -> Objective {
-        Objective::PointToPoint
-    }
-    fn update(&self, c: &Correspondences<'_>) -> Update {
+    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
         let (ybar, xbar, w) = cross_covariance(c);
         let tr = w.trace();
         let b = [
@@ -55,8 +52,8 @@ impl UpdateStrategy for Icp {
         }
         let e = eig.eigenvectors.column(best);
         let Ok(r) = SO3::from_quaternion_components([e[0], e[1], e[2], e[3]]) else {
-            return Update::Singular;
+            return Ok(Proposal::Singular);
         };
-        Update::Pose(SE3::from_parts(r, ybar - r.act(&xbar)))
+        Ok(Proposal::Pose(SE3::from_parts(r, ybar - r.act(&xbar))))
     }
 }

@@ -1,4 +1,4 @@
-use crate::strategy::{Correspondences, Objective, Update, UpdateStrategy};
+use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
 use lie::{SE3, SO3};
 use nalgebra::Matrix3;
 
@@ -7,7 +7,7 @@ use nalgebra::Matrix3;
 /// general 3×3 matrix, not a rotation), then the Euler angles β = atan2(−r31, √(r11² + r21²)),
 /// α = atan2(r21/cos β, r11/cos β), γ = atan2(r32/cos β, r33/cos β), R = R_z(α)R_y(β)R_x(γ), and
 /// p = ȳ − R x̄. Coplanar points make YYᵀ singular: the update then reports
-/// [`Update::Singular`].
+/// [`Proposal::Singular`].
 ///
 /// As printed, Y holds the measured points y_i (machine frame) and the result is the new pose
 /// itself (the default). With `linearized`, Y holds y_i^{k−1} = (g^{k−1})⁻¹y_i instead — the
@@ -33,10 +33,7 @@ impl UpdateStrategy for Menq {
     fn name(&self) -> &'static str {
         "menq"
     }
-    fn objective(&self) -> Objective {
-        Objective::PointToPoint
-    }
-    fn update(&self, c: &Correspondences<'_>) -> Update {
+    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
         let ys = if self.linearized {
             c.transformed
         } else {
@@ -55,16 +52,16 @@ impl UpdateStrategy for Menq {
         let svd = yy.svd(false, false);
         let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
         if !(smin > 1e-12 * smax) {
-            return Update::Singular;
+            return Ok(Proposal::Singular);
         }
         let Some(inv) = yy.try_inverse() else {
-            return Update::Singular;
+            return Ok(Proposal::Singular);
         };
         let m = inv * yx;
         let r = if self.orthogonalized {
             match SO3::from_matrix_nearest(&m) {
                 Ok(r) => r,
-                Err(_) => return Update::Singular,
+                Err(_) => return Ok(Proposal::Singular),
             }
         } else {
             let beta = (-m[(2, 0)]).atan2((m[(0, 0)].powi(2) + m[(1, 0)].powi(2)).sqrt());
@@ -74,9 +71,13 @@ impl UpdateStrategy for Menq {
             SO3::from_yaw_pitch_roll(alpha, beta, gamma)
         };
         if !r.matrix().iter().all(|x| x.is_finite()) {
-            return Update::Singular;
+            return Ok(Proposal::Singular);
         }
         let g = SE3::from_parts(r, ybar - r.act(&xbar));
-        Update::Pose(if self.linearized { *c.pose * g } else { g })
+        Ok(Proposal::Pose(if self.linearized {
+            *c.pose * g
+        } else {
+            g
+        }))
     }
 }

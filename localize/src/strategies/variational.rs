@@ -1,5 +1,5 @@
 use super::cross_covariance;
-use crate::strategy::{Correspondences, Objective, Update, UpdateStrategy};
+use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
 use lie::{SE3, SO3};
 use nalgebra::Matrix3;
 
@@ -14,20 +14,17 @@ impl UpdateStrategy for Variational {
     fn name(&self) -> &'static str {
         "variational"
     }
-    fn objective(&self) -> Objective {
-        Objective::PointToPoint
-    }
-    fn update(&self, c: &Correspondences<'_>) -> Update {
+    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
         let (ybar, xbar, w) = cross_covariance(c);
         let svd = w.svd(true, true);
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-            return Update::Singular;
+            return Ok(Proposal::Singular);
         };
         let mut d = Matrix3::identity();
         if (u * vt).determinant() < 0.0 {
             d[(2, 2)] = -1.0;
         }
         let r = SO3::from_matrix_unchecked(u * d * vt);
-        Update::Pose(SE3::from_parts(r, ybar - r.act(&xbar)))
+        Ok(Proposal::Pose(SE3::from_parts(r, ybar - r.act(&xbar))))
     }
 }

@@ -733,10 +733,7 @@ fn run(cli: Cli) -> Result<u8, Failure> {
             };
             if let Some(alg) = symmetric_algorithm {
                 let o = SymmetricOptions {
-                    local: LocalizeOptions {
-                        relative_test: RelativeTest::Change,
-                        ..options
-                    },
+                    local: options.clone().with_relative_test(RelativeTest::Change),
                     symmetry: if symmetry == "none" {
                         Symmetry::None
                     } else {
@@ -747,11 +744,9 @@ fn run(cli: Cli) -> Result<u8, Failure> {
                 };
                 let r = symmetric_localize(&problem, alg, &start, &o, None)
                     .map_err(|e| Failure(2, e.to_string()))?;
-                let result = LocalizeResult {
-                    pose: r.representative,
-                    free_twists: r.free_twists.clone(),
-                    ..r.run.clone()
-                };
+                let mut result = r.run.clone();
+                result.pose = r.representative;
+                result.free_twists = r.free_twists.clone();
                 let g0 = if symmetry == "none" {
                     lie::Subalgebra::trivial(problem.length_scale())
                         .map_err(|e| Failure(2, e.to_string()))?
@@ -762,7 +757,7 @@ fn run(cli: Cli) -> Result<u8, Failure> {
                 report(&result, json, Some(&r), extra.as_ref());
                 return Ok(check.exit_code(extra.as_ref()));
             }
-            let strategy: Box<dyn localize::UpdateStrategy> = match &planar {
+            let mut strategy: Box<dyn localize::UpdateStrategy> = match &planar {
                 Some(p) => Box::new(p.clone()),
                 None => localize::strategies::by_name(&algorithm)
                     .ok_or_else(|| Failure(2, format!("unknown algorithm '{algorithm}'")))?,
@@ -772,11 +767,11 @@ fn run(cli: Cli) -> Result<u8, Failure> {
                     local: options,
                     ..Default::default()
                 };
-                global_localize(&problem, strategy.as_ref(), &g)
+                global_localize(&problem, strategy.as_mut(), &g)
                     .map_err(|e| Failure(2, e.to_string()))?
                     .best
             } else {
-                localize(&problem, strategy.as_ref(), &start, &options, None)
+                localize(&problem, strategy.as_mut(), &start, &options, None)
                     .map_err(|e| Failure(2, e.to_string()))?
             };
             let extra = check.evaluate(&problem, &result, problem.symmetry())?;
