@@ -2,20 +2,25 @@
 //! localization/inspection/machinability algorithm (Algorithm 12), with the satisfactory
 //! transformation (Problem 4.4.2) when the finished faces fix the pose.
 
-use crate::engine::{restore, slp, SlpOptions};
+use crate::engine::{restore, slp, SlpOptions, SlpResult};
 use crate::error::{Error, Result};
-use crate::strategies::{min_margin, Envelopment, Machinability, Satisfactory};
+use crate::strategies::{
+    min_margin, Envelopment, EnvelopmentObjective, Machinability, Satisfactory,
+};
 use crate::zones::minimum_zone;
 use lie::{CosetSpace, Subalgebra, Twist, SE3};
-use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
+use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem, Status};
 use surfaces::{Model, Role};
 use symmetric::{symmetric_localize, Algorithm, SymmetricOptions};
 
 /// How the finished faces are fitted and the unfinished ones enveloped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Method {
-    /// Least squares: symmetric localization (SFSL), then envelopment (min Σ d² with every
-    /// allowance kept; thesis Fig. 4.3, eq. 4.12-4.13).
+    /// Least squares: symmetric localization (SFSL), then envelopment (every allowance kept;
+    /// thesis Fig. 4.3, eq. 4.12-4.13) with an [`EnvelopmentObjective`].
     LeastSquares,
     /// Minimax: minimum-zone localization (SMZL), then machinability (the largest smallest
     /// clearance; thesis Algorithm 12), ties broken by the least stock beyond the raised
@@ -24,6 +29,9 @@ pub enum Method {
 }
 
 impl Method {
+    /// The command-line names.
+    pub const NAMES: [&'static str; 2] = ["ls", "minimax"];
+
     /// `ls` or `minimax`.
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
@@ -32,10 +40,59 @@ impl Method {
             _ => None,
         }
     }
+
+    /// The command-line name.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::LeastSquares => "ls",
+            Self::Minimax => "minimax",
+        }
+    }
+}
+
+impl core::str::FromStr for Method {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Self::from_name(s).ok_or_else(|| {
+            Error::Setup(format!(
+                "unknown method '{s}'; expected one of {}",
+                Self::NAMES.join(", ")
+            ))
+        })
+    }
+}
+
+/// One run of an iterative stage of the hybrid algorithm: how it ended.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub struct StageRun {
+    /// fit, minimum zone, satisfactory transformation, machinability, envelopment, restoration.
+    pub stage: &'static str,
+    /// How it ended ([`Status::reason`] names the termination reason).
+    pub status: Status,
+    /// Iterations, accepted and rejected.
+    pub iterations: usize,
+    /// Subproblems clarabel solved only at reduced accuracy.
+    pub almost_solved: usize,
+}
+
+impl StageRun {
+    fn of(stage: &'static str, r: &SlpResult) -> Self {
+        Self {
+            stage,
+            status: r.status,
+            iterations: r.iterations,
+            almost_solved: r.almost_solved,
+        }
+    }
 }
 
 /// The outcome.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum HybridStatus {
     /// Every finished face within its tolerance and every unfinished face keeping its allowance.
     Satisfactory,
@@ -61,6 +118,8 @@ impl HybridStatus {
 
 /// One face at the final pose.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct FaceReport {
     /// Face id.
     pub id: String,
@@ -82,6 +141,8 @@ pub struct FaceReport {
 
 /// The result.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[non_exhaustive]
 pub struct HybridResult {
     /// The fit of the finished faces (the coset representative g0).
     pub representative: SE3<f64>,
@@ -97,6 +158,8 @@ pub struct HybridResult {
     pub min_clearance: Option<f64>,
     /// The faces whose constraint is violated.
     pub violated: Vec<String>,
+    /// How each iterative stage ended, in order.
+    pub stages: Vec<StageRun>,
 }
 
 fn subset(problem: &Problem, role: Role) -> Vec<Measurement> {
@@ -174,17 +237,19 @@ pub fn face_reports(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceReport
 /// `insufficient_allowance` (or `infeasible` when G0 = {I}) when no pose keeps every
 /// allowance, otherwise `satisfactory`.
 pub fn hybrid(problem: &Problem, method: Method, initial: &SE3<f64>) -> Result<HybridResult> {
-    hybrid_with(problem, method, initial, true)
+    hybrid_with(problem, method, initial, EnvelopmentObjective::default())
 }
 
-/// [`hybrid`] with the least-squares envelopment objective chosen: `from_surface` minimizes the
-/// printed Σ d² (thesis eq. 4.12, the default), otherwise the stock beyond the allowances
-/// Σ (d − δ)². The minimax method's tie-break always uses the latter.
+/// [`hybrid`] with the least-squares envelopment objective chosen: the balanced stock (the
+/// default of [`hybrid`]), the printed Σ d² (thesis eq. 4.12), or Σ (d − δ)². The minimax
+/// method's tie-break always uses Σ (d − δ)² with the raised allowances.
+///
+/// A fit of the finished faces that diverges is an error: its pose is never used.
 pub fn hybrid_with(
     problem: &Problem,
     method: Method,
     initial: &SE3<f64>,
-    from_surface: bool,
+    objective: EnvelopmentObjective,
 ) -> Result<HybridResult> {
     let l = problem.length_scale();
     let extended = problem.with_symmetric_faces_untrimmed()?;
@@ -194,59 +259,84 @@ pub fn hybrid_with(
     let unfinished = subset(problem, Role::Unfinished);
     let allowance = allowances(model);
     let opts = SlpOptions::default();
+    let mut stages = Vec::new();
     // The fit of the finished faces, and their symmetry.
     let (g0_alg, representative) = if finished.is_empty() {
         (Subalgebra::full(l)?, *initial)
     } else {
-        let f = Problem::new(model.clone(), &finished)?;
+        let f = problem.with_measurements(&finished)?;
         let g0 = f.symmetry().clone();
-        let fit = if g0.dim() == 0 {
-            localize(&f, &mut HongTan, initial, &LocalizeOptions::default(), None)?.pose
+        let (fit, run) = if g0.dim() == 0 {
+            let r = localize(&f, &mut HongTan, initial, &LocalizeOptions::default(), None)?;
+            (r.pose, r)
         } else {
-            symmetric_localize(
+            let r = symmetric_localize(
                 &f,
                 Algorithm::Sfsl,
                 initial,
                 &SymmetricOptions::default(),
                 None,
-            )?
-            .representative
+            )?;
+            (r.representative, r.run)
         };
+        if run.status == Status::Diverged {
+            return Err(Error::Setup(format!(
+                "the fit of the finished faces diverged after {} iterations; give a better initial pose (--init)",
+                run.iterations
+            )));
+        }
+        stages.push(StageRun {
+            stage: "fit",
+            status: run.status,
+            iterations: run.iterations,
+            almost_solved: 0,
+        });
         let fit = match method {
             Method::LeastSquares => fit,
-            Method::Minimax => minimum_zone(&f, &fit, &g0)?.pose,
+            Method::Minimax => {
+                let z = minimum_zone(&f, &fit, &g0)?;
+                stages.push(StageRun {
+                    stage: "minimum zone",
+                    status: z.status,
+                    iterations: z.iterations,
+                    almost_solved: z.almost_solved,
+                });
+                z.pose
+            }
         };
         (g0, fit)
     };
     let free_twists = g0_alg.basis();
     // The result at a pose; the smallest clearance is read off the face reports.
-    let done = |pose: SE3<f64>, status: HybridStatus| -> Result<HybridResult> {
-        let faces = face_reports(problem, &pose)?;
-        let min_clearance = faces
-            .iter()
-            .filter(|f| f.role == Role::Unfinished)
-            .map(|f| f.min - f.limit.unwrap_or(0.0))
-            .reduce(f64::min);
-        let violated = faces
-            .iter()
-            .filter(|f| f.met == Some(false))
-            .map(|f| f.id.clone())
-            .collect();
-        Ok(HybridResult {
-            representative,
-            pose,
-            status,
-            free_twists: free_twists.clone(),
-            faces,
-            min_clearance,
-            violated,
-        })
-    };
+    let done =
+        |pose: SE3<f64>, status: HybridStatus, stages: Vec<StageRun>| -> Result<HybridResult> {
+            let faces = face_reports(problem, &pose)?;
+            let min_clearance = faces
+                .iter()
+                .filter(|f| f.role == Role::Unfinished)
+                .map(|f| f.min - f.limit.unwrap_or(0.0))
+                .reduce(f64::min);
+            let violated = faces
+                .iter()
+                .filter(|f| f.met == Some(false))
+                .map(|f| f.id.clone())
+                .collect();
+            Ok(HybridResult {
+                representative,
+                pose,
+                status,
+                free_twists: free_twists.clone(),
+                faces,
+                min_clearance,
+                violated,
+                stages,
+            })
+        };
     // G0 = {I}: the satisfactory transformation over all of se(3) (Problem 4.4.2).
     if g0_alg.dim() == 0 {
         let reports = face_reports(problem, &representative)?;
         if reports.iter().all(|f| f.met != Some(false)) {
-            return done(representative, HybridStatus::Satisfactory);
+            return done(representative, HybridStatus::Satisfactory, stages);
         }
         let half: Vec<Option<f64>> = model
             .faces()
@@ -263,13 +353,14 @@ pub fn hybrid_with(
         };
         let full = Subalgebra::full(l)?.basis();
         let r = slp(problem, &full, &strategy, &representative, &opts)?;
+        stages.push(StageRun::of("satisfactory transformation", &r));
         let slack = strategy.slack(&r.residuals, problem.faces());
         let status = if slack >= -1e-9 {
             HybridStatus::Satisfactory
         } else {
             HybridStatus::Infeasible
         };
-        return done(r.pose, status);
+        return done(r.pose, status, stages);
     }
     // The tolerance check of the finished faces at their fit (motions along G0 do not change it).
     let at_fit = face_reports(problem, &representative)?;
@@ -284,11 +375,12 @@ pub fn hybrid_with(
         }
     };
     if unfinished.is_empty() {
-        return done(representative, ok(HybridStatus::Satisfactory));
+        return done(representative, ok(HybridStatus::Satisfactory), stages);
     }
     // Along G0: machinability (the largest smallest clearance), then for least squares the
     // envelopment from that feasible pose.
-    let u = Problem::new(model.clone(), &unfinished)
+    let u = problem
+        .with_measurements(&unfinished)
         .map_err(|e| Error::Setup(format!("the unfinished points cannot be enveloped: {e}")))?;
     let near = representative.inverse_act_point(&u.centroid());
     let along = CosetSpace::reductive(g0_alg.clone(), &near).g0().basis();
@@ -296,11 +388,11 @@ pub fn hybrid_with(
         allowance_of_face: allowance.clone(),
     };
     let best = slp(&u, &along, &mach, &representative, &opts)?;
+    stages.push(StageRun::of("machinability", &best));
     let margin = min_margin(&allowance, &best.residuals, u.faces());
     if margin < -1e-9 {
-        return done(best.pose, HybridStatus::InsufficientAllowance);
+        return done(best.pose, HybridStatus::InsufficientAllowance, stages);
     }
-    let _ = &ok;
     // Least squares: envelopment from that feasible pose. Minimax: the largest smallest
     // clearance δ* is often set by a face that G0 cannot move (the top of a part resting on its
     // finished bottom), which leaves a whole set of optimal poses; among them, the one with the
@@ -309,11 +401,15 @@ pub fn hybrid_with(
         Method::LeastSquares => 0.0,
         Method::Minimax => margin.max(0.0),
     };
-    let env = Envelopment {
-        allowance_of_face: allowance.iter().map(|a| a.map(|a| a + raise)).collect(),
-        from_surface: from_surface && method == Method::LeastSquares,
-    };
-    let pose = slp(&u, &along, &env, &best.pose, &opts)?.pose;
-    let pose = restore(&u, &along, &env, &pose)?;
-    done(pose, ok(HybridStatus::Satisfactory))
+    let env = Envelopment::new(
+        allowance.iter().map(|a| a.map(|a| a + raise)).collect(),
+        match method {
+            Method::LeastSquares => objective,
+            Method::Minimax => EnvelopmentObjective::Stock,
+        },
+    );
+    let r = slp(&u, &along, &env, &best.pose, &opts)?;
+    stages.push(StageRun::of("envelopment", &r));
+    let pose = restore(&u, &along, &env, &r.pose)?;
+    done(pose, ok(HybridStatus::Satisfactory), stages)
 }

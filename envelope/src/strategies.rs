@@ -125,12 +125,63 @@ impl SlpProblem for Machinability {
     }
 }
 
+/// What the envelopment minimizes, subject to d_i ≥ δ_i on every point of a face with an
+/// allowance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum EnvelopmentObjective {
+    /// The balanced stock (the default): Σ_i w_i (d_i − δ_i − s̄)² with s̄ the weighted mean
+    /// stock beyond the allowances and w_i = 1/n_j for a point of a face with n_j points — the
+    /// least-squares spread of the stock about its common value, each face counting once. A
+    /// part with the same stock everywhere has zero spread at its true pose whatever points
+    /// were probed, so the result does not depend on the probe layout there.
+    #[default]
+    Balanced,
+    /// The printed Σ d_i² (thesis eq. 4.12: distances from the CAD surfaces). It pulls the CAD
+    /// surfaces toward points far from the faces' centers, so it depends on where the points
+    /// were probed (on a block with uniform stock, 1.9° off the balanced pose for 15 random
+    /// points per side).
+    Surface,
+    /// Σ (d_i − δ_i)²: the squared stock beyond the allowance (the least-squares fit of the
+    /// allowance-offset surfaces; the minimax method's tie-break).
+    Stock,
+}
+
+impl EnvelopmentObjective {
+    /// The command-line names: balanced, surface, stock.
+    pub const NAMES: [&'static str; 3] = ["balanced", "surface", "stock"];
+
+    /// The command-line name.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Balanced => "balanced",
+            Self::Surface => "surface",
+            Self::Stock => "stock",
+        }
+    }
+}
+
+impl core::str::FromStr for EnvelopmentObjective {
+    type Err = crate::Error;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "balanced" => Ok(Self::Balanced),
+            "surface" => Ok(Self::Surface),
+            "stock" => Ok(Self::Stock),
+            other => Err(crate::Error::Setup(format!(
+                "unknown envelopment objective '{other}'; expected one of {}",
+                Self::NAMES.join(", ")
+            ))),
+        }
+    }
+}
+
 /// Envelopment (thesis Algorithm 9, eq. 4.12-4.13): subject to d_i ≥ δ_i on every point of a
-/// face with an allowance, minimize Σ d_i² (`from_surface`, the printed eq. 4.12: distances from
-/// the CAD surfaces) or Σ (d_i − δ_i)² (the squared stock beyond the allowance, the
-/// least-squares fit of the allowance-offset surfaces; the minimax method's tie-break). On the
-/// thesis's Example 4.3.1 the two end 0.044 mm / 0.029° and 0.024 mm / 0.017° from the exact
-/// pose (docs/envelope).
+/// face with an allowance, minimize the [`EnvelopmentObjective`]: the balanced stock (default),
+/// the printed Σ d_i², or Σ (d_i − δ_i)². On the thesis's Example 4.3.1 the printed objective
+/// ends 0.044 mm / 0.029° from the exact pose (docs/envelope).
 ///
 /// Each iteration solves the linearized least squares with the linearized constraints (a convex
 /// QP, the Gauss-Newton form of eq. 4.21, which converges in a few iterations where the
@@ -140,17 +191,58 @@ impl SlpProblem for Machinability {
 pub struct Envelopment {
     /// δ_i per face (`None`: the face takes no part).
     pub allowance_of_face: Vec<Option<f64>>,
-    /// Minimize the printed Σ d² (true) or Σ (d − δ)² (false).
-    pub from_surface: bool,
+    /// What is minimized.
+    pub objective: EnvelopmentObjective,
 }
 
 impl Envelopment {
-    fn target(&self, a: f64) -> f64 {
-        if self.from_surface {
-            0.0
-        } else {
-            a
+    /// The envelopment of the faces with these allowances.
+    pub fn new(allowance_of_face: Vec<Option<f64>>, objective: EnvelopmentObjective) -> Self {
+        Self {
+            allowance_of_face,
+            objective,
         }
+    }
+
+    /// The constrained points: (index, residual e_i = d_i − target, weight w_i).
+    fn residuals(&self, d: &[f64], faces: &[usize]) -> Vec<(usize, f64, f64)> {
+        let mut count = vec![0usize; self.allowance_of_face.len()];
+        for f in faces {
+            if self.allowance_of_face[*f].is_some() {
+                count[*f] += 1;
+            }
+        }
+        d.iter()
+            .zip(faces)
+            .enumerate()
+            .filter_map(|(i, (di, f))| {
+                self.allowance_of_face[*f].map(|a| match self.objective {
+                    EnvelopmentObjective::Surface => (i, *di, 1.0),
+                    EnvelopmentObjective::Stock => (i, di - a, 1.0),
+                    EnvelopmentObjective::Balanced => (i, di - a, 1.0 / count[*f] as f64),
+                })
+            })
+            .collect()
+    }
+
+    /// The common stock s̄ of the balanced objective (0 for the others).
+    fn common(&self, e: &[(usize, f64, f64)]) -> f64 {
+        if self.objective != EnvelopmentObjective::Balanced {
+            return 0.0;
+        }
+        let w: f64 = e.iter().map(|x| x.2).sum();
+        if w > 0.0 {
+            e.iter().map(|x| x.1 * x.2).sum::<f64>() / w
+        } else {
+            0.0
+        }
+    }
+
+    fn constrained(&self, lin: &Linearization) -> usize {
+        lin.faces
+            .iter()
+            .filter(|f| self.allowance_of_face[**f].is_some())
+            .count()
     }
 }
 
@@ -158,35 +250,40 @@ impl SlpProblem for Envelopment {
     fn name(&self) -> &'static str {
         "envelopment"
     }
+    /// A slack per constrained point, and for the balanced objective the common stock s̄.
     fn extra(&self, lin: &Linearization) -> usize {
-        lin.faces
-            .iter()
-            .filter(|f| self.allowance_of_face[**f].is_some())
-            .count()
+        self.constrained(lin) + usize::from(self.objective == EnvelopmentObjective::Balanced)
     }
-    /// The Sℓ1QP subproblem: min Σ (e_i + J_i m)² + μ Σ s_i with d_i + J_i m + s_i ≥ δ_i,
-    /// s_i ≥ 0 (μ as in the merit). Soft constraints let the step follow the curved feasible set
-    /// (at the optimum every allowance may be active at once); the merit decides acceptance.
+    /// The Sℓ1QP subproblem: min Σ w_i (e_i + J_i m − s̄)² + μ Σ s_i with d_i + J_i m + s_i ≥
+    /// δ_i, s_i ≥ 0 (μ as in the merit; s̄ = 0 unless balanced). Soft constraints let the step
+    /// follow the curved feasible set (at the optimum every allowance may be active at once);
+    /// the merit decides acceptance.
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem {
         let q = self.extra(lin);
+        let k_all = self.constrained(lin);
+        let balanced = self.objective == EnvelopmentObjective::Balanced;
         let mut s = Subproblem::new(r + q);
         let mut p = DMatrix::zeros(r + q, r + q);
-        let mut k = 0;
-        for ((d, jr), f) in lin.d.iter().zip(&lin.j).zip(&lin.faces) {
-            if let Some(a) = self.allowance_of_face[*f] {
-                let e = d - self.target(a);
-                for i in 0..r {
-                    for j in 0..r {
-                        p[(i, j)] += 2.0 * jr[i] * jr[j];
-                    }
-                    s.c[i] += 2.0 * e * jr[i];
-                }
-                s.c[r + k] = PENALTY;
-                // a − d − J m − s ≤ 0 and −s ≤ 0.
-                s.leq(row(r, q, Some(jr), -1.0, &[(k, -1.0)]), d - a);
-                s.leq(row(r, q, None, 0.0, &[(k, -1.0)]), 0.0);
-                k += 1;
+        for (k, (i, e, w)) in self.residuals(&lin.d, &lin.faces).into_iter().enumerate() {
+            let jr = &lin.j[i];
+            // The residual's coefficients a (over m, and −1 on s̄ when balanced).
+            let mut a = DVector::zeros(r + q);
+            for c in 0..r {
+                a[c] = jr[c];
             }
+            if balanced {
+                a[r + k_all] = -1.0;
+            }
+            p.ger(2.0 * w, &a, &a, 1.0);
+            s.c.axpy(2.0 * w * e, &a, 1.0);
+            s.c[r + k] = PENALTY;
+            let allowance = self.allowance_of_face[lin.faces[i]].unwrap_or(0.0);
+            // a − d − J m − s ≤ 0 and −s ≤ 0.
+            s.leq(
+                row(r, q, Some(jr), -1.0, &[(k, -1.0)]),
+                lin.d[i] - allowance,
+            );
+            s.leq(row(r, q, None, 0.0, &[(k, -1.0)]), 0.0);
         }
         s.p = Some(p);
         s
@@ -204,14 +301,16 @@ impl SlpProblem for Envelopment {
         }
         Some(s)
     }
-    /// The exact-penalty merit Σ (d − target)² + μ Σ max(0, δ − d), μ = 10³ (length units):
-    /// above the Lagrange multipliers, so the merit's minimizer is the constrained one.
+    /// The exact-penalty merit Σ w (e − s̄)² + μ Σ max(0, δ − d), μ = 10³ (length units): above
+    /// the Lagrange multipliers, so the merit's minimizer is the constrained one; s̄ is the
+    /// optimal common stock of the balanced objective (its weighted mean), 0 otherwise.
     fn merit(&self, d: &[f64], faces: &[usize]) -> f64 {
-        d.iter()
-            .zip(faces)
-            .filter_map(|(di, f)| {
-                self.allowance_of_face[*f]
-                    .map(|a| (di - self.target(a)).powi(2) + PENALTY * (a - di).max(0.0))
+        let e = self.residuals(d, faces);
+        let s = self.common(&e);
+        e.iter()
+            .map(|(i, ei, w)| {
+                let a = self.allowance_of_face[faces[*i]].unwrap_or(0.0);
+                w * (ei - s).powi(2) + PENALTY * (a - d[*i]).max(0.0)
             })
             .sum()
     }

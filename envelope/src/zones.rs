@@ -9,6 +9,7 @@ use surfaces::Role;
 
 /// A minimum-zone fit.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct MinimumZoneFit {
     /// The pose of the fit.
     pub pose: SE3<f64>,
@@ -19,6 +20,10 @@ pub struct MinimumZoneFit {
     pub objective: f64,
     /// Engine iterations.
     pub iterations: usize,
+    /// How the engine run ended.
+    pub status: localize::Status,
+    /// Subproblems clarabel solved only at reduced accuracy.
+    pub almost_solved: usize,
 }
 
 /// The minimum-zone (Chebyshev) fit of the problem's points on its finished faces, over the
@@ -67,5 +72,7 @@ pub fn minimum_zone(
         objective: r.merit_history.last().copied().unwrap_or(f64::NAN),
         faces: out,
         iterations: r.iterations,
+        status: r.status,
+        almost_solved: r.almost_solved,
     })
 }

@@ -146,7 +146,7 @@ proptest! {
         let mach = Machinability { allowance_of_face: allow.clone() };
         let feasible = slp(&u, &g0, &mach, &start, &SlpOptions::default()).unwrap();
         prop_assume!(min_margin(&allow, &feasible.residuals, u.faces()) >= 0.0);
-        let env = Envelopment { allowance_of_face: allow.clone(), from_surface: false };
+        let env = Envelopment::new(allow.clone(), envelope::strategies::EnvelopmentObjective::Stock);
         let r = slp(&u, &g0, &env, &feasible.pose, &SlpOptions::default()).unwrap();
         let pose = restore(&u, &g0, &env, &r.pose).unwrap();
         let res: Vec<f64> = u.feet_at(&pose).unwrap().1.iter().map(|f| f.signed_distance).collect();

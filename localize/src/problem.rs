@@ -46,20 +46,26 @@ impl Problem {
     /// faces, at least as many points as the motions the measured faces can determine, and at
     /// least three) and prepares the foot-point solvers.
     pub fn new(model: Model, measurements: &[Measurement]) -> Result<Self> {
-        Self::build(model, measurements, None)
+        Self::build(model, measurements, None, None)
     }
 
     /// A problem with other measurements on the same model, validated as by [`Problem::new`],
     /// reusing this problem's foot-point solvers (their seeds and search trees are built once
-    /// per model, which dominates setting up a small problem).
+    /// per model, which dominates setting up a small problem) and its length scale.
     pub fn with_measurements(&self, measurements: &[Measurement]) -> Result<Self> {
-        Self::build(self.model.clone(), measurements, Some(self.homing.clone()))
+        Self::build(
+            self.model.clone(),
+            measurements,
+            Some(self.homing.clone()),
+            Some(self.length_scale),
+        )
     }
 
     fn build(
         model: Model,
         measurements: &[Measurement],
         homing: Option<ModelHoming>,
+        length_scale: Option<f64>,
     ) -> Result<Self> {
         let mut faces = Vec::with_capacity(measurements.len());
         for (i, m) in measurements.iter().enumerate() {
@@ -95,7 +101,7 @@ impl Problem {
                 })?;
             faces.push(f);
         }
-        let length_scale = model.size().max(1e-9);
+        let length_scale = length_scale.unwrap_or_else(|| model.size()).max(1e-9);
         // Each point fixes at most one motion (its normal distance): at least as many points as
         // the motions the measured faces can determine, 6 − dim G0, and at least three.
         let symmetry = measured_symmetry(&model, &faces, length_scale)
@@ -194,9 +200,10 @@ impl Problem {
     }
 
     /// The same measurements against another model with the same face ids (e.g. the model with
-    /// its symmetric faces untrimmed).
+    /// its symmetric faces untrimmed), keeping this problem's length scale L: an untrimmed plane
+    /// has no size of its own, and L decides step sizes, rank tests and divergence.
     pub fn with_model(&self, model: Model) -> Result<Self> {
-        Self::new(model, &self.measurements())
+        Self::build(model, &self.measurements(), None, Some(self.length_scale))
     }
 
     /// The number of points.

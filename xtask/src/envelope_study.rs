@@ -5,6 +5,7 @@
 
 use envelope::hybrid::{hybrid, HybridResult, Method};
 use envelope::simulate::{measurements, Sampling};
+use envelope::strategies::EnvelopmentObjective;
 use lie::SE3;
 use localize::Problem;
 use nalgebra::Vector3;
@@ -239,12 +240,16 @@ fn printed_objective(md: &mut String) -> Res<()> {
         ),
     )?;
     writeln!(md, "### The envelopment objective (Example 4.3.1)\n\n| objective | final pose from the exact one | smallest clearance above the allowance |\n|---|---|---|").ok();
-    for (name, printed) in [
-        ("Σ d² (eq. 4.12 as printed, the default)", true),
-        ("Σ (d − δ)²", false),
+    for (name, objective) in [
+        (
+            "balanced stock Σ w (d − δ − s̄)² (the default)",
+            EnvelopmentObjective::Balanced,
+        ),
+        ("Σ d² (eq. 4.12 as printed)", EnvelopmentObjective::Surface),
+        ("Σ (d − δ)²", EnvelopmentObjective::Stock),
     ] {
         let r =
-            envelope::hybrid::hybrid_with(&problem, Method::LeastSquares, &initial()?, printed)?;
+            envelope::hybrid::hybrid_with(&problem, Method::LeastSquares, &initial()?, objective)?;
         let (t, a) = err(&r.pose);
         writeln!(
             md,
