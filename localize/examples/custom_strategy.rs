@@ -81,12 +81,12 @@ impl UpdateStrategy for LevenbergMarquardt {
     }
 }
 
+/// A problem, its true pose and a start.
+pub type Setup = (Problem, SE3<f64>, SE3<f64>);
+
 /// The bracket clamped at a hidden pose, 80 points probed on it (noise σ), and a start 60° and
 /// about 7 mm off.
-pub fn setup(
-    seed: u64,
-    sigma: f64,
-) -> Result<(Problem, SE3<f64>, SE3<f64>), Box<dyn std::error::Error>> {
+pub fn setup(seed: u64, sigma: f64) -> Result<Setup, Box<dyn std::error::Error>> {
     let model = Model::catalog("bracket")?;
     let mut rng = lie::random::Rng::new(seed);
     let truth = SE3::from_parts(rng.rotation(), rng.unit_vector() * 100.0);
