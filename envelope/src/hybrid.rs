@@ -64,7 +64,7 @@ impl core::str::FromStr for Method {
 
 /// One run of an iterative stage of the hybrid algorithm: how it ended.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[non_exhaustive]
 pub struct StageRun {
     /// fit, minimum zone, satisfactory transformation, machinability, envelopment, restoration.
@@ -118,7 +118,7 @@ impl HybridStatus {
 
 /// One face at the final pose.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[non_exhaustive]
 pub struct FaceReport {
     /// Face id.

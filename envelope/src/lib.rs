@@ -63,8 +63,10 @@ pub mod engine;
 pub mod error;
 pub mod hybrid;
 pub mod lp;
+#[cfg(feature = "fixtures")]
 pub mod simulate;
 pub mod strategies;
+#[cfg(feature = "fixtures")]
 pub mod thesis;
 pub mod zones;
 

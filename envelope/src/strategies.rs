@@ -31,6 +31,7 @@ fn row(
 /// The Chebyshev fit that ISO 1101 profile tolerances are defined by; t_j is the half-width of
 /// the band centered on the nominal (the profile zone is 2 t_j).
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct MinimumZone {
     /// The zone group of each face index (`None`: the face's points take no part).
     pub group_of_face: Vec<Option<usize>>,
@@ -39,6 +40,14 @@ pub struct MinimumZone {
 }
 
 impl MinimumZone {
+    /// The minimum-zone problem of these zone groups and group weights.
+    pub fn new(group_of_face: Vec<Option<usize>>, weights: Vec<f64>) -> Self {
+        Self {
+            group_of_face,
+            weights,
+        }
+    }
+
     /// The largest |d| per group.
     pub fn zones(&self, d: &[f64], faces: &[usize]) -> Vec<f64> {
         let mut t = vec![0.0f64; self.weights.len()];
@@ -97,9 +106,17 @@ pub fn min_margin(allowance_of_face: &[Option<f64>], d: &[f64], faces: &[usize])
 /// clearance above the allowance, δ ≤ d_i − δ_i for every point of a face with an allowance.
 /// A result with δ < 0 means no pose (in the subspace) keeps every allowance.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct Machinability {
     /// δ_i per face (`None`: the face takes no part).
     pub allowance_of_face: Vec<Option<f64>>,
+}
+
+impl Machinability {
+    /// The machinability of the faces with these allowances.
+    pub fn new(allowance_of_face: Vec<Option<f64>>) -> Self {
+        Self { allowance_of_face }
+    }
 }
 
 impl SlpProblem for Machinability {
@@ -321,6 +338,7 @@ impl SlpProblem for Envelopment {
 /// face with an allowance δ_i. s ≥ 0 at the optimum: a satisfactory pose exists (this one);
 /// s < 0: none exists, and the constraints with the smallest slack are the violated ones.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct Satisfactory {
     /// Half the tolerance t_j/2 per face (`None`: no tolerance constraint).
     pub half_tolerance_of_face: Vec<Option<f64>>,
@@ -329,6 +347,17 @@ pub struct Satisfactory {
 }
 
 impl Satisfactory {
+    /// The satisfactory transformation for these half tolerances and allowances.
+    pub fn new(
+        half_tolerance_of_face: Vec<Option<f64>>,
+        allowance_of_face: Vec<Option<f64>>,
+    ) -> Self {
+        Self {
+            half_tolerance_of_face,
+            allowance_of_face,
+        }
+    }
+
     /// The smallest slack at signed distances d.
     pub fn slack(&self, d: &[f64], faces: &[usize]) -> f64 {
         let mut s = f64::INFINITY;

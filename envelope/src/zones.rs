@@ -10,6 +10,7 @@ use surfaces::Role;
 /// A minimum-zone fit.
 #[derive(Debug, Clone)]
 #[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MinimumZoneFit {
     /// The pose of the fit.
     pub pose: SE3<f64>,

@@ -143,7 +143,7 @@ proptest! {
         let allow: Vec<Option<f64>> = m.faces().iter().map(|f| f.allowance()).collect();
         // A feasible start: the machinability optimum from a perturbed pose.
         let start = truth * SE3::exp(&lie::Twist::new(Vector3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), 0.0), Vector3::z() * rng.range(-0.02, 0.02)));
-        let mach = Machinability { allowance_of_face: allow.clone() };
+        let mach = Machinability::new(allow.clone());
         let feasible = slp(&u, &g0, &mach, &start, &SlpOptions::default()).unwrap();
         prop_assume!(min_margin(&allow, &feasible.residuals, u.faces()) >= 0.0);
         let env = Envelopment::new(allow.clone(), envelope::strategies::EnvelopmentObjective::Stock);

@@ -2,6 +2,7 @@
 
 /// What was wrong with a foot-point query.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The query point has a NaN or infinite coordinate.
     #[error("query point {index} has a NaN or infinite coordinate; pass finite coordinates")]

@@ -2,6 +2,7 @@
 
 /// What was wrong with the input, and what to do about it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// An input contained NaN or an infinite value.
     #[error("{what} contains a NaN or infinite value; pass finite numbers")]

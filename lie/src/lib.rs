@@ -64,6 +64,7 @@
 pub mod coset;
 pub mod error;
 pub mod jacobian;
+#[cfg(feature = "fixtures")]
 pub mod random;
 pub mod screw;
 pub mod se2;

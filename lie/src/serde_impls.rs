@@ -3,7 +3,7 @@
 //! numbers (v, ω). Deserialization validates: a pose whose rotation block is not orthonormal
 //! within 10⁻⁶ or whose last row is not (0, 0, 0, 1) is an error naming what is wrong.
 
-use crate::{PoseError, Real, Twist, SE3, SO3};
+use crate::{PoseError, Real, Subalgebra, Twist, SE3, SO3};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -87,6 +87,32 @@ impl<'de, T: Real + Deserialize<'de>> Deserialize<'de> for PoseError<T> {
             rotation: f.rotation,
             translation: f.translation,
         })
+    }
+}
+
+/// The fields of a [`Subalgebra`] in JSON: its length scale and a basis.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SubalgebraFields<T: Real> {
+    length_scale: T,
+    basis: Vec<Twist<T>>,
+}
+
+impl<T: Real + Serialize> Serialize for Subalgebra<T> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        SubalgebraFields {
+            length_scale: self.length_scale(),
+            basis: self.basis(),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de, T: Real + Deserialize<'de>> Deserialize<'de> for Subalgebra<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let f = SubalgebraFields::<T>::deserialize(d)?;
+        Subalgebra::span(&f.basis, f.length_scale)
+            .map_err(|e| D::Error::custom(format!("not a subspace of se(3): {e}")))
     }
 }
 

@@ -48,6 +48,14 @@ pub enum Error {
         /// Why it is invalid.
         reason: &'static str,
     },
+    /// An algorithm name that the registry does not have.
+    #[error("unknown algorithm '{name}'; expected one of {expected}")]
+    UnknownAlgorithm {
+        /// The name given.
+        name: String,
+        /// The names known.
+        expected: String,
+    },
     /// An invalid setup (2.5D contact face, faces that 2.5D localization cannot use).
     #[error("{0}")]
     Setup(String),

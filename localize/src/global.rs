@@ -22,6 +22,9 @@ use nalgebra::Vector3;
 
 /// Options of [`global_localize`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct GlobalOptions {
     /// Options of each local run.
     pub local: LocalizeOptions,
@@ -37,13 +40,38 @@ pub struct GlobalOptions {
     pub perturbation_angle: f64,
 }
 
+impl GlobalOptions {
+    /// The defaults, as the start of a builder chain.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// With these options of each local run.
+    pub fn with_local(mut self, local: LocalizeOptions) -> Self {
+        self.local = local;
+        self
+    }
+    /// Accept the first result whose residual rms is at most `rms`.
+    pub fn with_acceptance_rms(mut self, rms: f64) -> Self {
+        self.acceptance_rms = Some(rms);
+        self
+    }
+    /// With this many orientations of the SO(3) cover.
+    pub fn with_cover(mut self, n: usize) -> Self {
+        self.cover = n;
+        self
+    }
+    /// With this many perturbed restarts of the given angle (radians).
+    pub fn with_perturbations(mut self, n: usize, angle: f64) -> Self {
+        self.perturbations = n;
+        self.perturbation_angle = angle;
+        self
+    }
+}
+
 impl Default for GlobalOptions {
     fn default() -> Self {
         Self {
-            local: LocalizeOptions {
-                max_iterations: 100,
-                ..Default::default()
-            },
+            local: LocalizeOptions::new().with_max_iterations(100),
             acceptance_rms: None,
             cover: 400,
             perturbations: 3,
@@ -54,6 +82,9 @@ impl Default for GlobalOptions {
 
 /// Which start won.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Start {
     /// Row-major index 0..16 into thesis Table 2.1.
     Table(usize),
@@ -65,6 +96,8 @@ pub enum Start {
 
 /// The result of [`global_localize`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GlobalResult {
     /// The best (or first accepted) local result.
     pub best: LocalizeResult,

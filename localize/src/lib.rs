@@ -56,6 +56,7 @@ pub mod options;
 pub mod planar;
 pub mod problem;
 pub mod result;
+#[cfg(feature = "fixtures")]
 pub mod simulate;
 pub mod strategies;
 pub mod strategy;
@@ -66,7 +67,7 @@ pub use error::{Error, Result};
 pub use options::{Acceptance, LocalizeOptions, RelativeTest};
 pub use problem::{measured_symmetry, Measurement, Problem};
 pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
-pub use strategies::{HongTan, Icp, Menq, Tangent, Variational};
+pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};
 pub use strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
 
 /// Default relative singular-value threshold below which a motion counts as undetermined.

@@ -37,6 +37,9 @@ pub struct PlanarFrame {
 
 /// Which 2.5D update.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum PlanarKind {
     /// 2-D SVD (eq. 5.6).
     Variational,

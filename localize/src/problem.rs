@@ -9,6 +9,8 @@ use surfaces::Model;
 
 /// One measured point.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Measurement {
     /// y_i, machine frame.
     pub point: Vector3<f64>,
@@ -26,6 +28,12 @@ impl Measurement {
             face: face.into(),
             weight: 1.0,
         }
+    }
+
+    /// The same measurement with weight `weight` (validated by [`Problem::new`]).
+    pub fn with_weight(mut self, weight: f64) -> Self {
+        self.weight = weight;
+        self
     }
 }
 

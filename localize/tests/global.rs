@@ -13,9 +13,10 @@ use surfaces::Model;
 fn run(poses: usize) {
     let model = Model::catalog("turbine-blade").unwrap();
     let mut rng = Rng::new(51);
-    let options = GlobalOptions {
-        acceptance_rms: Some(0.03),
-        ..Default::default()
+    let options = {
+        let mut o = GlobalOptions::default();
+        o.acceptance_rms = Some(0.03);
+        o
     };
     let mut tried = Vec::new();
     for i in 0..poses {

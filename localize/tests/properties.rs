@@ -227,10 +227,7 @@ fn icp_and_variational_solve_the_same_problem() {
             &mut Variational as &mut dyn UpdateStrategy,
             &mut Icp,
             &mut Menq::default(),
-            &mut Menq {
-                linearized: true,
-                orthogonalized: false,
-            },
+            &mut Menq::new(true, false),
         ] {
             let Proposal::Pose(r) = s.propose(&c).unwrap() else {
                 panic!("{} singular", s.name())

@@ -65,10 +65,7 @@ fn check_all(poses: usize) {
         for (linearized, ls) in [(false, false), (false, true), (true, false), (true, true)] {
             let (ok, r, p, it) = recover(
                 model,
-                &mut Menq {
-                    linearized,
-                    orthogonalized: false,
-                },
+                &mut Menq::new(linearized, false),
                 30.0,
                 poses,
                 ls,
@@ -80,10 +77,7 @@ fn check_all(poses: usize) {
         for linearized in [false, true] {
             let (ok, r, p, it) = recover(
                 model,
-                &mut Menq {
-                    linearized,
-                    orthogonalized: true,
-                },
+                &mut Menq::new(linearized, true),
                 30.0,
                 poses,
                 false,
@@ -115,29 +109,11 @@ fn menq_is_measured() {
     // (on the blade the printed update fails even from 5° for some point sets).
     for model in ["bracket", "turbine-blade"] {
         for linearized in [false, true] {
-            let (ok, _, _, _) = recover(
-                model,
-                &mut Menq {
-                    linearized,
-                    orthogonalized: false,
-                },
-                30.0,
-                6,
-                false,
-                3,
-            );
+            let (ok, _, _, _) =
+                recover(model, &mut Menq::new(linearized, false), 30.0, 6, false, 3);
             eprintln!("{model} menq (linearized {linearized}) from 30°: {ok}/6 within 1e-9");
-            let (ok_small, r, p, _) = recover(
-                model,
-                &mut Menq {
-                    linearized,
-                    orthogonalized: false,
-                },
-                5.0,
-                4,
-                false,
-                3,
-            );
+            let (ok_small, r, p, _) =
+                recover(model, &mut Menq::new(linearized, false), 5.0, 4, false, 3);
             eprintln!("{model} menq (linearized {linearized}) from 5°: {ok_small}/4 within 1e-9");
             if linearized || model == "bracket" {
                 assert_eq!(

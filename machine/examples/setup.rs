@@ -42,14 +42,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         problem.len()
     );
     let t = Instant::now();
-    let g = global_localize(
-        &problem,
-        &mut localize::HongTan,
-        &GlobalOptions {
-            acceptance_rms: Some(0.05),
-            ..Default::default()
-        },
-    )?;
+    let g = global_localize(&problem, &mut localize::HongTan, &{
+        let mut o = GlobalOptions::default();
+        o.acceptance_rms = Some(0.05);
+        o
+    })?;
     let e = truth.error_to(&g.best.pose);
     println!(
         "global (Hong-Tan): {:?} won after {} local runs, {} iterations, rms {:.4} mm, {:.1} ms",

@@ -17,6 +17,7 @@ use surfaces::Model;
 
 /// Options of the demonstration.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct DemoOptions {
     /// The catalog workpiece (default `turbine-blade`).
     pub workpiece: String,
@@ -48,6 +49,7 @@ impl Default for DemoOptions {
 
 /// A demonstration run.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct DemoRun {
     /// The model.
     pub model: Model,

@@ -14,6 +14,7 @@ use serde_json::Value;
 /// A problem with an input file: which file, which line (1-based, 0 for the whole file), what.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}{}: {message}", if *.line > 0 { format!(":{}", .line) } else { String::new() })]
+#[non_exhaustive]
 pub struct InputError {
     /// The file name as given.
     pub file: String,
@@ -90,11 +91,7 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
             }
             None => 1.0,
         };
-        out.push(Measurement {
-            point,
-            face,
-            weight,
-        });
+        out.push(Measurement::new(point, face).with_weight(weight));
     }
     if header.is_none() {
         return Err(err(

@@ -14,6 +14,7 @@ use tolerance::{reliability, Reliability};
 
 /// Errors of the setup pipeline.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SetupError {
     /// A machine error.
     #[error(transparent)]
@@ -39,6 +40,7 @@ pub enum SetupError {
 
 /// Options of the pipeline.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SetupOptions {
     /// Confidence of the reliability bounds (default 0.99).
     pub confidence: f64,
@@ -87,6 +89,7 @@ impl Default for SetupOptions {
 
 /// What one stage did.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Stage {
     /// "preliminary", "full plan", "adaptive".
     pub name: &'static str,
@@ -118,6 +121,7 @@ pub trait StageObserver {
 
 /// The result of a setup.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct SetupResult {
     /// The final pose (model → machine).
     pub pose: SE3<f64>,

@@ -11,6 +11,7 @@ use surfaces::{Interval, Model};
 
 /// How the points of a face are spread over its parameter box.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Sampling {
     /// A uniform nu × nv grid (cell centers).
     Grid(usize, usize),
@@ -20,6 +21,7 @@ pub enum Sampling {
 
 /// One planned probe point (model frame).
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PlannedPoint {
     /// The face index in the model.
     pub face: usize,

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 
 /// A probe move: from `start` along the unit `direction` for at most `max_travel`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ProbeRequest {
     /// Where the stylus center starts (machine frame), outside the material.
     pub start: Vector3<f64>,
@@ -21,6 +22,7 @@ pub struct ProbeRequest {
 
 /// The outcome of a probe move.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum ProbeOutcome {
     /// The stylus touched: its center at the trigger (machine frame), not compensated for the
     /// stylus radius.
@@ -31,6 +33,7 @@ pub enum ProbeOutcome {
 
 /// The axis travel limits of a machine (machine frame, a box).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Travel {
     /// Lower corner.
     pub min: Vector3<f64>,
@@ -47,6 +50,7 @@ impl Travel {
 
 /// Errors of a machine.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum MachineError {
     /// A move outside the travel limits.
     #[error("move to ({0:.3}, {1:.3}, {2:.3}) leaves the machine's travel: plan the probe points inside the working volume")]

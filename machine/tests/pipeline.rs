@@ -37,9 +37,10 @@ fn fifty_seeds_meet_the_accuracy_and_compensation_matters() {
                 "{name} seed {seed}: {t:.2e} mm, {a:.2e}°"
             );
             worst = (worst.0.max(t), worst.1.max(a));
-            let plain = SetupOptions {
-                compensate: false,
-                ..SetupOptions::default()
+            let plain = {
+                let mut o = SetupOptions::default();
+                o.compensate = false;
+                o
             };
             let (truth, _, u) = setup(&model, seed, 1.0, &plain);
             let eu = truth.error_to(&u.pose);
@@ -77,10 +78,11 @@ fn adaptive_probing_meets_a_requirement_with_fewer_points_than_the_fixed_plan() 
                 .rotation_bound_deg
                 .max(rel.covariance.bounds.rotation_bound_deg),
         );
-        let adaptive = SetupOptions {
-            adaptive_only: true,
-            requirement: Some(req),
-            ..SetupOptions::default()
+        let adaptive = {
+            let mut o = SetupOptions::default();
+            o.adaptive_only = true;
+            o.requirement = Some(req);
+            o
         };
         let (truth, _, a) = setup(&model, 7, 1.0, &adaptive);
         assert_eq!(a.requirement_met, Some(true), "{name}");

@@ -45,7 +45,8 @@ pub fn frame_from_axes(
 }
 
 /// Whether a face is already machined to size or still carries stock (thesis Chapter 4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Role {
     /// Machined: measured points must lie on it (within its tolerance).
     #[default]

@@ -25,6 +25,12 @@
 //! control_points ([x, y] in the plane normal to the direction; [r, z] for a profile),
 //! weights}. Every axis-carrying surface accepts an optional `x_axis` fixing the local frame's
 //! x direction (where u = 0); without it a deterministic default is used (and written back).
+//!
+//! The reader is strict where it must be and forgiving nowhere else: every object denies fields
+//! it does not know, so a misspelled field (`"tolerence": 0.03`) is an error that names its path
+//! (`faces[3].tolerence`), the face, the line and column, and the fields allowed there, instead
+//! of a tolerance silently lost. `null` stands for an absent optional field. A custom surface
+//! ([`crate::CustomSurface`]) is written as `{"type": "custom", "name": …}` and is not read back.
 
 use crate::analytic::{Cone, Cylinder, EvenAsphere, Helicoid, Paraboloid, Plane, Sphere, Torus};
 use crate::any::AnySurface;
@@ -35,397 +41,749 @@ use crate::surface::Interval;
 use crate::swept::{Extrusion, Revolution};
 use lie::SE3;
 use nalgebra::Vector3;
-use serde_json::{json, Map, Value};
+use serde::Deserialize;
+use serde_json::{json, Value};
 
-const TYPES: &str = "plane, sphere, cylinder, cone, torus, paraboloid, nurbs, asphere, helicoid, extrusion, revolution";
-
-/// A reader of one face's JSON object that names the face and the field in every error.
-struct Fields<'a> {
-    face: &'a str,
-    prefix: &'a str,
-    obj: &'a Map<String, Value>,
+/// The model document. Every level denies unknown fields: a misspelled field is an error that
+/// names its path and the fields allowed there, never a silently dropped value.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelDoc<'a> {
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    units: Option<String>,
+    #[serde(borrow)]
+    faces: Vec<FaceDoc<'a>>,
 }
 
-impl<'a> Fields<'a> {
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FaceDoc<'a> {
+    id: String,
+    #[serde(default)]
+    role: Option<Role>,
+    #[serde(default)]
+    tolerance: Option<f64>,
+    #[serde(default)]
+    allowance: Option<f64>,
+    #[serde(default)]
+    reversed: Option<bool>,
+    #[serde(default)]
+    trim: Option<TrimDoc>,
+    /// Read in a second step, by its `type` (so that errors inside it name their field).
+    #[serde(borrow)]
+    surface: &'a serde_json::value::RawValue,
+}
+
+/// The `type` of a surface object.
+#[derive(Deserialize)]
+struct TypeOnly {
+    #[serde(rename = "type")]
+    kind: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TrimDoc {
+    u: [f64; 2],
+    v: [f64; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CurveDoc {
+    degree: usize,
+    knots: Vec<f64>,
+    control_points: Vec<[f64; 2]>,
+    #[serde(default)]
+    weights: Option<Vec<f64>>,
+}
+
+type V3 = [f64; 3];
+
+/// A surface object, read by its `type`.
+enum SurfaceDoc {
+    Plane(PlaneDoc),
+    Sphere(SphereDoc),
+    Cylinder(CylinderDoc),
+    Cone(ConeDoc),
+    Torus(TorusDoc),
+    Paraboloid(ParaboloidDoc),
+    Asphere(AsphereDoc),
+    Helicoid(HelicoidDoc),
+    Extrusion(ExtrusionDoc),
+    Revolution(RevolutionDoc),
+    Nurbs(NurbsDoc),
+}
+
+/// The surface types of the format, by their `type` names.
+const TYPES: [&str; 11] = [
+    "plane",
+    "sphere",
+    "cylinder",
+    "cone",
+    "torus",
+    "paraboloid",
+    "asphere",
+    "helicoid",
+    "extrusion",
+    "revolution",
+    "nurbs",
+];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlaneDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    origin: V3,
+    normal: V3,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphereDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    center: V3,
+    radius: f64,
+    #[serde(default)]
+    axis: Option<V3>,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CylinderDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    origin: V3,
+    axis: V3,
+    radius: f64,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConeDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    apex: V3,
+    axis: V3,
+    half_angle_deg: f64,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TorusDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    center: V3,
+    axis: V3,
+    major_radius: f64,
+    minor_radius: f64,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParaboloidDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    vertex: V3,
+    axis: V3,
+    p: f64,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AsphereDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    vertex: V3,
+    axis: V3,
+    radius: f64,
+    #[serde(default)]
+    conic: Option<f64>,
+    #[serde(default)]
+    coefficients: Option<Vec<f64>>,
+    semi_aperture: f64,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HelicoidDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    origin: V3,
+    axis: V3,
+    pitch: f64,
+    #[serde(default)]
+    x_axis: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExtrusionDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    origin: V3,
+    direction: V3,
+    #[serde(default)]
+    x_axis: Option<V3>,
+    curve: CurveDoc,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RevolutionDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    origin: V3,
+    axis: V3,
+    #[serde(default)]
+    x_axis: Option<V3>,
+    profile: CurveDoc,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NurbsDoc {
+    #[serde(rename = "type")]
+    _kind: String,
+    degree_u: usize,
+    degree_v: usize,
+    knots_u: Vec<f64>,
+    knots_v: Vec<f64>,
+    control_points: Vec<Vec<V3>>,
+    #[serde(default)]
+    weights: Option<Vec<Vec<f64>>>,
+}
+
+/// Checks of one face's values, naming the face and the field in every error.
+struct Check<'a> {
+    face: &'a str,
+}
+
+impl Check<'_> {
     fn err(&self, field: &str, message: impl Into<String>) -> Error {
         Error::Face {
             face: self.face.to_string(),
-            field: format!("{}{field}", self.prefix),
+            field: field.to_string(),
             message: message.into(),
         }
     }
-    fn get(&self, field: &str) -> Result<&'a Value> {
-        self.obj
-            .get(field)
-            .ok_or_else(|| self.err(field, "is missing"))
-    }
-    fn number(&self, field: &str) -> Result<f64> {
-        let v = self.get(field)?;
-        let x = v
-            .as_f64()
-            .ok_or_else(|| self.err(field, format!("must be a number, got {v}")))?;
-        if !x.is_finite() {
-            return Err(self.err(field, "must be finite"));
+    fn finite(&self, field: &str, x: f64) -> Result<f64> {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.err(field, "must be finite"))
         }
-        Ok(x)
     }
-    fn positive(&self, field: &str) -> Result<f64> {
-        let x = self.number(field)?;
-        if x > 0.0 {
+    fn positive(&self, field: &str, x: f64) -> Result<f64> {
+        if self.finite(field, x)? > 0.0 {
             Ok(x)
         } else {
             Err(self.err(field, format!("must be positive, got {x}")))
         }
     }
-    fn opt_number(&self, field: &str) -> Result<Option<f64>> {
-        if self.obj.contains_key(field) {
-            self.number(field).map(Some)
+    fn vec3(&self, field: &str, v: &V3) -> Result<Vector3<f64>> {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(Vector3::new(v[0], v[1], v[2]))
         } else {
-            Ok(None)
+            Err(self.err(field, "must contain finite numbers"))
         }
     }
-    fn usize(&self, field: &str) -> Result<usize> {
-        let v = self.get(field)?;
-        v.as_u64()
-            .map(|x| x as usize)
-            .ok_or_else(|| self.err(field, format!("must be a non-negative integer, got {v}")))
-    }
-    fn numbers(&self, field: &str, v: &Value) -> Result<Vec<f64>> {
-        let arr = v
-            .as_array()
-            .ok_or_else(|| self.err(field, format!("must be an array of numbers, got {v}")))?;
-        arr.iter()
-            .map(|x| {
-                x.as_f64()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| self.err(field, format!("must contain finite numbers, got {x}")))
-            })
-            .collect()
-    }
-    fn vec3_of(&self, field: &str, v: &Value) -> Result<Vector3<f64>> {
-        let x = self.numbers(field, v)?;
-        if x.len() != 3 {
-            return Err(self.err(
-                field,
-                format!("must be an array of 3 numbers, got {}", x.len()),
-            ));
-        }
-        Ok(Vector3::new(x[0], x[1], x[2]))
-    }
-    fn vec3(&self, field: &str) -> Result<Vector3<f64>> {
-        self.vec3_of(field, self.get(field)?)
-    }
-    fn direction(&self, field: &str) -> Result<Vector3<f64>> {
-        let d = self.vec3(field)?;
+    fn direction(&self, field: &str, v: &V3) -> Result<Vector3<f64>> {
+        let d = self.vec3(field, v)?;
         let n = d.norm();
         if !(n > 1e-12) {
             return Err(self.err(field, "has zero length; it cannot be made a unit vector"));
         }
         Ok(d / n)
     }
-    /// The frame with origin `o`, z along `axis`, and x along the optional `x_axis`.
-    fn frame(&self, origin: &str, axis: &str) -> Result<SE3<f64>> {
-        let o = self.vec3(origin)?;
-        let z = self.direction(axis)?;
-        let x = if self.obj.contains_key("x_axis") {
-            Some(self.vec3("x_axis")?)
-        } else {
-            None
-        };
+    /// The frame with origin `o`, z along the axis field, and x along the optional `x_axis`.
+    fn frame(
+        &self,
+        origin: (&str, &V3),
+        axis: (&str, &V3),
+        x_axis: &Option<V3>,
+    ) -> Result<SE3<f64>> {
+        let o = self.vec3(origin.0, origin.1)?;
+        let z = self.direction(&format!("surface.{}", axis.0), axis.1)?;
+        let x = x_axis
+            .as_ref()
+            .map(|x| self.vec3("surface.x_axis", x))
+            .transpose()?;
         frame_from_axes(&o, &z, x.as_ref()).map_err(|e| match e {
-            Error::Invalid { what, message } => {
-                self.err(if what == "x_axis" { "x_axis" } else { axis }, message)
-            }
+            Error::Invalid { what, message } => self.err(
+                &if what == "x_axis" {
+                    "surface.x_axis".to_string()
+                } else {
+                    format!("surface.{}", axis.0)
+                },
+                message,
+            ),
             other => other,
         })
     }
-    fn curve(&self, field: &str, planar: fn(f64, f64) -> Vector3<f64>) -> Result<NurbsCurve> {
-        let obj = self.get(field)?.as_object().ok_or_else(|| {
-            self.err(
-                field,
-                "must be an object {degree, knots, control_points, weights}",
-            )
-        })?;
-        let prefix = format!("{}{field}.", self.prefix);
-        let sub = Fields {
-            face: self.face,
-            prefix: &prefix,
-            obj,
+    /// Lifts an [`Error::Invalid`] of a constructor to this face's field.
+    fn lift(&self, field: &str) -> impl Fn(Error) -> Error + '_ {
+        let field = field.to_string();
+        move |e| match e {
+            Error::Invalid { message, .. } => self.err(&field, message),
+            other => other,
+        }
+    }
+    fn curve(
+        &self,
+        field: &str,
+        c: &CurveDoc,
+        planar: fn(f64, f64) -> Vector3<f64>,
+    ) -> Result<NurbsCurve> {
+        let numbers = |name: &str, x: &[f64]| -> Result<()> {
+            if x.iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(self.err(&format!("{field}.{name}"), "must contain finite numbers"))
+            }
         };
-        let degree = sub.usize("degree")?;
-        let knots = sub.numbers("knots", sub.get("knots")?)?;
-        let pts = sub
-            .get("control_points")?
-            .as_array()
-            .ok_or_else(|| sub.err("control_points", "must be an array of [x, y] points"))?;
-        let pts = pts
+        numbers("knots", &c.knots)?;
+        let pts = c
+            .control_points
             .iter()
             .map(|p| {
-                let c = sub.numbers("control_points", p)?;
-                if c.len() != 2 {
-                    return Err(sub.err(
-                        "control_points",
-                        format!("each point must have 2 coordinates, got {}", c.len()),
-                    ));
-                }
-                Ok(planar(c[0], c[1]))
+                numbers("control_points", p)?;
+                Ok(planar(p[0], p[1]))
             })
             .collect::<Result<Vec<_>>>()?;
-        let weights = if obj.contains_key("weights") {
-            Some(sub.numbers("weights", sub.get("weights")?)?)
-        } else {
-            None
-        };
-        NurbsCurve::new(degree, knots, pts, weights).map_err(|e| sub.err("curve", e.to_string()))
+        if let Some(w) = &c.weights {
+            numbers("weights", w)?;
+        }
+        NurbsCurve::new(c.degree, c.knots.clone(), pts, c.weights.clone())
+            .map_err(|e| self.err(&format!("{field}.curve"), e.to_string()))
     }
 }
 
-fn parse_surface(face: &str, v: &Value) -> Result<(AnySurface, SE3<f64>)> {
-    let obj = v.as_object().ok_or_else(|| Error::Face {
-        face: face.into(),
-        field: "surface".into(),
-        message: "must be an object with a 'type'".into(),
-    })?;
-    let f = Fields {
-        face,
-        prefix: "surface.",
-        obj,
-    };
-    let ty = f
-        .get("type")?
-        .as_str()
-        .ok_or_else(|| f.err("type", "must be a string"))?;
-    let lift = |e: Error, field: &str| match e {
-        Error::Invalid { message, .. } => f.err(field, message),
-        other => other,
-    };
-    Ok(match ty {
-        "plane" => (AnySurface::Plane(Plane), f.frame("origin", "normal")?),
-        "sphere" => {
-            let r = f.positive("radius")?;
-            let g = if obj.contains_key("axis") {
-                f.frame("center", "axis")?
-            } else {
-                SE3::from_translation(f.vec3("center")?)
+fn surface(check: &Check<'_>, doc: &SurfaceDoc) -> Result<(AnySurface, SE3<f64>)> {
+    let c = check;
+    Ok(match doc {
+        SurfaceDoc::Plane(PlaneDoc {
+            origin,
+            normal,
+            x_axis,
+            ..
+        }) => (
+            AnySurface::Plane(Plane),
+            c.frame(("surface.origin", origin), ("normal", normal), x_axis)?,
+        ),
+        SurfaceDoc::Sphere(SphereDoc {
+            center,
+            radius,
+            axis,
+            x_axis,
+            ..
+        }) => {
+            let r = c.positive("surface.radius", *radius)?;
+            let g = match axis {
+                Some(a) => c.frame(("surface.center", center), ("axis", a), x_axis)?,
+                None => SE3::from_translation(c.vec3("surface.center", center)?),
             };
             (
-                AnySurface::Sphere(Sphere::new(r).map_err(|e| lift(e, "radius"))?),
+                AnySurface::Sphere(Sphere::new(r).map_err(c.lift("surface.radius"))?),
                 g,
             )
         }
-        "cylinder" => (
+        SurfaceDoc::Cylinder(CylinderDoc {
+            origin,
+            axis,
+            radius,
+            x_axis,
+            ..
+        }) => (
             AnySurface::Cylinder(
-                Cylinder::new(f.positive("radius")?).map_err(|e| lift(e, "radius"))?,
+                Cylinder::new(c.positive("surface.radius", *radius)?)
+                    .map_err(c.lift("surface.radius"))?,
             ),
-            f.frame("origin", "axis")?,
+            c.frame(("surface.origin", origin), ("axis", axis), x_axis)?,
         ),
-        "cone" => {
-            let a = f.number("half_angle_deg")?;
+        SurfaceDoc::Cone(ConeDoc {
+            apex,
+            axis,
+            half_angle_deg,
+            x_axis,
+            ..
+        }) => {
+            let a = c.finite("surface.half_angle_deg", *half_angle_deg)?;
             (
-                AnySurface::Cone(Cone::new(a.to_radians()).map_err(|e| lift(e, "half_angle_deg"))?),
-                f.frame("apex", "axis")?,
+                AnySurface::Cone(
+                    Cone::new(a.to_radians()).map_err(c.lift("surface.half_angle_deg"))?,
+                ),
+                c.frame(("surface.apex", apex), ("axis", axis), x_axis)?,
             )
         }
-        "torus" => {
-            let t = Torus::new(f.positive("major_radius")?, f.positive("minor_radius")?)
-                .map_err(|e| lift(e, "minor_radius"))?;
-            (AnySurface::Torus(t), f.frame("center", "axis")?)
+        SurfaceDoc::Torus(TorusDoc {
+            center,
+            axis,
+            major_radius,
+            minor_radius,
+            x_axis,
+            ..
+        }) => {
+            let t = Torus::new(
+                c.positive("surface.major_radius", *major_radius)?,
+                c.positive("surface.minor_radius", *minor_radius)?,
+            )
+            .map_err(c.lift("surface.minor_radius"))?;
+            (
+                AnySurface::Torus(t),
+                c.frame(("surface.center", center), ("axis", axis), x_axis)?,
+            )
         }
-        "paraboloid" => (
-            AnySurface::Paraboloid(Paraboloid::new(f.positive("p")?).map_err(|e| lift(e, "p"))?),
-            f.frame("vertex", "axis")?,
+        SurfaceDoc::Paraboloid(ParaboloidDoc {
+            vertex,
+            axis,
+            p,
+            x_axis,
+            ..
+        }) => (
+            AnySurface::Paraboloid(
+                Paraboloid::new(c.positive("surface.p", *p)?).map_err(c.lift("surface.p"))?,
+            ),
+            c.frame(("surface.vertex", vertex), ("axis", axis), x_axis)?,
         ),
-        "asphere" => {
-            let coeffs = if obj.contains_key("coefficients") {
-                f.numbers("coefficients", f.get("coefficients")?)?
-            } else {
-                Vec::new()
-            };
+        SurfaceDoc::Asphere(AsphereDoc {
+            vertex,
+            axis,
+            radius,
+            conic,
+            coefficients,
+            semi_aperture,
+            x_axis,
+            ..
+        }) => {
+            let coeffs = coefficients.clone().unwrap_or_default();
+            if !coeffs.iter().all(|x| x.is_finite()) {
+                return Err(c.err("surface.coefficients", "must contain finite numbers"));
+            }
             let a = EvenAsphere::new(
-                f.number("radius")?,
-                f.opt_number("conic")?.unwrap_or(0.0),
+                c.finite("surface.radius", *radius)?,
+                c.finite("surface.conic", conic.unwrap_or(0.0))?,
                 coeffs,
-                f.positive("semi_aperture")?,
+                c.positive("surface.semi_aperture", *semi_aperture)?,
             )
-            .map_err(|e| lift(e, "semi_aperture"))?;
-            (AnySurface::Asphere(a), f.frame("vertex", "axis")?)
+            .map_err(c.lift("surface.semi_aperture"))?;
+            (
+                AnySurface::Asphere(a),
+                c.frame(("surface.vertex", vertex), ("axis", axis), x_axis)?,
+            )
         }
-        "helicoid" => (
-            AnySurface::Helicoid(Helicoid::new(f.number("pitch")?).map_err(|e| lift(e, "pitch"))?),
-            f.frame("origin", "axis")?,
+        SurfaceDoc::Helicoid(HelicoidDoc {
+            origin,
+            axis,
+            pitch,
+            x_axis,
+            ..
+        }) => (
+            AnySurface::Helicoid(
+                Helicoid::new(c.finite("surface.pitch", *pitch)?)
+                    .map_err(c.lift("surface.pitch"))?,
+            ),
+            c.frame(("surface.origin", origin), ("axis", axis), x_axis)?,
         ),
-        "extrusion" => {
-            let c = f.curve("curve", |x, y| Vector3::new(x, y, 0.0))?;
+        SurfaceDoc::Extrusion(ExtrusionDoc {
+            origin,
+            direction,
+            x_axis,
+            curve,
+            ..
+        }) => {
+            let k = c.curve("surface.curve", curve, |x, y| Vector3::new(x, y, 0.0))?;
             (
-                AnySurface::Extrusion(Extrusion::new(c).map_err(|e| lift(e, "curve"))?),
-                f.frame("origin", "direction")?,
+                AnySurface::Extrusion(Extrusion::new(k).map_err(c.lift("surface.curve"))?),
+                c.frame(("surface.origin", origin), ("direction", direction), x_axis)?,
             )
         }
-        "revolution" => {
-            let c = f.curve("profile", |r, z| Vector3::new(r, 0.0, z))?;
+        SurfaceDoc::Revolution(RevolutionDoc {
+            origin,
+            axis,
+            x_axis,
+            profile,
+            ..
+        }) => {
+            let k = c.curve("surface.profile", profile, |r, z| Vector3::new(r, 0.0, z))?;
             (
-                AnySurface::Revolution(Revolution::new(c).map_err(|e| lift(e, "profile"))?),
-                f.frame("origin", "axis")?,
+                AnySurface::Revolution(Revolution::new(k).map_err(c.lift("surface.profile"))?),
+                c.frame(("surface.origin", origin), ("axis", axis), x_axis)?,
             )
         }
-        "nurbs" => {
-            let du = f.usize("degree_u")?;
-            let dv = f.usize("degree_v")?;
-            let ku = f.numbers("knots_u", f.get("knots_u")?)?;
-            let kv = f.numbers("knots_v", f.get("knots_v")?)?;
-            let rows = f.get("control_points")?.as_array().ok_or_else(|| {
-                f.err(
-                    "control_points",
-                    "must be an array of rows of [x, y, z] points",
-                )
-            })?;
-            let grid = rows
+        SurfaceDoc::Nurbs(NurbsDoc {
+            degree_u,
+            degree_v,
+            knots_u,
+            knots_v,
+            control_points,
+            weights,
+            ..
+        }) => {
+            for (name, k) in [("surface.knots_u", knots_u), ("surface.knots_v", knots_v)] {
+                if !k.iter().all(|x| x.is_finite()) {
+                    return Err(c.err(name, "must contain finite numbers"));
+                }
+            }
+            let grid = control_points
                 .iter()
-                .map(|r| {
-                    r.as_array()
-                        .ok_or_else(|| {
-                            f.err(
-                                "control_points",
-                                "each row must be an array of [x, y, z] points",
-                            )
-                        })?
-                        .iter()
-                        .map(|p| f.vec3_of("control_points", p))
+                .map(|row| {
+                    row.iter()
+                        .map(|p| c.vec3("surface.control_points", p))
                         .collect::<Result<Vec<_>>>()
                 })
                 .collect::<Result<Vec<_>>>()?;
-            let weights = if obj.contains_key("weights") {
-                let rows = f
-                    .get("weights")?
-                    .as_array()
-                    .ok_or_else(|| f.err("weights", "must be an array of rows of numbers"))?;
-                Some(
-                    rows.iter()
-                        .map(|r| f.numbers("weights", r))
-                        .collect::<Result<Vec<_>>>()?,
-                )
-            } else {
-                None
-            };
-            let s = NurbsSurface::new(du, dv, ku, kv, grid, weights).map_err(|e| match e {
-                Error::Invalid { what, message } => f.err(what, message),
+            if let Some(w) = weights {
+                if !w.iter().flatten().all(|x| x.is_finite()) {
+                    return Err(c.err("surface.weights", "must contain finite numbers"));
+                }
+            }
+            let s = NurbsSurface::new(
+                *degree_u,
+                *degree_v,
+                knots_u.clone(),
+                knots_v.clone(),
+                grid,
+                weights.clone(),
+            )
+            .map_err(|e| match e {
+                Error::Invalid { what, message } => c.err(&format!("surface.{what}"), message),
                 other => other,
             })?;
             (AnySurface::Nurbs(s), SE3::identity())
         }
-        other => {
-            return Err(f.err(
-                "type",
-                format!("unknown surface type '{other}'; expected one of {TYPES}"),
-            ))
-        }
     })
 }
 
-fn parse_face(index: usize, v: &Value) -> Result<Face> {
-    let obj = v.as_object().ok_or_else(|| Error::Face {
-        face: format!("#{index}"),
-        field: "".into(),
-        message: "a face must be a JSON object".into(),
-    })?;
-    let id = match obj.get("id") {
-        Some(Value::String(s)) if !s.is_empty() => s.clone(),
-        _ => {
-            return Err(Error::Face {
-                face: format!("#{index}"),
-                field: "id".into(),
-                message: "must be a non-empty string".into(),
-            })
+/// The text being read: for line and column numbers, and the face ids of the messages.
+struct Source<'t> {
+    text: &'t str,
+    positions: bool,
+    ids: Value,
+}
+
+impl Source<'_> {
+    /// The line and column in the whole text of (line, column) inside its sub-slice `part`.
+    fn absolute(&self, part: &str, line: usize, column: usize) -> Option<(usize, usize)> {
+        if !self.positions {
+            return None;
         }
-    };
-    let f = Fields {
-        face: &id,
-        prefix: "",
-        obj,
-    };
-    let (surface, placement) = parse_surface(&id, f.get("surface")?)?;
-    let mut face = Face::new(id.clone(), surface, placement);
-    if let Some(r) = obj.get("reversed") {
-        face = face.reversed(
-            r.as_bool()
-                .ok_or_else(|| f.err("reversed", "must be true or false"))?,
-        );
+        let start = (part.as_ptr() as usize).checked_sub(self.text.as_ptr() as usize)?;
+        let before = self.text.get(..start)?;
+        let base_line = before.matches('\n').count() + 1;
+        let base_column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+        Some(if line <= 1 {
+            (base_line, base_column + column.saturating_sub(1))
+        } else {
+            (base_line + line - 1, column)
+        })
     }
-    if let Some(r) = obj.get("role") {
-        face = face.with_role(match r.as_str() {
-            Some("finished") => Role::Finished,
-            Some("unfinished") => Role::Unfinished,
-            _ => {
-                return Err(f.err(
-                    "role",
-                    format!("must be \"finished\" or \"unfinished\", got {r}"),
-                ))
-            }
+}
+
+/// One part of the document (a surface object) as `T`, its errors placed under
+/// `faces[i].surface`.
+fn part<T: serde::de::DeserializeOwned>(src: &Source<'_>, i: usize, t: &str) -> Result<T> {
+    let mut de = serde_json::Deserializer::from_str(t);
+    serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let inner_path = e.path().to_string();
+        let inner = e.into_inner();
+        let path = if inner_path.is_empty() || inner_path == "." {
+            format!("faces[{i}].surface")
+        } else {
+            format!("faces[{i}].surface.{inner_path}")
+        };
+        let position = src.absolute(t, inner.line(), inner.column());
+        structural(path, inner.to_string(), &src.ids, position)
+    })
+}
+
+/// The surface object of face `i`, read by its `type`.
+fn read_surface(
+    src: &Source<'_>,
+    i: usize,
+    raw: &serde_json::value::RawValue,
+) -> Result<SurfaceDoc> {
+    let t = raw.get();
+    let kind: TypeOnly = part(src, i, t)?;
+    let at = |field: &str, message: String| {
+        structural(
+            format!("faces[{i}].surface{field}"),
+            message,
+            &src.ids,
+            src.absolute(t, 1, 1),
+        )
+    };
+    match kind.kind.as_deref() {
+        Some("plane") => part::<PlaneDoc>(src, i, t).map(SurfaceDoc::Plane),
+        Some("sphere") => part::<SphereDoc>(src, i, t).map(SurfaceDoc::Sphere),
+        Some("cylinder") => part::<CylinderDoc>(src, i, t).map(SurfaceDoc::Cylinder),
+        Some("cone") => part::<ConeDoc>(src, i, t).map(SurfaceDoc::Cone),
+        Some("torus") => part::<TorusDoc>(src, i, t).map(SurfaceDoc::Torus),
+        Some("paraboloid") => part::<ParaboloidDoc>(src, i, t).map(SurfaceDoc::Paraboloid),
+        Some("asphere") => part::<AsphereDoc>(src, i, t).map(SurfaceDoc::Asphere),
+        Some("helicoid") => part::<HelicoidDoc>(src, i, t).map(SurfaceDoc::Helicoid),
+        Some("extrusion") => part::<ExtrusionDoc>(src, i, t).map(SurfaceDoc::Extrusion),
+        Some("revolution") => part::<RevolutionDoc>(src, i, t).map(SurfaceDoc::Revolution),
+        Some("nurbs") => part::<NurbsDoc>(src, i, t).map(SurfaceDoc::Nurbs),
+        Some(other) => Err(at(
+            ".type",
+            format!(
+                "unknown surface type '{other}'; expected one of {}",
+                TYPES.join(", ")
+            ),
+        )),
+        None => Err(at(
+            "",
+            format!("missing field `type`; expected one of {}", TYPES.join(", ")),
+        )),
+    }
+}
+
+fn face(src: &Source<'_>, i: usize, doc: &FaceDoc<'_>) -> Result<Face> {
+    if doc.id.is_empty() {
+        return Err(Error::Face {
+            face: String::new(),
+            field: "id".into(),
+            message: "must be a non-empty string".into(),
         });
     }
-    if let Some(t) = f.opt_number("tolerance")? {
-        face = face.with_tolerance(t)?;
+    let c = Check { face: &doc.id };
+    let (s, placement) = surface(&c, &read_surface(src, i, doc.surface)?)?;
+    let mut face = Face::new(doc.id.clone(), s, placement);
+    if let Some(r) = doc.reversed {
+        face = face.reversed(r);
     }
-    if let Some(a) = f.opt_number("allowance")? {
-        face = face.with_allowance(a)?;
+    if let Some(r) = doc.role {
+        face = face.with_role(r);
     }
-    if let Some(t) = obj.get("trim") {
-        let t = t.as_object().ok_or_else(|| {
-            f.err(
-                "trim",
-                "must be an object {\"u\": [min, max], \"v\": [min, max]}",
-            )
-        })?;
-        let sub = Fields {
-            face: &id,
-            prefix: "trim.",
-            obj: t,
-        };
-        let range = |k: &str| -> Result<Interval> {
-            let x = sub.numbers(k, sub.get(k)?)?;
-            if x.len() != 2 || !(x[0] < x[1]) {
-                return Err(sub.err(k, "must be [min, max] with min < max"));
+    if let Some(t) = doc.tolerance {
+        face = face
+            .with_tolerance(c.finite("tolerance", t)?)
+            .map_err(c.lift("tolerance"))?;
+    }
+    if let Some(a) = doc.allowance {
+        face = face
+            .with_allowance(c.finite("allowance", a)?)
+            .map_err(c.lift("allowance"))?;
+    }
+    if let Some(t) = &doc.trim {
+        let range = |k: &str, x: &[f64; 2]| -> Result<Interval> {
+            if !(x[0].is_finite() && x[1].is_finite() && x[0] < x[1]) {
+                return Err(c.err(&format!("trim.{k}"), "must be [min, max] with min < max"));
             }
             Ok(Interval::new(x[0], x[1]))
         };
-        face = face.trimmed(range("u")?, range("v")?)?;
+        face = face
+            .trimmed(range("u", &t.u)?, range("v", &t.v)?)
+            .map_err(c.lift("trim"))?;
     }
     Ok(face)
 }
 
+/// The `faces[i]` index at the start of a serde path, and the rest of the path.
+fn split_face_path(path: &str) -> Option<(usize, &str)> {
+    let rest = path.strip_prefix("faces[")?;
+    let (i, rest) = rest.split_once(']')?;
+    Some((i.parse().ok()?, rest.strip_prefix('.').unwrap_or(rest)))
+}
+
+/// A structural error at `path` (e.g. `faces[3].tolerence`): names the face by its id when the
+/// document gives one, and the line and column when the text is known.
+fn structural(
+    path: String,
+    message: String,
+    ids: &Value,
+    position: Option<(usize, usize)>,
+) -> Error {
+    let face = split_face_path(&path).map(|(i, field)| {
+        let id = ids
+            .get("faces")
+            .and_then(|f| f.get(i))
+            .and_then(|f| f.get("id"))
+            .and_then(Value::as_str)
+            .map_or_else(|| format!("#{i}"), str::to_string);
+        (id, field.to_string())
+    });
+    // serde_json appends its own position (relative to the part read) to the message; the
+    // position reported is the one in the whole text.
+    let message = strip_position(&message).to_string();
+    Error::Json {
+        path,
+        face,
+        position,
+        message,
+    }
+}
+
+fn parse(text: &str, positions: bool) -> Result<Model> {
+    // The document as a value first: a syntax error, and the face ids for the messages.
+    let ids: Value = serde_json::from_str(text).map_err(|e| {
+        Error::Model(format!(
+            "invalid JSON at line {}, column {}: {}",
+            e.line(),
+            e.column(),
+            strip_position(&e.to_string())
+        ))
+    })?;
+    if !ids.is_object() {
+        return Err(Error::Model(
+            "the model must be a JSON object with 'faces'".into(),
+        ));
+    }
+    let src = Source {
+        text,
+        positions,
+        ids,
+    };
+    let mut de = serde_json::Deserializer::from_str(text);
+    let doc: ModelDoc = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let position = positions.then(|| (inner.line(), inner.column()));
+        structural(path, inner.to_string(), &src.ids, position)
+    })?;
+    let faces = doc
+        .faces
+        .iter()
+        .enumerate()
+        .map(|(i, f)| face(&src, i, f))
+        .collect::<Result<Vec<_>>>()?;
+    Model::new(
+        doc.name.unwrap_or_else(|| "model".into()),
+        doc.units.unwrap_or_else(|| "mm".into()),
+        faces,
+    )
+}
+
 impl Model {
-    /// Parses the model JSON format, validating every field (errors name the face and field).
+    /// Parses the model JSON format, validating every field: errors name the path
+    /// (`faces[3].tolerence`), the face, the line and column, and the fields allowed there.
     pub fn from_json_str(text: &str) -> Result<Self> {
-        let v: Value =
-            serde_json::from_str(text).map_err(|e| Error::Model(format!("invalid JSON: {e}")))?;
-        Self::from_json_value(&v)
+        parse(text, true)
     }
 
-    /// Parses an already-decoded JSON value.
+    /// Parses an already-decoded JSON value (errors name the path and the face, without a
+    /// line).
     pub fn from_json_value(v: &Value) -> Result<Self> {
-        let obj = v
-            .as_object()
-            .ok_or_else(|| Error::Model("the model must be a JSON object with 'faces'".into()))?;
-        let name = obj
-            .get("name")
-            .and_then(Value::as_str)
-            .unwrap_or("model")
-            .to_string();
-        let units = obj
-            .get("units")
-            .and_then(Value::as_str)
-            .unwrap_or("mm")
-            .to_string();
-        let faces = obj
-            .get("faces")
-            .and_then(Value::as_array)
-            .ok_or_else(|| Error::Model("'faces' must be an array of faces".into()))?;
-        let faces = faces
-            .iter()
-            .enumerate()
-            .map(|(i, f)| parse_face(i, f))
-            .collect::<Result<Vec<_>>>()?;
-        Model::new(name, units, faces)
+        parse(&v.to_string(), false)
     }
 
     /// The model in the JSON format.
@@ -437,6 +795,11 @@ impl Model {
     pub fn to_json_string(&self) -> String {
         serde_json::to_string_pretty(&self.to_json_value()).unwrap_or_default()
     }
+}
+
+/// serde_json's message without its trailing " at line L column C".
+fn strip_position(m: &str) -> &str {
+    m.rfind(" at line ").map_or(m, |k| &m[..k])
 }
 
 fn v3(x: &Vector3<f64>) -> Value {
@@ -484,6 +847,7 @@ fn face_json(face: &Face) -> Value {
         AnySurface::Revolution(s) => {
             json!({"type": "revolution", "origin": o, "axis": z, "x_axis": x, "profile": curve_json(s.profile(), |p| [p.x, p.z])})
         }
+        AnySurface::Custom(s) => json!({"type": "custom", "name": s.name()}),
         AnySurface::Nurbs(s) => {
             let (du, dv) = s.degrees();
             // Control points are written in the model frame (a rigid motion of the control

@@ -52,7 +52,7 @@ pub mod nurbs;
 pub mod surface;
 pub mod swept;
 
-pub use any::AnySurface;
+pub use any::{AnySurface, CustomSurface};
 pub use error::{Error, Result};
 pub use face::{Face, Model, Role};
 pub use surface::{Derivatives, Domain, Interval, Surface};

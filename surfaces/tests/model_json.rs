@@ -94,11 +94,11 @@ fn each_invalid_input_has_a_clear_error() {
         ),
         (
             json!({"type": "plane", "origin": [0, 0], "normal": [0, 0, 1]}),
-            vec!["F7", "surface.origin", "3 numbers"],
+            vec!["F7", "surface.origin", "expected an array of length 3"],
         ),
         (
             json!({"type": "plane", "origin": [0, 0, 0], "normal": [0, 0, "x"]}),
-            vec!["F7", "surface.normal", "finite numbers"],
+            vec!["F7", "surface.normal[2]", "expected f64"],
         ),
         (
             json!({"type": "plane", "origin": [0, 0, 0], "normal": [0, 0, 0]}),
@@ -126,7 +126,7 @@ fn each_invalid_input_has_a_clear_error() {
         ),
         (
             json!({"type": "paraboloid", "vertex": [0, 0, 0], "axis": [0, 0, 1]}),
-            vec!["F7", "surface.p", "missing"],
+            vec!["F7", "faces[0].surface", "missing field `p`"],
         ),
         (
             nurbs(json!([0, 0, 1, 0.5, 1, 1]), json!([0, 0, 1, 1]), None),
@@ -159,18 +159,23 @@ fn each_invalid_input_has_a_clear_error() {
         ),
         (
             json!({"type": "nurbs", "degree_u": 1, "degree_v": 1, "knots_u": [0, 0, 1, 1], "knots_v": [0, 0, 1, 1], "control_points": [[[0, 0], [1, 0, 0]], [[0, 1, 0], [1, 1, 0]]]}),
-            vec!["F7", "surface.control_points", "3 numbers"],
+            vec![
+                "F7",
+                "surface.control_points[0][0]",
+                "expected an array of length 3",
+            ],
         ),
     ];
+    let mut failures = Vec::new();
     for (surface, needles) in cases {
         let e = error_of(surface.clone());
         for n in needles {
-            assert!(
-                e.contains(n),
-                "error for {surface} should contain {n:?}: {e}"
-            );
+            if !e.contains(n) {
+                failures.push(format!("error for {surface} should contain {n:?}: {e}"));
+            }
         }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
     // Face-level fields.
     let bad = |face: serde_json::Value| {
         Model::from_json_value(&json!({"faces": [face]}))
@@ -220,4 +225,54 @@ fn nurbs_w(w: serde_json::Value) -> serde_json::Value {
     let mut n = nurbs(json!([0, 0, 0, 1, 1, 1]), json!([0, 0, 1, 1]), None);
     n["weights"] = w;
     n
+}
+
+#[test]
+fn a_misspelled_field_is_an_error_naming_its_path_line_and_the_allowed_fields() {
+    let text = r#"{
+  "name": "plate",
+  "faces": [
+    {"id": "top", "surface": {"type": "plane", "origin": [0, 0, 10], "normal": [0, 0, 1]}},
+    {"id": "bore", "tolerence": 0.03,
+     "surface": {"type": "cylinder", "origin": [0, 0, 0], "axis": [0, 0, 1], "radius": 5}}
+  ]
+}"#;
+    let e = Model::from_json_str(text).unwrap_err().to_string();
+    for needle in [
+        "faces[1].tolerence",
+        "face 'bore'",
+        "unknown field `tolerence`",
+        "`tolerance`",
+        "`allowance`",
+        "line 5",
+    ] {
+        assert!(e.contains(needle), "{needle:?} missing from: {e}");
+    }
+    // Inside a surface: the path goes down to the field and the line is that of the field.
+    let text = "{\"faces\": [\n  {\"id\": \"s\",\n   \"surface\": {\"type\": \"sphere\",\n     \"center\": [0, 0, 0], \"radus\": 3}}]}";
+    let e = Model::from_json_str(text).unwrap_err().to_string();
+    for needle in [
+        "faces[0].surface.radus",
+        "unknown field `radus`",
+        "`radius`",
+        "line 4",
+    ] {
+        assert!(e.contains(needle), "{needle:?} missing from: {e}");
+    }
+    // A field that belongs to another surface type is as wrong as a misspelled one.
+    let e = Model::from_json_value(&json!({"faces": [{"id": "p", "surface": {"type": "plane", "origin": [0, 0, 0], "normal": [0, 0, 1], "radius": 4}}]}))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("faces[0].surface.radius") && e.contains("unknown field"),
+        "{e}"
+    );
+    // At the top level too.
+    let e = Model::from_json_value(&json!({"faces": [], "unit": "mm"}))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("unknown field `unit`") && e.contains("`units`"),
+        "{e}"
+    );
 }

@@ -9,6 +9,9 @@ use localize::{Acceptance, LocalizeOptions, LocalizeResult, Observer, Problem, R
 
 /// Where 𝒢0 comes from.
 #[derive(Debug, Clone, PartialEq, Default)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Symmetry {
     /// From the measured faces ([`Problem::symmetry`]): the intersection of their symmetry
     /// subalgebras in the model frame.
@@ -22,6 +25,9 @@ pub enum Symmetry {
 
 /// Options of a symmetric localization run.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct SymmetricOptions {
     /// The driver's options. The default uses the paper's two-sided relative test
     /// (|1 − ε_{k+1}/ε_k| ≤ δ, Algorithm 2 step 6) with the objective floor of `localize`.
@@ -53,6 +59,36 @@ impl Default for SymmetricOptions {
 }
 
 impl SymmetricOptions {
+    /// The defaults, as the start of a builder chain.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// With these executor options.
+    pub fn with_local(mut self, local: LocalizeOptions) -> Self {
+        self.local = local;
+        self
+    }
+    /// With 𝒢0 from here.
+    pub fn with_symmetry(mut self, symmetry: Symmetry) -> Self {
+        self.symmetry = symmetry;
+        self
+    }
+    /// With this ball radius α.
+    pub fn with_ball_radius(mut self, radius: Option<f64>) -> Self {
+        self.ball_radius = radius;
+        self
+    }
+    /// With this line search instead of the algorithm's.
+    pub fn with_line_search(mut self, line_search: LineSearch) -> Self {
+        self.line_search = Some(line_search);
+        self
+    }
+    /// With the foot points on the untrimmed symmetric faces (true, the default) or not.
+    pub fn with_untrimmed_symmetric_faces(mut self, untrim: bool) -> Self {
+        self.untrim_symmetric_faces = untrim;
+        self
+    }
+
     /// Rejects a non-positive or non-finite ball radius, a given 𝒢0 that is not a subalgebra,
     /// and the driver's invalid options.
     pub fn validate(&self) -> Result<()> {
@@ -73,6 +109,8 @@ impl SymmetricOptions {
 
 /// A symmetric localization result: the coset gG0.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SymmetricResult {
     /// The driver's result; `run.pose` is the last iterate g^k.
     pub run: LocalizeResult,
@@ -83,6 +121,7 @@ pub struct SymmetricResult {
     /// The twists the result leaves free, model frame: a basis of 𝒢0, then any further motions
     /// the points could not determine inside 𝓜0 (`run.status` is then `Degenerate`).
     pub free_twists: Vec<Twist<f64>>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     coset: CosetSpace<f64>,
 }
 

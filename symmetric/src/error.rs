@@ -2,6 +2,7 @@
 
 /// What was wrong with a symmetric localization request, and what to do about it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A ball radius that is not a positive number.
     #[error("ball radius {0}: it must be a positive length (the largest step per iteration, in model units)")]

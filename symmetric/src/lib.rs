@@ -80,13 +80,17 @@
 
 mod coset_localization;
 pub mod error;
+#[cfg(feature = "fixtures")]
 pub mod features;
 pub mod line_search;
 pub mod lsp;
+#[cfg(feature = "fixtures")]
 pub mod paper;
+pub mod registry;
 mod update;
 
 pub use coset_localization::{symmetric_localize, SymmetricOptions, SymmetricResult, Symmetry};
 pub use error::{Error, Result};
 pub use line_search::LineSearch;
+pub use registry::Localizer;
 pub use update::{Algorithm, SymmetricUpdate, DEFAULT_BALL_FRACTION};

@@ -16,6 +16,9 @@ use localize::Correspondences;
 
 /// How the step length λ ∈ (0, 1] is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum LineSearch {
     /// λ = 1: the plain TSL/FSL step.
     None,

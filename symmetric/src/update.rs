@@ -6,7 +6,10 @@ use lie::Twist;
 use localize::{Correspondences, Proposal, UpdateStrategy};
 
 /// The algorithms of `symmetric-localization-convergence.txt`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Algorithm {
     /// Tangent symmetric localization: the point-to-point LSP (paper eq. 5-7), full step.
     Tsl,
@@ -20,22 +23,24 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
-    /// The names the command line takes.
-    pub const NAMES: [&'static str; 4] = ["tsl", "fsl", "stsl", "sfsl"];
+    /// Every symmetric algorithm, in the paper's order.
+    pub const ALL: [Algorithm; 4] = [Self::Tsl, Self::Fsl, Self::Stsl, Self::Sfsl];
+
+    /// The names the command line takes (from [`Algorithm::as_str`]).
+    pub const NAMES: [&'static str; 4] = [
+        Self::ALL[0].as_str(),
+        Self::ALL[1].as_str(),
+        Self::ALL[2].as_str(),
+        Self::ALL[3].as_str(),
+    ];
 
     /// The algorithm with this command-line name.
     pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "tsl" => Some(Self::Tsl),
-            "fsl" => Some(Self::Fsl),
-            "stsl" => Some(Self::Stsl),
-            "sfsl" => Some(Self::Sfsl),
-            _ => None,
-        }
+        Self::ALL.into_iter().find(|a| a.as_str() == name)
     }
 
     /// The command-line name.
-    pub fn as_str(&self) -> &'static str {
+    pub const fn as_str(&self) -> &'static str {
         match self {
             Self::Tsl => "tsl",
             Self::Fsl => "fsl",

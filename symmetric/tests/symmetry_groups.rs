@@ -68,9 +68,10 @@ fn derived_g0_has_the_figures_dimension_and_localization_recovers_the_coset() {
         }
         // Without the symmetry, the same data are degenerate with the same free motions.
         if feature.g0_dim > 0 {
-            let o = SymmetricOptions {
-                symmetry: Symmetry::None,
-                ..SymmetricOptions::default()
+            let o = {
+                let mut o = SymmetricOptions::default();
+                o.symmetry = Symmetry::None;
+                o
             };
             let r = symmetric_localize(&problem, Algorithm::Sfsl, &start, &o, None).unwrap();
             assert_eq!(r.run.status, Status::Degenerate, "{}", feature.name);

@@ -2,6 +2,7 @@
 
 /// What was wrong with a reliability request, and what to do about it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A confidence outside (0, 1).
     #[error("confidence {0}: it must lie strictly between 0 and 1 (e.g. 0.99)")]

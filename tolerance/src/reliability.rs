@@ -10,6 +10,8 @@ use nalgebra::{DMatrix, Matrix3, Matrix6, SymmetricEigen, Vector3};
 
 /// Error bounds in the form of thesis Prop. 3.3.1-3.3.2.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bounds {
     /// Bound of the translation error (mm or model units); infinite when some determined
     /// translation is not constrained at all.
@@ -24,18 +26,23 @@ pub struct Bounds {
 
 /// The linearized covariance region.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CovarianceRegion {
     /// The bounds at the requested confidence.
     pub bounds: Bounds,
     /// σ̂ = (E*/(n − r))^½, the estimated noise along the normals.
     pub sigma: f64,
     /// Covariance of (δp, δθ): the displacement of the model origin and the rotation vector of
-    /// the error, both in the machine frame (mm², mm·rad, rad²).
+    /// the error, both in the machine frame (mm², mm·rad, rad²). Serialized as 6 rows.
+    #[cfg_attr(feature = "serde", serde(with = "rows6"))]
     pub matrix: Matrix6<f64>,
 }
 
 /// The reliability of a localization result.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Reliability {
     /// The confidence 1 − ε.
     pub confidence: f64,
@@ -290,4 +297,21 @@ pub fn reliability(
             matrix,
         },
     })
+}
+
+/// A 6×6 matrix as six rows of six numbers (feature `serde`).
+#[cfg(feature = "serde")]
+mod rows6 {
+    use nalgebra::Matrix6;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(m: &Matrix6<f64>, s: S) -> Result<S::Ok, S::Error> {
+        let rows: [[f64; 6]; 6] = core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)]));
+        rows.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Matrix6<f64>, D::Error> {
+        let rows: [[f64; 6]; 6] = Deserialize::deserialize(d)?;
+        Ok(Matrix6::from_fn(|i, j| rows[i][j]))
+    }
 }

@@ -8,6 +8,8 @@ use surfaces::Role;
 
 /// The deviations of one finished face's points from its nominal surface.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FaceZone {
     /// The face id.
     pub id: String,

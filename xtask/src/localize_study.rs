@@ -325,10 +325,11 @@ fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
         let mut row = format!("| {a} | {b} | {g} |");
         for (k, s) in ["hong-tan", "variational", "tangent"].iter().enumerate() {
             let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
-            let go = GlobalOptions {
-                acceptance_rms: Some(0.03),
-                local: opts(300),
-                ..Default::default()
+            let go = {
+                let mut o = GlobalOptions::default();
+                o.acceptance_rms = Some(0.03);
+                o.local = opts(300);
+                o
             };
             let r = global_localize(&p, strat.as_mut(), &go)?;
             let e = truth.error_to(&r.best.pose);

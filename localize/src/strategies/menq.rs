@@ -22,11 +22,23 @@ use nalgebra::Matrix3;
 /// Menq's update**, offered only so that the effect of the Euler-angle step can be measured
 /// (crate README).
 #[derive(Debug, Clone, Copy, Default)]
+#[non_exhaustive]
 pub struct Menq {
     /// Linearize about the current estimate (see above); `false` is the update as printed.
     pub linearized: bool,
     /// Replace the Euler-angle extraction by the nearest rotation (not Menq's update).
     pub orthogonalized: bool,
+}
+
+impl Menq {
+    /// Menq's update with both switches: `linearized` about the current estimate,
+    /// `orthogonalized` (the nearest rotation instead of the Euler angles; not Menq's update).
+    pub fn new(linearized: bool, orthogonalized: bool) -> Self {
+        Self {
+            linearized,
+            orthogonalized,
+        }
+    }
 }
 
 impl UpdateStrategy for Menq {

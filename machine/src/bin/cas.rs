@@ -359,12 +359,13 @@ fn run(cli: Cli) -> Result<u8, Failure> {
             out,
             json,
         } => {
-            let options = DemoOptions {
-                workpiece,
-                seed,
-                noise,
-                stylus_radius,
-                ..DemoOptions::default()
+            let options = {
+                let mut o = DemoOptions::default();
+                o.workpiece = workpiece;
+                o.seed = seed;
+                o.noise = noise;
+                o.stylus_radius = stylus_radius;
+                o
             };
             struct Progress;
             impl StageObserver for Progress {
@@ -617,10 +618,7 @@ fn run(cli: Cli) -> Result<u8, Failure> {
             let pose = parse_pose(&input(&transform)?, &transform)
                 .map_err(|e| Failure(2, e.to_string()))?;
             let text = input(&program)?;
-            let options = ToolpathOptions {
-                chord_tolerance: chord_tol,
-                decimals,
-            };
+            let options = ToolpathOptions::new(chord_tol, decimals);
             let result = if program.to_ascii_lowercase().ends_with(".csv") {
                 transform_cl(&text, &pose, &options)
             } else {
@@ -732,16 +730,14 @@ fn run(cli: Cli) -> Result<u8, Failure> {
                 ),
             };
             if let Some(alg) = symmetric_algorithm {
-                let o = SymmetricOptions {
-                    local: options.clone().with_relative_test(RelativeTest::Change),
-                    symmetry: if symmetry == "none" {
+                let o = SymmetricOptions::new()
+                    .with_local(options.clone().with_relative_test(RelativeTest::Change))
+                    .with_symmetry(if symmetry == "none" {
                         Symmetry::None
                     } else {
                         Symmetry::Auto
-                    },
-                    ball_radius,
-                    ..SymmetricOptions::default()
-                };
+                    })
+                    .with_ball_radius(ball_radius);
                 let r = symmetric_localize(&problem, alg, &start, &o, None)
                     .map_err(|e| Failure(2, e.to_string()))?;
                 let mut result = r.run.clone();
@@ -763,9 +759,10 @@ fn run(cli: Cli) -> Result<u8, Failure> {
                     .ok_or_else(|| Failure(2, format!("unknown algorithm '{algorithm}'")))?,
             };
             let result: LocalizeResult = if global {
-                let g = GlobalOptions {
-                    local: options,
-                    ..Default::default()
+                let g = {
+                    let mut o = GlobalOptions::default();
+                    o.local = options;
+                    o
                 };
                 global_localize(&problem, strategy.as_mut(), &g)
                     .map_err(|e| Failure(2, e.to_string()))?

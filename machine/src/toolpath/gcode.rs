@@ -7,6 +7,7 @@ use std::f64::consts::{PI, TAU};
 
 /// The kind of a move.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum MoveKind {
     /// G0.
     Rapid,
@@ -25,6 +26,7 @@ pub enum MoveKind {
 
 /// One move of a program, with absolute endpoints in program coordinates and units.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Move {
     /// 1-based line number.
     pub line: usize,

@@ -16,6 +16,7 @@ pub mod samples;
 /// What was wrong with a program, naming the line.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("line {line}: {message}")]
+#[non_exhaustive]
 pub struct ToolpathError {
     /// 1-based line number.
     pub line: usize,
@@ -25,6 +26,7 @@ pub struct ToolpathError {
 
 /// Options of the transformation.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ToolpathOptions {
     /// Largest distance between a linearized arc and its chords (program units, default 0.001).
     pub chord_tolerance: f64,
@@ -37,6 +39,16 @@ impl Default for ToolpathOptions {
         Self {
             chord_tolerance: 0.001,
             decimals: 4,
+        }
+    }
+}
+
+impl ToolpathOptions {
+    /// Options with this chordal tolerance and number of decimals.
+    pub fn new(chord_tolerance: f64, decimals: usize) -> Self {
+        Self {
+            chord_tolerance,
+            decimals,
         }
     }
 }
