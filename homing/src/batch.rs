@@ -7,10 +7,11 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use surfaces::Model;
 
-/// The foot-point solvers of every face of a model.
+/// The foot-point solvers of every face of a model. Cloning shares the solvers (their sampled
+/// grids and search trees are built once).
 #[derive(Debug, Clone)]
 pub struct ModelHoming {
-    faces: Vec<HomeSurface>,
+    faces: std::sync::Arc<[HomeSurface]>,
     /// Batches whose estimated work reaches this many units run in parallel. A query on a face
     /// with a closed form counts 1 unit (≈ 50 ns), any other 25 (≈ 1.5-3 µs); the default 1000
     /// (≈ 50-100 µs of work) is where splitting over threads starts to pay on this machine.
@@ -21,7 +22,12 @@ impl ModelHoming {
     /// Prepares every face of the model.
     pub fn new(model: &Model) -> Self {
         Self {
-            faces: model.faces().iter().map(HomeSurface::new).collect(),
+            faces: model
+                .faces()
+                .iter()
+                .map(HomeSurface::new)
+                .collect::<Vec<_>>()
+                .into(),
             parallel_work: 1000,
         }
     }
@@ -32,6 +38,14 @@ impl ModelHoming {
             index,
             count: self.faces.len(),
         })
+    }
+
+    /// The largest length scale of the faces (their sizes), for tolerances.
+    pub fn scale(&self) -> f64 {
+        self.faces
+            .iter()
+            .map(HomeSurface::scale)
+            .fold(0.0, f64::max)
     }
 
     /// The number of faces.

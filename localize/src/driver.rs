@@ -57,6 +57,14 @@ impl Workspace<'_> {
     /// The frame of `pose`, warm-starting each foot point from `previous` (a warm start that does
     /// not prove itself falls back to the cold search inside `homing`).
     fn frame(&mut self, pose: SE3<f64>, previous: Option<&Frame>) -> Result<Frame> {
+        let warm: Vec<Option<(f64, f64)>> = previous.map_or_else(Vec::new, |p| {
+            p.foot_points.iter().map(|f| Some((f.u, f.v))).collect()
+        });
+        self.first_frame(pose, &warm)
+    }
+
+    /// The frame of `pose` with the foot points warm-started from `warm` (may be empty).
+    fn first_frame(&mut self, pose: SE3<f64>, warm: &[Option<(f64, f64)>]) -> Result<Frame> {
         let t = Instant::now();
         let transformed: Vec<Vector3<f64>> = self
             .problem
@@ -64,13 +72,7 @@ impl Workspace<'_> {
             .iter()
             .map(|y| pose.inverse_act_point(y))
             .collect();
-        let warm: Vec<Option<(f64, f64)>> = previous.map_or_else(Vec::new, |p| {
-            p.foot_points.iter().map(|f| Some((f.u, f.v))).collect()
-        });
-        let foot_points =
-            self.problem
-                .homing()
-                .foot_points(&transformed, self.problem.faces(), &warm)?;
+        let foot_points = self.problem.foot_points(&transformed, warm)?;
         let objective = foot_points
             .iter()
             .zip(self.problem.weights())
@@ -118,9 +120,32 @@ pub fn localize(
     strategy: &mut dyn UpdateStrategy,
     initial: &SE3<f64>,
     options: &LocalizeOptions,
+    observer: Option<&mut dyn Observer>,
+) -> Result<LocalizeResult> {
+    localize_warm(problem, strategy, initial, &[], options, observer)
+}
+
+/// [`localize`] with the foot points of the initial pose warm-started from `warm` (the
+/// parameters of an earlier run, e.g. [`LocalizeResult::parameters`], one entry per point,
+/// `None` for a point without; may be empty): for a pipeline that localizes nearly the same
+/// points again and again. A warm start that does not prove itself falls back to the cold
+/// search, so the result does not depend on it beyond rounding.
+pub fn localize_warm(
+    problem: &Problem,
+    strategy: &mut dyn UpdateStrategy,
+    initial: &SE3<f64>,
+    warm: &[Option<(f64, f64)>],
+    options: &LocalizeOptions,
     mut observer: Option<&mut dyn Observer>,
 ) -> Result<LocalizeResult> {
     options.validate()?;
+    if !warm.is_empty() && warm.len() != problem.len() {
+        return Err(crate::Error::Setup(format!(
+            "{} warm starts for {} points",
+            warm.len(),
+            problem.len()
+        )));
+    }
     let start = Instant::now();
     let l = problem.length_scale();
     let total_weight: f64 = problem.weights().iter().sum();
@@ -134,7 +159,7 @@ pub fn localize(
         foot_time: Duration::ZERO,
     };
     let mut update_time = Duration::ZERO;
-    let mut cur = ws.frame(*initial, None)?;
+    let mut cur = ws.first_frame(*initial, warm)?;
     strategy.init(&cur.correspondences(problem))?;
     let kind = strategy.merit_kind();
     let squares = kind == MeritKind::SumOfSquares;
@@ -323,6 +348,7 @@ pub fn localize(
         free_twists: final_free,
         parameters: cur.foot_points.iter().map(|f| (f.u, f.v)).collect(),
         rejected,
+        foot_points: cur.foot_points,
         timings: Timings {
             foot_points: ws.foot_time,
             updates: update_time,

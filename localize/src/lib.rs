@@ -62,7 +62,7 @@ pub mod strategies;
 pub mod strategy;
 
 pub use degeneracy::undetermined_twists;
-pub use driver::localize;
+pub use driver::{localize, localize_warm};
 pub use error::{Error, Result};
 pub use options::{Acceptance, LocalizeOptions, RelativeTest};
 pub use problem::{measured_symmetry, Measurement, Problem};

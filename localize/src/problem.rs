@@ -18,6 +18,10 @@ pub struct Measurement {
     pub face: String,
     /// Its weight (> 0; 1 by default).
     pub weight: f64,
+    /// The signed distance at which the point lies outside its face when measured exactly
+    /// (default 0): the stylus radius r for a probed stylus center, so that the point is fitted
+    /// to the face offset by r along its outward normal (target x + r n, residual d − r).
+    pub offset: f64,
 }
 
 impl Measurement {
@@ -27,7 +31,14 @@ impl Measurement {
             point,
             face: face.into(),
             weight: 1.0,
+            offset: 0.0,
         }
+    }
+
+    /// The same measurement at `offset` outside its face (a stylus center of radius `offset`).
+    pub fn with_offset(mut self, offset: f64) -> Self {
+        self.offset = offset;
+        self
     }
 
     /// The same measurement with weight `weight` (validated by [`Problem::new`]).
@@ -45,6 +56,7 @@ pub struct Problem {
     points: Vec<Vector3<f64>>,
     faces: Vec<usize>,
     weights: Vec<f64>,
+    offsets: Vec<f64>,
     length_scale: f64,
     symmetry: Subalgebra<f64>,
 }
@@ -55,6 +67,24 @@ impl Problem {
     /// least three) and prepares the foot-point solvers.
     pub fn new(model: Model, measurements: &[Measurement]) -> Result<Self> {
         Self::build(model, measurements, None, None)
+    }
+
+    /// A problem on `model` whose foot-point solvers are already built (`homing` must be
+    /// `ModelHoming::new(&model)` or a clone of it): for pipelines that make many problems of one
+    /// model.
+    pub fn with_homing(
+        model: Model,
+        homing: ModelHoming,
+        measurements: &[Measurement],
+    ) -> Result<Self> {
+        if homing.len() != model.faces().len() {
+            return Err(Error::Setup(format!(
+                "the foot-point solvers are of a model with {} faces, not of this one with {}",
+                homing.len(),
+                model.faces().len()
+            )));
+        }
+        Self::build(model, measurements, Some(homing), None)
     }
 
     /// A problem with other measurements on the same model, validated as by [`Problem::new`],
@@ -87,6 +117,12 @@ impl Problem {
                 return Err(Error::NonFinite {
                     index: i,
                     what: "weight",
+                });
+            }
+            if !m.offset.is_finite() {
+                return Err(Error::NonFinite {
+                    index: i,
+                    what: "offset",
                 });
             }
             if m.weight <= 0.0 {
@@ -125,6 +161,7 @@ impl Problem {
         Ok(Self {
             points: measurements.iter().map(|m| m.point).collect(),
             weights: measurements.iter().map(|m| m.weight).collect(),
+            offsets: measurements.iter().map(|m| m.offset).collect(),
             faces,
             homing,
             model,
@@ -153,6 +190,10 @@ impl Problem {
     pub fn weights(&self) -> &[f64] {
         &self.weights
     }
+    /// The offsets (stylus radii; 0 for surface points).
+    pub fn offsets(&self) -> &[f64] {
+        &self.offsets
+    }
     /// The characteristic length L (the model size): rotations count as L·θ in step sizes and
     /// rank decisions.
     pub fn length_scale(&self) -> f64 {
@@ -170,12 +211,39 @@ impl Problem {
             .iter()
             .zip(&self.faces)
             .zip(&self.weights)
-            .map(|((p, f), w)| Measurement {
+            .zip(&self.offsets)
+            .map(|(((p, f), w), o)| Measurement {
                 point: *p,
                 face: self.model.faces()[*f].id().to_string(),
                 weight: *w,
+                offset: *o,
             })
             .collect()
+    }
+
+    /// The foot points of the model-frame points `q` (one per measurement) on their faces,
+    /// warm-started from `warm` (may be empty), as the localization uses them:
+    /// - the normal is the gradient of the signed distance: the face's outward normal where the
+    ///   foot lies inside the face, and beyond an edge or a corner the unit vector from the
+    ///   boundary point toward q (signed like the distance), since there the nearest point
+    ///   slides along the boundary and the face's normal says nothing about how d changes;
+    /// - on the faces offset by the measurements' offsets o (stylus radii): the point is
+    ///   x + o n and the signed distance d − o (parameters and location those of the face's own
+    ///   foot point x).
+    pub fn foot_points(
+        &self,
+        q: &[Vector3<f64>],
+        warm: &[Option<(f64, f64)>],
+    ) -> Result<Vec<homing::FootPoint>> {
+        let mut feet = self.homing.foot_points(q, &self.faces, warm)?;
+        for ((f, o), qi) in feet.iter_mut().zip(&self.offsets).zip(q) {
+            f.normal = distance_gradient(f, qi, self.length_scale);
+            if *o != 0.0 {
+                f.point += f.normal * *o;
+                f.signed_distance -= *o;
+            }
+        }
+        Ok(feet)
     }
 
     /// The points in the model frame, g⁻¹y_i, and their foot points on their faces at `pose`.
@@ -185,7 +253,7 @@ impl Problem {
             .iter()
             .map(|y| pose.inverse_act_point(y))
             .collect();
-        let feet = self.homing.foot_points(&q, &self.faces, &[])?;
+        let feet = self.foot_points(&q, &[])?;
         Ok((q, feet))
     }
 
@@ -260,6 +328,23 @@ impl Problem {
             .fold(Vector3::zeros(), |a, (f, wi)| a + centers[*f] * *wi)
             / w;
         SE3::from_translation(self.centroid() - xbar)
+    }
+}
+
+/// The gradient of the signed distance of `q` to its face at the foot point `f`: the face's
+/// outward normal where the foot lies inside the face; beyond an edge or a corner the unit
+/// vector from the boundary point toward q, signed like the distance (there the nearest point
+/// slides along the boundary, and the contact normal of a probe touching the edge is this
+/// direction, not the face's normal). `length_scale` sets what counts as q on the face.
+pub fn distance_gradient(
+    f: &homing::FootPoint,
+    q: &Vector3<f64>,
+    length_scale: f64,
+) -> Vector3<f64> {
+    if f.location != homing::Location::Interior && f.signed_distance.abs() > 1e-12 * length_scale {
+        (q - f.point) / f.signed_distance
+    } else {
+        f.normal
     }
 }
 

@@ -154,6 +154,10 @@ pub struct LocalizeResult {
     pub parameters: Vec<(f64, f64)>,
     /// Proposals the acceptance rule rejected (trust region), over the run.
     pub rejected: usize,
+    /// The foot points at the final pose, as the strategies saw them (normals the gradients of
+    /// the signed distances, offsets applied: [`crate::Problem::foot_points`]); not serialized.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub foot_points: Vec<homing::FootPoint>,
     /// Timings.
     pub timings: Timings,
 }

@@ -6,7 +6,7 @@ use crate::plan::{face_plan, PlannedPoint, Sampling};
 use crate::probe::{Machine, MachineError, ProbeOutcome};
 use homing::{HomeSurface, ModelHoming};
 use lie::SE3;
-use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
+use localize::{localize_warm, HongTan, LocalizeOptions, Measurement, Problem, Status};
 use nalgebra::{Matrix6, Vector3, Vector6};
 use std::time::Instant;
 use surfaces::{AnySurface, Model};
@@ -36,6 +36,14 @@ pub enum SetupError {
     /// An invalid option.
     #[error("setup option {0}: {1}")]
     BadOption(&'static str, &'static str),
+    /// The localization of the touches diverged: its pose is not used.
+    #[error("the localization of {points} touches diverged after {iterations} iterations: check the probe data and the guess of the pose")]
+    Diverged {
+        /// Touches localized.
+        points: usize,
+        /// Iterations run.
+        iterations: usize,
+    },
 }
 
 /// Options of the pipeline.
@@ -62,11 +70,9 @@ pub struct SetupOptions {
     pub preliminary_clearance: f64,
     /// Parameter margin kept free along the faces' edges (default 0.1).
     pub margin: f64,
-    /// Stylus-radius compensation (default true; off shows what it is worth).
+    /// Stylus-radius compensation (default true; off shows what it is worth): the stylus
+    /// centers are fitted to the faces offset by the radius, inside the one localization.
     pub compensate: bool,
-    /// Compensation stops when the pose changes by less than ε1 (translation, default 1e-7) and
-    /// ε2 (rotation in radians, default 1e-9), or after 20 rounds.
-    pub epsilon: (f64, f64),
 }
 
 impl Default for SetupOptions {
@@ -82,7 +88,6 @@ impl Default for SetupOptions {
             preliminary_clearance: 15.0,
             margin: 0.1,
             compensate: true,
-            epsilon: (1e-7, 1e-9),
         }
     }
 }
@@ -103,7 +108,8 @@ pub struct Stage {
     pub points: usize,
     /// Localization iterations over the compensation rounds.
     pub iterations: usize,
-    /// Compensation rounds.
+    /// Localization runs (the stylus compensation is inside each run: one per localization,
+    /// more when gross outliers were dropped and the points localized again).
     pub compensation_rounds: usize,
     /// The objective per iteration, over all rounds.
     pub objective_history: Vec<f64>,
@@ -139,11 +145,13 @@ pub struct SetupResult {
     pub requirement_met: Option<bool>,
 }
 
-/// The compensated points y_i = c_i − r R n_i, n_i the outward normal at the foot point of
+/// The compensated points y_i = c_i − r R n_i, n_i the contact normal at the foot point of
 /// g⁻¹c_i on its face: the stylus center lies on the offset surface, g⁻¹c = x + r n(x), and the
 /// foot point of g⁻¹c on the face is the contact point x (for r below the radii of curvature on
 /// the side of the stylus). Both c and the result are in the machine frame; the normal is
-/// rotated by R into it (the printed formula applies the model-frame normal directly).
+/// rotated by R into it (the printed formula applies the model-frame normal directly). The
+/// contact normal is the face's normal inside the face and, for a stylus touching an edge, the
+/// direction from the edge point to the center ([`localize::problem::distance_gradient`]).
 pub fn compensate(
     homing: &ModelHoming,
     centers: &[(Vector3<f64>, usize)],
@@ -161,10 +169,17 @@ pub fn compensate(
     let feet = homing
         .foot_points(&q, &faces, &[])
         .map_err(localize::Error::from)?;
+    let l = homing.scale();
     Ok(centers
         .iter()
         .zip(&feet)
-        .map(|((c, _), f)| c - pose.rotation().act(&f.normal) * radius)
+        .zip(&q)
+        .map(|(((c, _), f), qi)| {
+            c - pose
+                .rotation()
+                .act(&localize::problem::distance_gradient(f, qi, l))
+                * radius
+        })
         .collect())
 }
 
@@ -176,6 +191,8 @@ struct Fit {
     rounds: usize,
     history: Vec<f64>,
     rejected: usize,
+    /// The foot points at `pose` (offsets applied), one per touch.
+    feet: Vec<homing::FootPoint>,
 }
 
 /// What a stage reports of its localization.
@@ -223,28 +240,42 @@ impl Stage {
     }
 }
 
+/// A touch is a gross outlier beyond this many robust standard deviations (1.4826·median |d|).
+/// Probe noise beyond 5σ has probability 6e-7 per point; a touch of the wrong face near an edge
+/// may lie only 5-6σ off, which the earlier factor 8 let through (bracket, seed 5: 0.012 mm at
+/// σ = 0.002 biased the pose by 0.008 mm).
+const OUTLIER_FACTOR: f64 = 5.0;
+
 /// Touches with their planned faces (machine frame stylus centers).
 type Touches = Vec<(Vector3<f64>, usize)>;
 
 /// The signed distances of the fit's points at its pose.
-fn fit_residuals(fit: &Fit) -> Result<Vec<f64>, SetupError> {
-    Ok(fit
-        .problem
-        .feet_at(&fit.pose)?
-        .1
-        .iter()
-        .map(|f| f.signed_distance)
-        .collect())
+fn fit_residuals(fit: &Fit) -> Vec<f64> {
+    fit.feet.iter().map(|f| f.signed_distance).collect()
+}
+
+/// Warm starts for `n` touches whose first `fit.feet.len()` are those of `fit` (in order):
+/// their last foot-point parameters, none for the touches added since.
+fn warm_starts(fit: Option<&Fit>, n: usize) -> Vec<Option<(f64, f64)>> {
+    let mut w: Vec<Option<(f64, f64)>> = fit
+        .map(|f| f.feet.iter().map(|x| Some((x.u, x.v))).collect())
+        .unwrap_or_default();
+    w.truncate(n);
+    w.resize(n, None);
+    w
 }
 
 /// Drops the touches whose residual at the fitted pose is a gross outlier (a probe that touched
-/// another face than planned, e.g. near an edge): |d| > 8 max(1.4826·median |d|, 1e-6·L). Returns
+/// another face than planned, e.g. near an edge): |d| > 5 max(1.4826·median |d|, 1e-6·L). Returns
 /// how many were dropped (none when too few would be left).
 fn reject_outliers(centers: &mut Touches, residuals: &[f64], l: f64) -> usize {
     let mut a: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
     a.sort_by(f64::total_cmp);
     let sigma = (1.4826 * a[a.len() / 2]).max(1e-6 * l);
-    let keep: Vec<bool> = residuals.iter().map(|r| r.abs() <= 8.0 * sigma).collect();
+    let keep: Vec<bool> = residuals
+        .iter()
+        .map(|r| r.abs() <= OUTLIER_FACTOR * sigma)
+        .collect();
     let dropped = keep.iter().filter(|k| !**k).count();
     if dropped == 0 || centers.len() - dropped < 7 {
         return 0;
@@ -264,16 +295,18 @@ fn localize_robust(
     centers: &mut Touches,
     radius: f64,
     start: &SE3<f64>,
+    previous: Option<&Fit>,
     options: &SetupOptions,
 ) -> Result<Fit, SetupError> {
-    let mut fit = localize_compensated(model, homing, centers, radius, start, options)?;
+    let warm = warm_starts(previous, centers.len());
+    let mut fit = localize_compensated(model, homing, centers, radius, start, &warm, options)?;
     for _ in 0..3 {
-        let res = fit_residuals(&fit)?;
+        let res = fit_residuals(&fit);
         let dropped = reject_outliers(centers, &res, model.size());
         if dropped == 0 {
             break;
         }
-        let next = localize_compensated(model, homing, centers, radius, &fit.pose, options)?;
+        let next = localize_compensated(model, homing, centers, radius, &fit.pose, &[], options)?;
         let mut history = std::mem::take(&mut fit.history);
         history.extend(next.history.iter().copied());
         fit = Fit {
@@ -287,61 +320,45 @@ fn localize_robust(
     Ok(fit)
 }
 
-/// Localization with the iteration of thesis §6.4.2: compensate at the current pose, localize,
-/// repeat until the pose change is below ε1, ε2 (at most 20 rounds).
+/// Localization of the stylus centers with the stylus-radius compensation inside the one loop:
+/// each center is a measurement at offset r from its face (target x + r n, residual d − r), which
+/// reaches the fixed point of the iteration of thesis §6.4.2 (compensate at the current pose,
+/// localize, repeat): at every pose the compensated point c − rRn lies on the normal line of
+/// the same foot point, so both objectives and their gradients agree there. A run that diverges
+/// is an error, never a pose.
 fn localize_compensated(
     model: &Model,
     homing: &ModelHoming,
     centers: &[(Vector3<f64>, usize)],
     radius: f64,
     start: &SE3<f64>,
+    warm: &[Option<(f64, f64)>],
     options: &SetupOptions,
 ) -> Result<Fit, SetupError> {
     let r = if options.compensate { radius } else { 0.0 };
-    let ids: Vec<String> = model.faces().iter().map(|f| f.id().to_string()).collect();
+    let ids: Vec<&str> = model.faces().iter().map(|f| f.id()).collect();
+    let m: Vec<Measurement> = centers
+        .iter()
+        .map(|(c, f)| Measurement::new(*c, ids[*f]).with_offset(r))
+        .collect();
+    let problem = Problem::with_homing(model.clone(), homing.clone(), &m)?;
     let local = LocalizeOptions::new().with_max_iterations(200);
-    let template: std::cell::OnceCell<Problem> = std::cell::OnceCell::new();
-    let problem_at = |g: &SE3<f64>| -> Result<Problem, SetupError> {
-        let ys = compensate(homing, centers, r, g)?;
-        let m: Vec<Measurement> = ys
-            .iter()
-            .zip(centers)
-            .map(|(y, (_, f))| Measurement::new(*y, ids[*f].as_str()))
-            .collect();
-        // The foot-point solvers are built once per run and reused.
-        Ok(match template.get() {
-            Some(t) => t.with_measurements(&m)?,
-            None => {
-                let p = Problem::new(model.clone(), &m)?;
-                let _ = template.set(p.clone());
-                p
-            }
-        })
-    };
-    let mut fit = Fit {
-        pose: *start,
-        problem: problem_at(start)?,
-        iterations: 0,
-        rounds: 0,
-        history: Vec::new(),
-        rejected: 0,
-    };
-    while fit.rounds < 20 {
-        fit.rounds += 1;
-        let res = localize(&fit.problem, &mut HongTan, &fit.pose, &local, None)?;
-        fit.iterations += res.iterations;
-        fit.history.extend(res.objective_history.iter().copied());
-        let change = fit.pose.error_to(&res.pose);
-        fit.pose = res.pose;
-        if r == 0.0 {
-            break;
-        }
-        fit.problem = problem_at(&fit.pose)?;
-        if change.translation < options.epsilon.0 && change.rotation < options.epsilon.1 {
-            break;
-        }
+    let res = localize_warm(&problem, &mut HongTan, start, warm, &local, None)?;
+    if res.status == Status::Diverged {
+        return Err(SetupError::Diverged {
+            points: centers.len(),
+            iterations: res.iterations,
+        });
     }
-    Ok(fit)
+    Ok(Fit {
+        pose: res.pose,
+        problem,
+        iterations: res.iterations,
+        rounds: 1,
+        history: res.objective_history,
+        rejected: 0,
+        feet: res.foot_points,
+    })
 }
 
 /// The preliminary plan: three points on each of three plane faces with independent normals
@@ -503,10 +520,9 @@ pub fn run_setup(
             touched: centers.len(),
         });
     }
-    let fit = localize_robust(model, &homing, &mut centers, radius, guess, options)?;
+    let mut fit = localize_robust(model, &homing, &mut centers, radius, guess, None, options)?;
     let mut pose = fit.pose;
     let preliminary = fit.report();
-    let mut problem = fit.problem;
     emit(
         Stage::of(
             "preliminary",
@@ -538,17 +554,24 @@ pub fn run_setup(
         let (more, missed) = probe_plan(machine, &plan, &pose)?;
         let probed = more.len();
         centers.extend(more);
-        let fit = localize_robust(model, &homing, &mut centers, radius, &pose, options)?;
+        fit = localize_robust(
+            model,
+            &homing,
+            &mut centers,
+            radius,
+            &pose,
+            Some(&fit),
+            options,
+        )?;
         pose = fit.pose;
         let report = fit.report();
-        problem = fit.problem;
         emit(
             Stage::of("full plan", probed, missed, centers.len(), report, t),
             &mut stages,
         );
     }
-    let g0 = problem.symmetry().clone();
-    let mut rel = reliability(&problem, &pose, &g0, options.confidence)?;
+    let g0 = fit.problem.symmetry().clone();
+    let mut rel = reliability(&fit.problem, &pose, &g0, options.confidence)?;
 
     // Adaptive probing: the candidate that raises the smallest eigenvalue of JᵀJ most.
     if requirement_met(&rel, options.requirement) == Some(false) && centers.len() < options.budget {
@@ -576,15 +599,21 @@ pub fn run_setup(
             && centers.len() < options.budget
             && !candidates.is_empty()
         {
-            // Current information about the centroid of the points (model frame).
-            let (q, feet) = problem.feet_at(&pose)?;
-            let c = q.iter().sum::<Vector3<f64>>() / q.len() as f64;
-            let rho = (q.iter().map(|p| (p - c).norm_squared()).sum::<f64>() / q.len() as f64)
+            // Current information about the centroid of the contact points (model frame; the
+            // stylus centers lie r off them along the normals).
+            let feet = &fit.feet;
+            let x: Vec<Vector3<f64>> = feet
+                .iter()
+                .zip(fit.problem.offsets())
+                .map(|(f, o)| f.point - f.normal * *o)
+                .collect();
+            let c = x.iter().sum::<Vector3<f64>>() / x.len() as f64;
+            let rho = (x.iter().map(|p| (p - c).norm_squared()).sum::<f64>() / x.len() as f64)
                 .sqrt()
                 .max(1e-9);
             let mut h = Matrix6::zeros();
-            for f in &feet {
-                let j = info_row(&f.point, &f.normal, &c, rho);
+            for (xi, f) in x.iter().zip(feet) {
+                let j = info_row(xi, &f.normal, &c, rho);
                 h += j * j.transpose();
             }
             let (best, _) = candidates
@@ -607,14 +636,21 @@ pub fn run_setup(
                     continue;
                 }
             }
-            let fit = localize_robust(model, &homing, &mut centers, radius, &pose, options)?;
+            fit = localize_robust(
+                model,
+                &homing,
+                &mut centers,
+                radius,
+                &pose,
+                Some(&fit),
+                options,
+            )?;
             rejected += fit.rejected;
             pose = fit.pose;
-            problem = fit.problem;
             iterations += fit.iterations;
             rounds += fit.rounds;
-            history.extend(fit.history);
-            rel = reliability(&problem, &pose, &g0, options.confidence)?;
+            history.extend(fit.history.iter().copied());
+            rel = reliability(&fit.problem, &pose, &g0, options.confidence)?;
         }
         let report = FitReport {
             pose,
@@ -628,16 +664,16 @@ pub fn run_setup(
             &mut stages,
         );
     }
-    let residuals = problem
-        .feet_at(&pose)?
-        .1
-        .iter()
-        .map(|f| f.signed_distance)
-        .collect();
+    let radius_used = if options.compensate { radius } else { 0.0 };
+    let residuals = fit_residuals(&fit);
     Ok(SetupResult {
         pose,
         requirement_met: requirement_met(&rel, options.requirement),
-        measurements: problem.measurements(),
+        measurements: compensate(&homing, &centers, radius_used, &pose)?
+            .into_iter()
+            .zip(&centers)
+            .map(|(y, (_, f))| Measurement::new(y, model.faces()[*f].id()))
+            .collect(),
         stages,
         centers,
         residuals,

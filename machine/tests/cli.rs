@@ -212,7 +212,7 @@ fn bad_inputs_exit_2_with_a_one_line_message() {
         (
             "malformed.csv",
             "x,y,z,face\n0,0,0,base-top\n1,2,base-top\n".into(),
-            vec!["malformed.csv:3", "expected 4"],
+            vec!["malformed.csv:3", "the header names 4"],
         ),
         (
             "letters.csv",

@@ -176,3 +176,77 @@ fn bad_machine_setups_are_errors() {
         );
     }
 }
+
+#[test]
+fn stylus_offsets_inside_the_loop_reach_the_fixed_point_of_the_compensation_iteration() {
+    // On the touches of the 50-seed study, the one-loop compensation (centers fitted to the faces
+    // offset by r) against the iteration of thesis §6.4.2 written out here: compensate
+    // y = c − rRn(foot(g⁻¹c)), localize y, repeat until the pose stops changing. Where a stylus
+    // touched a face's edge the two differ by design: the compensated point then sits on the
+    // edge, where the distance has a kink, while the center stays on the smooth tube of radius r
+    // around it; those touch sets are counted, and the rest must agree.
+    use homing::ModelHoming;
+    use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
+    use machine::pipeline::compensate;
+    let r = 1.0;
+    let opts = LocalizeOptions::new()
+        .with_max_iterations(500)
+        .with_relative_decrease(0.0);
+    let mut worst = (0.0f64, 0.0f64);
+    let (mut compared, mut edge) = (0, 0);
+    for name in ["bracket", "turbine-blade"] {
+        let model = Model::catalog(name).unwrap();
+        let homing = ModelHoming::new(&model);
+        for seed in 0..50 {
+            let (_, guess, run) = setup(&model, seed, r, &SetupOptions::default());
+            let centers = &run.centers;
+            let ids = |f: usize| model.faces()[f].id().to_string();
+            let offset: Vec<Measurement> = centers
+                .iter()
+                .map(|(c, f)| Measurement::new(*c, ids(*f)).with_offset(r))
+                .collect();
+            let p = Problem::new(model.clone(), &offset).unwrap();
+            let one = localize(&p, &mut HongTan, &run.pose, &opts, None)
+                .unwrap()
+                .pose;
+            let (_, feet) = p.feet_at(&one).unwrap();
+            if feet
+                .iter()
+                .any(|f| f.location != homing::Location::Interior)
+            {
+                edge += 1;
+                continue;
+            }
+            compared += 1;
+            let mut g = guess;
+            for _ in 0..100 {
+                let y = compensate(&homing, centers, r, &g).unwrap();
+                let m: Vec<Measurement> = y
+                    .iter()
+                    .zip(centers)
+                    .map(|(y, (_, f))| Measurement::new(*y, ids(*f)))
+                    .collect();
+                let q = Problem::new(model.clone(), &m).unwrap();
+                let next = localize(&q, &mut HongTan, &g, &opts, None).unwrap().pose;
+                let change = g.error_to(&next);
+                g = next;
+                if change.translation < 1e-13 && change.rotation < 1e-15 {
+                    break;
+                }
+            }
+            let e = one.error_to(&g);
+            worst = (worst.0.max(e.translation), worst.1.max(e.rotation));
+            assert!(
+                e.translation < 1e-9 && e.rotation < 1e-9,
+                "{name} seed {seed}: {:.2e} mm, {:.2e} rad",
+                e.translation,
+                e.rotation
+            );
+        }
+    }
+    eprintln!(
+        "one loop vs the iteration of §6.4.2 on {compared} touch sets: at most {:.2e} mm, {:.2e} rad apart ({edge} sets with an edge contact not compared)",
+        worst.0, worst.1
+    );
+    assert!(compared >= 80, "only {compared} of 100 touch sets compared");
+}

@@ -153,6 +153,12 @@ pub fn reliability(
         .zip(w)
         .map(|(f, wi)| wi * f.signed_distance * f.signed_distance)
         .sum();
+    // Points carried to 1e300 (a diverged run, a corrupted file) give no bound, not a panic.
+    if !(residual.is_finite() && q.iter().all(|p| p.iter().all(|x| x.is_finite()))) {
+        return Err(Error::Numerical(
+            "the residuals at this pose are not finite (a diverged pose, or points out of range): no bound",
+        ));
+    }
     let rot = pose.rotation().matrix();
 
     // F-test.
@@ -215,6 +221,11 @@ pub fn reliability(
     let m0 = CosetSpace::reductive(g0.clone(), &c).m0().basis();
     let basis = CenteredBasis::new(&m0, c, rho);
     let rr = basis.dim();
+    if rr == 0 || rr != r {
+        return Err(Error::Numerical(
+            "the motions to bound could not be formed at these points (their coordinates are out of range)",
+        ));
+    }
     let mut jac = DMatrix::<f64>::zeros(n, rr);
     for (i, ((f, qi), wi)) in feet.iter().zip(&q).zip(w).enumerate() {
         for j in 0..rr {
@@ -222,6 +233,11 @@ pub fn reliability(
         }
     }
     let sigma2 = residual / dof as f64;
+    if !jac.iter().all(|x| x.is_finite()) {
+        return Err(Error::Numerical(
+            "the Jacobian of the residuals is not finite (points out of range)",
+        ));
+    }
     let svd = jac.svd(false, true);
     let vt = svd.v_t.ok_or(Error::Numerical("SVD of the Jacobian"))?;
     let smax = svd.singular_values.iter().fold(0.0f64, |a, s| a.max(*s));

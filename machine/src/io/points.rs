@@ -1,0 +1,95 @@
+//! The points CSV of `cas`: a header naming the columns `x,y,z,face` and optionally `weight`
+//! (any order, case-insensitive), then one row per measured point in the machine frame. Read
+//! through [`Table`] (byte-order mark, CRLF, quotes, comments and spaces forgiven); a bad value is
+//! an error naming the line, the column and what is expected. The columns that `cas probe-plan`
+//! writes besides (`nx,ny,nz` and `start_x,start_y,start_z`) are read past; any other column
+//! name is an error, so that a misspelled `weight` is not silently dropped.
+
+use super::table::Table;
+use super::{check_coordinate, InputError};
+use localize::Measurement;
+use nalgebra::Vector3;
+
+/// Parses a points CSV; `file` names it in errors.
+pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputError> {
+    let table = Table::read(text, file)?;
+    let find = |name: &str| table.column(name);
+    let (Some(ix), Some(iy), Some(iz), Some(iface)) =
+        (find("x"), find("y"), find("z"), find("face"))
+    else {
+        return Err(InputError::new(
+            file,
+            table.header_line,
+            format!(
+                "the header must name the columns x,y,z,face (and optionally weight); got '{}'",
+                table.header.join(",")
+            ),
+        ));
+    };
+    let iw = find("weight");
+    let known = [
+        "x", "y", "z", "face", "weight", "nx", "ny", "nz", "start_x", "start_y", "start_z",
+    ];
+    if let Some((k, h)) = table
+        .header
+        .iter()
+        .enumerate()
+        .find(|(_, h)| !known.iter().any(|n| h.eq_ignore_ascii_case(n)))
+    {
+        return Err(InputError::new(
+            file,
+            table.header_line,
+            format!(
+                "column {} '{h}' is not one of x, y, z, face, weight (or the probe-plan columns nx, ny, nz, start_x, start_y, start_z); a misspelled column would be lost",
+                k + 1
+            ),
+        ));
+    }
+    let mut out = Vec::with_capacity(table.rows.len());
+    for (line, cells) in &table.rows {
+        let line = *line;
+        let num = |k: usize, name: &str| -> Result<f64, InputError> {
+            let at =
+                |m: String| InputError::new(file, line, format!("column {} ({name}): {m}", k + 1));
+            let v: f64 = cells[k]
+                .parse()
+                .map_err(|_| at(format!("'{}' is not a number", cells[k])))?;
+            if !v.is_finite() {
+                return Err(at(format!("{v}: coordinates and weights must be finite")));
+            }
+            Ok(v)
+        };
+        let mut point = Vector3::zeros();
+        for (axis, (k, name)) in [(ix, "x"), (iy, "y"), (iz, "z")].into_iter().enumerate() {
+            let v = num(k, name)?;
+            check_coordinate(v).map_err(|m| {
+                InputError::new(file, line, format!("column {} ({name}): {m}", k + 1))
+            })?;
+            point[axis] = v;
+        }
+        let face = cells[iface].clone();
+        if face.is_empty() {
+            return Err(InputError::new(
+                file,
+                line,
+                format!("column {} (face) is empty", iface + 1),
+            ));
+        }
+        let weight = match iw {
+            Some(k) => {
+                let w = num(k, "weight")?;
+                if w <= 0.0 {
+                    return Err(InputError::new(
+                        file,
+                        line,
+                        format!("column {} (weight): {w} must be positive", k + 1),
+                    ));
+                }
+                w
+            }
+            None => 1.0,
+        };
+        out.push(Measurement::new(point, face).with_weight(weight));
+    }
+    Ok(out)
+}
