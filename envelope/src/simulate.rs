@@ -67,3 +67,48 @@ pub fn measurements(model: &Model, truth: &SE3<f64>, s: &Sampling, seed: u64) ->
     }
     out
 }
+
+/// A 100 × 80 × 50 block: a finished top (tolerance 0.05) and four unfinished sides with an
+/// allowance of 1.5 — the test part of a least-squares envelopment that must not depend on
+/// where the sides were probed (with a uniform stock its balanced pose is the true one).
+pub fn stock_block() -> surfaces::Result<Model> {
+    let side = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: f64| {
+        format!(
+            r#"{{"id": "{id}", "role": "unfinished", "allowance": 1.5, "surface": {{"type": "plane", "origin": {o:?}, "normal": {n:?}, "x_axis": {x:?}}}, "trim": {{"u": [0, {u}], "v": [0, 50]}}}}"#
+        )
+    };
+    let json = format!(
+        r#"{{"name": "block", "units": "mm", "faces": [
+        {{"id": "top", "role": "finished", "tolerance": 0.05, "surface": {{"type": "plane", "origin": [0, 0, 50], "normal": [0, 0, 1], "x_axis": [1, 0, 0]}}, "trim": {{"u": [0, 100], "v": [0, 80]}}}},
+        {}, {}, {}, {}]}}"#,
+        side(
+            "x0",
+            [0.0, 0.0, 50.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            80.0
+        ),
+        side(
+            "x100",
+            [100.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            80.0
+        ),
+        side(
+            "y0",
+            [0.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            100.0
+        ),
+        side(
+            "y80",
+            [0.0, 80.0, 50.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            100.0
+        ),
+    );
+    Model::from_json_str(&json)
+}

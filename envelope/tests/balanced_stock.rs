@@ -7,59 +7,15 @@
 //! method finds it too.
 
 use envelope::hybrid::{hybrid_with, HybridStatus, Method};
-use envelope::simulate::{measurements, Sampling};
+use envelope::simulate::{measurements, stock_block, Sampling};
 use envelope::strategies::EnvelopmentObjective;
 use lie::SE3;
 use localize::Problem;
 use nalgebra::Vector3;
-use surfaces::Model;
-
-/// A 100 × 80 × 50 block: finished top, four unfinished sides with allowance 1.5.
-pub fn block() -> Model {
-    let side = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: f64| {
-        format!(
-            r#"{{"id": "{id}", "role": "unfinished", "allowance": 1.5, "surface": {{"type": "plane", "origin": {o:?}, "normal": {n:?}, "x_axis": {x:?}}}, "trim": {{"u": [0, {u}], "v": [0, 50]}}}}"#
-        )
-    };
-    let json = format!(
-        r#"{{"name": "block", "units": "mm", "faces": [
-        {{"id": "top", "role": "finished", "tolerance": 0.05, "surface": {{"type": "plane", "origin": [0, 0, 50], "normal": [0, 0, 1], "x_axis": [1, 0, 0]}}, "trim": {{"u": [0, 100], "v": [0, 80]}}}},
-        {}, {}, {}, {}]}}"#,
-        side(
-            "x0",
-            [0.0, 0.0, 50.0],
-            [-1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            80.0
-        ),
-        side(
-            "x100",
-            [100.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            80.0
-        ),
-        side(
-            "y0",
-            [0.0, 0.0, 0.0],
-            [0.0, -1.0, 0.0],
-            [1.0, 0.0, 0.0],
-            100.0
-        ),
-        side(
-            "y80",
-            [0.0, 80.0, 50.0],
-            [0.0, 1.0, 0.0],
-            [1.0, 0.0, 0.0],
-            100.0
-        ),
-    );
-    Model::from_json_str(&json).unwrap()
-}
 
 #[test]
 fn uniform_stock_gives_the_balanced_pose_for_every_probe_layout() {
-    let model = block();
+    let model = stock_block().unwrap();
     let truth = SE3::from_yaw_pitch_roll(0.5, 0.02, -0.03, Vector3::new(300.0, 200.0, 80.0));
     let start = truth * SE3::from_yaw_pitch_roll(0.08, 0.03, -0.02, Vector3::new(3.0, -2.0, 1.0));
     let sampling = Sampling {

@@ -103,7 +103,14 @@ impl<T: Real> CosetSpace<T> {
             return Err(err);
         }
         let frame = frame(&g0, &m0);
-        let svd = frame.svd(false, false);
+        let Some(svd) = frame.try_svd(
+            false,
+            false,
+            T::default_epsilon() * nalgebra::convert(5.0),
+            crate::MAX_SWEEPS,
+        ) else {
+            return Err(err);
+        };
         let smin = svd.singular_values.min();
         if !smin.is_finite() || smin <= g0.tolerance() {
             return Err(err);
@@ -311,7 +318,14 @@ fn gauss_newton<T: Real>(
             let d = (eval(&cp) - eval(&cm)) / (h + h);
             jac.column_mut(j).copy_from(&d);
         }
-        let svd = jac.svd(true, true);
+        let Some(svd) = jac.try_svd(
+            true,
+            true,
+            T::default_epsilon() * nalgebra::convert(5.0),
+            crate::MAX_SWEEPS,
+        ) else {
+            break;
+        };
         let smax = svd.singular_values.max();
         let eps = smax * lit::<T>(1e-10);
         let Ok(step) = svd.solve(&DVector::from_column_slice(r.as_slice()), eps) else {

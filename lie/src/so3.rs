@@ -76,7 +76,17 @@ impl<T: Real> SO3<T> {
     /// R = U diag(1, 1, det(UVᵀ)) Vᵀ). Re-orthonormalizes a drifted rotation matrix.
     pub fn from_matrix_nearest(m: &Matrix3<T>) -> Result<Self> {
         check_finite("matrix", m.as_slice())?;
-        let svd = m.svd(true, true);
+        let failed = Error::NonFinite {
+            what: "matrix (SVD failed)",
+        };
+        let svd = m
+            .try_svd(
+                true,
+                true,
+                T::default_epsilon() * nalgebra::convert(5.0),
+                crate::MAX_SWEEPS,
+            )
+            .ok_or(failed.clone())?;
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
             return Err(Error::NonFinite {
                 what: "matrix (SVD failed)",

@@ -54,7 +54,14 @@ fn orthonormalize<T: Real>(vectors: &[Vector6<T>], tol: T) -> Vec<Vector6<T>> {
     if cols.is_empty() {
         return Vec::new();
     }
-    let svd = to_matrix(&cols).svd(true, false);
+    let Some(svd) = to_matrix(&cols).try_svd(
+        true,
+        false,
+        T::default_epsilon() * nalgebra::convert(5.0),
+        crate::MAX_SWEEPS,
+    ) else {
+        return Vec::new();
+    };
     let Some(u) = svd.u else { return Vec::new() };
     // Components at the rounding level (≤ 8ε of a unit vector) are set to zero, so that
     // exact directions such as a pure translation come out exact.
@@ -276,7 +283,17 @@ impl<T: Real> Subalgebra<T> {
         let a = to_matrix(&self.scaled);
         let bm = to_matrix(&b);
         let c = &a - &bm * (bm.transpose() * &a);
-        let svd = c.svd(false, true);
+        let failed = || Error::NonFinite {
+            what: "subalgebra intersection (SVD failed)",
+        };
+        let svd = c
+            .try_svd(
+                false,
+                true,
+                T::default_epsilon() * nalgebra::convert(5.0),
+                crate::MAX_SWEEPS,
+            )
+            .ok_or_else(failed)?;
         let Some(vt) = svd.v_t else {
             return Err(Error::NonFinite {
                 what: "subalgebra intersection (SVD failed)",
@@ -393,7 +410,15 @@ impl<T: Real> Subalgebra<T> {
                 rows[i / 3].0[(i % 3, j)]
             });
             let r = nalgebra::DVector::<T>::from_fn(3 * rows.len(), |i, _| rows[i / 3].1[i % 3]);
-            let delta = m.svd(true, true).solve(&r, self.tolerance).ok()?;
+            let delta = m
+                .try_svd(
+                    true,
+                    true,
+                    T::default_epsilon() * nalgebra::convert(5.0),
+                    crate::MAX_SWEEPS,
+                )?
+                .solve(&r, self.tolerance)
+                .ok()?;
             near + Vector3::new(delta[0], delta[1], delta[2])
         };
         let to = SE3::from_translation(-center);

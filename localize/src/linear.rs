@@ -51,6 +51,9 @@ pub fn point_to_point_equations(c: &Correspondences<'_>) -> NormalEquations {
     ne
 }
 
+/// The iteration limit of the SVDs and symmetric eigendecompositions ([`lie::MAX_SWEEPS`]).
+pub const MAX_SWEEPS: usize = lie::MAX_SWEEPS;
+
 /// An orthonormal basis of a subspace of twists in *centered, scaled* coordinates: a twist
 /// (v, ω) about the model origin is written about a center c as (v + ω × c, s ω), s a length
 /// (the part size, or the RMS radius of the points), and the basis is orthonormalized there by
@@ -78,7 +81,7 @@ impl CenteredBasis {
                 }
             }
             let n = x.norm();
-            if n > 1e-10 * n0 && n > 0.0 {
+            if n > 1e-10 * n0 && n > 0.0 && n.is_finite() {
                 basis.push(x / n);
             }
         }
@@ -219,8 +222,20 @@ impl NormalEquations {
     /// out and reported as free directions.
     fn solve_on(&self, q: &[Vector6<f64>], rank_tolerance: f64) -> Step {
         let k = q.len();
+        if k == 0 || !self.h.iter().chain(self.g.iter()).all(|x| x.is_finite()) {
+            // No directions, or rows that overflowed (points out of any range): no step.
+            return Step {
+                twist: Twist::zero(),
+                free: Vec::new(),
+            };
+        }
         let hb = nalgebra::DMatrix::<f64>::from_fn(k, k, |i, j| q[i].dot(&(self.h * q[j])));
-        let eig = hb.symmetric_eigen();
+        let Some(eig) = hb.try_symmetric_eigen(f64::EPSILON, MAX_SWEEPS) else {
+            return Step {
+                twist: Twist::zero(),
+                free: Vec::new(),
+            };
+        };
         let lmax = eig.eigenvalues.iter().fold(0.0f64, |a, b| a.max(*b));
         let cut = rank_tolerance * rank_tolerance * lmax;
         let mut x = Vector6::zeros();

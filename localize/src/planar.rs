@@ -176,7 +176,11 @@ impl UpdateStrategy for Planar {
                 for ((y, x), wi) in ys.iter().zip(&xs).zip(c.weights) {
                     m += (y - yb) * (x - xb).transpose() * *wi;
                 }
-                let svd = m.svd(true, true);
+                let Some(svd) =
+                    m.try_svd(true, true, 5.0 * f64::EPSILON, crate::linear::MAX_SWEEPS)
+                else {
+                    return Ok(Proposal::Singular);
+                };
                 let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
                     return Ok(Proposal::Singular);
                 };

@@ -1,6 +1,5 @@
 //! `cas demo`: the whole computer-aided setup on a simulated machine, with its report and plots.
 
-use crate::io::pose_json;
 use crate::pipeline::{run_setup, SetupError, SetupOptions, SetupResult, Stage, StageObserver};
 use crate::simulated::SimulatedMachine;
 use crate::svg::{line_plot, scatter_plot, Series};
@@ -10,7 +9,7 @@ use crate::toolpath::ToolpathOptions;
 use lie::random::Rng;
 use lie::{Twist, SE3, SO3};
 use nalgebra::Vector3;
-use serde_json::{json, Value};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use surfaces::Model;
@@ -146,48 +145,101 @@ pub fn run_demo(
     })
 }
 
-fn stage_json(s: &Stage) -> Value {
-    json!({
-        "name": s.name, "probed": s.probed, "missed": s.missed, "rejected": s.rejected,
-        "points": s.points, "iterations": s.iterations,
-        "compensation_rounds": s.compensation_rounds, "seconds": s.seconds,
-        "objective_history": s.objective_history,
-    })
+/// A stage in `report.json`.
+#[derive(Debug, Serialize)]
+pub struct StageReport<'a> {
+    name: &'static str,
+    probed: usize,
+    missed: usize,
+    rejected: usize,
+    points: usize,
+    iterations: usize,
+    compensation_rounds: usize,
+    seconds: f64,
+    objective_history: &'a [f64],
 }
 
-/// The report as JSON (`report.json`).
-pub fn report_json(run: &DemoRun, options: &DemoOptions) -> Value {
+impl<'a> From<&'a Stage> for StageReport<'a> {
+    fn from(s: &'a Stage) -> Self {
+        Self {
+            name: s.name,
+            probed: s.probed,
+            missed: s.missed,
+            rejected: s.rejected,
+            points: s.points,
+            iterations: s.iterations,
+            compensation_rounds: s.compensation_rounds,
+            seconds: s.seconds,
+            objective_history: &s.objective_history,
+        }
+    }
+}
+
+/// The bounds in `report.json`.
+#[derive(Debug, Serialize)]
+pub struct ReliabilityReport<'a> {
+    confidence: f64,
+    dof: usize,
+    f_test: &'a tolerance::Bounds,
+    covariance: &'a tolerance::Bounds,
+}
+
+/// The requirement in `report.json`.
+#[derive(Debug, Serialize)]
+pub struct RequirementReport {
+    translation: f64,
+    rotation_deg: f64,
+    met: Option<bool>,
+}
+
+/// `report.json` (and `cas demo --json`).
+#[derive(Debug, Serialize)]
+pub struct DemoReport<'a> {
+    workpiece: &'a str,
+    seed: u64,
+    noise_sigma: f64,
+    stylus_radius: f64,
+    true_transform: SE3<f64>,
+    guess_transform: SE3<f64>,
+    transform: SE3<f64>,
+    rotation_error_deg: f64,
+    translation_error: f64,
+    points: usize,
+    reliability: ReliabilityReport<'a>,
+    requirement: RequirementReport,
+    stages: Vec<StageReport<'a>>,
+    seconds: f64,
+}
+
+/// The report (`report.json`).
+pub fn report_json<'a>(run: &'a DemoRun, options: &'a DemoOptions) -> DemoReport<'a> {
     let (et, er) = run.errors();
     let rel = &run.setup.reliability;
-    let b = |x: &tolerance::Bounds| {
-        json!({
-            "translation_bound": x.translation_bound, "rotation_bound_deg": x.rotation_bound_deg,
-            "worst_translation_direction": x.worst_translation_direction.as_slice(),
-            "worst_rotation_axis": x.worst_rotation_axis.as_slice(),
-        })
-    };
-    json!({
-        "workpiece": options.workpiece,
-        "seed": options.seed,
-        "noise_sigma": options.noise,
-        "stylus_radius": options.stylus_radius,
-        "true_transform": pose_json(&run.truth),
-        "guess_transform": pose_json(&run.guess),
-        "transform": pose_json(&run.setup.pose),
-        "rotation_error_deg": er,
-        "translation_error": et,
-        "points": run.setup.centers.len(),
-        "reliability": {
-            "confidence": rel.confidence, "dof": rel.dof,
-            "f_test": b(&rel.f_test), "covariance": b(&rel.covariance.bounds),
+    DemoReport {
+        workpiece: &options.workpiece,
+        seed: options.seed,
+        noise_sigma: options.noise,
+        stylus_radius: options.stylus_radius,
+        true_transform: run.truth,
+        guess_transform: run.guess,
+        transform: run.setup.pose,
+        rotation_error_deg: er,
+        translation_error: et,
+        points: run.setup.centers.len(),
+        reliability: ReliabilityReport {
+            confidence: rel.confidence,
+            dof: rel.dof,
+            f_test: &rel.f_test,
+            covariance: &rel.covariance.bounds,
         },
-        "requirement": {
-            "translation": options.requirement.0, "rotation_deg": options.requirement.1,
-            "met": run.setup.requirement_met,
+        requirement: RequirementReport {
+            translation: options.requirement.0,
+            rotation_deg: options.requirement.1,
+            met: run.setup.requirement_met,
         },
-        "stages": run.setup.stages.iter().map(stage_json).collect::<Vec<_>>(),
-        "seconds": run.seconds,
-    })
+        stages: run.setup.stages.iter().map(StageReport::from).collect(),
+        seconds: run.seconds,
+    }
 }
 
 /// Writes `report.json`, `deviations.svg`, `convergence.svg` and the transformed toolpath
@@ -200,7 +252,9 @@ pub fn write_outputs(
     std::fs::create_dir_all(dir)?;
     let mut files = Vec::new();
     let report = dir.join("report.json");
-    std::fs::write(&report, format!("{:#}\n", report_json(run, options)))?;
+    let text = serde_json::to_string_pretty(&report_json(run, options))
+        .map_err(|e| std::io::Error::other(e.to_string()))?;
+    std::fs::write(&report, format!("{text}\n"))?;
     files.push(report);
     // Deviations after the final localization, per face, in micrometres.
     let faces = run.model.faces();

@@ -8,7 +8,8 @@
 //! - [`plan`]: probing plans; [`pipeline::run_setup`]: the setup pipeline of thesis Fig. 6.6
 //!   with stylus-radius compensation ([`pipeline::compensate`]) and adaptive probing;
 //! - [`toolpath`]: G-code and CL data in the machine frame;
-//! - [`demo`]: `cas demo`; [`io`]: the file formats of `cas`; [`svg`]: plots.
+//! - [`demo`]: `cas demo`; [`io`]: the file formats of `cas`; [`svg`]: plots;
+//! - [`cli`]: the `cas` command line, one module per subcommand, runnable in-process.
 //!
 //! Stylus compensation: a probe triggers with the stylus center c on the offset surface of the
 //! part, g⁻¹c = x + r n(x) in the model frame, and the foot point of g⁻¹c on the face is the
@@ -28,6 +29,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod cli;
 pub mod demo;
 pub mod io;
 pub mod pipeline;

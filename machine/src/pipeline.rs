@@ -621,7 +621,9 @@ pub fn run_setup(
                 .enumerate()
                 .map(|(i, p)| {
                     let j = info_row(&p.point, &p.normal, &c, rho);
-                    let lam = (h + j * j.transpose()).symmetric_eigen().eigenvalues.min();
+                    let lam = (h + j * j.transpose())
+                        .try_symmetric_eigen(f64::EPSILON, lie::MAX_SWEEPS)
+                        .map_or(f64::NEG_INFINITY, |e| e.eigenvalues.min());
                     (i, lam)
                 })
                 .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });

@@ -390,3 +390,122 @@ fn planar_localization_from_the_command_line() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn ordinary_files_are_forgiven_and_wrong_ones_refused() {
+    // The same points written as a spreadsheet would: a byte-order mark, CRLF line ends, quoted
+    // fields, spaces, comment lines (also indented), blank lines. Each variant localizes to the
+    // same pose as the plain file.
+    let (model, mpath) = model_file("bracket");
+    let truth = SE3::from_yaw_pitch_roll(0.2, -0.1, 0.3, Vector3::new(40.0, -20.0, 10.0));
+    let faces = [
+        "base-bottom",
+        "base-top",
+        "upright-back",
+        "upright-front",
+        "left-base",
+        "bore",
+    ];
+    let plain = points_csv(&model, &truth, &faces, 5, 12);
+    let pose_of = |text: &str, name: &str| -> SE3<f64> {
+        let p = temp(name, text);
+        let out = cas(&[
+            "localize",
+            "--model",
+            mpath.to_str().unwrap(),
+            "--points",
+            p.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        machine::io::parse_pose(&v.to_string(), "out").unwrap()
+    };
+    let reference = pose_of(&plain, "plain.csv");
+    assert!(truth.error_to(&reference).translation < 1e-9);
+    let lines: Vec<&str> = plain.lines().collect();
+    let quoted: String = lines
+        .iter()
+        .map(|l| {
+            if l.starts_with('#') {
+                l.to_string()
+            } else {
+                l.split(',')
+                    .map(|c| format!("\"{c}\""))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    for (name, text) in [
+        ("bom.csv", format!("\u{feff}{plain}")),
+        ("crlf.csv", plain.replace('\n', "\r\n")),
+        ("quoted.csv", quoted),
+        (
+            "comments.csv",
+            format!(
+                "# header follows\n\n   # indented comment\n{}",
+                plain.replacen("\n", "\n# after the header\n\n", 2)
+            ),
+        ),
+        ("spaces.csv", plain.replace(',', " ,  ")),
+    ] {
+        let g = pose_of(&text, name);
+        let e = reference.error_to(&g);
+        assert!(e.rotation < 1e-12 && e.translation < 1e-9, "{name}: {e:?}");
+    }
+
+    // A misspelled model field: an error naming the path, the face and the allowed fields.
+    let text = model
+        .to_json_string()
+        .replacen("\"tolerance\"", "\"tolerence\"", 1);
+    let bad_model = temp("misspelled.json", &text);
+    let points = temp("p.csv", &plain);
+    let out = cas(&[
+        "localize",
+        "--model",
+        bad_model.to_str().unwrap(),
+        "--points",
+        points.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    for needle in [
+        "misspelled.json",
+        "faces[0].tolerence",
+        "unknown field `tolerence`",
+        "`tolerance`",
+        "line ",
+    ] {
+        assert!(err.contains(needle), "{needle:?} missing: {err}");
+    }
+
+    // A coordinate beyond any machine's range (the mutation that once aborted --confidence).
+    let huge = plain.replacen("x,y,z,face\n", "x,y,z,face\n01e308,2,3,base-top\n", 1);
+    let p = temp("huge.csv", &huge);
+    for extra in [&[][..], &["--confidence", "0.99"][..]] {
+        let mut args = vec![
+            "localize",
+            "--model",
+            mpath.to_str().unwrap(),
+            "--points",
+            p.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let out = cas(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(
+            err.contains("huge.csv:") && err.contains("beyond any machine's range"),
+            "{err}"
+        );
+        assert!(out.stdout.is_empty());
+    }
+}

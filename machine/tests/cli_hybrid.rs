@@ -161,3 +161,65 @@ fn inspect_gives_zones_by_either_method() {
     );
     assert!(sum(&mm) <= sum(&ls) + 1e-12, "{} vs {}", sum(&mm), sum(&ls));
 }
+
+#[test]
+fn the_hybrid_default_gives_the_balanced_pose_whatever_the_probe_layout() {
+    // A block with a finished top and four sides carrying a uniform 2.0 of stock (allowance
+    // 1.5), 15 random points per side: `cas hybrid`'s default ends at the pose that leaves the
+    // same stock everywhere, for every layout; the printed Σ d² (--envelopment surface) does not.
+    use envelope::simulate::{measurements, stock_block, Sampling};
+    let model = stock_block().unwrap();
+    let model_path = temp("block.json", &model.to_json_string());
+    let truth = SE3::from_yaw_pitch_roll(0.5, 0.02, -0.03, Vector3::new(300.0, 200.0, 80.0));
+    let sampling = Sampling {
+        finished: 20,
+        unfinished: 60,
+        extra_stock: 0.5,
+        mu: 0.0,
+        sigma: 0.0,
+    };
+    let mut worst_printed: f64 = 0.0;
+    for seed in 0..8 {
+        let pts = measurements(&model, &truth, &sampling, seed);
+        let p = temp("block.csv", &points_csv(&pts));
+        let run = |extra: &[&str]| {
+            let mut args = vec![
+                "hybrid",
+                "--model",
+                model_path.to_str().unwrap(),
+                "--points",
+                p.to_str().unwrap(),
+                "--json",
+            ];
+            args.extend(extra);
+            let out = cas(&args);
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            (
+                v["status"].clone(),
+                machine::io::parse_pose(&v.to_string(), "out").unwrap(),
+            )
+        };
+        let (status, pose) = run(&[]);
+        assert_eq!(status, "satisfactory");
+        let e = truth.error_to(&pose);
+        assert!(
+            e.rotation.to_degrees() < 0.05 && e.translation < 0.01,
+            "seed {seed}: {:.4}° {:.4} mm",
+            e.rotation.to_degrees(),
+            e.translation
+        );
+        let (_, printed) = run(&["--envelopment", "surface"]);
+        worst_printed = worst_printed.max(truth.error_to(&printed).rotation.to_degrees());
+    }
+    eprintln!("--envelopment surface: up to {worst_printed:.3}° from the balanced pose");
+    assert!(
+        worst_printed > 0.05,
+        "the printed objective should show the layout dependence"
+    );
+}

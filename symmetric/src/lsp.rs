@@ -156,7 +156,14 @@ impl ReducedSystem {
         } else {
             (self.a.clone(), self.b.clone())
         };
-        let svd = m_small.svd(true, true);
+        if !m_small.iter().chain(c_small.iter()).all(|x| x.is_finite()) {
+            return zero();
+        }
+        let Some(svd) =
+            m_small.try_svd(true, true, 5.0 * f64::EPSILON, localize::linear::MAX_SWEEPS)
+        else {
+            return zero();
+        };
         let (Some(u), Some(vt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
             return zero();
         };

@@ -29,7 +29,8 @@ pub struct Bounds {
 #[non_exhaustive]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CovarianceRegion {
-    /// The bounds at the requested confidence.
+    /// The bounds at the requested confidence (serialized inline, beside σ̂ and the matrix).
+    #[cfg_attr(feature = "serde", serde(flatten))]
     pub bounds: Bounds,
     /// σ̂ = (E*/(n − r))^½, the estimated noise along the normals.
     pub sigma: f64,
@@ -93,7 +94,7 @@ fn smallest_in(j: &Matrix3<f64>, q: &[Vector3<f64>]) -> Option<(f64, Vector3<f64
     }
     let k = q.len();
     let m = DMatrix::from_fn(k, k, |a, b| q[a].dot(&(j * q[b])));
-    let e = m.symmetric_eigen();
+    let e = m.try_symmetric_eigen(f64::EPSILON, lie::MAX_SWEEPS)?;
     let (i, lam) = e
         .eigenvalues
         .iter()
@@ -238,7 +239,9 @@ pub fn reliability(
             "the Jacobian of the residuals is not finite (points out of range)",
         ));
     }
-    let svd = jac.svd(false, true);
+    let svd = jac
+        .try_svd(false, true, 5.0 * f64::EPSILON, lie::MAX_SWEEPS)
+        .ok_or(Error::Numerical("SVD of the Jacobian did not converge"))?;
     let vt = svd.v_t.ok_or(Error::Numerical("SVD of the Jacobian"))?;
     let smax = svd.singular_values.iter().fold(0.0f64, |a, s| a.max(*s));
     // Cov(m) = σ̂² V Σ⁻² Vᵀ; an undetermined direction makes it infinite.
@@ -270,7 +273,9 @@ pub fn reliability(
         if rank == 0 {
             return Ok((0.0, Vector3::zeros()));
         }
-        let e = SymmetricEigen::new(block);
+        let e = SymmetricEigen::try_new(block, f64::EPSILON, lie::MAX_SWEEPS).ok_or(
+            Error::Numerical("eigenvalues of the covariance did not converge"),
+        )?;
         let (i, lam) = e
             .eigenvalues
             .iter()
@@ -287,7 +292,10 @@ pub fn reliability(
     };
     let rank_of = |rows: std::ops::Range<usize>| -> usize {
         let m = ab.rows(rows.start, rows.len()).into_owned();
-        let s = m.svd(false, false).singular_values;
+        let Some(svd) = m.try_svd(false, false, 5.0 * f64::EPSILON, lie::MAX_SWEEPS) else {
+            return 0;
+        };
+        let s = svd.singular_values;
         let top = s.iter().fold(0.0f64, |a, x| a.max(*x));
         s.iter()
             .filter(|x| **x > 1e-9 * top.max(f64::MIN_POSITIVE))

@@ -43,7 +43,9 @@ impl UpdateStrategy for Icp {
             s[(2, 1)],
             s[(2, 2)] - tr,
         );
-        let eig = q.symmetric_eigen();
+        let Some(eig) = q.try_symmetric_eigen(f64::EPSILON, crate::linear::MAX_SWEEPS) else {
+            return Ok(Proposal::Singular);
+        };
         let (mut best, mut lam) = (0, f64::NEG_INFINITY);
         for i in 0..4 {
             if eig.eigenvalues[i] > lam {

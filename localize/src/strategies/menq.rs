@@ -61,7 +61,10 @@ impl UpdateStrategy for Menq {
             yx += yt * xt.transpose() * *w;
         }
         // Relative conditioning test before inverting.
-        let svd = yy.svd(false, false);
+        let Some(svd) = yy.try_svd(false, false, 5.0 * f64::EPSILON, crate::linear::MAX_SWEEPS)
+        else {
+            return Ok(Proposal::Singular);
+        };
         let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
         if !(smin > 1e-12 * smax) {
             return Ok(Proposal::Singular);

@@ -16,7 +16,9 @@ impl UpdateStrategy for Variational {
     }
     fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
         let (ybar, xbar, w) = cross_covariance(c);
-        let svd = w.svd(true, true);
+        let Some(svd) = w.try_svd(true, true, 5.0 * f64::EPSILON, crate::linear::MAX_SWEEPS) else {
+            return Ok(Proposal::Singular);
+        };
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
             return Ok(Proposal::Singular);
         };

@@ -5,7 +5,7 @@
 //! writes besides (`nx,ny,nz` and `start_x,start_y,start_z`) are read past; any other column
 //! name is an error, so that a misspelled `weight` is not silently dropped.
 
-use super::table::Table;
+use super::table::{show, Table};
 use super::{check_coordinate, InputError};
 use localize::Measurement;
 use nalgebra::Vector3;
@@ -22,7 +22,7 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
             table.header_line,
             format!(
                 "the header must name the columns x,y,z,face (and optionally weight); got '{}'",
-                table.header.join(",")
+                show(&table.header.join(","))
             ),
         ));
     };
@@ -40,8 +40,9 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
             file,
             table.header_line,
             format!(
-                "column {} '{h}' is not one of x, y, z, face, weight (or the probe-plan columns nx, ny, nz, start_x, start_y, start_z); a misspelled column would be lost",
-                k + 1
+                "column {} '{}' is not one of x, y, z, face, weight (or the probe-plan columns nx, ny, nz, start_x, start_y, start_z); a misspelled column would be lost",
+                k + 1,
+                show(h)
             ),
         ));
     }
@@ -53,7 +54,7 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
                 |m: String| InputError::new(file, line, format!("column {} ({name}): {m}", k + 1));
             let v: f64 = cells[k]
                 .parse()
-                .map_err(|_| at(format!("'{}' is not a number", cells[k])))?;
+                .map_err(|_| at(format!("'{}' is not a number", show(&cells[k]))))?;
             if !v.is_finite() {
                 return Err(at(format!("{v}: coordinates and weights must be finite")));
             }

@@ -16,6 +16,18 @@ pub struct Table {
     pub rows: Vec<(usize, Vec<String>)>,
 }
 
+/// A value of a file for a message: control characters escaped, at most 40 characters.
+pub fn show(value: &str) -> String {
+    let escaped: String = value.escape_debug().collect();
+    let mut chars = escaped.chars();
+    let head: String = chars.by_ref().take(40).collect();
+    if chars.next().is_some() {
+        format!("{head}…")
+    } else {
+        head
+    }
+}
+
 /// The text without a leading byte-order mark.
 pub fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
@@ -62,6 +74,16 @@ impl Table {
                 .position()
                 .map_or(0, |p| lines.line_of(p.byte() as usize));
             let fields: Vec<String> = record.iter().map(str::to_string).collect();
+            if let Some(k) = fields.iter().position(|f| f.contains(['\n', '\r'])) {
+                return Err(InputError::new(
+                    file,
+                    line,
+                    format!(
+                        "field {} runs past the end of its line: a quote (\") is not closed",
+                        k + 1
+                    ),
+                ));
+            }
             if fields.iter().all(String::is_empty) {
                 continue;
             }

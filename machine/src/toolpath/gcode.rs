@@ -155,6 +155,10 @@ fn parse_line(raw: &str, line: usize) -> Result<Block, ToolpathError> {
                 format!("word '{letter}{text}' is not a finite number"),
             ));
         }
+        if matches!(letter, 'X' | 'Y' | 'Z' | 'I' | 'J' | 'K' | 'R') {
+            crate::io::check_coordinate(value)
+                .map_err(|m| err(line, format!("word '{letter}{text}': {m}")))?;
+        }
         match letter {
             'A' | 'B' | 'C' => {
                 return Err(err(line, format!("rotary axis word '{letter}{text}': only 3-axis programs (X, Y, Z) can be transformed")))
@@ -432,8 +436,12 @@ pub fn moves(text: &str) -> Result<Vec<Move>, ToolpathError> {
     Ok(out)
 }
 
+/// The most chords an arc is linearized into.
+pub const MAX_CHORDS: usize = 1_000_000;
+
 /// Points along an arc move at most `tolerance` from the arc (chordal deviation), end included,
-/// start excluded (program coordinates).
+/// start excluded (program coordinates), at most [`MAX_CHORDS`] of them (beyond that the
+/// tolerance is below the rounding of the radius: the chords are as close as f64 allows).
 pub fn linearize(m: &Move, tolerance: f64) -> Vec<Vector3<f64>> {
     let MoveKind::Arc {
         clockwise,
@@ -456,7 +464,12 @@ pub fn linearize(m: &Move, tolerance: f64) -> Vec<Vector3<f64>> {
     } else {
         2.0 * (1.0 - tolerance / rs).acos()
     };
-    let n = ((sweep.abs() / max_step).ceil() as usize).max(1);
+    let n = (sweep.abs() / max_step).ceil();
+    let n = if n.is_finite() {
+        (n as usize).clamp(1, MAX_CHORDS)
+    } else {
+        MAX_CHORDS
+    };
     let a0 = (m.start - center)
         .dot(&e2)
         .atan2((m.start - center).dot(&e1));

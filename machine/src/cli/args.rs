@@ -1,0 +1,59 @@
+//! Command-line values from the libraries' registries (each name is spelled once, by its enum):
+//! clap's `ValueEnum` for the algorithms, the hybrid methods, the envelopment objectives and the
+//! symmetry switch, so that `--help` lists them and a wrong one is a one-line error.
+
+use clap::builder::PossibleValue;
+use envelope::hybrid::Method;
+use envelope::strategies::EnvelopmentObjective;
+use std::sync::OnceLock;
+use symmetric::Localizer;
+
+/// A `ValueEnum` over a registry enum `$inner` whose values are listed by `$all` and named by
+/// `as_str`.
+macro_rules! value_enum {
+    ($(#[$doc:meta])* $name:ident, $inner:ty, $all:expr) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name(pub $inner);
+
+        impl clap::ValueEnum for $name {
+            fn value_variants<'a>() -> &'a [Self] {
+                static ALL: OnceLock<Vec<$name>> = OnceLock::new();
+                ALL.get_or_init(|| $all.into_iter().map($name).collect())
+            }
+            fn to_possible_value(&self) -> Option<PossibleValue> {
+                Some(PossibleValue::new(self.0.as_str()))
+            }
+        }
+    };
+}
+
+value_enum!(
+    /// `--algorithm`: every localization algorithm ([`Localizer`]).
+    AlgorithmArg,
+    Localizer,
+    Localizer::all()
+);
+value_enum!(
+    /// `--method`: ls or minimax ([`Method`]).
+    MethodArg,
+    Method,
+    Method::NAMES.iter().filter_map(|n| Method::from_name(n))
+);
+value_enum!(
+    /// `--envelopment`: balanced, surface or stock ([`EnvelopmentObjective`]).
+    EnvelopmentArg,
+    EnvelopmentObjective,
+    EnvelopmentObjective::NAMES
+        .iter()
+        .filter_map(|n| n.parse::<EnvelopmentObjective>().ok())
+);
+
+/// `--symmetry`: derive G0 from the measured faces, or localize on all of SE(3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SymmetryArg {
+    /// G0 from the measured faces.
+    Auto,
+    /// G0 = {0}: symmetric motions are reported as degenerate.
+    None,
+}

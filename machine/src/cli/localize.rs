@@ -1,0 +1,400 @@
+//! `cas localize --model M --points P.csv [--algorithm A] [--init POSE.json] [--global]
+//! [--max-iterations N] [--tolerance δ] [--json] [--contact-face F [--table-height Z]]
+//! [--ball-radius α] [--symmetry auto|none] [--confidence C] [--require-translation D]
+//! [--require-rotation-deg A]`: localizes measured points (in 2.5D with a contact face; on
+//! SE(3)/G0 with tsl, fsl, stsl, sfsl). With `--confidence` the result gains the error bounds
+//! (`reliability`) and the tolerance zones of the finished faces (`faces`); a requirement that
+//! a bound exceeds makes the exit status 3.
+
+use super::args::{AlgorithmArg, SymmetryArg};
+use super::output::{LocalizeJson, ReliabilityJson};
+use super::{load_model, load_points, load_pose, print, print_json, Failure, Streams};
+use localize::global::{global_localize, GlobalOptions};
+use localize::planar::{Planar, PlanarFrame, PlanarKind};
+use localize::{localize, LocalizeOptions, LocalizeResult, Problem, Regular, RelativeTest, Status};
+use std::fmt::Write as _;
+use symmetric::{symmetric_localize, Localizer, SymmetricOptions, SymmetricResult, Symmetry};
+use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
+
+/// The arguments of `cas localize`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model JSON file (or the name of a catalog model).
+    #[arg(long)]
+    model: String,
+    /// The measured points: CSV with columns x,y,z,face and optionally weight.
+    #[arg(long)]
+    points: String,
+    /// The update strategy.
+    #[arg(long, default_value = "hong-tan")]
+    algorithm: AlgorithmArg,
+    /// Symmetric localization (tsl, fsl, stsl, sfsl): the ball radius α of the
+    /// ball-constrained step, in model units (the largest RMS displacement of the points per
+    /// iteration); with fsl it gives FSL with bound constraints. Default for sfsl: half the
+    /// RMS distance of the points from their centroid.
+    #[arg(long, allow_hyphen_values = true)]
+    ball_radius: Option<f64>,
+    /// Symmetric localization: `auto` derives G0 from the measured faces; `none` localizes on
+    /// all of SE(3) and reports the symmetric motions as degenerate.
+    #[arg(long, value_enum, default_value = "auto")]
+    symmetry: SymmetryArg,
+    /// Report the reliability of the result at this confidence (0 < C < 1, e.g. 0.99): the
+    /// thesis's F-test bounds and the covariance bounds of the translation and rotation
+    /// errors, and the least-squares tolerance zones of the finished faces.
+    #[arg(long)]
+    confidence: Option<f64>,
+    /// Exit with status 3 (after printing the result) when a translation bound exceeds this
+    /// (model units); implies --confidence 0.99 unless given.
+    #[arg(long)]
+    require_translation: Option<f64>,
+    /// Exit with status 3 (after printing the result) when a rotation bound exceeds this
+    /// (degrees); implies --confidence 0.99 unless given.
+    #[arg(long)]
+    require_rotation_deg: Option<f64>,
+    /// Initial pose: a JSON object with a `transform` field (4×4 rows).
+    #[arg(long)]
+    init: Option<String>,
+    /// Global localization from the starts of thesis Table 2.1 and an SO(3) cover.
+    #[arg(long)]
+    global: bool,
+    /// Maximum number of iterations.
+    #[arg(long)]
+    max_iterations: Option<usize>,
+    /// δ1: stop when the relative decrease of the objective falls below it.
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+    /// 2.5D localization (thesis Chapter 5): the plane face resting on the table; the
+    /// algorithm must then be variational, tangent or hong-tan.
+    #[arg(long)]
+    contact_face: Option<String>,
+    /// The machine z of the table surface, for 2.5D localization.
+    #[arg(long, default_value_t = 0.0)]
+    table_height: f64,
+}
+
+/// The reliability request.
+struct Check {
+    confidence: Option<f64>,
+    translation: Option<f64>,
+    rotation_deg: Option<f64>,
+}
+
+/// The reliability and the zones of a result (`None` inside: no bound could be formed).
+struct Extra {
+    reliability: Option<Reliability>,
+    zones: Vec<FaceZone>,
+    met: bool,
+}
+
+impl Check {
+    fn from_args(a: &Args) -> Result<Self, Failure> {
+        for (name, v) in [
+            ("--require-translation", a.require_translation),
+            ("--require-rotation-deg", a.require_rotation_deg),
+        ] {
+            if let Some(x) = v {
+                if !(x.is_finite() && x > 0.0) {
+                    return Err(Failure::input(format!(
+                        "{name} {x}: the requirement must be a positive number"
+                    )));
+                }
+            }
+        }
+        let confidence = match a.confidence {
+            Some(c) if !(c > 0.0 && c < 1.0) => {
+                return Err(Failure::input(format!(
+                    "--confidence {c}: it must lie strictly between 0 and 1 (e.g. 0.99)"
+                )));
+            }
+            Some(c) => Some(c),
+            None if a.require_translation.is_some() || a.require_rotation_deg.is_some() => {
+                Some(0.99)
+            }
+            None => None,
+        };
+        Ok(Self {
+            confidence,
+            translation: a.require_translation,
+            rotation_deg: a.require_rotation_deg,
+        })
+    }
+
+    fn evaluate(
+        &self,
+        problem: &Problem,
+        r: &LocalizeResult,
+        g0: &lie::Subalgebra<f64>,
+    ) -> Result<Option<Extra>, Failure> {
+        let Some(c) = self.confidence else {
+            return Ok(None);
+        };
+        // A diverged run has no error bounds: its pose is not a localization.
+        let rel = if r.status == Status::Diverged {
+            None
+        } else {
+            Some(
+                reliability(problem, &r.pose, g0, c)
+                    .map_err(|e| Failure::input(format!("cannot bound the errors: {e}")))?,
+            )
+        };
+        let zones = tolerance_zones(problem, &r.pose).map_err(|e| Failure::input(e.to_string()))?;
+        let met = match &rel {
+            Some(rel) => {
+                let worst_t = rel
+                    .f_test
+                    .translation_bound
+                    .max(rel.covariance.bounds.translation_bound);
+                let worst_r = rel
+                    .f_test
+                    .rotation_bound_deg
+                    .max(rel.covariance.bounds.rotation_bound_deg);
+                self.translation.is_none_or(|d| worst_t <= d)
+                    && self.rotation_deg.is_none_or(|a| worst_r <= a)
+            }
+            None => self.translation.is_none() && self.rotation_deg.is_none(),
+        };
+        Ok(Some(Extra {
+            reliability: rel,
+            zones,
+            met,
+        }))
+    }
+
+    fn exit_code(&self, extra: Option<&Extra>) -> u8 {
+        match extra {
+            Some(e) if !e.met => 3,
+            _ => 0,
+        }
+    }
+}
+
+/// Runs `cas localize`.
+pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
+    let check = Check::from_args(&a)?;
+    let algorithm = a.algorithm.0;
+    let symmetric_algorithm = match algorithm {
+        Localizer::Symmetric(s) => Some(s),
+        _ => None,
+    };
+    if symmetric_algorithm.is_none() && a.ball_radius.is_some() {
+        return Err(Failure::input(format!(
+            "--ball-radius applies to the symmetric algorithms fsl and sfsl, not '{algorithm}'"
+        )));
+    }
+    if symmetric_algorithm.is_some() && (a.global || a.contact_face.is_some()) {
+        return Err(Failure::input(format!(
+            "--algorithm {algorithm}: symmetric localization does not take --global or --contact-face; use a regular algorithm (variational, tangent, icp, menq, hong-tan) for those"
+        )));
+    }
+    let model = load_model(&a.model)?;
+    let measurements = load_points(&a.points)?;
+    let problem = Problem::new(model, &measurements)
+        .map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+    let planar = match &a.contact_face {
+        None => None,
+        Some(face) => {
+            let kind = match algorithm {
+                Localizer::Regular(Regular::Variational) => PlanarKind::Variational,
+                Localizer::Regular(Regular::Tangent) => PlanarKind::Tangent,
+                Localizer::Regular(Regular::HongTan) => PlanarKind::HongTan,
+                other => return Err(Failure::input(format!("--contact-face: 2.5D localization has the variational, tangent and hong-tan updates, not '{other}'"))),
+            };
+            let frame = PlanarFrame::new(&problem, face, a.table_height)
+                .map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+            Some(Planar { kind, frame })
+        }
+    };
+    let mut options = LocalizeOptions::default();
+    if let Some(n) = a.max_iterations {
+        options.max_iterations = n;
+    }
+    if let Some(t) = a.tolerance {
+        options.relative_decrease = t;
+    }
+    options
+        .validate()
+        .map_err(|e| Failure::input(e.to_string()))?;
+    let start = match &a.init {
+        Some(path) => load_pose(path)?,
+        None => planar.as_ref().map_or_else(
+            || problem.initial_pose(),
+            |p| p.frame.initial_pose(&problem),
+        ),
+    };
+    if let Some(alg) = symmetric_algorithm {
+        // The library's defaults (the paper's two-sided relative test), with the user's δ1 and
+        // iteration limit: the command line and `symmetric_localize` take the same path.
+        let mut local = SymmetricOptions::default().local;
+        local.max_iterations = options.max_iterations;
+        local.relative_decrease = options.relative_decrease;
+        let o = SymmetricOptions::new()
+            .with_local(local.with_relative_test(RelativeTest::Change))
+            .with_symmetry(match a.symmetry {
+                SymmetryArg::None => Symmetry::None,
+                SymmetryArg::Auto => Symmetry::Auto,
+            })
+            .with_ball_radius(a.ball_radius);
+        let r = symmetric_localize(&problem, alg, &start, &o, None)
+            .map_err(|e| Failure::input(e.to_string()))?;
+        let mut result = r.run.clone();
+        result.pose = r.representative;
+        result.free_twists = r.free_twists.clone();
+        let g0 = match a.symmetry {
+            SymmetryArg::None => lie::Subalgebra::trivial(problem.length_scale())
+                .map_err(|e| Failure::input(e.to_string()))?,
+            SymmetryArg::Auto => problem.symmetry().clone(),
+        };
+        let extra = check.evaluate(&problem, &result, &g0)?;
+        report(io, &result, a.json, Some(&r), extra.as_ref())?;
+        return Ok(check.exit_code(extra.as_ref()));
+    }
+    let mut strategy: Box<dyn localize::UpdateStrategy> = match (&planar, algorithm) {
+        (Some(p), _) => Box::new(p.clone()),
+        (None, Localizer::Regular(r)) => r.strategy(),
+        (None, other) => return Err(Failure::input(format!("unknown algorithm '{other}'"))),
+    };
+    let result: LocalizeResult = if a.global {
+        let g = GlobalOptions::new().with_local(options);
+        global_localize(&problem, strategy.as_mut(), &g)
+            .map_err(|e| Failure::input(e.to_string()))?
+            .best
+    } else {
+        localize(&problem, strategy.as_mut(), &start, &options, None)
+            .map_err(|e| Failure::input(e.to_string()))?
+    };
+    let extra = check.evaluate(&problem, &result, problem.symmetry())?;
+    report(io, &result, a.json, None, extra.as_ref())?;
+    Ok(check.exit_code(extra.as_ref()))
+}
+
+/// Prints a result; `symmetric` adds the coset fields (the last iterate, dim G0).
+fn report(
+    io: &mut Streams<'_>,
+    r: &LocalizeResult,
+    as_json: bool,
+    symmetric: Option<&SymmetricResult>,
+    extra: Option<&Extra>,
+) -> Result<(), Failure> {
+    if as_json {
+        let doc = LocalizeJson {
+            transform: r.pose,
+            algorithm: &r.algorithm,
+            status: r.status.as_str(),
+            reason: r.status.reason(),
+            iterations: r.iterations,
+            objective: r.objective(),
+            rms: r.rms(),
+            free_twists: &r.free_twists,
+            residuals: &r.residuals,
+            g0_dim: symmetric.map(|s| s.g0().dim()),
+            last_iterate: symmetric.map(|s| s.run.pose),
+            reliability: extra.and_then(|e| {
+                e.reliability.as_ref().map(|rel| ReliabilityJson {
+                    reliability: rel,
+                    requirements_met: e.met,
+                })
+            }),
+            faces: extra.map(|e| e.zones.as_slice()),
+        };
+        return print_json(io, &doc);
+    }
+    let mut s = String::new();
+    let (yaw, pitch, roll) = r.pose.rotation().yaw_pitch_roll();
+    let p = r.pose.translation();
+    let _ = writeln!(s, "algorithm   {}", r.algorithm);
+    if let Some(sym) = symmetric {
+        let _ = writeln!(
+            s,
+            "symmetry    dim G0 = {}: the pose is a coset; the transform is its representative",
+            sym.g0().dim()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "status      {} after {} iterations",
+        r.status.as_str(),
+        r.iterations
+    );
+    let _ = writeln!(
+        s,
+        "rotation    yaw {:.6}°  pitch {:.6}°  roll {:.6}°",
+        yaw.to_degrees(),
+        pitch.to_degrees(),
+        roll.to_degrees()
+    );
+    let _ = writeln!(s, "translation ({:.6}, {:.6}, {:.6})", p.x, p.y, p.z);
+    let _ = writeln!(
+        s,
+        "rms         {:.6}  (objective {:.3e}, {} points)",
+        r.rms(),
+        r.objective(),
+        r.residuals.len()
+    );
+    for t in &r.free_twists {
+        let _ = writeln!(
+            s,
+            "free twist  v = ({:+.4}, {:+.4}, {:+.4})  ω = ({:+.4}, {:+.4}, {:+.4})",
+            t.v.x, t.v.y, t.v.z, t.omega.x, t.omega.y, t.omega.z
+        );
+    }
+    if let Some(e) = extra {
+        match &e.reliability {
+            Some(rel) => {
+                let _ = writeln!(
+                    s,
+                    "reliability {:.1}% confidence, {} degrees of freedom{}",
+                    100.0 * rel.confidence,
+                    rel.dof,
+                    if rel.determined_only {
+                        " (determined directions only)"
+                    } else {
+                        ""
+                    }
+                );
+                for (name, b) in [
+                    ("F-test", &rel.f_test),
+                    ("covariance", &rel.covariance.bounds),
+                ] {
+                    let _ = writeln!(
+                        s,
+                        "  {name:<10} translation ≤ {:.6}  rotation ≤ {:.6}°",
+                        b.translation_bound, b.rotation_bound_deg
+                    );
+                }
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "reliability none: the run diverged, its pose has no bounds"
+                );
+            }
+        }
+        for z in &e.zones {
+            let _ = writeln!(
+                s,
+                "face {:<12} {:>4} points  deviation [{:+.6}, {:+.6}]  form {:.6}  profile {:.6}{}",
+                z.id,
+                z.points,
+                z.min,
+                z.max,
+                z.form_zone,
+                z.profile_zone,
+                match z.within_tolerance {
+                    Some(true) => "  within tolerance",
+                    Some(false) => "  OUT OF TOLERANCE",
+                    None => "",
+                }
+            );
+        }
+        if !e.met {
+            let _ = writeln!(
+                s,
+                "requirement NOT met: a bound exceeds the required accuracy (exit status 3)"
+            );
+        }
+    }
+    print(io, &s)
+}

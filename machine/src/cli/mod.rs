@@ -1,0 +1,183 @@
+//! The `cas` command line as a library: one module per subcommand, all output produced from
+//! `Serialize` types, and [`run`] writing to any pair of streams (the binary passes stdout and
+//! stderr; tests and the fuzz targets run it in-process and read what it wrote).
+//!
+//! - `cas demo`: the computer-aided setup on a simulated machine ([`demo`]);
+//! - `cas localize`: localization of measured points ([`localize`]);
+//! - `cas hybrid` and `cas inspect`: partially machined parts and zones ([`hybrid`],
+//!   [`inspect`]);
+//! - `cas model`, `cas probe-plan`, `cas toolpath` ([`model`], [`probe_plan`], [`toolpath`]).
+//!
+//! Exit status: 0 for a result (a diverged or degenerate run is a result and says so), 2 for bad
+//! input (a one-line message on stderr naming the file, line and problem), 3 when a requirement
+//! was not met (after printing the result).
+
+pub mod args;
+pub mod demo;
+pub mod hybrid;
+pub mod inspect;
+pub mod localize;
+pub mod model;
+pub mod output;
+pub mod probe_plan;
+pub mod toolpath;
+
+use crate::io::{parse_points, parse_pose, InputError};
+use ::localize::Measurement;
+use clap::{Parser, Subcommand};
+use lie::SE3;
+use std::ffi::OsString;
+use std::io::Write;
+use surfaces::{catalog, Model};
+
+/// The command line.
+#[derive(Parser)]
+#[command(
+    name = "cas",
+    version,
+    about = "Computer-aided setup: workpiece localization against exact CAD surfaces"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+// One value per run: the size difference between the variants costs nothing.
+#[allow(clippy::large_enum_variant)]
+#[derive(Subcommand)]
+enum Command {
+    /// Print a catalog model as JSON, or list the catalog.
+    Model(model::Args),
+    /// The computer-aided setup on a simulated machine: a workpiece clamped at a hidden pose,
+    /// probed, localized with stylus compensation, its bounds checked (adaptive probing), and
+    /// its sample toolpath transformed.
+    Demo(demo::Args),
+    /// Plan probe points on a face: CSV of points, outward normals and approach starts (machine
+    /// frame by --init, model frame without).
+    ProbePlan(probe_plan::Args),
+    /// Rewrite a part program (G-code, or CL data as .csv) in the machine frame of a result.
+    Toolpath(toolpath::Args),
+    /// Hybrid localization/envelopment of a partially machined part (thesis Fig. 4.3,
+    /// Algorithm 12): fit the finished faces, keep every unfinished face's allowance, check
+    /// tolerances.
+    Hybrid(hybrid::Args),
+    /// Form and profile zones of the finished faces after the matching localization
+    /// (least squares or minimum zone).
+    Inspect(inspect::Args),
+    /// Localize measured points against a model.
+    Localize(localize::Args),
+}
+
+/// A failure to report: exit status and one-line message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure(pub u8, pub String);
+
+impl Failure {
+    /// Bad input: exit status 2.
+    pub fn input(message: impl Into<String>) -> Self {
+        Failure(2, message.into())
+    }
+}
+
+impl From<InputError> for Failure {
+    fn from(e: InputError) -> Self {
+        Failure::input(e.to_string())
+    }
+}
+
+/// The streams a subcommand writes to.
+pub struct Streams<'a> {
+    /// Results.
+    pub out: &'a mut dyn Write,
+    /// Progress and messages.
+    pub err: &'a mut dyn Write,
+}
+
+/// Runs `cas` with these arguments (the first is the program name); returns the exit status.
+pub fn run<I, T>(args: I, out: &mut dyn Write, err: &mut dyn Write) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let text = e.render().to_string();
+                if e.use_stderr() {
+                    let _ = write!(err, "{text}");
+                    return 2;
+                }
+                let _ = write!(out, "{text}");
+                return 0;
+            }
+            // One line: clap's first line, without its "error: " prefix.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            let _ = writeln!(err, "cas: {first} (see cas --help)");
+            return 2;
+        }
+    };
+    let mut io = Streams { out, err };
+    let result = match cli.command {
+        Command::Model(a) => model::run(a, &mut io),
+        Command::Demo(a) => demo::run(a, &mut io),
+        Command::ProbePlan(a) => probe_plan::run(a, &mut io),
+        Command::Toolpath(a) => toolpath::run(a, &mut io),
+        Command::Hybrid(a) => hybrid::run(a, &mut io),
+        Command::Inspect(a) => inspect::run(a, &mut io),
+        Command::Localize(a) => localize::run(a, &mut io),
+    };
+    match result {
+        Ok(code) => code,
+        Err(Failure(code, message)) => {
+            let _ = writeln!(io.err, "cas: {message}");
+            code
+        }
+    }
+}
+
+/// The text of a file, or a failure naming it.
+pub(crate) fn read_file(path: &str) -> Result<String, Failure> {
+    std::fs::read_to_string(path).map_err(|e| Failure::input(format!("{path}: cannot read: {e}")))
+}
+
+/// A model file, or the name of a catalog model when no such file exists.
+pub(crate) fn load_model(arg: &str) -> Result<Model, Failure> {
+    if !std::path::Path::new(arg).exists() && catalog::NAMES.contains(&arg) {
+        return Model::catalog(arg).map_err(|e| Failure::input(format!("{arg}: {e}")));
+    }
+    Model::from_json_str(&read_file(arg)?).map_err(|e| Failure::input(format!("{arg}: {e}")))
+}
+
+/// A points CSV.
+pub(crate) fn load_points(path: &str) -> Result<Vec<Measurement>, Failure> {
+    Ok(parse_points(&read_file(path)?, path)?)
+}
+
+/// A pose JSON (a `transform` field).
+pub(crate) fn load_pose(path: &str) -> Result<SE3<f64>, Failure> {
+    Ok(parse_pose(&read_file(path)?, path)?)
+}
+
+/// Writes a value as one line of JSON.
+pub(crate) fn print_json<T: serde::Serialize>(
+    io: &mut Streams<'_>,
+    value: &T,
+) -> Result<(), Failure> {
+    let text = serde_json::to_string(value)
+        .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
+    writeln!(io.out, "{text}").map_err(|e| Failure(1, format!("cannot write: {e}")))
+}
+
+/// Writes text.
+pub(crate) fn print(io: &mut Streams<'_>, text: &str) -> Result<(), Failure> {
+    write!(io.out, "{text}").map_err(|e| Failure(1, format!("cannot write: {e}")))
+}

@@ -1,0 +1,53 @@
+//! The JSON documents of `cas`, as `Serialize` types. Field names are an interface (other
+//! programs parse them): they may be added to, never renamed or given another meaning.
+
+use lie::{Twist, SE3};
+use serde::Serialize;
+use tolerance::{FaceZone, Reliability};
+
+/// The reliability of a result as `cas localize` reports it: the library's [`Reliability`]
+/// (confidence, dof, determined, determined_only, residual, f_test and covariance with their
+/// bounds, σ̂ and the 6×6 matrix) and whether the requirements were met.
+#[derive(Debug, Serialize)]
+pub struct ReliabilityJson<'a> {
+    /// The bounds.
+    #[serde(flatten)]
+    pub reliability: &'a Reliability,
+    /// False when a bound exceeds `--require-translation` or `--require-rotation-deg`.
+    pub requirements_met: bool,
+}
+
+/// `cas localize --json`.
+#[derive(Debug, Serialize)]
+pub struct LocalizeJson<'a> {
+    /// The pose (4×4 rows): model points x appear at y = R x + p.
+    pub transform: SE3<f64>,
+    /// The algorithm's name.
+    pub algorithm: &'a str,
+    /// converged, max_iterations, diverged, degenerate, no_descent.
+    pub status: &'static str,
+    /// The termination reason: the status, or the criterion that stopped a converged run.
+    pub reason: &'static str,
+    /// Iterations.
+    pub iterations: usize,
+    /// The final objective Σ w d².
+    pub objective: f64,
+    /// The RMS of the residuals.
+    pub rms: f64,
+    /// The twists the points do not determine (model frame), [v, ω].
+    pub free_twists: &'a [Twist<f64>],
+    /// Signed distances per point, input order.
+    pub residuals: &'a [f64],
+    /// Symmetric algorithms: dim G0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub g0_dim: Option<usize>,
+    /// Symmetric algorithms: the last iterate (the transform is the coset representative).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub last_iterate: Option<SE3<f64>>,
+    /// With --confidence: the bounds.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reliability: Option<ReliabilityJson<'a>>,
+    /// With --confidence: the least-squares zones of the finished faces.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faces: Option<&'a [FaceZone]>,
+}

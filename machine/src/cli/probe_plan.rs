@@ -1,0 +1,84 @@
+//! `cas probe-plan --model M --face ID --grid NxM [--init POSE.json] [--clearance C]`: planned
+//! probe points as CSV (points, outward normals, approach starts and the face), in the machine
+//! frame of the pose estimate, or the model frame without one.
+
+use super::{load_model, load_pose, print, Failure, Streams};
+use crate::plan::{face_plan, Sampling};
+use std::fmt::Write as _;
+
+/// The arguments of `cas probe-plan`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model JSON file (or a catalog model name).
+    #[arg(long)]
+    model: String,
+    /// The face id.
+    #[arg(long)]
+    face: String,
+    /// The grid, e.g. 4x3.
+    #[arg(long)]
+    grid: String,
+    /// The pose estimate: a JSON object with a `transform` field.
+    #[arg(long)]
+    init: Option<String>,
+    /// Approach clearance outside the material.
+    #[arg(long, default_value_t = 5.0)]
+    clearance: f64,
+}
+
+/// Runs `cas probe-plan`.
+pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
+    let m = load_model(&a.model)?;
+    let index = m
+        .face_index(&a.face)
+        .ok_or_else(|| Failure::input(format!("{}: no face '{}'", a.model, a.face)))?;
+    let (nu, nv) = a
+        .grid
+        .split_once(['x', 'X'])
+        .and_then(|(x, y)| {
+            Some((
+                x.trim().parse::<usize>().ok()?,
+                y.trim().parse::<usize>().ok()?,
+            ))
+        })
+        .filter(|(x, y)| *x > 0 && *y > 0 && x.saturating_mul(*y) <= 1_000_000)
+        .ok_or_else(|| {
+            Failure::input(format!(
+                "--grid {}: expected NxM with positive N and M (at most 10⁶ points), e.g. 4x3",
+                a.grid
+            ))
+        })?;
+    if !(a.clearance > 0.0 && a.clearance.is_finite()) {
+        return Err(Failure::input(format!(
+            "--clearance {}: must be a positive number",
+            a.clearance
+        )));
+    }
+    let pose = match &a.init {
+        Some(path) => load_pose(path)?,
+        None => lie::SE3::identity(),
+    };
+    let solvers: Vec<homing::HomeSurface> =
+        m.faces().iter().map(homing::HomeSurface::new).collect();
+    let plan = face_plan(
+        &m,
+        &solvers,
+        index,
+        Sampling::Grid(nu, nv),
+        0.1,
+        a.clearance,
+    );
+    let mut s = String::from("x,y,z,nx,ny,nz,start_x,start_y,start_z,face\n");
+    for (k, p) in plan.iter().enumerate() {
+        let x = pose.act_point(&p.point);
+        let n = pose.rotation().act(&p.normal);
+        let r = p.request(&pose, 0.0, k);
+        let _ = writeln!(
+            s,
+            "{:.6},{:.6},{:.6},{:.9},{:.9},{:.9},{:.6},{:.6},{:.6},{}",
+            x.x, x.y, x.z, n.x, n.y, n.z, r.start.x, r.start.y, r.start.z, a.face
+        );
+    }
+    print(io, &s)?;
+    Ok(0)
+}

@@ -1,0 +1,312 @@
+//! Mutation fuzzing of every reader through `cas` itself (in-process, `machine::cli::run`): the
+//! model JSON, the points CSV, the pose JSON and the G-code and CL programs. Each target starts
+//! from valid files, mutates them (bytes flipped, inserted or deleted, lines repeated, dropped or
+//! swapped, numbers replaced by extreme values: 1e308, 01e308, -0, 1e-320, NaN, inf, 20 nines,
+//! tokens cut), runs the subcommand, and requires: no panic, an exit status of 0, 2 or 3, and for
+//! 2 a one-line message on stderr.
+//!
+//! The budget is `FUZZ_ITERATIONS` mutations per target (default 400, what CI runs in about ten
+//! seconds); `FUZZ_SEED` changes the sequence. A longer run:
+//! `FUZZ_ITERATIONS=20000 cargo test --release -p machine --test fuzz_readers -- --nocapture`.
+
+use lie::random::Rng;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+fn budget() -> usize {
+    std::env::var("FUZZ_ITERATIONS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(400)
+}
+
+fn seed() -> u64 {
+    std::env::var("FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2026)
+}
+
+const EXTREMES: [&str; 14] = [
+    "1e308",
+    "01e308",
+    "-1e308",
+    "-0",
+    "1e-320",
+    "NaN",
+    "inf",
+    "-inf",
+    "99999999999999999999",
+    "",
+    "-",
+    "1e",
+    "0x10",
+    "1.7976931348623157e309",
+];
+
+/// One mutation of `text`.
+fn mutate(text: &str, rng: &mut Rng) -> String {
+    let pick = |rng: &mut Rng, n: usize| (rng.next_u64() % n.max(1) as u64) as usize;
+    let mut b = text.as_bytes().to_vec();
+    match pick(rng, 8) {
+        0 if !b.is_empty() => {
+            let i = pick(rng, b.len());
+            b[i] ^= 1 << pick(rng, 8);
+        }
+        1 => {
+            let i = pick(rng, b.len() + 1);
+            let c = b",.-e0123456789\"[]{}:#\n\r \t\xef\xbb\xbf"[pick(rng, 27)];
+            b.insert(i, c);
+        }
+        2 if !b.is_empty() => {
+            let i = pick(rng, b.len());
+            let n = 1 + pick(rng, 8).min(b.len() - i - 1);
+            b.drain(i..i + n);
+        }
+        3 => {
+            // A number replaced by an extreme.
+            let s = String::from_utf8_lossy(&b).into_owned();
+            let spans: Vec<(usize, usize)> = number_spans(&s);
+            if !spans.is_empty() {
+                let (i, j) = spans[pick(rng, spans.len())];
+                let e = EXTREMES[pick(rng, EXTREMES.len())];
+                return format!("{}{e}{}", &s[..i], &s[j..]);
+            }
+        }
+        4 | 5 => {
+            let s = String::from_utf8_lossy(&b).into_owned();
+            let mut lines: Vec<&str> = s.split('\n').collect();
+            if lines.len() > 1 {
+                let i = pick(rng, lines.len());
+                match pick(rng, 3) {
+                    0 => {
+                        let l = lines[i];
+                        lines.insert(i, l);
+                    }
+                    1 => {
+                        lines.remove(i);
+                    }
+                    _ => {
+                        let j = pick(rng, lines.len());
+                        lines.swap(i, j);
+                    }
+                }
+                return lines.join("\n");
+            }
+        }
+        6 => {
+            let n = pick(rng, b.len() + 1);
+            b.truncate(n);
+        }
+        _ => {
+            // Several numbers at once.
+            let mut s = String::from_utf8_lossy(&b).into_owned();
+            for _ in 0..3 {
+                let spans = number_spans(&s);
+                if spans.is_empty() {
+                    break;
+                }
+                let (i, j) = spans[pick(rng, spans.len())];
+                let e = EXTREMES[pick(rng, EXTREMES.len())];
+                s = format!("{}{e}{}", &s[..i], &s[j..]);
+            }
+            return s;
+        }
+    }
+    String::from_utf8_lossy(&b).into_owned()
+}
+
+/// Byte spans of the numbers in `s`.
+fn number_spans(s: &str) -> Vec<(usize, usize)> {
+    let b = s.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i].is_ascii_digit() || (b[i] == b'-' && i + 1 < b.len() && b[i + 1].is_ascii_digit()) {
+            let start = i;
+            i += 1;
+            while i < b.len() && (b[i].is_ascii_digit() || b".eE-+".contains(&b[i])) {
+                i += 1;
+            }
+            out.push((start, i));
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cas-fuzz-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `cas` in-process; a panic or an exit status other than 0, 2, 3 is a finding.
+fn run_cas(args: &[String]) -> Result<(), String> {
+    let mut out = Vec::new();
+    let mut err = Vec::new();
+    let code = catch_unwind(AssertUnwindSafe(|| {
+        machine::cli::run(args.iter().cloned(), &mut out, &mut err)
+    }))
+    .map_err(|p| {
+        let m = p
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default();
+        format!("panic: {m}")
+    })?;
+    let err = String::from_utf8_lossy(&err);
+    match code {
+        0 | 3 => Ok(()),
+        2 if err.trim_end().lines().count() == 1 => Ok(()),
+        2 => Err(format!("exit 2 without a one-line message: {err:?}")),
+        c => Err(format!("exit {c}: {err}")),
+    }
+}
+
+/// Mutates `seed_text` `budget()` times into `path` and runs `args` each time.
+fn campaign(name: &str, seed_text: &str, path: &Path, args: &[String], rng: &mut Rng) {
+    let mut findings = Vec::new();
+    // The hook's report is the finding; keep the test output short.
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    for k in 0..budget() {
+        let mut text = mutate(seed_text, rng);
+        if k % 3 == 0 {
+            text = mutate(&text, rng);
+        }
+        std::fs::write(path, &text).unwrap();
+        if let Err(f) = run_cas(args) {
+            let keep = path.with_extension(format!("finding-{k}"));
+            let _ = std::fs::write(&keep, &text);
+            findings.push(format!(
+                "{name} #{k}: {f} (input kept in {})",
+                keep.display()
+            ));
+        }
+    }
+    std::panic::set_hook(hook);
+    assert!(findings.is_empty(), "{}", findings.join("\n"));
+}
+
+fn s(v: &[&str]) -> Vec<String> {
+    std::iter::once("cas")
+        .chain(v.iter().copied())
+        .map(String::from)
+        .collect()
+}
+
+/// Valid inputs: the bracket model, 30 points on it, a pose.
+fn seeds() -> (String, String, String) {
+    let model = surfaces::Model::catalog("bracket").unwrap();
+    let truth =
+        lie::SE3::from_yaw_pitch_roll(0.3, -0.1, 0.2, nalgebra::Vector3::new(40.0, 10.0, 5.0));
+    let pts = localize::simulate::sample(&model, &truth, 30, &mut Rng::new(3), 0.0, 0.005);
+    let mut csv = String::from("# probed\nx,y,z,face,weight\n");
+    for p in &pts {
+        csv.push_str(&format!(
+            "{:.6},{:.6},{:.6},{},1\n",
+            p.point.x, p.point.y, p.point.z, p.face
+        ));
+    }
+    let pose = format!(
+        "{{\"transform\": {}}}",
+        serde_json::to_string(&truth).unwrap()
+    );
+    (model.to_json_string(), csv, pose)
+}
+
+#[test]
+fn model_json_reader() {
+    let d = dir("model");
+    let (model, csv, _) = seeds();
+    let (m, p) = (d.join("m.json"), d.join("p.csv"));
+    std::fs::write(&p, csv).unwrap();
+    let args = s(&[
+        "localize",
+        "--model",
+        m.to_str().unwrap(),
+        "--points",
+        p.to_str().unwrap(),
+        "--max-iterations",
+        "20",
+        "--json",
+    ]);
+    campaign("model", &model, &m, &args, &mut Rng::new(seed()));
+}
+
+#[test]
+fn points_reader() {
+    let d = dir("points");
+    let (_, csv, _) = seeds();
+    let p = d.join("p.csv");
+    for (k, extra) in [&[][..], &["--confidence", "0.99"][..]]
+        .into_iter()
+        .enumerate()
+    {
+        let mut a = vec![
+            "localize",
+            "--model",
+            "bracket",
+            "--points",
+            p.to_str().unwrap(),
+            "--max-iterations",
+            "30",
+        ];
+        a.extend(extra);
+        campaign("points", &csv, &p, &s(&a), &mut Rng::new(seed() + k as u64));
+    }
+}
+
+#[test]
+fn pose_reader() {
+    let d = dir("pose");
+    let (_, csv, pose) = seeds();
+    let (p, g) = (d.join("p.csv"), d.join("g.json"));
+    std::fs::write(&p, csv).unwrap();
+    let args = s(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        p.to_str().unwrap(),
+        "--init",
+        g.to_str().unwrap(),
+        "--max-iterations",
+        "20",
+    ]);
+    campaign("pose", &pose, &g, &args, &mut Rng::new(seed() + 7));
+}
+
+#[test]
+fn gcode_and_cl_readers() {
+    let d = dir("gcode");
+    let (_, _, pose) = seeds();
+    let (g, nc, out) = (d.join("g.json"), d.join("part.nc"), d.join("out.nc"));
+    std::fs::write(&g, pose).unwrap();
+    let args = s(&[
+        "toolpath",
+        "--transform",
+        g.to_str().unwrap(),
+        "--in",
+        nc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let program = machine::toolpath::samples::sample_program("bracket").unwrap();
+    campaign("gcode", program, &nc, &args, &mut Rng::new(seed() + 11));
+    let cl = d.join("part.csv");
+    let args = s(&[
+        "toolpath",
+        "--transform",
+        g.to_str().unwrap(),
+        "--in",
+        cl.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let data = "# cl\nx,y,z,i,j,k\n1,2,3,0,0,1\n4.5,6,7,0,0.6,0.8\n-1,0,2,1,0,0\n";
+    campaign("cl", data, &cl, &args, &mut Rng::new(seed() + 13));
+}
