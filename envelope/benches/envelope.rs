@@ -6,23 +6,20 @@ use envelope::simulate::{measurements, Sampling};
 use envelope::thesis::{exact_pose, initial_pose};
 use lie::SE3;
 use localize::{Measurement, Problem};
-use nalgebra::Vector3;
 use std::hint::black_box;
 use surfaces::analytic::Plane;
 use surfaces::{AnySurface, Face, Model};
 
 fn pla8() -> Problem {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../symmetric/tests/fixtures/nist-plane/pla8.ds"
-    ))
-    .unwrap();
-    let v: Vec<f64> = text
-        .split_whitespace()
-        .map(|t| t.parse().unwrap())
-        .collect();
-    let m: Vec<Measurement> = (0..v[0] as usize)
-        .map(|i| Measurement::new(Vector3::new(v[1 + 3 * i], v[2 + 3 * i], v[3 + 3 * i]), "p"))
+    let set = symmetric::nist::plane_sets()
+        .unwrap()
+        .into_iter()
+        .find(|s| s.name == "pla8")
+        .unwrap();
+    let m: Vec<Measurement> = set
+        .points
+        .iter()
+        .map(|p| Measurement::new(*p, "p"))
         .collect();
     let model = Model::new(
         "plane",

@@ -2,7 +2,9 @@
 //!
 //! Castings, forgings and re-clamped parts have *finished* faces that fix only part of the pose
 //! and *unfinished* faces that must keep enough stock to be cut (thesis Chapter 4, §4.3-4.5).
-//! Everything here runs on one engine ([`engine::slp`]): linearize the signed distances
+//! Everything here runs on the one executor of `localize` ([`engine::Slp`], a strategy with the
+//! trust radius as its state, run with trust-region acceptance by [`engine::slp`]): linearize
+//! the signed distances
 //! d_i(g·exp(m̂)) ≈ d_i + J_i m at g_k over a chosen subspace of se(3) (𝒢0 for envelopment and
 //! machinability, 𝓜0 for minimum zone, all of se(3) when the finished faces fix the pose),
 //! add extra scalar variables (zone half-widths, a clearance, a slack) and a trust-region box
@@ -16,8 +18,10 @@
 //!   tolerances ([`zones::minimum_zone`], used by `tolerance::minimum_zones`);
 //! - [`strategies::Machinability`] (Algorithm 11, eq. 4.27-4.28, 4.35-4.37): max δ subject to
 //!   δ ≤ d_i − δ_i along G0;
-//! - [`strategies::Envelopment`] (Algorithm 9, eq. 4.12-4.13, 4.21-4.22): min Σ d_i² subject to
-//!   d_i ≥ δ_i along G0 — solved as an Sℓ1QP (Gauss-Newton objective, soft linearized
+//! - [`strategies::Envelopment`] (Algorithm 9, eq. 4.12-4.13, 4.21-4.22): subject to d_i ≥ δ_i
+//!   along G0, min of the balanced stock Σ w(d_i − δ_i − s̄)² (the default, which does not
+//!   depend on where the points were probed), the printed Σ d_i², or Σ (d_i − δ_i)² — solved as
+//!   an Sℓ1QP (Gauss-Newton objective, soft linearized
 //!   constraints with an exact penalty, a second-order correction for the rotation's
 //!   curvature): the printed gradient LP of eq. 4.21 creeps, and with every allowance active at
 //!   once a hard-constrained QP stalls (the Maratos effect), both seen while building this;

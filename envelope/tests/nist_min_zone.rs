@@ -1,29 +1,17 @@
 //! Minimum-zone flatness of the NIST plane data sets: the engine's SMZL fit against an
 //! independent computation (a sequence of vertical-distance LPs, each solved by clarabel in the
 //! frame of the previous plane, converging to the minimum normal-distance zone), and never wider
-//! than the least-squares zone. The data sets are the fixtures of `symmetric` (one copy, with its
-//! provenance README).
+//! than the least-squares zone. The data sets are the fixtures of `symmetric` (`symmetric::nist`,
+//! one copy, with its provenance README).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SupportedConeT};
 use lie::SE3;
 use localize::{Measurement, Problem};
 use nalgebra::{Matrix3, Vector3};
-use std::path::Path;
 use surfaces::analytic::Plane;
 use surfaces::{AnySurface, Face, Model};
 use symmetric::{symmetric_localize, Algorithm, SymmetricOptions};
-
-fn data_set(path: &Path) -> Vec<Vector3<f64>> {
-    let v: Vec<f64> = std::fs::read_to_string(path)
-        .unwrap()
-        .split_whitespace()
-        .map(|t| t.parse().unwrap())
-        .collect();
-    (0..v[0] as usize)
-        .map(|i| Vector3::new(v[1 + 3 * i], v[2 + 3 * i], v[3 + 3 * i]))
-        .collect()
-}
 
 /// min (u − l) over (a, b, c, u, l) with l ≤ z − a x − b y − c ≤ u: the vertical zone.
 fn vertical_lp(p: &[Vector3<f64>]) -> (f64, f64, f64) {
@@ -102,18 +90,10 @@ fn independent_flatness(points: &[Vector3<f64>]) -> f64 {
 
 #[test]
 fn minimum_zone_flatness_matches_an_independent_lp_and_is_never_wider_than_least_squares() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../symmetric/tests/fixtures/nist-plane");
-    let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| {
-            let p = e.unwrap().path();
-            (p.extension()? == "ds").then_some(p)
-        })
-        .collect();
-    names.sort();
-    assert_eq!(names.len(), 4);
-    for ds in names {
-        let points = data_set(&ds);
+    let sets = symmetric::nist::plane_sets().unwrap();
+    assert_eq!(sets.len(), 4);
+    for set in sets {
+        let points = set.points.clone();
         let model = Model::new(
             "plane",
             "mm",
@@ -142,14 +122,14 @@ fn minimum_zone_flatness_matches_an_independent_lp_and_is_never_wider_than_least
         let reference = independent_flatness(&points);
         eprintln!(
             "{}: {} points, minimum zone {flatness:.12} (independent {reference:.12}), least squares {ls_zone:.12}, {} iterations",
-            ds.file_name().unwrap().to_string_lossy(),
+            set.name,
             points.len(),
             fit.iterations
         );
         assert!(
             (flatness - reference).abs() < 1e-9,
             "{}: {flatness} vs {reference}",
-            ds.display()
+            set.name
         );
         assert!(flatness <= ls_zone + 1e-12);
         // Centered band: the profile zone equals the form zone for a free offset.

@@ -16,8 +16,13 @@
 //! contact point x itself (for a stylus radius below the radii of curvature on its side). The
 //! surface point in the machine frame is therefore y = c − r R n(foot(g⁻¹c)), with the normal
 //! rotated into the machine frame by the current estimate R; the thesis's printed formula
-//! applies the model-frame normal to machine coordinates. Since n depends on g, localization and
-//! compensation alternate until the pose changes by less than ε1 (translation) and ε2 (rotation).
+//! applies the model-frame normal to machine coordinates. The thesis alternates compensation and
+//! localization until the pose stops changing (§6.4.2); here the compensation is inside the one
+//! localization: each stylus center is a measurement at offset r from its face (target x + r n,
+//! residual d − r), which reaches the same fixed point (at every pose c − rRn lies on the normal
+//! line of the same foot point; measured on the 50-seed study to 1.5e-13 mm) with one run instead
+//! of rounds of runs. Where the stylus touches a face's edge, the offset surface is the tube of
+//! radius r around the edge and the contact normal the direction from the edge to the center.
 //!
 //! ## Example
 //! ```

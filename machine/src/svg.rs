@@ -1,5 +1,7 @@
 //! A minimal SVG plot writer for reports and studies (no plotting dependency): line plots and
-//! scatter plots with a linear x axis and a linear or log10 y axis.
+//! scatter plots with a linear x axis and a linear or log10 y axis. Axes run between round
+//! numbers and are ticked at round numbers (1, 2 or 5 × 10ⁿ apart); every text (titles, labels,
+//! legend entries such as face ids, which come from user files) is escaped.
 
 /// One series of a plot.
 pub struct Series {
@@ -14,10 +16,51 @@ const COLORS: [&str; 14] = [
     "#bcbd22", "#17becf", "#000080", "#808000", "#00a86b", "#ff1493",
 ];
 
-fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    (0..=n)
-        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
-        .collect()
+/// Text for SVG content and attributes: `&`, `<`, `>`, `"` and `'` escaped.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The round step (1, 2 or 5 × 10ⁿ) that cuts [lo, hi] into about `target` intervals.
+pub fn nice_step(lo: f64, hi: f64, target: usize) -> f64 {
+    let raw = (hi - lo).abs() / target.max(1) as f64;
+    if !(raw > 0.0 && raw.is_finite()) {
+        return 1.0;
+    }
+    let p = 10f64.powf(raw.log10().floor());
+    let m = raw / p;
+    let f = if m <= 1.0 {
+        1.0
+    } else if m <= 2.0 {
+        2.0
+    } else if m <= 5.0 {
+        5.0
+    } else {
+        10.0
+    };
+    f * p
+}
+
+/// Round ticks covering [lo, hi]: the axis limits widened to multiples of the step, and the
+/// ticks between them.
+pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> (f64, f64, Vec<f64>) {
+    let step = nice_step(lo, hi, target);
+    let a = (lo / step).floor();
+    let b = (hi / step).ceil();
+    let n = ((b - a).round() as usize).clamp(1, 100);
+    let ticks = (0..=n).map(|i| (a + i as f64) * step).collect();
+    (a * step, (a + n as f64) * step, ticks)
 }
 
 /// A line plot with a linear x axis and a linear or log10 y axis.
@@ -76,9 +119,29 @@ fn plot(
     if !(y1 > y0) {
         (y0, y1) = (y0 - 1.0, y0 + 1.0);
     }
+    let (x_ticks, y_ticks);
+    (x0, x1, x_ticks) = nice_ticks(x0, x1, 6);
     if log_y {
         (y0, y1) = (y0.floor(), y1.ceil());
+        let ny = (y1 - y0).round().clamp(1.0, 12.0) as usize;
+        let step = ((y1 - y0) / ny as f64).ceil().max(1.0);
+        y_ticks = (0..)
+            .map(|i| y0 + step * i as f64)
+            .take_while(|t| *t <= y1 + 1e-9)
+            .collect::<Vec<_>>();
+    } else {
+        (y0, y1, y_ticks) = nice_ticks(y0, y1, 6);
     }
+    let decimals = |ticks: &[f64]| -> usize {
+        let step = if ticks.len() > 1 {
+            ticks[1] - ticks[0]
+        } else {
+            1.0
+        };
+        (-step.log10().floor()).clamp(0.0, 12.0) as usize
+    };
+    let (dx, dy) = (decimals(&x_ticks), decimals(&y_ticks));
+    let (title, x_label, y_label) = (escape(title), escape(x_label), escape(y_label));
     let sx = |x: f64| ml + (x - x0) / (x1 - x0) * (w - ml - mr);
     let sy = |y: f64| h - mb - (y - y0) / (y1 - y0) * (h - mt - mb);
     let mut s = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
@@ -91,19 +154,14 @@ fn plot(
         w - ml - mr,
         h - mt - mb
     );
-    for t in ticks(x0, x1, 6) {
-        s += &format!("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" y=\"{3}\" text-anchor=\"middle\">{4}</text>\n", sx(t), mt, h - mb, h - mb + 16.0, fmt(t));
+    for &t in &x_ticks {
+        s += &format!("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" y=\"{3}\" text-anchor=\"middle\">{4}</text>\n", sx(t), mt, h - mb, h - mb + 16.0, fmt(t, dx));
     }
-    let ny = if log_y {
-        (y1 - y0).round().clamp(1.0, 12.0) as usize
-    } else {
-        6
-    };
-    for t in ticks(y0, y1, ny) {
+    for &t in &y_ticks {
         let label = if log_y {
             format!("1e{}", t.round())
         } else {
-            fmt(t)
+            fmt(t, dy)
         };
         s += &format!("<line x1=\"{ml}\" y1=\"{0}\" x2=\"{1}\" y2=\"{0}\" stroke=\"#ddd\"/><text x=\"{2}\" y=\"{3}\" text-anchor=\"end\">{label}</text>\n", sy(t), w - mr, ml - 6.0, sy(t) + 4.0);
     }
@@ -144,18 +202,78 @@ fn plot(
             s += "\n";
         }
         let ly = mt + 16.0 + 20.0 * k as f64;
-        s += &format!("<line x1=\"{0}\" y1=\"{ly}\" x2=\"{1}\" y2=\"{ly}\" stroke=\"{c}\" stroke-width=\"3\"/><text x=\"{2}\" y=\"{3}\">{4}</text>\n", w - mr + 12.0, w - mr + 36.0, w - mr + 42.0, ly + 4.0, se.label);
+        s += &format!("<line x1=\"{0}\" y1=\"{ly}\" x2=\"{1}\" y2=\"{ly}\" stroke=\"{c}\" stroke-width=\"3\"/><text x=\"{2}\" y=\"{3}\">{4}</text>\n", w - mr + 12.0, w - mr + 36.0, w - mr + 42.0, ly + 4.0, escape(&se.label));
     }
     s + "</svg>\n"
 }
 
-fn fmt(t: f64) -> String {
-    if t.abs() >= 1000.0 || (t != 0.0 && t.abs() < 0.01) {
-        format!("{t:.1e}")
+/// A tick label with `decimals` decimals (the step's), in exponent form beyond 10⁵ or for steps
+/// below 10⁻⁴; never "-0".
+fn fmt(t: f64, decimals: usize) -> String {
+    let t = if t == 0.0 { 0.0 } else { t };
+    if t.abs() >= 1e5 || decimals > 4 {
+        let s = format!("{t:.2e}");
+        return s;
+    }
+    let s = format!("{t:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".to_string()
     } else {
-        format!("{:.2}", t)
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_numbers_that_cover_the_data() {
+        for (lo, hi) in [
+            (-1.22, 33.83),
+            (0.0, 1.0),
+            (-0.0031, 0.0047),
+            (3.0, 3.0 + 1e-9),
+            (-250.0, 7.0e4),
+        ] {
+            let (a, b, t) = nice_ticks(lo, hi, 6);
+            assert!(a <= lo && b >= hi, "{lo} {hi}: [{a}, {b}]");
+            let step = nice_step(lo, hi, 6);
+            assert!(
+                ((t[1] - t[0]) / step - 1.0).abs() < 1e-3,
+                "{lo} {hi}: ticks {t:?}"
+            );
+            let m = step / 10f64.powf(step.log10().floor());
+            assert!(
+                [1.0, 2.0, 5.0, 10.0].iter().any(|x| (m - x).abs() < 1e-9),
+                "{lo} {hi}: step {step}"
+            );
+            assert!((4..=13).contains(&t.len()), "{lo} {hi}: {} ticks", t.len());
+        }
+        // 35.05 / 6 = 5.8 rounds up to a step of 10.
+        assert_eq!(
+            nice_ticks(-1.22, 33.83, 6).2,
+            vec![-10.0, 0.0, 10.0, 20.0, 30.0, 40.0]
+        );
+    }
+
+    #[test]
+    fn text_is_escaped() {
+        let s = line_plot(
+            "a < b & \"c\"",
+            "x",
+            "y",
+            &[Series {
+                label: "face <f&1> 'q'".into(),
+                points: vec![(0.0, 1.0), (1.0, 2.0)],
+            }],
+            false,
+        );
+        assert!(s.contains("a &lt; b &amp; &quot;c&quot;"));
+        assert!(s.contains("face &lt;f&amp;1&gt; &#39;q&#39;"));
+        assert!(!s.contains("<f&1>"));
     }
 }

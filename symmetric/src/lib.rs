@@ -85,6 +85,8 @@ pub mod features;
 pub mod line_search;
 pub mod lsp;
 #[cfg(feature = "fixtures")]
+pub mod nist;
+#[cfg(feature = "fixtures")]
 pub mod paper;
 pub mod registry;
 mod update;

@@ -38,6 +38,7 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         "| workpiece | variational | tangent | icp | menq | hong-tan |\n|---|---|---|---|---|---|"
     )
     .ok();
+    let mut orderings = Vec::new();
     for (name, title) in MODELS {
         let model = Model::catalog(name)?;
         let mut rng = Rng::new(210);
@@ -56,6 +57,7 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
         let mut series = Vec::new();
         let mut row = format!("| {title} |");
+        let mut counts: Vec<(&str, Option<usize>)> = Vec::new();
         for s in strategies::NAMES {
             let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
             let mut hist = Vec::new();
@@ -64,10 +66,9 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                 hist.push((it.k as f64, e.rotation.max(1e-16)));
             };
             let r = localize(&p, strat.as_mut(), &start, &opts(400), Some(&mut obs))?;
-            let conv = hist
-                .iter()
-                .position(|(_, e)| *e < 1e-9)
-                .map_or(format!("> {}", r.iterations), |k| (k + 1).to_string());
+            let reached = hist.iter().position(|(_, e)| *e < 1e-9).map(|k| k + 1);
+            counts.push((s, reached));
+            let conv = reached.map_or(format!("> {}", r.iterations), |k| k.to_string());
             write!(row, " {conv} |").ok();
             hist.truncate(120);
             series.push(Series {
@@ -76,6 +77,7 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             });
         }
         writeln!(md, "{row}").ok();
+        orderings.push((title, counts));
         std::fs::write(
             out.join(format!("convergence-{name}.svg")),
             line_plot(
@@ -87,7 +89,35 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             ),
         )?;
     }
-    writeln!(md, "\n![](convergence-workpiece-a.svg)\n![](convergence-turbine-blade.svg)\n\nThe thesis's Fig. 2.10 shows the same ordering: Hong-Tan converges in a few iterations, the least-squares updates linearly.\n").ok();
+    writeln!(
+        md,
+        "\n![](convergence-workpiece-a.svg)\n![](convergence-turbine-blade.svg)\n"
+    )
+    .ok();
+    // The ordering, from the counts above (the thesis's Fig. 2.10: Hong-Tan in a few
+    // iterations, the least-squares updates linearly).
+    for (title, counts) in &orderings {
+        let ht = counts.iter().find(|c| c.0 == "hong-tan").and_then(|c| c.1);
+        let ls: Vec<usize> = counts
+            .iter()
+            .filter(|c| ["variational", "tangent", "icp"].contains(&c.0))
+            .filter_map(|c| c.1)
+            .collect();
+        let (lo, hi) = (ls.iter().min(), ls.iter().max());
+        let verdict = match (ht, lo) {
+            (Some(h), Some(l)) if h < *l => "the ordering of the thesis's Fig. 2.10",
+            _ => "not the ordering of the thesis's Fig. 2.10",
+        };
+        writeln!(
+            md,
+            "- {title}: Hong-Tan reached E_R < 1e-9 in {} iterations, the Variational, Tangent and ICP updates in {}–{} ({verdict}).",
+            ht.map_or("no".to_string(), |h| h.to_string()),
+            lo.map_or("-".to_string(), |x| x.to_string()),
+            hi.map_or("-".to_string(), |x| x.to_string()),
+        )
+        .ok();
+    }
+    writeln!(md).ok();
     Ok(())
 }
 
@@ -106,6 +136,7 @@ fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
         "| workpiece | variational | tangent | icp | menq | hong-tan |\n|---|---|---|---|---|---|"
     )
     .ok();
+    let mut medians: Vec<(&str, &str, f64, f64)> = Vec::new();
     for (name, title) in MODELS {
         let model = Model::catalog(name)?;
         let mut row = format!("| {title} |");
@@ -140,10 +171,37 @@ fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
             }
             best.sort_by(f64::total_cmp);
             write!(row, " {:.0}° / {:.0}° |", best[0], best[2]).ok();
+            medians.push((title, s, best[2], best[0]));
         }
         writeln!(md, "{row}").ok();
     }
-    writeln!(md, "\nThe thesis reports convergence up to 60° for workpiece A and 30° for workpiece B for all algorithms, with ICP and Tangent slightly more robust. Our least-squares updates converge from much larger errors on these catalog parts (given enough iterations), Hong-Tan from 70° or more; Menq's update as printed fails already at 5° on 30 points of these parts (see the localize README).\n").ok();
+    // Beside the thesis (60° for workpiece A and 30° for workpiece B for every algorithm), from
+    // the medians above.
+    writeln!(md, "\nThe thesis reports convergence up to 60° for workpiece A and 30° for workpiece B for all algorithms. Here (medians, smallest):\n").ok();
+    for (name, title) in MODELS {
+        let _ = name;
+        let of = |s: &str| {
+            medians
+                .iter()
+                .find(|m| m.0 == title && m.1 == s)
+                .map_or((0.0, 0.0), |m| (m.2, m.3))
+        };
+        let ls: Vec<f64> = ["variational", "tangent", "icp"]
+            .iter()
+            .map(|s| of(s).0)
+            .collect();
+        let lo = ls.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = ls.iter().copied().fold(0.0, f64::max);
+        writeln!(
+            md,
+            "- {title}: the least-squares updates {lo:.0}°–{hi:.0}°, Hong-Tan {:.0}°, Menq as printed {:.0}° (smallest {:.0}°).",
+            of("hong-tan").0,
+            of("menq").0,
+            of("menq").1
+        )
+        .ok();
+    }
+    writeln!(md).ok();
     Ok(())
 }
 
@@ -311,7 +369,10 @@ fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
     writeln!(md, "| α | β | γ | HTA E_R | HTA E_p | VA E_R | VA E_p | TA E_R | TA E_p |\n|---|---|---|---|---|---|---|---|---|").ok();
     let model = Model::catalog("turbine-blade")?;
     let mut rng = Rng::new(222);
+    // (ours smaller than the thesis's, cells) and the largest spread between the three updates.
+    let (mut smaller, mut cells, mut spread) = (0usize, 0usize, (0.0f64, 0.0f64));
     for (a, b, g, paper) in rows {
+        let mut errs: Vec<(f64, f64)> = Vec::new();
         let truth = SE3::from_yaw_pitch_roll(
             a.to_radians(),
             b.to_radians(),
@@ -333,6 +394,10 @@ fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
             };
             let r = global_localize(&p, strat.as_mut(), &go)?;
             let e = truth.error_to(&r.best.pose);
+            errs.push((deg(e.rotation), e.translation));
+            cells += 2;
+            smaller += usize::from(deg(e.rotation) < paper[2 * k])
+                + usize::from(e.translation < paper[2 * k + 1]);
             write!(
                 row,
                 " {:.4} / {:.3} | {:.4} / {:.3} |",
@@ -344,8 +409,14 @@ fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
             .ok();
         }
         writeln!(md, "{row}").ok();
+        let range = |f: fn(&(f64, f64)) -> f64| {
+            let v: Vec<f64> = errs.iter().map(f).collect();
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - v.iter().copied().fold(f64::INFINITY, f64::min)
+        };
+        spread = (spread.0.max(range(|e| e.0)), spread.1.max(range(|e| e.1)));
     }
-    writeln!(md, "\nOur errors are smaller than the thesis's and the three updates agree: with exact foot points all three converge to the same least-squares optimum (the thesis's differences between HTA, VA and TA reflect its termination tolerances and home-point accuracy, not the optimum).\n").ok();
+    writeln!(md, "\nOurs is below the thesis's error in {smaller} of {cells} cells; the three updates differ from one another by at most {:.1e}° and {:.1e} mm (with exact foot points they converge to the same least-squares optimum; the thesis's differences between HTA, VA and TA reflect its termination tolerances and home-point accuracy).\n", spread.0, spread.1).ok();
     Ok(())
 }
 
@@ -384,6 +455,7 @@ fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             "---|".repeat(5)
         )
         .ok();
+        let mut ratios: Vec<f64> = Vec::new();
         let mut series: Vec<Series> = order
             .iter()
             .map(|s| Series {
@@ -428,6 +500,12 @@ fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                 series[k].points.push((n as f64, times[2]));
             }
             writeln!(md, "| {n} | {} |", cells.join(" | ")).ok();
+            // Hong-Tan against the fastest of the least-squares updates (Variational, ICP,
+            // Tangent) at this point count.
+            let ls = (0..3)
+                .map(|k| series[k].points[ci].1)
+                .fold(f64::INFINITY, f64::min);
+            ratios.push(ls / series[3].points[ci].1);
         }
         std::fs::write(
             out.join(format!("timing-{name}.svg")),
@@ -440,8 +518,10 @@ fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             ),
         )?;
         writeln!(md, "\n![](timing-{name}.svg)\n").ok();
+        let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = ratios.iter().copied().fold(0.0, f64::max);
+        writeln!(md, "On {title}, Hong-Tan takes {lo:.1}–{hi:.1} times less time than the fastest least-squares update (the thesis: Hong-Tan faster by more than an order of magnitude; it converges quadratically, they linearly).\n").ok();
     }
-    writeln!(md, "As in the thesis, Hong-Tan is faster than the least-squares updates by more than an order of magnitude (it converges quadratically, they linearly).\n").ok();
     Ok(())
 }
 

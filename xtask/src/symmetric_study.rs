@@ -168,19 +168,72 @@ fn table1(out: &Path, md: &mut String) -> Res<()> {
     )?;
     writeln!(md, "\n![](table1-objective.svg)\n").ok();
     let truth = section4_truth();
+    let printed = |name: &str| -> Res<Matrix3x4<f64>> {
+        Ok(TABLE_1
+            .iter()
+            .find(|r| r.algorithm == name)
+            .and_then(|r| r.matrix())
+            .ok_or("row")?)
+    };
+    let max_all = |a: &Matrix3x4<f64>, b: &Matrix3x4<f64>| (a - b).abs().max();
+    writeln!(
+        md,
+        "What the numbers say (every number below is from the runs above or computed here):\n"
+    )
+    .ok();
+    // TSL: every digit, on the untrimmed paraboloid, and on the trimmed patch.
     let tsl = run4(Algorithm::Tsl, None, None)?;
-    let stsl = run4(Algorithm::Stsl, None, Some(LineSearch::Exact))?;
-    writeln!(md, "What the numbers say:\n").ok();
-    writeln!(md, "- **TSL** converges falsely, exactly as printed (every digit of the matrix, and 6 iterations): its axis is the true axis reversed (coset distance to the truth {:.4} rad) with ε = {:.3} mm². The paper's run is reproduced only on the *untrimmed* paraboloid: on the square patch x, y ∈ [−20, 20] (which breaks the rotational symmetry, so the catalog model is untrimmed) TSL ends 0.02 mm away from the printed p after 34 iterations.", tsl.distance_to(&truth).rotation, tsl.run.objective()).ok();
+    let tsl_digits = max_all(&top(&tsl.representative), &printed("TSL")?);
+    let trimmed = {
+        let model = Model::catalog("paraboloid")?;
+        let face = model.faces()[0].clone().trimmed(
+            surfaces::Interval::new(-20.0, 20.0),
+            surfaces::Interval::new(-20.0, 20.0),
+        )?;
+        let m = Model::new("paraboloid patch", "mm", vec![face])?;
+        let p = section4_problem()?.with_model(m)?;
+        let mut o = SymmetricOptions::default().with_untrimmed_symmetric_faces(false);
+        o.local.relative_decrease = SECTION4_DELTA;
+        symmetric_localize(&p, Algorithm::Tsl, &SE3::identity(), &o, None)?
+    };
+    let (_, trimmed_p) = modulo_g0(&top(&trimmed.run.pose), &printed("TSL")?);
+    writeln!(md, "- **TSL** converges falsely: every entry of its matrix within {tsl_digits:.1e} of the printed one ({} iterations; printed 6); its axis is the true axis reversed (coset distance to the truth {:.4} rad) with ε = {:.3} mm². The run is reproduced on the *untrimmed* paraboloid only: on the square patch x, y ∈ [−20, 20] (which breaks the rotational symmetry, so the catalog model is untrimmed) TSL ends {trimmed_p:.3} mm from the printed p after {} iterations ({}).", tsl.run.iterations, tsl.distance_to(&truth).rotation, tsl.run.objective(), trimmed.run.iterations, trimmed.run.status.as_str()).ok();
     let fsl = run4(Algorithm::Fsl, None, None)?;
     let peak = fsl
         .run
         .objective_history
         .iter()
         .fold(0.0f64, |a, b| a.max(*b));
-    writeln!(md, "- **FSL** diverges: the points run away along the unbounded paraboloid (ε peaks at {:.0e}, {:.0e} times its start); the run is `diverged` because it ends with the points' centroid more than 10 L (L = 1000 here) from where it started, the driver's default; it stopped after {} iterations.", peak, peak / fsl.run.objective_history[0], fsl.run.iterations).ok();
-    writeln!(md, "- **STSL** stops at the paper's configuration: the axis is right, but p is {:.3} mm off along the weakly determined motion (a rotation about the paraboloid's center of curvature, 1000 mm away: over a ±20 mm patch the surface is nearly a sphere), where ε is already {:.1e} mm². Where it stops along that motion depends on the first step length: the exact line search lands within 1e-4 of every printed digit; our default strong-Wolfe search (c₂ = 0.01) within 1e-3; with c₂ = 0.1 it stopped 7e-3 mm away. The paper counts 2 iterations; with δ = 1e-6 the relative change after the second iteration is still ≈ 1 (ε falls from 0.12 to 2e-8), so we cannot see how a run could stop there, and ours take 5.", stsl.distance_to(&truth).translation, stsl.run.objective()).ok();
-    writeln!(md, "- **FSL with bound constraints** and **SFSL** recover the truth; the paper does not give α, we use α = ρ/2 = 10 mm (ρ the RMS distance of the points from their centroid; a step then rotates by at most about half a radian). The paper prints identical results and iteration counts for the two, i.e. SFSL's line search accepted every full step; our SFSL guards the step with the true objective and, like the paper's, coincides with FSL with bound constraints.\n").ok();
+    writeln!(md, "- **FSL** ends `{}`: the points run away along the unbounded paraboloid (ε peaks at {:.0e}, {:.0e} times its start; the centroid of the points ends {:.0} mm from where it started, beyond the driver's 10 L = {:.0}); it stopped after {} iterations.", fsl.run.status.as_str(), peak, peak / fsl.run.objective_history[0], {
+        let c = section4_problem()?.centroid();
+        (fsl.run.pose.inverse_act_point(&c) - c).norm()
+    }, 10.0 * section4_problem()?.length_scale(), fsl.run.iterations).ok();
+    let stsl_wolfe = run4(Algorithm::Stsl, None, None)?;
+    let stsl = run4(Algorithm::Stsl, None, Some(LineSearch::Exact))?;
+    let off = |r: &SymmetricResult| -> Res<f64> {
+        Ok(max_all(&top(&r.representative), &printed("STSL")?))
+    };
+    let h = &stsl.run.objective_history;
+    let second = if h.len() > 2 {
+        (1.0 - h[2] / h[1]).abs()
+    } else {
+        f64::NAN
+    };
+    writeln!(md, "- **STSL** stops near the paper's configuration: the axis is right, but p is {:.3} mm from the truth along the weakly determined motion (a rotation about the paraboloid's center of curvature, 1000 mm away: over a ±20 mm patch the surface is nearly a sphere), where ε is already {:.1e} mm². Where it stops along that motion depends on the first step length: the exact line search lands within {:.1e} of every printed entry, the default strong-Wolfe search within {:.1e}. The paper counts 2 iterations; after our second the relative change |1 − ε₂/ε₁| is {second:.2} (ε from {:.1e} to {:.1e}), far above δ = 1e-6, and ours take {} (exact) and {} (Wolfe).", stsl.distance_to(&truth).translation, stsl.run.objective(), off(&stsl)?, off(&stsl_wolfe)?, h.get(1).copied().unwrap_or(f64::NAN), h.get(2).copied().unwrap_or(f64::NAN), stsl.run.iterations, stsl_wolfe.run.iterations).ok();
+    let bounded = run4(Algorithm::Fsl, Some(10.0), None)?;
+    let sfsl = run4(Algorithm::Sfsl, None, None)?;
+    let rho = {
+        let p = section4_problem()?;
+        let c = p.centroid();
+        (p.points()
+            .iter()
+            .map(|y| (y - c).norm_squared())
+            .sum::<f64>()
+            / p.len() as f64)
+            .sqrt()
+    };
+    let apart = bounded.representative.error_to(&sfsl.representative);
+    writeln!(md, "- **FSL with bound constraints** and **SFSL** recover the truth (coset distances {:.1e} and {:.1e} rad); the paper does not give α, we use α = ρ/2 = {:.2} mm (ρ the RMS distance of the points from their centroid; a step then rotates by at most about half a radian). The paper prints identical results and iteration counts for the two; ours take {} and {} iterations and end {:.1e} rad, {:.1e} mm apart (SFSL guards the step with the true objective).\n", bounded.distance_to(&truth).rotation, sfsl.distance_to(&truth).rotation, rho / 2.0, bounded.run.iterations, sfsl.run.iterations, apart.rotation, apart.translation).ok();
     Ok(())
 }
 
