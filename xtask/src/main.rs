@@ -10,46 +10,21 @@ mod symmetric_study;
 
 use std::process::{Command, ExitCode};
 
-fn run(name: &str, args: &[&str], env: &[(&str, &str)]) -> bool {
-    eprintln!("xtask: cargo {}", args.join(" "));
-    let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    cmd.args(args);
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    match cmd.status() {
+/// Runs `.ci/run`, the one list of CI checks (fmt, clippy, docs, tests with the fuzz targets,
+/// packaging).
+fn ci() -> bool {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    match Command::new("bash").arg(root.join(".ci/run")).status() {
         Ok(s) if s.success() => true,
         Ok(s) => {
-            eprintln!("xtask: {name} failed ({s})");
+            eprintln!("xtask: .ci/run failed ({s})");
             false
         }
         Err(e) => {
-            eprintln!("xtask: could not start cargo for {name}: {e}");
+            eprintln!("xtask: could not start bash for .ci/run: {e}");
             false
         }
     }
-}
-
-fn ci() -> bool {
-    run("fmt", &["fmt", "--all", "--", "--check"], &[])
-        && run(
-            "clippy",
-            &[
-                "clippy",
-                "--workspace",
-                "--all-targets",
-                "--",
-                "-D",
-                "warnings",
-            ],
-            &[],
-        )
-        && run("tests", &["test", "--workspace"], &[])
-        && run(
-            "docs",
-            &["doc", "--workspace", "--no-deps"],
-            &[("RUSTDOCFLAGS", "-D warnings")],
-        )
 }
 
 fn main() -> ExitCode {
