@@ -112,3 +112,20 @@ pub fn stock_block() -> surfaces::Result<Model> {
     );
     Model::from_json_str(&json)
 }
+
+/// The uniform-stock test case of [`stock_block`]: the block clamped at a known pose, and how it
+/// is sampled — 20 points on the finished top, 15 on each side, the sides carrying 2.0 of stock
+/// (0.5 beyond the allowance of 1.5), no noise. Its balanced pose is the true one.
+pub fn uniform_stock() -> surfaces::Result<(Model, SE3<f64>, Sampling)> {
+    Ok((
+        stock_block()?,
+        SE3::from_yaw_pitch_roll(0.5, 0.02, -0.03, Vector3::new(300.0, 200.0, 80.0)),
+        Sampling {
+            finished: 20,
+            unfinished: 60,
+            extra_stock: 0.5,
+            mu: 0.0,
+            sigma: 0.0,
+        },
+    ))
+}

@@ -7,7 +7,7 @@
 //! method finds it too.
 
 use envelope::hybrid::{hybrid_with, HybridStatus, Method};
-use envelope::simulate::{measurements, stock_block, Sampling};
+use envelope::simulate::{measurements, uniform_stock};
 use envelope::strategies::EnvelopmentObjective;
 use lie::SE3;
 use localize::Problem;
@@ -15,16 +15,8 @@ use nalgebra::Vector3;
 
 #[test]
 fn uniform_stock_gives_the_balanced_pose_for_every_probe_layout() {
-    let model = stock_block().unwrap();
-    let truth = SE3::from_yaw_pitch_roll(0.5, 0.02, -0.03, Vector3::new(300.0, 200.0, 80.0));
+    let (model, truth, sampling) = uniform_stock().unwrap();
     let start = truth * SE3::from_yaw_pitch_roll(0.08, 0.03, -0.02, Vector3::new(3.0, -2.0, 1.0));
-    let sampling = Sampling {
-        finished: 20,
-        unfinished: 60,
-        extra_stock: 0.5,
-        mu: 0.0,
-        sigma: 0.0,
-    };
     let mut worst_printed: f64 = 0.0;
     let (mut worst_rot, mut worst_trans) = (0.0f64, 0.0f64);
     for seed in 0..20 {

@@ -56,13 +56,7 @@ impl UpdateStrategy for LevenbergMarquardt {
         let xi = step.twist;
         // The decrease of Σ w r² predicted by the linear model r_i − n_i·(v + ω × y_i).
         let mut predicted = 0.0;
-        for (((y, x), n), w) in c
-            .transformed
-            .iter()
-            .zip(c.feet)
-            .zip(c.normals)
-            .zip(c.weights)
-        {
+        for (y, x, n, w) in c.planes() {
             let r = n.dot(&(y - x));
             let delta = n.dot(&(xi.v + xi.omega.cross(y)));
             predicted += w * (r * r - (r - delta) * (r - delta));

@@ -23,14 +23,8 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 pub fn point_to_plane_equations(c: &Correspondences<'_>) -> NormalEquations {
     let center = c.centroid(c.transformed);
     let mut ne = NormalEquations::new(center, c.length_scale);
-    for (((y, x), n), w) in c
-        .transformed
-        .iter()
-        .zip(c.feet)
-        .zip(c.normals)
-        .zip(c.weights)
-    {
-        ne.add(n, &(y - center).cross(n), n.dot(&(y - x)), *w);
+    for (y, x, n, w) in c.planes() {
+        ne.add(n, &(y - center).cross(n), n.dot(&(y - x)), w);
     }
     ne
 }

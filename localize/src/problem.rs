@@ -351,14 +351,7 @@ pub fn distance_gradient(
 /// The point at the middle of a face's parameter box (the origin of unbounded directions).
 pub(crate) fn face_center(f: &surfaces::Face) -> Vector3<f64> {
     let d = f.domain();
-    let mid = |i: surfaces::Interval| {
-        if i.is_bounded() {
-            0.5 * (i.min + i.max)
-        } else {
-            0.0
-        }
-    };
-    f.point(mid(d.u), mid(d.v))
+    f.point(d.u.middle(), d.v.middle())
 }
 
 /// 𝒢0 of the faces with the given indices: the intersection of their symmetry subalgebras

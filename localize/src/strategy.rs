@@ -97,6 +97,20 @@ impl<'a> Correspondences<'a> {
         self.measured.is_empty()
     }
 
+    /// The point-to-plane view of each correspondence: (y_i^{k−1}, x_i, n_i, w_i), the
+    /// transformed point, its foot point, the normal there and the weight.
+    pub fn planes(
+        &self,
+    ) -> impl Iterator<Item = (&'a Vector3<f64>, &'a Vector3<f64>, &'a Vector3<f64>, f64)> + '_
+    {
+        self.transformed
+            .iter()
+            .zip(self.feet)
+            .zip(self.normals)
+            .zip(self.weights)
+            .map(|(((y, x), n), w)| (y, x, n, *w))
+    }
+
     /// Σ w_i.
     pub fn total_weight(&self) -> f64 {
         self.weights.iter().sum()

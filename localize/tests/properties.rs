@@ -41,6 +41,23 @@ fn run(
     (r.objective_history, poses)
 }
 
+/// Six noisy point sets on each of three catalog parts, with starts 25° off.
+fn noisy_cases() -> Vec<(&'static str, Problem, SE3<f64>)> {
+    let mut rng = Rng::new(31);
+    let mut out = Vec::new();
+    for name in ["bracket", "turbine-blade", "workpiece-a"] {
+        let model = Model::catalog(name).unwrap();
+        for _ in 0..6 {
+            let truth = random_pose(&mut rng);
+            let m = sample(&model, &truth, 50, &mut rng, 0.01, 0.02);
+            let p = Problem::new(model.clone(), &m).unwrap();
+            let start = perturbed(&truth, &mut rng, 25f64.to_radians(), 5.0);
+            out.push((name, p, start));
+        }
+    }
+    out
+}
+
 fn non_increasing(h: &[f64]) -> Option<(f64, f64)> {
     // Allow rounding of the sum itself.
     h.windows(2)
@@ -52,20 +69,12 @@ fn non_increasing(h: &[f64]) -> Option<(f64, f64)> {
 fn exact_least_squares_updates_are_monotone_without_a_safeguard() {
     // The Variational and ICP steps minimize Σ w‖g⁻¹y − x‖² exactly for fixed x, and new foot
     // points cannot be farther: E never increases (thesis eq. 2.30), with acceptance off.
-    let mut rng = Rng::new(31);
-    for name in ["bracket", "turbine-blade", "workpiece-a"] {
-        let model = Model::catalog(name).unwrap();
-        for _ in 0..6 {
-            let truth = random_pose(&mut rng);
-            let m = sample(&model, &truth, 50, &mut rng, 0.01, 0.02);
-            let p = Problem::new(model.clone(), &m).unwrap();
-            let start = perturbed(&truth, &mut rng, 25f64.to_radians(), 5.0);
-            for s in [&mut Variational as &mut dyn UpdateStrategy, &mut Icp] {
-                let (h, _) = run(&p, s, &start, Acceptance::None);
-                assert!(h.len() > 2, "{name}: the run must take steps");
-                if let Some((a, b)) = non_increasing(&h) {
-                    panic!("{name} {}: {a} -> {b}", s.name());
-                }
+    for (name, p, start) in noisy_cases() {
+        for s in [&mut Variational as &mut dyn UpdateStrategy, &mut Icp] {
+            let (h, _) = run(&p, s, &start, Acceptance::None);
+            assert!(h.len() > 2, "{name}: the run must take steps");
+            if let Some((a, b)) = non_increasing(&h) {
+                panic!("{name} {}: {a} -> {b}", s.name());
             }
         }
     }
@@ -76,38 +85,30 @@ fn backtracking_accepts_only_poses_that_truly_do_not_increase_the_objective() {
     // The rule is checked against an independent evaluation: E at every accepted pose with cold
     // foot points equals what the executor recorded, and does not increase. Menq from 25° on
     // the blade and the Tangent update on workpiece A take steps that the rule must shorten.
-    let mut rng = Rng::new(31);
     let mut backtracked = 0;
-    for name in ["bracket", "turbine-blade", "workpiece-a"] {
-        let model = Model::catalog(name).unwrap();
-        for _ in 0..6 {
-            let truth = random_pose(&mut rng);
-            let m = sample(&model, &truth, 50, &mut rng, 0.01, 0.02);
-            let p = Problem::new(model.clone(), &m).unwrap();
-            let start = perturbed(&truth, &mut rng, 25f64.to_radians(), 5.0);
-            for s in [
-                &mut Tangent as &mut dyn UpdateStrategy,
-                &mut Variational,
-                &mut HongTan,
-                &mut Menq::default(),
-            ] {
-                let (h, poses) = run(&p, s, &start, Acceptance::Backtracking);
-                let plain = run(&p, s, &start, Acceptance::None).0;
-                if h.len() > 1 && plain.len() > 1 && plain[1] > plain[0] {
-                    backtracked += 1;
-                }
-                let e: Vec<f64> = poses.iter().map(|g| independent_objective(&p, g)).collect();
-                assert_eq!(e.len(), h.len());
-                for (a, b) in e.iter().zip(&h) {
-                    assert!(
-                        (a - b).abs() <= 1e-9 * a.max(1e-12),
-                        "{name} {}: recorded {b}, independent {a}",
-                        s.name()
-                    );
-                }
-                if let Some((a, b)) = non_increasing(&e) {
-                    panic!("{name} {}: independent objective {a} -> {b}", s.name());
-                }
+    for (name, p, start) in noisy_cases() {
+        for s in [
+            &mut Tangent as &mut dyn UpdateStrategy,
+            &mut Variational,
+            &mut HongTan,
+            &mut Menq::default(),
+        ] {
+            let (h, poses) = run(&p, s, &start, Acceptance::Backtracking);
+            let plain = run(&p, s, &start, Acceptance::None).0;
+            if h.len() > 1 && plain.len() > 1 && plain[1] > plain[0] {
+                backtracked += 1;
+            }
+            let e: Vec<f64> = poses.iter().map(|g| independent_objective(&p, g)).collect();
+            assert_eq!(e.len(), h.len());
+            for (a, b) in e.iter().zip(&h) {
+                assert!(
+                    (a - b).abs() <= 1e-9 * a.max(1e-12),
+                    "{name} {}: recorded {b}, independent {a}",
+                    s.name()
+                );
+            }
+            if let Some((a, b)) = non_increasing(&e) {
+                panic!("{name} {}: independent objective {a} -> {b}", s.name());
             }
         }
     }

@@ -2,7 +2,7 @@
 //! contract (exit status 2, a one-line message naming the file, the line and the problem).
 
 mod common;
-use common::{cas, temp};
+use common::{cas, temp, BRACKET_FACES};
 
 use lie::test_utils::Rng;
 use lie::SE3;
@@ -398,14 +398,7 @@ fn ordinary_files_are_forgiven_and_wrong_ones_refused() {
     // same pose as the plain file.
     let (model, mpath) = model_file("bracket");
     let truth = SE3::from_yaw_pitch_roll(0.2, -0.1, 0.3, Vector3::new(40.0, -20.0, 10.0));
-    let faces = [
-        "base-bottom",
-        "base-top",
-        "upright-back",
-        "upright-front",
-        "left-base",
-        "bore",
-    ];
+    let faces = BRACKET_FACES;
     let plain = points_csv(&model, &truth, &faces, 5, 12);
     let pose_of = |text: &str, name: &str| -> SE3<f64> {
         let p = temp(name, text);

@@ -2,7 +2,7 @@
 //! and the violated faces.
 
 mod common;
-use common::{cas, points_csv, temp};
+use common::{cas, cas_json, points_csv, temp};
 
 use envelope::simulate::{measurements, Sampling};
 use envelope::thesis::{blade_example_4_3_3, exact_pose, initial_pose};
@@ -11,17 +11,6 @@ use machine::io::pose_json;
 use nalgebra::Vector3;
 use serde_json::{json, Value};
 use surfaces::Model;
-
-fn run(args: &[&str]) -> Value {
-    let out = cas(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
 
 #[test]
 fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
@@ -42,7 +31,7 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
             &format!("p{extra}.csv"),
             &points_csv(&measurements(&model, &exact_pose(), &s, 3)),
         );
-        let v = run(&[
+        let v = cas_json(&[
             "hybrid",
             "--model",
             "one-finished-plane",
@@ -100,7 +89,7 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
         "binit.json",
         &json!({"transform": pose_json(&truth)}).to_string(),
     );
-    let v = run(&[
+    let v = cas_json(&[
         "hybrid",
         "--model",
         mpath.to_str().unwrap(),
@@ -128,7 +117,7 @@ fn inspect_gives_zones_by_either_method() {
         "two.csv",
         &points_csv(&measurements(&model, &exact_pose(), &s, 5)),
     );
-    let ls = run(&[
+    let ls = cas_json(&[
         "inspect",
         "--model",
         "two-finished-planes",
@@ -136,7 +125,7 @@ fn inspect_gives_zones_by_either_method() {
         pts.to_str().unwrap(),
         "--json",
     ]);
-    let mm = run(&[
+    let mm = cas_json(&[
         "inspect",
         "--model",
         "two-finished-planes",
@@ -167,17 +156,8 @@ fn the_hybrid_default_gives_the_balanced_pose_whatever_the_probe_layout() {
     // A block with a finished top and four sides carrying a uniform 2.0 of stock (allowance
     // 1.5), 15 random points per side: `cas hybrid`'s default ends at the pose that leaves the
     // same stock everywhere, for every layout; the printed Σ d² (--envelopment surface) does not.
-    use envelope::simulate::{measurements, stock_block, Sampling};
-    let model = stock_block().unwrap();
+    let (model, truth, sampling) = envelope::simulate::uniform_stock().unwrap();
     let model_path = temp("block.json", &model.to_json_string());
-    let truth = SE3::from_yaw_pitch_roll(0.5, 0.02, -0.03, Vector3::new(300.0, 200.0, 80.0));
-    let sampling = Sampling {
-        finished: 20,
-        unfinished: 60,
-        extra_stock: 0.5,
-        mu: 0.0,
-        sigma: 0.0,
-    };
     let mut worst_printed: f64 = 0.0;
     for seed in 0..8 {
         let pts = measurements(&model, &truth, &sampling, seed);

@@ -268,23 +268,6 @@ fn keys(v: &Value, prefix: &str, out: &mut BTreeSet<String>) {
     }
 }
 
-fn json_of(args: &[&str]) -> Value {
-    let out = cas(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(
-        text.trim_end().lines().count(),
-        1,
-        "{args:?}: one JSON line"
-    );
-    serde_json::from_str(&text).unwrap()
-}
-
 fn check(name: &str, v: &Value, pinned: &[&str]) {
     let mut have = BTreeSet::new();
     keys(v, "", &mut have);
@@ -312,29 +295,16 @@ fn planned(model: &str, faces: &[&str]) -> String {
 
 #[test]
 fn every_pinned_key_of_every_subcommand_is_still_printed() {
-    let bracket = temp(
-        "bracket.csv",
-        &planned(
-            "bracket",
-            &[
-                "base-bottom",
-                "base-top",
-                "upright-back",
-                "upright-front",
-                "left-base",
-                "bore",
-            ],
-        ),
-    );
+    let bracket = temp("bracket.csv", &planned("bracket", &BRACKET_FACES));
     let b = bracket.to_str().unwrap();
     check(
         "localize",
-        &json_of(&["localize", "--model", "bracket", "--points", b, "--json"]),
+        &cas_json(&["localize", "--model", "bracket", "--points", b, "--json"]),
         LOCALIZE,
     );
     check(
         "localize --confidence",
-        &json_of(&[
+        &cas_json(&[
             "localize",
             "--model",
             "bracket",
@@ -348,7 +318,7 @@ fn every_pinned_key_of_every_subcommand_is_still_printed() {
     );
     check(
         "localize --global",
-        &json_of(&[
+        &cas_json(&[
             "localize", "--model", "bracket", "--points", b, "--json", "--global",
         ]),
         LOCALIZE_GLOBAL,
@@ -359,7 +329,7 @@ fn every_pinned_key_of_every_subcommand_is_still_printed() {
     );
     check(
         "localize --algorithm sfsl",
-        &json_of(&[
+        &cas_json(&[
             "localize",
             "--model",
             "paraboloid",
@@ -380,7 +350,7 @@ fn every_pinned_key_of_every_subcommand_is_still_printed() {
     let p = partial.to_str().unwrap();
     check(
         "hybrid",
-        &json_of(&[
+        &cas_json(&[
             "hybrid",
             "--model",
             "one-finished-plane",
@@ -392,7 +362,7 @@ fn every_pinned_key_of_every_subcommand_is_still_printed() {
     );
     check(
         "inspect",
-        &json_of(&[
+        &cas_json(&[
             "inspect",
             "--model",
             "one-finished-plane",
@@ -403,7 +373,7 @@ fn every_pinned_key_of_every_subcommand_is_still_printed() {
         INSPECT,
     );
     let dir = temp("demo-dir", "").with_extension("d");
-    let demo = json_of(&["demo", "--json", "--out", dir.to_str().unwrap()]);
+    let demo = cas_json(&["demo", "--json", "--out", dir.to_str().unwrap()]);
     check("demo --json", &demo, DEMO);
     let report: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();

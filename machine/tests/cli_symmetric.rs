@@ -4,7 +4,7 @@
 //! `"status": "diverged"`, and bad symmetric options exit 2.
 
 mod common;
-use common::{cas, points_csv, temp};
+use common::{cas, cas_json, points_csv, temp};
 
 use lie::random::Rng;
 use lie::{Subalgebra, Twist, SE3};
@@ -22,16 +22,6 @@ fn twist(v: &Value) -> Twist<f64> {
         .map(|x| x.as_f64().unwrap())
         .collect();
     Twist::from_vector(&Vector6::from_column_slice(&a))
-}
-
-fn localize_json(args: &[&str]) -> Value {
-    let out = cas(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
 }
 
 #[test]
@@ -62,7 +52,7 @@ fn free_twists_are_a_basis_of_g0_for_every_feature() {
         let problem = Problem::new(f.model.clone(), &m).unwrap();
         let g0 = problem.symmetry();
         for alg in ["sfsl", "fsl"] {
-            let v = localize_json(&[
+            let v = cas_json(&[
                 "localize",
                 "--model",
                 mp,
@@ -94,7 +84,7 @@ fn free_twists_are_a_basis_of_g0_for_every_feature() {
             assert!(v["rms"].as_f64().unwrap() < 1e-8, "{} {alg}: {v}", f.name);
         }
         if f.g0_dim > 0 {
-            let v = localize_json(&[
+            let v = cas_json(&[
                 "localize",
                 "--model",
                 mp,
@@ -141,11 +131,11 @@ fn divergence_is_a_result_and_bad_symmetric_options_are_errors() {
     ];
     let mut args = base.to_vec();
     args.extend(["--algorithm", "fsl", "--json"]);
-    let v = localize_json(&args);
+    let v = cas_json(&args);
     assert_eq!(v["status"], "diverged");
     let mut args = base.to_vec();
     args.extend(["--algorithm", "sfsl", "--json"]);
-    let v = localize_json(&args);
+    let v = cas_json(&args);
     assert_eq!(v["status"], "converged");
     assert_eq!(v["free_twists"].as_array().unwrap().len(), 1);
     for (extra, needle) in [

@@ -58,6 +58,15 @@ impl Interval {
         t >= self.min - eps && t <= self.max + eps
     }
 
+    /// The middle of a bounded interval, 0 (the origin of the parameter) of an unbounded one.
+    pub fn middle(&self) -> f64 {
+        if self.is_bounded() {
+            0.5 * (self.min + self.max)
+        } else {
+            0.0
+        }
+    }
+
     /// max − min.
     pub fn length(&self) -> f64 {
         self.max - self.min

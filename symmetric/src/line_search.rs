@@ -73,13 +73,7 @@ pub(crate) fn objective(
         }
         Along::PointToPlane => {
             let gi = g.inverse();
-            for (((y, x), n), w) in c
-                .transformed
-                .iter()
-                .zip(c.feet)
-                .zip(c.normals)
-                .zip(c.weights)
-            {
+            for (y, x, n, w) in c.planes() {
                 let z = gi.act_point(y);
                 let d = n.dot(&(z - x));
                 f += w * d * d;

@@ -49,6 +49,18 @@ value_enum!(
         .filter_map(|n| n.parse::<EnvelopmentObjective>().ok())
 );
 
+/// The model and the measured points, as every fitting subcommand takes them.
+#[derive(clap::Args)]
+pub struct Inputs {
+    /// The model JSON file (or the name of a catalog model); roles, allowances and tolerances
+    /// come from it.
+    #[arg(long)]
+    pub model: String,
+    /// The measured points: CSV with columns x,y,z,face and optionally weight (machine frame).
+    #[arg(long)]
+    pub points: String,
+}
+
 /// `--symmetry`: derive G0 from the measured faces, or localize on all of SE(3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SymmetryArg {

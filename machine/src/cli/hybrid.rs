@@ -14,13 +14,8 @@ use std::fmt::Write as _;
 /// The arguments of `cas hybrid`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model JSON file (or a catalog model name); roles, allowances and tolerances come
-    /// from it.
-    #[arg(long)]
-    model: String,
-    /// The measured points (CSV as for cas localize).
-    #[arg(long)]
-    points: String,
+    #[command(flatten)]
+    input: super::args::Inputs,
     /// ls (least squares and envelopment) or minimax (minimum zone and machinability).
     #[arg(long, default_value = "ls")]
     method: MethodArg,
@@ -94,10 +89,10 @@ struct HybridJson<'a> {
 
 /// Runs `cas hybrid`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let m = load_model(&a.model)?;
-    let measurements = load_points(&a.points)?;
-    let problem =
-        Problem::new(m, &measurements).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+    let m = load_model(&a.input.model)?;
+    let measurements = load_points(&a.input.points)?;
+    let problem = Problem::new(m, &measurements)
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
     let start = match &a.init {
         Some(path) => load_pose(path)?,
         None => problem.initial_pose(),

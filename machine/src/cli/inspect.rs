@@ -14,12 +14,8 @@ use tolerance::{tolerance_zones, FaceZone};
 /// The arguments of `cas inspect`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model JSON file (or a catalog model name).
-    #[arg(long)]
-    model: String,
-    /// The measured points (CSV as for cas localize); points on unfinished faces are ignored.
-    #[arg(long)]
-    points: String,
+    #[command(flatten)]
+    input: super::args::Inputs,
     /// ls or minimax.
     #[arg(long, default_value = "ls")]
     method: MethodArg,
@@ -37,8 +33,8 @@ struct InspectJson<'a> {
 
 /// Runs `cas inspect`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let m = load_model(&a.model)?;
-    let finished: Vec<localize::Measurement> = load_points(&a.points)?
+    let m = load_model(&a.input.model)?;
+    let finished: Vec<localize::Measurement> = load_points(&a.input.points)?
         .into_iter()
         .filter(|p| {
             m.face(&p.face)
@@ -46,8 +42,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 .unwrap_or(true)
         })
         .collect();
-    let problem =
-        Problem::new(m, &finished).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+    let problem = Problem::new(m, &finished)
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
     let ls = symmetric_localize(
         &problem,
         Algorithm::Sfsl,
@@ -59,7 +55,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     if ls.run.status == localize::Status::Diverged {
         return Err(Failure::input(format!(
             "{}: the least-squares fit of the finished faces diverged after {} iterations; its zones would mean nothing",
-            a.points, ls.run.iterations
+            a.input.points, ls.run.iterations
         )));
     }
     let method = a.method.0;
@@ -94,11 +90,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             z.points,
             z.form_zone,
             z.profile_zone,
-            match z.within_tolerance {
-                Some(true) => "  within tolerance",
-                Some(false) => "  OUT OF TOLERANCE",
-                None => "",
-            }
+            super::output::tolerance_verdict(z.within_tolerance)
         );
     }
     print(io, &s)?;

@@ -19,12 +19,8 @@ use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
 /// The arguments of `cas localize`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model JSON file (or the name of a catalog model).
-    #[arg(long)]
-    model: String,
-    /// The measured points: CSV with columns x,y,z,face and optionally weight.
-    #[arg(long)]
-    points: String,
+    #[command(flatten)]
+    input: super::args::Inputs,
     /// The update strategy.
     #[arg(long, default_value = "hong-tan")]
     algorithm: AlgorithmArg,
@@ -189,10 +185,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             "--algorithm {algorithm}: symmetric localization does not take --global or --contact-face; use a regular algorithm (variational, tangent, icp, menq, hong-tan) for those"
         )));
     }
-    let model = load_model(&a.model)?;
-    let measurements = load_points(&a.points)?;
+    let model = load_model(&a.input.model)?;
+    let measurements = load_points(&a.input.points)?;
     let problem = Problem::new(model, &measurements)
-        .map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
     let planar = match &a.contact_face {
         None => None,
         Some(face) => {
@@ -203,7 +199,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 other => return Err(Failure::input(format!("--contact-face: 2.5D localization has the variational, tangent and hong-tan updates, not '{other}'"))),
             };
             let frame = PlanarFrame::new(&problem, face, a.table_height)
-                .map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+                .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
             Some(Planar { kind, frame })
         }
     };
@@ -382,11 +378,7 @@ fn report(
                 z.max,
                 z.form_zone,
                 z.profile_zone,
-                match z.within_tolerance {
-                    Some(true) => "  within tolerance",
-                    Some(false) => "  OUT OF TOLERANCE",
-                    None => "",
-                }
+                super::output::tolerance_verdict(z.within_tolerance)
             );
         }
         if !e.met {

@@ -51,3 +51,12 @@ pub struct LocalizeJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub faces: Option<&'a [FaceZone]>,
 }
+
+/// The text verdict of a face's zone against its tolerance.
+pub fn tolerance_verdict(within: Option<bool>) -> &'static str {
+    match within {
+        Some(true) => "  within tolerance",
+        Some(false) => "  OUT OF TOLERANCE",
+        None => "",
+    }
+}

@@ -29,14 +29,7 @@ pub fn preliminary_plan(
         .filter(|(_, f)| matches!(f.surface(), AnySurface::Plane(_)))
         .filter_map(|(i, f)| {
             let d = f.domain();
-            let mid = |i: surfaces::Interval| {
-                if i.is_bounded() {
-                    0.5 * (i.min + i.max)
-                } else {
-                    0.0
-                }
-            };
-            f.outward_normal(mid(d.u), mid(d.v)).map(|n| (i, n))
+            f.outward_normal(d.u.middle(), d.v.middle()).map(|n| (i, n))
         })
         .collect();
     let mut best: Option<(f64, [usize; 3])> = None;

@@ -13,6 +13,34 @@ pub fn cas(args: &[&str]) -> Output {
         .expect("run cas")
 }
 
+/// Runs `cas`, requires exit status 0, and parses its stdout as one JSON document.
+pub fn cas_json(args: &[&str]) -> serde_json::Value {
+    let out = cas(args);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).expect("cas writes UTF-8");
+    assert_eq!(
+        text.trim_end().lines().count(),
+        1,
+        "{args:?}: one JSON line"
+    );
+    serde_json::from_str(&text).expect("cas writes JSON")
+}
+
+/// The faces of the bracket that its tests probe.
+pub const BRACKET_FACES: [&str; 6] = [
+    "base-bottom",
+    "base-top",
+    "upright-back",
+    "upright-front",
+    "left-base",
+    "bore",
+];
+
 /// Writes `content` to a file called `name` in a directory of its own (tests run in parallel
 /// threads of one process, so no two calls share a directory).
 pub fn temp(name: &str, content: &str) -> PathBuf {

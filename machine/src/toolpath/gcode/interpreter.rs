@@ -17,6 +17,19 @@ pub(crate) struct State {
     pub(crate) position: Vector3<f64>,
 }
 
+impl State {
+    /// The state at the start of a program: absolute millimetres in the XY plane at the origin.
+    pub(crate) fn new() -> Self {
+        Self {
+            absolute: true,
+            inches: false,
+            plane: Plane::Xy,
+            motion: None,
+            position: Vector3::zeros(),
+        }
+    }
+}
+
 /// What a block does: its move (if any) and its non-geometric words.
 pub(crate) struct Step {
     pub(crate) mv: Option<Move>,
@@ -234,13 +247,7 @@ fn sweep_angle(
 
 /// The moves of a program (absolute program coordinates).
 pub fn moves(text: &str) -> Result<Vec<Move>, ToolpathError> {
-    let mut state = State {
-        absolute: true,
-        inches: false,
-        plane: Plane::Xy,
-        motion: None,
-        position: Vector3::zeros(),
-    };
+    let mut state = State::new();
     let mut out = Vec::new();
     for (k, raw) in text.lines().enumerate() {
         let b = parse_line(raw, k + 1)?;

@@ -29,13 +29,7 @@ pub fn transform_gcode(
     }
     let d = options.decimals.min(12);
     let rot = *pose.rotation();
-    let mut state = State {
-        absolute: true,
-        inches: false,
-        plane: Plane::Xy,
-        motion: None,
-        position: Vector3::zeros(),
-    };
+    let mut state = State::new();
     let mut out = String::new();
     let map = |p: &Vector3<f64>, inches: bool| -> Vector3<f64> {
         let t = pose.translation() / if inches { 25.4 } else { 1.0 };
