@@ -15,6 +15,10 @@ pub enum Error {
         /// Denominator degrees of freedom.
         d2: i64,
     },
+    /// A geometric-element fit that cannot be made (too few or degenerate points, a method that
+    /// does not apply, no convergence); the message says why.
+    #[error("{0}")]
+    Element(String),
     /// A numerical failure.
     #[error("numerical failure: {0}")]
     Numerical(&'static str),

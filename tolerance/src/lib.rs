@@ -69,6 +69,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod elements;
 pub mod error;
 pub mod quantiles;
 pub mod reliability;

@@ -1,0 +1,171 @@
+//! Chebyshev (minimum-zone), maximum-inscribed and minimum-circumscribed fits by sequential
+//! linear programming: at the current element the residuals are linearized in the local
+//! parameters, an LP (clarabel, through `envelope::lp`) with a trust-region box gives the step,
+//! and the step is taken when it lowers the true merit (otherwise the box shrinks). The optimum
+//! of these problems is a vertex of the linearization (k + 1 points at the zone's limits), where
+//! the iteration converges quadratically to the exact optimum.
+//!
+//! - Chebyshev: min t with −t ≤ d_i + J_i δ ≤ t (for the unsigned distances of a 3-D line,
+//!   d_i + J_i δ ≤ t): the minimum zone, merit max |d_i|.
+//! - Maximum inscribed (circle, sphere, cylinder): max δ_r with d_i + J_i δ ≥ 0 (every point on
+//!   or outside the element), merit −min_i (d_i + r), the largest empty radius about the center.
+//! - Minimum circumscribed: min δ_r with d_i + J_i δ ≤ 0, merit max_i (d_i + r).
+
+use super::geometry::Element;
+use crate::error::{Error, Result};
+use envelope::lp::Subproblem;
+use nalgebra::{DVector, Vector3};
+
+/// Which of the three problems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Zone {
+    Chebyshev,
+    Inscribed,
+    Circumscribed,
+}
+
+/// The index of the size (radius) among the local parameters of a circle, sphere or cylinder.
+fn radius_index(e: &Element) -> Option<usize> {
+    match e {
+        Element::Circle { .. } => Some(2),
+        Element::Sphere { .. } => Some(3),
+        Element::Cylinder { .. } => Some(4),
+        _ => None,
+    }
+}
+
+/// The element with its radius set so that the extreme point lies on it (inscribed: the
+/// nearest point; circumscribed: the farthest).
+fn tight(e: &Element, pts: &[Vector3<f64>], zone: Zone) -> Element {
+    let d: Vec<f64> = pts.iter().map(|x| e.residual(x)).collect();
+    let shift = match zone {
+        Zone::Inscribed => d.iter().copied().fold(f64::INFINITY, f64::min),
+        Zone::Circumscribed => d.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        Zone::Chebyshev => return *e,
+    };
+    let Some(ri) = radius_index(e) else {
+        return *e;
+    };
+    let mut delta = vec![0.0; e.local_dof()];
+    delta[ri] = shift;
+    e.updated(&delta)
+}
+
+fn merit(e: &Element, pts: &[Vector3<f64>], zone: Zone, unsigned: bool) -> f64 {
+    let d = pts.iter().map(|x| e.residual(x));
+    match zone {
+        Zone::Chebyshev if unsigned => d.fold(f64::NEG_INFINITY, f64::max),
+        Zone::Chebyshev => d.map(f64::abs).fold(0.0, f64::max),
+        // With the radius tight, the merit is the radius itself (maximized or minimized).
+        Zone::Inscribed => -size(&tight(e, pts, zone)),
+        Zone::Circumscribed => size(&tight(e, pts, zone)),
+    }
+}
+
+fn size(e: &Element) -> f64 {
+    match e {
+        Element::Circle { radius, .. }
+        | Element::Sphere { radius, .. }
+        | Element::Cylinder { radius, .. } => *radius,
+        _ => 0.0,
+    }
+}
+
+/// The result of a sequential LP run.
+pub(crate) struct Slp {
+    pub(crate) element: Element,
+    pub(crate) iterations: usize,
+}
+
+/// Runs the sequential LP from `start` (normalized coordinates, data scale 1).
+pub(crate) fn sequential_lp(
+    start: Element,
+    pts: &[Vector3<f64>],
+    zone: Zone,
+    max_iterations: usize,
+) -> Result<Slp> {
+    let unsigned = matches!(start, Element::Line3 { .. });
+    let ri = radius_index(&start);
+    if zone != Zone::Chebyshev && ri.is_none() {
+        return Err(Error::Element(
+            "inscribed and circumscribed fits exist for circles, spheres and cylinders only".into(),
+        ));
+    }
+    let mut e = tight(&start, pts, zone);
+    let mut f = merit(&e, pts, zone, unsigned);
+    let k = e.local_dof();
+    let mut trust = 0.1;
+    let mut iterations = 0;
+    while iterations < max_iterations && trust > 1e-13 {
+        iterations += 1;
+        let (d, j) = e.linearize(pts);
+        // Variables (δ, t) for Chebyshev, δ alone otherwise.
+        let n = if zone == Zone::Chebyshev { k + 1 } else { k };
+        let mut sub = Subproblem::new(n);
+        let row = |i: usize, sign: f64, with_t: bool| {
+            let mut a = DVector::zeros(n);
+            for c in 0..k {
+                a[c] = sign * j[(i, c)];
+            }
+            if with_t {
+                a[k] = -1.0;
+            }
+            a
+        };
+        match zone {
+            Zone::Chebyshev => {
+                sub.c[k] = 1.0;
+                for i in 0..pts.len() {
+                    sub.leq(row(i, 1.0, true), -d[i]);
+                    if !unsigned {
+                        sub.leq(row(i, -1.0, true), d[i]);
+                    }
+                }
+            }
+            Zone::Inscribed => {
+                sub.c[ri.unwrap_or(0)] = -1.0;
+                for i in 0..pts.len() {
+                    sub.leq(row(i, -1.0, false), d[i]);
+                }
+            }
+            Zone::Circumscribed => {
+                sub.c[ri.unwrap_or(0)] = 1.0;
+                for i in 0..pts.len() {
+                    sub.leq(row(i, 1.0, false), -d[i]);
+                }
+            }
+        }
+        for c in 0..k {
+            let mut a = DVector::zeros(n);
+            a[c] = 1.0;
+            sub.leq(a.clone(), trust);
+            sub.leq(-a, trust);
+        }
+        let x = sub
+            .solve()
+            .map_err(|s| Error::Element(format!("the LP of a zone fit failed: {s}")))?
+            .x;
+        let delta: Vec<f64> = x.iter().take(k).copied().collect();
+        let step = delta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let trial = tight(&e.updated(&delta), pts, zone);
+        let ft = merit(&trial, pts, zone, unsigned);
+        if trial.is_finite() && ft < f - 1e-15 * (1.0 + f.abs()) {
+            e = trial;
+            f = ft;
+            if step >= 0.99 * trust {
+                trust *= 2.0;
+            }
+            if zone == Zone::Inscribed && size(&e) > 1e3 {
+                return Err(Error::Element(
+                    "the maximum inscribed element is unbounded: the points do not surround a hole (they lie on a partial feature or on one side)".into(),
+                ));
+            }
+        } else {
+            trust = 0.5 * step.min(trust);
+        }
+    }
+    Ok(Slp {
+        element: e,
+        iterations,
+    })
+}

@@ -1,0 +1,543 @@
+//! Geometric elements with free size — the line, plane, circle, sphere, cylinder, cone and
+//! torus of ISO 10360-6 and the NIST Algorithm Testing System — and their fits:
+//!
+//! - **Gaussian** ([`FitMethod::LeastSquares`]): minimize Σ d_i² over the element's parameters,
+//!   d_i the orthogonal distance of point i ([`Element::residual`]). Lines and planes are closed
+//!   form (centroid and principal axis); the others run Levenberg–Marquardt on the exact
+//!   residuals with analytic Jacobians, each step by Householder QR of the damped Jacobian in
+//!   coordinates centered at the centroid and scaled by the RMS radius of the data (the normal
+//!   equations would square the condition number; with data 10³ mm from the origin the raw
+//!   Jacobian's columns differ by 10⁶). Starts: principal axes, algebraic (Kåsa) circles and
+//!   spheres, and for cylinders, cones and tori every principal axis (cones also half-angles
+//!   0°–70°), screened by short runs.
+//! - **Chebyshev** ([`FitMethod::Minimax`]): minimize max |d_i| (the minimum zone); for a 3-D
+//!   line, max d_i (the smallest cylinder about the line).
+//! - **Maximum inscribed / minimum circumscribed** ([`FitMethod::Inscribed`],
+//!   [`FitMethod::Circumscribed`], circles, spheres, cylinders): the sizes GX and GN of
+//!   ISO 14405-1 for holes and shafts.
+//!
+//! The last three run a sequential LP from the Gaussian fit ([`chebyshev`]). A circle in space
+//! is fitted as NIST ATS does: the least-squares plane of the data, then the circle in that plane
+//! (by the method asked). Conventions of the results (those of the NIST ATS fit files, so that
+//! they compare one to one): the point of a line, cylinder or cone axis is the projection of the
+//! data centroid onto the axis; a plane's point is the centroid; a cone's direction points to its
+//! wider end; other signs of directions are made canonical (the largest component positive).
+//!
+//! **Uncertainty** ([`ElementFit::uncertainty`], Gaussian fits): with m points and k parameters,
+//! σ̂² = Σ d_i²/(m − k) and the covariance of the local parameters is σ̂²(JᵀJ)⁻¹ (from the QR of
+//! J), propagated to the reported parameters (the point with its convention, the direction, the
+//! size) by the Jacobian of that map; the standard uncertainties are the square roots of the
+//! diagonal. As in [`crate::reliability()`], this accounts for random error of zero mean only.
+
+pub mod chebyshev;
+mod gauss;
+pub mod geometry;
+mod start;
+
+pub use geometry::{Element, ElementKind};
+
+use crate::error::{Error, Result};
+use chebyshev::{sequential_lp, Zone};
+use gauss::{covariance, gauss_newton};
+use geometry::tangents;
+use nalgebra::{DMatrix, Vector2, Vector3};
+
+/// How an element is fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum FitMethod {
+    /// Gaussian: least squares of the orthogonal distances.
+    LeastSquares,
+    /// Chebyshev: the minimum zone.
+    Minimax,
+    /// The maximum inscribed element (holes).
+    Inscribed,
+    /// The minimum circumscribed element (shafts).
+    Circumscribed,
+}
+
+impl FitMethod {
+    /// Every method.
+    pub const ALL: [FitMethod; 4] = [
+        Self::LeastSquares,
+        Self::Minimax,
+        Self::Inscribed,
+        Self::Circumscribed,
+    ];
+
+    /// The command-line name: ls, minimax, inscribed, circumscribed.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Self::LeastSquares => "ls",
+            Self::Minimax => "minimax",
+            Self::Inscribed => "inscribed",
+            Self::Circumscribed => "circumscribed",
+        }
+    }
+}
+
+impl core::str::FromStr for FitMethod {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.as_str() == s)
+            .ok_or_else(|| {
+                Error::Element(format!(
+                    "unknown fit method '{s}'; expected one of ls, minimax, inscribed, circumscribed"
+                ))
+            })
+    }
+}
+
+/// A fitted element.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub struct ElementFit {
+    /// The element.
+    pub element: Element,
+    /// The method.
+    pub method: FitMethod,
+    /// d_i per point, input order.
+    pub residuals: Vec<f64>,
+    /// √(Σ d_i² / m).
+    pub rms: f64,
+    /// The form error: max d − min d (for a 3-D line 2·max d, the diameter of the cylinder
+    /// about the line that holds the points).
+    pub form_error: f64,
+    /// The standard uncertainties of [`Element::parameters`] (Gaussian fits with more points
+    /// than parameters), in the same order.
+    pub uncertainty: Option<Vec<f64>>,
+    /// Iterations of the solver (0 for the closed forms).
+    pub iterations: usize,
+}
+
+/// The most iterations of a fit (Levenberg–Marquardt runs and sequential LPs).
+const MAX_ITERATIONS: usize = 500;
+
+/// Centroid and RMS radius of the points (the normalization).
+fn normalization(pts: &[Vector3<f64>]) -> (Vector3<f64>, f64) {
+    let n = pts.len() as f64;
+    let c = pts.iter().sum::<Vector3<f64>>() / n;
+    let s = (pts.iter().map(|p| (p - c).norm_squared()).sum::<f64>() / n).sqrt();
+    (c, s)
+}
+
+/// The direction with its largest component positive.
+fn canonical_sign(a: Vector3<f64>) -> Vector3<f64> {
+    let i = a.iamax();
+    if a[i] < 0.0 {
+        -a
+    } else {
+        a
+    }
+}
+
+fn check_geometry(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<()> {
+    // Principal variances of the normalized points (they sum to 1).
+    let ax = start::principal_axes(pts);
+    let flat = |what: &str, why: &str| {
+        Err(Error::Element(format!(
+            "the points are {what}: {} (principal variances {:.1e}, {:.1e}, {:.1e} of the normalized data)",
+            why, ax[0].0, ax[1].0, ax[2].0
+        )))
+    };
+    let collinear = ax[1].0 < 1e-18;
+    let coplanar = ax[2].0 < 1e-18;
+    match kind {
+        ElementKind::Plane if collinear => flat(
+            "collinear",
+            "a plane needs points that are not all on one line",
+        ),
+        ElementKind::Circle3 if collinear => flat(
+            "collinear",
+            "a circle needs points that are not all on one line",
+        ),
+        ElementKind::Cylinder if collinear => flat(
+            "collinear",
+            "a cylinder needs points that are not all on one line",
+        ),
+        ElementKind::Sphere if coplanar => flat(
+            "coplanar",
+            "a sphere needs points that are not all in one plane",
+        ),
+        ElementKind::Cone | ElementKind::Torus if coplanar => flat(
+            "coplanar",
+            "a cone or torus needs points that are not all in one plane",
+        ),
+        _ => Ok(()),
+    }
+}
+
+/// Fits an element of `kind` to `points` by `method`.
+///
+/// Errors: fewer points than the element needs, non-finite coordinates, all points at one
+/// place, collinear points for a plane, circle or cylinder, coplanar points for a sphere, cone
+/// or torus, a method that does not apply to the element, an unbounded inscribed element, or
+/// data from which no start converges.
+pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Result<ElementFit> {
+    if points.len() < kind.min_points() {
+        return Err(Error::Element(format!(
+            "{} points cannot determine a {kind}: it needs at least {}",
+            points.len(),
+            kind.min_points()
+        )));
+    }
+    if let Some(i) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+        return Err(Error::Element(format!(
+            "point {i} has a NaN or infinite coordinate"
+        )));
+    }
+    if method != FitMethod::LeastSquares
+        && method != FitMethod::Minimax
+        && !matches!(
+            kind,
+            ElementKind::Circle2
+                | ElementKind::Circle3
+                | ElementKind::Sphere
+                | ElementKind::Cylinder
+        )
+    {
+        return Err(Error::Element(format!(
+            "a {} fit exists for circles, spheres and cylinders, not a {kind}",
+            method.as_str()
+        )));
+    }
+    let planar = matches!(kind, ElementKind::Line2 | ElementKind::Circle2);
+    let pts: Vec<Vector3<f64>> = if planar {
+        points.iter().map(|p| Vector3::new(p.x, p.y, 0.0)).collect()
+    } else {
+        points.to_vec()
+    };
+    let (c, s) = normalization(&pts);
+    if !(s > 1e-300) || !s.is_finite() {
+        return Err(Error::Element(
+            "all points are at one place: no element can be fitted".into(),
+        ));
+    }
+    let normalized: Vec<Vector3<f64>> = pts.iter().map(|p| (p - c) / s).collect();
+    check_geometry(kind, &normalized)?;
+    let (element, iterations, cov) = match kind {
+        ElementKind::Circle3 => circle_in_space(&normalized, method)?,
+        _ => {
+            let (ls, it) = least_squares(kind, &normalized)?;
+            match method {
+                FitMethod::LeastSquares => (ls, it, true),
+                other => {
+                    let zone = match other {
+                        FitMethod::Minimax => Zone::Chebyshev,
+                        FitMethod::Inscribed => Zone::Inscribed,
+                        _ => Zone::Circumscribed,
+                    };
+                    let r = sequential_lp(ls, &normalized, zone, MAX_ITERATIONS)?;
+                    (r.element, it + r.iterations, false)
+                }
+            }
+        }
+    };
+    let element = canonical(element.denormalized(&c, s), &c);
+    if !element.is_finite() {
+        return Err(Error::Element(
+            "the fit did not converge to finite parameters".into(),
+        ));
+    }
+    let residuals: Vec<f64> = pts.iter().map(|x| element.residual(x)).collect();
+    let m = residuals.len() as f64;
+    let rms = (residuals.iter().map(|d| d * d).sum::<f64>() / m).sqrt();
+    let hi = residuals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lo = residuals.iter().copied().fold(f64::INFINITY, f64::min);
+    let form_error = if kind == ElementKind::Line3 {
+        2.0 * hi
+    } else {
+        hi - lo
+    };
+    let uncertainty = if cov && method == FitMethod::LeastSquares {
+        standard_uncertainties(&element, &pts, &c)
+    } else {
+        None
+    };
+    Ok(ElementFit {
+        element,
+        method,
+        residuals,
+        rms,
+        form_error,
+        uncertainty,
+        iterations,
+    })
+}
+
+/// The canonical form of a result: the point convention, a cone toward its wider end, other
+/// directions with their largest component positive.
+fn canonical(e: Element, centroid: &Vector3<f64>) -> Element {
+    match e.canonical(centroid) {
+        Element::Line2 { point, direction } => Element::Line2 {
+            point,
+            direction: canonical_sign(direction),
+        },
+        Element::Line3 { point, direction } => Element::Line3 {
+            point,
+            direction: canonical_sign(direction),
+        },
+        Element::Plane { point, normal } => Element::Plane {
+            point,
+            normal: canonical_sign(normal),
+        },
+        Element::Cylinder {
+            point,
+            direction,
+            radius,
+        } => Element::Cylinder {
+            point,
+            direction: canonical_sign(direction),
+            radius,
+        },
+        Element::Circle {
+            center,
+            normal,
+            radius,
+        } => Element::Circle {
+            center,
+            normal: canonical_sign(normal),
+            radius,
+        },
+        Element::Torus {
+            center,
+            normal,
+            major_radius,
+            minor_radius,
+        } => Element::Torus {
+            center,
+            normal: canonical_sign(normal),
+            major_radius,
+            minor_radius,
+        },
+        other => other,
+    }
+}
+
+/// The Gaussian fit in normalized coordinates.
+fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, usize)> {
+    let axes = start::principal_axes(pts);
+    let best_of = |starts: Vec<Element>| -> Result<(Element, usize)> {
+        // Screen every start by a short run, converge the best two.
+        let mut screened: Vec<gauss::Run> = starts
+            .into_iter()
+            .map(|s| gauss_newton(s, pts, 12))
+            .filter(|r| r.sum_of_squares.is_finite() && r.element.is_finite())
+            .collect();
+        screened.sort_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares));
+        let mut total = screened.iter().map(|r| r.iterations).sum::<usize>();
+        let mut best: Option<gauss::Run> = None;
+        for r in screened.into_iter().take(2) {
+            let full = gauss_newton(r.element, pts, MAX_ITERATIONS);
+            total += full.iterations;
+            if best
+                .as_ref()
+                .is_none_or(|b| full.sum_of_squares < b.sum_of_squares)
+            {
+                best = Some(full);
+            }
+        }
+        let best =
+            best.ok_or_else(|| Error::Element(format!("no start of the {kind} fit converged")))?;
+        if !best.converged {
+            return Err(Error::Element(format!(
+                "the {kind} fit did not converge in {MAX_ITERATIONS} iterations"
+            )));
+        }
+        Ok((best.element, total))
+    };
+    match kind {
+        ElementKind::Line2 => {
+            let a = axes[0].1;
+            let dir = Vector3::new(a.x, a.y, 0.0).normalize();
+            Ok((
+                Element::Line2 {
+                    point: Vector3::zeros(),
+                    direction: dir,
+                },
+                0,
+            ))
+        }
+        ElementKind::Line3 => Ok((
+            Element::Line3 {
+                point: Vector3::zeros(),
+                direction: axes[0].1,
+            },
+            0,
+        )),
+        ElementKind::Plane => Ok((
+            Element::Plane {
+                point: Vector3::zeros(),
+                normal: axes[2].1,
+            },
+            0,
+        )),
+        ElementKind::Circle2 => {
+            let flat: Vec<Vector2<f64>> = pts.iter().map(|p| p.xy()).collect();
+            let (c, r) = start::kasa_circle(&flat).ok_or_else(|| {
+                Error::Element("the points are collinear: a circle needs three that are not".into())
+            })?;
+            best_of(vec![Element::Circle {
+                center: Vector3::new(c.x, c.y, 0.0),
+                normal: Vector3::z(),
+                radius: r,
+            }])
+        }
+        ElementKind::Sphere => {
+            let (c, r) = start::kasa_sphere(pts).ok_or_else(|| {
+                Error::Element("the points are coplanar: a sphere needs four that are not".into())
+            })?;
+            best_of(vec![Element::Sphere {
+                center: c,
+                radius: r,
+            }])
+        }
+        ElementKind::Cylinder => best_of(start::cylinder_starts(pts)),
+        ElementKind::Cone => best_of(start::cone_starts(pts)),
+        ElementKind::Torus => best_of(start::torus_starts(pts)),
+        ElementKind::Circle3 => Err(Error::Element(
+            "internal: a circle in space is fitted in its plane".into(),
+        )),
+    }
+}
+
+/// A circle in space, as NIST ATS fits it: the least-squares plane, then the circle of the
+/// points' projections in that plane by `method`.
+fn circle_in_space(pts: &[Vector3<f64>], method: FitMethod) -> Result<(Element, usize, bool)> {
+    let n = start::principal_axes(pts)[2].1;
+    let (t1, t2) = tangents(&n);
+    let flat: Vec<Vector3<f64>> = pts
+        .iter()
+        .map(|p| Vector3::new(p.dot(&t1), p.dot(&t2), 0.0))
+        .collect();
+    let (ls, mut it) = least_squares(ElementKind::Circle2, &flat)?;
+    let e = match method {
+        FitMethod::LeastSquares => ls,
+        other => {
+            let zone = match other {
+                FitMethod::Minimax => Zone::Chebyshev,
+                FitMethod::Inscribed => Zone::Inscribed,
+                _ => Zone::Circumscribed,
+            };
+            let r = sequential_lp(ls, &flat, zone, MAX_ITERATIONS)?;
+            it += r.iterations;
+            r.element
+        }
+    };
+    let Element::Circle { center, radius, .. } = e else {
+        return Err(Error::Element(
+            "internal: the in-plane fit is a circle".into(),
+        ));
+    };
+    Ok((
+        Element::Circle {
+            center: t1 * center.x + t2 * center.y,
+            normal: n,
+            radius,
+        },
+        it,
+        true,
+    ))
+}
+
+/// The standard uncertainties of the reported parameters of a Gaussian fit (original
+/// coordinates), or `None` without degrees of freedom or with a singular Jacobian.
+fn standard_uncertainties(
+    e: &Element,
+    pts: &[Vector3<f64>],
+    centroid: &Vector3<f64>,
+) -> Option<Vec<f64>> {
+    match *e {
+        Element::Circle {
+            center,
+            normal,
+            radius,
+        } => {
+            // Two stages: the plane (its normal and offset), then the circle in it.
+            let plane = Element::Plane {
+                point: center,
+                normal,
+            };
+            let (t1, t2) = tangents(&normal);
+            let flat: Vec<Vector3<f64>> = pts
+                .iter()
+                .map(|p| Vector3::new((p - center).dot(&t1), (p - center).dot(&t2), 0.0))
+                .collect();
+            let circle = Element::Circle {
+                center: Vector3::zeros(),
+                normal: Vector3::z(),
+                radius,
+            };
+            let cp = propagate(&plane, pts, centroid, |p| p.parameters())?;
+            let cc = propagate(&circle, &flat, &Vector3::zeros(), |c| c.parameters())?;
+            // center: in-plane from the circle, along the normal from the plane's offset.
+            let mut out = vec![0.0; 7];
+            for i in 0..3 {
+                let in_plane = (t1[i] * cc[0]).hypot(t2[i] * cc[1]);
+                let along = normal[i] * plane_offset_sigma(&plane, pts)?;
+                out[i] = in_plane.hypot(along);
+                out[3 + i] = cp[3 + i];
+            }
+            out[6] = cc[6];
+            Some(out)
+        }
+        _ => propagate(e, pts, centroid, |x| x.parameters()),
+    }
+}
+
+/// σ of a plane's offset along its normal.
+fn plane_offset_sigma(plane: &Element, pts: &[Vector3<f64>]) -> Option<f64> {
+    let cov = covariance(plane, pts)?;
+    Some(cov[(2, 2)].max(0.0).sqrt())
+}
+
+/// √diag(G C Gᵀ): C the covariance of the local parameters, G the Jacobian of `output` (of the
+/// canonical element) by central differences.
+fn propagate(
+    e: &Element,
+    pts: &[Vector3<f64>],
+    centroid: &Vector3<f64>,
+    output: impl Fn(&Element) -> Vec<f64>,
+) -> Option<Vec<f64>> {
+    let cov = covariance(e, pts)?;
+    let k = e.local_dof();
+    let base = output(&e.canonical(centroid));
+    let scale = pts
+        .iter()
+        .map(|p| (p - centroid).norm())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let mut g = DMatrix::zeros(base.len(), k);
+    for j in 0..k {
+        let h = 1e-6 * if is_angle(e, j) { 1.0 } else { scale };
+        let mut dp = vec![0.0; k];
+        dp[j] = h;
+        let mut dm = vec![0.0; k];
+        dm[j] = -h;
+        let fp = output(&e.updated(&dp).canonical(centroid));
+        let fm = output(&e.updated(&dm).canonical(centroid));
+        for i in 0..base.len() {
+            g[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    let c = &g * cov * g.transpose();
+    Some((0..base.len()).map(|i| c[(i, i)].max(0.0).sqrt()).collect())
+}
+
+/// Whether local parameter `j` of `e` is an angle (directions, a cone's half-angle).
+fn is_angle(e: &Element, j: usize) -> bool {
+    match e {
+        Element::Line2 { .. } => j == 0,
+        Element::Line3 { .. }
+        | Element::Plane { .. }
+        | Element::Cylinder { .. }
+        | Element::Torus { .. } => j < 2,
+        Element::Cone { .. } => j < 2 || j == 4,
+        _ => false,
+    }
+}
