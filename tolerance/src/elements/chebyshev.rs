@@ -14,7 +14,7 @@
 use super::geometry::Element;
 use crate::error::{Error, Result};
 use envelope::lp::Subproblem;
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Which of the three problems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -164,8 +164,85 @@ pub(crate) fn sequential_lp(
             trust = 0.5 * step.min(trust);
         }
     }
+    let (e, extra) = polish_vertex(e, pts, zone, unsigned);
     Ok(Slp {
         element: e,
-        iterations,
+        iterations: iterations + extra,
     })
+}
+
+/// Newton's method on the vertex the sequential LP ended at: the LP solver's tolerance
+/// (interior point, ~1e-8) and the trust region limit the LP steps, but at a vertex the optimum
+/// is the root of a square system — Chebyshev: d_i(p) = s_i·h on the k + 1 points of largest
+/// |d_i| (signs s_i, h free); one-sided: d_i(p) = 0 on the k contacts. The root replaces the
+/// LP's element when its merit is no worse (to rounding), so a wrong guess of the active set
+/// (a degenerate vertex) costs nothing.
+fn polish_vertex(e: Element, pts: &[Vector3<f64>], zone: Zone, unsigned: bool) -> (Element, usize) {
+    let k = e.local_dof();
+    let with_h = zone == Zone::Chebyshev;
+    let n = if with_h { k + 1 } else { k };
+    if pts.len() < n {
+        return (e, 0);
+    }
+    let d: Vec<f64> = pts.iter().map(|x| e.residual(x)).collect();
+    let mut order: Vec<usize> = (0..pts.len()).collect();
+    let key = |i: usize| match zone {
+        Zone::Chebyshev if unsigned => -d[i],
+        Zone::Chebyshev => -d[i].abs(),
+        Zone::Inscribed => d[i],
+        Zone::Circumscribed => -d[i],
+    };
+    order.sort_by(|a, b| key(*a).total_cmp(&key(*b)));
+    let active: Vec<usize> = order[..n].to_vec();
+    let signs: Vec<f64> = active
+        .iter()
+        .map(|&i| if unsigned { 1.0 } else { d[i].signum() })
+        .collect();
+    let chosen: Vec<Vector3<f64>> = active.iter().map(|&i| pts[i]).collect();
+    let mut x = e;
+    let mut h = if with_h {
+        active.iter().map(|&i| d[i].abs()).fold(0.0, f64::max)
+    } else {
+        0.0
+    };
+    let mut last = f64::INFINITY;
+    let mut steps = 0;
+    for _ in 0..30 {
+        let (da, ja) = x.linearize(&chosen);
+        let a = DMatrix::from_fn(n, n, |r, c| if c < k { ja[(r, c)] } else { -signs[r] });
+        let rhs = DVector::from_fn(n, |r, _| -(da[r] - if with_h { signs[r] * h } else { 0.0 }));
+        let Some(step) = a.lu().solve(&rhs) else {
+            break;
+        };
+        let size = step.amax();
+        if !size.is_finite() || !(size < 0.9 * last) {
+            break;
+        }
+        let trial = x.updated(&step.as_slice()[..k]);
+        if !trial.is_finite() {
+            break;
+        }
+        x = trial;
+        if with_h {
+            h += step[k];
+        }
+        steps += 1;
+        last = size;
+        if size <= 1e-16 {
+            break;
+        }
+    }
+    if steps == 0 {
+        return (e, 0);
+    }
+    let x = tight(&x, pts, zone);
+    let (old, new) = (
+        merit(&e, pts, zone, unsigned),
+        merit(&x, pts, zone, unsigned),
+    );
+    if x.is_finite() && new <= old + 8.0 * f64::EPSILON * (1.0 + old.abs()) {
+        (x, steps)
+    } else {
+        (e, steps)
+    }
 }

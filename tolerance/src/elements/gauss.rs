@@ -53,6 +53,11 @@ fn sum_of_squares(e: &Element, pts: &[Vector3<f64>]) -> f64 {
 
 /// Levenberg–Marquardt from `start` on the (normalized) points.
 pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations: usize) -> Run {
+    lm(start, pts, max_iterations, 0)
+}
+
+/// Levenberg–Marquardt with the first `held` local parameters fixed.
+fn lm(start: Element, pts: &[Vector3<f64>], max_iterations: usize, held: usize) -> Run {
     let mut e = start;
     let mut f = sum_of_squares(&e, pts);
     let mut lambda = 1e-4;
@@ -61,7 +66,13 @@ pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations:
     while iterations < max_iterations && f.is_finite() {
         iterations += 1;
         let (d, j) = e.linearize(pts);
-        let Some(delta) = damped_step(&j, &d, lambda) else {
+        let free = j.columns(held, j.ncols() - held).into_owned();
+        let Some(delta) = damped_step(&free, &d, lambda).map(|step| {
+            DVector::from_fn(
+                j.ncols(),
+                |c, _| if c < held { 0.0 } else { step[c - held] },
+            )
+        }) else {
             lambda *= 10.0;
             if lambda > 1e12 {
                 break;
@@ -76,7 +87,11 @@ pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations:
             f = ft;
             lambda = (lambda / 10.0).max(1e-15);
             let step = delta.amax();
-            if step <= 1e-14 || decrease <= 1e-30 + 1e-16 * f {
+            if step <= 1e-15 {
+                converged = true;
+                break;
+            }
+            if decrease <= 1e-30 + 1e-15 * f {
                 converged = true;
                 break;
             }
@@ -89,12 +104,54 @@ pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations:
             }
         }
     }
+    if converged && held == 0 {
+        // Near the minimum the sum changes by rounding only while an ill-conditioned valley's
+        // parameters may still be 1e-8 off, and a damped step is short because of λ: finish
+        // with undamped steps.
+        (e, iterations) = polish(e, pts, iterations, max_iterations);
+        f = sum_of_squares(&e, pts);
+    }
     Run {
         element: e,
         sum_of_squares: f,
         iterations,
         converged,
     }
+}
+
+/// Undamped Gauss–Newton steps judged by their lengths, not by the sum of squares (which
+/// rounding blurs near the minimum): taken while each is shorter than 0.9 of the one before,
+/// so the iteration contracts to the stationary point (linearly where the residuals' curvature
+/// is comparable to JᵀJ's smallest eigenvalue: a 10° cone patch contracts by 0.5 a step);
+/// stops at a step of 1e-16 or when the steps stop shrinking (rounding reached).
+fn polish(
+    mut e: Element,
+    pts: &[Vector3<f64>],
+    mut iterations: usize,
+    max_iterations: usize,
+) -> (Element, usize) {
+    let mut last = f64::INFINITY;
+    while iterations < max_iterations {
+        let (d, j) = e.linearize(pts);
+        let Some(delta) = solve_least_squares(j, -d) else {
+            break;
+        };
+        let step = delta.amax();
+        if !(step < 0.9 * last) {
+            break;
+        }
+        let trial = e.updated(delta.as_slice());
+        if !trial.is_finite() {
+            break;
+        }
+        iterations += 1;
+        e = trial;
+        last = step;
+        if step <= 1e-16 {
+            break;
+        }
+    }
+    (e, iterations)
 }
 
 /// The covariance of the local parameters, σ̂²(JᵀJ)⁻¹ with σ̂² = Σd²/(m − k), from the QR of J

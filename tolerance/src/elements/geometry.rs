@@ -241,6 +241,20 @@ impl Element {
         }
     }
 
+    /// The deviation of x that form is judged by: [`Element::residual`], except for a circle in
+    /// space, whose roundness (ISO 12181) is judged in its plane: the in-plane deviation e,
+    /// the height over the plane left out.
+    pub fn form_deviation(&self, x: &Vector3<f64>) -> f64 {
+        match *self {
+            Element::Circle {
+                center,
+                normal,
+                radius,
+            } => radial(&(x - center), &normal).0 - radius,
+            _ => self.residual(x),
+        }
+    }
+
     /// The residual of x: its signed distance to the element (positive away from the axis or
     /// center, along the normal of a plane or 2-D line; unsigned for a 3-D line; for a circle
     /// in space √(h² + e²) signed by e, with h the height over its plane and e the in-plane
@@ -536,8 +550,8 @@ impl Element {
         }
     }
 
-    /// The element with its point moved along its axis to the projection of `centroid` (the
-    /// NIST convention), its direction made canonical (a cone's toward the wider end), the cone's
+    /// The element with its point moved along its axis (a plane's: in the plane) to the
+    /// projection of `centroid` (the NIST convention), its direction made canonical (a cone's toward the wider end), the cone's
     /// orthogonal distance adjusted to the new point.
     pub(crate) fn canonical(&self, centroid: &Vector3<f64>) -> Self {
         let along = |p: &Vector3<f64>, a: &Vector3<f64>| p + a * a.dot(&(centroid - p));
@@ -565,11 +579,21 @@ impl Element {
                 half_angle,
                 distance,
             } => {
-                // A negative half-angle is the same cone with the axis reversed.
-                let (a, phi) = if half_angle < 0.0 {
-                    (-direction, -half_angle)
+                // The same surface: (a, φ + π, −s) (the residual negated, so reduced to
+                // |φ| ≤ π/2, where it is positive away from the axis) and (−a, −φ, s) (a
+                // negative half-angle is the axis reversed).
+                let mut phi = (half_angle + core::f64::consts::PI)
+                    .rem_euclid(core::f64::consts::TAU)
+                    - core::f64::consts::PI;
+                let mut distance = distance;
+                if phi.abs() > core::f64::consts::FRAC_PI_2 {
+                    phi -= core::f64::consts::PI.copysign(phi);
+                    distance = -distance;
+                }
+                let (a, phi) = if phi < 0.0 {
+                    (-direction, -phi)
                 } else {
-                    (direction, half_angle)
+                    (direction, phi)
                 };
                 let tau = a.dot(&(centroid - point));
                 Element::Cone {
@@ -589,6 +613,10 @@ impl Element {
                 normal,
                 major_radius,
                 minor_radius: minor_radius.abs(),
+            },
+            Element::Plane { point, normal } => Element::Plane {
+                point: centroid - normal * normal.dot(&(centroid - point)),
+                normal,
             },
             other => other,
         }

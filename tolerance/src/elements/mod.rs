@@ -32,6 +32,8 @@
 pub mod chebyshev;
 mod gauss;
 pub mod geometry;
+#[cfg(feature = "fixtures")]
+pub mod reference;
 mod start;
 
 pub use geometry::{Element, ElementKind};
@@ -106,7 +108,8 @@ pub struct ElementFit {
     /// √(Σ d_i² / m).
     pub rms: f64,
     /// The form error: max d − min d (for a 3-D line 2·max d, the diameter of the cylinder
-    /// about the line that holds the points).
+    /// about the line that holds the points; for a circle in space the roundness, of the
+    /// in-plane deviations: [`Element::form_deviation`]).
     pub form_error: f64,
     /// The standard uncertainties of [`Element::parameters`] (Gaussian fits with more points
     /// than parameters), in the same order.
@@ -247,8 +250,9 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
     let residuals: Vec<f64> = pts.iter().map(|x| element.residual(x)).collect();
     let m = residuals.len() as f64;
     let rms = (residuals.iter().map(|d| d * d).sum::<f64>() / m).sqrt();
-    let hi = residuals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let lo = residuals.iter().copied().fold(f64::INFINITY, f64::min);
+    let deviations = pts.iter().map(|x| element.form_deviation(x));
+    let hi = deviations.clone().fold(f64::NEG_INFINITY, f64::max);
+    let lo = deviations.fold(f64::INFINITY, f64::min);
     let form_error = if kind == ElementKind::Line3 {
         2.0 * hi
     } else {
@@ -272,7 +276,7 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
 
 /// The canonical form of a result: the point convention, a cone toward its wider end, other
 /// directions with their largest component positive.
-fn canonical(e: Element, centroid: &Vector3<f64>) -> Element {
+pub(crate) fn canonical(e: Element, centroid: &Vector3<f64>) -> Element {
     match e.canonical(centroid) {
         Element::Line2 { point, direction } => Element::Line2 {
             point,
@@ -322,18 +326,25 @@ fn canonical(e: Element, centroid: &Vector3<f64>) -> Element {
 /// The Gaussian fit in normalized coordinates.
 fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, usize)> {
     let axes = start::principal_axes(pts);
-    let best_of = |starts: Vec<Element>| -> Result<(Element, usize)> {
-        // Screen every start by a short run, converge the best two.
+    let best_of = |starts: Vec<Element>, always: Vec<Element>| -> Result<(Element, usize)> {
+        // Screen every start by a short run, converge the best two (a torus's valleys are
+        // slower: 25 iterations, the best four) and every one of `always`.
+        let (screen, keep) = if kind == ElementKind::Torus {
+            (25, 4)
+        } else {
+            (12, 2)
+        };
         let mut screened: Vec<gauss::Run> = starts
             .into_iter()
-            .map(|s| gauss_newton(s, pts, 12))
+            .map(|s| gauss_newton(s, pts, screen))
             .filter(|r| r.sum_of_squares.is_finite() && r.element.is_finite())
             .collect();
         screened.sort_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares));
         let mut total = screened.iter().map(|r| r.iterations).sum::<usize>();
         let mut best: Option<gauss::Run> = None;
-        for r in screened.into_iter().take(2) {
-            let full = gauss_newton(r.element, pts, MAX_ITERATIONS);
+        let chosen = screened.into_iter().take(keep).map(|r| r.element);
+        for start in always.into_iter().chain(chosen) {
+            let full = gauss_newton(start, pts, MAX_ITERATIONS);
             total += full.iterations;
             if best
                 .as_ref()
@@ -382,24 +393,30 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
             let (c, r) = start::kasa_circle(&flat).ok_or_else(|| {
                 Error::Element("the points are collinear: a circle needs three that are not".into())
             })?;
-            best_of(vec![Element::Circle {
-                center: Vector3::new(c.x, c.y, 0.0),
-                normal: Vector3::z(),
-                radius: r,
-            }])
+            best_of(
+                vec![Element::Circle {
+                    center: Vector3::new(c.x, c.y, 0.0),
+                    normal: Vector3::z(),
+                    radius: r,
+                }],
+                Vec::new(),
+            )
         }
         ElementKind::Sphere => {
             let (c, r) = start::kasa_sphere(pts).ok_or_else(|| {
                 Error::Element("the points are coplanar: a sphere needs four that are not".into())
             })?;
-            best_of(vec![Element::Sphere {
-                center: c,
-                radius: r,
-            }])
+            best_of(
+                vec![Element::Sphere {
+                    center: c,
+                    radius: r,
+                }],
+                Vec::new(),
+            )
         }
-        ElementKind::Cylinder => best_of(start::cylinder_starts(pts)),
-        ElementKind::Cone => best_of(start::cone_starts(pts)),
-        ElementKind::Torus => best_of(start::torus_starts(pts)),
+        ElementKind::Cylinder => best_of(start::cylinder_starts(pts), Vec::new()),
+        ElementKind::Cone => best_of(start::cone_starts(pts), Vec::new()),
+        ElementKind::Torus => best_of(start::torus_starts(pts), Vec::new()),
         ElementKind::Circle3 => Err(Error::Element(
             "internal: a circle in space is fitted in its plane".into(),
         )),
