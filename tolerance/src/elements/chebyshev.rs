@@ -77,6 +77,107 @@ pub(crate) struct Slp {
     pub(crate) iterations: usize,
 }
 
+/// The zone fit from the Gaussian element `ls`: [`sequential_lp`] from it, and for the
+/// maximum inscribed element (not a convex problem: every empty circle touching three points of
+/// a ring is a local maximum) also from 8 (a sphere: 14) starts with the center or axis moved by
+/// the Gaussian fit's form error, the largest result kept. Measured against brute force on
+/// random rings of 24 points and shells of 30 (`tests/one_sided_brute_force.rs`): the single
+/// start missed the global maximum in 1 of 100 rings and 1 of 30 shells.
+pub(crate) fn zone_fit(
+    ls: Element,
+    pts: &[Vector3<f64>],
+    zone: Zone,
+    max_iterations: usize,
+) -> Result<Slp> {
+    let first = sequential_lp(ls, pts, zone, max_iterations);
+    if zone != Zone::Inscribed {
+        return first;
+    }
+    let d: Vec<f64> = pts.iter().map(|x| ls.residual(x)).collect();
+    let w = d.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - d.iter().copied().fold(f64::INFINITY, f64::min);
+    let shifts: Vec<Vector3<f64>> = match ls {
+        Element::Circle { .. } => (0..8)
+            .map(|i| {
+                let a = i as f64 * core::f64::consts::FRAC_PI_4;
+                Vector3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect(),
+        Element::Sphere { .. } => {
+            let mut v = Vec::new();
+            for i in 0..3 {
+                for s in [-1.0, 1.0] {
+                    let mut u = Vector3::zeros();
+                    u[i] = s;
+                    v.push(u);
+                }
+            }
+            for x in [-1.0, 1.0] {
+                for y in [-1.0, 1.0] {
+                    for z in [-1.0, 1.0] {
+                        v.push(Vector3::new(x, y, z).normalize());
+                    }
+                }
+            }
+            v
+        }
+        Element::Cylinder { direction, .. } => {
+            let (t1, t2) = super::geometry::tangents(&direction);
+            (0..8)
+                .map(|i| {
+                    let a = i as f64 * core::f64::consts::FRAC_PI_4;
+                    t1 * a.cos() + t2 * a.sin()
+                })
+                .collect()
+        }
+        _ => Vec::new(),
+    };
+    let mut best = first;
+    let mut total = best.as_ref().map(|r| r.iterations).unwrap_or(0);
+    for u in shifts {
+        let start = match ls {
+            Element::Circle {
+                center,
+                normal,
+                radius,
+            } => Element::Circle {
+                center: center + u * w,
+                normal,
+                radius,
+            },
+            Element::Sphere { center, radius } => Element::Sphere {
+                center: center + u * w,
+                radius,
+            },
+            Element::Cylinder {
+                point,
+                direction,
+                radius,
+            } => Element::Cylinder {
+                point: point + u * w,
+                direction,
+                radius,
+            },
+            other => other,
+        };
+        let Ok(run) = sequential_lp(start, pts, zone, max_iterations) else {
+            continue;
+        };
+        total += run.iterations;
+        let better = match &best {
+            Ok(b) => size(&run.element) > size(&b.element),
+            Err(_) => true,
+        };
+        if better {
+            best = Ok(run);
+        }
+    }
+    best.map(|b| Slp {
+        element: b.element,
+        iterations: total,
+    })
+}
+
 /// Runs the sequential LP from `start` (normalized coordinates, data scale 1).
 pub(crate) fn sequential_lp(
     start: Element,

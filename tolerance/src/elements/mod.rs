@@ -39,7 +39,7 @@ mod start;
 pub use geometry::{Element, ElementKind};
 
 use crate::error::{Error, Result};
-use chebyshev::{sequential_lp, Zone};
+use chebyshev::{zone_fit, Zone};
 use gauss::{covariance, gauss_newton};
 use geometry::tangents;
 use nalgebra::{DMatrix, Vector2, Vector3};
@@ -235,7 +235,7 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
                         FitMethod::Inscribed => Zone::Inscribed,
                         _ => Zone::Circumscribed,
                     };
-                    let r = sequential_lp(ls, &normalized, zone, MAX_ITERATIONS)?;
+                    let r = zone_fit(ls, &normalized, zone, MAX_ITERATIONS)?;
                     (r.element, it + r.iterations, false)
                 }
             }
@@ -441,7 +441,7 @@ fn circle_in_space(pts: &[Vector3<f64>], method: FitMethod) -> Result<(Element, 
                 FitMethod::Inscribed => Zone::Inscribed,
                 _ => Zone::Circumscribed,
             };
-            let r = sequential_lp(ls, &flat, zone, MAX_ITERATIONS)?;
+            let r = zone_fit(ls, &flat, zone, MAX_ITERATIONS)?;
             it += r.iterations;
             r.element
         }
