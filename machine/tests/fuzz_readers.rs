@@ -310,3 +310,44 @@ fn gcode_and_cl_readers() {
     let data = "# cl\nx,y,z,i,j,k\n1,2,3,0,0,1\n4.5,6,7,0,0.6,0.8\n-1,0,2,1,0,0\n";
     campaign("cl", data, &cl, &args, &mut Rng::new(seed() + 13));
 }
+
+#[test]
+fn element_fit_readers() {
+    // A NIST-style .ds file and a CSV of the same points near a cylinder, far from the origin;
+    // every element and method on mutated copies (a mutation may make any input: degenerate,
+    // coplanar, a handful of points, huge coordinates).
+    let d = dir("fit");
+    let mut rng = Rng::new(seed() + 11);
+    let mut ds = String::from("24\n");
+    let mut csv = String::from("x,y,z,face\n");
+    for k in 0..24 {
+        let w = k as f64 * 0.7;
+        let (x, y, z) = (
+            500.0 + 8.0 * w.cos() + 0.01 * rng.normal(),
+            -300.0 + 8.0 * w.sin(),
+            (k % 4) as f64 * 5.0,
+        );
+        ds.push_str(&format!("{x:.6} {y:.6} {z:.6}\n"));
+        csv.push_str(&format!("{x:.6},{y:.6},{z:.6},bore\n"));
+    }
+    let elements = ["line", "plane", "circle", "sphere", "cylinder", "cone", "torus"];
+    let methods = ["ls", "minimax", "inscribed", "circumscribed"];
+    for (k, (seed_text, name)) in [(&ds, "p.ds"), (&csv, "p.csv")].into_iter().enumerate() {
+        let p = d.join(name);
+        let element = elements[(k * 3 + 1) % elements.len()];
+        for (i, e) in [element, "cylinder", "torus"].into_iter().enumerate() {
+            let method = methods[(i + k) % methods.len()];
+            let args = s(&[
+                "fit",
+                "--element",
+                e,
+                "--method",
+                method,
+                "--points",
+                p.to_str().unwrap(),
+                "--json",
+            ]);
+            campaign("fit", seed_text, &p, &args, &mut rng);
+        }
+    }
+}

@@ -7,6 +7,7 @@ use envelope::hybrid::Method;
 use envelope::strategies::EnvelopmentObjective;
 use std::sync::OnceLock;
 use symmetric::Localizer;
+use tolerance::elements::{ElementKind, FitMethod};
 
 /// A `ValueEnum` over a registry enum `$inner` whose values are listed by `$all` and named by
 /// `as_str`.
@@ -47,6 +48,19 @@ value_enum!(
     EnvelopmentObjective::NAMES
         .iter()
         .filter_map(|n| n.parse::<EnvelopmentObjective>().ok())
+);
+value_enum!(
+    /// `--element`: line, line2d, plane, circle, circle2d, sphere, cylinder, cone or torus
+    /// ([`ElementKind`]).
+    ElementArg,
+    ElementKind,
+    ElementKind::ALL
+);
+value_enum!(
+    /// `--method` of `cas fit`: ls, minimax, inscribed or circumscribed ([`FitMethod`]).
+    FitMethodArg,
+    FitMethod,
+    FitMethod::ALL
 );
 
 /// The model and the measured points, as every fitting subcommand takes them.

@@ -6,6 +6,7 @@
 //! - `cas localize`: localization of measured points ([`localize`]);
 //! - `cas hybrid` and `cas inspect`: partially machined parts and zones ([`hybrid`],
 //!   [`inspect`]);
+//! - `cas fit`: geometric elements with free size fitted to points ([`fit`]);
 //! - `cas model`, `cas probe-plan`, `cas toolpath` ([`model`], [`probe_plan`], [`toolpath`]).
 //!
 //! Exit status: 0 for a result (a diverged or degenerate run is a result and says so), 2 for bad
@@ -14,6 +15,7 @@
 
 pub mod args;
 pub mod demo;
+pub mod fit;
 pub mod hybrid;
 pub mod inspect;
 pub mod localize;
@@ -66,6 +68,10 @@ enum Command {
     Inspect(inspect::Args),
     /// Localize measured points against a model.
     Localize(localize::Args),
+    /// Fit a geometric element with free size (line, plane, circle, sphere, cylinder, cone,
+    /// torus) to points: least squares, minimum zone, maximum inscribed or minimum
+    /// circumscribed.
+    Fit(fit::Args),
 }
 
 /// A failure to report: exit status and one-line message.
@@ -134,6 +140,7 @@ where
         Command::Hybrid(a) => hybrid::run(a, &mut io),
         Command::Inspect(a) => inspect::run(a, &mut io),
         Command::Localize(a) => localize::run(a, &mut io),
+        Command::Fit(a) => fit::run(a, &mut io),
     };
     match result {
         Ok(code) => code,

@@ -5,6 +5,8 @@
 //!   crate ([`table::Table`]): a byte-order mark, CRLF, quoted fields, `#` comment lines, blank
 //!   lines and spaces around fields are accepted; anything else is an error naming the line and
 //!   the column.
+//! - Points without faces ([`parse_cloud`], for `cas fit`): the same CSV with `face`
+//!   optional, or plain XYZ text (the NIST ATS `.ds` files).
 //! - Pose JSON ([`parse_pose`]): any JSON object with a `transform` field, the 4×4 homogeneous
 //!   matrix (rows) of the pose y = R x + p (the output of `cas localize --json` is such an
 //!   object).
@@ -12,9 +14,11 @@
 //! Coordinates beyond [`MAX_COORDINATE`] in magnitude are refused: no machine measures there, and
 //! such values only come from corrupted files.
 
+pub mod cloud;
 pub mod points;
 pub mod table;
 
+pub use cloud::parse_cloud;
 pub use points::parse_points;
 
 use lie::SE3;

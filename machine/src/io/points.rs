@@ -49,25 +49,7 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
     let mut out = Vec::with_capacity(table.rows.len());
     for (line, cells) in &table.rows {
         let line = *line;
-        let num = |k: usize, name: &str| -> Result<f64, InputError> {
-            let at =
-                |m: String| InputError::new(file, line, format!("column {} ({name}): {m}", k + 1));
-            let v: f64 = cells[k]
-                .parse()
-                .map_err(|_| at(format!("'{}' is not a number", show(&cells[k]))))?;
-            if !v.is_finite() {
-                return Err(at(format!("{v}: coordinates and weights must be finite")));
-            }
-            Ok(v)
-        };
-        let mut point = Vector3::zeros();
-        for (axis, (k, name)) in [(ix, "x"), (iy, "y"), (iz, "z")].into_iter().enumerate() {
-            let v = num(k, name)?;
-            check_coordinate(v).map_err(|m| {
-                InputError::new(file, line, format!("column {} ({name}): {m}", k + 1))
-            })?;
-            point[axis] = v;
-        }
+        let point = coordinates(cells, [ix, iy, iz], file, line)?;
         let face = cells[iface].clone();
         if face.is_empty() {
             return Err(InputError::new(
@@ -78,7 +60,7 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
         }
         let weight = match iw {
             Some(k) => {
-                let w = num(k, "weight")?;
+                let w = number(cells, k, "weight", file, line)?;
                 if w <= 0.0 {
                     return Err(InputError::new(
                         file,
@@ -93,4 +75,39 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
         out.push(Measurement::new(point, face).with_weight(weight));
     }
     Ok(out)
+}
+
+/// The finite number in column `k` (named `name` in errors) of a row at `line`.
+pub(crate) fn number(
+    cells: &[String],
+    k: usize,
+    name: &str,
+    file: &str,
+    line: usize,
+) -> Result<f64, InputError> {
+    let at = |m: String| InputError::new(file, line, format!("column {} ({name}): {m}", k + 1));
+    let v: f64 = cells[k]
+        .parse()
+        .map_err(|_| at(format!("'{}' is not a number", show(&cells[k]))))?;
+    if !v.is_finite() {
+        return Err(at(format!("{v}: coordinates and weights must be finite")));
+    }
+    Ok(v)
+}
+
+/// The point in columns (x, y, z) of a row, each a number within the machine range.
+pub(crate) fn coordinates(
+    cells: &[String],
+    columns: [usize; 3],
+    file: &str,
+    line: usize,
+) -> Result<Vector3<f64>, InputError> {
+    let mut point = Vector3::zeros();
+    for (axis, (k, name)) in columns.into_iter().zip(["x", "y", "z"]).enumerate() {
+        let v = number(cells, k, name, file, line)?;
+        check_coordinate(v)
+            .map_err(|m| InputError::new(file, line, format!("column {} ({name}): {m}", k + 1)))?;
+        point[axis] = v;
+    }
+    Ok(point)
 }

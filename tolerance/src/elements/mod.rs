@@ -148,8 +148,9 @@ fn check_geometry(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<()> {
             why, ax[0].0, ax[1].0, ax[2].0
         )))
     };
-    let collinear = ax[1].0 < 1e-18;
-    let coplanar = ax[2].0 < 1e-18;
+    // Variances below 1e-14 of the total: a width under 1e-7 of the extent, rounding only.
+    let collinear = ax[1].0 < 1e-14;
+    let coplanar = ax[2].0 < 1e-14;
     match kind {
         ElementKind::Plane if collinear => flat(
             "collinear",

@@ -1,0 +1,233 @@
+//! Points without faces, as `cas fit` takes them: either
+//!
+//! - a CSV whose header names the columns `x,y,z` (any order, case-insensitive), optionally
+//!   `face` (then `--face` selects the rows of one face) and the probe-plan columns
+//!   `nx,ny,nz,start_x,start_y,start_z` (read past); a `weight` column is refused — the element
+//!   fits weigh every point alike, and a weight silently ignored would be a weight lost; or
+//! - plain XYZ text: three numbers per line separated by spaces, tabs or commas, `#` comments
+//!   and blank lines skipped, and optionally a first line holding only the count of points (the
+//!   NIST ATS `.ds` files), which must then equal the count.
+//!
+//! A file is CSV when its first line that is not blank or a comment holds a letter (a header).
+
+use super::points::coordinates;
+use super::table::{show, strip_bom, Table};
+use super::{check_coordinate, InputError};
+use nalgebra::Vector3;
+
+/// Parses points without faces; `file` names it in errors; `face` keeps only that face's rows
+/// (the file must then have a face column).
+pub fn parse_cloud(
+    text: &str,
+    file: &str,
+    face: Option<&str>,
+) -> Result<Vec<Vector3<f64>>, InputError> {
+    let text = strip_bom(text);
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'));
+    match first {
+        Some(l)
+            if l.chars()
+                .any(|c| c.is_ascii_alphabetic() && c != 'e' && c != 'E') =>
+        {
+            csv_cloud(text, file, face)
+        }
+        _ => {
+            if face.is_some() {
+                return Err(InputError::new(
+                    file,
+                    0,
+                    "--face needs a CSV with a face column; this file is plain XYZ",
+                ));
+            }
+            xyz(text, file)
+        }
+    }
+}
+
+fn csv_cloud(text: &str, file: &str, face: Option<&str>) -> Result<Vec<Vector3<f64>>, InputError> {
+    let table = Table::read(text, file)?;
+    let find = |name: &str| table.column(name);
+    let (Some(ix), Some(iy), Some(iz)) = (find("x"), find("y"), find("z")) else {
+        return Err(InputError::new(
+            file,
+            table.header_line,
+            format!(
+                "the header must name the columns x,y,z (and optionally face); got '{}'",
+                show(&table.header.join(","))
+            ),
+        ));
+    };
+    if let Some(k) = find("weight") {
+        return Err(InputError::new(
+            file,
+            table.header_line,
+            format!(
+                "column {} (weight): element fits weigh every point alike; remove the column (or drop the points you would weigh down)",
+                k + 1
+            ),
+        ));
+    }
+    let known = [
+        "x", "y", "z", "face", "nx", "ny", "nz", "start_x", "start_y", "start_z",
+    ];
+    if let Some((k, h)) = table
+        .header
+        .iter()
+        .enumerate()
+        .find(|(_, h)| !known.iter().any(|n| h.eq_ignore_ascii_case(n)))
+    {
+        return Err(InputError::new(
+            file,
+            table.header_line,
+            format!(
+                "column {} '{}' is not one of x, y, z, face (or the probe-plan columns nx, ny, nz, start_x, start_y, start_z); a misspelled column would be lost",
+                k + 1,
+                show(h)
+            ),
+        ));
+    }
+    let iface = find("face");
+    if face.is_some() && iface.is_none() {
+        return Err(InputError::new(
+            file,
+            table.header_line,
+            "--face selects rows by the face column, and this file has none",
+        ));
+    }
+    let mut out = Vec::with_capacity(table.rows.len());
+    for (line, cells) in &table.rows {
+        if let (Some(want), Some(k)) = (face, iface) {
+            if cells[k] != want {
+                continue;
+            }
+        }
+        out.push(coordinates(cells, [ix, iy, iz], file, *line)?);
+    }
+    if out.is_empty() {
+        if let Some(want) = face {
+            return Err(InputError::new(
+                file,
+                0,
+                format!("no row has face '{}'", show(want)),
+            ));
+        }
+    }
+    Ok(out)
+}
+
+fn xyz(text: &str, file: &str) -> Result<Vec<Vector3<f64>>, InputError> {
+    let mut out = Vec::new();
+    let mut count: Option<(usize, usize)> = None;
+    let mut seen_data = false;
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let l = raw.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = l
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|f| !f.is_empty())
+            .collect();
+        if !seen_data && fields.len() == 1 {
+            let n: usize = fields[0].parse().map_err(|_| {
+                InputError::new(
+                    file,
+                    line,
+                    format!(
+                        "'{}' is neither a point (x y z) nor a count of points",
+                        show(fields[0])
+                    ),
+                )
+            })?;
+            count = Some((n, line));
+            seen_data = true;
+            continue;
+        }
+        seen_data = true;
+        if fields.len() != 3 {
+            return Err(InputError::new(
+                file,
+                line,
+                format!("{} numbers; a point is three (x y z)", fields.len()),
+            ));
+        }
+        let mut p = Vector3::zeros();
+        for (axis, (f, name)) in fields.iter().zip(["x", "y", "z"]).enumerate() {
+            let v: f64 = f.parse().map_err(|_| {
+                InputError::new(file, line, format!("{name}: '{}' is not a number", show(f)))
+            })?;
+            if !v.is_finite() {
+                return Err(InputError::new(
+                    file,
+                    line,
+                    format!("{name}: {v}: coordinates must be finite"),
+                ));
+            }
+            check_coordinate(v).map_err(|m| InputError::new(file, line, format!("{name}: {m}")))?;
+            p[axis] = v;
+        }
+        out.push(p);
+    }
+    if let Some((n, line)) = count {
+        if n != out.len() {
+            return Err(InputError::new(
+                file,
+                line,
+                format!(
+                    "the count line says {n} points, but the file has {}",
+                    out.len()
+                ),
+            ));
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nist_ds_files_and_csv_read_alike() {
+        let ds = "3\n1.5 2 3\n\t4,5 6\n# c\n-7e1 8 9\n";
+        let csv = "X,y,z,face\n1.5,2,3,a\n4,5,6,b\n-70,8,9,a\n";
+        let want = vec![
+            Vector3::new(1.5, 2.0, 3.0),
+            Vector3::new(4.0, 5.0, 6.0),
+            Vector3::new(-70.0, 8.0, 9.0),
+        ];
+        assert_eq!(parse_cloud(ds, "p.ds", None).unwrap(), want);
+        assert_eq!(parse_cloud(csv, "p.csv", None).unwrap(), want);
+        assert_eq!(
+            parse_cloud(csv, "p.csv", Some("a")).unwrap(),
+            vec![want[0], want[2]]
+        );
+    }
+
+    #[test]
+    fn bad_clouds_name_the_line() {
+        let cases = [
+            ("4\n1 2 3\n", "p.ds:1", "says 4 points"),
+            ("1 2 3\n1 2\n", "p.ds:2", "2 numbers"),
+            ("1 2 3\n1 2 nan\n", "p.ds:2", "finite"),
+            ("1 2 3\n1 2 x3\n", "p.ds:2", "not a number"),
+            ("x,y,z,weight\n1,2,3,1\n", "p.csv:1", "weigh"),
+            ("x,y,zz\n1,2,3\n", "p.csv:1", "x,y,z"),
+            ("x,y,z,fcae\n1,2,3,a\n", "p.csv:1", "misspelled"),
+            ("1 2 3\n1 2 1e12\n", "p.ds:2", "range"),
+        ];
+        for (text, at, what) in cases {
+            let file = at.split(':').next().unwrap();
+            let e = parse_cloud(text, file, None).unwrap_err().to_string();
+            assert!(e.starts_with(at) && e.contains(what), "{text:?}: {e}");
+        }
+        let e = parse_cloud("x,y,z,face\n1,2,3,a\n", "p.csv", Some("b")).unwrap_err();
+        assert!(e.to_string().contains("no row has face 'b'"), "{e}");
+        let e = parse_cloud("1 2 3\n", "p.ds", Some("b")).unwrap_err();
+        assert!(e.to_string().contains("--face"), "{e}");
+    }
+}
