@@ -330,7 +330,9 @@ fn element_fit_readers() {
         ds.push_str(&format!("{x:.6} {y:.6} {z:.6}\n"));
         csv.push_str(&format!("{x:.6},{y:.6},{z:.6},bore\n"));
     }
-    let elements = ["line", "plane", "circle", "sphere", "cylinder", "cone", "torus"];
+    let elements = [
+        "line", "plane", "circle", "sphere", "cylinder", "cone", "torus",
+    ];
     let methods = ["ls", "minimax", "inscribed", "circumscribed"];
     for (k, (seed_text, name)) in [(&ds, "p.ds"), (&csv, "p.csv")].into_iter().enumerate() {
         let p = d.join(name);

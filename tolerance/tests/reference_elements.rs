@@ -9,8 +9,8 @@
 //!
 //! The fits are local searches from screened starts; on sparse partial cones and tori (40 points
 //! on a 90°-around cone patch 20 long, or a 90° × 180° torus patch) a start can land in another
-//! basin. Measured over 1000 sets per method: 1 Gaussian torus set, 3 Chebyshev torus sets and
-//! 1 Chebyshev cone set of the partial ones. Those two elements' partial sets may miss in at
+//! basin. Measured over 1000 sets per (element, method), 31 000 in all: 1 Chebyshev torus set
+//! and 1 Chebyshev cone set, both partial. Those two elements' partial sets may miss in at
 //! most 1% of the sets (each one is printed); every other set must be met.
 
 use nalgebra::Vector3;

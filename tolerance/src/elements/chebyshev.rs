@@ -197,55 +197,11 @@ pub(crate) fn sequential_lp(
     let k = e.local_dof();
     let mut trust = 0.1;
     let mut iterations = 0;
+    let mut working: Vec<usize> = Vec::new();
     while iterations < max_iterations && trust > 1e-13 {
         iterations += 1;
         let (d, j) = e.linearize(pts);
-        // Variables (δ, t) for Chebyshev, δ alone otherwise.
-        let n = if zone == Zone::Chebyshev { k + 1 } else { k };
-        let mut sub = Subproblem::new(n);
-        let row = |i: usize, sign: f64, with_t: bool| {
-            let mut a = DVector::zeros(n);
-            for c in 0..k {
-                a[c] = sign * j[(i, c)];
-            }
-            if with_t {
-                a[k] = -1.0;
-            }
-            a
-        };
-        match zone {
-            Zone::Chebyshev => {
-                sub.c[k] = 1.0;
-                for i in 0..pts.len() {
-                    sub.leq(row(i, 1.0, true), -d[i]);
-                    if !unsigned {
-                        sub.leq(row(i, -1.0, true), d[i]);
-                    }
-                }
-            }
-            Zone::Inscribed => {
-                sub.c[ri.unwrap_or(0)] = -1.0;
-                for i in 0..pts.len() {
-                    sub.leq(row(i, -1.0, false), d[i]);
-                }
-            }
-            Zone::Circumscribed => {
-                sub.c[ri.unwrap_or(0)] = 1.0;
-                for i in 0..pts.len() {
-                    sub.leq(row(i, 1.0, false), -d[i]);
-                }
-            }
-        }
-        for c in 0..k {
-            let mut a = DVector::zeros(n);
-            a[c] = 1.0;
-            sub.leq(a.clone(), trust);
-            sub.leq(-a, trust);
-        }
-        let x = sub
-            .solve()
-            .map_err(|s| Error::Element(format!("the LP of a zone fit failed: {s}")))?
-            .x;
+        let x = lp_step(&d, &j, zone, unsigned, ri, trust, &mut working)?;
         let delta: Vec<f64> = x.iter().take(k).copied().collect();
         let step = delta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let trial = tight(&e.updated(&delta), pts, zone);
@@ -270,6 +226,132 @@ pub(crate) fn sequential_lp(
         element: e,
         iterations: iterations + extra,
     })
+}
+
+/// The LP step at a linearization (d, J) within the trust box, by constraint generation: the
+/// LP over a working set of points (the 8k most critical by d, with those of earlier steps),
+/// then every point checked at the solution and the violators added, until none is left (at
+/// most 30 rounds, then all points). The result is the LP over all points (to the solver's
+/// tolerance), from LPs of a few dozen rows instead of 10³–10⁶: a point far inside the zone
+/// cannot bind a step of the trust region's size.
+fn lp_step(
+    d: &DVector<f64>,
+    j: &nalgebra::DMatrix<f64>,
+    zone: Zone,
+    unsigned: bool,
+    ri: Option<usize>,
+    trust: f64,
+    working: &mut Vec<usize>,
+) -> Result<DVector<f64>> {
+    let (m, k) = j.shape();
+    // Variables (δ, t) for Chebyshev, δ alone otherwise.
+    let n = if zone == Zone::Chebyshev { k + 1 } else { k };
+    // How critical a point is: larger first.
+    let key = |i: usize| match zone {
+        Zone::Chebyshev if unsigned => d[i],
+        Zone::Chebyshev => d[i].abs(),
+        Zone::Inscribed => -d[i],
+        Zone::Circumscribed => d[i],
+    };
+    let mut order: Vec<usize> = (0..m).collect();
+    let first = (8 * n).max(48).min(m);
+    if first < m {
+        order.select_nth_unstable_by(first - 1, |a, b| key(*b).total_cmp(&key(*a)));
+    }
+    let mut member = vec![false; m];
+    let mut set: Vec<usize> = Vec::new();
+    for &i in order[..first].iter().chain(working.iter()) {
+        if i < m && !member[i] {
+            member[i] = true;
+            set.push(i);
+        }
+    }
+    let scale = d.amax().max(1e-300);
+    for round in 0..=30 {
+        if round == 30 {
+            set = (0..m).collect();
+        }
+        let mut sub = Subproblem::new(n);
+        let row = |i: usize, sign: f64, with_t: bool| {
+            let mut a = DVector::zeros(n);
+            for c in 0..k {
+                a[c] = sign * j[(i, c)];
+            }
+            if with_t {
+                a[k] = -1.0;
+            }
+            a
+        };
+        match zone {
+            Zone::Chebyshev => {
+                sub.c[k] = 1.0;
+                for &i in &set {
+                    sub.leq(row(i, 1.0, true), -d[i]);
+                    if !unsigned {
+                        sub.leq(row(i, -1.0, true), d[i]);
+                    }
+                }
+            }
+            Zone::Inscribed => {
+                sub.c[ri.unwrap_or(0)] = -1.0;
+                for &i in &set {
+                    sub.leq(row(i, -1.0, false), d[i]);
+                }
+            }
+            Zone::Circumscribed => {
+                sub.c[ri.unwrap_or(0)] = 1.0;
+                for &i in &set {
+                    sub.leq(row(i, 1.0, false), -d[i]);
+                }
+            }
+        }
+        for c in 0..k {
+            let mut a = DVector::zeros(n);
+            a[c] = 1.0;
+            sub.leq(a.clone(), trust);
+            sub.leq(-a, trust);
+        }
+        let x = sub
+            .solve()
+            .map_err(|s| Error::Element(format!("the LP of a zone fit failed: {s}")))?
+            .x;
+        // The violators at x (beyond the LP solver's own tolerance).
+        let tol = 1e-8 * (scale + x.get(k).map_or(0.0, |t| t.abs()));
+        let lin = j * x.rows(0, k) + d;
+        let t = if zone == Zone::Chebyshev { x[k] } else { 0.0 };
+        let mut violators: Vec<(f64, usize)> = (0..m)
+            .filter(|i| !member[*i])
+            .filter_map(|i| {
+                let excess = match zone {
+                    Zone::Chebyshev if unsigned => lin[i] - t,
+                    Zone::Chebyshev => lin[i].abs() - t,
+                    Zone::Inscribed => -lin[i],
+                    Zone::Circumscribed => lin[i],
+                };
+                (excess > tol).then_some((excess, i))
+            })
+            .collect();
+        if violators.is_empty() || round == 30 {
+            // Keep the binding rows for the next step.
+            working.clear();
+            working.extend(set.iter().copied().filter(|&i| {
+                let slack = match zone {
+                    Zone::Chebyshev if unsigned => t - lin[i],
+                    Zone::Chebyshev => t - lin[i].abs(),
+                    Zone::Inscribed => lin[i],
+                    Zone::Circumscribed => -lin[i],
+                };
+                slack <= 1e-3 * scale
+            }));
+            return Ok(x);
+        }
+        violators.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (_, i) in violators.into_iter().take(4 * n) {
+            member[i] = true;
+            set.push(i);
+        }
+    }
+    unreachable!("round 30 uses every point")
 }
 
 /// Newton's method on the vertex the sequential LP ended at: the LP solver's tolerance

@@ -338,8 +338,8 @@ impl Element {
         (d, j)
     }
 
-    /// One residual and its gradient (≤ 7 entries).
-    fn row(&self, x: &Vector3<f64>) -> (f64, [f64; 7]) {
+    /// One residual and its gradient with respect to the local parameters (≤ 7 entries).
+    pub(crate) fn row(&self, x: &Vector3<f64>) -> (f64, [f64; 7]) {
         let mut g = [0.0; 7];
         match *self {
             Element::Line2 { point, direction } => {

@@ -251,9 +251,13 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
     let residuals: Vec<f64> = pts.iter().map(|x| element.residual(x)).collect();
     let m = residuals.len() as f64;
     let rms = (residuals.iter().map(|d| d * d).sum::<f64>() / m).sqrt();
-    let deviations = pts.iter().map(|x| element.form_deviation(x));
-    let hi = deviations.clone().fold(f64::NEG_INFINITY, f64::max);
-    let lo = deviations.fold(f64::INFINITY, f64::min);
+    let deviations: Vec<f64> = if kind == ElementKind::Circle3 {
+        pts.iter().map(|x| element.form_deviation(x)).collect()
+    } else {
+        residuals.clone()
+    };
+    let hi = deviations.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lo = deviations.iter().copied().fold(f64::INFINITY, f64::min);
     let form_error = if kind == ElementKind::Line3 {
         2.0 * hi
     } else {
@@ -335,9 +339,17 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
         } else {
             (12, 2)
         };
+        // A single start needs no screen.
+        let screen = if starts.len() + always.len() == 1 {
+            0
+        } else {
+            screen
+        };
+        // The screen ranks starts; 256 of the points do that as well as all of them.
+        let few = start::subsample(pts, 256);
         let mut screened: Vec<gauss::Run> = starts
             .into_iter()
-            .map(|s| gauss_newton(s, pts, screen))
+            .map(|s| gauss_newton(s, &few, screen))
             .filter(|r| r.sum_of_squares.is_finite() && r.element.is_finite())
             .collect();
         screened.sort_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares));
