@@ -345,3 +345,119 @@ fn bad_inputs_exit_2_with_the_reason() {
     );
     refused("plane", "ls", "x,y,z\n0,0,0\n1,0,zero\n", "bad.csv:3");
 }
+
+/// The distance from `q` to the line through `p` along `a`.
+fn to_line(q: &Vector3<f64>, p: &Vector3<f64>, a: &Vector3<f64>) -> f64 {
+    let a = a.normalize();
+    let w = q - p;
+    (w - a * w.dot(&a)).norm()
+}
+
+/// The committed sample of null-space reference sets (`cargo xtask generate elements`, in
+/// docs/elements/) through `cas fit`: every file read as the user would read it, every result
+/// within 1e-9 of the constructed solution, relative to the set's scale (positions compared as
+/// distances from the constructed point to the fitted line, plane or axis, so they do not depend
+/// on where along an axis each convention puts its point).
+#[test]
+fn committed_reference_sets_through_cas_fit() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/elements");
+    let index: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("index.json")).expect("docs/elements/index.json"),
+    )
+    .expect("index.json is JSON");
+    let sets = index["sets"].as_array().expect("a list of sets");
+    let mut seen = std::collections::BTreeSet::new();
+    for set in sets {
+        let file = dir.join(set["file"].as_str().unwrap());
+        let (element, method) = (
+            set["element"].as_str().unwrap(),
+            set["method"].as_str().unwrap(),
+        );
+        seen.insert((element.to_string(), method.to_string()));
+        let j = cas_json(&[
+            "fit",
+            "--element",
+            element,
+            "--method",
+            method,
+            "--points",
+            file.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(j["points"], set["points"]);
+        let want = &set["solution"];
+        let scale = num(set, "scale");
+        let (dp, da, ds) = match element {
+            "line" | "line2d" => (
+                to_line(
+                    &vec3(want, "point"),
+                    &vec3(&j, "point"),
+                    &vec3(&j, "direction"),
+                ),
+                axis_angle(&vec3(&j, "direction"), &vec3(want, "direction")),
+                0.0,
+            ),
+            "plane" => (
+                (vec3(want, "point") - vec3(&j, "point"))
+                    .dot(&vec3(&j, "normal"))
+                    .abs(),
+                axis_angle(&vec3(&j, "normal"), &vec3(want, "normal")),
+                0.0,
+            ),
+            "circle" | "circle2d" => (
+                (vec3(&j, "center") - vec3(want, "center")).norm(),
+                axis_angle(&vec3(&j, "normal"), &vec3(want, "normal")),
+                (num(&j, "diameter") - 2.0 * num(want, "radius")).abs(),
+            ),
+            "sphere" => (
+                (vec3(&j, "center") - vec3(want, "center")).norm(),
+                0.0,
+                (num(&j, "diameter") - 2.0 * num(want, "radius")).abs(),
+            ),
+            "cylinder" => (
+                to_line(
+                    &vec3(want, "point"),
+                    &vec3(&j, "point"),
+                    &vec3(&j, "direction"),
+                ),
+                axis_angle(&vec3(&j, "direction"), &vec3(want, "direction")),
+                (num(&j, "diameter") - 2.0 * num(want, "radius")).abs(),
+            ),
+            "cone" => {
+                let (p, a) = (vec3(&j, "point"), vec3(&j, "direction").normalize());
+                let q = vec3(want, "point");
+                let half = num(&j, "half_angle_deg").to_radians();
+                let want_half = num(want, "half_angle");
+                // The fitted cone's radius at the constructed point's station on the axis,
+                // against the constructed radius there (s / cos φ).
+                let r_at_q = num(&j, "radius") + (q - p).dot(&a) * half.tan();
+                let want_r = num(want, "distance") / want_half.cos();
+                (
+                    to_line(&q, &p, &a),
+                    axis_angle(&a, &vec3(want, "direction")).max((half - want_half).abs()),
+                    (r_at_q - want_r).abs(),
+                )
+            }
+            "torus" => (
+                (vec3(&j, "center") - vec3(want, "center")).norm(),
+                axis_angle(&vec3(&j, "normal"), &vec3(want, "normal")),
+                (num(&j, "major_radius") - num(want, "major_radius"))
+                    .abs()
+                    .max((num(&j, "minor_radius") - num(want, "minor_radius")).abs()),
+            ),
+            other => panic!("unknown element {other} in index.json"),
+        };
+        let dz = set["zone_half_width"]
+            .as_f64()
+            .map(|h| (num(&j, "form_error") - 2.0 * h).abs())
+            .unwrap_or(0.0);
+        assert!(
+            dp / scale < 1e-9 && da < 1e-9 && ds / scale < 1e-9 && dz / scale < 1e-9,
+            "{}: position {dp:e}, direction {da:e} rad, size {ds:e}, zone {dz:e} (scale {scale})",
+            set["file"]
+        );
+    }
+    // Every element with every method that applies to it: 9 elements x (ls, minimax) and the
+    // inscribed and circumscribed circle (2-D, 3-D), sphere and cylinder.
+    assert_eq!(seen.len(), 9 * 2 + 4 * 2, "{seen:?}");
+}

@@ -1,7 +1,7 @@
 //! Element-fit benchmarks (figures in the crate README): the Gaussian fit of 10³ points per
 //! element, the Chebyshev fit of 10³ points, the inscribed and circumscribed cylinder of 10³,
 //! and the least-squares step of a tall Jacobian by Householder QR against the normal
-//! equations (Cholesky), 10³ to 10⁶ rows.
+//! equations (Cholesky), 10³ to 10⁶ rows (with `--features faer`, faer's QR too).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use lie::random::Rng;
@@ -120,6 +120,15 @@ fn bench_step(c: &mut Criterion) {
                 n.cholesky().map(|ch| ch.solve(&rhs))
             })
         });
+        #[cfg(feature = "faer")]
+        {
+            use faer::linalg::solvers::SolveLstsq;
+            let jf = faer::Mat::<f64>::from_fn(rows, 7, |r, c| j[(r, c)]);
+            let df = faer::Mat::<f64>::from_fn(rows, 1, |r, _| -d[r]);
+            g.bench_with_input(BenchmarkId::new("faer_qr", rows), &rows, |b, _| {
+                b.iter(|| black_box(&jf).qr().solve_lstsq(black_box(&df)))
+            });
+        }
     }
     g.finish();
 }

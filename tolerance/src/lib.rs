@@ -46,6 +46,28 @@
 //! max signed deviation, form zone max − min, profile zone 2·max |d|, thesis §4.5 LS columns),
 //! and [`tolerance_weighted`] weights the points by their faces' tolerances for the fit.
 //!
+//! [`elements`] fits geometric elements with free size (line, plane, circle, sphere, cylinder,
+//! cone, torus; Gaussian, Chebyshev, maximum inscribed and minimum circumscribed), in the
+//! conventions of NIST ATS, with standard uncertainties; its module docs give the maths and the
+//! solver policy. A bore of diameter 20 mm probed on 8 points at two heights:
+//! ```
+//! use nalgebra::Vector3;
+//! use tolerance::elements::{fit, Element, ElementKind, FitMethod};
+//!
+//! let points: Vec<Vector3<f64>> = (0..8)
+//!     .map(|i| {
+//!         let t = i as f64 * std::f64::consts::TAU / 8.0;
+//!         Vector3::new(100.0 + 10.0 * t.cos(), 50.0 + 10.0 * t.sin(), (i % 2) as f64 * 15.0)
+//!     })
+//!     .collect();
+//! let bore = fit(ElementKind::Cylinder, &points, FitMethod::LeastSquares)?;
+//! let Element::Cylinder { point, direction, radius } = bore.element else { unreachable!() };
+//! assert!((2.0 * radius - 20.0).abs() < 1e-9);
+//! assert!(direction.z.abs() > 1.0 - 1e-12);
+//! assert!((point.xy() - nalgebra::Vector2::new(100.0, 50.0)).norm() < 1e-9);
+//! # Ok::<(), tolerance::Error>(())
+//! ```
+//!
 //! ## Example
 //! ```
 //! use lie::{random::Rng, SE3};

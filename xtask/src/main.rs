@@ -1,8 +1,11 @@
 //! Developer tasks: `cargo xtask ci` runs the checks CI runs (fmt, clippy with warnings denied,
 //! the README's test command, and the docs with warnings as errors); `cargo xtask reproduce
 //! localize` regenerates the localization study under docs/localize/, `cargo xtask reproduce
-//! symmetric` the symmetric-localization reproduction under docs/symmetric/.
+//! symmetric` the symmetric-localization reproduction under docs/symmetric/; `cargo xtask
+//! generate elements [--count N]` writes a sample of the element-fit reference sets with known
+//! exact solutions to docs/elements/.
 
+mod element_sets;
 mod envelope_study;
 mod localize_study;
 mod reliability_study;
@@ -89,8 +92,35 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("generate") if args.get(1).map(String::as_str) == Some("elements") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            let count = match args.get(2).map(String::as_str) {
+                None => 2,
+                Some("--count") => match args.get(3).and_then(|c| c.parse::<u64>().ok()) {
+                    Some(c) => c,
+                    None => {
+                        eprintln!("xtask: --count needs a whole number, e.g. --count 10");
+                        return ExitCode::from(2);
+                    }
+                },
+                Some(other) => {
+                    eprintln!("xtask: unknown option {other:?} (generate elements [--count N])");
+                    return ExitCode::from(2);
+                }
+            };
+            match element_sets::run(&root, count) {
+                Ok(n) => {
+                    eprintln!("xtask: wrote {n} reference sets and index.json to docs/elements/");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("xtask: could not write docs/elements: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/");
             ExitCode::from(2)
         }
     }

@@ -217,6 +217,26 @@ fn radial(x: &Vector3<f64>, a: &Vector3<f64>) -> (f64, Vector3<f64>) {
     }
 }
 
+/// The distance ρ of x from the axis through `point` along the unit `a`, with its gradient with
+/// respect to the axis's local parameters written into g[0..4]: the two rotations of a about
+/// the point (along the tangents t₁, t₂) and the two shifts of the point along t₁, t₂.
+fn axis_distance_gradient(
+    x: &Vector3<f64>,
+    point: &Vector3<f64>,
+    a: &Vector3<f64>,
+    g: &mut [f64; 7],
+) -> f64 {
+    let (t1, t2) = tangents(a);
+    let xt = x - point;
+    let (rho, u) = radial(&xt, a);
+    let t = xt.dot(a);
+    g[0] = -t * u.dot(&t1);
+    g[1] = -t * u.dot(&t2);
+    g[2] = -u.dot(&t1);
+    g[3] = -u.dot(&t2);
+    rho
+}
+
 fn unit(x: &Vector3<f64>) -> Vector3<f64> {
     let n = x.norm();
     if n > 0.0 {
@@ -351,16 +371,7 @@ impl Element {
                 (xt.dot(&n.xy()), g)
             }
             Element::Line3 { point, direction } => {
-                let a = direction;
-                let (t1, t2) = tangents(&a);
-                let xt = x - point;
-                let (rho, u) = radial(&xt, &a);
-                let t = xt.dot(&a);
-                g[0] = -t * u.dot(&t1);
-                g[1] = -t * u.dot(&t2);
-                g[2] = -u.dot(&t1);
-                g[3] = -u.dot(&t2);
-                (rho, g)
+                (axis_distance_gradient(x, &point, &direction, &mut g), g)
             }
             Element::Plane { point, normal } => {
                 let (t1, t2) = tangents(&normal);
@@ -398,15 +409,7 @@ impl Element {
                 direction,
                 radius,
             } => {
-                let a = direction;
-                let (t1, t2) = tangents(&a);
-                let xt = x - point;
-                let (rho, u) = radial(&xt, &a);
-                let t = xt.dot(&a);
-                g[0] = -t * u.dot(&t1);
-                g[1] = -t * u.dot(&t2);
-                g[2] = -u.dot(&t1);
-                g[3] = -u.dot(&t2);
+                let rho = axis_distance_gradient(x, &point, &direction, &mut g);
                 g[4] = -1.0;
                 (rho - radius, g)
             }

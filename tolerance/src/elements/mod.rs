@@ -4,12 +4,18 @@
 //! - **Gaussian** ([`FitMethod::LeastSquares`]): minimize Σ d_i² over the element's parameters,
 //!   d_i the orthogonal distance of point i ([`Element::residual`]). Lines and planes are closed
 //!   form (centroid and principal axis); the others run Levenberg–Marquardt on the exact
-//!   residuals with analytic Jacobians, each step by Householder QR of the damped Jacobian in
-//!   coordinates centered at the centroid and scaled by the RMS radius of the data (the normal
-//!   equations would square the condition number; with data 10³ mm from the origin the raw
-//!   Jacobian's columns differ by 10⁶). Starts: principal axes, algebraic (Kåsa) circles and
-//!   spheres, and for cylinders, cones and tori every principal axis (cones also half-angles
-//!   0°–70°), screened by short runs.
+//!   residuals with analytic Jacobians in coordinates centered at the centroid and scaled by the
+//!   RMS radius of the data (with data 10³ mm from the origin the raw Jacobian's columns differ
+//!   by 10⁶). Each iteration is one pass over the points accumulating Σ d², JᵀJ and Jᵀd; the
+//!   step comes from the Cholesky factor of the damped JᵀJ when the column-scaled JᵀJ has a
+//!   condition number up to 10¹⁰ (whole features, most partial ones), and otherwise (a 10° arc,
+//!   a short cone patch) from Householder QR of J itself, since the normal equations square the
+//!   condition number. The converged point is the same either way (the solve's error scales
+//!   with the step, which vanishes); the switch keeps the contraction. Starts: principal axes,
+//!   algebraic (Kåsa) circles and spheres, and for cylinders, cones and tori the axes of the
+//!   linear line complex of the local surface normals (Pottmann and Randrup's revolution-axis
+//!   estimate) beside the principal axes and, for tori, 51 spread directions; cones also try
+//!   half-angles 0°–70°. Starts are screened by short runs on at most 256 of the points.
 //! - **Chebyshev** ([`FitMethod::Minimax`]): minimize max |d_i| (the minimum zone); for a 3-D
 //!   line, max d_i (the smallest cylinder about the line).
 //! - **Maximum inscribed / minimum circumscribed** ([`FitMethod::Inscribed`],
