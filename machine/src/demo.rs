@@ -242,8 +242,9 @@ pub fn report_json<'a>(run: &'a DemoRun, options: &'a DemoOptions) -> DemoReport
     }
 }
 
-/// Writes `report.json`, `deviations.svg`, `convergence.svg` and the transformed toolpath
-/// (`part_machine.nc`) into `dir`; returns the files written.
+/// Writes `report.json`, `deviations.svg`, `convergence.svg`, the inspection report
+/// `report.html` ([`crate::report`]) and the transformed toolpath (`part_machine.nc`) into
+/// `dir`; returns the files written.
 pub fn write_outputs(
     run: &DemoRun,
     options: &DemoOptions,
@@ -324,12 +325,61 @@ pub fn write_outputs(
         ),
     )?;
     files.push(cv);
+    let page = dir.join("report.html");
+    std::fs::write(&page, report_page(run, options)?)?;
+    files.push(page);
     if let Some(tp) = &run.toolpath {
         let p = dir.join("part_machine.nc");
         std::fs::write(&p, tp)?;
         files.push(p);
     }
     Ok(files)
+}
+
+/// The inspection report page of the run: the compensated surface points of the final
+/// localization against the exact faces at the final pose, with the run's reliability bounds
+/// and every stage's objective history.
+pub fn report_page(run: &DemoRun, options: &DemoOptions) -> std::io::Result<String> {
+    let problem = localize::Problem::new(run.model.clone(), &run.setup.measurements)
+        .map_err(|e| std::io::Error::other(e.to_string()))?;
+    let mut page = crate::report::Report::new(
+        &format!("Computer-aided setup: {}", options.workpiece),
+        &problem,
+        &run.setup.pose,
+    )
+    .map_err(|e| std::io::Error::other(e.to_string()))?;
+    let iterations = run.setup.stages.iter().map(|s| s.iterations).sum();
+    let status = match run.setup.requirement_met {
+        Some(true) => "setup complete: the bounds meet the requirement",
+        Some(false) => "setup complete: the bounds miss the requirement",
+        None => "setup complete",
+    };
+    page = page
+        .with_run(
+            "setup pipeline (Hong-Tan with stylus compensation)",
+            iterations,
+            status,
+        )
+        .with_reliability(run.setup.reliability.clone());
+    for s in &run.setup.stages {
+        page = page.with_convergence(s.name, &s.objective_history);
+    }
+    let (et, er) = run.errors();
+    page = page
+        .with_option("command", "cas demo")
+        .with_option("workpiece", &options.workpiece)
+        .with_option("seed", &options.seed.to_string())
+        .with_option("probe noise σ", &options.noise.to_string())
+        .with_option("stylus radius", &options.stylus_radius.to_string())
+        .with_option(
+            "requirement (translation, rotation °)",
+            &format!("{}, {}", options.requirement.0, options.requirement.1),
+        )
+        .with_option(
+            "simulation: true error (translation, rotation °)",
+            &format!("{et:.3e}, {er:.3e}"),
+        );
+    Ok(page.to_html())
 }
 
 /// A readable report.

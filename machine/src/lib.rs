@@ -41,6 +41,7 @@ pub mod pipeline;
 pub mod plan;
 pub mod probe;
 pub mod replay;
+pub mod report;
 pub mod simulated;
 pub mod svg;
 pub mod toolpath;

@@ -71,7 +71,7 @@ pub fn line_plot(
     series: &[Series],
     log_y: bool,
 ) -> String {
-    plot(title, x_label, y_label, series, log_y, true)
+    plot(title, x_label, y_label, series, log_y, Style::Lines)
 }
 
 /// A scatter plot (markers only) with a linear x axis and a linear or log10 y axis.
@@ -82,7 +82,27 @@ pub fn scatter_plot(
     series: &[Series],
     log_y: bool,
 ) -> String {
-    plot(title, x_label, y_label, series, log_y, false)
+    plot(title, x_label, y_label, series, log_y, Style::Markers)
+}
+
+/// A bar chart (a histogram): each point (x, y) a bar of width `width` centred at x, from 0 to
+/// y, on linear axes that include 0.
+pub fn bar_plot(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    width: f64,
+) -> String {
+    plot(title, x_label, y_label, series, false, Style::Bars(width))
+}
+
+/// How a series is drawn.
+#[derive(Clone, Copy, PartialEq)]
+enum Style {
+    Lines,
+    Markers,
+    Bars(f64),
 }
 
 fn plot(
@@ -91,8 +111,9 @@ fn plot(
     y_label: &str,
     series: &[Series],
     log_y: bool,
-    lines: bool,
+    style: Style,
 ) -> String {
+    let lines = style == Style::Lines;
     // The legend's width follows its longest label (about 6.5 px per character at 12 px).
     let longest = series
         .iter()
@@ -102,11 +123,18 @@ fn plot(
     let mr = (50.0 + 6.5 * longest).max(180.0);
     let (w, h, ml, mt, mb) = (540.0 + mr, 450.0, 80.0, 50.0, 60.0);
     let ty = |y: f64| if log_y { y.max(1e-300).log10() } else { y };
-    let pts: Vec<(f64, f64)> = series
+    let mut pts: Vec<(f64, f64)> = series
         .iter()
         .flat_map(|s| s.points.iter().map(|(x, y)| (*x, ty(*y))))
         .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
+    if let Style::Bars(bw) = style {
+        let edges: Vec<(f64, f64)> = pts
+            .iter()
+            .flat_map(|&(x, _)| [(x - bw / 2.0, 0.0), (x + bw / 2.0, 0.0)])
+            .collect();
+        pts.extend(edges);
+    }
     let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
         (a.0.min(p.0), a.1.max(p.0))
     });
@@ -185,7 +213,21 @@ fn plot(
             .filter(|(x, y)| x.is_finite() && y.is_finite())
             .map(|(x, y)| format!("{:.1},{:.1}", sx(*x), sy(y)))
             .collect();
-        if !path.is_empty() {
+        if let Style::Bars(bw) = style {
+            for &(x, y) in se
+                .points
+                .iter()
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+            {
+                let (xa, xb, ya) = (sx(x - bw / 2.0), sx(x + bw / 2.0), sy(y.max(0.0)));
+                s += &format!(
+                    "<rect x=\"{xa:.1}\" y=\"{ya:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{c}\" stroke=\"white\" stroke-width=\"0.5\"/>",
+                    (xb - xa).max(0.5),
+                    (sy(0.0) - ya).max(0.0)
+                );
+            }
+            s += "\n";
+        } else if !path.is_empty() {
             if lines {
                 s += &format!(
                     "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>\n",

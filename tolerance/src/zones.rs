@@ -19,6 +19,10 @@ pub struct FaceZone {
     pub min: f64,
     /// The largest signed deviation.
     pub max: f64,
+    /// The mean signed deviation.
+    pub mean: f64,
+    /// The root mean square of the signed deviations.
+    pub rms: f64,
     /// The form zone, max − min: the width of the thinnest band parallel to the nominal surface,
     /// offset freely, that holds the points (for the least-squares pose).
     pub form_zone: f64,
@@ -64,6 +68,8 @@ pub fn tolerance_zones(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceZon
             points: d.len(),
             min,
             max,
+            mean: d.iter().sum::<f64>() / d.len() as f64,
+            rms: (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt(),
             form_zone: max - min,
             profile_zone,
             tolerance,

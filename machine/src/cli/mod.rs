@@ -7,6 +7,7 @@
 //! - `cas hybrid` and `cas inspect`: partially machined parts and zones ([`hybrid`],
 //!   [`inspect`]);
 //! - `cas fit`: geometric elements with free size fitted to points ([`fit`]);
+//! - `cas report`: the inspection report of a result as a self-contained HTML page ([`report`]);
 //! - `cas model`, `cas probe-plan`, `cas toolpath` ([`model`], [`probe_plan`], [`toolpath`]).
 //!
 //! Exit status: 0 for a result (a diverged or degenerate run is a result and says so), 2 for bad
@@ -22,6 +23,7 @@ pub mod localize;
 pub mod model;
 pub mod output;
 pub mod probe_plan;
+pub mod report;
 pub mod toolpath;
 
 use crate::io::{parse_points, parse_pose, InputError};
@@ -72,6 +74,9 @@ enum Command {
     /// torus) to points: least squares, minimum zone, maximum inscribed or minimum
     /// circumscribed.
     Fit(fit::Args),
+    /// Write the inspection report of a result: one self-contained HTML page with the 3-D
+    /// deviation map, the pose, the bounds and a table per face.
+    Report(report::Args),
 }
 
 /// A failure to report: exit status and one-line message.
@@ -141,6 +146,7 @@ where
         Command::Inspect(a) => inspect::run(a, &mut io),
         Command::Localize(a) => localize::run(a, &mut io),
         Command::Fit(a) => fit::run(a, &mut io),
+        Command::Report(a) => report::run(a, &mut io),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,85 @@
+//! `cas report --model M --points P --transform RESULT.json --out report.html [--confidence C]
+//! [--title T]`: the inspection report of a result as one self-contained HTML page
+//! ([`crate::report`]). `RESULT.json` is any JSON object with a `transform` (4×4 rows, model →
+//! machine), such as the output of `cas localize --json`; its `algorithm`, `iterations` and
+//! `status`, when present, go into the page's summary.
+
+use super::{load_model, load_points, read_file, Failure, Streams};
+use crate::io::parse_pose;
+use crate::report::Report;
+use localize::Problem;
+
+/// The arguments of `cas report`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model: a model JSON file or a catalog name.
+    #[arg(long)]
+    model: String,
+    /// The measured points (CSV with x,y,z,face).
+    #[arg(long)]
+    points: String,
+    /// The result with the pose: a JSON object with a `transform` field (4×4 rows).
+    #[arg(long)]
+    transform: String,
+    /// The HTML file to write.
+    #[arg(long, default_value = "report.html")]
+    out: String,
+    /// Confidence of the reliability bounds.
+    #[arg(long, default_value_t = 0.99)]
+    confidence: f64,
+    /// The page's title (default: the model's name).
+    #[arg(long)]
+    title: Option<String>,
+}
+
+/// Runs `cas report`.
+pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
+    if !(a.confidence > 0.0 && a.confidence < 1.0) {
+        return Err(Failure::input(format!(
+            "--confidence {}: must lie strictly between 0 and 1 (e.g. 0.99)",
+            a.confidence
+        )));
+    }
+    let model = load_model(&a.model)?;
+    let points = load_points(&a.points)?;
+    let text = read_file(&a.transform)?;
+    let pose = parse_pose(&text, &a.transform)?;
+    // The summary fields of a `cas localize --json` result, when present (the pose file may be
+    // any object with a transform).
+    let result: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+    let title = a
+        .title
+        .clone()
+        .unwrap_or_else(|| format!("Inspection report: {}", model.name()));
+    let problem =
+        Problem::new(model, &points).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+    let mut report =
+        Report::new(&title, &problem, &pose).map_err(|e| Failure::input(e.to_string()))?;
+    if let (Some(alg), Some(it), Some(st)) = (
+        result["algorithm"].as_str(),
+        result["iterations"].as_u64(),
+        result["status"].as_str(),
+    ) {
+        report = report.with_run(alg, it as usize, st);
+    }
+    report = match tolerance::reliability(&problem, &pose, problem.symmetry(), a.confidence) {
+        Ok(rel) => report.with_reliability(rel),
+        Err(e) => report.with_reliability_note(&format!("no bounds: {e}")),
+    };
+    report = report
+        .with_option("model", &a.model)
+        .with_option("points", &a.points)
+        .with_option("transform", &a.transform)
+        .with_option("confidence", &a.confidence.to_string());
+    let html = report.to_html();
+    std::fs::write(&a.out, &html)
+        .map_err(|e| Failure::input(format!("{}: cannot write: {e}", a.out)))?;
+    let _ = writeln!(
+        io.err,
+        "cas report: wrote {} ({} points, {} bytes)",
+        a.out,
+        problem.len(),
+        html.len()
+    );
+    Ok(0)
+}

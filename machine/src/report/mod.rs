@@ -1,0 +1,347 @@
+//! The inspection report: one self-contained HTML page (`cas report`, `cas demo`) with the
+//! model's faces tessellated from the exact surfaces and shaded, every measured point in the
+//! model frame coloured by its signed deviation, a legend, the pose, the reliability bounds, a
+//! table per face, convergence and deviation-histogram charts, and the options of the run.
+//!
+//! The page needs nothing at view time: the script, the styles and the data are inline (no
+//! network access, opens from a `file://` URL). The 3-D view is drawn on a 2-D canvas (an
+//! orthographic projection, faces painted far to near, then the points over them, nearest last,
+//! so no measured point is hidden). The display keeps at most [`DISPLAY_POINTS`] points (every
+//! k-th, and always the extremes); the table and the statistics use every point.
+//!
+//! **Colours.** With L = max(|d_min|, |d_max|) over all points, a deviation d maps to
+//! t = clamp(d / L, −1, 1) and to the sRGB colour interpolated linearly from white
+//! (247, 247, 247) at t = 0 to red (178, 24, 43) at t = 1 or blue (33, 102, 172) at t = −1,
+//! each channel rounded. The legend spans [d_min, d_max] with round-number ticks and marks the
+//! band ±t/2 of the tightest profile tolerance t of the measured faces.
+//!
+//! **Views.** With c the centre of the bounding box of the drawn vertices and points, R half its
+//! diagonal, W × H the canvas in CSS pixels: a point p is drawn at
+//! (W/2 + s (p − c)·r, H/2 − s (p − c)·u), s = 0.45 min(W, H)/R, for the preset's right and up
+//! vectors (r, u): top r = x, u = y; front r = x, u = z; isometric r = (1, 1, 0)/√2,
+//! u = (−1, 1, 2)/√6. `report.html#view=top` opens a preset.
+//!
+//! Every text from user files (face ids, model names, options) is escaped; the data island is
+//! JSON with `<`, `>` and `&` written as `\u003c`, `\u003e`, `\u0026`.
+
+mod mesh;
+
+pub use mesh::{tessellate, FaceMesh};
+
+use crate::svg::{bar_plot, escape, line_plot, nice_step, Series};
+use lie::SE3;
+use localize::Problem;
+use std::fmt::Write as _;
+use tolerance::{FaceZone, Reliability};
+
+/// At most this many points are drawn in the 3-D view.
+pub const DISPLAY_POINTS: usize = 30_000;
+
+/// One measured point as the report shows it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReportPoint {
+    /// The point in the model frame, g⁻¹y.
+    pub position: nalgebra::Vector3<f64>,
+    /// The index of its face in the model.
+    pub face: usize,
+    /// The signed deviation from the exact face (positive: outside the material).
+    pub deviation: f64,
+}
+
+/// What a report page shows. Build it with [`Report::new`] and the `with_` methods.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct Report {
+    /// The title of the page.
+    pub title: String,
+    /// The model's name.
+    pub model: String,
+    /// The model's length unit.
+    pub units: String,
+    /// The face ids, in model order.
+    pub face_ids: Vec<String>,
+    /// The face meshes, in model order.
+    pub meshes: Vec<FaceMesh>,
+    /// The pose (model → machine).
+    pub pose: SE3<f64>,
+    /// Every measured point.
+    pub points: Vec<ReportPoint>,
+    /// The per-face zones ([`tolerance::tolerance_zones`]).
+    pub zones: Vec<FaceZone>,
+    /// (algorithm, iterations, status) of the run, when known.
+    pub run: Option<(String, usize, String)>,
+    /// The reliability bounds, when computed.
+    pub reliability: Option<Reliability>,
+    /// Why there are no reliability bounds, when there are none.
+    pub reliability_note: Option<String>,
+    /// Objective histories (label, Σd² per iteration) for the convergence chart.
+    pub convergence: Vec<(String, Vec<f64>)>,
+    /// The options of the run (name, value), shown as given.
+    pub options: Vec<(String, String)>,
+}
+
+impl Report {
+    /// The report of `problem`'s points placed by `pose`: deviations on the exact faces (for a
+    /// symmetric problem on the untrimmed symmetric faces, as [`tolerance::tolerance_zones`]
+    /// takes them), the zones per face, and the meshes.
+    pub fn new(title: &str, problem: &Problem, pose: &SE3<f64>) -> tolerance::Result<Self> {
+        let zones = tolerance::tolerance_zones(problem, pose)?;
+        let evaluated = problem.for_coset_poses()?;
+        let (q, feet) = evaluated.feet_at(pose)?;
+        let model = problem.model();
+        let points: Vec<ReportPoint> = q
+            .iter()
+            .zip(&feet)
+            .zip(problem.faces())
+            .map(|((q, f), &face)| ReportPoint {
+                position: *q,
+                face,
+                deviation: f.signed_distance,
+            })
+            .collect();
+        let size = model.size();
+        let meshes = model
+            .faces()
+            .iter()
+            .enumerate()
+            .map(|(i, face)| {
+                let uv: Vec<(f64, f64)> = feet
+                    .iter()
+                    .zip(problem.faces())
+                    .filter(|(_, &f)| f == i)
+                    .map(|(f, _)| (f.u, f.v))
+                    .collect();
+                tessellate(face, &uv, size)
+            })
+            .collect();
+        Ok(Self {
+            title: title.to_string(),
+            model: model.name().to_string(),
+            units: model.units().to_string(),
+            face_ids: model.faces().iter().map(|f| f.id().to_string()).collect(),
+            meshes,
+            pose: *pose,
+            points,
+            zones,
+            run: None,
+            reliability: None,
+            reliability_note: None,
+            convergence: Vec::new(),
+            options: Vec::new(),
+        })
+    }
+
+    /// Sets the algorithm, its iterations and its status.
+    pub fn with_run(mut self, algorithm: &str, iterations: usize, status: &str) -> Self {
+        self.run = Some((algorithm.into(), iterations, status.into()));
+        self
+    }
+
+    /// Sets the reliability bounds.
+    pub fn with_reliability(mut self, reliability: Reliability) -> Self {
+        self.reliability = Some(reliability);
+        self
+    }
+
+    /// Says why there are no reliability bounds.
+    pub fn with_reliability_note(mut self, note: &str) -> Self {
+        self.reliability_note = Some(note.into());
+        self
+    }
+
+    /// Adds an objective history to the convergence chart.
+    pub fn with_convergence(mut self, label: &str, history: &[f64]) -> Self {
+        self.convergence.push((label.into(), history.to_vec()));
+        self
+    }
+
+    /// Adds an option of the run.
+    pub fn with_option(mut self, name: &str, value: &str) -> Self {
+        self.options.push((name.into(), value.into()));
+        self
+    }
+
+    /// The smallest and largest deviation over every point (0, 0 without points).
+    pub fn deviation_range(&self) -> (f64, f64) {
+        if self.points.is_empty() {
+            return (0.0, 0.0);
+        }
+        self.points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.deviation), b.max(p.deviation))
+            })
+    }
+
+    /// The indices of the displayed points: all up to [`DISPLAY_POINTS`], else every k-th and
+    /// the two extremes.
+    pub fn displayed(&self) -> Vec<usize> {
+        let n = self.points.len();
+        if n <= DISPLAY_POINTS {
+            return (0..n).collect();
+        }
+        let k = n.div_ceil(DISPLAY_POINTS - 2);
+        let mut keep: Vec<usize> = (0..n).step_by(k).collect();
+        let by = |a: &usize, b: &usize| {
+            self.points[*a]
+                .deviation
+                .total_cmp(&self.points[*b].deviation)
+        };
+        if let (Some(lo), Some(hi)) = ((0..n).min_by(by), (0..n).max_by(by)) {
+            keep.extend([lo, hi]);
+        }
+        keep.sort_unstable();
+        keep.dedup();
+        keep
+    }
+
+    /// The tightest profile tolerance of the measured faces, if any has one.
+    pub fn tightest_tolerance(&self) -> Option<f64> {
+        self.zones
+            .iter()
+            .filter_map(|z| z.tolerance)
+            .min_by(f64::total_cmp)
+    }
+
+    /// The page.
+    pub fn to_html(&self) -> String {
+        page::render(self)
+    }
+}
+
+mod page;
+
+/// `x` rounded to 10⁻⁴ (display coordinates; 0.1 µm in millimetres).
+fn display(x: f64) -> f64 {
+    (x * 1e4).round() / 1e4
+}
+
+/// The data island of the page.
+fn data_json(r: &Report) -> String {
+    let (lo, hi) = r.deviation_range();
+    let shown = r.displayed();
+    let mut xyz = Vec::with_capacity(3 * shown.len());
+    let mut dev = Vec::with_capacity(shown.len());
+    let mut face = Vec::with_capacity(shown.len());
+    for &i in &shown {
+        let p = &r.points[i];
+        xyz.extend(p.position.iter().map(|x| display(*x)));
+        dev.push(p.deviation);
+        face.push(p.face);
+    }
+    let meshes: Vec<serde_json::Value> = r
+        .meshes
+        .iter()
+        .map(|m| {
+            serde_json::json!({
+                "vertices": m.vertices.iter().map(|x| display(*x)).collect::<Vec<_>>(),
+                "triangles": m.triangles,
+            })
+        })
+        .collect();
+    let doc = serde_json::json!({
+        "units": r.units,
+        "faces": r.face_ids,
+        "meshes": meshes,
+        "points": {"xyz": xyz, "deviation": dev, "face": face, "index": shown},
+        "points_total": r.points.len(),
+        "deviation_min": lo,
+        "deviation_max": hi,
+        "tolerance": r.tightest_tolerance(),
+    });
+    let text = serde_json::to_string(&doc).unwrap_or_else(|_| "{}".into());
+    // Inside <script>: no "</script>", no "<!--".
+    text.replace('<', "\\u003c")
+        .replace('>', "\\u003e")
+        .replace('&', "\\u0026")
+}
+
+/// A number with 4 significant decimals in the report's tables.
+fn num(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 1e5 || x.abs() < 1e-4 {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+/// The histogram of the deviations (all points): round bin widths, about 24 bins.
+fn histogram(r: &Report) -> Option<String> {
+    let (lo, hi) = r.deviation_range();
+    if r.points.is_empty() {
+        return None;
+    }
+    let w = nice_step(lo, hi.max(lo + 1e-12), 24);
+    let first = (lo / w).floor();
+    let bins = (((hi / w).floor() - first) as usize + 1).min(10_000);
+    let mut counts = vec![0usize; bins];
+    for p in &r.points {
+        let b = ((p.deviation / w).floor() - first) as usize;
+        counts[b.min(bins - 1)] += 1;
+    }
+    let series = Series {
+        label: "points".into(),
+        points: counts
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| ((first + i as f64 + 0.5) * w, c as f64))
+            .collect(),
+    };
+    Some(bar_plot(
+        "deviation histogram (every point)",
+        &format!("signed deviation ({})", r.units),
+        "points",
+        &[series],
+        w,
+    ))
+}
+
+/// The convergence chart.
+fn convergence(r: &Report) -> Option<String> {
+    if r.convergence.iter().all(|(_, h)| h.is_empty()) {
+        return None;
+    }
+    let mut offset = 0.0;
+    let series: Vec<Series> = r
+        .convergence
+        .iter()
+        .map(|(label, h)| {
+            let pts = h
+                .iter()
+                .enumerate()
+                .map(|(k, e)| (offset + k as f64, e.max(1e-30)))
+                .collect();
+            offset += h.len() as f64;
+            Series {
+                label: label.clone(),
+                points: pts,
+            }
+        })
+        .collect();
+    Some(line_plot(
+        "objective per iteration",
+        "iteration",
+        &format!("Σ d² ({}²)", r.units),
+        &series,
+        true,
+    ))
+}
+
+/// The verdict: Some(true) when every toleranced face is within its tolerance, Some(false) when
+/// one is not, None without tolerances.
+pub fn verdict(zones: &[FaceZone]) -> Option<bool> {
+    let judged: Vec<bool> = zones.iter().filter_map(|z| z.within_tolerance).collect();
+    (!judged.is_empty()).then(|| judged.iter().all(|&b| b))
+}
+
+/// Appends a two-column table row with escaped text.
+fn row(s: &mut String, name: &str, value: &str) {
+    let _ = writeln!(
+        s,
+        "<tr><th>{}</th><td>{}</td></tr>",
+        escape(name),
+        escape(value)
+    );
+}

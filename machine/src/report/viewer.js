@@ -1,0 +1,200 @@
+// The report's 3-D deviation map on a 2-D canvas (no network, no library). The colour map,
+// the view presets and the fit to the canvas are those documented in machine::report.
+(function () {
+  "use strict";
+  var errors = [];
+  window.addEventListener("error", function (e) { errors.push(String(e.message)); });
+  var D = JSON.parse(document.getElementById("report-data").textContent);
+  var canvas = document.getElementById("view");
+  var ctx = canvas.getContext("2d");
+  var W = canvas.clientWidth || canvas.width, H = canvas.clientHeight || canvas.height;
+  var dpr = window.devicePixelRatio || 1;
+  canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
+
+  var BLUE = [33, 102, 172], WHITE = [247, 247, 247], RED = [178, 24, 43];
+  var L = Math.max(Math.abs(D.deviation_min), Math.abs(D.deviation_max));
+  function color(d) {
+    var t = L > 0 ? d / L : 0;
+    t = Math.max(-1, Math.min(1, t));
+    var e = t < 0 ? BLUE : RED, a = Math.abs(t), c = [];
+    for (var k = 0; k < 3; k++) c.push(Math.round(WHITE[k] + (e[k] - WHITE[k]) * a));
+    return c;
+  }
+  function css(c) { return "rgb(" + c[0] + "," + c[1] + "," + c[2] + ")"; }
+
+  // Geometry: triangles with model-frame centroids and unit normals, points with colours.
+  var P = D.points, np = P.deviation.length;
+  var pcolor = new Array(np);
+  for (var i = 0; i < np; i++) pcolor[i] = css(color(P.deviation[i]));
+  var tris = [];
+  D.meshes.forEach(function (m, f) {
+    var v = m.vertices, t = m.triangles;
+    for (var k = 0; k < t.length; k += 3) {
+      var a = 3 * t[k], b = 3 * t[k + 1], c = 3 * t[k + 2];
+      var ux = v[b] - v[a], uy = v[b + 1] - v[a + 1], uz = v[b + 2] - v[a + 2];
+      var wx = v[c] - v[a], wy = v[c + 1] - v[a + 1], wz = v[c + 2] - v[a + 2];
+      var nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
+      var nn = Math.hypot(nx, ny, nz);
+      if (!(nn > 0)) continue;
+      tris.push({ f: f, a: a, b: b, c: c, v: v, n: [nx / nn, ny / nn, nz / nn],
+        m: [(v[a] + v[b] + v[c]) / 3, (v[a + 1] + v[b + 1] + v[c + 1]) / 3, (v[a + 2] + v[b + 2] + v[c + 2]) / 3] });
+    }
+  });
+  var lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  function grow(x, y, z) {
+    lo[0] = Math.min(lo[0], x); lo[1] = Math.min(lo[1], y); lo[2] = Math.min(lo[2], z);
+    hi[0] = Math.max(hi[0], x); hi[1] = Math.max(hi[1], y); hi[2] = Math.max(hi[2], z);
+  }
+  tris.forEach(function (t) {
+    [t.a, t.b, t.c].forEach(function (a) { grow(t.v[a], t.v[a + 1], t.v[a + 2]); });
+  });
+  for (i = 0; i < np; i++) grow(P.xyz[3 * i], P.xyz[3 * i + 1], P.xyz[3 * i + 2]);
+  if (!(lo[0] <= hi[0])) { lo = [0, 0, 0]; hi = [0, 0, 0]; }
+  var C = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2];
+  var R = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2 || 1;
+
+  // The camera: right, up, out (toward the viewer), a zoom factor and a pan in pixels.
+  var S3 = Math.sqrt(3), S2 = Math.sqrt(2), S6 = Math.sqrt(6);
+  var PRESETS = {
+    top: { r: [1, 0, 0], u: [0, 1, 0] },
+    front: { r: [1, 0, 0], u: [0, 0, 1] },
+    iso: { r: [1 / S2, 1 / S2, 0], u: [-1 / S6, 1 / S6, 2 / S6] }
+  };
+  var cam = null;
+  function cross(a, b) { return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]; }
+  function dot(a, b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+  function preset(name) {
+    var p = PRESETS[name] || PRESETS.iso;
+    cam = { name: PRESETS[name] ? name : "iso", r: p.r.slice(), u: p.u.slice(), o: cross(p.r, p.u), zoom: 1, px: 0, py: 0 };
+    draw();
+  }
+  function rotate(v, axis, ang) {
+    var c = Math.cos(ang), s = Math.sin(ang), k = axis, d = dot(k, v), x = cross(k, v);
+    return [v[0] * c + x[0] * s + k[0] * d * (1 - c), v[1] * c + x[1] * s + k[1] * d * (1 - c), v[2] * c + x[2] * s + k[2] * d * (1 - c)];
+  }
+  function turn(axis, ang) { cam.r = rotate(cam.r, axis, ang); cam.u = rotate(cam.u, axis, ang); cam.o = cross(cam.r, cam.u); }
+
+  var screen = new Float64Array(2 * np), stats = {}, legendStats = {};
+  function draw() {
+    var t0 = performance.now();
+    var s = cam.zoom * 0.45 * Math.min(W, H) / R, cx = W / 2 + cam.px, cy = H / 2 + cam.py;
+    var r = cam.r, u = cam.u, o = cam.o;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.fillStyle = "#ffffff"; ctx.fillRect(0, 0, W, H);
+    var order = tris.map(function (t, k) { return [dot(t.m, o), k]; });
+    order.sort(function (a, b) { return a[0] - b[0]; });
+    var faceDrawn = {}, nt = 0;
+    function sx(v, a) { return cx + s * ((v[a] - C[0]) * r[0] + (v[a + 1] - C[1]) * r[1] + (v[a + 2] - C[2]) * r[2]); }
+    function sy(v, a) { return cy - s * ((v[a] - C[0]) * u[0] + (v[a + 1] - C[1]) * u[1] + (v[a + 2] - C[2]) * u[2]); }
+    for (var k = 0; k < order.length; k++) {
+      var t = tris[order[k][1]], g = Math.round(205 * (0.3 + 0.7 * Math.abs(dot(t.n, o))));
+      ctx.fillStyle = ctx.strokeStyle = "rgb(" + g + "," + g + "," + (g + 8) + ")";
+      ctx.beginPath();
+      ctx.moveTo(sx(t.v, t.a), sy(t.v, t.a)); ctx.lineTo(sx(t.v, t.b), sy(t.v, t.b)); ctx.lineTo(sx(t.v, t.c), sy(t.v, t.c));
+      ctx.closePath(); ctx.fill(); ctx.stroke();
+      faceDrawn[t.f] = true; nt++;
+    }
+    var pd = [];
+    for (var i = 0; i < np; i++) {
+      var a = 3 * i;
+      screen[2 * i] = sx(P.xyz, a); screen[2 * i + 1] = sy(P.xyz, a);
+      pd.push([(P.xyz[a] - C[0]) * o[0] + (P.xyz[a + 1] - C[1]) * o[1] + (P.xyz[a + 2] - C[2]) * o[2], i]);
+    }
+    pd.sort(function (a, b) { return a[0] - b[0]; });
+    for (k = 0; k < pd.length; k++) {
+      i = pd[k][1];
+      ctx.fillStyle = "#404040";
+      ctx.fillRect(screen[2 * i] - 3.5, screen[2 * i + 1] - 3.5, 7, 7);
+      ctx.fillStyle = pcolor[i];
+      ctx.fillRect(screen[2 * i] - 2.5, screen[2 * i + 1] - 2.5, 5, 5);
+    }
+    var box = canvas.getBoundingClientRect();
+    stats = { renderer: "canvas2d", view: cam.name, points_drawn: pd.length, faces_drawn: Object.keys(faceDrawn).length,
+      triangles_drawn: nt, canvas: { left: box.left + window.scrollX, top: box.top + window.scrollY, width: W, height: H },
+      render_ms: performance.now() - t0 };
+    report();
+  }
+
+  // The legend: [min, max] of the data with round ticks and the tolerance band.
+  function legend() {
+    var lc = document.getElementById("legend"), lw = lc.clientWidth || lc.width, lh = lc.clientHeight || lc.height;
+    lc.width = Math.round(lw * dpr); lc.height = Math.round(lh * dpr);
+    var g = lc.getContext("2d"), x0 = 40, x1 = lw - 40, lo = D.deviation_min, hi = D.deviation_max;
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    g.fillStyle = "#fff"; g.fillRect(0, 0, lw, lh);
+    var span = hi - lo;
+    for (var x = x0; x <= x1; x++) {
+      var v = span > 0 ? lo + span * (x - x0) / (x1 - x0) : lo;
+      g.fillStyle = css(color(v)); g.fillRect(x, 8, 1, 20);
+    }
+    g.strokeStyle = "#333"; g.strokeRect(x0, 8, x1 - x0, 20);
+    function at(v) { return span > 0 ? x0 + (v - lo) / span * (x1 - x0) : (x0 + x1) / 2; }
+    g.fillStyle = "#222"; g.font = "12px sans-serif"; g.textAlign = "center";
+    var step = niceStep(span > 0 ? span : 1, 8), ticks = [];
+    for (var tv = Math.ceil(lo / step) * step; tv <= hi + step * 1e-9; tv += step) ticks.push(Math.abs(tv) < step * 1e-9 ? 0 : tv);
+    var dec = Math.max(0, Math.min(10, -Math.floor(Math.log10(step))));
+    ticks.forEach(function (tv) { var x = at(tv); g.fillRect(x, 28, 1, 5); g.fillText(tv.toFixed(dec), x, 46); });
+    if (D.tolerance) {
+      [-D.tolerance / 2, D.tolerance / 2].forEach(function (b) {
+        if (b >= lo && b <= hi) { var x = at(b); g.fillStyle = "#000"; g.fillRect(x - 1, 2, 2, 32); }
+      });
+      var inside = -D.tolerance / 2 >= lo || D.tolerance / 2 <= hi;
+      g.textAlign = "left";
+      g.fillText("tolerance band ±" + (D.tolerance / 2) + " (tightest profile tolerance / 2)" + (inside ? ": black marks" : ": beyond the data on both sides"), x0, 62);
+    }
+    g.textAlign = "right"; g.fillText("signed deviation (" + D.units + ")", x1, 62);
+    lc.dataset.min = String(lo); lc.dataset.max = String(hi);
+    legendStats = { legend_min: lo, legend_max: hi, legend_ticks: ticks };
+  }
+  function niceStep(span, target) {
+    var raw = span / target, p = Math.pow(10, Math.floor(Math.log10(raw))), m = raw / p;
+    return (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * p;
+  }
+
+  function report() {
+    for (var k in legendStats) stats[k] = legendStats[k];
+    stats.errors = errors;
+    stats.resources = performance.getEntriesByType("resource").length;
+    stats.points_total = D.points_total;
+    document.getElementById("selftest").textContent = JSON.stringify(stats);
+  }
+
+  // Interaction.
+  var drag = null, pending = false;
+  function redraw() { if (!pending) { pending = true; requestAnimationFrame(function () { pending = false; draw(); }); } }
+  canvas.addEventListener("contextmenu", function (e) { e.preventDefault(); });
+  canvas.addEventListener("mousedown", function (e) { drag = { x: e.clientX, y: e.clientY, pan: e.shiftKey || e.button === 2 }; });
+  window.addEventListener("mouseup", function () { drag = null; });
+  window.addEventListener("mousemove", function (e) {
+    if (drag) {
+      var dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+      drag.x = e.clientX; drag.y = e.clientY;
+      if (drag.pan) { cam.px += dx; cam.py += dy; } else { turn([0, 0, 1], -dx * 0.01); turn(cam.r, -dy * 0.01); }
+      redraw();
+      return;
+    }
+    hover(e);
+  });
+  canvas.addEventListener("wheel", function (e) { e.preventDefault(); cam.zoom *= Math.exp(-e.deltaY * 0.001); redraw(); }, { passive: false });
+  var tip = document.getElementById("tooltip");
+  function hover(e) {
+    var b = canvas.getBoundingClientRect(), x = e.clientX - b.left, y = e.clientY - b.top, best = -1, bd = 64;
+    if (x < 0 || y < 0 || x > W || y > H) { tip.hidden = true; return; }
+    for (var i = 0; i < np; i++) {
+      var d = Math.pow(screen[2 * i] - x, 2) + Math.pow(screen[2 * i + 1] - y, 2);
+      if (d < bd) { bd = d; best = i; }
+    }
+    if (best < 0) { tip.hidden = true; return; }
+    tip.textContent = "face " + D.faces[P.face[best]] + "\ndeviation " + P.deviation[best].toPrecision(4) + " " + D.units + "\npoint #" + P.index[best];
+    tip.style.left = (x + 12) + "px"; tip.style.top = (y + 12) + "px"; tip.hidden = false;
+  }
+  document.querySelectorAll("button[data-view]").forEach(function (b) {
+    b.addEventListener("click", function () { preset(b.getAttribute("data-view")); });
+  });
+  window.addEventListener("beforeprint", function () { document.getElementById("view-print").src = canvas.toDataURL("image/png"); });
+
+  var m = /view=(\w+)/.exec(location.hash);
+  preset(m ? m[1] : "iso");
+  legend();
+  report();
+})();

@@ -1,0 +1,472 @@
+//! The inspection report in a real browser: headless Chromium (Debian's `chromium`, which
+//! `.ci/run` installs) loads pages written by `cas report` and `cas demo` from disk, and the
+//! tests check what it drew against a construction whose answer is known: no console messages
+//! or errors, no network request by the page (Chromium's net log and the page's resource
+//! timing), the number of drawn points and faces, the legend's range, and the colour of a
+//! known point at the screen position the documented view convention gives. Screenshots of the
+//! preset views are written under the test's target directory. Where Chromium is missing the
+//! tests say so on stderr and pass (set CAS_REQUIRE_BROWSER=1 to make that a failure, as
+//! `.ci/run` does).
+
+mod common;
+use common::*;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The Chromium binary: $CHROMIUM, or chromium / chromium-browser on the PATH.
+fn chromium() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    for name in ["chromium", "chromium-browser", "google-chrome"] {
+        let found = Command::new("sh")
+            .arg("-c")
+            .arg(format!("command -v {name}"))
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+        if let Some(p) = found.filter(|p| !p.is_empty()) {
+            return Some(PathBuf::from(p));
+        }
+    }
+    None
+}
+
+fn browser_or_skip(test: &str) -> Option<PathBuf> {
+    let b = chromium();
+    if b.is_none() {
+        assert!(
+            std::env::var("CAS_REQUIRE_BROWSER").is_err(),
+            "{test}: CAS_REQUIRE_BROWSER is set but no Chromium was found (apt-get install chromium)"
+        );
+        eprintln!(
+            "SKIPPED {test}: no Chromium found (install Debian's chromium, or set CHROMIUM=/path)"
+        );
+    }
+    b
+}
+
+const WINDOW: (u32, u32) = (1100, 1000);
+
+/// What one headless load of a page gave.
+struct Load {
+    selftest: Value,
+    console: Vec<String>,
+    page_requests: Vec<String>,
+}
+
+fn flags(profile: &Path) -> Vec<String> {
+    [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--hide-scrollbars",
+        "--force-device-scale-factor=1",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([
+        format!("--user-data-dir={}", profile.display()),
+        format!("--window-size={},{}", WINDOW.0, WINDOW.1),
+    ])
+    .collect()
+}
+
+fn url(page: &Path, view: &str) -> String {
+    format!(
+        "file://{}#view={view}",
+        page.canonicalize().unwrap().display()
+    )
+}
+
+/// Loads `page` at `view`, returns the page's self-report, the console lines and the requests
+/// the page made (net log entries whose initiator is the page; Chromium's own background
+/// requests have none).
+fn load(browser: &Path, page: &Path, view: &str) -> Load {
+    let dir = page.parent().unwrap().join(format!("profile-{view}"));
+    let netlog = page.parent().unwrap().join(format!("net-{view}.json"));
+    let out = Command::new(browser)
+        .args(flags(&dir))
+        .arg("--enable-logging=stderr")
+        .arg("--v=0")
+        .arg(format!("--log-net-log={}", netlog.display()))
+        .arg("--virtual-time-budget=5000")
+        .arg("--dump-dom")
+        .arg(url(page, view))
+        .output()
+        .expect("start chromium");
+    assert!(out.status.success(), "chromium failed: {out:?}");
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let start = dom
+        .find("<pre id=\"selftest\"")
+        .expect("the page has its self-report");
+    let body = &dom[start..];
+    let open = body.find('>').unwrap() + 1;
+    let close = body.find("</pre>").unwrap();
+    let text = body[open..close]
+        .replace("&quot;", "\"")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&");
+    let selftest: Value = serde_json::from_str(&text)
+        .unwrap_or_else(|e| panic!("self-report is not JSON ({e}): {text:?}"));
+    let console = String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .filter(|l| l.contains("CONSOLE"))
+        .map(String::from)
+        .collect();
+    let log: Value = serde_json::from_str(&std::fs::read_to_string(&netlog).unwrap())
+        .expect("the net log is JSON");
+    let start_job = log["constants"]["logEventTypes"]["URL_REQUEST_START_JOB"].clone();
+    let page_requests = log["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["type"] == start_job)
+        .filter(|e| e["params"]["initiator"] != "not an origin")
+        .filter_map(|e| e["params"]["url"].as_str().map(String::from))
+        .collect();
+    Load {
+        selftest,
+        console,
+        page_requests,
+    }
+}
+
+/// A screenshot of `page` at `view`, as (width, height, RGB rows).
+fn screenshot(browser: &Path, page: &Path, view: &str, png: &Path) -> (u32, u32, Vec<u8>) {
+    let dir = page.parent().unwrap().join(format!("shot-profile-{view}"));
+    let out = Command::new(browser)
+        .args(flags(&dir))
+        .arg(format!("--screenshot={}", png.display()))
+        .arg(url(page, view))
+        .output()
+        .expect("start chromium");
+    assert!(out.status.success(), "chromium failed: {out:?}");
+    let decoder = png::Decoder::new(std::fs::File::open(png).expect("the screenshot"));
+    let mut reader = decoder.read_info().expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("a PNG frame");
+    let channels = info.color_type.samples();
+    let rgb: Vec<u8> = buf[..info.buffer_size()]
+        .chunks(channels)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    (info.width, info.height, rgb)
+}
+
+/// The colour map of `machine::report`, written out again from its documentation.
+fn expected_color(d: f64, limit: f64) -> [u8; 3] {
+    let t = (d / limit).clamp(-1.0, 1.0);
+    let end = if t < 0.0 {
+        [33.0, 102.0, 172.0]
+    } else {
+        [178.0, 24.0, 43.0]
+    };
+    let white = [247.0, 247.0, 247.0];
+    let mut c = [0u8; 3];
+    for k in 0..3 {
+        c[k] = (white[k] + (end[k] - white[k]) * t.abs()).round() as u8;
+    }
+    c
+}
+
+const TOP: &str = "top <&> \"q\"";
+const SIDE: &str = "side & 'w' </script>";
+
+/// A model of two trimmed planes whose ids need escaping: the top z = 0 over [0, 100] × [0, 60]
+/// (outward +z) and the side x = 0 over y ∈ [0, 60], z ∈ [−20, 0] (outward −x).
+fn model_json() -> String {
+    serde_json::json!({
+        "name": "escape <test> & \"model\"",
+        "units": "mm",
+        "faces": [
+            {"id": TOP, "role": "finished", "tolerance": 0.05,
+             "surface": {"type": "plane", "origin": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0]},
+             "trim": {"u": [0.0, 100.0], "v": [0.0, 60.0]}},
+            {"id": SIDE, "role": "finished", "tolerance": 0.05,
+             "surface": {"type": "plane", "origin": [0.0, 0.0, 0.0], "normal": [-1.0, 0.0, 0.0], "x_axis": [0.0, 1.0, 0.0]},
+             "trim": {"u": [0.0, 60.0], "v": [0.0, 20.0]}}
+        ]
+    })
+    .to_string()
+}
+
+/// Points with known deviations: on the top (x, y, d), d = deviation; on the side (−d, y, z).
+fn points() -> Vec<([f64; 3], &'static str, f64)> {
+    let mut p = Vec::new();
+    for i in 0..9 {
+        for j in 0..5 {
+            let d = 0.004 * ((i * 5 + j) as f64 - 20.0) / 20.0
+                + if i == 4 && j == 2 { 0.02 } else { 0.0 };
+            p.push(([10.0 + 10.0 * i as f64, 10.0 + 10.0 * j as f64, d], TOP, d));
+        }
+    }
+    for i in 0..5 {
+        for j in 0..3 {
+            let d = -0.01 + 0.001 * (i * 3 + j) as f64;
+            p.push(([-d, 10.0 + 10.0 * i as f64, -5.0 - 5.0 * j as f64], SIDE, d));
+        }
+    }
+    p
+}
+
+fn csv_field(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "\"\""))
+}
+
+/// Writes the model, points and identity pose, runs `cas report`, returns the page.
+fn write_report(dir: &Path) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let model = dir.join("model.json");
+    std::fs::write(&model, model_json()).unwrap();
+    let mut csv = String::from("x,y,z,face\n");
+    for (x, face, _) in points() {
+        csv += &format!("{:?},{:?},{:?},{}\n", x[0], x[1], x[2], csv_field(face));
+    }
+    let pts = dir.join("points.csv");
+    std::fs::write(&pts, csv).unwrap();
+    let pose = dir.join("pose.json");
+    std::fs::write(
+        &pose,
+        r#"{"transform": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "algorithm": "sfsl", "iterations": 3, "status": "converged"}"#,
+    )
+    .unwrap();
+    let page = dir.join("report.html");
+    let out = cas(&[
+        "report",
+        "--model",
+        model.to_str().unwrap(),
+        "--points",
+        pts.to_str().unwrap(),
+        "--transform",
+        pose.to_str().unwrap(),
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    page
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn escaped_text_in_the_page_source() {
+    let page = write_report(&out_dir("report-escape"));
+    let html = std::fs::read_to_string(&page).unwrap();
+    // The raw ids and model name never appear; their escaped forms do, in the table and summary.
+    for raw in [TOP, SIDE, "escape <test> & \"model\""] {
+        assert!(!html.contains(raw), "raw text {raw:?} in the page");
+    }
+    assert!(html.contains("top &lt;&amp;&gt; &quot;q&quot;"));
+    assert!(html.contains("side &amp; &#39;w&#39; &lt;/script&gt;"));
+    assert!(html.contains("escape &lt;test&gt; &amp; &quot;model&quot;"));
+    // The data island: exactly one closing tag per script element (the page's two).
+    assert_eq!(html.matches("</script>").count(), 2);
+    assert!(
+        !html.contains("http://") && !html.contains("https://") || {
+            // The only addresses are SVG namespace declarations, which fetch nothing.
+            html.matches("http").count() == html.matches("http://www.w3.org/2000/svg").count()
+        }
+    );
+}
+
+#[test]
+fn the_report_in_headless_chromium() {
+    let Some(browser) = browser_or_skip("the_report_in_headless_chromium") else {
+        return;
+    };
+    let dir = out_dir("report-browser");
+    let page = write_report(&dir);
+    let pts = points();
+    let (dmin, dmax) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.2), a.1.max(p.2))
+    });
+    for view in ["iso", "top", "front"] {
+        let l = load(&browser, &page, view);
+        let s = &l.selftest;
+        assert!(
+            l.console.is_empty(),
+            "{view}: console output {:?}",
+            l.console
+        );
+        assert_eq!(s["errors"], serde_json::json!([]), "{view}");
+        assert!(
+            l.page_requests.is_empty(),
+            "{view}: requests {:?}",
+            l.page_requests
+        );
+        assert_eq!(s["resources"], 0, "{view}");
+        assert_eq!(s["view"], view);
+        assert_eq!(s["points_drawn"], pts.len(), "{view}");
+        assert_eq!(s["points_total"], pts.len(), "{view}");
+        assert_eq!(s["faces_drawn"], 2, "{view}");
+        // 2 faces of 32 × 32 cells, two triangles each; the front view sees the top edge-on and
+        // still draws its (degenerate-looking) triangles.
+        assert_eq!(s["triangles_drawn"], 2 * 32 * 32 * 2, "{view}");
+        assert_eq!(s["legend_min"].as_f64().unwrap(), dmin, "{view}");
+        assert_eq!(s["legend_max"].as_f64().unwrap(), dmax, "{view}");
+        let png = dir.join(format!("view-{view}.png"));
+        let (w, h, rgb) = screenshot(&browser, &page, view, &png);
+        eprintln!("screenshot of the {view} view: {}", png.display());
+        if view != "top" {
+            continue;
+        }
+        // The point of largest deviation is nearest the viewer from the top, so drawn last.
+        let (p, _, d) = pts.iter().max_by(|a, b| a.2.total_cmp(&b.2)).unwrap();
+        // The documented fit: the box of the face corners and the points.
+        let mut lo = [0.0f64, 0.0, -20.0];
+        let mut hi = [100.0f64, 60.0, 0.0];
+        for (x, _, _) in &pts {
+            for k in 0..3 {
+                lo[k] = lo[k].min(x[k]);
+                hi[k] = hi[k].max(x[k]);
+            }
+        }
+        let c: Vec<f64> = (0..3).map(|k| (lo[k] + hi[k]) / 2.0).collect();
+        let r = ((0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>()).sqrt() / 2.0;
+        let canvas = &s["canvas"];
+        let (cw, ch) = (
+            canvas["width"].as_f64().unwrap(),
+            canvas["height"].as_f64().unwrap(),
+        );
+        let scale = 0.45 * cw.min(ch) / r;
+        let sx = canvas["left"].as_f64().unwrap() + cw / 2.0 + scale * (p[0] - c[0]);
+        let sy = canvas["top"].as_f64().unwrap() + ch / 2.0 - scale * (p[1] - c[1]);
+        let (px, py) = (sx.floor() as u32, sy.floor() as u32);
+        assert!(
+            px < w && py < h,
+            "the point at ({sx}, {sy}) is on the screenshot {w}×{h}"
+        );
+        let at = |x: u32, y: u32| {
+            let i = 3 * (y * w + x) as usize;
+            [rgb[i], rgb[i + 1], rgb[i + 2]]
+        };
+        let want = expected_color(*d, dmin.abs().max(dmax.abs()));
+        let got = at(px, py);
+        assert!(
+            (0..3).all(|k| got[k].abs_diff(want[k]) <= 2),
+            "pixel ({px}, {py}): {got:?}, the colour of deviation {d} is {want:?}"
+        );
+        // And a pixel of the bare top face well away from every point is grey, not a point's.
+        let fx = canvas["left"].as_f64().unwrap() + cw / 2.0 + scale * (95.0 - c[0]);
+        let fy = canvas["top"].as_f64().unwrap() + ch / 2.0 - scale * (55.0 - c[1]);
+        let g = at(fx as u32, fy as u32);
+        assert!(
+            g[0].abs_diff(g[1]) <= 10 && g[0] > 60 && g[0] < 240,
+            "the face pixel is grey: {g:?}"
+        );
+    }
+}
+
+#[test]
+fn the_demo_report_in_headless_chromium() {
+    let Some(browser) = browser_or_skip("the_demo_report_in_headless_chromium") else {
+        return;
+    };
+    let dir = out_dir("report-demo");
+    let out = cas(&["demo", "--out", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    let page = dir.join("report.html");
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let l = load(&browser, &page, "iso");
+    assert!(l.console.is_empty(), "console output {:?}", l.console);
+    assert!(l.page_requests.is_empty(), "requests {:?}", l.page_requests);
+    assert_eq!(l.selftest["points_drawn"], report["points"]);
+    let model: Value =
+        serde_json::from_str(&String::from_utf8(cas(&["model", "turbine-blade"]).stdout).unwrap())
+            .unwrap();
+    assert_eq!(
+        l.selftest["faces_drawn"].as_u64().unwrap() as usize,
+        model["faces"].as_array().unwrap().len()
+    );
+    let png = dir.join("demo-report.png");
+    screenshot(&browser, &page, "iso", &png);
+    eprintln!("screenshot of the demo's report: {}", png.display());
+    // `UPDATE_SCREENSHOT=1` refreshes the README's picture from this run.
+    if std::env::var("UPDATE_SCREENSHOT").is_ok() {
+        let target = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/report/demo-report.png");
+        std::fs::create_dir_all(target.parent().unwrap()).unwrap();
+        std::fs::copy(&png, target).unwrap();
+    }
+}
+
+/// 10⁵ points on the bracket: the page's size and the time headless Chromium takes to load and
+/// draw it (whole process, and the page's own drawing time). A measurement, printed, never
+/// asserted: `cargo test --release -p machine --test report_browser -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement (10^5 points, about 10 s): run with --ignored --nocapture"]
+fn large_report_size_and_render_time() {
+    let Some(browser) = browser_or_skip("large_report_size_and_render_time") else {
+        return;
+    };
+    let dir = out_dir("report-large");
+    let model = surfaces::Model::catalog("bracket").unwrap();
+    let truth = lie::SE3::identity();
+    let m = localize::simulate::sample(
+        &model,
+        &truth,
+        100_000,
+        &mut lie::random::Rng::new(7),
+        0.0,
+        0.005,
+    );
+    let pts = dir.join("points.csv");
+    std::fs::write(&pts, points_csv(&m)).unwrap();
+    let pose = dir.join("pose.json");
+    std::fs::write(
+        &pose,
+        r#"{"transform": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}"#,
+    )
+    .unwrap();
+    let page = dir.join("report.html");
+    let t = std::time::Instant::now();
+    let out = cas(&[
+        "report",
+        "--model",
+        "bracket",
+        "--points",
+        pts.to_str().unwrap(),
+        "--transform",
+        pose.to_str().unwrap(),
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    let cas_s = t.elapsed().as_secs_f64();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::metadata(&page).unwrap().len();
+    let t = std::time::Instant::now();
+    let l = load(&browser, &page, "iso");
+    let load_s = t.elapsed().as_secs_f64();
+    assert!(l.console.is_empty(), "{:?}", l.console);
+    eprintln!(
+        "10^5 points: cas report {cas_s:.2} s, page {:.2} MB, chromium load + draw (whole process) {load_s:.2} s, the page's drawing {:.0} ms, {} of {} points drawn",
+        bytes as f64 / 1e6,
+        l.selftest["render_ms"].as_f64().unwrap(),
+        l.selftest["points_drawn"],
+        l.selftest["points_total"]
+    );
+}
