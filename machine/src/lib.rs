@@ -9,6 +9,7 @@
 //!   with stylus-radius compensation ([`pipeline::compensate`]) and adaptive probing;
 //! - [`toolpath`]: G-code and CL data in the machine frame;
 //! - [`demo`]: `cas demo`; [`io`]: the file formats of `cas`; [`svg`]: plots;
+//! - [`report`]: the inspection report, one self-contained HTML page with a 3-D deviation map;
 //! - [`cli`]: the `cas` command line, one module per subcommand, runnable in-process.
 //!
 //! Stylus compensation: a probe triggers with the stylus center c on the offset surface of the

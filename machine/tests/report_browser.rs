@@ -57,11 +57,18 @@ struct Load {
     page_requests: Vec<String>,
 }
 
-fn flags(profile: &Path) -> Vec<String> {
+/// The flags of one headless run. `webgl`: WebGL on the CPU (SwiftShader); `canvas`: no GPU at
+/// all (`--disable-gpu`), where WebGL is unavailable and the page must fall back to its 2-D
+/// canvas by itself.
+fn flags(profile: &Path, renderer: &str) -> Vec<String> {
+    let gpu: &[&str] = if renderer == "canvas" {
+        &["--disable-gpu"]
+    } else {
+        &["--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+    };
     [
         "--headless",
         "--no-sandbox",
-        "--disable-gpu",
         "--disable-quic",
         "--no-first-run",
         "--disable-background-networking",
@@ -71,6 +78,7 @@ fn flags(profile: &Path) -> Vec<String> {
         "--force-device-scale-factor=1",
     ]
     .iter()
+    .chain(gpu)
     .map(|s| s.to_string())
     .chain([
         format!("--user-data-dir={}", profile.display()),
@@ -86,14 +94,17 @@ fn url(page: &Path, view: &str) -> String {
     )
 }
 
-/// Loads `page` at `view`, returns the page's self-report, the console lines and the requests
-/// the page made (net log entries whose initiator is the page; Chromium's own background
-/// requests have none).
-fn load(browser: &Path, page: &Path, view: &str) -> Load {
-    let dir = page.parent().unwrap().join(format!("profile-{view}"));
-    let netlog = page.parent().unwrap().join(format!("net-{view}.json"));
+fn load(browser: &Path, page: &Path, view: &str, renderer: &str) -> Load {
+    let dir = page
+        .parent()
+        .unwrap()
+        .join(format!("profile-{view}-{renderer}"));
+    let netlog = page
+        .parent()
+        .unwrap()
+        .join(format!("net-{view}-{renderer}.json"));
     let out = Command::new(browser)
-        .args(flags(&dir))
+        .args(flags(&dir, renderer))
         .arg("--enable-logging=stderr")
         .arg("--v=0")
         .arg(format!("--log-net-log={}", netlog.display()))
@@ -141,10 +152,19 @@ fn load(browser: &Path, page: &Path, view: &str) -> Load {
 }
 
 /// A screenshot of `page` at `view`, as (width, height, RGB rows).
-fn screenshot(browser: &Path, page: &Path, view: &str, png: &Path) -> (u32, u32, Vec<u8>) {
-    let dir = page.parent().unwrap().join(format!("shot-profile-{view}"));
+fn screenshot(
+    browser: &Path,
+    page: &Path,
+    view: &str,
+    renderer: &str,
+    png: &Path,
+) -> (u32, u32, Vec<u8>) {
+    let dir = page
+        .parent()
+        .unwrap()
+        .join(format!("shot-profile-{view}-{renderer}"));
     let out = Command::new(browser)
-        .args(flags(&dir))
+        .args(flags(&dir, renderer))
         .arg(format!("--screenshot={}", png.display()))
         .arg(url(page, view))
         .output()
@@ -299,9 +319,19 @@ fn the_report_in_headless_chromium() {
     let (dmin, dmax) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
         (a.0.min(p.2), a.1.max(p.2))
     });
-    for view in ["iso", "top", "front"] {
-        let l = load(&browser, &page, view);
+    for (view_name, renderer) in ["iso", "top", "front"]
+        .iter()
+        .flat_map(|v| [(*v, "webgl"), (*v, "canvas")])
+    {
+        let l = load(&browser, &page, view_name, renderer);
         let s = &l.selftest;
+        let want = if renderer == "canvas" {
+            "canvas2d"
+        } else {
+            "webgl"
+        };
+        assert_eq!(s["renderer"], want, "{view_name}: {s}");
+        let view = &format!("{view_name} ({renderer})");
         assert!(
             l.console.is_empty(),
             "{view}: console output {:?}",
@@ -314,7 +344,11 @@ fn the_report_in_headless_chromium() {
             l.page_requests
         );
         assert_eq!(s["resources"], 0, "{view}");
-        assert_eq!(s["view"], view);
+        assert_eq!(s["view"], view_name);
+        // The texts from the user's files read as written: title, data and table.
+        assert_eq!(s["title"], "Inspection report: escape <test> & \"model\"");
+        assert_eq!(s["data_faces"], serde_json::json!([TOP, SIDE]));
+        assert_eq!(s["table_faces"], serde_json::json!([TOP, SIDE]));
         assert_eq!(s["points_drawn"], pts.len(), "{view}");
         assert_eq!(s["points_total"], pts.len(), "{view}");
         assert_eq!(s["faces_drawn"], 2, "{view}");
@@ -323,10 +357,10 @@ fn the_report_in_headless_chromium() {
         assert_eq!(s["triangles_drawn"], 2 * 32 * 32 * 2, "{view}");
         assert_eq!(s["legend_min"].as_f64().unwrap(), dmin, "{view}");
         assert_eq!(s["legend_max"].as_f64().unwrap(), dmax, "{view}");
-        let png = dir.join(format!("view-{view}.png"));
-        let (w, h, rgb) = screenshot(&browser, &page, view, &png);
+        let png = dir.join(format!("view-{view_name}-{renderer}.png"));
+        let (w, h, rgb) = screenshot(&browser, &page, view_name, renderer, &png);
         eprintln!("screenshot of the {view} view: {}", png.display());
-        if view != "top" {
+        if view_name != "top" {
             continue;
         }
         // The point of largest deviation is nearest the viewer from the top, so drawn last.
@@ -363,7 +397,7 @@ fn the_report_in_headless_chromium() {
         let got = at(px, py);
         assert!(
             (0..3).all(|k| got[k].abs_diff(want[k]) <= 2),
-            "pixel ({px}, {py}): {got:?}, the colour of deviation {d} is {want:?}"
+            "{view}: pixel ({px}, {py}): {got:?}, the colour of deviation {d} is {want:?}"
         );
         // And a pixel of the bare top face well away from every point is grey, not a point's.
         let fx = canvas["left"].as_f64().unwrap() + cw / 2.0 + scale * (95.0 - c[0]);
@@ -371,7 +405,7 @@ fn the_report_in_headless_chromium() {
         let g = at(fx as u32, fy as u32);
         assert!(
             g[0].abs_diff(g[1]) <= 10 && g[0] > 60 && g[0] < 240,
-            "the face pixel is grey: {g:?}"
+            "{view}: the face pixel is grey: {g:?}"
         );
     }
 }
@@ -387,7 +421,7 @@ fn the_demo_report_in_headless_chromium() {
     let page = dir.join("report.html");
     let report: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
-    let l = load(&browser, &page, "iso");
+    let l = load(&browser, &page, "iso", "webgl");
     assert!(l.console.is_empty(), "console output {:?}", l.console);
     assert!(l.page_requests.is_empty(), "requests {:?}", l.page_requests);
     assert_eq!(l.selftest["points_drawn"], report["points"]);
@@ -399,7 +433,7 @@ fn the_demo_report_in_headless_chromium() {
         model["faces"].as_array().unwrap().len()
     );
     let png = dir.join("demo-report.png");
-    screenshot(&browser, &page, "iso", &png);
+    screenshot(&browser, &page, "iso", "webgl", &png);
     eprintln!("screenshot of the demo's report: {}", png.display());
     // `UPDATE_SCREENSHOT=1` refreshes the README's picture from this run.
     if std::env::var("UPDATE_SCREENSHOT").is_ok() {
@@ -458,15 +492,18 @@ fn large_report_size_and_render_time() {
         String::from_utf8_lossy(&out.stderr)
     );
     let bytes = std::fs::metadata(&page).unwrap().len();
-    let t = std::time::Instant::now();
-    let l = load(&browser, &page, "iso");
-    let load_s = t.elapsed().as_secs_f64();
-    assert!(l.console.is_empty(), "{:?}", l.console);
-    eprintln!(
-        "10^5 points: cas report {cas_s:.2} s, page {:.2} MB, chromium load + draw (whole process) {load_s:.2} s, the page's drawing {:.0} ms, {} of {} points drawn",
-        bytes as f64 / 1e6,
-        l.selftest["render_ms"].as_f64().unwrap(),
-        l.selftest["points_drawn"],
-        l.selftest["points_total"]
-    );
+    for renderer in ["webgl", "canvas"] {
+        let t = std::time::Instant::now();
+        let l = load(&browser, &page, "iso", renderer);
+        let load_s = t.elapsed().as_secs_f64();
+        assert!(l.console.is_empty(), "{:?}", l.console);
+        eprintln!(
+            "10^5 points: cas report {cas_s:.2} s, page {:.2} MB, chromium load + draw (whole process) {load_s:.2} s, the page's drawing ({}) {:.0} ms, {} of {} points drawn",
+            bytes as f64 / 1e6,
+            l.selftest["renderer"],
+            l.selftest["render_ms"].as_f64().unwrap(),
+            l.selftest["points_drawn"],
+            l.selftest["points_total"]
+        );
+    }
 }

@@ -30,6 +30,9 @@ pub struct Args {
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     json: bool,
+    /// Also write the inspection report of the result to this HTML file (as `cas report`).
+    #[arg(long)]
+    report: Option<String>,
 }
 
 /// A face of `cas hybrid --json`: the library's report with its limit named by the role
@@ -100,6 +103,32 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let objective: EnvelopmentObjective = a.envelopment.0;
     let r = hybrid_with(&problem, a.method.0, &start, objective)
         .map_err(|e| Failure::input(e.to_string()))?;
+    if let Some(out) = &a.report {
+        use super::report::{write_page, Bounds, Run};
+        let options = [
+            ("command", "cas hybrid".to_string()),
+            ("model", a.input.model.clone()),
+            ("points", a.input.points.clone()),
+            ("method", a.method.0.as_str().to_string()),
+            ("envelopment", objective.as_str().to_string()),
+        ];
+        let iterations = r.stages.iter().map(|s| s.iterations).sum();
+        write_page(
+            out,
+            &format!("Hybrid localization report: {}", problem.model().name()),
+            &problem,
+            &r.pose,
+            Some(Run {
+                algorithm: &format!("hybrid ({})", a.method.0.as_str()),
+                iterations,
+                status: r.status.as_str(),
+                history: &[],
+            }),
+            Bounds::None("not computed for hybrid localization (the envelopment constraints are not part of the F-test or covariance model)"),
+            &options,
+            io,
+        )?;
+    }
     if a.json {
         return print_json(
             io,

@@ -69,6 +69,9 @@ pub struct Args {
     /// The machine z of the table surface, for 2.5D localization.
     #[arg(long, default_value_t = 0.0)]
     table_height: f64,
+    /// Also write the inspection report of the result to this HTML file (as `cas report`).
+    #[arg(long)]
+    report: Option<String>,
 }
 
 /// The reliability request.
@@ -245,6 +248,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         };
         let extra = check.evaluate(&problem, &result, &g0)?;
         report(io, &result, a.json, Some(&r), extra.as_ref())?;
+        page(&a, &problem, &result, extra.as_ref(), io)?;
         return Ok(check.exit_code(extra.as_ref()));
     }
     let mut strategy: Box<dyn localize::UpdateStrategy> = match (&planar, algorithm) {
@@ -263,7 +267,51 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     };
     let extra = check.evaluate(&problem, &result, problem.symmetry())?;
     report(io, &result, a.json, None, extra.as_ref())?;
+    page(&a, &problem, &result, extra.as_ref(), io)?;
     Ok(check.exit_code(extra.as_ref()))
+}
+
+/// `--report`: the page of the result, with the bounds already computed for `--confidence`, or
+/// at 0.99 without it (none for a diverged run).
+fn page(
+    a: &Args,
+    problem: &Problem,
+    r: &LocalizeResult,
+    extra: Option<&Extra>,
+    io: &mut Streams<'_>,
+) -> Result<(), Failure> {
+    let Some(out) = &a.report else {
+        return Ok(());
+    };
+    use super::report::{write_page, Bounds, Run};
+    let bounds = match (r.status, extra.and_then(|e| e.reliability.as_ref())) {
+        (Status::Diverged, _) => Bounds::None("none: the run diverged"),
+        (_, Some(rel)) => Bounds::Given(rel),
+        (_, None) => Bounds::Compute(a.confidence.unwrap_or(0.99)),
+    };
+    let options = [
+        ("command", "cas localize".to_string()),
+        ("model", a.input.model.clone()),
+        ("points", a.input.points.clone()),
+        ("algorithm", r.algorithm.clone()),
+        ("init", a.init.clone().unwrap_or_else(|| "default".into())),
+        ("global", a.global.to_string()),
+    ];
+    write_page(
+        out,
+        &format!("Localization report: {}", problem.model().name()),
+        problem,
+        &r.pose,
+        Some(Run {
+            algorithm: &r.algorithm,
+            iterations: r.iterations,
+            status: r.status.as_str(),
+            history: &r.objective_history,
+        }),
+        bounds,
+        &options,
+        io,
+    )
 }
 
 /// Prints a result; `symmetric` adds the coset fields (the last iterate, dim G0).

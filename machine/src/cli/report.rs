@@ -53,33 +53,95 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         .unwrap_or_else(|| format!("Inspection report: {}", model.name()));
     let problem =
         Problem::new(model, &points).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
-    let mut report =
-        Report::new(&title, &problem, &pose).map_err(|e| Failure::input(e.to_string()))?;
-    if let (Some(alg), Some(it), Some(st)) = (
+    let run = match (
         result["algorithm"].as_str(),
         result["iterations"].as_u64(),
         result["status"].as_str(),
     ) {
-        report = report.with_run(alg, it as usize, st);
-    }
-    report = match tolerance::reliability(&problem, &pose, problem.symmetry(), a.confidence) {
-        Ok(rel) => report.with_reliability(rel),
-        Err(e) => report.with_reliability_note(&format!("no bounds: {e}")),
+        (Some(alg), Some(it), Some(st)) => Some(Run {
+            algorithm: alg,
+            iterations: it as usize,
+            status: st,
+            history: &[],
+        }),
+        _ => None,
     };
-    report = report
-        .with_option("model", &a.model)
-        .with_option("points", &a.points)
-        .with_option("transform", &a.transform)
-        .with_option("confidence", &a.confidence.to_string());
+    let options = [
+        ("command", "cas report".to_string()),
+        ("model", a.model.clone()),
+        ("points", a.points.clone()),
+        ("transform", a.transform.clone()),
+        ("confidence", a.confidence.to_string()),
+    ];
+    write_page(
+        &a.out,
+        &title,
+        &problem,
+        &pose,
+        run,
+        Bounds::Compute(a.confidence),
+        &options,
+        io,
+    )?;
+    Ok(0)
+}
+
+/// What the page says of the run that produced the pose.
+pub(crate) struct Run<'a> {
+    pub(crate) algorithm: &'a str,
+    pub(crate) iterations: usize,
+    pub(crate) status: &'a str,
+    pub(crate) history: &'a [f64],
+}
+
+/// The reliability bounds of the page.
+pub(crate) enum Bounds<'a> {
+    /// Computed at this confidence.
+    Compute(f64),
+    /// Already computed.
+    Given(&'a tolerance::Reliability),
+    /// None, for this reason.
+    None(&'a str),
+}
+
+/// Writes the report page of `problem` at `pose` to `out` and says so on stderr (the
+/// `--report` of `cas localize` and `cas hybrid`, and `cas report`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn write_page(
+    out: &str,
+    title: &str,
+    problem: &Problem,
+    pose: &lie::SE3<f64>,
+    run: Option<Run<'_>>,
+    bounds: Bounds<'_>,
+    options: &[(&str, String)],
+    io: &mut Streams<'_>,
+) -> Result<(), Failure> {
+    let mut report =
+        Report::new(title, problem, pose).map_err(|e| Failure::input(e.to_string()))?;
+    if let Some(r) = run {
+        report = report
+            .with_run(r.algorithm, r.iterations, r.status)
+            .with_convergence(r.algorithm, r.history);
+    }
+    report = match bounds {
+        Bounds::Compute(c) => match tolerance::reliability(problem, pose, problem.symmetry(), c) {
+            Ok(rel) => report.with_reliability(rel),
+            Err(e) => report.with_reliability_note(&format!("no bounds: {e}")),
+        },
+        Bounds::Given(rel) => report.with_reliability(rel.clone()),
+        Bounds::None(why) => report.with_reliability_note(why),
+    };
+    for (k, v) in options {
+        report = report.with_option(k, v);
+    }
     let html = report.to_html();
-    std::fs::write(&a.out, &html)
-        .map_err(|e| Failure::input(format!("{}: cannot write: {e}", a.out)))?;
+    std::fs::write(out, &html).map_err(|e| Failure::input(format!("{out}: cannot write: {e}")))?;
     let _ = writeln!(
         io.err,
-        "cas report: wrote {} ({} points, {} bytes)",
-        a.out,
+        "cas: wrote the report {out} ({} points, {} bytes)",
         problem.len(),
         html.len()
     );
-    Ok(0)
+    Ok(())
 }

@@ -267,8 +267,9 @@ fn num(x: f64) -> String {
     }
 }
 
-/// The histogram of the deviations (all points): round bin widths, about 24 bins.
-fn histogram(r: &Report) -> Option<String> {
+/// The histogram bins of every point's deviation: (left edge of the first bin, the round bin
+/// width, the counts), about 24 bins.
+fn histogram_bins(r: &Report) -> Option<(f64, f64, Vec<usize>)> {
     let (lo, hi) = r.deviation_range();
     if r.points.is_empty() {
         return None;
@@ -281,12 +282,18 @@ fn histogram(r: &Report) -> Option<String> {
         let b = ((p.deviation / w).floor() - first) as usize;
         counts[b.min(bins - 1)] += 1;
     }
+    Some((first * w, w, counts))
+}
+
+/// The histogram chart.
+fn histogram(r: &Report) -> Option<String> {
+    let (edge, w, counts) = histogram_bins(r)?;
     let series = Series {
         label: "points".into(),
         points: counts
             .iter()
             .enumerate()
-            .map(|(i, &c)| ((first + i as f64 + 0.5) * w, c as f64))
+            .map(|(i, &c)| (edge + (i as f64 + 0.5) * w, c as f64))
             .collect(),
     };
     Some(bar_plot(
@@ -344,4 +351,125 @@ fn row(s: &mut String, name: &str, value: &str) {
         escape(name),
         escape(value)
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lie::random::Rng;
+    use localize::Measurement;
+    use nalgebra::Vector3;
+    use surfaces::Model;
+
+    fn bracket(n: usize) -> Report {
+        let model = Model::catalog("bracket").unwrap();
+        let m =
+            localize::simulate::sample(&model, &SE3::identity(), n, &mut Rng::new(3), 0.0, 0.01);
+        let problem = Problem::new(model, &m).unwrap();
+        Report::new("t", &problem, &SE3::identity()).unwrap()
+    }
+
+    #[test]
+    fn trimmed_faces_mesh_their_trim_boxes_on_the_exact_surface() {
+        let r = bracket(50);
+        let model = Model::catalog("bracket").unwrap();
+        for (face, mesh) in model.faces().iter().zip(&r.meshes) {
+            let (u, v) = face.trim().expect("the bracket's faces are trimmed");
+            // The grid's corners are the trim box's corners, every vertex lies on the surface.
+            let n = mesh.vertices.len() / 3;
+            assert_eq!(n, 33 * 33);
+            let at = |k: usize| {
+                Vector3::new(
+                    mesh.vertices[3 * k],
+                    mesh.vertices[3 * k + 1],
+                    mesh.vertices[3 * k + 2],
+                )
+            };
+            assert!((at(0) - face.point(u.min, v.min)).norm() < 1e-12);
+            assert!((at(n - 1) - face.point(u.max, v.max)).norm() < 1e-12);
+            assert_eq!(mesh.triangles.len(), 3 * 2 * 32 * 32, "{}", face.id());
+            assert!(mesh.triangles.iter().all(|&k| (k as usize) < n));
+        }
+    }
+
+    #[test]
+    fn unbounded_faces_are_clipped_to_their_points() {
+        // An untrimmed plane z = 0 with points over [10, 30] × [−5, 5].
+        let model = Model::from_json_str(
+            r#"{"name": "p", "units": "mm", "faces": [{"id": "z", "surface": {"type": "plane",
+            "origin": [0, 0, 0], "normal": [0, 0, 1], "x_axis": [1, 0, 0]}}]}"#,
+        )
+        .unwrap();
+        let m: Vec<Measurement> = [(10.0, -5.0), (30.0, 5.0), (20.0, 0.0), (15.0, 2.0)]
+            .iter()
+            .map(|&(x, y)| Measurement::new(Vector3::new(x, y, 0.1), "z"))
+            .collect();
+        let problem = Problem::new(model, &m).unwrap();
+        let r = Report::new("t", &problem, &SE3::identity()).unwrap();
+        let v = &r.meshes[0].vertices;
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for p in v.chunks(3) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        // The points' range widened by a fifth on each side (at least 5% of the model's size).
+        assert!(lo[0] <= 10.0 && hi[0] >= 30.0 && lo[1] <= -5.0 && hi[1] >= 5.0);
+        assert!(hi[0] - lo[0] < 3.0 * 20.0 && hi[1] - lo[1] < 3.0 * 10.0 + 1.0);
+        assert!(lo[2] == 0.0 && hi[2] == 0.0);
+        assert!(r.points.iter().all(|p| (p.deviation - 0.1).abs() < 1e-12));
+    }
+
+    #[test]
+    fn the_display_keeps_at_most_its_budget_and_both_extremes() {
+        let mut r = bracket(10);
+        let n = 3 * DISPLAY_POINTS + 7;
+        r.points = (0..n)
+            .map(|i| ReportPoint {
+                position: Vector3::zeros(),
+                face: 0,
+                deviation: ((i * 7919) % n) as f64,
+            })
+            .collect();
+        let shown = r.displayed();
+        assert!(shown.len() <= DISPLAY_POINTS);
+        assert!(shown.windows(2).all(|w| w[0] < w[1]));
+        let (lo, hi) = r.deviation_range();
+        assert!(shown.iter().any(|&i| r.points[i].deviation == lo));
+        assert!(shown.iter().any(|&i| r.points[i].deviation == hi));
+        assert_eq!((lo, hi), (0.0, (n - 1) as f64));
+    }
+
+    #[test]
+    fn the_histogram_counts_every_point_and_the_data_island_is_inert() {
+        let r = bracket(500);
+        let (edge, w, counts) = histogram_bins(&r).unwrap();
+        assert_eq!(counts.iter().sum::<usize>(), 500);
+        let (lo, hi) = r.deviation_range();
+        assert!(edge <= lo && edge + w * counts.len() as f64 >= hi);
+        assert!((10..=60).contains(&counts.len()), "{} bins", counts.len());
+        // Each bin holds exactly the points in [edge + k w, edge + (k + 1) w).
+        for (k, &c) in counts.iter().enumerate() {
+            let (a, b) = (edge + k as f64 * w, edge + (k + 1) as f64 * w);
+            let inside = r
+                .points
+                .iter()
+                .filter(|p| {
+                    p.deviation >= a - 1e-15 && (p.deviation < b - 1e-15 || k + 1 == counts.len())
+                })
+                .count();
+            assert_eq!(inside, c, "bin {k}");
+        }
+        assert_eq!(
+            histogram(&r).unwrap().matches("<rect x=").count(),
+            counts.len() + 1,
+            "a bar per bin and the frame"
+        );
+        let json = data_json(&r);
+        assert!(!json.contains('<') && !json.contains('>') && !json.contains('&'));
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(v["points_total"], 500);
+        assert_eq!(v["faces"].as_array().unwrap().len(), r.face_ids.len());
+    }
 }

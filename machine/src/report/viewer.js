@@ -6,10 +6,11 @@
   window.addEventListener("error", function (e) { errors.push(String(e.message)); });
   var D = JSON.parse(document.getElementById("report-data").textContent);
   var canvas = document.getElementById("view");
-  var ctx = canvas.getContext("2d");
   var W = canvas.clientWidth || canvas.width, H = canvas.clientHeight || canvas.height;
   var dpr = window.devicePixelRatio || 1;
   canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
+  // WebGL when the browser has it (and #renderer=canvas does not ask otherwise), else 2-D.
+  var forced = /renderer=(\w+)/.exec(location.hash), ctx = null, glr = null, glNote = null;
 
   var BLUE = [33, 102, 172], WHITE = [247, 247, 247], RED = [178, 24, 43];
   var L = Math.max(Math.abs(D.deviation_min), Math.abs(D.deviation_max));
@@ -74,43 +75,138 @@
   }
   function turn(axis, ang) { cam.r = rotate(cam.r, axis, ang); cam.u = rotate(cam.u, axis, ang); cam.o = cross(cam.r, cam.u); }
 
-  var screen = new Float64Array(2 * np), stats = {}, legendStats = {};
-  function draw() {
-    var t0 = performance.now();
-    var s = cam.zoom * 0.45 * Math.min(W, H) / R, cx = W / 2 + cam.px, cy = H / 2 + cam.py;
-    var r = cam.r, u = cam.u, o = cam.o;
+  var screen = new Float64Array(2 * np), depth = new Float64Array(np), stats = {}, legendStats = {};
+  function shade(n, o) { return Math.round(205 * (0.3 + 0.7 * Math.abs(dot(n, o)))); }
+
+  // The 2-D canvas: faces painted far to near, then the points, nearest last.
+  function draw2d(s, cx, cy, r, u, o) {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.fillStyle = "#ffffff"; ctx.fillRect(0, 0, W, H);
     var order = tris.map(function (t, k) { return [dot(t.m, o), k]; });
     order.sort(function (a, b) { return a[0] - b[0]; });
-    var faceDrawn = {}, nt = 0;
     function sx(v, a) { return cx + s * ((v[a] - C[0]) * r[0] + (v[a + 1] - C[1]) * r[1] + (v[a + 2] - C[2]) * r[2]); }
     function sy(v, a) { return cy - s * ((v[a] - C[0]) * u[0] + (v[a + 1] - C[1]) * u[1] + (v[a + 2] - C[2]) * u[2]); }
+    var faceDrawn = {};
     for (var k = 0; k < order.length; k++) {
-      var t = tris[order[k][1]], g = Math.round(205 * (0.3 + 0.7 * Math.abs(dot(t.n, o))));
+      var t = tris[order[k][1]], g = shade(t.n, o);
+      faceDrawn[t.f] = true;
       ctx.fillStyle = ctx.strokeStyle = "rgb(" + g + "," + g + "," + (g + 8) + ")";
       ctx.beginPath();
       ctx.moveTo(sx(t.v, t.a), sy(t.v, t.a)); ctx.lineTo(sx(t.v, t.b), sy(t.v, t.b)); ctx.lineTo(sx(t.v, t.c), sy(t.v, t.c));
       ctx.closePath(); ctx.fill(); ctx.stroke();
-      faceDrawn[t.f] = true; nt++;
     }
     var pd = [];
-    for (var i = 0; i < np; i++) {
-      var a = 3 * i;
-      screen[2 * i] = sx(P.xyz, a); screen[2 * i + 1] = sy(P.xyz, a);
-      pd.push([(P.xyz[a] - C[0]) * o[0] + (P.xyz[a + 1] - C[1]) * o[1] + (P.xyz[a + 2] - C[2]) * o[2], i]);
-    }
-    pd.sort(function (a, b) { return a[0] - b[0]; });
+    for (var i = 0; i < np; i++) pd.push(i);
+    pd.sort(function (a, b) { return depth[a] - depth[b]; });
     for (k = 0; k < pd.length; k++) {
-      i = pd[k][1];
+      i = pd[k];
       ctx.fillStyle = "#404040";
       ctx.fillRect(screen[2 * i] - 3.5, screen[2 * i + 1] - 3.5, 7, 7);
       ctx.fillStyle = pcolor[i];
       ctx.fillRect(screen[2 * i] - 2.5, screen[2 * i + 1] - 2.5, 5, 5);
     }
+    return { points: pd.length, triangles: order.length, faces: Object.keys(faceDrawn).length };
+  }
+
+  // WebGL: the same picture (flat-shaded faces with a depth buffer, then the points over them,
+  // nearest on top), coordinates relative to the box centre.
+  function makeGL(gl) {
+    function program(vs, fs) {
+      var p = gl.createProgram();
+      [[gl.VERTEX_SHADER, vs], [gl.FRAGMENT_SHADER, fs]].forEach(function (x) {
+        var sh = gl.createShader(x[0]); gl.shaderSource(sh, x[1]); gl.compileShader(sh);
+        if (!gl.getShaderParameter(sh, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(sh));
+        gl.attachShader(p, sh);
+      });
+      gl.linkProgram(p);
+      if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(gl.getProgramInfoLog(p));
+      return p;
+    }
+    var common = "uniform vec3 r, u, o; uniform vec2 halfsize, pan; uniform float s, depth; attribute vec3 p;" +
+      "vec4 place() { return vec4((s * dot(p, r) + pan.x) / halfsize.x, (s * dot(p, u) - pan.y) / halfsize.y, -dot(p, o) / depth, 1.0); }";
+    var faces = program(common + "attribute vec3 n; varying float g; void main() { gl_Position = place(); g = floor(205.0 * (0.3 + 0.7 * abs(dot(n, o))) + 0.5); }",
+      "precision mediump float; varying float g; void main() { gl_FragColor = vec4(g / 255.0, g / 255.0, (g + 8.0) / 255.0, 1.0); }");
+    var dots = program(common + "uniform float size; attribute vec3 c; varying vec3 col; void main() { gl_Position = place(); gl_PointSize = size; col = c; }",
+      "precision mediump float; varying vec3 col; void main() { vec2 q = abs(gl_PointCoord - 0.5) * 7.0; gl_FragColor = max(q.x, q.y) > 2.5 ? vec4(0.251, 0.251, 0.251, 1.0) : vec4(col, 1.0); }");
+    var fp = new Float32Array(9 * tris.length), fn = new Float32Array(9 * tris.length);
+    tris.forEach(function (t, k) {
+      [t.a, t.b, t.c].forEach(function (a, j) {
+        for (var q = 0; q < 3; q++) { fp[9 * k + 3 * j + q] = t.v[a + q] - C[q]; fn[9 * k + 3 * j + q] = t.n[q]; }
+      });
+    });
+    var faceCount = {};
+    tris.forEach(function (t) { faceCount[t.f] = true; });
+    faceCount = Object.keys(faceCount).length;
+    var pp = new Float32Array(3 * np), pc = new Uint8Array(3 * np);
+    for (var i = 0; i < np; i++) {
+      var c = color(P.deviation[i]);
+      for (var q = 0; q < 3; q++) { pp[3 * i + q] = P.xyz[3 * i + q] - C[q]; pc[3 * i + q] = c[q]; }
+    }
+    function buffer(data) { var b = gl.createBuffer(); gl.bindBuffer(gl.ARRAY_BUFFER, b); gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW); return b; }
+    var bufs = { fp: buffer(fp), fn: buffer(fn), pp: buffer(pp), pc: buffer(pc) };
+    function attrib(prog, name, buf, type, norm) {
+      var loc = gl.getAttribLocation(prog, name);
+      gl.bindBuffer(gl.ARRAY_BUFFER, buf); gl.enableVertexAttribArray(loc);
+      gl.vertexAttribPointer(loc, 3, type, norm, 0, 0);
+      return loc;
+    }
+    function uniforms(prog, s, r, u, o) {
+      gl.useProgram(prog);
+      gl.uniform3fv(gl.getUniformLocation(prog, "r"), r); gl.uniform3fv(gl.getUniformLocation(prog, "u"), u);
+      gl.uniform3fv(gl.getUniformLocation(prog, "o"), o);
+      gl.uniform2f(gl.getUniformLocation(prog, "halfsize"), W / 2, H / 2);
+      gl.uniform2f(gl.getUniformLocation(prog, "pan"), cam.px, cam.py);
+      gl.uniform1f(gl.getUniformLocation(prog, "s"), s); gl.uniform1f(gl.getUniformLocation(prog, "depth"), 2 * R);
+    }
+    return function (s, cx, cy, r, u, o) {
+      gl.viewport(0, 0, canvas.width, canvas.height);
+      gl.clearColor(1, 1, 1, 1); gl.enable(gl.DEPTH_TEST); gl.depthFunc(gl.LEQUAL);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      uniforms(faces, s, r, u, o);
+      var l1 = attrib(faces, "p", bufs.fp, gl.FLOAT, false), l2 = attrib(faces, "n", bufs.fn, gl.FLOAT, false);
+      gl.drawArrays(gl.TRIANGLES, 0, 3 * tris.length);
+      gl.disableVertexAttribArray(l1); gl.disableVertexAttribArray(l2);
+      gl.clear(gl.DEPTH_BUFFER_BIT);
+      uniforms(dots, s, r, u, o);
+      gl.uniform1f(gl.getUniformLocation(dots, "size"), 7 * dpr);
+      l1 = attrib(dots, "p", bufs.pp, gl.FLOAT, false); l2 = attrib(dots, "c", bufs.pc, gl.UNSIGNED_BYTE, true);
+      gl.drawArrays(gl.POINTS, 0, np);
+      gl.disableVertexAttribArray(l1); gl.disableVertexAttribArray(l2);
+      if (gl.getError() !== gl.NO_ERROR) errors.push("WebGL error while drawing");
+      return { points: np, triangles: tris.length, faces: faceCount };
+    };
+  }
+  if (!forced || forced[1] !== "canvas") {
+    try {
+      var gl = canvas.getContext("webgl", { antialias: false, preserveDrawingBuffer: true });
+      if (gl) glr = makeGL(gl);
+    } catch (e) {
+      glr = null;
+      glNote = String(e && e.message || e);
+    }
+    if (!glr && gl) {
+      // A WebGL context that failed to set up keeps its canvas: draw on a fresh one.
+      var fresh = canvas.cloneNode(false);
+      canvas.parentNode.replaceChild(fresh, canvas);
+      canvas = fresh;
+    }
+  }
+  if (!glr) ctx = canvas.getContext("2d");
+
+  function draw() {
+    var t0 = performance.now();
+    var s = cam.zoom * 0.45 * Math.min(W, H) / R, cx = W / 2 + cam.px, cy = H / 2 + cam.py;
+    var r = cam.r, u = cam.u, o = cam.o;
+    for (var i = 0; i < np; i++) {
+      var x = P.xyz[3 * i] - C[0], y = P.xyz[3 * i + 1] - C[1], z = P.xyz[3 * i + 2] - C[2];
+      screen[2 * i] = cx + s * (x * r[0] + y * r[1] + z * r[2]);
+      screen[2 * i + 1] = cy - s * (x * u[0] + y * u[1] + z * u[2]);
+      depth[i] = x * o[0] + y * o[1] + z * o[2];
+    }
+    var n = glr ? glr(s, cx, cy, r, u, o) : draw2d(s, cx, cy, r, u, o);
     var box = canvas.getBoundingClientRect();
-    stats = { renderer: "canvas2d", view: cam.name, points_drawn: pd.length, faces_drawn: Object.keys(faceDrawn).length,
-      triangles_drawn: nt, canvas: { left: box.left + window.scrollX, top: box.top + window.scrollY, width: W, height: H },
+    stats = { renderer: glr ? "webgl" : "canvas2d", view: cam.name, points_drawn: n.points, faces_drawn: n.faces,
+      triangles_drawn: n.triangles, canvas: { left: box.left + window.scrollX, top: box.top + window.scrollY, width: W, height: H },
       render_ms: performance.now() - t0 };
     report();
   }
@@ -154,8 +250,13 @@
   function report() {
     for (var k in legendStats) stats[k] = legendStats[k];
     stats.errors = errors;
+    if (glNote) stats.webgl_unavailable = glNote;
     stats.resources = performance.getEntriesByType("resource").length;
     stats.points_total = D.points_total;
+    // What the reader sees as text: the title, the face ids of the data and of the table.
+    stats.title = document.title;
+    stats.data_faces = D.faces;
+    stats.table_faces = Array.prototype.map.call(document.querySelectorAll("#faces td:first-child"), function (td) { return td.textContent; });
     document.getElementById("selftest").textContent = JSON.stringify(stats);
   }
 
