@@ -399,6 +399,15 @@ fn the_report_in_headless_chromium() {
             (0..3).all(|k| got[k].abs_diff(want[k]) <= 2),
             "{view}: pixel ({px}, {py}): {got:?}, the colour of deviation {d} is {want:?}"
         );
+        // Hovering that point shows its face, deviation and index.
+        let k = pts.iter().position(|q| q.2 == *d).unwrap();
+        let hovered = load(&browser, &page, &format!("top&hover={k}"), renderer);
+        let decimals = (3 - d.abs().log10().floor() as i32).max(0) as usize;
+        assert_eq!(
+            hovered.selftest["tooltip"],
+            format!("face {TOP}\ndeviation {d:.decimals$} mm\npoint #{k}"),
+            "{view}"
+        );
         // And a pixel of the bare top face well away from every point is grey, not a point's.
         let fx = canvas["left"].as_f64().unwrap() + cw / 2.0 + scale * (95.0 - c[0]);
         let fy = canvas["top"].as_f64().unwrap() + ch / 2.0 - scale * (55.0 - c[1]);

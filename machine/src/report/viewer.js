@@ -75,7 +75,7 @@
   }
   function turn(axis, ang) { cam.r = rotate(cam.r, axis, ang); cam.u = rotate(cam.u, axis, ang); cam.o = cross(cam.r, cam.u); }
 
-  var screen = new Float64Array(2 * np), depth = new Float64Array(np), stats = {}, legendStats = {};
+  var screen = new Float64Array(2 * np), depth = new Float64Array(np), stats = {}, extra = {};
   function shade(n, o) { return Math.round(205 * (0.3 + 0.7 * Math.abs(dot(n, o)))); }
 
   // The 2-D canvas: faces painted far to near, then the points, nearest last.
@@ -240,7 +240,7 @@
     }
     g.textAlign = "right"; g.fillText("signed deviation (" + D.units + ")", x1, 62);
     lc.dataset.min = String(lo); lc.dataset.max = String(hi);
-    legendStats = { legend_min: lo, legend_max: hi, legend_ticks: ticks };
+    extra = { legend_min: lo, legend_max: hi, legend_ticks: ticks };
   }
   function niceStep(span, target) {
     var raw = span / target, p = Math.pow(10, Math.floor(Math.log10(raw))), m = raw / p;
@@ -248,7 +248,7 @@
   }
 
   function report() {
-    for (var k in legendStats) stats[k] = legendStats[k];
+    for (var k in extra) stats[k] = extra[k];
     stats.errors = errors;
     if (glNote) stats.webgl_unavailable = glNote;
     stats.resources = performance.getEntriesByType("resource").length;
@@ -297,5 +297,12 @@
   var m = /view=(\w+)/.exec(location.hash);
   preset(m ? m[1] : "iso");
   legend();
+  // #hover=K: move the mouse over displayed point K once (what a reader's hover shows, for tests).
+  var hv = /hover=(\d+)/.exec(location.hash);
+  if (hv && +hv[1] < np) {
+    var b0 = canvas.getBoundingClientRect(), k = +hv[1];
+    window.dispatchEvent(new MouseEvent("mousemove", { clientX: b0.left + screen[2 * k], clientY: b0.top + screen[2 * k + 1] }));
+    extra.tooltip = tip.hidden ? null : tip.textContent;
+  }
   report();
 })();
