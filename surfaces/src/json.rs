@@ -10,6 +10,9 @@
 //! ]}
 //! ```
 //!
+//! Top-level fields: `name`, `units`, `faces`, and `gdt` (a GD&T specification for `cas gdt`,
+//! accepted here and read by `tolerance::gdt`; it does not change the geometry).
+//!
 //! Face fields: `id` (required, unique), `role` (`finished`, the default, or `unfinished`),
 //! `tolerance` (> 0), `allowance` (≥ 0), `reversed` (flips the outward normal), `trim`
 //! (`{"u": [min, max], "v": [min, max]}` in the surface's local parameters) and `surface`.
@@ -55,6 +58,11 @@ struct ModelDoc<'a> {
     units: Option<String>,
     #[serde(borrow)]
     faces: Vec<FaceDoc<'a>>,
+    /// The GD&T specification (datums and controls) that `cas gdt` reads from the model file;
+    /// not part of the geometry.
+    #[serde(default)]
+    #[allow(dead_code)]
+    gdt: Option<serde::de::IgnoredAny>,
 }
 
 #[derive(Deserialize)]

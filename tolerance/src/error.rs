@@ -19,6 +19,14 @@ pub enum Error {
     /// does not apply, no convergence); the message says why.
     #[error("{0}")]
     Element(String),
+    /// A GD&T specification that cannot be evaluated (unknown faces or datums, too few datums
+    /// for a control, a modifier on a feature without size, ...); the message says which and
+    /// what to do.
+    #[error("{0}")]
+    Gdt(String),
+    /// An error of the model (an unknown face, a bad surface).
+    #[error(transparent)]
+    Surfaces(#[from] surfaces::Error),
     /// A numerical failure.
     #[error("numerical failure: {0}")]
     Numerical(&'static str),

@@ -93,6 +93,7 @@
 
 pub mod elements;
 pub mod error;
+pub mod gdt;
 pub mod quantiles;
 pub mod reliability;
 pub mod zones;

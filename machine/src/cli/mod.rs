@@ -7,6 +7,7 @@
 //! - `cas hybrid` and `cas inspect`: partially machined parts and zones ([`hybrid`],
 //!   [`inspect`]);
 //! - `cas fit`: geometric elements with free size fitted to points ([`fit`]);
+//! - `cas gdt`: datum reference frames and GD&T controls ([`gdt`]);
 //! - `cas report`: the inspection report of a result as a self-contained HTML page ([`report`]);
 //! - `cas model`, `cas probe-plan`, `cas toolpath` ([`model`], [`probe_plan`], [`toolpath`]).
 //!
@@ -17,6 +18,7 @@
 pub mod args;
 pub mod demo;
 pub mod fit;
+pub mod gdt;
 pub mod hybrid;
 pub mod inspect;
 pub mod localize;
@@ -74,6 +76,9 @@ enum Command {
     /// torus) to points: least squares, minimum zone, maximum inscribed or minimum
     /// circumscribed.
     Fit(fit::Args),
+    /// Evaluate a GD&T specification: the datum reference frame and a result per control
+    /// (exit 3 when one fails).
+    Gdt(gdt::Args),
     /// Write the inspection report of a result: one self-contained HTML page with the 3-D
     /// deviation map, the pose, the bounds and a table per face.
     Report(report::Args),
@@ -147,6 +152,7 @@ where
         Command::Localize(a) => localize::run(a, &mut io),
         Command::Fit(a) => fit::run(a, &mut io),
         Command::Report(a) => report::run(a, &mut io),
+        Command::Gdt(a) => gdt::run(a, &mut io),
     };
     match result {
         Ok(code) => code,

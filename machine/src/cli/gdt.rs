@@ -1,0 +1,149 @@
+//! `cas gdt --model M --points P.csv [--spec SPEC.json] [--json]`: the datum reference frame and
+//! a result per control of a GD&T specification ([`tolerance::gdt`]); the specification is
+//! `SPEC.json` or the `gdt` section of the model file. Exit status 3 when a control fails (after
+//! printing), 2 for a bad specification (the message names the datum or control and what to do).
+
+use super::{load_model, load_points, print, print_json, read_file, Failure, Streams};
+use lie::{Twist, SE3};
+use serde::Serialize;
+use std::fmt::Write as _;
+use tolerance::gdt::{evaluate, ControlResult, DatumResult, Spec};
+
+/// The arguments of `cas gdt`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model: a model JSON file (its `gdt` section is the specification when --spec is not
+    /// given) or a catalog name.
+    #[arg(long)]
+    model: String,
+    /// The measured points (CSV with x,y,z,face).
+    #[arg(long)]
+    points: String,
+    /// The specification: {"datums": {...}, "controls": [...]}.
+    #[arg(long)]
+    spec: Option<String>,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct FrameJson<'a> {
+    transform: SE3<f64>,
+    datums: &'a [DatumResult],
+    free: &'a [Twist<f64>],
+}
+
+#[derive(Serialize)]
+struct GdtJson<'a> {
+    frame: FrameJson<'a>,
+    controls: &'a [ControlResult],
+}
+
+/// Reads the specification: a file, or the model file's `gdt` section.
+fn load_spec(a: &Args) -> Result<Spec, Failure> {
+    let (text, path, section) = match &a.spec {
+        Some(p) => (read_file(p)?, p.clone(), false),
+        None => {
+            if !std::path::Path::new(&a.model).exists() {
+                return Err(Failure::input(format!(
+                    "no --spec, and {} is not a model file with a \"gdt\" section: give --spec SPEC.json",
+                    a.model
+                )));
+            }
+            (read_file(&a.model)?, a.model.clone(), true)
+        }
+    };
+    let value: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| Failure::input(format!("{path}:{}: invalid JSON: {e}", e.line())))?;
+    let spec = if section {
+        value.get("gdt").cloned().ok_or_else(|| {
+            Failure::input(format!(
+                "{path}: no \"gdt\" section; give --spec SPEC.json or add {{\"gdt\": {{\"datums\": …, \"controls\": […]}}}}"
+            ))
+        })?
+    } else {
+        value
+    };
+    serde_path_to_error::deserialize(spec).map_err(|e| {
+        Failure::input(format!(
+            "{path}: {}{}: {}",
+            if section { "gdt." } else { "" },
+            e.path(),
+            e.inner()
+        ))
+    })
+}
+
+/// Runs `cas gdt`.
+pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
+    let model = load_model(&a.model)?;
+    let spec = load_spec(&a)?;
+    let points = load_points(&a.points)?;
+    let r = evaluate(&model, &points, &spec).map_err(|e| Failure::input(e.to_string()))?;
+    let failed = r.controls.iter().any(|c| !c.pass);
+    if a.json {
+        print_json(
+            io,
+            &GdtJson {
+                frame: FrameJson {
+                    transform: r.transform,
+                    datums: &r.datums,
+                    free: &r.free,
+                },
+                controls: &r.controls,
+            },
+        )?;
+    } else {
+        let mut s = String::new();
+        let (y, p, ro) = r.transform.rotation().yaw_pitch_roll();
+        let t = r.transform.translation();
+        let _ = writeln!(
+            s,
+            "frame       yaw {:.6}°  pitch {:.6}°  roll {:.6}°  p = ({:.6}, {:.6}, {:.6})",
+            y.to_degrees(),
+            p.to_degrees(),
+            ro.to_degrees(),
+            t.x,
+            t.y,
+            t.z
+        );
+        for d in &r.datums {
+            let _ = writeln!(
+                s,
+                "datum {:<5} {:<7} fixes {} motion(s)",
+                d.label,
+                d.method,
+                d.fixed.len()
+            );
+        }
+        if !r.free.is_empty() {
+            let _ = writeln!(s, "free        {} motion(s) no datum fixes", r.free.len());
+        }
+        for c in &r.controls {
+            let _ = writeln!(
+                s,
+                "control {:<10} {:<17} {:.6} of {:.6}{}  {}{}{}",
+                c.id,
+                c.characteristic,
+                c.value,
+                c.tolerance + c.bonus,
+                if c.bonus > 0.0 {
+                    format!(" (bonus {:.6})", c.bonus)
+                } else {
+                    String::new()
+                },
+                if c.pass { "pass" } else { "FAIL" },
+                c.shift
+                    .map(|v| format!("  shift ({:.6}, {:.6}, {:.6})", v.x, v.y, v.z))
+                    .unwrap_or_default(),
+                c.note
+                    .as_ref()
+                    .map(|n| format!("  ({n})"))
+                    .unwrap_or_default()
+            );
+        }
+        print(io, &s)?;
+    }
+    Ok(if failed { 3 } else { 0 })
+}

@@ -1,0 +1,174 @@
+//! `cas gdt`: a hole offset by known amounts from datums A, B, C through the command line (the
+//! pinned JSON keys, exit status 3 when a control fails, 0 when all pass, the specification as
+//! a file or as the model's `gdt` section), and each bad specification of issue 16 as exit
+//! status 2 with the reason.
+
+mod common;
+use common::{cas, temp};
+use serde_json::{json, Value};
+use std::f64::consts::TAU;
+
+/// A plate: A the bottom z = 0, B the side x = 0, C the side y = 0, the top z = 10, hole H1
+/// ⌀8 at (30, 20).
+fn model() -> Value {
+    let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| json!({"id": id, "surface": {"type": "plane", "origin": o, "normal": n, "x_axis": x}, "trim": {"u": u, "v": v}});
+    json!({"name": "plate", "units": "mm", "faces": [
+        plane("A", [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
+        plane("B", [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 60.0], [-10.0, 0.0]),
+        plane("C", [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 10.0]),
+        plane("top", [0.0, 0.0, 10.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
+        {"id": "H1", "reversed": true, "surface": {"type": "cylinder", "origin": [30.0, 20.0, 0.0], "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": 4.0}, "trim": {"u": [0.0, TAU], "v": [0.0, 10.0]}}
+    ]})
+}
+
+/// Datum planes on nominal, the top at z = 10, H1 of radius r centred (30 + dx, 20 + dy).
+fn points(dx: f64, dy: f64, r: f64) -> String {
+    let mut s = String::from("x,y,z,face\n");
+    for i in 0..5 {
+        for j in 0..3 {
+            let (x, y) = (10.0 + 20.0 * i as f64, 10.0 + 20.0 * j as f64);
+            s += &format!("{x},{y},0,A\n{x},{y},10,top\n");
+        }
+    }
+    for i in 0..4 {
+        for z in [3.0, 7.0] {
+            s += &format!(
+                "0,{},{z},B\n{},0,{z},C\n",
+                8.0 + 15.0 * i as f64,
+                8.0 + 25.0 * i as f64
+            );
+        }
+    }
+    for z in [2.0, 8.0] {
+        for k in 0..10 {
+            let t = TAU * k as f64 / 10.0;
+            s += &format!(
+                "{:?},{:?},{z},H1\n",
+                30.0 + dx + r * t.cos(),
+                20.0 + dy + r * t.sin()
+            );
+        }
+    }
+    s
+}
+
+fn spec(tolerance: f64) -> Value {
+    json!({
+        "datums": {"A": {"faces": ["A"], "method": "minmax"}, "B": {"faces": ["B"], "method": "minmax"}, "C": {"faces": ["C"], "method": "ls"}},
+        "controls": [
+            {"id": "pos-1", "characteristic": "position", "faces": ["H1"], "tolerance": tolerance, "modifier": "mmc", "datums": ["A", "B", "C"], "size": {"nominal": 8.0, "plus": 0.1, "minus": 0.0}},
+            {"id": "flat-1", "characteristic": "flatness", "faces": ["top"], "tolerance": 0.01}
+        ]
+    })
+}
+
+fn run(model: &Value, pts: &str, spec: Option<&Value>) -> (Option<i32>, String, String) {
+    let m = temp("plate.json", &model.to_string());
+    let p = temp("points.csv", pts);
+    let mut args = vec![
+        "gdt".to_string(),
+        "--model".into(),
+        m.to_str().unwrap().into(),
+        "--points".into(),
+        p.to_str().unwrap().into(),
+        "--json".into(),
+    ];
+    if let Some(s) = spec {
+        args.extend([
+            "--spec".into(),
+            temp("spec.json", &s.to_string()).to_str().unwrap().into(),
+        ]);
+    }
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = cas(&a);
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn position_through_the_command_line() {
+    // ⌀8.04 hole 0.03, 0.04 off: position ⌀0.1, bonus 0.04. Tolerance 0.05 + 0.04 fails (exit
+    // 3), 0.07 + 0.04 passes (exit 0).
+    let pts = points(0.03, 0.04, 4.02);
+    for (tol, code, pass) in [(0.05, 3, false), (0.07, 0, true)] {
+        let (c, out, err) = run(&model(), &pts, Some(&spec(tol)));
+        assert_eq!(c, Some(code), "{err}");
+        let j: Value = serde_json::from_str(&out).unwrap();
+        let frame = &j["frame"];
+        assert_eq!(frame["transform"].as_array().unwrap().len(), 4);
+        let datums = frame["datums"].as_array().unwrap();
+        let labels: Vec<&str> = datums
+            .iter()
+            .map(|d| d["label"].as_str().unwrap())
+            .collect();
+        assert_eq!(labels, ["A", "B", "C"]);
+        let fixed: Vec<usize> = datums
+            .iter()
+            .map(|d| d["fixed"].as_array().unwrap().len())
+            .collect();
+        assert_eq!(fixed, [3, 2, 1]);
+        assert_eq!(datums[0]["method"], "minmax");
+        let pos = &j["controls"][0];
+        for k in [
+            "id",
+            "characteristic",
+            "value",
+            "tolerance",
+            "bonus",
+            "pass",
+            "worst",
+        ] {
+            assert!(pos.get(k).is_some(), "{k}");
+        }
+        assert!(pos["worst"].get("index").is_some() && pos["worst"].get("deviation").is_some());
+        assert_eq!(pos["id"], "pos-1");
+        assert!((pos["value"].as_f64().unwrap() - 0.1).abs() < 1e-9, "{pos}");
+        assert!((pos["bonus"].as_f64().unwrap() - 0.04).abs() < 1e-9);
+        assert_eq!(pos["pass"], pass);
+        let flat = &j["controls"][1];
+        assert!(flat["value"].as_f64().unwrap() < 1e-9 && flat["pass"] == true);
+    }
+    // The same specification as the model's gdt section.
+    let mut m = model();
+    m["gdt"] = spec(0.07);
+    let (c, _, err) = run(&m, &pts, None);
+    assert_eq!(c, Some(0), "{err}");
+}
+
+#[test]
+fn bad_specifications_exit_2_with_the_reason() {
+    let pts = points(0.0, 0.0, 4.0);
+    let mut cases: Vec<(Value, &str)> = Vec::new();
+    let mut s = spec(0.1);
+    s["datums"]["A"]["faces"] = json!(["f217"]);
+    cases.push((s, "face \"f217\" is not in the model"));
+    let mut s = spec(0.1);
+    s["controls"][0]["datums"] = json!(["A"]);
+    cases.push((s, "leave free the translation along"));
+    let mut s = spec(0.1);
+    s["datums"]["B"]["faces"] = json!(["top"]);
+    cases.push((s, "parallel to the primary"));
+    let mut s = spec(0.1);
+    s["controls"][1]["modifier"] = json!("mmc");
+    s["controls"][1]["size"] = json!({"nominal": 10.0, "plus": 0.1, "minus": 0.1});
+    cases.push((s, "feature of size"));
+    let mut s = spec(0.1);
+    s["controls"][0]["tolerence"] = json!(0.1);
+    cases.push((s, "unknown field `tolerence`"));
+    let mut s = spec(0.1);
+    s["controls"][0]["datums"] = json!(["A", "Q", "C"]);
+    cases.push((s, "datum \"Q\" is not defined"));
+    for (s, reason) in cases {
+        let (c, _, err) = run(&model(), &pts, Some(&s));
+        assert_eq!(c, Some(2), "{reason}: {err}");
+        assert!(err.contains(reason), "{reason}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    }
+    // No specification at all.
+    let (c, _, err) = run(&model(), &pts, None);
+    assert_eq!(c, Some(2));
+    assert!(err.contains("no \"gdt\" section"), "{err}");
+}

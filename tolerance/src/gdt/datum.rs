@@ -1,0 +1,598 @@
+//! Datum simulators and the datum reference frame.
+//!
+//! The datums are fitted in order of precedence, each over the motions the datums before it
+//! left free: a primary plane fixes its normal (2 rotations) and its offset; a secondary plane,
+//! constrained perpendicular to the primary, fixes the rotation about the primary's normal and
+//! its own offset; a tertiary plane, perpendicular to both, only its offset; a cylinder axis
+//! constrained parallel to a primary plane's normal fixes the two translations across it; a
+//! sphere its centre. In the language of thesis Fig. 4.1: datum k removes the motions of the
+//! frame left free by datums 1…k−1 that are not in the symmetry subgroup G0 of its simulator.
+//!
+//! The simulated datum geometry is found in the coordinates of an approximate pose (a
+//! least-squares localization of all the points), where each simulator is near its nominal, and
+//! the frame maps the nominal datum geometry of the model onto it: the rotation from the
+//! direction pairs (the primary's exactly, the next independent one as closely as it allows),
+//! the translation from the datums' offset equations taken in order, each keeping the ones
+//! before it.
+
+use super::nominal::Nominal;
+use super::spec::DatumMethod;
+use crate::elements::{fit, Element, ElementKind, FitMethod};
+use crate::error::{Error, Result};
+use envelope::lp::Subproblem;
+use lie::{Twist, SE3, SO3};
+use nalgebra::{DVector, Matrix3, Vector2, Vector3};
+
+/// A simulated datum in the approximate frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Simulated {
+    /// A plane: point and outward normal.
+    Plane {
+        /// A point of it.
+        point: Vector3<f64>,
+        /// The outward unit normal.
+        normal: Vector3<f64>,
+    },
+    /// An axis: point and direction, with the mating size (diameter).
+    Axis {
+        /// A point of it.
+        point: Vector3<f64>,
+        /// The unit direction.
+        direction: Vector3<f64>,
+        /// The diameter of the simulator (the mating envelope's).
+        size: f64,
+    },
+    /// A centre point, with the mating size (diameter).
+    Point {
+        /// The centre.
+        center: Vector3<f64>,
+        /// The diameter.
+        size: f64,
+    },
+}
+
+/// An orthonormal basis (t₁, t₂) of n⊥.
+fn tangents(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    lie::subalgebra::tangents(n)
+}
+
+fn element_error(what: &str, e: Error) -> Error {
+    Error::Gdt(format!("{what}: {e}"))
+}
+
+/// The least-absolute-deviation offset and direction correction of a line (2-D) or plane (3-D)
+/// by an LP: minimize Σ|nᵀx_i + Σ_k a_k t_kᵀx_i − d| over (a, d), re-linearized 6 times.
+fn l1_fit(
+    points: &[Vector3<f64>],
+    normal: Vector3<f64>,
+    free: &[Vector3<f64>],
+) -> Result<(Vector3<f64>, f64)> {
+    let mut n = normal;
+    let mut d = 0.0;
+    let m = points.len();
+    let c: Vector3<f64> = points.iter().sum::<Vector3<f64>>() / m as f64;
+    for _ in 0..6 {
+        let k = free.len();
+        // Variables: a (k), d, s (m slacks).
+        let nv = k + 1 + m;
+        let mut lp = Subproblem::new(nv);
+        let mut cost = DVector::zeros(nv);
+        for i in 0..m {
+            cost[k + 1 + i] = 1.0;
+        }
+        lp.c = cost;
+        let basis: Vec<Vector3<f64>> = free
+            .iter()
+            .map(|t| (t - n * n.dot(t)).normalize())
+            .collect();
+        for (i, p) in points.iter().enumerate() {
+            let x = p - c;
+            for sign in [1.0, -1.0] {
+                // ±(nᵀx + Σ a_k b_kᵀx − d) ≤ s_i
+                let mut row = DVector::zeros(nv);
+                for (j, b) in basis.iter().enumerate() {
+                    row[j] = sign * b.dot(&x);
+                }
+                row[k] = -sign;
+                row[k + 1 + i] = -1.0;
+                lp.leq(row, -sign * n.dot(&x));
+            }
+        }
+        // A trust box on the direction change.
+        for j in 0..k {
+            for sign in [1.0, -1.0] {
+                let mut row = DVector::zeros(nv);
+                row[j] = sign;
+                lp.leq(row, 0.2);
+            }
+        }
+        let sol = lp
+            .solve()
+            .map_err(|e| Error::Gdt(format!("L1 datum fit: {e}")))?
+            .x;
+        let mut step = Vector3::zeros();
+        for (j, b) in basis.iter().enumerate() {
+            step += b * sol[j];
+        }
+        n = (n + step).normalize();
+        d = sol[k];
+        if step.norm() < 1e-13 {
+            break;
+        }
+    }
+    // The exact median offset for the final direction.
+    let mut h: Vec<f64> = points.iter().map(|p| n.dot(&(p - c))).collect();
+    h.sort_by(f64::total_cmp);
+    let med = if m % 2 == 1 {
+        h[m / 2]
+    } else {
+        0.5 * (h[m / 2 - 1] + h[m / 2])
+    };
+    let _ = d;
+    Ok((n, n.dot(&c) + med))
+}
+
+/// The offset of a plane of fixed unit normal `n` (outward) through the points by `method`:
+/// ls the mean, minmax the tangent plane on the material side (the largest nᵀq, every point
+/// inside), l1 the median.
+fn offset(points: &[Vector3<f64>], n: &Vector3<f64>, method: DatumMethod) -> f64 {
+    let mut h: Vec<f64> = points.iter().map(|p| n.dot(p)).collect();
+    match method {
+        DatumMethod::Ls => h.iter().sum::<f64>() / h.len() as f64,
+        DatumMethod::Minmax => h.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        DatumMethod::L1 => {
+            h.sort_by(f64::total_cmp);
+            let m = h.len();
+            if m % 2 == 1 {
+                h[m / 2]
+            } else {
+                0.5 * (h[m / 2 - 1] + h[m / 2])
+            }
+        }
+    }
+}
+
+/// The material-side minmax plane: the minimum-zone plane's direction (a plane tangent to the
+/// material minimizing the largest gap has the minimum zone's width), pushed out to the
+/// outermost point.
+fn minmax_plane(
+    points: &[Vector3<f64>],
+    nominal: &Vector3<f64>,
+    what: &str,
+) -> Result<Vector3<f64>> {
+    let f =
+        fit(ElementKind::Plane, points, FitMethod::Minimax).map_err(|e| element_error(what, e))?;
+    let Element::Plane { normal, .. } = f.element else {
+        unreachable!()
+    };
+    Ok(if normal.dot(nominal) < 0.0 {
+        -normal
+    } else {
+        normal
+    })
+}
+
+/// A 2-D frame of a plane: origin, and the plane's axes t₁, t₂.
+struct Plane2 {
+    origin: Vector3<f64>,
+    t1: Vector3<f64>,
+    t2: Vector3<f64>,
+}
+
+impl Plane2 {
+    fn new(origin: Vector3<f64>, n: Vector3<f64>) -> Self {
+        let (t1, t2) = tangents(&n);
+        Self { origin, t1, t2 }
+    }
+    /// The point projected into the plane, as 2-D coordinates (z = 0).
+    fn flat(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        let w = p - self.origin;
+        Vector3::new(w.dot(&self.t1), w.dot(&self.t2), 0.0)
+    }
+    fn lift(&self, x: &Vector2<f64>) -> Vector3<f64> {
+        self.origin + self.t1 * x.x + self.t2 * x.y
+    }
+    fn lift_dir(&self, x: &Vector2<f64>) -> Vector3<f64> {
+        self.t1 * x.x + self.t2 * x.y
+    }
+}
+
+/// The simulated datum of `nominal` (model frame, ≈ the approximate frame) from its points,
+/// constrained by the datums already simulated (`before`: nominal, simulated pairs).
+pub(super) fn simulate(
+    label: &str,
+    nominal: &Nominal,
+    points: &[Vector3<f64>],
+    method: DatumMethod,
+    before: &[(Nominal, Simulated)],
+) -> Result<Simulated> {
+    let what = format!("datum {label}");
+    let primary_plane = before.iter().find_map(|(_, s)| match s {
+        Simulated::Plane { point, normal } => Some((*point, *normal)),
+        _ => None,
+    });
+    let planes: Vec<(Vector3<f64>, Vector3<f64>)> = before
+        .iter()
+        .filter_map(|(n, s)| match (n, s) {
+            (Nominal::Plane { normal: nn, .. }, Simulated::Plane { normal, .. }) => {
+                Some((*nn, *normal))
+            }
+            _ => None,
+        })
+        .collect();
+    match *nominal {
+        Nominal::Plane { normal: nn, .. } => {
+            let n = match planes.len() {
+                0 => match method {
+                    DatumMethod::Ls => {
+                        let f = fit(ElementKind::Plane, points, FitMethod::LeastSquares)
+                            .map_err(|e| element_error(&what, e))?;
+                        let Element::Plane { normal, .. } = f.element else {
+                            unreachable!()
+                        };
+                        if normal.dot(&nn) < 0.0 {
+                            -normal
+                        } else {
+                            normal
+                        }
+                    }
+                    DatumMethod::Minmax => minmax_plane(points, &nn, &what)?,
+                    DatumMethod::L1 => {
+                        let (t1, t2) = tangents(&nn);
+                        l1_fit(points, nn, &[t1, t2])?.0
+                    }
+                },
+                1 => {
+                    let (an, a) = planes[0];
+                    if an.cross(&nn).norm() < 1e-6 {
+                        return Err(Error::Gdt(format!(
+                            "{what} is parallel to the primary datum: it cannot fix another motion; choose a face at an angle to it"
+                        )));
+                    }
+                    if an.dot(&nn).abs() > 1e-9 {
+                        return Err(Error::Gdt(format!(
+                            "{what}: a plane at {:.3}° to the datum before it; only perpendicular datum planes are supported",
+                            an.dot(&nn).clamp(-1.0, 1.0).acos().to_degrees()
+                        )));
+                    }
+                    // Perpendicular to the datum plane before it: a line in that plane.
+                    let frame = Plane2::new(Vector3::zeros(), a);
+                    let flat: Vec<Vector3<f64>> = points.iter().map(|p| frame.flat(p)).collect();
+                    let nn2 = Vector2::new(nn.dot(&frame.t1), nn.dot(&frame.t2)).normalize();
+                    let n2 = match method {
+                        DatumMethod::Ls | DatumMethod::Minmax => {
+                            let m = if method == DatumMethod::Ls {
+                                FitMethod::LeastSquares
+                            } else {
+                                FitMethod::Minimax
+                            };
+                            let f = fit(ElementKind::Line2, &flat, m)
+                                .map_err(|e| element_error(&what, e))?;
+                            let Element::Line2 { direction, .. } = f.element else {
+                                unreachable!()
+                            };
+                            let n2 = Vector2::new(-direction.y, direction.x);
+                            if n2.dot(&nn2) < 0.0 {
+                                -n2
+                            } else {
+                                n2
+                            }
+                        }
+                        DatumMethod::L1 => {
+                            let n3 = Vector3::new(nn2.x, nn2.y, 0.0);
+                            let t = Vector3::new(-nn2.y, nn2.x, 0.0);
+                            let (n, _) = l1_fit(&flat, n3, &[t])?;
+                            Vector2::new(n.x, n.y).normalize()
+                        }
+                    };
+                    frame.lift_dir(&n2)
+                }
+                _ => {
+                    let (an, a) = planes[0];
+                    let (bn, b) = planes[1];
+                    let want = an.cross(&bn);
+                    if want.cross(&nn).norm() > 1e-9 {
+                        return Err(Error::Gdt(format!(
+                            "{what}: a tertiary plane must be perpendicular to both datum planes before it"
+                        )));
+                    }
+                    let n = a.cross(&b).normalize();
+                    if n.dot(&nn) < 0.0 {
+                        -n
+                    } else {
+                        n
+                    }
+                }
+            };
+            let d = if planes.is_empty() && method == DatumMethod::L1 {
+                let (t1, t2) = tangents(&nn);
+                l1_fit(points, nn, &[t1, t2])?.1
+            } else if planes.len() == 1 && method == DatumMethod::L1 {
+                // The median after the direction was fixed by the LP.
+                offset(points, &n, DatumMethod::L1)
+            } else {
+                offset(points, &n, method)
+            };
+            Ok(Simulated::Plane {
+                point: n * d,
+                normal: n,
+            })
+        }
+        Nominal::Axis {
+            direction: na,
+            internal,
+            ..
+        } => {
+            let m = match (method, internal) {
+                (DatumMethod::Ls, _) => FitMethod::LeastSquares,
+                (_, true) => FitMethod::Inscribed,
+                (_, false) => FitMethod::Circumscribed,
+            };
+            if method == DatumMethod::L1 {
+                return Err(Error::Gdt(format!(
+                    "{what}: the l1 method applies to planar datums; use ls or minmax for a cylinder"
+                )));
+            }
+            match primary_plane {
+                Some((_, a))
+                    if before
+                        .iter()
+                        .any(|(_, s)| matches!(s, Simulated::Plane { .. })) =>
+                {
+                    let an = planes[0].0;
+                    if an.cross(&na).norm() > 1e-9 {
+                        return Err(Error::Gdt(format!(
+                            "{what}: a cylinder datum after a plane must be perpendicular to it (its axis along the plane's normal)"
+                        )));
+                    }
+                    let frame = Plane2::new(Vector3::zeros(), a);
+                    let flat: Vec<Vector3<f64>> = points.iter().map(|p| frame.flat(p)).collect();
+                    let f =
+                        fit(ElementKind::Circle2, &flat, m).map_err(|e| element_error(&what, e))?;
+                    let Element::Circle { center, radius, .. } = f.element else {
+                        unreachable!()
+                    };
+                    Ok(Simulated::Axis {
+                        point: frame.lift(&center.xy()),
+                        direction: if a.dot(&na) < 0.0 { -a } else { a },
+                        size: 2.0 * radius,
+                    })
+                }
+                _ => {
+                    let f = fit(ElementKind::Cylinder, points, m)
+                        .map_err(|e| element_error(&what, e))?;
+                    let Element::Cylinder {
+                        point,
+                        direction,
+                        radius,
+                    } = f.element
+                    else {
+                        unreachable!()
+                    };
+                    Ok(Simulated::Axis {
+                        point,
+                        direction: if direction.dot(&na) < 0.0 {
+                            -direction
+                        } else {
+                            direction
+                        },
+                        size: 2.0 * radius,
+                    })
+                }
+            }
+        }
+        Nominal::Point { internal, .. } => {
+            let m = match (method, internal) {
+                (DatumMethod::Ls, _) => FitMethod::LeastSquares,
+                (_, true) => FitMethod::Inscribed,
+                (_, false) => FitMethod::Circumscribed,
+            };
+            let f = fit(ElementKind::Sphere, points, m).map_err(|e| element_error(&what, e))?;
+            let Element::Sphere { center, radius } = f.element else {
+                unreachable!()
+            };
+            Ok(Simulated::Point {
+                center,
+                size: 2.0 * radius,
+            })
+        }
+        Nominal::Other => Err(Error::Gdt(format!(
+            "{what}: a datum feature must be a plane, a cylinder or a sphere"
+        ))),
+    }
+}
+
+/// The datum reference frame: the map from the model's nominal datum geometry to the simulated
+/// datums, and the motions each datum fixed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// nominal → simulated (both in the approximate frame's coordinates).
+    pub map: SE3<f64>,
+    /// Per datum, the twists it fixed (model frame, (v, ω)).
+    pub fixed: Vec<Vec<Twist<f64>>>,
+    /// The motions no datum fixed (model frame).
+    pub free: Vec<Twist<f64>>,
+}
+
+/// The rotation taking a onto a' exactly and b as close to b' as it allows.
+fn rotation_from(
+    a: &Vector3<f64>,
+    a2: &Vector3<f64>,
+    b: Option<(&Vector3<f64>, &Vector3<f64>)>,
+) -> Matrix3<f64> {
+    let basis = |x: &Vector3<f64>, y: Option<&Vector3<f64>>| {
+        let e1 = x.normalize();
+        let e2 = match y {
+            Some(y) => (y - e1 * e1.dot(y)).normalize(),
+            None => tangents(&e1).0,
+        };
+        Matrix3::from_columns(&[e1, e2, e1.cross(&e2)])
+    };
+    match b {
+        Some((b, b2)) => basis(a2, Some(b2)) * basis(a, Some(b)).transpose(),
+        None => {
+            // The smallest rotation taking a onto a'.
+            let (a, a2) = (a.normalize(), a2.normalize());
+            let axis = a.cross(&a2);
+            let s = axis.norm();
+            let c = a.dot(&a2);
+            if s < 1e-15 {
+                if c > 0.0 {
+                    Matrix3::identity()
+                } else {
+                    let t = tangents(&a).0;
+                    Matrix3::identity() * -1.0 + t * t.transpose() * 2.0
+                }
+            } else {
+                *SO3::exp(&(axis / s * s.atan2(c))).matrix()
+            }
+        }
+    }
+}
+
+/// Builds the frame from the datums in order (nominal, simulated).
+pub(super) fn frame(datums: &[(Nominal, Simulated)], length_scale: f64) -> Frame {
+    // Directions (nominal, simulated) and located points in order.
+    let mut dirs: Vec<(usize, Vector3<f64>, Vector3<f64>)> = Vec::new();
+    let mut located: Vec<(usize, Vector3<f64>, Vector3<f64>)> = Vec::new();
+    for (k, (n, s)) in datums.iter().enumerate() {
+        match (n, s) {
+            (Nominal::Plane { normal: a, .. }, Simulated::Plane { normal: b, .. }) => {
+                dirs.push((k, *a, *b))
+            }
+            (
+                Nominal::Axis {
+                    direction: a,
+                    point: p,
+                    ..
+                },
+                Simulated::Axis {
+                    direction: b,
+                    point: q,
+                    ..
+                },
+            ) => {
+                dirs.push((k, *a, *b));
+                located.push((k, *p, *q));
+            }
+            (Nominal::Point { center: p, .. }, Simulated::Point { center: q, .. }) => {
+                located.push((k, *p, *q))
+            }
+            _ => {}
+        }
+    }
+    let mut fixed: Vec<Vec<Twist<f64>>> = vec![Vec::new(); datums.len()];
+    let location = |k: usize| match datums[k].0 {
+        Nominal::Plane { point, .. } => point,
+        Nominal::Axis { point, .. } => point,
+        Nominal::Point { center, .. } => center,
+        Nominal::Other => Vector3::zeros(),
+    };
+    let rot_twist = |w: Vector3<f64>, p: Vector3<f64>| Twist::new(p.cross(&w), w);
+    let mut r = Matrix3::identity();
+    let mut rot_free: Vec<Vector3<f64>> = vec![Vector3::x(), Vector3::y(), Vector3::z()];
+    if let Some(&(k1, a, a2)) = dirs.first() {
+        let (t1, t2) = tangents(&a);
+        fixed[k1].extend([rot_twist(t1, location(k1)), rot_twist(t2, location(k1))]);
+        rot_free = vec![a];
+        // The second independent direction, else a clocking vector between located features.
+        let second = dirs[1..]
+            .iter()
+            .find(|(_, b, _)| b.cross(&a).norm() > 1e-6)
+            .map(|&(k, b, b2)| (k, b, b2))
+            .or_else(|| {
+                located.windows(2).find_map(|w| {
+                    let (k, p1, q1) = w[0];
+                    let (l, p2, q2) = w[1];
+                    let v = p2 - p1;
+                    let v2 = q2 - q1;
+                    let v = v - a * a.dot(&v);
+                    (v.norm() > 1e-9 * length_scale).then_some((k.max(l), v, v2))
+                })
+            });
+        r = rotation_from(&a, &a2, second.as_ref().map(|(_, b, b2)| (b, b2)));
+        if let Some((k2, _, _)) = second {
+            fixed[k2].push(rot_twist(a, location(k2)));
+            rot_free.clear();
+        }
+    }
+    // Translation: the offset equations in order, each kept by the later ones.
+    let mut t = Vector3::zeros();
+    let mut used: Vec<Vector3<f64>> = Vec::new();
+    for (k, (n, s)) in datums.iter().enumerate() {
+        let rows: Vec<(Vector3<f64>, f64)> = match (n, s) {
+            (Nominal::Plane { point, .. }, Simulated::Plane { point: q, normal }) => {
+                vec![(*normal, normal.dot(&(q - r * point)))]
+            }
+            (
+                Nominal::Axis { point, .. },
+                Simulated::Axis {
+                    point: q,
+                    direction,
+                    ..
+                },
+            ) => {
+                let (e1, e2) = tangents(direction);
+                vec![
+                    (e1, e1.dot(&(q - r * point))),
+                    (e2, e2.dot(&(q - r * point))),
+                ]
+            }
+            (Nominal::Point { center, .. }, Simulated::Point { center: q, .. }) => {
+                let w = q - r * center;
+                vec![
+                    (Vector3::x(), w.x),
+                    (Vector3::y(), w.y),
+                    (Vector3::z(), w.z),
+                ]
+            }
+            _ => vec![],
+        };
+        for (a, b) in rows {
+            let mut p = a;
+            for u in &used {
+                p -= u * u.dot(&p);
+            }
+            if p.norm() < 1e-6 {
+                continue;
+            }
+            // Move t along p (orthogonal to every earlier equation) until aᵀt = b.
+            t += p * ((b - a.dot(&t)) / a.dot(&p));
+            let pu = p.normalize();
+            used.push(pu);
+            // In the model frame: translation along Rᵀp.
+            fixed[k].push(Twist::new(r.transpose() * pu, Vector3::zeros()));
+        }
+    }
+    let mut free: Vec<Twist<f64>> = Vec::new();
+    let mut trans_free = vec![Vector3::x(), Vector3::y(), Vector3::z()];
+    for u in &used {
+        let um = r.transpose() * u;
+        trans_free = trans_free
+            .into_iter()
+            .map(|v| v - um * um.dot(&v))
+            .collect();
+    }
+    // An orthonormal basis of what is left of the translations.
+    let mut basis: Vec<Vector3<f64>> = Vec::new();
+    for v in trans_free {
+        let mut w = v;
+        for b in &basis {
+            w -= b * b.dot(&w);
+        }
+        if w.norm() > 1e-6 {
+            basis.push(w.normalize());
+        }
+    }
+    free.extend(basis.into_iter().map(|v| Twist::new(v, Vector3::zeros())));
+    let origin = datums
+        .first()
+        .map(|_| location(0))
+        .unwrap_or_else(Vector3::zeros);
+    free.extend(rot_free.into_iter().map(|w| rot_twist(w, origin)));
+    Frame {
+        map: SE3::from_parts(SO3::from_matrix_unchecked(r), t),
+        fixed,
+        free,
+    }
+}

@@ -1,0 +1,667 @@
+//! Datum reference frames and GD&T evaluation (ASME Y14.5, ISO 5459, ISO 1101).
+//!
+//! A [`Spec`] names datums (A primary, B secondary, C tertiary, by the order a control lists
+//! them) and controls; [`evaluate`] builds each control's datum reference frame from the
+//! measured points of the datum features and evaluates the control in it.
+//!
+//! **Datum stages and symmetry.** A datum feature's simulator is invariant under the symmetry
+//! subgroup G0 of its nominal surface (thesis Fig. 4.1): a plane under the translations along
+//! it and the rotation about its normal, a cylinder under the translation along and rotation
+//! about its axis, a sphere under the rotations about its centre. Datum k is fitted over the
+//! motions the datums 1…k−1 left free, and removes from them exactly those not in its G0: with
+//! F₀ = se(3) and F_k = F_{k−1} ∩ g0_k, datum k fixes F_{k−1} ⊖ F_k. A primary plane fixes 3
+//! motions (its normal translation and the two rotations about in-plane axes), a perpendicular
+//! secondary plane 2 (the rotation about the primary's normal and its own normal translation),
+//! a tertiary plane perpendicular to both the last translation; a hole perpendicular to a primary
+//! plane fixes the 2 translations across its axis, and then a second hole (or a plane) the
+//! rotation about the axis. [`GdtResult::datums`] lists the twists each fixed and
+//! [`GdtResult::free`] what is left; a control that needs a motion fixed that is still free is
+//! refused with that motion named.
+//!
+//! **Methods** ([`DatumMethod`]): `ls`, the constrained least-squares simulator (a plane's
+//! offset the mean, a hole's axis the least-squares circle's); `minmax`, constrained Chebyshev
+//! on the material side (a plane tangent to the material minimizing the largest gap — it has
+//! the direction of the minimum-zone plane — a hole's largest inscribed and a pin's smallest
+//! circumscribed cylinder); `l1`, the least sum of absolute deviations (an LP; the offset a
+//! median).
+//!
+//! **Characteristics** (each a measured value in model units, the tolerance with any bonus,
+//! pass/fail and the worst point; see [`Characteristic`]):
+//! - form, without datums: flatness (minimum-zone planes), straightness (the smallest cylinder
+//!   about a line), circularity (minimum-zone circles per cross-section), cylindricity;
+//! - orientation in the datum frame: a plane face between two planes of its nominal normal
+//!   (value max nᵀq − min nᵀq), an axis in a cylinder of its nominal direction (the derived
+//!   axis's ends across it);
+//! - position: the derived axis (the unrelated mating envelope's axis, between the points'
+//!   extreme stations) in a cylinder about the true position, value 2·max distance of its ends,
+//!   with MMC/LMC bonus |size − MMC| from the mating size;
+//! - profile of a surface: signed distances d to the nominal face in the datum frame (or after
+//!   a best fit without datums), value 2·max |d| (equal-bilateral) or the scaled disposed zone;
+//! - circular and total runout about the primary datum axis (radial for cylinders, axial for
+//!   faces across the axis).
+//!
+//! **Datum shift** (datum features of size at MMB): the frame may move within the simulator;
+//! position is evaluated at the most favourable admissible shift, reported, and never added to
+//! the tolerance (`shift`).
+//!
+//! ## Example: flatness and the position of a hole
+//! ```
+//! use localize::Measurement;
+//! use nalgebra::Vector3;
+//! use tolerance::gdt::{evaluate, Characteristic, ControlSpec, DatumMethod, DatumSpec, Spec};
+//! let model = surfaces::Model::catalog("bracket")?;
+//! // Points on the base (flat to 3 µm) and exactly on the bore, the part where it belongs.
+//! let mut m = Vec::new();
+//! for (i, f) in ["base-bottom", "base-top"].iter().enumerate() {
+//!     let face = model.face(f)?;
+//!     let d = face.domain();
+//!     for k in 0..16 {
+//!         let (u, v) = (d.u.min + d.u.length() * (0.1 + 0.8 * (k % 4) as f64 / 3.0),
+//!                       d.v.min + d.v.length() * (0.1 + 0.8 * (k / 4) as f64 / 3.0));
+//!         let bump = if i == 0 && k == 5 { 0.003 } else { 0.0 };
+//!         let n = face.outward_normal(u, v).unwrap();
+//!         m.push(Measurement::new(face.point(u, v) + n * bump, *f));
+//!     }
+//! }
+//! let spec = Spec {
+//!     controls: vec![ControlSpec::new("flat-1", Characteristic::Flatness, &["base-bottom"], 0.01)],
+//!     ..Spec::default()
+//! };
+//! let r = evaluate(&model, &m, &spec)?;
+//! assert!((r.controls[0].value - 0.003).abs() < 1e-9);
+//! assert!(r.controls[0].pass);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod control;
+mod datum;
+mod nominal;
+mod shift;
+mod spec;
+
+pub use control::Worst;
+pub use nominal::Nominal;
+pub use spec::{
+    Boundary, Characteristic, ControlSpec, DatumMethod, DatumRef, DatumSpec, Modifier, Size, Spec,
+    Zone,
+};
+
+use crate::error::{Error, Result};
+use datum::{Frame, Simulated};
+use lie::{Twist, SE3};
+use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+use surfaces::Model;
+
+impl ControlSpec {
+    /// A control of `characteristic` on `faces` with `tolerance`, without datums or modifiers.
+    pub fn new(id: &str, characteristic: Characteristic, faces: &[&str], tolerance: f64) -> Self {
+        Self {
+            id: id.into(),
+            characteristic,
+            faces: faces.iter().map(|f| f.to_string()).collect(),
+            tolerance,
+            modifier: None,
+            datums: Vec::new(),
+            size: None,
+            zone: None,
+        }
+    }
+
+    /// With these datum references (`"A"`, `"B|mmb"`).
+    pub fn with_datums(mut self, datums: &[&str]) -> Self {
+        self.datums = datums.iter().map(|d| d.to_string()).collect();
+        self
+    }
+
+    /// With a material condition modifier and the feature's size limits.
+    pub fn with_modifier(mut self, modifier: Modifier, size: Size) -> Self {
+        self.modifier = Some(modifier);
+        self.size = Some(size);
+        self
+    }
+
+    /// With a disposed profile zone.
+    pub fn with_zone(mut self, zone: Zone) -> Self {
+        self.zone = Some(zone);
+        self
+    }
+}
+
+impl DatumSpec {
+    /// A datum on `faces` by `method`.
+    pub fn new(faces: &[&str], method: DatumMethod) -> Self {
+        Self {
+            faces: faces.iter().map(|f| f.to_string()).collect(),
+            method,
+            size: None,
+        }
+    }
+
+    /// With the size limits of a datum feature of size (for MMB/LMB).
+    pub fn with_size(mut self, size: Size) -> Self {
+        self.size = Some(size);
+        self
+    }
+}
+
+/// A datum of the frame and the motions it fixed.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[non_exhaustive]
+pub struct DatumResult {
+    /// Its label.
+    pub label: String,
+    /// Its method.
+    pub method: &'static str,
+    /// The twists it fixed (model frame, (v, ω)).
+    pub fixed: Vec<Twist<f64>>,
+}
+
+/// The result of one control.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[non_exhaustive]
+pub struct ControlResult {
+    /// The control's id.
+    pub id: String,
+    /// Its characteristic.
+    pub characteristic: &'static str,
+    /// The measured value (model units; the zone's diameter for position).
+    pub value: f64,
+    /// The stated tolerance.
+    pub tolerance: f64,
+    /// The bonus tolerance from the feature's size (MMC/LMC), else 0.
+    pub bonus: f64,
+    /// value ≤ tolerance + bonus (and the size within its limits where a modifier applies).
+    pub pass: bool,
+    /// The worst point.
+    pub worst: Worst,
+    /// The feature's measured mating size (diameter), for features of size.
+    pub size: Option<f64>,
+    /// The datum shift used (model frame), when a datum is referenced at MMB.
+    pub shift: Option<Vector3<f64>>,
+    /// The value without the shift, when a shift was used.
+    pub unshifted_value: Option<f64>,
+    /// Why it failed beyond the value (a size out of its limits), if so.
+    pub note: Option<String>,
+}
+
+/// The result of a specification.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct GdtResult {
+    /// The datum reference frame of the controls with the most datums: model → machine.
+    pub transform: SE3<f64>,
+    /// Its datums in order of precedence.
+    pub datums: Vec<DatumResult>,
+    /// The motions that frame leaves free (model frame).
+    pub free: Vec<Twist<f64>>,
+    /// Every control, in the specification's order.
+    pub controls: Vec<ControlResult>,
+}
+
+fn gdt(msg: String) -> Error {
+    Error::Gdt(msg)
+}
+
+/// The indices of the measurements on `faces`.
+fn indices(measurements: &[Measurement], faces: &[String]) -> Vec<usize> {
+    measurements
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| faces.contains(&m.face))
+        .map(|(i, _)| i)
+        .collect()
+}
+
+fn describe(x: &Twist<f64>) -> String {
+    let f = |v: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z);
+    if x.omega.norm() < 1e-12 {
+        format!("the translation along {}", f(&x.v.normalize()))
+    } else {
+        format!("the rotation about {}", f(&x.omega.normalize()))
+    }
+}
+
+/// Whether the motion ξ moves the nominal feature (ξ is not in its symmetry subgroup).
+fn moves(
+    face: &surfaces::Face,
+    xi: &Twist<f64>,
+    scale: f64,
+    orientation_only: bool,
+    nominal: &Nominal,
+) -> Result<bool> {
+    if orientation_only {
+        // Orientation: only rotations matter, and those about the feature's own direction do
+        // not change it.
+        let w = xi.omega;
+        if w.norm() < 1e-12 {
+            return Ok(false);
+        }
+        let dir = match nominal {
+            Nominal::Plane { normal, .. } => *normal,
+            Nominal::Axis { direction, .. } => *direction,
+            _ => return Ok(true),
+        };
+        return Ok(w.normalize().cross(&dir).norm() > 1e-9);
+    }
+    Ok(!face.symmetry(scale)?.contains(xi))
+}
+
+struct Evaluated {
+    frame: Frame,
+    transform: SE3<f64>,
+    simulated: Vec<(String, Nominal, Simulated)>,
+}
+
+/// Evaluates every control of `spec` on the measured points (machine frame, each labelled with
+/// its face).
+pub fn evaluate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<GdtResult> {
+    validate(model, measurements, spec)?;
+    let scale = model.size();
+    // The approximate pose: a least-squares localization of every point.
+    let g0 = Problem::new(model.clone(), measurements)
+        .ok()
+        .and_then(|p| {
+            localize(
+                &p,
+                &mut HongTan,
+                &p.initial_pose(),
+                &LocalizeOptions::default(),
+                None,
+            )
+            .ok()
+            .map(|r| r.pose)
+        })
+        .unwrap_or_else(SE3::identity);
+    let approx: Vec<Vector3<f64>> = measurements
+        .iter()
+        .map(|m| g0.inverse_act_point(&m.point))
+        .collect();
+    let nominal_of = |faces: &[String], what: &str| -> Result<Nominal> {
+        let fs: Vec<&surfaces::Face> = faces
+            .iter()
+            .map(|f| model.face(f))
+            .collect::<std::result::Result<_, _>>()?;
+        nominal::of_faces(&fs, what)
+    };
+    let mut frames: BTreeMap<Vec<String>, Evaluated> = BTreeMap::new();
+    let mut build = |labels: &[String]| -> Result<()> {
+        if frames.contains_key(labels) {
+            return Ok(());
+        }
+        let mut done: Vec<(Nominal, Simulated)> = Vec::new();
+        let mut sims = Vec::new();
+        for l in labels {
+            let d = &spec.datums[l];
+            let n = nominal_of(&d.faces, &format!("datum {l}"))?;
+            let pts: Vec<Vector3<f64>> = indices(measurements, &d.faces)
+                .iter()
+                .map(|&i| approx[i])
+                .collect();
+            let s = datum::simulate(l, &n, &pts, d.method, &done)?;
+            done.push((n, s));
+            sims.push((l.clone(), n, s));
+        }
+        let frame = datum::frame(&done, scale);
+        let transform = g0 * frame.map;
+        frames.insert(
+            labels.to_vec(),
+            Evaluated {
+                frame,
+                transform,
+                simulated: sims,
+            },
+        );
+        Ok(())
+    };
+    let mut refs_of: Vec<Vec<DatumRef>> = Vec::new();
+    for c in &spec.controls {
+        let refs: Vec<DatumRef> = c
+            .datums
+            .iter()
+            .map(|d| DatumRef::parse(d).map_err(gdt))
+            .collect::<Result<_>>()?;
+        let labels: Vec<String> = refs.iter().map(|r| r.label.clone()).collect();
+        build(&labels)?;
+        refs_of.push(refs);
+    }
+    let mut controls = Vec::new();
+    for (c, refs) in spec.controls.iter().zip(&refs_of) {
+        let labels: Vec<String> = refs.iter().map(|r| r.label.clone()).collect();
+        let ev = &frames[&labels];
+        controls.push(control(model, measurements, spec, c, refs, ev, g0, scale)?);
+    }
+    // The reported frame: the controls' longest datum system.
+    let (transform, datums, free) = match frames.iter().max_by_key(|(k, _)| k.len()) {
+        Some((labels, ev)) if !labels.is_empty() => (
+            ev.transform,
+            labels
+                .iter()
+                .zip(&ev.frame.fixed)
+                .map(|(l, f)| DatumResult {
+                    label: l.clone(),
+                    method: spec.datums[l].method.as_str(),
+                    fixed: f.clone(),
+                })
+                .collect(),
+            ev.frame.free.clone(),
+        ),
+        _ => (g0, Vec::new(), Vec::new()),
+    };
+    Ok(GdtResult {
+        transform,
+        datums,
+        free,
+        controls,
+    })
+}
+
+fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<()> {
+    let ids: Vec<&str> = model.faces().iter().map(|f| f.id()).collect();
+    let check_faces = |faces: &[String], what: &str| -> Result<()> {
+        if faces.is_empty() {
+            return Err(gdt(format!("{what}: no faces given (\"faces\": [\"…\"])")));
+        }
+        for f in faces {
+            if !ids.contains(&f.as_str()) {
+                return Err(gdt(format!(
+                    "{what}: face {f:?} is not in the model (its faces: {})",
+                    ids.join(", ")
+                )));
+            }
+            if !measurements.iter().any(|m| &m.face == f) {
+                return Err(gdt(format!("{what}: no measured points on face {f:?}")));
+            }
+        }
+        Ok(())
+    };
+    for (l, d) in &spec.datums {
+        check_faces(&d.faces, &format!("datum {l}"))?;
+    }
+    for c in &spec.controls {
+        let what = format!("control {} ({})", c.id, c.characteristic.as_str());
+        check_faces(&c.faces, &what)?;
+        if !(c.tolerance.is_finite() && c.tolerance >= 0.0) {
+            return Err(gdt(format!(
+                "{what}: the tolerance {} must be a number ≥ 0",
+                c.tolerance
+            )));
+        }
+        let face = model.face(&c.faces[0])?;
+        let n = Nominal::of(face);
+        if matches!(c.modifier, Some(Modifier::Mmc | Modifier::Lmc)) && !n.has_size() {
+            return Err(gdt(format!(
+                "{what}: a material condition modifier applies to a feature of size (a hole, pin or sphere); face {:?} is a {}",
+                c.faces[0],
+                n.kind()
+            )));
+        }
+        if let Some(z) = c.zone {
+            if c.characteristic != Characteristic::Profile
+                || !(z.outside >= 0.0 && z.outside <= c.tolerance)
+            {
+                return Err(gdt(format!(
+                    "{what}: a zone disposition applies to profile, with 0 ≤ outside ≤ the tolerance"
+                )));
+            }
+        }
+        let form = matches!(
+            c.characteristic,
+            Characteristic::Flatness
+                | Characteristic::Straightness
+                | Characteristic::Circularity
+                | Characteristic::Cylindricity
+        );
+        if form && !c.datums.is_empty() {
+            return Err(gdt(format!("{what}: a form tolerance takes no datums")));
+        }
+        let needs = matches!(
+            c.characteristic,
+            Characteristic::Parallelism
+                | Characteristic::Perpendicularity
+                | Characteristic::Angularity
+                | Characteristic::Position
+                | Characteristic::CircularRunout
+                | Characteristic::TotalRunout
+        );
+        if needs && c.datums.is_empty() {
+            return Err(gdt(format!(
+                "{what}: needs datums (\"datums\": [\"A\", …])"
+            )));
+        }
+        let mut seen = Vec::new();
+        for d in &c.datums {
+            let r = DatumRef::parse(d).map_err(|e| gdt(format!("{what}: {e}")))?;
+            let Some(ds) = spec.datums.get(&r.label) else {
+                return Err(gdt(format!(
+                    "{what}: datum {:?} is not defined in \"datums\" (defined: {})",
+                    r.label,
+                    spec.datums.keys().cloned().collect::<Vec<_>>().join(", ")
+                )));
+            };
+            if seen.contains(&r.label) {
+                return Err(gdt(format!("{what}: datum {:?} referenced twice", r.label)));
+            }
+            seen.push(r.label.clone());
+            if r.boundary.is_some() {
+                let n = Nominal::of(model.face(&ds.faces[0])?);
+                if !n.has_size() {
+                    return Err(gdt(format!(
+                        "{what}: {d:?}: a material boundary applies to a datum feature of size (a hole, pin or sphere); datum {} is a {}",
+                        r.label,
+                        n.kind()
+                    )));
+                }
+                if ds.size.is_none() {
+                    return Err(gdt(format!(
+                        "{what}: {d:?} needs the size limits of datum {} (\"size\": {{\"nominal\": …, \"plus\": …, \"minus\": …}} in its definition)",
+                        r.label
+                    )));
+                }
+                if r.boundary == Some(Boundary::Lmb) {
+                    return Err(gdt(format!("{what}: {d:?}: datum shift at LMB is not supported yet; use mmb or no modifier")));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn control(
+    model: &Model,
+    measurements: &[Measurement],
+    spec: &Spec,
+    c: &ControlSpec,
+    refs: &[DatumRef],
+    ev: &Evaluated,
+    g0: SE3<f64>,
+    scale: f64,
+) -> Result<ControlResult> {
+    let what = format!("control {} ({})", c.id, c.characteristic.as_str());
+    let face = model.face(&c.faces[0])?;
+    let fs: Vec<&surfaces::Face> = c
+        .faces
+        .iter()
+        .map(|f| model.face(f))
+        .collect::<std::result::Result<_, _>>()?;
+    let nominal = nominal::of_faces(&fs, &what)?;
+    // The motions the control needs fixed.
+    // An orientation zone may turn about one datum plane's normal when the datums leave that
+    // rotation free (perpendicularity to A alone).
+    let orientation = matches!(
+        c.characteristic,
+        Characteristic::Parallelism | Characteristic::Perpendicularity | Characteristic::Angularity
+    );
+    let mut free_rotation = None;
+    // Runout is measured about the datum axis itself: the motions along and about it, which a
+    // lone datum axis leaves free, do not change it.
+    let runout = matches!(
+        c.characteristic,
+        Characteristic::CircularRunout | Characteristic::TotalRunout
+    );
+    if !refs.is_empty() && !runout {
+        for xi in &ev.frame.free {
+            if orientation
+                && free_rotation.is_none()
+                && xi.omega.norm() > 1e-12
+                && moves(face, xi, scale, true, &nominal)?
+            {
+                free_rotation = Some(xi.omega.normalize());
+                continue;
+            }
+            if moves(face, xi, scale, orientation, &nominal)? {
+                return Err(gdt(format!(
+                    "{what}: the datums [{}] leave free {}, which moves the controlled feature; add a datum that fixes it",
+                    c.datums.join(", "),
+                    describe(xi)
+                )));
+            }
+        }
+    }
+    let idx = indices(measurements, &c.faces);
+    let transform = if refs.is_empty() { g0 } else { ev.transform };
+    let q: Vec<Vector3<f64>> = idx
+        .iter()
+        .map(|&i| transform.inverse_act_point(&measurements[i].point))
+        .collect();
+    let deviations = if c.characteristic == Characteristic::Profile {
+        let ms: Vec<Measurement> = idx.iter().map(|&i| measurements[i].clone()).collect();
+        let problem = Problem::new(model.clone(), &ms)?;
+        let pose = if refs.is_empty() {
+            // Without datums: the best fit of the controlled faces alone.
+            localize(
+                &problem,
+                &mut HongTan,
+                &g0,
+                &LocalizeOptions::default(),
+                None,
+            )?
+            .pose
+        } else {
+            transform
+        };
+        let (_, feet) = problem.feet_at(&pose)?;
+        Some(feet.iter().map(|f| f.signed_distance).collect::<Vec<f64>>())
+    } else {
+        None
+    };
+    let datum_axis = ev.simulated.first().and_then(|(_, n, _)| match n {
+        Nominal::Axis {
+            point, direction, ..
+        } => Some((*point, *direction)),
+        _ => None,
+    });
+    let mut m = control::measure(
+        c,
+        &nominal,
+        &q,
+        &idx,
+        datum_axis,
+        deviations.as_deref(),
+        free_rotation,
+    )?;
+    let internal = matches!(
+        nominal,
+        Nominal::Axis { internal: true, .. } | Nominal::Point { internal: true, .. }
+    );
+    let bonus = match m.size {
+        Some(s) => control::bonus(c, s, internal)?,
+        None => 0.0,
+    };
+    // Datum shift for position with a datum feature of size at MMB.
+    let mut shift = None;
+    let mut unshifted = None;
+    if c.characteristic == Characteristic::Position {
+        if let Some((r, (_, n, _))) = refs.iter().zip(&ev.simulated).find(|(r, (_, n, _))| {
+            r.boundary == Some(Boundary::Mmb) && matches!(n, Nominal::Axis { .. })
+        }) {
+            let Nominal::Axis {
+                point: dp,
+                direction: da,
+                internal: din,
+                ..
+            } = *n
+            else {
+                unreachable!()
+            };
+            let size = spec.datums[&r.label].size.expect("validated");
+            let mmb = if din {
+                size.nominal - size.minus
+            } else {
+                size.nominal + size.plus
+            };
+            let dpts: Vec<Vector3<f64>> = indices(measurements, &spec.datums[&r.label].faces)
+                .iter()
+                .map(|&i| transform.inverse_act_point(&measurements[i].point))
+                .collect();
+            let sim = shift::Simulator {
+                point: dp,
+                axis: da,
+                points: &dpts,
+                radius: 0.5 * mmb,
+                internal: din,
+            };
+            let Nominal::Axis {
+                point,
+                direction,
+                internal,
+                ..
+            } = nominal
+            else {
+                unreachable!()
+            };
+            let (e1, e2, _) = control::mating_axis(&q, internal, c)?;
+            let (tau, v) = shift::best_shift(&sim, &[e1, e2], &point, &direction);
+            if v.is_finite() {
+                unshifted = Some(m.value);
+                m.value = v;
+                shift = Some(tau);
+            } else {
+                m.note_failure = Some(format!(
+                    "datum {} does not admit its MMB simulator ({mmb}): the feature is smaller than its boundary",
+                    r.label
+                ));
+            }
+        }
+    }
+    let mut note = m.note_failure.take();
+    let mut pass = match m.within {
+        Some(w) => w,
+        None => m.value <= c.tolerance + bonus + 1e-12 * scale,
+    };
+    if let (Some(s), Some(Modifier::Mmc | Modifier::Lmc)) = (c.size, c.modifier) {
+        let size = m.size.unwrap_or(s.nominal);
+        let (lo, hi) = (s.nominal - s.minus, s.nominal + s.plus);
+        if size < lo - 1e-12 * scale || size > hi + 1e-12 * scale {
+            pass = false;
+            note = Some(format!(
+                "the size {size:.6} is outside its limits [{lo}, {hi}]"
+            ));
+        }
+    }
+    if note.is_some()
+        && shift.is_none()
+        && unshifted.is_none()
+        && m.within.is_none()
+        && c.characteristic == Characteristic::Position
+    {
+        pass = false;
+    }
+    Ok(ControlResult {
+        id: c.id.clone(),
+        characteristic: c.characteristic.as_str(),
+        value: m.value,
+        tolerance: c.tolerance,
+        bonus,
+        pass,
+        worst: m.worst,
+        size: m.size,
+        shift,
+        unshifted_value: unshifted,
+        note,
+    })
+}

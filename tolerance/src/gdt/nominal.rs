@@ -1,0 +1,125 @@
+//! The nominal geometry of the faces a specification names, in the model frame.
+
+use crate::error::{Error, Result};
+use nalgebra::Vector3;
+use surfaces::{AnySurface, Face};
+
+/// A face's nominal geometry as GD&T sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Nominal {
+    /// A plane: a point and the outward unit normal.
+    Plane {
+        /// A point of the plane.
+        point: Vector3<f64>,
+        /// The outward unit normal.
+        normal: Vector3<f64>,
+    },
+    /// A cylinder (a feature of size): its axis and radius; `internal` for a hole.
+    Axis {
+        /// A point of the axis.
+        point: Vector3<f64>,
+        /// The unit axis direction.
+        direction: Vector3<f64>,
+        /// The radius.
+        radius: f64,
+        /// A hole (material outside) rather than a pin.
+        internal: bool,
+    },
+    /// A sphere (a feature of size): its centre and radius.
+    Point {
+        /// The centre.
+        center: Vector3<f64>,
+        /// The radius.
+        radius: f64,
+        /// A spherical socket rather than a ball.
+        internal: bool,
+    },
+    /// Any other surface: only profile and form controls apply.
+    Other,
+}
+
+impl Nominal {
+    /// The nominal geometry of `face`.
+    pub fn of(face: &Face) -> Self {
+        let g = face.placement();
+        let d = face.domain();
+        let mid = |i: &surfaces::Interval| {
+            if i.min.is_finite() && i.max.is_finite() {
+                0.5 * (i.min + i.max)
+            } else {
+                0.0
+            }
+        };
+        let (u, v) = (mid(&d.u), mid(&d.v));
+        // Internal when the outward normal points toward the axis or centre.
+        let inward = |c: &Vector3<f64>| {
+            let p = face.point(u, v);
+            face.outward_normal(u, v)
+                .is_some_and(|n| n.dot(&(p - c)) < 0.0)
+        };
+        match face.surface() {
+            AnySurface::Plane(_) => Nominal::Plane {
+                point: g.act_point(&Vector3::zeros()),
+                normal: g.act_vector(&Vector3::z()) * face.orientation(),
+            },
+            AnySurface::Cylinder(c) => {
+                let point = g.act_point(&Vector3::zeros());
+                let direction = g.act_vector(&Vector3::z());
+                let p = face.point(u, v);
+                let foot = point + direction * (p - point).dot(&direction);
+                Nominal::Axis {
+                    point,
+                    direction,
+                    radius: c.radius(),
+                    internal: inward(&foot),
+                }
+            }
+            AnySurface::Sphere(s) => {
+                let center = g.act_point(&Vector3::zeros());
+                Nominal::Point {
+                    center,
+                    radius: s.radius(),
+                    internal: inward(&center),
+                }
+            }
+            _ => Nominal::Other,
+        }
+    }
+
+    /// A feature of size (cylinder or sphere).
+    pub fn has_size(&self) -> bool {
+        matches!(self, Nominal::Axis { .. } | Nominal::Point { .. })
+    }
+
+    /// The name of the kind, for messages.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Nominal::Plane { .. } => "plane",
+            Nominal::Axis { .. } => "cylinder",
+            Nominal::Point { .. } => "sphere",
+            Nominal::Other => "free-form surface",
+        }
+    }
+}
+
+/// The one nominal geometry of a group of faces (a datum or a controlled feature): they must be
+/// of one kind; the first face's geometry stands for them.
+pub fn of_faces(faces: &[&Face], what: &str) -> Result<Nominal> {
+    let first = faces
+        .first()
+        .ok_or_else(|| Error::Gdt(format!("{what}: no faces")))?;
+    let n = Nominal::of(first);
+    for f in &faces[1..] {
+        let m = Nominal::of(f);
+        if std::mem::discriminant(&m) != std::mem::discriminant(&n) {
+            return Err(Error::Gdt(format!(
+                "{what}: faces {} ({}) and {} ({}) are not of one kind",
+                first.id(),
+                n.kind(),
+                f.id(),
+                m.kind()
+            )));
+        }
+    }
+    Ok(n)
+}

@@ -1,0 +1,219 @@
+//! The specification: datums and controls, as read from the pinned JSON format
+//! (`{"datums": {"A": {"faces": ["f17"], "method": "minmax"}}, "controls": [...]}`; with the
+//! `serde` feature every unknown field is an error).
+
+use std::collections::BTreeMap;
+
+/// How a datum feature is simulated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum DatumMethod {
+    /// Constrained least squares (ASME Y14.5's default in CMM software).
+    #[default]
+    Ls,
+    /// Constrained Chebyshev on the material side (ISO 5459): a plane tangent to the material
+    /// minimizing the largest gap; a hole's largest inscribed / a pin's smallest circumscribed
+    /// cylinder.
+    Minmax,
+    /// Constrained L1: the sum of the absolute deviations (for a plane: the offset is the
+    /// median once the orientation is fixed by the preceding datums; a primary plane is fitted
+    /// by its least-absolute-deviation plane).
+    L1,
+}
+
+impl DatumMethod {
+    /// The name in the specification.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Self::Ls => "ls",
+            Self::Minmax => "minmax",
+            Self::L1 => "l1",
+        }
+    }
+}
+
+/// Size limits of a feature of size: nominal, + and − deviations (the limits are nominal + plus
+/// and nominal − minus).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Size {
+    /// The nominal diameter.
+    pub nominal: f64,
+    /// The upper deviation (≥ 0 for the usual limits).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub plus: f64,
+    /// The lower deviation, as a positive number.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub minus: f64,
+}
+
+/// A datum: its faces and method; a datum feature of size may give its size (for MMB/LMB).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct DatumSpec {
+    /// The model faces of the datum feature (one face, or several of one plane / one axis).
+    pub faces: Vec<String>,
+    /// The simulation method.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub method: DatumMethod,
+    /// The size limits of a datum feature of size (needed for `|mmb` and `|lmb`).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub size: Option<Size>,
+}
+
+/// The material condition modifier of a tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Modifier {
+    /// Maximum material condition: bonus tolerance as the size departs from MMC.
+    Mmc,
+    /// Least material condition.
+    Lmc,
+    /// Regardless of feature size (no bonus).
+    Rfs,
+}
+
+/// The characteristics evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Characteristic {
+    /// Form: flatness of a plane (minimum zone).
+    Flatness,
+    /// Form: straightness of a line element (the minimum cylinder about a line).
+    Straightness,
+    /// Form: circularity of the cross-sections of a cylinder, cone or sphere face.
+    Circularity,
+    /// Form: cylindricity (minimum zone between coaxial cylinders).
+    Cylindricity,
+    /// Orientation to the datums: two parallel planes (plane faces) or a cylinder (axes).
+    Parallelism,
+    /// Orientation, perpendicular.
+    Perpendicularity,
+    /// Orientation, at the nominal angle.
+    Angularity,
+    /// Location of a hole or pin axis in a cylindrical zone about its true position.
+    Position,
+    /// Profile of a surface about its nominal, with or without datums.
+    Profile,
+    /// Circular runout about the datum axis (each cross-section).
+    CircularRunout,
+    /// Total runout about the datum axis (the whole face).
+    TotalRunout,
+}
+
+impl Characteristic {
+    /// The name in the specification.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Self::Flatness => "flatness",
+            Self::Straightness => "straightness",
+            Self::Circularity => "circularity",
+            Self::Cylindricity => "cylindricity",
+            Self::Parallelism => "parallelism",
+            Self::Perpendicularity => "perpendicularity",
+            Self::Angularity => "angularity",
+            Self::Position => "position",
+            Self::Profile => "profile",
+            Self::CircularRunout => "circular_runout",
+            Self::TotalRunout => "total_runout",
+        }
+    }
+}
+
+/// A profile zone's disposition: `outside` of the tolerance lies outside the material (the
+/// rest inside). Default: equal-bilateral (`outside` = half the tolerance).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Zone {
+    /// The part of the zone outside the material (0: unilateral inside; the tolerance:
+    /// unilateral outside).
+    pub outside: f64,
+}
+
+/// One feature control.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct ControlSpec {
+    /// The control's id (reported back).
+    pub id: String,
+    /// What is controlled.
+    pub characteristic: Characteristic,
+    /// The controlled faces.
+    pub faces: Vec<String>,
+    /// The tolerance (the zone's width, or its diameter for position and axis orientation).
+    pub tolerance: f64,
+    /// MMC / LMC / RFS (features of size only).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub modifier: Option<Modifier>,
+    /// The datum references in order of precedence: `"A"`, or `"B|mmb"` / `"B|lmb"` for a
+    /// datum feature of size at its material boundary.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub datums: Vec<String>,
+    /// The size limits of a feature of size (needed for MMC/LMC).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub size: Option<Size>,
+    /// A profile zone's disposition (default equal-bilateral).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub zone: Option<Zone>,
+}
+
+/// A datum reference of a control, parsed from `"B"` / `"B|mmb"`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DatumRef {
+    /// The datum label.
+    pub label: String,
+    /// The material boundary modifier, if any.
+    pub boundary: Option<Boundary>,
+}
+
+/// A material boundary modifier of a datum reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Boundary {
+    /// Maximum material boundary: the datum feature may shift within a simulator of MMB size.
+    Mmb,
+    /// Least material boundary.
+    Lmb,
+}
+
+impl DatumRef {
+    /// Parses `"B"`, `"B|mmb"` or `"B|lmb"`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (label, m) = match text.split_once('|') {
+            None => (text, None),
+            Some((l, "mmb")) => (l, Some(Boundary::Mmb)),
+            Some((l, "lmb")) => (l, Some(Boundary::Lmb)),
+            Some((_, other)) => {
+                return Err(format!(
+                    "datum reference {text:?}: unknown modifier {other:?} (use mmb or lmb, as in \"B|mmb\")"
+                ))
+            }
+        };
+        if label.is_empty() {
+            return Err(format!("datum reference {text:?}: no datum label"));
+        }
+        Ok(Self {
+            label: label.to_string(),
+            boundary: m,
+        })
+    }
+}
+
+/// A GD&T specification.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Spec {
+    /// The datums by label.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub datums: BTreeMap<String, DatumSpec>,
+    /// The controls, evaluated in order.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub controls: Vec<ControlSpec>,
+}

@@ -1,0 +1,598 @@
+//! GD&T evaluation against constructions with closed-form answers: a plate with a known warp
+//! (flatness), a hole offset by known amounts from datums A, B, C (position, with and without
+//! the MMC bonus), a tilted face (perpendicularity), a profile with a known bump, runout; the
+//! material-side minmax datum plane against a brute-force search, the constrained least-squares
+//! datums against a direct solve; datum shift that rescues a part and one it cannot; and the
+//! bad specifications.
+
+use lie::random::Rng;
+use localize::Measurement;
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::TAU;
+use surfaces::Model;
+use tolerance::gdt::{
+    evaluate, Characteristic, ControlSpec, DatumMethod, DatumSpec, Modifier, Size, Spec, Zone,
+};
+
+/// A plate 100 × 60 × 10: A the bottom (z = 0), B the side x = 0, C the side y = 0, the top
+/// z = 10, hole H1 (⌀8 at (30, 20)) and hole H2 (⌀10 at (70, 40)), both through.
+fn plate() -> Model {
+    let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| serde_json::json!({"id": id, "surface": {"type": "plane", "origin": o, "normal": n, "x_axis": x}, "trim": {"u": u, "v": v}});
+    let hole = |id: &str, c: [f64; 2], r: f64| serde_json::json!({"id": id, "reversed": true, "surface": {"type": "cylinder", "origin": [c[0], c[1], 0.0], "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": r}, "trim": {"u": [0.0, TAU], "v": [0.0, 10.0]}});
+    let j = serde_json::json!({"name": "plate", "units": "mm", "faces": [
+        plane("A", [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
+        plane("B", [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 60.0], [-10.0, 0.0]),
+        plane("C", [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 10.0]),
+        plane("top", [0.0, 0.0, 10.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
+        hole("H1", [30.0, 20.0], 4.0),
+        hole("H2", [70.0, 40.0], 5.0),
+    ]});
+    Model::from_json_str(&j.to_string()).unwrap()
+}
+
+/// Points on the nominal datum planes A, B, C (grids).
+fn datum_points() -> Vec<Measurement> {
+    let mut m = Vec::new();
+    for i in 0..6 {
+        for j in 0..4 {
+            let (x, y) = (5.0 + 18.0 * i as f64, 5.0 + 16.0 * j as f64);
+            m.push(Measurement::new(Vector3::new(x, y, 0.0), "A"));
+        }
+    }
+    for i in 0..4 {
+        for j in 0..3 {
+            m.push(Measurement::new(
+                Vector3::new(0.0, 5.0 + 16.0 * i as f64, 2.0 + 3.0 * j as f64),
+                "B",
+            ));
+            m.push(Measurement::new(
+                Vector3::new(5.0 + 30.0 * i as f64, 0.0, 2.0 + 3.0 * j as f64),
+                "C",
+            ));
+        }
+    }
+    m
+}
+
+/// Points on a hole of radius r centred at (cx, cy), at 3 heights × 12 angles.
+fn hole_points(face: &str, cx: f64, cy: f64, r: f64) -> Vec<Measurement> {
+    let mut m = Vec::new();
+    for h in [1.0, 5.0, 9.0] {
+        for k in 0..12 {
+            let t = TAU * k as f64 / 12.0 + 0.1;
+            m.push(Measurement::new(
+                Vector3::new(cx + r * t.cos(), cy + r * t.sin(), h),
+                face,
+            ));
+        }
+    }
+    m
+}
+
+fn abc() -> std::collections::BTreeMap<String, DatumSpec> {
+    [("A", "A"), ("B", "B"), ("C", "C")]
+        .iter()
+        .map(|(l, f)| (l.to_string(), DatumSpec::new(&[f], DatumMethod::Minmax)))
+        .collect()
+}
+
+/// The part placed anywhere on the machine: every point moved by one rigid motion.
+fn placed(m: &[Measurement]) -> Vec<Measurement> {
+    let g = lie::SE3::from_yaw_pitch_roll(0.7, -0.2, 0.3, Vector3::new(310.0, -120.0, 45.0));
+    m.iter()
+        .map(|p| Measurement::new(g.act_point(&p.point), p.face.clone()))
+        .collect()
+}
+
+#[test]
+fn flatness_of_a_plate_with_a_known_warp() {
+    // z = 10 + c (x − 50)²: a cylindrical warp whose minimum zone is the 0.012 between its
+    // crest line and its edges.
+    let c = 0.012 / 2500.0;
+    let mut m = datum_points();
+    for i in 0..11 {
+        for j in 0..5 {
+            let (x, y) = (10.0 * i as f64, 5.0 + 12.5 * j as f64);
+            m.push(Measurement::new(
+                Vector3::new(x, y, 10.0 + c * (x - 50.0).powi(2)),
+                "top",
+            ));
+        }
+    }
+    let spec = Spec {
+        controls: vec![ControlSpec::new(
+            "flat",
+            Characteristic::Flatness,
+            &["top"],
+            0.01,
+        )],
+        ..Spec::default()
+    };
+    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let f = &r.controls[0];
+    assert!((f.value - 0.012).abs() < 1e-9, "{}", f.value);
+    assert!(!f.pass);
+}
+
+#[test]
+fn position_of_an_offset_hole_with_and_without_the_mmc_bonus() {
+    // H1 probed on a true cylinder of radius 4.03 (⌀8.06) centred 0.03, −0.04 off its true
+    // position: the derived axis is 0.05 away, the position zone ⌀0.1.
+    let mut m = datum_points();
+    m.extend(hole_points("H1", 30.03, 19.96, 4.03));
+    let rfs = ControlSpec::new("pos", Characteristic::Position, &["H1"], 0.08)
+        .with_datums(&["A", "B", "C"]);
+    let size = Size {
+        nominal: 8.0,
+        plus: 0.1,
+        minus: 0.0,
+    };
+    let mmc = rfs.clone().with_modifier(Modifier::Mmc, size);
+    let lmc = rfs.clone().with_modifier(Modifier::Lmc, size);
+    let spec = Spec {
+        datums: abc(),
+        controls: vec![rfs, mmc, lmc],
+    };
+    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    for c in &r.controls {
+        assert!((c.value - 0.1).abs() < 1e-9, "{}: {}", c.id, c.value);
+        assert!((c.size.unwrap() - 8.06).abs() < 1e-9);
+    }
+    // RFS: 0.1 > 0.08 fails. MMC: bonus 8.06 − 8.0 = 0.06, 0.1 ≤ 0.14 passes. LMC: bonus
+    // 8.1 − 8.06 = 0.04, 0.1 ≤ 0.12 passes.
+    assert!(!r.controls[0].pass && r.controls[0].bonus == 0.0);
+    assert!((r.controls[1].bonus - 0.06).abs() < 1e-9 && r.controls[1].pass);
+    assert!((r.controls[2].bonus - 0.04).abs() < 1e-9 && r.controls[2].pass);
+    // The frame: A fixed 3 motions, B 2, C 1; nothing is free.
+    let fixed: Vec<usize> = r.datums.iter().map(|d| d.fixed.len()).collect();
+    assert_eq!(fixed, vec![3, 2, 1]);
+    assert!(r.free.is_empty());
+}
+
+#[test]
+fn perpendicularity_of_a_tilted_face() {
+    // B tilted by α about y: x = z tan α over z ∈ [2, 8]: the zone of two planes ⟂ A holding
+    // it is 6 tan α wide (the rotation about A's normal that A leaves free does not help).
+    let alpha: f64 = 0.002;
+    let mut m: Vec<Measurement> = datum_points()
+        .into_iter()
+        .filter(|p| p.face != "B")
+        .collect();
+    for i in 0..5 {
+        for j in 0..3 {
+            let z = 2.0 + 3.0 * j as f64;
+            m.push(Measurement::new(
+                Vector3::new(z * alpha.tan(), 5.0 + 12.0 * i as f64, z),
+                "B",
+            ));
+        }
+    }
+    let mut datums = abc();
+    datums.retain(|l, _| l == "A");
+    let spec = Spec {
+        datums,
+        controls: vec![
+            ControlSpec::new("perp", Characteristic::Perpendicularity, &["B"], 0.02)
+                .with_datums(&["A"]),
+        ],
+    };
+    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let want = 6.0 * alpha.tan();
+    assert!(
+        (r.controls[0].value - want).abs() < 1e-9,
+        "{} vs {want}",
+        r.controls[0].value
+    );
+    assert!(r.controls[0].pass);
+}
+
+#[test]
+fn profile_with_a_known_bump() {
+    // The top exactly at z = 10 but one point 0.006 high: profile to A, B, C is 2 × 0.006;
+    // with the zone disposed 0.008 outside / 0.002 inside the points fit, at 0.0075 scaled.
+    let mut m = datum_points();
+    for i in 0..6 {
+        for j in 0..4 {
+            let bump = if (i, j) == (2, 1) { 0.006 } else { 0.0 };
+            m.push(Measurement::new(
+                Vector3::new(8.0 + 16.0 * i as f64, 6.0 + 15.0 * j as f64, 10.0 + bump),
+                "top",
+            ));
+        }
+    }
+    let bilateral = ControlSpec::new("prof", Characteristic::Profile, &["top"], 0.01)
+        .with_datums(&["A", "B", "C"]);
+    let disposed = bilateral.clone().with_zone(Zone { outside: 0.008 });
+    let r = evaluate(
+        &plate(),
+        &placed(&m),
+        &Spec {
+            datums: abc(),
+            controls: vec![bilateral, disposed],
+        },
+    )
+    .unwrap();
+    assert!(
+        (r.controls[0].value - 0.012).abs() < 1e-9,
+        "{}",
+        r.controls[0].value
+    );
+    assert!(!r.controls[0].pass);
+    assert!((r.controls[0].worst.deviation - 0.006).abs() < 1e-9);
+    assert_eq!(m[r.controls[0].worst.index].face, "top");
+    assert!(
+        (r.controls[1].value - 0.0075).abs() < 1e-9,
+        "{}",
+        r.controls[1].value
+    );
+    assert!(r.controls[1].pass);
+}
+
+#[test]
+fn axial_runout_of_a_tilted_face_about_a_datum_bore() {
+    // Datum D: the bore H2 (axis z through (70, 40)). The top face tilted by β about x,
+    // z = 10 + (y − 40) tan β (+0.004 on the inner ring), probed on circles of radius 8 and 12
+    // about the axis: circular
+    // runout is the largest spread of z on one circle, total runout the spread of all.
+    let beta: f64 = 0.0005;
+    let mut m = datum_points();
+    m.extend(hole_points("H2", 70.0, 40.0, 5.0));
+    let mut z_of = Vec::new();
+    for rho in [8.0, 12.0] {
+        let mut zs = Vec::new();
+        for k in 0..12 {
+            let t = 0.1 + TAU * k as f64 / 12.0;
+            let (x, y) = (70.0 + rho * t.cos(), 40.0 + rho * t.sin());
+            // The inner ring stands 0.004 proud: total runout then exceeds circular.
+            let z = 10.0 + (y - 40.0) * beta.tan() + if rho == 8.0 { 0.004 } else { 0.0 };
+            zs.push(z);
+            m.push(Measurement::new(Vector3::new(x, y, z), "top"));
+        }
+        z_of.push(zs);
+    }
+    let spread = |z: &[f64]| {
+        z.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - z.iter().copied().fold(f64::INFINITY, f64::min)
+    };
+    let circular = z_of.iter().map(|z| spread(z)).fold(0.0, f64::max);
+    let total = spread(&z_of.concat());
+    let mut datums = std::collections::BTreeMap::new();
+    datums.insert("D".to_string(), DatumSpec::new(&["H2"], DatumMethod::Ls));
+    let spec = Spec {
+        datums,
+        controls: vec![
+            ControlSpec::new("circ", Characteristic::CircularRunout, &["top"], 0.01)
+                .with_datums(&["D"]),
+            ControlSpec::new("total", Characteristic::TotalRunout, &["top"], 0.01)
+                .with_datums(&["D"]),
+        ],
+    };
+    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    assert!(
+        (r.controls[0].value - circular).abs() < 1e-9,
+        "{} vs {circular}",
+        r.controls[0].value
+    );
+    assert!(
+        (r.controls[1].value - total).abs() < 1e-9,
+        "{} vs {total}",
+        r.controls[1].value
+    );
+    assert!(total > circular);
+}
+
+/// The material-side minmax plane by brute force: every candidate normal of a support plane
+/// configuration (facets through 3 points, either side, and edge–edge pairs), the plane on the
+/// material side, the largest gap minimized.
+fn brute_force_minmax(points: &[Vector3<f64>], outward: &Vector3<f64>) -> (Vector3<f64>, f64) {
+    let n = points.len();
+    let mut cands = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            for k in j + 1..n {
+                cands.push((points[j] - points[i]).cross(&(points[k] - points[i])));
+            }
+        }
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            for k in 0..n {
+                for l in k + 1..n {
+                    cands.push((points[j] - points[i]).cross(&(points[l] - points[k])));
+                }
+            }
+        }
+    }
+    let mut best = (Vector3::zeros(), f64::INFINITY);
+    for c in cands {
+        if c.norm() < 1e-12 {
+            continue;
+        }
+        let mut u = c.normalize();
+        if u.dot(outward) < 0.0 {
+            u = -u;
+        }
+        if u.dot(outward) < 0.9 {
+            continue;
+        }
+        let h: Vec<f64> = points.iter().map(|p| u.dot(p)).collect();
+        let hi = h.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let lo = h.iter().copied().fold(f64::INFINITY, f64::min);
+        if hi - lo < best.1 {
+            best = (u, hi - lo);
+        }
+    }
+    best
+}
+
+#[test]
+fn minmax_datum_plane_equals_the_brute_force_support_plane() {
+    let model = plate();
+    let mut rng = Rng::new(11);
+    for trial in 0..20 {
+        let mut m = Vec::new();
+        for _ in 0..12 {
+            let (x, y) = (rng.range(5.0, 95.0), rng.range(5.0, 55.0));
+            m.push(Measurement::new(
+                Vector3::new(x, y, rng.range(-0.01, 0.01)),
+                "A",
+            ));
+        }
+        let pts: Vec<Vector3<f64>> = m.iter().map(|p| p.point).collect();
+        // Flatness of A by the datum's own method needs the frame only through A.
+        let mut datums = std::collections::BTreeMap::new();
+        datums.insert("A".to_string(), DatumSpec::new(&["A"], DatumMethod::Minmax));
+        let spec = Spec {
+            datums,
+            controls: vec![
+                ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])
+            ],
+        };
+        let r = evaluate(&model, &m, &spec).unwrap();
+        // In the datum frame the simulated plane is A's nominal: z = 0, outward −z, every
+        // point at or above it (inside the material), the largest gap the brute-force width.
+        let (n, w) = brute_force_minmax(&pts, &Vector3::new(0.0, 0.0, -1.0));
+        let g = r.transform;
+        let normal = g.rotation().matrix() * Vector3::new(0.0, 0.0, -1.0);
+        assert!(
+            normal.cross(&n).norm() < 1e-9,
+            "trial {trial}: normal {normal} vs {n}"
+        );
+        let q: Vec<f64> = pts.iter().map(|p| g.inverse_act_point(p).z).collect();
+        let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            lo.abs() < 1e-9,
+            "trial {trial}: the datum plane touches the material at {lo}"
+        );
+        assert!(
+            (hi - w).abs() < 1e-9,
+            "trial {trial}: gap {hi} vs brute force {w}"
+        );
+    }
+}
+
+#[test]
+fn least_squares_datums_equal_a_direct_solve() {
+    // A primary (least squares) and B secondary (least squares, ⟂ A) on noisy points: the
+    // frame's A is the plane of the smallest singular vector of the centred points; B's normal
+    // the least-squares line normal of B's points projected into A's plane.
+    let model = plate();
+    let mut rng = Rng::new(5);
+    let mut m = Vec::new();
+    for _ in 0..30 {
+        let (x, y) = (rng.range(5.0, 95.0), rng.range(5.0, 55.0));
+        m.push(Measurement::new(
+            Vector3::new(x, y, 0.002 * x / 100.0 + rng.normal() * 0.003),
+            "A",
+        ));
+    }
+    for _ in 0..20 {
+        let (y, z) = (rng.range(5.0, 55.0), rng.range(1.0, 9.0));
+        m.push(Measurement::new(
+            Vector3::new(0.001 * y / 60.0 + rng.normal() * 0.003, y, z),
+            "B",
+        ));
+    }
+    let mut datums = std::collections::BTreeMap::new();
+    datums.insert("A".to_string(), DatumSpec::new(&["A"], DatumMethod::Ls));
+    datums.insert("B".to_string(), DatumSpec::new(&["B"], DatumMethod::Ls));
+    let spec = Spec {
+        datums,
+        controls: vec![
+            ControlSpec::new("pB", Characteristic::Profile, &["B"], 1.0).with_datums(&["A", "B"])
+        ],
+    };
+    let r = evaluate(&model, &m, &spec).unwrap();
+    let pa: Vec<Vector3<f64>> = m
+        .iter()
+        .filter(|p| p.face == "A")
+        .map(|p| p.point)
+        .collect();
+    let pb: Vec<Vector3<f64>> = m
+        .iter()
+        .filter(|p| p.face == "B")
+        .map(|p| p.point)
+        .collect();
+    let centred = |p: &[Vector3<f64>]| {
+        let c = p.iter().sum::<Vector3<f64>>() / p.len() as f64;
+        let mut s = Matrix3::zeros();
+        for x in p {
+            s += (x - c) * (x - c).transpose();
+        }
+        (c, s)
+    };
+    let (ca, sa) = centred(&pa);
+    let ea = sa.symmetric_eigen();
+    let k = ea.eigenvalues.imin();
+    let mut na: Vector3<f64> = ea.eigenvectors.column(k).into();
+    if na.z > 0.0 {
+        na = -na;
+    }
+    let g = r.transform;
+    let a_frame = g.rotation().matrix() * Vector3::new(0.0, 0.0, -1.0);
+    assert!(
+        a_frame.cross(&na).norm() < 1e-10,
+        "A normal {a_frame} vs {na}"
+    );
+    // A's offset: the plane through the centroid.
+    assert!((g.inverse_act_point(&ca).z).abs() < 1e-10);
+    // B: project into A's plane, least-squares line.
+    let proj: Vec<Vector3<f64>> = pb.iter().map(|p| p - na * na.dot(p)).collect();
+    let (cb, sb) = centred(&proj);
+    let mut sb2 = sb;
+    // Remove the A-normal direction (zero variance) before taking the smallest in-plane one.
+    sb2 += na * na.transpose() * 1e9;
+    let eb = sb2.symmetric_eigen();
+    let mut nb: Vector3<f64> = eb.eigenvectors.column(eb.eigenvalues.imin()).into();
+    if nb.x > 0.0 {
+        nb = -nb;
+    }
+    let b_frame = g.rotation().matrix() * Vector3::new(-1.0, 0.0, 0.0);
+    assert!(
+        b_frame.cross(&nb).norm() < 1e-9,
+        "B normal {b_frame} vs {nb}"
+    );
+    assert!((g.inverse_act_point(&cb).x).abs() < 1e-9);
+}
+
+#[test]
+fn datum_shift_rescues_one_part_and_not_another() {
+    // Datums A (bottom), B = H2 at MMB (⌀10 + 0.2/−0: MMB 10; H2 made ⌀10.2, so the pin
+    // simulator may shift 0.1), C (side y = 0). H1 is 0.06 off in x: ⌀0.12 without shift,
+    // 0 with the shift (0.06, 0) — passes ⌀0.05. Made 0.3 off, no admissible shift reaches:
+    // the best is found by a brute-force grid over the shifts (the 12-point hole admits a
+    // little more than 0.1 between its points, so about ⌀0.4 is left).
+    for (offset, pass) in [(0.06, true), (0.3, false)] {
+        let mut m = datum_points();
+        let h2 = hole_points("H2", 70.0, 40.0, 5.1);
+        m.extend(h2.clone());
+        m.extend(hole_points("H1", 30.0 + offset, 20.0, 4.0));
+        let mut datums = abc();
+        datums.insert(
+            "B".to_string(),
+            DatumSpec::new(&["H2"], DatumMethod::Minmax).with_size(Size {
+                nominal: 10.0,
+                plus: 0.2,
+                minus: 0.0,
+            }),
+        );
+        let spec = Spec {
+            datums,
+            controls: vec![
+                ControlSpec::new("pos", Characteristic::Position, &["H1"], 0.05)
+                    .with_datums(&["A", "B|mmb", "C"]),
+                ControlSpec::new("rmb", Characteristic::Position, &["H1"], 0.05)
+                    .with_datums(&["A", "B", "C"]),
+            ],
+        };
+        let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+        let (c, plain) = (&r.controls[0], &r.controls[1]);
+        assert!((plain.value - 2.0 * offset).abs() < 1e-9, "{}", plain.value);
+        assert!(!plain.pass && plain.shift.is_none());
+        assert_eq!(c.pass, pass, "offset {offset}: {c:?}");
+        assert!((c.unshifted_value.unwrap() - 2.0 * offset).abs() < 1e-9);
+        assert_eq!(c.bonus, 0.0, "the shift is not a bonus");
+        // Brute force: τ on a 0.0005 grid, admissible when every H2 point stays ≥ 5 from the
+        // shifted axis; the value 2|(offset, 0) − τ|.
+        let step = 0.0005;
+        let mut brute = f64::INFINITY;
+        for i in -400..=400 {
+            for j in -400..=400 {
+                let (tx, ty) = (i as f64 * step, j as f64 * step);
+                let ok = h2.iter().all(|p| {
+                    ((p.point.x - tx - 70.0).powi(2) + (p.point.y - ty - 40.0).powi(2)).sqrt()
+                        >= 5.0
+                });
+                if ok {
+                    brute = brute.min(2.0 * ((offset - tx).powi(2) + ty.powi(2)).sqrt());
+                }
+            }
+        }
+        assert!(
+            c.value <= brute + 1e-9 && c.value >= brute - 4.0 * step,
+            "offset {offset}: {} vs brute force {brute}",
+            c.value
+        );
+        let s = c.shift.unwrap();
+        assert!(
+            s.z.abs() < 1e-9,
+            "the shift lies across the datum axis: {s}"
+        );
+        if pass {
+            assert!(
+                c.value < 1e-9 && (s - Vector3::new(offset, 0.0, 0.0)).norm() < 1e-6,
+                "{s}"
+            );
+        } else {
+            assert!(c.value > 0.39, "{}", c.value);
+        }
+    }
+}
+
+#[test]
+fn bad_specifications_say_what_is_wrong() {
+    let model = plate();
+    let mut m = datum_points();
+    m.extend(hole_points("H1", 30.0, 20.0, 4.0));
+    let run = |spec: Spec| evaluate(&model, &m, &spec).unwrap_err().to_string();
+    let mut unknown = abc();
+    unknown.insert("D".into(), DatumSpec::new(&["f999"], DatumMethod::Ls));
+    assert!(run(Spec {
+        datums: unknown,
+        controls: vec![]
+    })
+    .contains("face \"f999\" is not in the model"));
+    // Position to A alone: the translations along A are free.
+    let e = run(Spec {
+        datums: abc(),
+        controls: vec![
+            ControlSpec::new("p", Characteristic::Position, &["H1"], 0.1).with_datums(&["A"]),
+        ],
+    });
+    assert!(e.contains("leave free the translation along"), "{e}");
+    // B parallel to A: the top face as a secondary datum.
+    let mut par = abc();
+    par.insert("T".into(), DatumSpec::new(&["A"], DatumMethod::Ls));
+    m.extend(
+        (0..5).map(|i| Measurement::new(Vector3::new(10.0 + 10.0 * i as f64, 30.0, 10.0), "top")),
+    );
+    par.insert("U".into(), DatumSpec::new(&["top"], DatumMethod::Ls));
+    let e = evaluate(
+        &model,
+        &m,
+        &Spec {
+            datums: par,
+            controls: vec![
+                ControlSpec::new("p", Characteristic::Profile, &["top"], 0.1)
+                    .with_datums(&["T", "U"]),
+            ],
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("parallel to the primary"), "{e}");
+    // MMC on a plane.
+    let e = evaluate(
+        &model,
+        &m,
+        &Spec {
+            datums: abc(),
+            controls: vec![
+                ControlSpec::new("f", Characteristic::Profile, &["top"], 0.1)
+                    .with_datums(&["A", "B", "C"])
+                    .with_modifier(
+                        Modifier::Mmc,
+                        Size {
+                            nominal: 10.0,
+                            plus: 0.1,
+                            minus: 0.1,
+                        },
+                    ),
+            ],
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("feature of size"), "{e}");
+}
