@@ -596,3 +596,134 @@ fn bad_specifications_say_what_is_wrong() {
     .to_string();
     assert!(e.contains("feature of size"), "{e}");
 }
+
+#[test]
+fn l1_datum_plane_equals_the_best_plane_through_three_points() {
+    // A least-absolute-deviation plane passes through 3 of the points (a vertex of its LP):
+    // brute force over every triple.
+    let model = plate();
+    let mut rng = Rng::new(23);
+    for trial in 0..10 {
+        let m: Vec<Measurement> = (0..11)
+            .map(|_| {
+                let (x, y) = (rng.range(5.0, 95.0), rng.range(5.0, 55.0));
+                Measurement::new(
+                    Vector3::new(x, y, 0.001 * x / 100.0 + rng.range(-0.01, 0.01)),
+                    "A",
+                )
+            })
+            .collect();
+        let pts: Vec<Vector3<f64>> = m.iter().map(|p| p.point).collect();
+        let mut best = (f64::INFINITY, Vector3::zeros());
+        for i in 0..pts.len() {
+            for j in i + 1..pts.len() {
+                for k in j + 1..pts.len() {
+                    let n = (pts[j] - pts[i]).cross(&(pts[k] - pts[i]));
+                    if n.norm() < 1e-12 || n.normalize().z.abs() < 0.9 {
+                        continue;
+                    }
+                    let n = n.normalize();
+                    let sum: f64 = pts.iter().map(|p| n.dot(&(p - pts[i])).abs()).sum();
+                    if sum < best.0 {
+                        best = (sum, if n.z > 0.0 { -n } else { n });
+                    }
+                }
+            }
+        }
+        let mut datums = std::collections::BTreeMap::new();
+        datums.insert("A".to_string(), DatumSpec::new(&["A"], DatumMethod::L1));
+        let spec = Spec {
+            datums,
+            controls: vec![
+                ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])
+            ],
+        };
+        let r = evaluate(&model, &m, &spec).unwrap();
+        let g = r.transform;
+        let normal = g.rotation().matrix() * Vector3::new(0.0, 0.0, -1.0);
+        assert!(
+            normal.cross(&best.1).norm() < 1e-8,
+            "trial {trial}: {normal} vs {}",
+            best.1
+        );
+        let sum: f64 = pts.iter().map(|p| g.inverse_act_point(p).z.abs()).sum();
+        assert!(
+            (sum - best.0).abs() < 1e-8,
+            "trial {trial}: Σ|d| {sum} vs {}",
+            best.0
+        );
+    }
+}
+
+#[test]
+fn circularity_and_cylindricity_of_an_elliptic_bore() {
+    // H1 probed as an elliptic cylinder, semi-axes 4.003 and 3.998 (at 12 angles that include
+    // both axes, 3 heights): the minimum zone of each section and of the whole is a − b.
+    let (a, b) = (4.003, 3.998);
+    let mut m = datum_points();
+    for h in [1.0, 5.0, 9.0] {
+        for k in 0..12 {
+            let t = TAU * k as f64 / 12.0;
+            m.push(Measurement::new(
+                Vector3::new(30.0 + a * t.cos(), 20.0 + b * t.sin(), h),
+                "H1",
+            ));
+        }
+    }
+    let spec = Spec {
+        controls: vec![
+            ControlSpec::new("circ", Characteristic::Circularity, &["H1"], 0.004),
+            ControlSpec::new("cyl", Characteristic::Cylindricity, &["H1"], 0.006),
+        ],
+        ..Spec::default()
+    };
+    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    for c in &r.controls {
+        assert!((c.value - (a - b)).abs() < 1e-9, "{}: {}", c.id, c.value);
+    }
+    assert!(!r.controls[0].pass && r.controls[1].pass);
+}
+
+#[test]
+fn parallelism_of_the_top_to_a() {
+    // The top rising 0.01 over x ∈ [5, 95], with a 0.002 dip at its low end: two planes
+    // parallel to A (their orientation fixed by A alone) hold it 0.012 apart.
+    let mut m = datum_points();
+    for i in 0..6 {
+        for j in 0..3 {
+            let x = 5.0 + 18.0 * i as f64;
+            let dip = if (i, j) == (0, 1) { -0.002 } else { 0.0 };
+            m.push(Measurement::new(
+                Vector3::new(
+                    x,
+                    10.0 + 20.0 * j as f64,
+                    10.0 + 0.01 * (x - 5.0) / 90.0 + dip,
+                ),
+                "top",
+            ));
+        }
+    }
+    let mut datums = abc();
+    datums.retain(|l, _| l == "A");
+    let spec = Spec {
+        datums,
+        controls: vec![
+            ControlSpec::new("par", Characteristic::Parallelism, &["top"], 0.01)
+                .with_datums(&["A"]),
+        ],
+    };
+    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let zs: Vec<f64> = m
+        .iter()
+        .filter(|p| p.face == "top")
+        .map(|p| p.point.z)
+        .collect();
+    let want = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - zs.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(
+        (r.controls[0].value - want).abs() < 1e-9,
+        "{} vs {want}",
+        r.controls[0].value
+    );
+    assert!(!r.controls[0].pass);
+}

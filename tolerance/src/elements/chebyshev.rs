@@ -96,6 +96,55 @@ pub(crate) fn zone_fit(
     let d: Vec<f64> = pts.iter().map(|x| ls.residual(x)).collect();
     let w = d.iter().copied().fold(f64::NEG_INFINITY, f64::max)
         - d.iter().copied().fold(f64::INFINITY, f64::min);
+    // The inscribed element must stay inside the data: an empty circle, sphere or cylinder can
+    // grow without bound away from the points (its axis far off, every point outside it), which
+    // is a maximum of the formulation but not of the hole. Kept: no larger than the Gaussian
+    // element by more than its form error, its center (axis) within the Gaussian radius of the
+    // Gaussian center (axis), a cylinder's axis within 30° of the Gaussian axis.
+    let inside = |e: &Element| match (e, &ls) {
+        (
+            Element::Cylinder {
+                point,
+                direction,
+                radius,
+            },
+            Element::Cylinder {
+                point: p0,
+                direction: a0,
+                radius: r0,
+            },
+        ) => {
+            let w_ = point - p0;
+            *radius <= r0 + w
+                && (w_ - a0 * w_.dot(a0)).norm() <= *r0
+                && direction.dot(a0).abs() >= 30f64.to_radians().cos()
+        }
+        (
+            Element::Circle { center, radius, .. },
+            Element::Circle {
+                center: c0,
+                radius: r0,
+                ..
+            },
+        )
+        | (
+            Element::Sphere { center, radius },
+            Element::Sphere {
+                center: c0,
+                radius: r0,
+            },
+        ) => *radius <= r0 + w && (center - c0).norm() <= *r0,
+        _ => true,
+    };
+    let first = first.and_then(|r| {
+        if inside(&r.element) {
+            Ok(r)
+        } else {
+            Err(Error::Element(
+                "the maximum inscribed fit left the data (the points do not surround it)".into(),
+            ))
+        }
+    });
     let shifts: Vec<Vector3<f64>> = match ls {
         Element::Circle { .. } => (0..8)
             .map(|i| {
@@ -164,6 +213,9 @@ pub(crate) fn zone_fit(
             continue;
         };
         total += run.iterations;
+        if !inside(&run.element) {
+            continue;
+        }
         let better = match &best {
             Ok(b) => size(&run.element) > size(&b.element),
             Err(_) => true,

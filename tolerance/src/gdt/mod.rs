@@ -44,32 +44,121 @@
 //! position is evaluated at the most favourable admissible shift, reported, and never added to
 //! the tolerance (`shift`).
 //!
-//! ## Example: flatness and the position of a hole
+//! ## Example: flatness
 //! ```
 //! use localize::Measurement;
-//! use nalgebra::Vector3;
-//! use tolerance::gdt::{evaluate, Characteristic, ControlSpec, DatumMethod, DatumSpec, Spec};
+//! use tolerance::gdt::{evaluate, Characteristic, ControlSpec, Spec};
 //! let model = surfaces::Model::catalog("bracket")?;
-//! // Points on the base (flat to 3 µm) and exactly on the bore, the part where it belongs.
-//! let mut m = Vec::new();
-//! for (i, f) in ["base-bottom", "base-top"].iter().enumerate() {
-//!     let face = model.face(f)?;
-//!     let d = face.domain();
-//!     for k in 0..16 {
-//!         let (u, v) = (d.u.min + d.u.length() * (0.1 + 0.8 * (k % 4) as f64 / 3.0),
-//!                       d.v.min + d.v.length() * (0.1 + 0.8 * (k / 4) as f64 / 3.0));
-//!         let bump = if i == 0 && k == 5 { 0.003 } else { 0.0 };
-//!         let n = face.outward_normal(u, v).unwrap();
-//!         m.push(Measurement::new(face.point(u, v) + n * bump, *f));
-//!     }
-//! }
+//! // 16 points on the base, exact but one 3 µm proud: its minimum zone is 0.003 wide.
+//! let face = model.face("base-bottom")?;
+//! let d = face.domain();
+//! let m: Vec<Measurement> = (0..16)
+//!     .map(|k| {
+//!         let u = d.u.min + d.u.length() * (0.1 + 0.8 * (k % 4) as f64 / 3.0);
+//!         let v = d.v.min + d.v.length() * (0.1 + 0.8 * (k / 4) as f64 / 3.0);
+//!         let bump = if k == 5 { 0.003 } else { 0.0 };
+//!         Measurement::new(face.point(u, v) + face.outward_normal(u, v).unwrap() * bump, "base-bottom")
+//!     })
+//!     .collect();
 //! let spec = Spec {
 //!     controls: vec![ControlSpec::new("flat-1", Characteristic::Flatness, &["base-bottom"], 0.01)],
 //!     ..Spec::default()
 //! };
 //! let r = evaluate(&model, &m, &spec)?;
-//! assert!((r.controls[0].value - 0.003).abs() < 1e-9);
-//! assert!(r.controls[0].pass);
+//! assert!((r.controls[0].value - 0.003).abs() < 1e-9 && r.controls[0].pass);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! ## Worked example: one plate, every kind of control
+//!
+//! A plate 100 × 60 × 10 (A its bottom, B and C two sides, a hole H of ⌀8 at (30, 20)), its
+//! datum faces measured on nominal, the top z = 10 + 0.004·x/100 (rising 0.004), H probed on a
+//! cylinder of ⌀8.06 whose axis is 0.03, −0.04 off and tilted 10⁻⁴ rad in x, the
+//! side B leaning 0.002 over its height. Each value below is the construction's closed form:
+//! - flatness of the top: 0 (a plane, however tilted: form needs no datum);
+//! - parallelism of the top to A: 0.004·0.9 over the probed x ∈ [5, 95] (two planes whose
+//!   orientation A fixes);
+//! - perpendicularity of B to A: 0.002·6/10 over the probed heights z ∈ [2, 8];
+//! - perpendicularity of H's axis to A: the tilt across the probed heights, 0.0001·6 (⌀);
+//! - position of H to A|B|C: twice the largest distance of its axis ends from the true axis,
+//!   measured from B's simulator, the material-side plane through B's outermost point
+//!   (x = 0.0004 at z = 2); with MMC its bonus is 8.06 − 8.0 = 0.06;
+//! - profile of the top to A|B|C: 2·max |d| = 2·0.004·0.95;
+//! - cylindricity of H: 0 (a true cylinder, however placed); total runout of the top about
+//!   H's own axis D (a datum axis as the primary reference): the spread of the axial
+//!   coordinate, which the axis's tilt adds to the top's rise, (0.004/100 + 10⁻⁴)·90.
+//!
+//! The hole's sections are horizontal circles, so across its tilted axis they are ellipses
+//! R(1 − θ²/2) by R: the values that involve H hold to the 10⁻⁸ of that second-order term
+//! (the tests use untilted holes and hold every value to 10⁻⁹).
+//! ```
+//! use localize::Measurement;
+//! use nalgebra::Vector3;
+//! use std::f64::consts::TAU;
+//! use tolerance::gdt::*;
+//! let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| {
+//!     format!(r#"{{"id": "{id}", "surface": {{"type": "plane", "origin": {o:?}, "normal": {n:?}, "x_axis": {x:?}}}, "trim": {{"u": {u:?}, "v": {v:?}}}}}"#)
+//! };
+//! let model = surfaces::Model::from_json_str(&format!(
+//!     r#"{{"name": "plate", "units": "mm", "faces": [{}, {}, {}, {},
+//!        {{"id": "H", "reversed": true, "surface": {{"type": "cylinder", "origin": [30.0, 20.0, 0.0],
+//!          "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": 4.0}},
+//!          "trim": {{"u": [0.0, 6.283185307179586], "v": [0.0, 10.0]}}}}]}}"#,
+//!     plane("A", [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
+//!     plane("B", [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 60.0], [-10.0, 0.0]),
+//!     plane("C", [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 10.0]),
+//!     plane("top", [0.0, 0.0, 10.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
+//! ))?;
+//! let p = |x: f64, y: f64, z: f64, f: &str| Measurement::new(Vector3::new(x, y, z), f);
+//! let mut m = Vec::new();
+//! for i in 0..6 {
+//!     for j in 0..4 {
+//!         let (x, y) = (5.0 + 18.0 * i as f64, 5.0 + 16.0 * j as f64);
+//!         m.push(p(x, y, 0.0, "A"));
+//!         m.push(p(x, y, 10.0 + 0.004 * x / 100.0, "top"));
+//!     }
+//! }
+//! for i in 0..4 {
+//!     for z in [2.0, 5.0, 8.0] {
+//!         m.push(p(0.002 * z / 10.0, 5.0 + 16.0 * i as f64, z, "B"));
+//!         m.push(p(5.0 + 30.0 * i as f64, 0.0, z, "C"));
+//!     }
+//! }
+//! for z in [2.0, 5.0, 8.0] {
+//!     for k in 0..12 {
+//!         let t = TAU * k as f64 / 12.0;
+//!         m.push(p(30.03 + 0.0001 * z + 4.03 * t.cos(), 19.96 + 4.03 * t.sin(), z, "H"));
+//!     }
+//! }
+//! let size = Size { nominal: 8.0, plus: 0.1, minus: 0.0 };
+//! let mut datums = std::collections::BTreeMap::new();
+//! for l in ["A", "B", "C"] {
+//!     datums.insert(l.to_string(), DatumSpec::new(&[l], DatumMethod::Minmax));
+//! }
+//! datums.insert("D".to_string(), DatumSpec::new(&["H"], DatumMethod::Ls));
+//! let abc = ["A", "B", "C"];
+//! let spec = Spec {
+//!     datums,
+//!     controls: vec![
+//!         ControlSpec::new("flat", Characteristic::Flatness, &["top"], 0.01),
+//!         ControlSpec::new("par", Characteristic::Parallelism, &["top"], 0.01).with_datums(&["A"]),
+//!         ControlSpec::new("perp-B", Characteristic::Perpendicularity, &["B"], 0.01).with_datums(&["A"]),
+//!         ControlSpec::new("perp-H", Characteristic::Perpendicularity, &["H"], 0.01).with_datums(&["A"]),
+//!         ControlSpec::new("pos", Characteristic::Position, &["H"], 0.1).with_datums(&abc).with_modifier(Modifier::Mmc, size),
+//!         ControlSpec::new("prof", Characteristic::Profile, &["top"], 0.01).with_datums(&abc),
+//!         ControlSpec::new("cyl", Characteristic::Cylindricity, &["H"], 0.01),
+//!         ControlSpec::new("run", Characteristic::TotalRunout, &["top"], 0.01).with_datums(&["D"]),
+//!     ],
+//! };
+//! let r = evaluate(&model, &m, &spec)?;
+//! let v: Vec<f64> = r.controls.iter().map(|c| c.value).collect();
+//! let end = |z: f64| ((0.03 - 0.0004 + 0.0001 * z).powi(2) + 0.04f64.powi(2)).sqrt();
+//! let want = [0.0, 0.004 * 0.9, 0.002 * 0.6, 0.0006, 2.0 * end(8.0), 2.0 * 0.004 * 0.95, 0.0, (0.004 / 100.0 + 1e-4) * 90.0];
+//! for (c, (got, want)) in r.controls.iter().zip(v.iter().zip(want)) {
+//!     let tol = if ["perp-H", "pos", "cyl", "run"].contains(&c.id.as_str()) { 1e-7 } else { 1e-9 };
+//!     assert!((got - want).abs() < tol, "{}: {got} vs {want}", c.id);
+//! }
+//! assert!((r.controls[4].bonus - 0.06).abs() < 1e-7 && r.controls[4].pass);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
