@@ -353,3 +353,74 @@ fn element_fit_readers() {
         }
     }
 }
+
+#[test]
+fn gdt_spec_and_points_readers() {
+    // A GD&T specification on the bracket (datums on its base and upright, position of the
+    // bore with MMC, flatness, profile, runout about the bore) and its points, each mutated:
+    // unknown or misspelled fields, wrong types, missing datums, broken numbers must be exit 2
+    // with a one-line message, never a panic.
+    let d = dir("gdt");
+    let (model, _, _) = seeds();
+    // 16 exact points per face used, the part placed off the origin.
+    let bracket = surfaces::Model::catalog("bracket").unwrap();
+    let g = lie::SE3::from_yaw_pitch_roll(0.2, 0.1, -0.1, nalgebra::Vector3::new(30.0, 20.0, 5.0));
+    let mut csv = String::from("x,y,z,face\n");
+    for f in [
+        "base-bottom",
+        "upright-back",
+        "left-base",
+        "base-top",
+        "upright-front",
+        "bore",
+    ] {
+        let face = bracket.face(f).unwrap();
+        let dm = face.domain();
+        for k in 0..16 {
+            let u = dm.u.min + dm.u.length() * (0.1 + 0.8 * (k % 4) as f64 / 3.0);
+            let v = dm.v.min + dm.v.length() * (0.1 + 0.8 * (k / 4) as f64 / 3.0);
+            let y = g.act_point(&face.point(u, v));
+            csv.push_str(&format!("{:.9},{:.9},{:.9},{f}\n", y.x, y.y, y.z));
+        }
+    }
+    let (m, p, sp) = (d.join("m.json"), d.join("p.csv"), d.join("spec.json"));
+    std::fs::write(&m, model).unwrap();
+    let spec = serde_json::json!({
+        "datums": {
+            "A": {"faces": ["base-bottom"], "method": "minmax"},
+            "B": {"faces": ["upright-back"], "method": "ls"},
+            "C": {"faces": ["left-base"], "method": "l1"},
+            "D": {"faces": ["bore"], "method": "minmax", "size": {"nominal": 16.0, "plus": 0.05, "minus": 0.0}}
+        },
+        "controls": [
+            {"id": "pos", "characteristic": "position", "faces": ["bore"], "tolerance": 0.1, "modifier": "mmc", "datums": ["A", "B", "C"], "size": {"nominal": 16.0, "plus": 0.05, "minus": 0.0}},
+            {"id": "flat", "characteristic": "flatness", "faces": ["base-top"], "tolerance": 0.01},
+            {"id": "prof", "characteristic": "profile", "faces": ["upright-front"], "tolerance": 0.02, "datums": ["A", "B"], "zone": {"outside": 0.015}},
+            {"id": "run", "characteristic": "total_runout", "faces": ["bore"], "tolerance": 0.02, "datums": ["D"]}
+        ]
+    })
+    .to_string();
+    let args = s(&[
+        "gdt",
+        "--model",
+        m.to_str().unwrap(),
+        "--points",
+        p.to_str().unwrap(),
+        "--spec",
+        sp.to_str().unwrap(),
+        "--json",
+    ]);
+    let mut rng = Rng::new(seed() + 17);
+    std::fs::write(&p, &csv).unwrap();
+    std::fs::write(&sp, &spec).unwrap();
+    // The seed itself is a result (exit 0 or 3), so the mutations start from a working case.
+    let mut out = Vec::new();
+    let code = machine::cli::run(args.iter().cloned(), &mut out, &mut Vec::new());
+    assert!(
+        code == 0 || code == 3,
+        "the seed specification runs: exit {code}"
+    );
+    campaign("gdt spec", &spec, &sp, &args, &mut rng);
+    std::fs::write(&sp, &spec).unwrap();
+    campaign("gdt points", &csv, &p, &args, &mut rng);
+}
