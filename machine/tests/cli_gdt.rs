@@ -172,3 +172,82 @@ fn bad_specifications_exit_2_with_the_reason() {
     assert_eq!(c, Some(2));
     assert!(err.contains("no \"gdt\" section"), "{err}");
 }
+
+#[test]
+fn the_report_shows_the_gdt_results() {
+    // cas gdt --report and cas report --spec: the page's GD&T table has a row per control with
+    // its id escaped, and the verdict fails when a control does.
+    let pts = points(0.03, 0.04, 4.02);
+    let mut s = spec(0.05);
+    s["controls"][1]["id"] = json!("flat <1> & \"top\"");
+    let m = temp("plate.json", &model().to_string());
+    let p = temp("points.csv", &pts);
+    let sp = temp("spec.json", &s.to_string());
+    let page = sp.with_file_name("gdt.html");
+    let out = cas(&[
+        "gdt",
+        "--model",
+        m.to_str().unwrap(),
+        "--points",
+        p.to_str().unwrap(),
+        "--spec",
+        sp.to_str().unwrap(),
+        "--report",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("<td>pos-1</td><td>position</td>"));
+    assert!(html.contains("<td>flat &lt;1&gt; &amp; &quot;top&quot;</td><td>flatness</td>"));
+    assert!(html.contains("class=\"verdict fail\">FAIL"));
+    // The same table from cas report with the spec and the frame as the pose.
+    let j: Value = serde_json::from_str(
+        &String::from_utf8(
+            cas(&[
+                "gdt",
+                "--model",
+                m.to_str().unwrap(),
+                "--points",
+                p.to_str().unwrap(),
+                "--spec",
+                sp.to_str().unwrap(),
+                "--json",
+            ])
+            .stdout,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let pose = temp(
+        "frame.json",
+        &json!({"transform": j["frame"]["transform"]}).to_string(),
+    );
+    let page2 = sp.with_file_name("report.html");
+    let out = cas(&[
+        "report",
+        "--model",
+        m.to_str().unwrap(),
+        "--points",
+        p.to_str().unwrap(),
+        "--transform",
+        pose.to_str().unwrap(),
+        "--spec",
+        sp.to_str().unwrap(),
+        "--out",
+        page2.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html2 = std::fs::read_to_string(&page2).unwrap();
+    assert!(html2.contains("<td>pos-1</td><td>position</td>"));
+    assert!(html2.contains("class=\"verdict fail\">FAIL"));
+}

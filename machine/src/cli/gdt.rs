@@ -25,6 +25,10 @@ pub struct Args {
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     json: bool,
+    /// Also write the inspection report (the deviation map in the datum frame, and the GD&T
+    /// table) to this HTML file.
+    #[arg(long)]
+    report: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -38,6 +42,11 @@ struct FrameJson<'a> {
 struct GdtJson<'a> {
     frame: FrameJson<'a>,
     controls: &'a [ControlResult],
+}
+
+/// Reads a specification file.
+pub(crate) fn read_spec(path: &str) -> Result<Spec, Failure> {
+    parse_spec(&read_file(path)?, path, false)
 }
 
 /// Reads the specification: a file, or the model file's `gdt` section.
@@ -54,7 +63,12 @@ fn load_spec(a: &Args) -> Result<Spec, Failure> {
             (read_file(&a.model)?, a.model.clone(), true)
         }
     };
-    let value: serde_json::Value = serde_json::from_str(&text)
+    parse_spec(&text, &path, section)
+}
+
+/// Parses a specification (`section`: the `gdt` field of a model file).
+fn parse_spec(text: &str, path: &str, section: bool) -> Result<Spec, Failure> {
+    let value: serde_json::Value = serde_json::from_str(text)
         .map_err(|e| Failure::input(format!("{path}:{}: invalid JSON: {e}", e.line())))?;
     let spec = if section {
         value.get("gdt").cloned().ok_or_else(|| {
@@ -82,6 +96,34 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let points = load_points(&a.points)?;
     let r = evaluate(&model, &points, &spec).map_err(|e| Failure::input(e.to_string()))?;
     let failed = r.controls.iter().any(|c| !c.pass);
+    if let Some(out) = &a.report {
+        let problem = localize::Problem::new(model.clone(), &points)
+            .map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+        let options = [
+            ("command", "cas gdt".to_string()),
+            ("model", a.model.clone()),
+            ("points", a.points.clone()),
+            (
+                "spec",
+                a.spec
+                    .clone()
+                    .unwrap_or_else(|| "the model's gdt section".into()),
+            ),
+        ];
+        super::report::write_page(
+            out,
+            &format!("GD&T report: {}", model.name()),
+            &problem,
+            &r.transform,
+            None,
+            super::report::Bounds::None(
+                "not computed: the pose is the datum reference frame, not a least-squares fit",
+            ),
+            &options,
+            &r.controls,
+            io,
+        )?;
+    }
     if a.json {
         print_json(
             io,

@@ -310,6 +310,7 @@ fn page(
         }),
         bounds,
         &options,
+        &[],
         io,
     )
 }

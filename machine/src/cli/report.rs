@@ -30,6 +30,9 @@ pub struct Args {
     /// The page's title (default: the model's name).
     #[arg(long)]
     title: Option<String>,
+    /// A GD&T specification to evaluate and show (as `cas gdt --spec`).
+    #[arg(long)]
+    spec: Option<String>,
 }
 
 /// Runs `cas report`.
@@ -73,6 +76,15 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         ("transform", a.transform.clone()),
         ("confidence", a.confidence.to_string()),
     ];
+    let gdt = match &a.spec {
+        Some(path) => {
+            let spec = super::gdt::read_spec(path)?;
+            tolerance::gdt::evaluate(problem.model(), &points, &spec)
+                .map_err(|e| Failure::input(e.to_string()))?
+                .controls
+        }
+        None => Vec::new(),
+    };
     write_page(
         &a.out,
         &title,
@@ -81,6 +93,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         run,
         Bounds::Compute(a.confidence),
         &options,
+        &gdt,
         io,
     )?;
     Ok(0)
@@ -115,6 +128,7 @@ pub(crate) fn write_page(
     run: Option<Run<'_>>,
     bounds: Bounds<'_>,
     options: &[(&str, String)],
+    gdt: &[tolerance::gdt::ControlResult],
     io: &mut Streams<'_>,
 ) -> Result<(), Failure> {
     let mut report =
@@ -135,6 +149,7 @@ pub(crate) fn write_page(
     for (k, v) in options {
         report = report.with_option(k, v);
     }
+    report = report.with_gdt(gdt);
     let html = report.to_html();
     std::fs::write(out, &html).map_err(|e| Failure::input(format!("{out}: cannot write: {e}")))?;
     let _ = writeln!(

@@ -78,6 +78,8 @@ pub struct Report {
     pub convergence: Vec<(String, Vec<f64>)>,
     /// The options of the run (name, value), shown as given.
     pub options: Vec<(String, String)>,
+    /// GD&T results ([`tolerance::gdt`]), when a specification was evaluated.
+    pub gdt: Vec<tolerance::gdt::ControlResult>,
 }
 
 impl Report {
@@ -128,6 +130,7 @@ impl Report {
             reliability_note: None,
             convergence: Vec::new(),
             options: Vec::new(),
+            gdt: Vec::new(),
         })
     }
 
@@ -152,6 +155,13 @@ impl Report {
     /// Adds an objective history to the convergence chart.
     pub fn with_convergence(mut self, label: &str, history: &[f64]) -> Self {
         self.convergence.push((label.into(), history.to_vec()));
+        self
+    }
+
+    /// Adds the results of a GD&T specification (a table, and the verdict fails when one
+    /// control fails).
+    pub fn with_gdt(mut self, controls: &[tolerance::gdt::ControlResult]) -> Self {
+        self.gdt = controls.to_vec();
         self
     }
 
@@ -336,10 +346,14 @@ fn convergence(r: &Report) -> Option<String> {
     ))
 }
 
-/// The verdict: Some(true) when every toleranced face is within its tolerance, Some(false) when
-/// one is not, None without tolerances.
-pub fn verdict(zones: &[FaceZone]) -> Option<bool> {
-    let judged: Vec<bool> = zones.iter().filter_map(|z| z.within_tolerance).collect();
+/// The verdict: Some(true) when every toleranced face is within its tolerance and every GD&T
+/// control passes, Some(false) when one does not, None with nothing to judge.
+pub fn verdict(zones: &[FaceZone], gdt: &[tolerance::gdt::ControlResult]) -> Option<bool> {
+    let judged: Vec<bool> = zones
+        .iter()
+        .filter_map(|z| z.within_tolerance)
+        .chain(gdt.iter().map(|c| c.pass))
+        .collect();
     (!judged.is_empty()).then(|| judged.iter().all(|&b| b))
 }
 

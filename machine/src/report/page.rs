@@ -15,7 +15,7 @@ pub(super) fn render(r: &Report) -> String {
         s,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>{title}</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n"
     );
-    let (badge, class) = match verdict(&r.zones) {
+    let (badge, class) = match verdict(&r.zones, &r.gdt) {
         Some(true) => ("PASS", "pass"),
         Some(false) => ("FAIL", "fail"),
         None => ("no tolerances", "none"),
@@ -31,6 +31,7 @@ pub(super) fn render(r: &Report) -> String {
     reliability(&mut s, r);
     s.push_str("</div>\n");
     faces(&mut s, r);
+    gdt(&mut s, r);
     s.push_str("<section><h2>Charts</h2><div class=\"charts\">\n");
     for svg in [convergence(r), histogram(r)].into_iter().flatten() {
         let _ = writeln!(s, "<figure>{svg}</figure>");
@@ -199,6 +200,46 @@ fn options(s: &mut String, r: &Report) {
     );
     for (k, v) in &r.options {
         row(s, k, v);
+    }
+    s.push_str("</table></section>\n");
+}
+
+fn gdt(s: &mut String, r: &Report) {
+    if r.gdt.is_empty() {
+        return;
+    }
+    let u = escape(&r.units);
+    let _ = writeln!(
+        s,
+        "<section><h2>GD&amp;T</h2><table class=\"grid\" id=\"gdt\"><tr><th>control</th><th>characteristic</th><th>value ({u})</th><th>tolerance ({u})</th><th>bonus ({u})</th><th>worst point</th><th>datum shift</th><th>result</th></tr>"
+    );
+    for c in &r.gdt {
+        let (result, class) = if c.pass {
+            ("pass", "pass")
+        } else {
+            ("fail", "fail")
+        };
+        let shift = c
+            .shift
+            .map(|v| format!("({}, {}, {})", num(v.x), num(v.y), num(v.z)))
+            .unwrap_or_else(|| "—".into());
+        let note = c
+            .note
+            .as_ref()
+            .map(|n| format!(" ({})", escape(n)))
+            .unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>#{} ({})</td><td>{}</td><td class=\"{class}\">{result}{note}</td></tr>",
+            escape(&c.id),
+            escape(c.characteristic),
+            num(c.value),
+            num(c.tolerance),
+            num(c.bonus),
+            c.worst.index,
+            num(c.worst.deviation),
+            shift,
+        );
     }
     s.push_str("</table></section>\n");
 }
