@@ -12,13 +12,10 @@ use tolerance::gdt::{evaluate, ControlResult, DatumResult, Spec};
 /// The arguments of `cas gdt`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a model JSON file (its `gdt` section is the specification when --spec is not
-    /// given) or a catalog name.
-    #[arg(long)]
-    model: String,
-    /// The measured points (CSV with x,y,z,face).
-    #[arg(long)]
-    points: String,
+    /// The model and the points (a model file's `gdt` section is read by `cas gdt` when
+    /// --spec is not given).
+    #[command(flatten)]
+    input: super::args::Inputs,
     /// The specification: {"datums": {...}, "controls": [...]}.
     #[arg(long)]
     spec: Option<String>,
@@ -54,13 +51,13 @@ fn load_spec(a: &Args) -> Result<Spec, Failure> {
     let (text, path, section) = match &a.spec {
         Some(p) => (read_file(p)?, p.clone(), false),
         None => {
-            if !std::path::Path::new(&a.model).exists() {
+            if !std::path::Path::new(&a.input.model).exists() {
                 return Err(Failure::input(format!(
                     "no --spec, and {} is not a model file with a \"gdt\" section: give --spec SPEC.json",
-                    a.model
+                    a.input.model
                 )));
             }
-            (read_file(&a.model)?, a.model.clone(), true)
+            (read_file(&a.input.model)?, a.input.model.clone(), true)
         }
     };
     parse_spec(&text, &path, section)
@@ -91,18 +88,18 @@ fn parse_spec(text: &str, path: &str, section: bool) -> Result<Spec, Failure> {
 
 /// Runs `cas gdt`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let model = load_model(&a.model)?;
+    let model = load_model(&a.input.model)?;
     let spec = load_spec(&a)?;
-    let points = load_points(&a.points)?;
+    let points = load_points(&a.input.points)?;
     let r = evaluate(&model, &points, &spec).map_err(|e| Failure::input(e.to_string()))?;
     let failed = r.controls.iter().any(|c| !c.pass);
     if let Some(out) = &a.report {
         let problem = localize::Problem::new(model.clone(), &points)
-            .map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+            .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
         let options = [
             ("command", "cas gdt".to_string()),
-            ("model", a.model.clone()),
-            ("points", a.points.clone()),
+            ("model", a.input.model.clone()),
+            ("points", a.input.points.clone()),
             (
                 "spec",
                 a.spec

@@ -12,12 +12,10 @@ use localize::Problem;
 /// The arguments of `cas report`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a model JSON file or a catalog name.
-    #[arg(long)]
-    model: String,
-    /// The measured points (CSV with x,y,z,face).
-    #[arg(long)]
-    points: String,
+    /// The model and the points (a model file's `gdt` section is read by `cas gdt` when
+    /// --spec is not given).
+    #[command(flatten)]
+    input: super::args::Inputs,
     /// The result with the pose: a JSON object with a `transform` field (4×4 rows).
     #[arg(long)]
     transform: String,
@@ -43,8 +41,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             a.confidence
         )));
     }
-    let model = load_model(&a.model)?;
-    let points = load_points(&a.points)?;
+    let model = load_model(&a.input.model)?;
+    let points = load_points(&a.input.points)?;
     let text = read_file(&a.transform)?;
     let pose = parse_pose(&text, &a.transform)?;
     // The summary fields of a `cas localize --json` result, when present (the pose file may be
@@ -54,8 +52,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         .title
         .clone()
         .unwrap_or_else(|| format!("Inspection report: {}", model.name()));
-    let problem =
-        Problem::new(model, &points).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+    let problem = Problem::new(model, &points)
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
     let run = match (
         result["algorithm"].as_str(),
         result["iterations"].as_u64(),
@@ -71,8 +69,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     };
     let options = [
         ("command", "cas report".to_string()),
-        ("model", a.model.clone()),
-        ("points", a.points.clone()),
+        ("model", a.input.model.clone()),
+        ("points", a.input.points.clone()),
         ("transform", a.transform.clone()),
         ("confidence", a.confidence.to_string()),
     ];
