@@ -70,6 +70,7 @@ pub mod options;
 pub mod planar;
 pub mod problem;
 pub mod result;
+pub mod robust;
 #[cfg(feature = "fixtures")]
 pub mod simulate;
 pub mod strategies;
@@ -81,6 +82,7 @@ pub use error::{Error, Result};
 pub use options::{Acceptance, LocalizeOptions, RelativeTest};
 pub use problem::{measured_symmetry, Measurement, Problem};
 pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
+pub use robust::{robust_localize, Kernel, RobustOptions, RobustResult};
 pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};
 pub use strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
 

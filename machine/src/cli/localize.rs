@@ -1,17 +1,23 @@
 //! `cas localize --model M --points P.csv [--algorithm A] [--init POSE.json] [--global]
 //! [--max-iterations N] [--tolerance δ] [--json] [--contact-face F [--table-height Z]]
 //! [--ball-radius α] [--symmetry auto|none] [--confidence C] [--require-translation D]
-//! [--require-rotation-deg A]`: localizes measured points (in 2.5D with a contact face; on
+//! [--require-rotation-deg A] [--robust KERNEL [--robust-constant C] [--robust-scale S]]
+//! [--trim F] [--gate D] [--report R.html]`: localizes measured points (in 2.5D with a contact face; on
 //! SE(3)/G0 with tsl, fsl, stsl, sfsl). With `--confidence` the result gains the error bounds
 //! (`reliability`) and the tolerance zones of the finished faces (`faces`); a requirement that
-//! a bound exceeds makes the exit status 3.
+//! a bound exceeds makes the exit status 3. With `--robust`, `--trim` or `--gate` the fit is
+//! robust ([`localize::robust`]): the result gains `robust` (kernel, scale, rounds, kept,
+//! outliers, weights) and the bounds are those of the kept points with their robust weights.
 
 use super::args::{AlgorithmArg, SymmetryArg};
-use super::output::{LocalizeJson, ReliabilityJson};
+use super::output::{LocalizeJson, ReliabilityJson, RobustJson};
 use super::{load_model, load_points, load_pose, print, print_json, Failure, Streams};
 use localize::global::{global_localize, GlobalOptions};
 use localize::planar::{Planar, PlanarFrame, PlanarKind};
-use localize::{localize, LocalizeOptions, LocalizeResult, Problem, Regular, RelativeTest, Status};
+use localize::{
+    localize, robust_localize, Kernel, LocalizeOptions, LocalizeResult, Problem, Regular,
+    RelativeTest, RobustOptions, Status,
+};
 use std::fmt::Write as _;
 use symmetric::{symmetric_localize, Localizer, SymmetricOptions, SymmetricResult, Symmetry};
 use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
@@ -72,6 +78,23 @@ pub struct Args {
     /// Also write the inspection report of the result to this HTML file (as `cas report`).
     #[arg(long)]
     report: Option<String>,
+    /// Robust estimation by iteratively reweighted least squares with this M-estimator:
+    /// huber, cauchy, tukey or geman-mcclure (regular algorithms).
+    #[arg(long)]
+    robust: Option<String>,
+    /// The kernel's tuning constant c (default: 1.345, 2.3849, 4.6851, 2.0).
+    #[arg(long, allow_hyphen_values = true)]
+    robust_constant: Option<f64>,
+    /// The scale s of the kernel (model units); default: the MAD of the residuals each round.
+    #[arg(long, allow_hyphen_values = true)]
+    robust_scale: Option<f64>,
+    /// Keep this fraction (0 < f ≤ 1) of the points with the smallest distances (partial
+    /// overlap).
+    #[arg(long, allow_hyphen_values = true)]
+    trim: Option<f64>,
+    /// Exclude the points farther than this from their faces.
+    #[arg(long, allow_hyphen_values = true)]
+    gate: Option<f64>,
 }
 
 /// The reliability request.
@@ -183,6 +206,12 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             "--ball-radius applies to the symmetric algorithms fsl and sfsl, not '{algorithm}'"
         )));
     }
+    if symmetric_algorithm.is_some() && (a.robust.is_some() || a.trim.is_some() || a.gate.is_some())
+    {
+        return Err(Failure::input(format!(
+            "--algorithm {algorithm}: robust estimation (--robust, --trim, --gate) runs with the regular algorithms (variational, tangent, icp, menq, hong-tan)"
+        )));
+    }
     if symmetric_algorithm.is_some() && (a.global || a.contact_face.is_some()) {
         return Err(Failure::input(format!(
             "--algorithm {algorithm}: symmetric localization does not take --global or --contact-face; use a regular algorithm (variational, tangent, icp, menq, hong-tan) for those"
@@ -247,7 +276,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             SymmetryArg::Auto => problem.symmetry().clone(),
         };
         let extra = check.evaluate(&problem, &result, &g0)?;
-        report(io, &result, a.json, Some(&r), extra.as_ref())?;
+        report(io, &result, a.json, Some(&r), extra.as_ref(), None)?;
         page(&a, &problem, &result, extra.as_ref(), io)?;
         return Ok(check.exit_code(extra.as_ref()));
     }
@@ -256,8 +285,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         (None, Localizer::Regular(r)) => r.strategy(),
         (None, other) => return Err(Failure::input(format!("unknown algorithm '{other}'"))),
     };
-    let result: LocalizeResult = if a.global {
-        let g = GlobalOptions::new().with_local(options);
+    let mut result: LocalizeResult = if a.global {
+        let g = GlobalOptions::new().with_local(options.clone());
         global_localize(&problem, strategy.as_mut(), &g)
             .map_err(|e| Failure::input(e.to_string()))?
             .best
@@ -265,8 +294,31 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         localize(&problem, strategy.as_mut(), &start, &options, None)
             .map_err(|e| Failure::input(e.to_string()))?
     };
-    let extra = check.evaluate(&problem, &result, problem.symmetry())?;
-    report(io, &result, a.json, None, extra.as_ref())?;
+    let robust = match robust_options(&a, &options)? {
+        None => None,
+        Some(ro) => {
+            // From the global fit when there is one, else from the start.
+            let from = if a.global { result.pose } else { start };
+            let r = robust_localize(&problem, strategy.as_mut(), &from, &ro)
+                .map_err(|e| Failure::input(e.to_string()))?;
+            result = r.fit.clone();
+            result.pose = r.pose;
+            result.residuals = r.residuals.clone();
+            Some((r, ro.kernel))
+        }
+    };
+    let bounds_problem = robust.as_ref().map_or(&problem, |(r, _)| &r.problem);
+    let extra = check.evaluate(bounds_problem, &result, problem.symmetry())?;
+    let robust_json = robust.as_ref().map(|(r, k)| RobustJson {
+        kernel: k.map(|k| k.as_str()),
+        scale: r.scale,
+        rounds: r.rounds,
+        kept: r.problem.len(),
+        outliers: &r.outliers,
+        weights: &r.weights,
+        bounds_from: "the kept points with their robust weights (treated as known)",
+    });
+    report_robust(io, &result, a.json, extra.as_ref(), robust_json)?;
     page(&a, &problem, &result, extra.as_ref(), io)?;
     Ok(check.exit_code(extra.as_ref()))
 }
@@ -315,6 +367,58 @@ fn page(
     )
 }
 
+/// The robust options of the arguments, if any was asked for.
+fn robust_options(a: &Args, local: &LocalizeOptions) -> Result<Option<RobustOptions>, Failure> {
+    if a.robust.is_none() && a.trim.is_none() && a.gate.is_none() {
+        if a.robust_constant.is_some() || a.robust_scale.is_some() {
+            return Err(Failure::input(
+                "--robust-constant and --robust-scale need --robust KERNEL",
+            ));
+        }
+        return Ok(None);
+    }
+    let kernel = a
+        .robust
+        .as_deref()
+        .map(str::parse::<Kernel>)
+        .transpose()
+        .map_err(|e| Failure::input(format!("--robust: {e}")))?;
+    let mut o = RobustOptions::new(kernel).with_local(local.clone());
+    o.constant = a.robust_constant;
+    o.scale = a.robust_scale;
+    o.trim = a.trim;
+    o.gate = a.gate;
+    Ok(Some(o))
+}
+
+/// [`report`] with the robust estimation's fields.
+fn report_robust(
+    io: &mut Streams<'_>,
+    r: &LocalizeResult,
+    as_json: bool,
+    extra: Option<&Extra>,
+    robust: Option<RobustJson<'_>>,
+) -> Result<(), Failure> {
+    if let (false, Some(rj)) = (as_json, &robust) {
+        report(io, r, false, None, extra, None)?;
+        let s = format!(
+            "robust      {} kernel, scale {:.6}, {} rounds, {} points kept, {} outliers{}\n",
+            rj.kernel.unwrap_or("no"),
+            rj.scale,
+            rj.rounds,
+            rj.kept,
+            rj.outliers.len(),
+            if extra.is_some() {
+                "; the bounds are those of the kept points with their robust weights"
+            } else {
+                ""
+            }
+        );
+        return print(io, &s);
+    }
+    report(io, r, as_json, None, extra, robust)
+}
+
 /// Prints a result; `symmetric` adds the coset fields (the last iterate, dim G0).
 fn report(
     io: &mut Streams<'_>,
@@ -322,6 +426,7 @@ fn report(
     as_json: bool,
     symmetric: Option<&SymmetricResult>,
     extra: Option<&Extra>,
+    robust: Option<RobustJson<'_>>,
 ) -> Result<(), Failure> {
     if as_json {
         let doc = LocalizeJson {
@@ -343,6 +448,7 @@ fn report(
                 })
             }),
             faces: extra.map(|e| e.zones.as_slice()),
+            robust,
         };
         return print_json(io, &doc);
     }

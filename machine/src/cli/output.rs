@@ -50,6 +50,28 @@ pub struct LocalizeJson<'a> {
     /// With --confidence: the least-squares zones of the finished faces.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub faces: Option<&'a [FaceZone]>,
+    /// With --robust, --trim or --gate: the robust estimation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robust: Option<RobustJson<'a>>,
+}
+
+/// The robust estimation of `cas localize --robust … --json`.
+#[derive(Debug, Serialize)]
+pub struct RobustJson<'a> {
+    /// huber, cauchy, tukey, geman-mcclure, or null (trim/gate only).
+    pub kernel: Option<&'static str>,
+    /// The final scale s (model units).
+    pub scale: f64,
+    /// Reweighting rounds.
+    pub rounds: usize,
+    /// The points kept (weight > 0).
+    pub kept: usize,
+    /// The outliers' indices (final weight below a tenth of their own).
+    pub outliers: &'a [usize],
+    /// Every point's final weight relative to its own.
+    pub weights: &'a [f64],
+    /// What the reliability bounds were formed on.
+    pub bounds_from: &'static str,
 }
 
 /// The text verdict of a face's zone against its tolerance.

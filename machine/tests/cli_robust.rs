@@ -1,0 +1,100 @@
+//! `cas localize --robust`: 200 points on the bracket with 40 gross outliers through the command
+//! line (the outliers named, the pose near the truth where least squares is 0.05 mm off), the
+//! bounds formed on the kept points, and bad robust options as exit 2.
+
+mod common;
+use common::{cas, cas_json, points_csv, temp};
+use lie::random::Rng;
+use lie::SE3;
+use nalgebra::Vector3;
+use serde_json::Value;
+use surfaces::Model;
+
+fn pose(j: &Value) -> SE3<f64> {
+    let t = &j["transform"];
+    let m = nalgebra::Matrix4::from_fn(|r, c| t[r][c].as_f64().unwrap());
+    SE3::try_from_homogeneous(&m, 1e-6).unwrap()
+}
+
+#[test]
+fn robust_localization_through_the_command_line() {
+    let model = Model::catalog("bracket").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(0.2, 0.1, -0.1, Vector3::new(50.0, 20.0, 10.0));
+    let mut rng = Rng::new(8);
+    let mut m = localize::simulate::sample(&model, &truth, 240, &mut rng, 0.0, 0.002);
+    for p in m.iter_mut().skip(200) {
+        p.point += rng.unit_vector() * rng.range(0.5, 3.0);
+    }
+    let pts = temp("robust.csv", &points_csv(&m));
+    let p = pts.to_str().unwrap();
+    let ls = cas_json(&["localize", "--model", "bracket", "--points", p, "--json"]);
+    let rb = cas_json(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        p,
+        "--robust",
+        "tukey",
+        "--confidence",
+        "0.99",
+        "--json",
+    ]);
+    let (e_ls, e_rb) = (truth.error_to(&pose(&ls)), truth.error_to(&pose(&rb)));
+    assert!(e_ls.translation > 0.02, "{e_ls:?}");
+    assert!(e_rb.translation < 0.003, "{e_rb:?}");
+    let r = &rb["robust"];
+    assert_eq!(r["kernel"], "tukey");
+    let outliers: Vec<u64> = r["outliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap())
+        .collect();
+    assert!(
+        outliers.iter().filter(|&&i| i >= 200).count() >= 38,
+        "{outliers:?}"
+    );
+    assert!(
+        outliers.iter().filter(|&&i| i < 200).count() <= 3,
+        "{outliers:?}"
+    );
+    assert_eq!(r["weights"].as_array().unwrap().len(), 240);
+    assert_eq!(rb["residuals"].as_array().unwrap().len(), 240);
+    assert!(r["bounds_from"].as_str().unwrap().contains("kept points"));
+    let t = rb["reliability"]["covariance"]["translation_bound"]
+        .as_f64()
+        .unwrap();
+    assert!(t > 0.0 && t < 0.01, "bounds of the inliers: {t}");
+    // Trim alone.
+    let tr = cas_json(&[
+        "localize", "--model", "bracket", "--points", p, "--trim", "0.8", "--json",
+    ]);
+    assert!(tr["robust"]["kernel"].is_null());
+    assert_eq!(tr["robust"]["kept"], 192);
+}
+
+#[test]
+fn bad_robust_options_exit_2() {
+    let model = Model::catalog("bracket").unwrap();
+    let m = localize::simulate::sample(&model, &SE3::identity(), 60, &mut Rng::new(2), 0.0, 0.002);
+    let pts = temp("p.csv", &points_csv(&m));
+    let p = pts.to_str().unwrap();
+    for (extra, reason) in [
+        (vec!["--robust", "bisquare"], "unknown robust kernel"),
+        (vec!["--trim", "1.5"], "trim"),
+        (vec!["--robust", "huber", "--robust-scale", "-1"], "scale"),
+        (vec!["--robust-constant", "2"], "need --robust"),
+        (
+            vec!["--robust", "tukey", "--algorithm", "sfsl"],
+            "regular algorithms",
+        ),
+    ] {
+        let mut args = vec!["localize", "--model", "bracket", "--points", p];
+        args.extend(&extra);
+        let out = cas(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(reason), "{extra:?}: {err}");
+    }
+}
