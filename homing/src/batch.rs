@@ -12,6 +12,7 @@ use surfaces::Model;
 #[derive(Debug, Clone)]
 pub struct ModelHoming {
     faces: std::sync::Arc<[HomeSurface]>,
+    tree: std::sync::Arc<crate::bvh::FaceTree>,
     /// Batches whose estimated work reaches this many units run in parallel. A query on a face
     /// with a closed form counts 1 unit (≈ 50 ns), any other 25 (≈ 1.5-3 µs); the default 1000
     /// (≈ 50-100 µs of work) is where splitting over threads starts to pay on this machine.
@@ -21,15 +22,48 @@ pub struct ModelHoming {
 impl ModelHoming {
     /// Prepares every face of the model.
     pub fn new(model: &Model) -> Self {
+        let faces: std::sync::Arc<[HomeSurface]> = model
+            .faces()
+            .iter()
+            .map(HomeSurface::new)
+            .collect::<Vec<_>>()
+            .into();
         Self {
-            faces: model
-                .faces()
-                .iter()
-                .map(HomeSurface::new)
-                .collect::<Vec<_>>()
-                .into(),
+            tree: std::sync::Arc::new(crate::bvh::FaceTree::new(&faces)),
+            faces,
             parallel_work: 1000,
         }
+    }
+
+    /// The nearest face of the model to each point and the foot point on it (for points that do
+    /// not name their face): a branch-and-bound search of the faces' bounding-volume hierarchy
+    /// ([`crate::bvh`]), parallel as [`Self::foot_points`] is.
+    pub fn nearest_faces(&self, points: &[Vector3<f64>]) -> Result<Vec<(usize, FootPoint)>> {
+        if let Some(index) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+            return Err(Error::NonFinite { index });
+        }
+        let one = |q: &Vector3<f64>| -> Result<(usize, FootPoint)> {
+            self.tree
+                .nearest(&self.faces, q)?
+                .map(|(i, f, _)| (i, f))
+                .ok_or(Error::NoSuchFace { index: 0, count: 0 })
+        };
+        if points.len() * 8 >= self.parallel_work {
+            let all: Vec<Result<(usize, FootPoint)>> = points.par_iter().map(one).collect();
+            all.into_iter().collect()
+        } else {
+            points.iter().map(one).collect()
+        }
+    }
+
+    /// The faces' hierarchy.
+    pub fn tree(&self) -> &crate::bvh::FaceTree {
+        &self.tree
+    }
+
+    /// The solvers of the faces.
+    pub fn faces(&self) -> &[HomeSurface] {
+        &self.faces
     }
 
     /// The solver of face `index`.

@@ -37,6 +37,7 @@
 #![deny(missing_docs)]
 
 mod batch;
+pub mod bvh;
 pub mod closed_form;
 pub mod error;
 pub mod foot;

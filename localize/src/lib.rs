@@ -75,6 +75,7 @@ pub mod robust;
 pub mod simulate;
 pub mod strategies;
 pub mod strategy;
+pub mod unlabelled;
 
 pub use degeneracy::undetermined_twists;
 pub use driver::{localize, localize_warm};
@@ -85,6 +86,7 @@ pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timin
 pub use robust::{robust_localize, Kernel, RobustOptions, RobustResult};
 pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};
 pub use strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
+pub use unlabelled::{localize_unlabelled, UnlabelledResult};
 
 /// Default relative singular-value threshold below which a motion counts as undetermined.
 pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-6;

@@ -11,7 +11,7 @@
 
 use super::args::{AlgorithmArg, SymmetryArg};
 use super::output::{LocalizeJson, ReliabilityJson, RobustJson};
-use super::{load_model, load_points, load_pose, print, print_json, Failure, Streams};
+use super::{load_model, load_pose, load_scan_points, print, print_json, Failure, Streams};
 use localize::global::{global_localize, GlobalOptions};
 use localize::planar::{Planar, PlanarFrame, PlanarKind};
 use localize::{
@@ -218,7 +218,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         )));
     }
     let model = load_model(&a.input.model)?;
-    let measurements = load_points(&a.input.points)?;
+    let measurements = load_scan_points(&a.input.points)?;
+    if measurements.iter().any(|m| m.face.is_empty()) {
+        return unlabelled(&a, &model, &measurements, &check, io);
+    }
     let problem = Problem::new(model, &measurements)
         .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
     let planar = match &a.contact_face {
@@ -544,4 +547,114 @@ fn report(
         }
     }
     print(io, &s)
+}
+
+/// `cas localize` with points that do not name their face: each is assigned to its nearest face
+/// at the current pose, re-decided every iteration ([`localize::unlabelled`]).
+fn unlabelled(
+    a: &Args,
+    model: &surfaces::Model,
+    measurements: &[localize::Measurement],
+    check: &Check,
+    io: &mut Streams<'_>,
+) -> Result<u8, Failure> {
+    let Localizer::Regular(alg) = a.algorithm.0 else {
+        return Err(Failure::input(format!(
+            "{}: points without a face are localized with the regular algorithms (variational, tangent, icp, menq, hong-tan), not {}",
+            a.input.points, a.algorithm.0
+        )));
+    };
+    if a.global
+        || a.contact_face.is_some()
+        || a.robust.is_some()
+        || a.trim.is_some()
+        || a.gate.is_some()
+    {
+        return Err(Failure::input(format!(
+            "{}: points without a face do not combine with --global, --contact-face or robust estimation yet; label the points or drop those options",
+            a.input.points
+        )));
+    }
+    let mut options = LocalizeOptions::default();
+    if let Some(n) = a.max_iterations {
+        options.max_iterations = n;
+    }
+    if let Some(t) = a.tolerance {
+        options.relative_decrease = t;
+    }
+    options
+        .validate()
+        .map_err(|e| Failure::input(e.to_string()))?;
+    let start = match &a.init {
+        Some(path) => load_pose(path)?,
+        None => {
+            // Without a start: no rotation, the points' centroid on the model's (the mean of
+            // its bounded faces' mid-points). A scan far from that needs --init.
+            let mids: Vec<nalgebra::Vector3<f64>> = model
+                .faces()
+                .iter()
+                .filter_map(|f| {
+                    let d = f.domain();
+                    let ok = |i: &surfaces::Interval| i.min.is_finite() && i.max.is_finite();
+                    (ok(&d.u) && ok(&d.v))
+                        .then(|| f.point(0.5 * (d.u.min + d.u.max), 0.5 * (d.v.min + d.v.max)))
+                })
+                .collect();
+            let centre = |v: &[nalgebra::Vector3<f64>]| {
+                v.iter().sum::<nalgebra::Vector3<f64>>() / v.len().max(1) as f64
+            };
+            let pts: Vec<_> = measurements.iter().map(|m| m.point).collect();
+            lie::SE3::from_parts(lie::SO3::identity(), centre(&pts) - centre(&mids))
+        }
+    };
+    let mut strategy = alg.strategy();
+    let r = localize::localize_unlabelled(model, measurements, strategy.as_mut(), &start, &options)
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
+    let mut result = r.fit.clone();
+    // The residuals of every point (the fit's problem holds them all, in order).
+    result.residuals = r.fit.residuals.clone();
+    let extra = check.evaluate(&r.problem, &result, r.problem.symmetry())?;
+    if a.json {
+        let faces: Vec<&str> = r
+            .assignment
+            .iter()
+            .map(|&f| model.faces()[f].id())
+            .collect();
+        let counts: std::collections::BTreeMap<&str, usize> =
+            r.counts.iter().map(|(k, n)| (k.as_str(), *n)).collect();
+        let mut doc = serde_json::to_value(LocalizeJson {
+            transform: result.pose,
+            algorithm: &result.algorithm,
+            status: result.status.as_str(),
+            reason: result.status.reason(),
+            iterations: result.iterations,
+            objective: result.objective(),
+            rms: result.rms(),
+            free_twists: &result.free_twists,
+            residuals: &result.residuals,
+            g0_dim: None,
+            last_iterate: None,
+            reliability: extra.as_ref().and_then(|e| {
+                e.reliability.as_ref().map(|rel| ReliabilityJson {
+                    reliability: rel,
+                    requirements_met: e.met,
+                })
+            }),
+            faces: extra.as_ref().map(|e| e.zones.as_slice()),
+            robust: None,
+        })
+        .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
+        doc["assignment"] =
+            serde_json::json!({"counts": counts, "faces": faces, "rounds": r.rounds});
+        print_json(io, &doc)?;
+    } else {
+        report(io, &result, false, None, extra.as_ref(), None)?;
+        let mut s = String::from("assignment  ");
+        for (k, n) in &r.counts {
+            let _ = write!(s, "{k}: {n}  ");
+        }
+        let _ = writeln!(s, "({} rounds)", r.rounds);
+        print(io, &s)?;
+    }
+    Ok(check.exit_code(extra.as_ref()))
 }

@@ -28,7 +28,7 @@ pub mod probe_plan;
 pub mod report;
 pub mod toolpath;
 
-use crate::io::{parse_points, parse_pose, InputError};
+use crate::io::{parse_points, parse_pose, parse_scan_points, InputError};
 use ::localize::Measurement;
 use clap::{Parser, Subcommand};
 use lie::SE3;
@@ -179,6 +179,11 @@ pub(crate) fn load_model(arg: &str) -> Result<Model, Failure> {
 /// A points CSV.
 pub(crate) fn load_points(path: &str) -> Result<Vec<Measurement>, Failure> {
     Ok(parse_points(&read_file(path)?, path)?)
+}
+
+/// A points CSV whose points may omit their face (`cas localize`).
+pub(crate) fn load_scan_points(path: &str) -> Result<Vec<Measurement>, Failure> {
+    Ok(parse_scan_points(&read_file(path)?, path)?)
 }
 
 /// A pose JSON (a `transform` field).

@@ -19,7 +19,7 @@ pub mod points;
 pub mod table;
 
 pub use cloud::parse_cloud;
-pub use points::parse_points;
+pub use points::{parse_points, parse_scan_points};
 
 use lie::SE3;
 use nalgebra::Matrix4;

@@ -3,20 +3,35 @@
 //! through [`Table`] (byte-order mark, CRLF, quotes, comments and spaces forgiven); a bad value is
 //! an error naming the line, the column and what is expected. The columns that `cas probe-plan`
 //! writes besides (`nx,ny,nz` and `start_x,start_y,start_z`) are read past; any other column
-//! name is an error, so that a misspelled `weight` is not silently dropped.
+//! name is an error, so that a misspelled `weight` is not silently dropped. For `cas localize`
+//! ([`parse_scan_points`]) the `face` column may be absent or empty: those points are unlabelled.
 
 use super::table::{show, Table};
 use super::{check_coordinate, InputError};
 use localize::Measurement;
 use nalgebra::Vector3;
 
-/// Parses a points CSV; `file` names it in errors.
+/// Parses a points CSV; `file` names it in errors. Every point must name its face.
 pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputError> {
+    read_points(text, file, false)
+}
+
+/// Parses a points CSV whose `face` column may be missing or empty in places: such points are
+/// unlabelled (an empty `face`), assigned to their nearest face by `cas localize`.
+pub fn parse_scan_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputError> {
+    read_points(text, file, true)
+}
+
+fn read_points(text: &str, file: &str, unlabelled: bool) -> Result<Vec<Measurement>, InputError> {
     let table = Table::read(text, file)?;
     let find = |name: &str| table.column(name);
-    let (Some(ix), Some(iy), Some(iz), Some(iface)) =
-        (find("x"), find("y"), find("z"), find("face"))
-    else {
+    let iface = find("face");
+    let (Some(ix), Some(iy), Some(iz), true) = (
+        find("x"),
+        find("y"),
+        find("z"),
+        iface.is_some() || unlabelled,
+    ) else {
         return Err(InputError::new(
             file,
             table.header_line,
@@ -50,12 +65,15 @@ pub fn parse_points(text: &str, file: &str) -> Result<Vec<Measurement>, InputErr
     for (line, cells) in &table.rows {
         let line = *line;
         let point = coordinates(cells, [ix, iy, iz], file, line)?;
-        let face = cells[iface].clone();
-        if face.is_empty() {
+        let face = iface.map(|k| cells[k].clone()).unwrap_or_default();
+        if face.is_empty() && !unlabelled {
             return Err(InputError::new(
                 file,
                 line,
-                format!("column {} (face) is empty", iface + 1),
+                format!(
+                    "column {} (face) is empty; only cas localize takes points without a face (it assigns each to its nearest face)",
+                    iface.map_or(0, |k| k + 1)
+                ),
             ));
         }
         let weight = match iw {
