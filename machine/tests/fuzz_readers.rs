@@ -424,3 +424,49 @@ fn gdt_spec_and_points_readers() {
     std::fs::write(&sp, &spec).unwrap();
     campaign("gdt points", &csv, &p, &args, &mut rng);
 }
+
+#[test]
+fn ply_and_xyz_scan_readers() {
+    // An ASCII PLY (normals, a colour, a face element) and an XYZ file with probe directions,
+    // mutated, through cas fit and cas localize: never a panic, exit 2 with one line.
+    let d = dir("scan");
+    let mut rng = Rng::new(seed() + 23);
+    let mut ply = String::from("ply\nformat ascii 1.0\nelement vertex 24\nproperty double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\nproperty float nz\nproperty uchar red\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n");
+    let mut xyz = String::new();
+    for k in 0..24 {
+        let w = k as f64 * 0.7;
+        let (x, y, z) = (
+            40.0 + 8.0 * w.cos(),
+            20.0 + 8.0 * w.sin(),
+            (k % 4) as f64 * 3.0,
+        );
+        ply.push_str(&format!("{x:.6} {y:.6} {z:.6} 0 0 1 200\n"));
+        xyz.push_str(&format!("{x:.6} {y:.6} {z:.6} 0 0 1\n"));
+    }
+    ply.push_str("3 0 1 2\n");
+    for (seed_text, name) in [(&ply, "p.ply"), (&xyz, "p.xyz")] {
+        let p = d.join(name);
+        for args in [
+            s(&[
+                "fit",
+                "--element",
+                "cylinder",
+                "--points",
+                p.to_str().unwrap(),
+                "--json",
+            ]),
+            s(&[
+                "localize",
+                "--model",
+                "bracket",
+                "--points",
+                p.to_str().unwrap(),
+                "--max-iterations",
+                "10",
+                "--json",
+            ]),
+        ] {
+            campaign("scan", seed_text, &p, &args, &mut rng);
+        }
+    }
+}

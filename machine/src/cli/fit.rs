@@ -28,10 +28,13 @@ pub struct Args {
     /// circle2d, sphere, cylinder, cone or torus.
     #[arg(long)]
     element: ElementArg,
-    /// The points: CSV with columns x,y,z (face optional) or XYZ text (three numbers a line; a
-    /// NIST ATS .ds file).
+    /// The points: CSV with columns x,y,z (face optional), XYZ text (three numbers a line, or
+    /// six with I J K; a NIST ATS .ds file) or PLY.
     #[arg(long)]
     points: String,
+    /// The points file's format (default: from its extension).
+    #[arg(long, value_enum)]
+    format: Option<super::args::FormatArg>,
     /// ls (Gaussian), minimax (Chebyshev, the minimum zone), inscribed (maximum inscribed:
     /// holes) or circumscribed (minimum circumscribed: shafts); the last two for circles,
     /// spheres and cylinders.
@@ -127,7 +130,20 @@ pub fn fit_json(kind: ElementKind, count: usize, r: &ElementFit) -> Value {
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let kind = a.element.0;
     let method = a.method.0;
-    let points = parse_cloud(&read_file(&a.points)?, &a.points, a.face.as_deref())?;
+    let points = match super::args::FormatArg::of(&a.points, a.format) {
+        super::args::FormatArg::Ply => {
+            if a.face.is_some() {
+                return Err(Failure::input(format!(
+                    "{}: --face needs a CSV with a face column; a PLY scan has none",
+                    a.points
+                )));
+            }
+            let bytes = std::fs::read(&a.points)
+                .map_err(|e| Failure::input(format!("{}: cannot read: {e}", a.points)))?;
+            crate::io::parse_ply(&bytes, &a.points)?
+        }
+        _ => parse_cloud(&read_file(&a.points)?, &a.points, a.face.as_deref())?,
+    };
     let r = fit(kind, &points, method).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
     if a.json {
         return print_json(io, &fit_json(kind, points.len(), &r)).map(|_| 0);

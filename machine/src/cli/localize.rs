@@ -95,6 +95,10 @@ pub struct Args {
     /// Exclude the points farther than this from their faces.
     #[arg(long, allow_hyphen_values = true)]
     gate: Option<f64>,
+    /// The points file's format (default: from its extension; .ply and .xyz/.asc scans have no
+    /// faces, and each point is assigned to its nearest face).
+    #[arg(long, value_enum)]
+    format: Option<super::args::FormatArg>,
 }
 
 /// The reliability request.
@@ -218,7 +222,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         )));
     }
     let model = load_model(&a.input.model)?;
-    let measurements = load_scan_points(&a.input.points)?;
+    let measurements = load_scan_points(&a.input.points, a.format)?;
     if measurements.iter().any(|m| m.face.is_empty()) {
         return unlabelled(&a, &model, &measurements, &check, io);
     }

@@ -181,9 +181,26 @@ pub(crate) fn load_points(path: &str) -> Result<Vec<Measurement>, Failure> {
     Ok(parse_points(&read_file(path)?, path)?)
 }
 
-/// A points CSV whose points may omit their face (`cas localize`).
-pub(crate) fn load_scan_points(path: &str) -> Result<Vec<Measurement>, Failure> {
-    Ok(parse_scan_points(&read_file(path)?, path)?)
+/// Points that may omit their face (`cas localize`): a CSV (faces optional), or a scan in XYZ or
+/// PLY (no faces).
+pub(crate) fn load_scan_points(
+    path: &str,
+    format: Option<args::FormatArg>,
+) -> Result<Vec<Measurement>, Failure> {
+    let unlabelled = |pts: Vec<nalgebra::Vector3<f64>>| {
+        pts.into_iter()
+            .map(|p| Measurement::new(p, String::new()))
+            .collect()
+    };
+    Ok(match args::FormatArg::of(path, format) {
+        args::FormatArg::Csv => parse_scan_points(&read_file(path)?, path)?,
+        args::FormatArg::Xyz => unlabelled(crate::io::parse_cloud(&read_file(path)?, path, None)?),
+        args::FormatArg::Ply => {
+            let bytes = std::fs::read(path)
+                .map_err(|e| Failure::input(format!("{path}: cannot read: {e}")))?;
+            unlabelled(crate::io::parse_ply(&bytes, path)?)
+        }
+    })
 }
 
 /// A pose JSON (a `transform` field).

@@ -4,7 +4,8 @@
 //!   `face` (then `--face` selects the rows of one face) and the probe-plan columns
 //!   `nx,ny,nz,start_x,start_y,start_z` (read past); a `weight` column is refused — the element
 //!   fits weigh every point alike, and a weight silently ignored would be a weight lost; or
-//! - plain XYZ text: three numbers per line separated by spaces, tabs or commas, `#` comments
+//! - plain XYZ/ASC text: three numbers per line (or six: x y z and a probe direction I J K,
+//!   checked and not used yet) separated by spaces, tabs or commas, `#` comments
 //!   and blank lines skipped, and optionally a first line holding only the count of points (the
 //!   NIST ATS `.ds` files), which must then equal the count.
 //!
@@ -148,15 +149,27 @@ fn xyz(text: &str, file: &str) -> Result<Vec<Vector3<f64>>, InputError> {
             continue;
         }
         seen_data = true;
-        if fields.len() != 3 {
+        if fields.len() != 3 && fields.len() != 6 {
             return Err(InputError::new(
                 file,
                 line,
-                format!("{} numbers; a point is three (x y z)", fields.len()),
+                format!(
+                    "{} numbers; a point is three (x y z), or six with its probe direction (x y z i j k)",
+                    fields.len()
+                ),
             ));
         }
+        for (f, name) in fields.iter().skip(3).zip(["i", "j", "k"]) {
+            if !f.parse::<f64>().is_ok_and(f64::is_finite) {
+                return Err(InputError::new(
+                    file,
+                    line,
+                    format!("{name}: '{}' is not a finite number", show(f)),
+                ));
+            }
+        }
         let mut p = Vector3::zeros();
-        for (axis, (f, name)) in fields.iter().zip(["x", "y", "z"]).enumerate() {
+        for (axis, (f, name)) in fields.iter().take(3).zip(["x", "y", "z"]).enumerate() {
             let v: f64 = f.parse().map_err(|_| {
                 InputError::new(file, line, format!("{name}: '{}' is not a number", show(f)))
             })?;

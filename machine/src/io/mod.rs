@@ -15,10 +15,12 @@
 //! such values only come from corrupted files.
 
 pub mod cloud;
-pub mod points;
+pub mod ply;
+mod points;
 pub mod table;
 
 pub use cloud::parse_cloud;
+pub use ply::{parse_ply, write_ply};
 pub use points::{parse_points, parse_scan_points};
 
 use lie::SE3;
