@@ -86,7 +86,9 @@ pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timin
 pub use robust::{robust_localize, Kernel, RobustOptions, RobustResult};
 pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};
 pub use strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
-pub use unlabelled::{localize_unlabelled, UnlabelledResult};
+pub use unlabelled::{
+    localize_scan_global, localize_unlabelled, GlobalScanResult, UnlabelledResult,
+};
 
 /// Default relative singular-value threshold below which a motion counts as undetermined.
 pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-6;

@@ -14,7 +14,7 @@
 
 use crate::error::{Error, Result};
 use crate::{localize, LocalizeOptions, LocalizeResult, Measurement, Problem, UpdateStrategy};
-use lie::SE3;
+use lie::{SE3, SO3};
 use surfaces::Model;
 
 /// The result of [`localize_unlabelled`].
@@ -43,6 +43,19 @@ pub fn localize_unlabelled(
     options: &LocalizeOptions,
 ) -> Result<UnlabelledResult> {
     let homing = homing::ModelHoming::new(model);
+    unlabelled_with(model, &homing, measurements, strategy, initial, options, 5)
+}
+
+/// [`localize_unlabelled`] with the model's foot-point solvers already built.
+fn unlabelled_with(
+    model: &Model,
+    homing: &homing::ModelHoming,
+    measurements: &[Measurement],
+    strategy: &mut dyn UpdateStrategy,
+    initial: &SE3<f64>,
+    options: &LocalizeOptions,
+    settle_rounds: usize,
+) -> Result<UnlabelledResult> {
     let labelled: Vec<Option<usize>> = measurements
         .iter()
         .enumerate()
@@ -103,7 +116,7 @@ pub fn localize_unlabelled(
         o.max_iterations = 1;
         o
     };
-    for _ in 0..5 {
+    for round in 0..settle_rounds {
         // Iterations with a re-assignment each.
         let mut stable = 0;
         for _ in 0..options.max_iterations {
@@ -129,7 +142,9 @@ pub fn localize_unlabelled(
         let fit = localize(&p, strategy, &pose, options, None)?;
         pose = fit.pose;
         let b = assign(&pose)?;
-        if b == a {
+        // The last round of a bounded search (the coarse pass) reports where it got to.
+        let last = round + 1 == settle_rounds && settle_rounds < 5;
+        if b == a || last {
             let mut counts: Vec<(String, usize)> = Vec::new();
             for (f, face) in model.faces().iter().enumerate() {
                 let n = a.iter().filter(|&&x| x == f).count();
@@ -150,4 +165,164 @@ pub fn localize_unlabelled(
     Err(Error::Setup(
         "the nearest-face assignment of the unlabelled points did not settle in 5 rounds of the fit; give a closer start (--init) or label more points".into(),
     ))
+}
+
+/// The result of [`localize_scan_global`].
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct GlobalScanResult {
+    /// The fine fit of every point from the best start.
+    pub best: UnlabelledResult,
+    /// The distinct solutions of the coarse pass (pose, residual RMS on the subsample), best
+    /// first: poses that differ by more than the model's symmetry G0 allows.
+    pub candidates: Vec<(SE3<f64>, f64)>,
+    /// True when another distinct pose fits the subsample within 5% of the best RMS: the scan
+    /// cannot decide the pose (a part with a discrete symmetry, or a scan of a symmetric region).
+    pub ambiguous: bool,
+    /// dim G0 of the whole model: the motions no scan can determine (the result is then a coset).
+    pub g0_dim: usize,
+    /// Starts tried.
+    pub starts: usize,
+}
+
+/// Localizes a scan from an arbitrary orientation without a start pose: a coarse pass on at most
+/// 256 of the points from the principal-axis alignments of the scan with the model (4 proper
+/// rotations), the 16 orientations of thesis Table 2.1 and an SO(3) cover of `cover`
+/// orientations (each with the centroids matched), every one through [`localize_unlabelled`];
+/// then the fine fit of every point from the best. Distinct near-best solutions make the result
+/// `ambiguous` rather than a guess.
+pub fn localize_scan_global(
+    model: &Model,
+    measurements: &[Measurement],
+    strategy: &mut dyn UpdateStrategy,
+    options: &LocalizeOptions,
+    cover: usize,
+) -> Result<GlobalScanResult> {
+    use nalgebra::{Matrix3, Vector3};
+    if measurements.len() < 3 {
+        return Err(Error::TooFewPoints {
+            got: measurements.len(),
+            needed: 3,
+        });
+    }
+    let k = measurements.len().div_ceil(256);
+    let sub: Vec<Measurement> = measurements.iter().step_by(k).cloned().collect();
+    // The model's surface samples (a grid on each bounded face) for its centroid and axes.
+    let mut xs: Vec<Vector3<f64>> = Vec::new();
+    for f in model.faces() {
+        let d = f.domain();
+        if !(d.u.min.is_finite()
+            && d.u.max.is_finite()
+            && d.v.min.is_finite()
+            && d.v.max.is_finite())
+        {
+            continue;
+        }
+        for i in 0..9 {
+            for j in 0..9 {
+                let p = f.point(
+                    d.u.min + d.u.length() * (i as f64 + 0.5) / 9.0,
+                    d.v.min + d.v.length() * (j as f64 + 0.5) / 9.0,
+                );
+                if p.iter().all(|x| x.is_finite()) {
+                    xs.push(p);
+                }
+            }
+        }
+    }
+    let ys: Vec<Vector3<f64>> = sub.iter().map(|m| m.point).collect();
+    let moments = |v: &[Vector3<f64>]| {
+        let c = v.iter().sum::<Vector3<f64>>() / v.len().max(1) as f64;
+        let mut s = Matrix3::zeros();
+        for x in v {
+            s += (x - c) * (x - c).transpose();
+        }
+        (c, s.symmetric_eigen().eigenvectors)
+    };
+    let (ybar, ey) = moments(&ys);
+    let (xbar, ex) = if xs.is_empty() {
+        (Vector3::zeros(), Matrix3::identity())
+    } else {
+        moments(&xs)
+    };
+    let with_centroids = |r: SO3<f64>| SE3::from_parts(r, ybar - r.act(&xbar));
+    let mut rotations: Vec<SO3<f64>> = Vec::new();
+    for (s1, s2) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+        let mut m = Matrix3::from_diagonal(&Vector3::new(s1, s2, 1.0));
+        let mut r = ey * m * ex.transpose();
+        if r.determinant() < 0.0 {
+            m[(2, 2)] = -1.0;
+            r = ey * m * ex.transpose();
+        }
+        rotations.push(SO3::from_matrix_unchecked(r));
+    }
+    rotations.extend(
+        crate::global::table_2_1().iter().map(|(a, b, g)| {
+            SO3::from_yaw_pitch_roll(a.to_radians(), b.to_radians(), g.to_radians())
+        }),
+    );
+    rotations.extend(crate::global::so3_cover(cover));
+    let coarse = {
+        let mut o = options.clone();
+        o.max_iterations = o.max_iterations.min(20);
+        o
+    };
+    let homing = homing::ModelHoming::new(model);
+    let mut results: Vec<(SE3<f64>, f64)> = Vec::new();
+    for r in &rotations {
+        if let Ok(u) = unlabelled_with(
+            model,
+            &homing,
+            &sub,
+            strategy,
+            &with_centroids(*r),
+            &coarse,
+            1,
+        ) {
+            results.push((u.fit.pose, u.fit.rms()));
+        }
+    }
+    if results.is_empty() {
+        return Err(Error::Setup(
+            "no start of the global search converged".into(),
+        ));
+    }
+    results.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let scale = model.size().max(1e-9);
+    let all: Vec<usize> = (0..model.faces().len()).collect();
+    let g0 = crate::measured_symmetry(model, &all, scale)
+        .map_err(|e| Error::Setup(format!("the model's symmetry: {e}")))?;
+    // Distinct solutions: the relative motion has a part outside G0.
+    let distinct = |a: &SE3<f64>, b: &SE3<f64>| {
+        let xi = (a.inverse() * *b).log();
+        let rest = xi - g0.project(&xi);
+        rest.omega.norm() + rest.v.norm() / scale > 1e-4
+    };
+    let mut candidates: Vec<(SE3<f64>, f64)> = Vec::new();
+    for (g, rms) in &results {
+        if candidates.iter().all(|(c, _)| distinct(c, g)) {
+            candidates.push((*g, *rms));
+        }
+    }
+    let best_rms = candidates[0].1;
+    let ambiguous = candidates
+        .iter()
+        .skip(1)
+        .any(|(_, rms)| *rms <= 1.05 * best_rms + 1e-12 * scale);
+    let best = unlabelled_with(
+        model,
+        &homing,
+        measurements,
+        strategy,
+        &candidates[0].0,
+        options,
+        5,
+    )?;
+    Ok(GlobalScanResult {
+        best,
+        candidates,
+        ambiguous,
+        g0_dim: g0.dim(),
+        starts: rotations.len(),
+    })
 }

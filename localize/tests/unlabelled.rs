@@ -99,3 +99,141 @@ fn an_unknown_face_label_is_still_an_error() {
     .to_string();
     assert!(e.contains("no-such-face"), "{e}");
 }
+
+#[test]
+fn a_scan_from_any_orientation_without_a_start() {
+    // The bracket clamped upside down and turned: no start pose; the coarse pass finds it.
+    let model = Model::catalog("bracket").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(2.6, 1.2, -2.1, Vector3::new(300.0, -200.0, 80.0));
+    let mut m = sample(&model, &truth, 400, &mut Rng::new(21), 0.0, 0.002);
+    for p in &mut m {
+        p.face.clear();
+    }
+    let t = std::time::Instant::now();
+    let r =
+        localize::localize_scan_global(&model, &m, &mut HongTan, &LocalizeOptions::default(), 100)
+            .unwrap();
+    let e = truth.error_to(&r.best.fit.pose);
+    eprintln!(
+        "bracket from any orientation: {} starts, {:.2} s, error {:.1e} mm / {:.1e} rad, {} distinct candidates, ambiguous {}",
+        r.starts,
+        t.elapsed().as_secs_f64(),
+        e.translation,
+        e.rotation,
+        r.candidates.len(),
+        r.ambiguous
+    );
+    assert!(e.translation < 3e-3 && e.rotation < 1e-4, "{e:?}");
+    assert!(!r.ambiguous);
+    assert_eq!(r.g0_dim, 0);
+}
+
+#[test]
+fn a_symmetric_part_is_reported_ambiguous() {
+    // A plain box 100 × 60 × 20 (six trimmed planes): turned 180° about any of its axes it is
+    // the same shape, so a scan of it cannot decide between four poses.
+    let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| {
+        format!(
+            r#"{{"id": "{id}", "surface": {{"type": "plane", "origin": {o:?}, "normal": {n:?}, "x_axis": {x:?}}}, "trim": {{"u": {u:?}, "v": {v:?}}}}}"#
+        )
+    };
+    let faces = [
+        plane(
+            "bottom",
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 100.0],
+            [-60.0, 0.0],
+        ),
+        plane(
+            "top",
+            [0.0, 0.0, 20.0],
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 100.0],
+            [0.0, 60.0],
+        ),
+        plane(
+            "left",
+            [0.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 60.0],
+            [-20.0, 0.0],
+        ),
+        plane(
+            "right",
+            [100.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 60.0],
+            [0.0, 20.0],
+        ),
+        plane(
+            "front",
+            [0.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 100.0],
+            [0.0, 20.0],
+        ),
+        plane(
+            "back",
+            [0.0, 60.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 100.0],
+            [-20.0, 0.0],
+        ),
+    ];
+    let model = Model::from_json_str(&format!(
+        r#"{{"name": "box", "units": "mm", "faces": [{}]}}"#,
+        faces.join(",")
+    ))
+    .unwrap();
+    let truth = SE3::from_yaw_pitch_roll(0.4, 0.3, -0.2, Vector3::new(50.0, 20.0, 10.0));
+    let mut m = sample(&model, &truth, 300, &mut Rng::new(5), 0.0, 0.002);
+    for p in &mut m {
+        p.face.clear();
+    }
+    let r =
+        localize::localize_scan_global(&model, &m, &mut HongTan, &LocalizeOptions::default(), 50)
+            .unwrap();
+    eprintln!(
+        "box: {} distinct candidates, ambiguous {}",
+        r.candidates.len(),
+        r.ambiguous
+    );
+    assert!(
+        r.ambiguous,
+        "{:?}",
+        r.candidates.iter().map(|c| c.1).collect::<Vec<_>>()
+    );
+    // Every near-best candidate fits the scan as well: the truth is one of them up to its
+    // symmetry (the box's own turn by 180°), so the reported best is a true pose of the box.
+    let e = truth.error_to(&r.best.fit.pose);
+    let turned = [
+        SE3::identity(),
+        SE3::from_parts(
+            lie::SO3::from_yaw_pitch_roll(std::f64::consts::PI, 0.0, 0.0),
+            Vector3::new(100.0, 60.0, 0.0),
+        ),
+        SE3::from_parts(
+            lie::SO3::from_yaw_pitch_roll(0.0, 0.0, std::f64::consts::PI),
+            Vector3::new(0.0, 60.0, 20.0),
+        ),
+        SE3::from_parts(
+            lie::SO3::from_yaw_pitch_roll(0.0, std::f64::consts::PI, 0.0),
+            Vector3::new(100.0, 0.0, 20.0),
+        ),
+    ];
+    let nearest = turned
+        .iter()
+        .map(|s| truth.error_to(&(r.best.fit.pose * *s)).translation)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        nearest < 3e-3,
+        "the best pose is the truth up to the box's symmetry ({e:?}, {nearest})"
+    );
+}

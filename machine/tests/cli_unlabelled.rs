@@ -112,3 +112,29 @@ fn commands_that_need_labels_say_so() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("regular algorithms"), "{err}");
 }
+
+#[test]
+fn a_scan_without_a_start_through_the_command_line() {
+    let model = Model::catalog("bracket").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(-2.2, 0.9, 2.8, Vector3::new(-150.0, 90.0, 40.0));
+    let m = localize::simulate::sample(&model, &truth, 200, &mut Rng::new(12), 0.0, 0.002);
+    let mut xyz = String::new();
+    for p in &m {
+        xyz += &format!("{:?} {:?} {:?}\n", p.point.x, p.point.y, p.point.z);
+    }
+    let f = temp("scan.xyz", &xyz);
+    let j = cas_json(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        f.to_str().unwrap(),
+        "--global",
+        "--json",
+    ]);
+    let e = truth.error_to(&pose(&j));
+    assert!(e.translation < 3e-3 && e.rotation < 1e-4, "{e:?}");
+    assert_eq!(j["global"]["ambiguous"], false);
+    assert_ne!(j["status"], "ambiguous");
+    assert!(!j["global"]["candidates"].as_array().unwrap().is_empty());
+}

@@ -18,6 +18,7 @@ use localize::{
     localize, robust_localize, Kernel, LocalizeOptions, LocalizeResult, Problem, Regular,
     RelativeTest, RobustOptions, Status,
 };
+use serde_json::Value;
 use std::fmt::Write as _;
 use symmetric::{symmetric_localize, Localizer, SymmetricOptions, SymmetricResult, Symmetry};
 use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
@@ -568,16 +569,16 @@ fn unlabelled(
             a.input.points, a.algorithm.0
         )));
     };
-    if a.global
-        || a.contact_face.is_some()
-        || a.robust.is_some()
-        || a.trim.is_some()
-        || a.gate.is_some()
-    {
+    if a.contact_face.is_some() || a.robust.is_some() || a.trim.is_some() || a.gate.is_some() {
         return Err(Failure::input(format!(
-            "{}: points without a face do not combine with --global, --contact-face or robust estimation yet; label the points or drop those options",
+            "{}: points without a face do not combine with --contact-face or robust estimation yet; label the points or drop those options",
             a.input.points
         )));
+    }
+    if a.global && a.init.is_some() {
+        return Err(Failure::input(
+            "--global searches every orientation: it takes no --init",
+        ));
     }
     let mut options = LocalizeOptions::default();
     if let Some(n) = a.max_iterations {
@@ -612,8 +613,19 @@ fn unlabelled(
         }
     };
     let mut strategy = alg.strategy();
-    let r = localize::localize_unlabelled(model, measurements, strategy.as_mut(), &start, &options)
-        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
+    let mut global = None;
+    let r = if a.global {
+        let g =
+            localize::localize_scan_global(model, measurements, strategy.as_mut(), &options, 100)
+                .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
+        let r = g.best.clone();
+        global = Some(g);
+        r
+    } else {
+        localize::localize_unlabelled(model, measurements, strategy.as_mut(), &start, &options)
+            .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?
+    };
+    let ambiguous = global.as_ref().is_some_and(|g| g.ambiguous);
     let mut result = r.fit.clone();
     // The residuals of every point (the fit's problem holds them all, in order).
     result.residuals = r.fit.residuals.clone();
@@ -650,6 +662,24 @@ fn unlabelled(
         .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
         doc["assignment"] =
             serde_json::json!({"counts": counts, "faces": faces, "rounds": r.rounds});
+        if let Some(g) = &global {
+            if g.ambiguous {
+                doc["status"] = "ambiguous".into();
+                doc["reason"] = "ambiguous".into();
+            }
+            let candidates: Vec<Value> = g
+                .candidates
+                .iter()
+                .take(8)
+                .map(|(p, rms)| serde_json::json!({"transform": p, "rms": rms}))
+                .collect();
+            doc["global"] = serde_json::json!({
+                "ambiguous": g.ambiguous,
+                "g0_dim": g.g0_dim,
+                "starts": g.starts,
+                "candidates": candidates,
+            });
+        }
         print_json(io, &doc)?;
     } else {
         report(io, &result, false, None, extra.as_ref(), None)?;
@@ -658,6 +688,13 @@ fn unlabelled(
             let _ = write!(s, "{k}: {n}  ");
         }
         let _ = writeln!(s, "({} rounds)", r.rounds);
+        if ambiguous {
+            let _ = writeln!(
+                s,
+                "AMBIGUOUS   other poses fit the scan as well (the part's symmetry): this pose is one of {} candidates; see --json global.candidates",
+                global.as_ref().map_or(0, |g| g.candidates.len())
+            );
+        }
         print(io, &s)?;
     }
     Ok(check.exit_code(extra.as_ref()))
