@@ -243,16 +243,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             Some(Planar { kind, frame })
         }
     };
-    let mut options = LocalizeOptions::default();
-    if let Some(n) = a.max_iterations {
-        options.max_iterations = n;
-    }
-    if let Some(t) = a.tolerance {
-        options.relative_decrease = t;
-    }
-    options
-        .validate()
-        .map_err(|e| Failure::input(e.to_string()))?;
+    let options = local_options(&a)?;
     let start = match &a.init {
         Some(path) => load_pose(path)?,
         None => planar.as_ref().map_or_else(
@@ -580,16 +571,7 @@ fn unlabelled(
             "--global searches every orientation: it takes no --init",
         ));
     }
-    let mut options = LocalizeOptions::default();
-    if let Some(n) = a.max_iterations {
-        options.max_iterations = n;
-    }
-    if let Some(t) = a.tolerance {
-        options.relative_decrease = t;
-    }
-    options
-        .validate()
-        .map_err(|e| Failure::input(e.to_string()))?;
+    let options = local_options(a)?;
     let start = match &a.init {
         Some(path) => load_pose(path)?,
         None => {
@@ -698,4 +680,19 @@ fn unlabelled(
         print(io, &s)?;
     }
     Ok(check.exit_code(extra.as_ref()))
+}
+
+/// The local options of the arguments (--max-iterations, --tolerance), validated.
+fn local_options(a: &Args) -> Result<LocalizeOptions, Failure> {
+    let mut options = LocalizeOptions::default();
+    if let Some(n) = a.max_iterations {
+        options.max_iterations = n;
+    }
+    if let Some(t) = a.tolerance {
+        options.relative_decrease = t;
+    }
+    options
+        .validate()
+        .map_err(|e| Failure::input(e.to_string()))?;
+    Ok(options)
 }
