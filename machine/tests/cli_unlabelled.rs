@@ -138,3 +138,46 @@ fn a_scan_without_a_start_through_the_command_line() {
     assert_ne!(j["status"], "ambiguous");
     assert!(!j["global"]["candidates"].as_array().unwrap().is_empty());
 }
+
+/// 10⁵ unlabelled points on the bracket through `cas localize` from a start a degree off, as a
+/// whole process: a measurement, printed. `cargo test --release -p machine --test
+/// cli_unlabelled -- --ignored --nocapture`
+#[test]
+#[ignore = "a measurement (10^5 unlabelled points): run with --ignored --nocapture"]
+fn hundred_thousand_unlabelled_points() {
+    let model = Model::catalog("bracket").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(0.2, 0.1, -0.1, Vector3::new(50.0, 20.0, 10.0));
+    // POINTS=1000000 for a million.
+    let n: usize = std::env::var("POINTS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100_000);
+    let m = localize::simulate::sample(&model, &truth, n, &mut Rng::new(3), 0.0, 0.002);
+    let pts: Vec<Vector3<f64>> = m.iter().map(|p| p.point).collect();
+    let f = temp("big.ply", "");
+    std::fs::write(&f, machine::io::write_ply(&pts)).unwrap();
+    let init = truth * SE3::from_yaw_pitch_roll(0.01, -0.01, 0.01, Vector3::new(0.5, -0.5, 0.5));
+    let init = temp(
+        "init.json",
+        &json!({"transform": machine::io::pose_json(&init)}).to_string(),
+    );
+    let t = std::time::Instant::now();
+    let j = cas_json(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        f.to_str().unwrap(),
+        "--init",
+        init.to_str().unwrap(),
+        "--json",
+    ]);
+    let e = truth.error_to(&pose(&j));
+    eprintln!(
+        "{n} unlabelled points (binary PLY): cas localize {:.2} s whole process, error {:.1e} mm / {:.1e} rad, {} assignment rounds",
+        t.elapsed().as_secs_f64(),
+        e.translation,
+        e.rotation,
+        j["assignment"]["rounds"]
+    );
+}
