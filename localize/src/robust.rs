@@ -308,7 +308,7 @@ pub fn robust_localize(
             .collect();
         let sub = problem.with_measurements(&kept).map_err(|e| {
             Error::Setup(format!(
-                "robust round {rounds}: {} of {} points kept ({e}); widen the gate, the trim or the scale",
+                "robust round {rounds}: {} of {} points kept ({e}); widen the distance gate, the trim fraction or the scale, or start nearer",
                 kept.len(),
                 all.len()
             ))

@@ -62,6 +62,30 @@ fn robust_localization_through_the_command_line() {
     assert_eq!(r["weights"].as_array().unwrap().len(), 240);
     assert_eq!(rb["residuals"].as_array().unwrap().len(), 240);
     assert!(r["bounds_from"].as_str().unwrap().contains("kept points"));
+    assert_eq!(rb["outliers"], r["outliers"], "the top-level outliers");
+    // A given scale and a distance gate, from a start near the truth (a fixed scale from a far
+    // start would reject every point, and says so).
+    let near_pose = truth * SE3::from_yaw_pitch_roll(1e-4, 0.0, 0.0, Vector3::new(0.01, 0.0, 0.0));
+    let near = temp(
+        "near.json",
+        &serde_json::json!({"transform": machine::io::pose_json(&near_pose)}).to_string(),
+    );
+    let sc = cas_json(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        p,
+        "--robust",
+        "tukey:0.004",
+        "--max-distance",
+        "0.5",
+        "--init",
+        near.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!((sc["robust"]["scale"].as_f64().unwrap() - 0.004).abs() < 1e-15);
+    assert!(truth.error_to(&pose(&sc)).translation < 0.003);
     let t = rb["reliability"]["covariance"]["translation_bound"]
         .as_f64()
         .unwrap();
@@ -83,8 +107,9 @@ fn bad_robust_options_exit_2() {
     for (extra, reason) in [
         (vec!["--robust", "bisquare"], "unknown robust kernel"),
         (vec!["--trim", "1.5"], "trim"),
-        (vec!["--robust", "huber", "--robust-scale", "-1"], "scale"),
-        (vec!["--robust-constant", "2"], "need --robust"),
+        (vec!["--robust", "huber:-1"], "scale"),
+        (vec!["--robust", "huber:x"], "not a number"),
+        (vec!["--robust-constant", "2"], "needs --robust"),
         (
             vec!["--robust", "tukey", "--algorithm", "sfsl"],
             "regular algorithms",

@@ -63,7 +63,7 @@ fn unlabelled_points_through_the_command_line() {
         ]);
         let d = want.error_to(&pose(&j));
         assert!(d.translation < 1e-6 && d.rotation < 1e-8, "{name}: {d:?}");
-        let faces: Vec<&str> = j["assignment"]["faces"]
+        let faces: Vec<&str> = j["assignment"]
             .as_array()
             .unwrap()
             .iter()
@@ -72,7 +72,7 @@ fn unlabelled_points_through_the_command_line() {
         assert_eq!(faces.len(), 250);
         let right = faces.iter().zip(&m).filter(|(a, p)| **a == p.face).count();
         assert!(right >= 245, "{name}: {right}/250 on their sampled face");
-        let total: u64 = j["assignment"]["counts"]
+        let total: u64 = j["assignment_counts"]
             .as_object()
             .unwrap()
             .values()
@@ -178,6 +178,6 @@ fn hundred_thousand_unlabelled_points() {
         t.elapsed().as_secs_f64(),
         e.translation,
         e.rotation,
-        j["assignment"]["rounds"]
+        j["assignment_rounds"]
     );
 }

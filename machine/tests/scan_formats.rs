@@ -157,7 +157,7 @@ fn cas_localize_on_ply_and_xyz_scans() {
             "{}: {d:?}",
             f.display()
         );
-        assert_eq!(j["assignment"]["faces"].as_array().unwrap().len(), 200);
+        assert_eq!(j["assignment"].as_array().unwrap().len(), 200);
     }
 }
 

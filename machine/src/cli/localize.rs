@@ -1,13 +1,14 @@
 //! `cas localize --model M --points P.csv [--algorithm A] [--init POSE.json] [--global]
 //! [--max-iterations N] [--tolerance δ] [--json] [--contact-face F [--table-height Z]]
 //! [--ball-radius α] [--symmetry auto|none] [--confidence C] [--require-translation D]
-//! [--require-rotation-deg A] [--robust KERNEL [--robust-constant C] [--robust-scale S]]
-//! [--trim F] [--gate D] [--report R.html]`: localizes measured points (in 2.5D with a contact face; on
+//! [--require-rotation-deg A] [--robust KERNEL[:SCALE] [--robust-constant C]] [--trim F]
+//! [--max-distance D] [--format csv|xyz|ply] [--report R.html]`: localizes measured points (in 2.5D with a contact face; on
 //! SE(3)/G0 with tsl, fsl, stsl, sfsl). With `--confidence` the result gains the error bounds
 //! (`reliability`) and the tolerance zones of the finished faces (`faces`); a requirement that
-//! a bound exceeds makes the exit status 3. With `--robust`, `--trim` or `--gate` the fit is
+//! a bound exceeds makes the exit status 3. With `--robust`, `--trim` or `--max-distance` the fit is
 //! robust ([`localize::robust`]): the result gains `robust` (kernel, scale, rounds, kept,
-//! outliers, weights) and the bounds are those of the kept points with their robust weights.
+//! outliers, weights), `outliers` (indices), and the bounds are those of the kept points with
+//! their robust weights. Points without a face add `assignment` (the face of every point).
 
 use super::args::{AlgorithmArg, SymmetryArg};
 use super::output::{LocalizeJson, ReliabilityJson, RobustJson};
@@ -79,23 +80,21 @@ pub struct Args {
     /// Also write the inspection report of the result to this HTML file (as `cas report`).
     #[arg(long)]
     report: Option<String>,
-    /// Robust estimation by iteratively reweighted least squares with this M-estimator:
-    /// huber, cauchy, tukey or geman-mcclure (regular algorithms).
+    /// Robust estimation by iteratively reweighted least squares with this M-estimator,
+    /// `KERNEL[:SCALE]`: huber, cauchy, tukey or geman-mcclure, with the scale s in model units
+    /// (default: the MAD of the residuals each round), e.g. `tukey:0.01` (regular algorithms).
     #[arg(long)]
     robust: Option<String>,
     /// The kernel's tuning constant c (default: 1.345, 2.3849, 4.6851, 2.0).
     #[arg(long, allow_hyphen_values = true)]
     robust_constant: Option<f64>,
-    /// The scale s of the kernel (model units); default: the MAD of the residuals each round.
-    #[arg(long, allow_hyphen_values = true)]
-    robust_scale: Option<f64>,
     /// Keep this fraction (0 < f ≤ 1) of the points with the smallest distances (partial
     /// overlap).
     #[arg(long, allow_hyphen_values = true)]
     trim: Option<f64>,
-    /// Exclude the points farther than this from their faces.
+    /// Exclude the points farther than this from their faces (a distance gate).
     #[arg(long, allow_hyphen_values = true)]
-    gate: Option<f64>,
+    max_distance: Option<f64>,
     /// The points file's format (default: from its extension; .ply and .xyz/.asc scans have no
     /// faces, and each point is assigned to its nearest face).
     #[arg(long, value_enum)]
@@ -211,10 +210,11 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             "--ball-radius applies to the symmetric algorithms fsl and sfsl, not '{algorithm}'"
         )));
     }
-    if symmetric_algorithm.is_some() && (a.robust.is_some() || a.trim.is_some() || a.gate.is_some())
+    if symmetric_algorithm.is_some()
+        && (a.robust.is_some() || a.trim.is_some() || a.max_distance.is_some())
     {
         return Err(Failure::input(format!(
-            "--algorithm {algorithm}: robust estimation (--robust, --trim, --gate) runs with the regular algorithms (variational, tangent, icp, menq, hong-tan)"
+            "--algorithm {algorithm}: robust estimation (--robust, --trim, --max-distance) runs with the regular algorithms (variational, tangent, icp, menq, hong-tan)"
         )));
     }
     if symmetric_algorithm.is_some() && (a.global || a.contact_face.is_some()) {
@@ -368,25 +368,37 @@ fn page(
 
 /// The robust options of the arguments, if any was asked for.
 fn robust_options(a: &Args, local: &LocalizeOptions) -> Result<Option<RobustOptions>, Failure> {
-    if a.robust.is_none() && a.trim.is_none() && a.gate.is_none() {
-        if a.robust_constant.is_some() || a.robust_scale.is_some() {
-            return Err(Failure::input(
-                "--robust-constant and --robust-scale need --robust KERNEL",
-            ));
+    if a.robust.is_none() && a.trim.is_none() && a.max_distance.is_none() {
+        if a.robust_constant.is_some() {
+            return Err(Failure::input("--robust-constant needs --robust KERNEL"));
         }
         return Ok(None);
     }
-    let kernel = a
-        .robust
-        .as_deref()
-        .map(str::parse::<Kernel>)
-        .transpose()
-        .map_err(|e| Failure::input(format!("--robust: {e}")))?;
+    let (kernel, scale) = match a.robust.as_deref() {
+        None => (None, None),
+        Some(text) => {
+            let (name, scale) = match text.split_once(':') {
+                None => (text, None),
+                Some((n, s)) => (
+                    n,
+                    Some(s.parse::<f64>().map_err(|_| {
+                        Failure::input(format!(
+                            "--robust {text}: the scale after ':' is not a number (e.g. tukey:0.01)"
+                        ))
+                    })?),
+                ),
+            };
+            let k = name
+                .parse::<Kernel>()
+                .map_err(|e| Failure::input(format!("--robust: {e}")))?;
+            (Some(k), scale)
+        }
+    };
     let mut o = RobustOptions::new(kernel).with_local(local.clone());
     o.constant = a.robust_constant;
-    o.scale = a.robust_scale;
+    o.scale = scale;
     o.trim = a.trim;
-    o.gate = a.gate;
+    o.gate = a.max_distance;
     Ok(Some(o))
 }
 
@@ -447,6 +459,7 @@ fn report(
                 })
             }),
             faces: extra.map(|e| e.zones.as_slice()),
+            outliers: robust.as_ref().map(|r| r.outliers),
             robust,
         };
         return print_json(io, &doc);
@@ -560,7 +573,11 @@ fn unlabelled(
             a.input.points, a.algorithm.0
         )));
     };
-    if a.contact_face.is_some() || a.robust.is_some() || a.trim.is_some() || a.gate.is_some() {
+    if a.contact_face.is_some()
+        || a.robust.is_some()
+        || a.trim.is_some()
+        || a.max_distance.is_some()
+    {
         return Err(Failure::input(format!(
             "{}: points without a face do not combine with --contact-face or robust estimation yet; label the points or drop those options",
             a.input.points
@@ -639,11 +656,13 @@ fn unlabelled(
                 })
             }),
             faces: extra.as_ref().map(|e| e.zones.as_slice()),
+            outliers: None,
             robust: None,
         })
         .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
-        doc["assignment"] =
-            serde_json::json!({"counts": counts, "faces": faces, "rounds": r.rounds});
+        doc["assignment"] = serde_json::json!(faces);
+        doc["assignment_counts"] = serde_json::json!(counts);
+        doc["assignment_rounds"] = r.rounds.into();
         if let Some(g) = &global {
             if g.ambiguous {
                 doc["status"] = "ambiguous".into();

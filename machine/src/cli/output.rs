@@ -50,7 +50,10 @@ pub struct LocalizeJson<'a> {
     /// With --confidence: the least-squares zones of the finished faces.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub faces: Option<&'a [FaceZone]>,
-    /// With --robust, --trim or --gate: the robust estimation.
+    /// With --robust, --trim or --max-distance: the indices of the outliers (also in `robust`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outliers: Option<&'a [usize]>,
+    /// With --robust, --trim or --max-distance: the robust estimation.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub robust: Option<RobustJson<'a>>,
 }
