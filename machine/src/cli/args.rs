@@ -84,7 +84,7 @@ pub enum SymmetryArg {
     None,
 }
 
-/// `--format` of a points file: `csv` (x,y,z[,face][,weight]), `xyz` (plain text, 3 or 6
+/// `--format` of a points file: `csv` (`x,y,z[,face][,weight]`), `xyz` (plain text, 3 or 6
 /// numbers per line), `ply` (ASCII or binary); by default from the extension (.ply; .xyz, .asc,
 /// .txt, .pts, .ds; anything else CSV).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
