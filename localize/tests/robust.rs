@@ -217,3 +217,64 @@ fn bad_options_are_errors() {
     .to_string();
     assert!(e.contains("points kept"), "{e}");
 }
+
+#[test]
+fn a_partial_scan_with_a_fixture_and_spikes() {
+    // 3000 points on 30% of each face's parameter box (σ = 0.002 mm) and 750 gross outliers
+    // (20%): half on a fixture plate 5 mm under the base, half spikes 0.5-10 mm off in random
+    // directions. Tukey recovers the pose within 1e-3 mm and 1e-3°; least squares does not.
+    let model = Model::catalog("bracket").unwrap();
+    let mut rng = Rng::new(77);
+    let mut m =
+        localize::simulate::sample_clustered(&model, &truth(), 3000, &mut rng, 0.0, 0.002, 0.3);
+    let down = truth().act_vector(&Vector3::new(0.0, 0.0, -1.0));
+    for k in 0..750 {
+        let base = m[k * 4].clone();
+        let p = if k % 2 == 0 {
+            base.point
+                + down * 5.0
+                + truth().act_vector(&Vector3::new(
+                    rng.range(-20.0, 20.0),
+                    rng.range(-20.0, 20.0),
+                    0.0,
+                ))
+        } else {
+            base.point + rng.unit_vector() * rng.range(0.5, 10.0)
+        };
+        m.push(Measurement::new(p, base.face.clone()));
+    }
+    let problem = Problem::new(model, &m).unwrap();
+    let ls = localize(
+        &problem,
+        &mut HongTan,
+        &start(),
+        &LocalizeOptions::default(),
+        None,
+    )
+    .unwrap();
+    let r = robust_localize(
+        &problem,
+        &mut HongTan,
+        &start(),
+        &RobustOptions::new(Some(Kernel::Tukey)),
+    )
+    .unwrap();
+    let (e_ls, e) = (truth().error_to(&ls.pose), truth().error_to(&r.pose));
+    eprintln!(
+        "partial scan + 20% outliers: least squares {:.2e} mm / {:.2e}°, Tukey {:.2e} mm / {:.2e}°, {} outliers flagged",
+        e_ls.translation,
+        e_ls.rotation.to_degrees(),
+        e.translation,
+        e.rotation.to_degrees(),
+        r.outliers.len()
+    );
+    assert!(
+        e.translation < 1e-3 && e.rotation.to_degrees() < 1e-3,
+        "{e:?}"
+    );
+    assert!(
+        e_ls.translation > 1e-2,
+        "least squares is thrown off: {e_ls:?}"
+    );
+    assert!(r.outliers.iter().filter(|&&i| i >= 3000).count() >= 730);
+}

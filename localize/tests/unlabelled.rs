@@ -237,3 +237,116 @@ fn a_symmetric_part_is_reported_ambiguous() {
         "the best pose is the truth up to the box's symmetry ({e:?}, {nearest})"
     );
 }
+
+#[test]
+fn noise_free_unlabelled_points_recover_poses_from_30_degrees_to_1e_9() {
+    // Exact points (σ = 0) on the bracket and the turbine blade, starts off the truth by a
+    // rotation of 30°, 10°, 1°, 1e-3° and 1e-9 rad about a random axis (and a translation of the
+    // same relative size): Hong-Tan on the unlabelled points ends at the truth, where the
+    // labelled run from the same start ends.
+    for name in ["bracket", "turbine-blade"] {
+        let model = Model::catalog(name).unwrap();
+        let size = model.size();
+        let mut rng = Rng::new(31);
+        for seed in 0..3 {
+            let truth = SE3::from_yaw_pitch_roll(
+                rng.range(-3.0, 3.0),
+                rng.range(-1.5, 1.5),
+                rng.range(-3.0, 3.0),
+                Vector3::new(
+                    rng.range(-200.0, 200.0),
+                    rng.range(-200.0, 200.0),
+                    rng.range(-50.0, 50.0),
+                ),
+            );
+            let m = sample(&model, &truth, 300, &mut Rng::new(100 + seed), 0.0, 0.0);
+            let bare: Vec<Measurement> = m
+                .iter()
+                .map(|p| {
+                    let mut p = p.clone();
+                    p.face.clear();
+                    p
+                })
+                .collect();
+            let labelled = Problem::new(model.clone(), &m).unwrap();
+            for angle in [
+                30f64.to_radians(),
+                10f64.to_radians(),
+                1f64.to_radians(),
+                1e-3f64.to_radians(),
+                1e-9,
+            ] {
+                let axis = rng.unit_vector();
+                let shift = rng.unit_vector() * (angle * 0.1 * size);
+                let start = truth * SE3::from_parts(lie::SO3::exp(&(axis * angle)), shift);
+                let a = localize(
+                    &labelled,
+                    &mut HongTan,
+                    &start,
+                    &LocalizeOptions::default(),
+                    None,
+                )
+                .unwrap();
+                let b = localize_unlabelled(
+                    &model,
+                    &bare,
+                    &mut HongTan,
+                    &start,
+                    &LocalizeOptions::default(),
+                );
+                let b = match b {
+                    Ok(b) => b.fit.pose,
+                    Err(e) => panic!("{name} seed {seed} from {:.1e} rad: {e}", angle),
+                };
+                let ea = truth.error_to(&a.pose);
+                let eb = truth.error_to(&b);
+                assert!(
+                    eb.translation < 1e-9 * size && eb.rotation < 1e-9,
+                    "{name} seed {seed} from {angle:.1e} rad: unlabelled {eb:?} (labelled {ea:?})"
+                );
+            }
+        }
+    }
+}
+
+/// `--global` on unlabelled scans of the bracket from 50 random orientations: every pose found
+/// (the study of issue 14; about 5 s each). `cargo test --release -p localize --features fixtures
+/// --test unlabelled fifty -- --ignored --nocapture`
+#[test]
+#[ignore = "a study of 50 orientations (about 4 minutes): run with --ignored --nocapture"]
+fn fifty_random_orientations_without_a_start() {
+    let model = Model::catalog("bracket").unwrap();
+    let mut rng = Rng::new(2027);
+    let (mut found, mut worst) = (0, 0.0f64);
+    for k in 0..50 {
+        let truth = SE3::from_parts(
+            lie::SO3::exp(&(rng.unit_vector() * rng.range(0.0, std::f64::consts::PI))),
+            Vector3::new(
+                rng.range(-300.0, 300.0),
+                rng.range(-300.0, 300.0),
+                rng.range(0.0, 100.0),
+            ),
+        );
+        let mut m = sample(&model, &truth, 300, &mut Rng::new(k), 0.0, 0.002);
+        for p in &mut m {
+            p.face.clear();
+        }
+        let r = localize::localize_scan_global(
+            &model,
+            &m,
+            &mut HongTan,
+            &LocalizeOptions::default(),
+            100,
+        )
+        .unwrap();
+        let e = truth.error_to(&r.best.fit.pose);
+        worst = worst.max(e.translation);
+        if e.translation < 5e-3 && e.rotation < 1e-4 && !r.ambiguous {
+            found += 1;
+        } else {
+            eprintln!("orientation {k}: error {e:?}, ambiguous {}", r.ambiguous);
+        }
+    }
+    eprintln!("50 random orientations: {found} found, worst translation error {worst:.1e} mm");
+    assert_eq!(found, 50);
+}
