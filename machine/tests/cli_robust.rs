@@ -123,3 +123,101 @@ fn bad_robust_options_exit_2() {
         assert!(err.contains(reason), "{extra:?}: {err}");
     }
 }
+
+/// Item 7 of the scan issue: an empty cloud and a cloud the gate rejects entirely are exit-2
+/// errors that say what to do; a scan whose inliers lie on one plane ends `degenerate` and names
+/// the three motions the plane leaves free (the outliers on the other faces are rejected).
+#[test]
+fn empty_all_outlier_and_too_few_inlier_scans() {
+    let empty = temp(
+        "empty.ply",
+        "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+    );
+    let out = cas(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        empty.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("0 measurement points"), "{err}");
+
+    let model = Model::catalog("bracket").unwrap();
+    let mut rng = Rng::new(21);
+    let m = localize::simulate::sample(&model, &SE3::identity(), 120, &mut rng, 0.0, 0.0);
+    // Every point 5 mm off: a 0.01 mm gate keeps none of them.
+    let moved: Vec<_> = m
+        .iter()
+        .map(|p| {
+            let mut p = p.clone();
+            p.point += Vector3::new(0.0, 0.0, 5.0);
+            p
+        })
+        .collect();
+    let f = temp("all-out.csv", &points_csv(&moved));
+    let out = cas(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        f.to_str().unwrap(),
+        "--max-distance",
+        "0.01",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("0 of 120 points kept"), "{err}");
+    assert!(err.contains("widen the distance gate"), "{err}");
+
+    // The inliers on the bottom plane z = 0 (labelled), 40 points of a table 20 mm below it.
+    let mut scan: Vec<_> = m
+        .iter()
+        .filter(|p| p.face == "base-bottom")
+        .take(30)
+        .cloned()
+        .collect();
+    assert!(scan.len() >= 10, "{} points on base-bottom", scan.len());
+    let n_in = scan.len();
+    for p in m.iter().filter(|p| p.face != "base-bottom").take(40) {
+        let mut p = p.clone();
+        p.point.z = -20.0;
+        scan.push(p);
+    }
+    let f = temp("one-plane.csv", &points_csv(&scan));
+    let identity = temp(
+        "identity.json",
+        &serde_json::json!({"transform": machine::io::pose_json(&SE3::identity())}).to_string(),
+    );
+    let j = cas_json(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        f.to_str().unwrap(),
+        "--max-distance",
+        "0.5",
+        "--init",
+        identity.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(j["status"], "degenerate", "{j}");
+    let free = j["free_twists"].as_array().unwrap();
+    assert_eq!(free.len(), 3, "{j}");
+    // The free motions of a plane z = 0: translations in x, y and the rotation about z.
+    for t in free {
+        let t: Vec<f64> = t
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!(
+            t[2].abs() < 1e-9 && t[3].abs() < 1e-9 && t[4].abs() < 1e-9,
+            "{t:?}"
+        );
+    }
+    let outliers = j["outliers"].as_array().unwrap();
+    assert_eq!(outliers.len(), scan.len() - n_in, "{j}");
+}

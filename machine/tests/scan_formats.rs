@@ -179,6 +179,26 @@ fn bad_scans_exit_2_with_the_reason() {
         ),
         (nan, "scan.ply", "not a finite number"),
         (b"1 2 3 4 5\n".to_vec(), "scan.xyz", "5 numbers"),
+        // A header that declares fewer vertices than the file holds.
+        (
+            b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5 6\n".to_vec(),
+            "scan.ply",
+            "the header's counts do not match the data",
+        ),
+        (
+            [&good[..], &[0u8; 24][..]].concat(),
+            "scan.ply",
+            "the header's counts do not match the data",
+        ),
+        // One that declares far more than it holds (no allocation of its count).
+        (
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 99999999999999\nproperty float x\nproperty float y\nproperty float z\nend_header\nabcdefghijkl".to_vec(),
+            "scan.ply",
+            "expected 99999999999999, got 1",
+        ),
+        (b"1 2 3\n4 5 nan\n".to_vec(), "scan.xyz", "must be finite"),
+        (b"1 2 nan\n4 5 6\n".to_vec(), "scan.xyz", "must be finite"),
+        (b"1,2,3\n4,inf,6\n".to_vec(), "scan.xyz", "must be finite"),
     ];
     for (bytes, name, reason) in cases {
         let f = temp(name, "");

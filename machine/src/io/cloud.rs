@@ -9,12 +9,21 @@
 //!   and blank lines skipped, and optionally a first line holding only the count of points (the
 //!   NIST ATS `.ds` files), which must then equal the count.
 //!
-//! A file is CSV when its first line that is not blank or a comment holds a letter (a header).
+//! A file is CSV when its first line that is not blank or a comment has a field that is not a
+//! number (a header).
 
 use super::points::coordinates;
 use super::table::{show, strip_bom, Table};
 use super::{check_coordinate, InputError};
 use nalgebra::Vector3;
+
+/// Whether `line` is a CSV header: one of its fields is not a number (`nan` and `inf` are
+/// numbers here, so that such data is refused as not finite rather than read as a header).
+fn is_header(line: &str) -> bool {
+    line.split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|t| !t.is_empty())
+        .any(|t| t.parse::<f64>().is_err())
+}
 
 /// Parses points without faces; `file` names it in errors; `face` keeps only that face's rows
 /// (the file must then have a face column).
@@ -29,12 +38,7 @@ pub fn parse_cloud(
         .map(str::trim)
         .find(|l| !l.is_empty() && !l.starts_with('#'));
     match first {
-        Some(l)
-            if l.chars()
-                .any(|c| c.is_ascii_alphabetic() && c != 'e' && c != 'E') =>
-        {
-            csv_cloud(text, file, face)
-        }
+        Some(l) if is_header(l) => csv_cloud(text, file, face),
         _ => {
             if face.is_some() {
                 return Err(InputError::new(

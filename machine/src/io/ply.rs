@@ -109,10 +109,22 @@ pub fn parse_ply(bytes: &[u8], file: &str) -> Result<Vec<Vector3<f64>>, InputErr
                 vp.read_payload_for_element(&mut reader, d, &header)
                     .map_err(|e| err(format!("PLY vertex data: {e}")))?,
             );
-            break;
+        } else {
+            sp.read_payload_for_element(&mut reader, d, &header)
+                .map_err(|e| err(format!("PLY element '{name}': {e}")))?;
         }
-        sp.read_payload_for_element(&mut reader, d, &header)
-            .map_err(|e| err(format!("PLY element '{name}': {e}")))?;
+    }
+    // A header that declares fewer elements than the file holds would drop data silently.
+    let mut rest = Vec::new();
+    std::io::Read::read_to_end(&mut reader, &mut rest)
+        .map_err(|e| err(format!("PLY data: {e}")))?;
+    let ascii = matches!(header.encoding, ply_rs_bw::ply::Encoding::Ascii);
+    if (ascii && rest.iter().any(|b| !b.is_ascii_whitespace())) || (!ascii && !rest.is_empty()) {
+        return Err(err(format!(
+            "{} bytes follow the last element the header declares ({} vertices): the header's counts do not match the data",
+            rest.len(),
+            def.count
+        )));
     }
     let vertices = vertices.unwrap_or_default();
     let mut out = Vec::with_capacity(vertices.len());
