@@ -139,6 +139,13 @@ impl HomeSurface {
             if (self.bounds.periodic_u || pu == lf.u) && (self.bounds.periodic_v || pv == lf.v) {
                 return Ok(self.finish_closed(&ql, &lf, pu, pv));
             }
+            // A plane (u, v isometric) and a cylinder (d² separates into a term of the angle
+            // and one of the height) have their nearest box point in closed form too: the
+            // clamped parameters, the angle to the nearer end of its range.
+            if let Some((u, v, status)) = self.box_foot(surface, &ql, &lf) {
+                let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
+                return Ok(self.finish(q, &r, status));
+            }
             projected_closed_form = Some((pu, pv));
         }
         let mut warm_result = None;
@@ -222,6 +229,44 @@ impl HomeSurface {
             Status::Unique
         };
         Ok(self.finish(q, &best, status))
+    }
+
+    /// The nearest point of the parameter box of a plane or a cylinder to `ql` when the
+    /// unconstrained foot `lf` lies outside it: (u, v, status); `None` for other surfaces and
+    /// for a point on a cylinder's axis.
+    fn box_foot(
+        &self,
+        surface: &AnySurface,
+        ql: &Vector3<f64>,
+        lf: &LocalFoot,
+    ) -> Option<(f64, f64, Status)> {
+        let b = &self.bounds;
+        match surface {
+            AnySurface::Plane(_) => {
+                let (u, v) = b.project(lf.u, lf.v);
+                Some((u, v, Status::Unique))
+            }
+            AnySurface::Cylinder(_) if lf.status == Status::Unique && ql.xy().norm() > 0.0 => {
+                let tau = core::f64::consts::TAU;
+                let v = b.project(lf.u, lf.v).1;
+                let (lo, hi) = (b.u.min, b.u.max);
+                if b.periodic_u || !(lo.is_finite() && hi.is_finite()) || hi - lo >= tau {
+                    return Some((b.project(lf.u, lf.v).0, v, Status::Unique));
+                }
+                let w = lo + (lf.u - lo).rem_euclid(tau);
+                if w <= hi {
+                    return Some((w, v, Status::Unique));
+                }
+                let (to_hi, to_lo) = (w - hi, lo + tau - w);
+                let status = if (to_hi - to_lo).abs() <= 1e-12 * tau {
+                    Status::NonUnique
+                } else {
+                    Status::Unique
+                };
+                Some((if to_hi <= to_lo { hi } else { lo }, v, status))
+            }
+            _ => None,
+        }
     }
 
     /// Seeds that the reference grid cannot give: the meridian of

@@ -87,7 +87,8 @@ pub use robust::{robust_localize, Kernel, RobustOptions, RobustResult};
 pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};
 pub use strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
 pub use unlabelled::{
-    localize_scan_global, localize_unlabelled, GlobalScanResult, UnlabelledResult,
+    localize_scan_global, localize_unlabelled, robust_localize_unlabelled, GlobalScanResult,
+    RobustScanResult, UnlabelledResult,
 };
 
 /// Default relative singular-value threshold below which a motion counts as undetermined.

@@ -173,7 +173,7 @@ impl RobustOptions {
         self
     }
 
-    fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         let bad = |what: &str, v: f64| {
             Error::Setup(format!(
                 "robust {what} {v}: {}",
@@ -243,7 +243,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// The scale of residuals `r`: the given one, or the MAD about zero; never below `floor`.
-fn scale_of(r: &[f64], options: &RobustOptions, floor: f64) -> f64 {
+pub(crate) fn scale_of(r: &[f64], options: &RobustOptions, floor: f64) -> f64 {
     options
         .scale
         .unwrap_or_else(|| 1.4826 * median(r.iter().map(|x| x.abs()).collect()))
@@ -252,7 +252,7 @@ fn scale_of(r: &[f64], options: &RobustOptions, floor: f64) -> f64 {
 
 /// The relative weights of residuals `r` at scale `s`: the kernel's, then the gate's and the
 /// trim's zeros.
-fn weights_of(r: &[f64], options: &RobustOptions, s: f64) -> Vec<f64> {
+pub(crate) fn weights_of(r: &[f64], options: &RobustOptions, s: f64) -> Vec<f64> {
     let mut w: Vec<f64> = match options.kernel {
         Some(k) => {
             let c = options.constant.unwrap_or(k.default_constant());
@@ -276,6 +276,16 @@ fn weights_of(r: &[f64], options: &RobustOptions, s: f64) -> Vec<f64> {
         }
     }
     w
+}
+
+/// The indices of the points whose relative weight is below a tenth.
+pub(crate) fn outliers_of(weights: &[f64]) -> Vec<usize> {
+    weights
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| **w < 0.1)
+        .map(|(i, _)| i)
+        .collect()
 }
 
 /// Robust localization of `problem` from `initial` with `strategy` (any of the executor's).
@@ -327,12 +337,7 @@ pub fn robust_localize(
     let residuals: Vec<f64> = feet.iter().map(|f| f.signed_distance).collect();
     let s = scale_of(&residuals, options, scale_floor);
     let weights = weights_of(&residuals, options, s);
-    let outliers = weights
-        .iter()
-        .enumerate()
-        .filter(|(_, w)| **w < 0.1)
-        .map(|(i, _)| i)
-        .collect();
+    let outliers = outliers_of(&weights);
     Ok(RobustResult {
         fit,
         pose,

@@ -13,7 +13,10 @@
 //! monotonically and the assignment, a finite choice, settles.
 
 use crate::error::{Error, Result};
-use crate::{localize, LocalizeOptions, LocalizeResult, Measurement, Problem, UpdateStrategy};
+use crate::{
+    localize, LocalizeOptions, LocalizeResult, Measurement, Problem, RobustOptions, RobustResult,
+    UpdateStrategy,
+};
 use lie::{SE3, SO3};
 use surfaces::Model;
 
@@ -43,10 +46,87 @@ pub fn localize_unlabelled(
     options: &LocalizeOptions,
 ) -> Result<UnlabelledResult> {
     let homing = homing::ModelHoming::new(model);
-    unlabelled_with(model, &homing, measurements, strategy, initial, options, 5)
+    unlabelled_with(
+        model,
+        &homing,
+        measurements,
+        strategy,
+        initial,
+        options,
+        5,
+        None,
+    )
+    .map(|s| s.result)
 }
 
-/// [`localize_unlabelled`] with the model's foot-point solvers already built.
+/// The result of [`robust_localize_unlabelled`].
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct RobustScanResult {
+    /// The robust fit: the last localization of the kept points with their robust weights, the
+    /// final pose, every point's residual and relative weight, the outliers, the scale, the
+    /// reweighting iterations (`rounds`) and the weighted problem of the kept points.
+    pub robust: RobustResult,
+    /// The face index of every point at the final pose (labelled points keep theirs).
+    pub assignment: Vec<usize>,
+    /// (face id, number of points) of every face that received points, in model order.
+    pub counts: Vec<(String, usize)>,
+}
+
+/// Robust localization of points that may omit their face: at every iteration the points are
+/// re-assigned to their nearest faces, their residuals r_i give the scale and the weights of
+/// `options` (kernel, trim, gate: [`crate::robust`]), and one step of `strategy` is taken on
+/// the kept points with those weights, as robust ICP re-decides correspondences and weights
+/// together; when assignment and pose settle, the weights are frozen and the fit run to
+/// convergence, then checked once more.
+pub fn robust_localize_unlabelled(
+    model: &Model,
+    measurements: &[Measurement],
+    strategy: &mut dyn UpdateStrategy,
+    initial: &SE3<f64>,
+    options: &RobustOptions,
+) -> Result<RobustScanResult> {
+    options.validate()?;
+    let homing = homing::ModelHoming::new(model);
+    let s = unlabelled_with(
+        model,
+        &homing,
+        measurements,
+        strategy,
+        initial,
+        &options.local,
+        5,
+        Some(options),
+    )?;
+    let (residuals, weights, scale) = s.robust.expect("robust weights of a robust run");
+    let outliers = crate::robust::outliers_of(&weights);
+    let pose = s.result.fit.pose;
+    Ok(RobustScanResult {
+        robust: RobustResult {
+            fit: s.result.fit,
+            pose,
+            residuals,
+            weights,
+            outliers,
+            scale,
+            rounds: s.result.rounds,
+            problem: s.result.problem,
+        },
+        assignment: s.result.assignment,
+        counts: s.result.counts,
+    })
+}
+
+/// What [`unlabelled_with`] ends with: the result, and for a robust run every point's residual
+/// and relative weight at the final pose, and the scale.
+struct Settled {
+    result: UnlabelledResult,
+    robust: Option<(Vec<f64>, Vec<f64>, f64)>,
+}
+
+/// [`localize_unlabelled`] with the model's foot-point solvers already built; with `robust`,
+/// the points are re-weighted at every iteration as well.
+#[allow(clippy::too_many_arguments)]
 fn unlabelled_with(
     model: &Model,
     homing: &homing::ModelHoming,
@@ -55,7 +135,8 @@ fn unlabelled_with(
     initial: &SE3<f64>,
     options: &LocalizeOptions,
     settle_rounds: usize,
-) -> Result<UnlabelledResult> {
+    robust: Option<&RobustOptions>,
+) -> Result<Settled> {
     let labelled: Vec<Option<usize>> = measurements
         .iter()
         .enumerate()
@@ -82,7 +163,18 @@ fn unlabelled_with(
     let unl: Vec<usize> = (0..measurements.len())
         .filter(|&i| labelled[i].is_none())
         .collect();
-    let assign = |pose: &SE3<f64>| -> Result<Vec<usize>> {
+    let lab: Vec<usize> = (0..measurements.len())
+        .filter(|&i| labelled[i].is_some())
+        .collect();
+    // The labelled points alone (their residuals, for the robust weights).
+    let lab_problem = if robust.is_some() && !lab.is_empty() {
+        let ms: Vec<Measurement> = lab.iter().map(|&i| measurements[i].clone()).collect();
+        Some(Problem::with_homing(model.clone(), homing.clone(), &ms)?)
+    } else {
+        None
+    };
+    // The face of every point at `pose`, and every point's signed distance (to that face).
+    let assign = |pose: &SE3<f64>| -> Result<(Vec<usize>, Vec<f64>)> {
         let q: Vec<_> = unl
             .iter()
             .map(|&i| pose.inverse_act_point(&measurements[i].point))
@@ -91,25 +183,53 @@ fn unlabelled_with(
             .nearest_faces(&q)
             .map_err(|e| Error::Setup(format!("nearest faces: {e}")))?;
         let mut a: Vec<usize> = labelled.iter().map(|l| l.unwrap_or(0)).collect();
+        let mut r = vec![0.0; measurements.len()];
         for (k, &i) in unl.iter().enumerate() {
             a[i] = near[k].0;
+            r[i] = near[k].1.signed_distance;
         }
-        Ok(a)
+        if let Some(p) = &lab_problem {
+            let (_, feet) = p.feet_at(pose)?;
+            for (k, &i) in lab.iter().enumerate() {
+                r[i] = feet[k].signed_distance;
+            }
+        }
+        Ok((a, r))
     };
-    let problem_of = |a: &[usize]| -> Result<Problem> {
+    let scale_floor = 1e-12 * model.size().max(1e-300);
+    let weigh = |r: &[f64]| -> Option<(Vec<f64>, f64)> {
+        robust.map(|o| {
+            let s = crate::robust::scale_of(r, o, scale_floor);
+            (crate::robust::weights_of(r, o, s), s)
+        })
+    };
+    let problem_of = |a: &[usize], w: Option<&[f64]>| -> Result<Problem> {
         let ms: Vec<Measurement> = measurements
             .iter()
             .zip(a)
-            .map(|(m, &f)| {
+            .enumerate()
+            .filter(|(i, _)| w.is_none_or(|w| w[*i] > 1e-12))
+            .map(|(i, (m, &f))| {
                 let mut m = m.clone();
                 m.face = model.faces()[f].id().to_string();
+                if let Some(w) = w {
+                    m.weight *= w[i];
+                }
                 m
             })
             .collect();
-        Problem::with_homing(model.clone(), homing.clone(), &ms)
+        let kept = ms.len();
+        Problem::with_homing(model.clone(), homing.clone(), &ms).map_err(|e| match w {
+            Some(_) => Error::Setup(format!(
+                "{kept} of {} points kept ({e}); widen the distance gate, the trim fraction or the scale, or start nearer",
+                measurements.len()
+            )),
+            None => e,
+        })
     };
     let mut pose = *initial;
-    let mut a = assign(&pose)?;
+    let (mut a, mut r) = assign(&pose)?;
+    let mut w = weigh(&r);
     let mut rounds = 0;
     let step_options = {
         let mut o = options.clone();
@@ -117,17 +237,19 @@ fn unlabelled_with(
         o
     };
     for round in 0..settle_rounds {
-        // Iterations with a re-assignment each.
+        // Iterations with a re-assignment (and a re-weighting) each.
         let mut stable = 0;
         for _ in 0..options.max_iterations {
-            let p = problem_of(&a)?;
-            let r = localize(&p, strategy, &pose, &step_options, None)?;
-            let moved = pose.error_to(&r.pose);
-            pose = r.pose;
+            let p = problem_of(&a, w.as_ref().map(|(w, _)| w.as_slice()))?;
+            let step = localize(&p, strategy, &pose, &step_options, None)?;
+            let moved = pose.error_to(&step.pose);
+            pose = step.pose;
             rounds += 1;
-            let b = assign(&pose)?;
+            let (b, rb) = assign(&pose)?;
             let same = b == a;
             a = b;
+            r = rb;
+            w = weigh(&r);
             stable = if same { stable + 1 } else { 0 };
             let small = moved.rotation < 1e-9 && moved.translation < 1e-9 * p.length_scale();
             if stable >= 2 && small {
@@ -137,11 +259,11 @@ fn unlabelled_with(
                 break;
             }
         }
-        // The fixed assignment to convergence, then one more check.
-        let p = problem_of(&a)?;
+        // The fixed assignment (and weights) to convergence, then one more check.
+        let p = problem_of(&a, w.as_ref().map(|(w, _)| w.as_slice()))?;
         let fit = localize(&p, strategy, &pose, options, None)?;
         pose = fit.pose;
-        let b = assign(&pose)?;
+        let (b, rb) = assign(&pose)?;
         // The last round of a bounded search (the coarse pass) reports where it got to.
         let last = round + 1 == settle_rounds && settle_rounds < 5;
         if b == a || last {
@@ -152,15 +274,21 @@ fn unlabelled_with(
                     counts.push((face.id().to_string(), n));
                 }
             }
-            return Ok(UnlabelledResult {
-                fit,
-                assignment: a,
-                counts,
-                rounds,
-                problem: p,
+            let robust = weigh(&rb).map(|(w, s)| (rb, w, s));
+            return Ok(Settled {
+                result: UnlabelledResult {
+                    fit,
+                    assignment: a,
+                    counts,
+                    rounds,
+                    problem: p,
+                },
+                robust,
             });
         }
         a = b;
+        r = rb;
+        w = weigh(&r);
     }
     Err(Error::Setup(
         "the nearest-face assignment of the unlabelled points did not settle in 5 rounds of the fit; give a closer start (--init) or label more points".into(),
@@ -278,8 +406,9 @@ pub fn localize_scan_global(
             &with_centroids(*r),
             &coarse,
             1,
+            None,
         ) {
-            results.push((u.fit.pose, u.fit.rms()));
+            results.push((u.result.fit.pose, u.result.fit.rms()));
         }
     }
     if results.is_empty() {
@@ -317,7 +446,9 @@ pub fn localize_scan_global(
         &candidates[0].0,
         options,
         5,
-    )?;
+        None,
+    )?
+    .result;
     Ok(GlobalScanResult {
         best,
         candidates,

@@ -221,3 +221,79 @@ fn empty_all_outlier_and_too_few_inlier_scans() {
     let outliers = j["outliers"].as_array().unwrap();
     assert_eq!(outliers.len(), scan.len() - n_in, "{j}");
 }
+
+/// An unlabelled scan (binary PLY) with 20% gross outliers, robust through `cas localize`: the
+/// kernel's weights and the nearest-face assignment are re-decided together; the pose is within
+/// 1e-3 mm / 1e-3° of the truth where least squares on the same scan is far off; every outlier
+/// of the fixture plate is named, and every point has a face in `assignment`.
+#[test]
+fn robust_fit_of_an_unlabelled_scan() {
+    let model = Model::catalog("bracket").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(0.3, -0.2, 0.1, Vector3::new(40.0, -10.0, 5.0));
+    let mut rng = Rng::new(31);
+    let mut pts: Vec<Vector3<f64>> =
+        localize::simulate::sample(&model, &truth, 800, &mut rng, 0.0, 0.002)
+            .into_iter()
+            .map(|m| m.point)
+            .collect();
+    // 200 outliers: 100 on a fixture plate 4 mm below the part, 100 spikes 0.5-5 mm off.
+    for i in 0..200 {
+        let q = if i % 2 == 0 {
+            Vector3::new(rng.range(-10.0, 70.0), rng.range(-10.0, 50.0), -4.0)
+        } else {
+            let k = (rng.uniform() * 800.0) as usize;
+            truth.inverse_act_point(&pts[k.min(799)]) + rng.unit_vector() * rng.range(0.5, 5.0)
+        };
+        pts.push(truth.act_point(&q));
+    }
+    let f = temp("robust-scan.ply", "");
+    std::fs::write(&f, machine::io::write_ply(&pts)).unwrap();
+    let start = truth * SE3::from_yaw_pitch_roll(0.02, -0.01, 0.015, Vector3::new(0.5, -0.3, 0.4));
+    let init = temp(
+        "robust-start.json",
+        &serde_json::json!({"transform": machine::io::pose_json(&start)}).to_string(),
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "localize",
+            "--model",
+            "bracket",
+            "--points",
+            f.to_str().unwrap(),
+            "--init",
+            init.to_str().unwrap(),
+            "--json",
+        ];
+        args.extend(extra);
+        cas_json(&args)
+    };
+    let ls = run(&[]);
+    let rb = run(&["--robust", "tukey"]);
+    let (e_ls, e_rb) = (truth.error_to(&pose(&ls)), truth.error_to(&pose(&rb)));
+    assert!(
+        e_rb.translation < 1e-3 && e_rb.rotation.to_degrees() < 1e-3,
+        "robust {e_rb:?}"
+    );
+    assert!(
+        e_ls.translation > 0.05 || e_ls.rotation.to_degrees() > 0.05,
+        "least squares {e_ls:?}"
+    );
+    let outliers: Vec<usize> = rb["outliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap() as usize)
+        .collect();
+    // The plate points (800, 802, ...) are all outliers; at most 1% of the true points are.
+    assert!(
+        (800..1000).step_by(2).all(|i| outliers.contains(&i)),
+        "{outliers:?}"
+    );
+    assert!(
+        outliers.iter().filter(|&&i| i < 800).count() <= 8,
+        "{outliers:?}"
+    );
+    assert_eq!(rb["assignment"].as_array().unwrap().len(), 1000);
+    assert_eq!(rb["residuals"].as_array().unwrap().len(), 1000);
+    assert_eq!(rb["robust"]["kernel"], "tukey");
+}

@@ -9,6 +9,7 @@ mod element_sets;
 mod envelope_study;
 mod localize_study;
 mod reliability_study;
+mod scan_bench;
 mod symmetric_study;
 
 use std::process::{Command, ExitCode};
@@ -119,8 +120,42 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("generate") if args.get(1).map(String::as_str) == Some("scan") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            let mut out = root.join("target/scan-benchmark");
+            let mut sizes = vec![100_000, 1_000_000];
+            let mut rest = args[2..].iter();
+            while let Some(flag) = rest.next() {
+                match (flag.as_str(), rest.next()) {
+                    ("--out", Some(d)) => out = d.into(),
+                    ("--points", Some(list)) => {
+                        match list.split(',').map(str::parse::<usize>).collect() {
+                            Ok(v) => sizes = v,
+                            Err(_) => {
+                                eprintln!("xtask: --points needs whole numbers, e.g. --points 100000,1000000");
+                                return ExitCode::from(2);
+                            }
+                        }
+                    }
+                    (other, _) => {
+                        eprintln!("xtask: unknown or incomplete option {other:?} (generate scan [--points N,M] [--out DIR])");
+                        return ExitCode::from(2);
+                    }
+                }
+            }
+            match scan_bench::run(&out, &sizes) {
+                Ok(()) => {
+                    eprintln!("xtask: wrote the scan benchmark data to {}", out.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("xtask: could not write {}: {e}", out.display());
+                    ExitCode::FAILURE
+                }
+            }
+        }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/\n  generate scan [--points N,M] [--out DIR]  the data of docs/scan-benchmark/run.py (default 100000,1000000 into target/scan-benchmark)");
             ExitCode::from(2)
         }
     }

@@ -558,6 +558,15 @@ fn report(
     print(io, &s)
 }
 
+/// The fit of an unlabelled run, plain or robust.
+struct Settled<'a> {
+    fit: &'a LocalizeResult,
+    problem: &'a Problem,
+    assignment: &'a [usize],
+    counts: &'a [(String, usize)],
+    rounds: usize,
+}
+
 /// `cas localize` with points that do not name their face: each is assigned to its nearest face
 /// at the current pose, re-decided every iteration ([`localize::unlabelled`]).
 fn unlabelled(
@@ -573,13 +582,9 @@ fn unlabelled(
             a.input.points, a.algorithm.0
         )));
     };
-    if a.contact_face.is_some()
-        || a.robust.is_some()
-        || a.trim.is_some()
-        || a.max_distance.is_some()
-    {
+    if a.contact_face.is_some() {
         return Err(Failure::input(format!(
-            "{}: points without a face do not combine with --contact-face or robust estimation yet; label the points or drop those options",
+            "{}: points without a face do not combine with --contact-face (a contact face is chosen per labelled point); label the points or drop the option",
             a.input.points
         )));
     }
@@ -613,22 +618,78 @@ fn unlabelled(
     };
     let mut strategy = alg.strategy();
     let mut global = None;
-    let r = if a.global {
+    let failed = |e: localize::Error| Failure::input(format!("{}: {e}", a.input.points));
+    let robust_opts = robust_options(a, &options)?;
+    let plain = if a.global {
         let g =
             localize::localize_scan_global(model, measurements, strategy.as_mut(), &options, 100)
-                .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
-        let r = g.best.clone();
+                .map_err(failed)?;
+        let best = g.best.clone();
         global = Some(g);
-        r
+        Some(best)
+    } else if robust_opts.is_none() {
+        Some(
+            localize::localize_unlabelled(model, measurements, strategy.as_mut(), &start, &options)
+                .map_err(failed)?,
+        )
     } else {
-        localize::localize_unlabelled(model, measurements, strategy.as_mut(), &start, &options)
-            .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?
+        None
+    };
+    // Robust: from the global pose when there is one, else from the start.
+    let robust = match &robust_opts {
+        Some(ro) => {
+            let from = plain.as_ref().map_or(start, |p| p.fit.pose);
+            Some(
+                localize::robust_localize_unlabelled(
+                    model,
+                    measurements,
+                    strategy.as_mut(),
+                    &from,
+                    ro,
+                )
+                .map_err(failed)?,
+            )
+        }
+        None => None,
+    };
+    let r = match (&robust, &plain) {
+        (Some(rs), _) => Settled {
+            fit: &rs.robust.fit,
+            problem: &rs.robust.problem,
+            assignment: &rs.assignment,
+            counts: &rs.counts,
+            rounds: rs.robust.rounds,
+        },
+        (None, Some(p)) => Settled {
+            fit: &p.fit,
+            problem: &p.problem,
+            assignment: &p.assignment,
+            counts: &p.counts,
+            rounds: p.rounds,
+        },
+        (None, None) => unreachable!("a plain fit runs when no robust one does"),
     };
     let ambiguous = global.as_ref().is_some_and(|g| g.ambiguous);
     let mut result = r.fit.clone();
-    // The residuals of every point (the fit's problem holds them all, in order).
-    result.residuals = r.fit.residuals.clone();
-    let extra = check.evaluate(&r.problem, &result, r.problem.symmetry())?;
+    // The residuals of every point (the fit's problem holds them all, in order; a robust fit's
+    // holds the kept points: the robust result has every point's).
+    result.residuals = match &robust {
+        Some(rs) => rs.robust.residuals.clone(),
+        None => r.fit.residuals.clone(),
+    };
+    let extra = check.evaluate(r.problem, &result, r.problem.symmetry())?;
+    let robust_json = robust.as_ref().map(|rs| RobustJson {
+        kernel: robust_opts
+            .as_ref()
+            .and_then(|o| o.kernel)
+            .map(|k| k.as_str()),
+        scale: rs.robust.scale,
+        rounds: rs.robust.rounds,
+        kept: rs.robust.problem.len(),
+        outliers: &rs.robust.outliers,
+        weights: &rs.robust.weights,
+        bounds_from: "the kept points with their robust weights (treated as known)",
+    });
     if a.json {
         let faces: Vec<&str> = r
             .assignment
@@ -656,8 +717,8 @@ fn unlabelled(
                 })
             }),
             faces: extra.as_ref().map(|e| e.zones.as_slice()),
-            outliers: None,
-            robust: None,
+            outliers: robust_json.as_ref().map(|r| r.outliers),
+            robust: robust_json,
         })
         .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
         doc["assignment"] = serde_json::json!(faces);
@@ -683,9 +744,9 @@ fn unlabelled(
         }
         print_json(io, &doc)?;
     } else {
-        report(io, &result, false, None, extra.as_ref(), None)?;
+        report_robust(io, &result, false, extra.as_ref(), robust_json)?;
         let mut s = String::from("assignment  ");
-        for (k, n) in &r.counts {
+        for (k, n) in r.counts {
             let _ = write!(s, "{k}: {n}  ");
         }
         let _ = writeln!(s, "({} rounds)", r.rounds);
