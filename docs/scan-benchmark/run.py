@@ -14,12 +14,13 @@ for everybody, the truth moved by 2 degrees and 1 mm), then times
 - the peers: their registration call alone (reading and building their clouds not counted),
   each in its own Python process,
 
-and records the pose error against the truth and each process's peak resident memory
-(`os.wait4`). The table goes to docs/scan-benchmark/README.md and the raw numbers to
+and records the pose error against the truth and each process's peak resident memory (GNU
+`time`, Debian's `time` package). The table goes to docs/scan-benchmark/README.md and the raw numbers to
 docs/scan-benchmark/results.json. The best time of `--repeat` runs is reported.
 """
 
 import argparse
+import importlib.metadata
 import json
 import math
 import os
@@ -120,16 +121,18 @@ def peer(args):
 
 
 def run(cmd):
-    """Runs cmd; returns (wall seconds, peak RSS bytes, stdout)."""
+    """Runs cmd; returns (wall seconds, peak RSS bytes, stdout). The peak is measured by GNU
+    time around the command (a child forked from this Python process would count the parent's
+    pages it started with)."""
+    rss_file = os.path.join(DATA, "rss.txt")
     t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
-    out = p.stdout.read()
-    err = p.stderr.read()
-    _, status, usage = os.wait4(p.pid, 0)
+    p = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd, capture_output=True, cwd=ROOT)
     wall = time.perf_counter() - t0
-    if os.waitstatus_to_exitcode(status) != 0:
-        sys.exit(f"failed: {' '.join(cmd)}\n{err.decode()}")
-    return wall, usage.ru_maxrss * 1024, out.decode()
+    if p.returncode != 0:
+        sys.exit(f"failed: {' '.join(cmd)}\n{p.stderr.decode()}")
+    with open(rss_file) as f:
+        rss = int(f.read().split()[-1]) * 1024
+    return wall, rss, p.stdout.decode()
 
 
 def machine_name():
@@ -223,8 +226,8 @@ def main():
     info = {
         "machine": machine_name(),
         "date": time.strftime("%Y-%m-%d"),
-        "open3d": open3d.__version__,
-        "small_gicp": getattr(sys.modules["small_gicp"], "__version__", "installed from PyPI"),
+        "open3d": importlib.metadata.version("open3d"),
+        "small_gicp": importlib.metadata.version("small-gicp"),
         "open3d_schedule": OPEN3D_SCHEDULE,
         "rows": rows,
     }

@@ -39,20 +39,39 @@ impl ModelHoming {
     /// not name their face): a branch-and-bound search of the faces' bounding-volume hierarchy
     /// ([`crate::bvh`]), parallel as [`Self::foot_points`] is.
     pub fn nearest_faces(&self, points: &[Vector3<f64>]) -> Result<Vec<(usize, FootPoint)>> {
+        self.nearest_faces_hinted(points, None)
+    }
+
+    /// [`Self::nearest_faces`] with a face to try first for each point
+    /// ([`crate::bvh::FaceTree::nearest_hinted`]): the same answer, faster when the points are
+    /// still near the faces of the hint (an iteration of an unlabelled fit).
+    pub fn nearest_faces_hinted(
+        &self,
+        points: &[Vector3<f64>],
+        hints: Option<&[usize]>,
+    ) -> Result<Vec<(usize, FootPoint)>> {
         if let Some(index) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
             return Err(Error::NonFinite { index });
         }
-        let one = |q: &Vector3<f64>| -> Result<(usize, FootPoint)> {
+        if let Some(h) = hints.filter(|h| h.len() != points.len()) {
+            return Err(Error::LengthMismatch {
+                what: "face hints",
+                got: h.len(),
+                expected: points.len(),
+            });
+        }
+        let one = |(k, q): (usize, &Vector3<f64>)| -> Result<(usize, FootPoint)> {
             self.tree
-                .nearest(&self.faces, q)?
+                .nearest_hinted(&self.faces, q, hints.map(|h| h[k]))?
                 .map(|(i, f, _)| (i, f))
                 .ok_or(Error::NoSuchFace { index: 0, count: 0 })
         };
         if points.len() * 8 >= self.parallel_work {
-            let all: Vec<Result<(usize, FootPoint)>> = points.par_iter().map(one).collect();
+            let all: Vec<Result<(usize, FootPoint)>> =
+                points.par_iter().enumerate().map(one).collect();
             all.into_iter().collect()
         } else {
-            points.iter().map(one).collect()
+            points.iter().enumerate().map(one).collect()
         }
     }
 

@@ -173,12 +173,31 @@ impl FaceTree {
         faces: &[HomeSurface],
         q: &Vector3<f64>,
     ) -> Result<Option<(usize, FootPoint, usize)>> {
+        self.nearest_hinted(faces, q, None)
+    }
+
+    /// [`Self::nearest`], evaluating face `hint` first (the face of the point at the previous
+    /// pose, say): its distance then prunes every face whose box is farther, so a point that
+    /// stays near its face costs about one foot point. The answer does not depend on the hint.
+    pub fn nearest_hinted(
+        &self,
+        faces: &[HomeSurface],
+        q: &Vector3<f64>,
+        hint: Option<usize>,
+    ) -> Result<Option<(usize, FootPoint, usize)>> {
         let Some(root) = &self.root else {
             return Ok(None);
         };
         let mut best: Option<(usize, FootPoint)> = None;
         let mut best_d = f64::INFINITY;
         let mut evaluated = 0;
+        let hint = hint.filter(|&h| h < faces.len() && h < self.boxes.len());
+        if let Some(h) = hint {
+            let f = faces[h].foot_point(q, None)?;
+            evaluated += 1;
+            best_d = f.signed_distance.abs();
+            best = Some((h, f));
+        }
         let mut stack: Vec<&Node> = vec![root];
         while let Some(node) = stack.pop() {
             if node.aabb().distance(q) > best_d {
@@ -187,7 +206,7 @@ impl FaceTree {
             match node {
                 Node::Leaf(_, ids) => {
                     for &i in ids {
-                        if self.boxes[i].distance(q) > best_d {
+                        if Some(i) == hint || self.boxes[i].distance(q) > best_d {
                             continue;
                         }
                         let f = faces[i].foot_point(q, None)?;

@@ -10,8 +10,11 @@
 //! - Closed forms for plane, sphere, cylinder, cone, torus and paraboloid (a cubic in the
 //!   meridian plane), [`closed_form`]; queries on an axis or at a center, where every direction
 //!   is a foot, get a valid foot and [`Status::NonUnique`], never NaN.
+//! - Box-trimmed planes and cylinder patches beyond their edges: the squared distance
+//!   separates into a term of u and one of v, so the nearest point of the box is the clamped
+//!   parameters (for the cylinder's angle, the nearer end of its arc), also in closed form.
 //! - Everything else (NURBS, extrusions, surfaces of revolution, helicoids, aspheres, and
-//!   closed forms that land outside a trim): Newton's method with step control, an active set
+//!   the other closed forms that land outside a trim): Newton's method with step control, an active set
 //!   for the domain bounds (edges and corners), wrap-around on closed and periodic surfaces,
 //!   seeded from the nearest reference points of a sampled grid found with a k-d tree
 //!   ([`refine`], [`HomeSurface`]). Convergence is measured as the tangential residual

@@ -1,5 +1,6 @@
 //! The nearest face by the bounding-volume hierarchy against brute force (every face's foot
-//! point) on random points around every catalog model, and the pruning it achieves.
+//! point) on random points around every catalog model, with and without a hint of the face to
+//! try first, and the pruning it achieves.
 
 use homing::ModelHoming;
 use lie::random::Rng;
@@ -46,6 +47,18 @@ fn the_hierarchy_finds_the_nearest_face_of_every_catalog_model() {
                 (foot.signed_distance.abs() - brute).abs() <= 1e-9 * (1.0 + brute),
                 "{name}: face {face} at {} vs brute force {brute} for {q}",
                 foot.signed_distance.abs()
+            );
+            // A hint (any face, right or wrong) changes the cost, never the answer.
+            let hint = (rng.uniform() * h.len() as f64) as usize % h.len();
+            let (_, hinted, _) = h
+                .tree()
+                .nearest_hinted(h.faces(), &q, Some(hint))
+                .unwrap()
+                .unwrap();
+            assert!(
+                (hinted.signed_distance.abs() - brute).abs() <= 1e-9 * (1.0 + brute),
+                "{name}: hint {hint}: {} vs brute force {brute} for {q}",
+                hinted.signed_distance.abs()
             );
         }
         eprintln!(

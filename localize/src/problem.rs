@@ -170,6 +170,49 @@ impl Problem {
         })
     }
 
+    /// The same points with face `faces[i]` for point i, and, with `factors`, only the points
+    /// of factor > 1e-12, their weights multiplied by it (the re-assigned and re-weighted
+    /// problems of unlabelled and robust fits: no re-validation of the points, no face names).
+    pub(crate) fn reassigned(&self, faces: &[usize], factors: Option<&[f64]>) -> Result<Self> {
+        let n = self.points.len();
+        if faces.len() != n || factors.is_some_and(|w| w.len() != n) {
+            return Err(Error::Setup(format!(
+                "a re-assignment of {} faces for {n} points",
+                faces.len()
+            )));
+        }
+        let keep = |i: usize| factors.is_none_or(|w| w[i] > 1e-12);
+        let kept = (0..n).filter(|&i| keep(i)).count();
+        let (mut points, mut kept_faces, mut weights, mut offsets) = (
+            Vec::with_capacity(kept),
+            Vec::with_capacity(kept),
+            Vec::with_capacity(kept),
+            Vec::with_capacity(kept),
+        );
+        for i in (0..n).filter(|&i| keep(i)) {
+            points.push(self.points[i]);
+            kept_faces.push(faces[i]);
+            weights.push(self.weights[i] * factors.map_or(1.0, |w| w[i]));
+            offsets.push(self.offsets[i]);
+        }
+        let symmetry = measured_symmetry(&self.model, &kept_faces, self.length_scale)
+            .map_err(|e| Error::Setup(format!("the model's size gives no metric: {e}")))?;
+        let needed = (6 - symmetry.dim()).max(3);
+        if kept < needed {
+            return Err(Error::TooFewPoints { got: kept, needed });
+        }
+        Ok(Self {
+            model: self.model.clone(),
+            homing: self.homing.clone(),
+            points,
+            faces: kept_faces,
+            weights,
+            offsets,
+            length_scale: self.length_scale,
+            symmetry,
+        })
+    }
+
     /// The model.
     pub fn model(&self) -> &Model {
         &self.model
@@ -364,9 +407,16 @@ pub fn measured_symmetry(
     length_scale: f64,
 ) -> lie::Result<Subalgebra<f64>> {
     let trivial = Subalgebra::trivial(length_scale)?;
-    let mut used: Vec<usize> = faces.to_vec();
-    used.sort_unstable();
-    used.dedup();
+    // The distinct faces in model order (a mask: the lists run to millions of points).
+    let n = model.faces().len();
+    if faces.iter().any(|&f| f >= n) {
+        return Ok(trivial);
+    }
+    let mut seen = vec![false; n];
+    for &f in faces {
+        seen[f] = true;
+    }
+    let used: Vec<usize> = (0..n).filter(|&f| seen[f]).collect();
     let mut g0: Option<Subalgebra<f64>> = None;
     for &f in &used {
         let Some(s) = model

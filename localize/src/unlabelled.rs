@@ -174,13 +174,15 @@ fn unlabelled_with(
         None
     };
     // The face of every point at `pose`, and every point's signed distance (to that face).
-    let assign = |pose: &SE3<f64>| -> Result<(Vec<usize>, Vec<f64>)> {
+    // `previous`: the assignment at the last pose, tried first for each point.
+    let assign = |pose: &SE3<f64>, previous: Option<&[usize]>| -> Result<(Vec<usize>, Vec<f64>)> {
         let q: Vec<_> = unl
             .iter()
             .map(|&i| pose.inverse_act_point(&measurements[i].point))
             .collect();
+        let hints: Option<Vec<usize>> = previous.map(|a| unl.iter().map(|&i| a[i]).collect());
         let near = homing
-            .nearest_faces(&q)
+            .nearest_faces_hinted(&q, hints.as_deref())
             .map_err(|e| Error::Setup(format!("nearest faces: {e}")))?;
         let mut a: Vec<usize> = labelled.iter().map(|l| l.unwrap_or(0)).collect();
         let mut r = vec![0.0; measurements.len()];
@@ -203,32 +205,32 @@ fn unlabelled_with(
             (crate::robust::weights_of(r, o, s), s)
         })
     };
-    let problem_of = |a: &[usize], w: Option<&[f64]>| -> Result<Problem> {
+    let mut pose = *initial;
+    let (mut a, mut r) = assign(&pose, None)?;
+    // Every point on its first face, validated once; the problems of later assignments and
+    // weights are made from it.
+    let base = {
         let ms: Vec<Measurement> = measurements
             .iter()
-            .zip(a)
-            .enumerate()
-            .filter(|(i, _)| w.is_none_or(|w| w[*i] > 1e-12))
-            .map(|(i, (m, &f))| {
+            .zip(&a)
+            .map(|(m, &f)| {
                 let mut m = m.clone();
                 m.face = model.faces()[f].id().to_string();
-                if let Some(w) = w {
-                    m.weight *= w[i];
-                }
                 m
             })
             .collect();
-        let kept = ms.len();
-        Problem::with_homing(model.clone(), homing.clone(), &ms).map_err(|e| match w {
-            Some(_) => Error::Setup(format!(
-                "{kept} of {} points kept ({e}); widen the distance gate, the trim fraction or the scale, or start nearer",
+        Problem::with_homing(model.clone(), homing.clone(), &ms)?
+    };
+    let problem_of = |a: &[usize], w: Option<&[f64]>| -> Result<Problem> {
+        base.reassigned(a, w).map_err(|e| match w {
+            Some(w) => Error::Setup(format!(
+                "{} of {} points kept ({e}); widen the distance gate, the trim fraction or the scale, or start nearer",
+                w.iter().filter(|&&x| x > 1e-12).count(),
                 measurements.len()
             )),
             None => e,
         })
     };
-    let mut pose = *initial;
-    let (mut a, mut r) = assign(&pose)?;
     let mut w = weigh(&r);
     let mut rounds = 0;
     let step_options = {
@@ -245,7 +247,7 @@ fn unlabelled_with(
             let moved = pose.error_to(&step.pose);
             pose = step.pose;
             rounds += 1;
-            let (b, rb) = assign(&pose)?;
+            let (b, rb) = assign(&pose, Some(&a))?;
             let same = b == a;
             a = b;
             r = rb;
@@ -263,7 +265,7 @@ fn unlabelled_with(
         let p = problem_of(&a, w.as_ref().map(|(w, _)| w.as_slice()))?;
         let fit = localize(&p, strategy, &pose, options, None)?;
         pose = fit.pose;
-        let (b, rb) = assign(&pose)?;
+        let (b, rb) = assign(&pose, Some(&a))?;
         // The last round of a bounded search (the coarse pass) reports where it got to.
         let last = round + 1 == settle_rounds && settle_rounds < 5;
         if b == a || last {

@@ -309,11 +309,12 @@ fn noise_free_unlabelled_points_recover_poses_from_30_degrees_to_1e_9() {
     }
 }
 
-/// `--global` on unlabelled scans of the bracket from 50 random orientations: every pose found
-/// (the study of issue 14; about 5 s each). `cargo test --release -p localize --features fixtures
-/// --test unlabelled fifty -- --ignored --nocapture`
+/// `--global` on unlabelled scans of the bracket from 50 random orientations (300 points,
+/// σ = 0.002 mm, translations up to 300 mm): every pose found within 5e-3 mm and 1e-4 rad, none
+/// reported ambiguous (the study of issue 14; 22 s in release on the 2-core machine, 50/50,
+/// worst 1.3e-3 mm). `cargo test --release -p localize --features fixtures --test unlabelled
+/// fifty -- --nocapture`
 #[test]
-#[ignore = "a study of 50 orientations (about 4 minutes): run with --ignored --nocapture"]
 fn fifty_random_orientations_without_a_start() {
     let model = Model::catalog("bracket").unwrap();
     let mut rng = Rng::new(2027);

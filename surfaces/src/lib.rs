@@ -19,6 +19,8 @@
 //!   parameter-box trim, a [`Role`] (finished/unfinished), a machining allowance δ (thesis
 //!   eq. 4.13) and a profile tolerance t. [`Model`]: named faces, read and written in the JSON
 //!   format of [`json`].
+//! - [`step`]: the ISO 10303-21 exchange-file syntax (tokens, simple and complex instances),
+//!   the first layer of STEP import.
 //! - [`catalog`]: the sample workpieces of the papers (the paraboloid patch of the paper's
 //!   Table 1, a bracket, workpiece A, a turbine blade, and the partially machined parts of thesis
 //!   Examples 4.3.1-4.3.2), embedded in the library.
@@ -49,6 +51,7 @@ pub mod error;
 pub mod face;
 pub mod json;
 pub mod nurbs;
+pub mod step;
 pub mod surface;
 pub mod swept;
 
