@@ -29,6 +29,13 @@ pub enum Location {
     Edge(Side),
     /// At a corner (a u side and a v side).
     Corner(Side, Side),
+    /// On an edge of a face bounded by loops ([`surfaces::boundary`]).
+    Boundary {
+        /// The loop.
+        loop_index: usize,
+        /// The edge within the loop.
+        edge: usize,
+    },
 }
 
 /// Whether the nearest point is unique.

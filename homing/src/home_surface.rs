@@ -124,8 +124,46 @@ impl HomeSurface {
     }
 
     /// The nearest point of the face to `q` (model frame), optionally warm-started from the
-    /// parameters of a previous foot point.
+    /// parameters of a previous foot point. A face bounded by edge loops
+    /// ([`surfaces::boundary`]): the foot on its parameter box when that lies inside the loops,
+    /// else the nearest point of the loops' edges ([`Location::Boundary`]).
     pub fn foot_point(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint> {
+        let f = self.foot_in_box(q, warm)?;
+        let Some(b) = self.face.boundary() else {
+            return Ok(f);
+        };
+        if b.contains(f.u, f.v) {
+            return Ok(f);
+        }
+        let Some((p, l, e)) = b.nearest(q) else {
+            return Ok(f);
+        };
+        // The surface's normal at the boundary point, for the side of q.
+        let at = self.foot_in_box(&p, None)?;
+        let diff = q - p;
+        let dist = diff.norm();
+        let sign = if diff.dot(&at.normal) < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        Ok(FootPoint {
+            point: p,
+            normal: at.normal,
+            u: at.u,
+            v: at.v,
+            signed_distance: sign * dist,
+            location: Location::Boundary {
+                loop_index: l,
+                edge: e,
+            },
+            status: f.status,
+            iterations: f.iterations,
+        })
+    }
+
+    /// The nearest point of the face's parameter box to `q`.
+    fn foot_in_box(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint> {
         if !q.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite { index: 0 });
         }

@@ -74,6 +74,7 @@ pub struct Face {
     placement: SE3<f64>,
     reversed: bool,
     trim: Option<(Interval, Interval)>,
+    boundary: Option<std::sync::Arc<crate::boundary::FaceBoundary>>,
     role: Role,
     allowance: Option<f64>,
     tolerance: Option<f64>,
@@ -88,6 +89,7 @@ impl Face {
             placement,
             reversed: false,
             trim: None,
+            boundary: None,
             role: Role::Finished,
             allowance: None,
             tolerance: None,
@@ -98,6 +100,37 @@ impl Face {
     pub fn reversed(mut self, reversed: bool) -> Self {
         self.reversed = reversed;
         self
+    }
+
+    /// Bounds the face by edge loops (a trimmed face of a B-rep): the parameters are also
+    /// restricted to the loops' box in (u, v) (a periodic direction keeps its full period when
+    /// the loops span it), and the foot point of `homing` is then the nearest point of the
+    /// region inside the loops.
+    pub fn bounded(mut self, boundary: crate::boundary::FaceBoundary) -> Result<Self> {
+        let (bu, bv) = boundary.uv_box();
+        if !(bu.iter().chain(&bv).all(|x| x.is_finite()) && bu[0] <= bu[1] && bv[0] <= bv[1]) {
+            return Err(Error::Face {
+                face: self.id.clone(),
+                field: "boundary".into(),
+                message: "the loops have no finite extent in the surface's parameters".into(),
+            });
+        }
+        let d = self.surface.domain();
+        let pick = |b: [f64; 2], i: Interval, period: Option<f64>| match period {
+            // Unwrapped loops may leave [0, 2π): keep the whole period there.
+            Some(_) => i,
+            None => Interval::new(b[0], b[1].max(b[0] + 1e-12 * (1.0 + b[0].abs()))),
+        };
+        let u = pick(bu, d.u, boundary.period_u);
+        let v = pick(bv, d.v, boundary.period_v);
+        self = self.trimmed(u, v)?;
+        self.boundary = Some(std::sync::Arc::new(boundary));
+        Ok(self)
+    }
+
+    /// The edge loops that bound the face, if any.
+    pub fn boundary(&self) -> Option<&crate::boundary::FaceBoundary> {
+        self.boundary.as_deref()
     }
 
     /// Restricts the parameters to a box (intersected with the surface's own domain).

@@ -882,6 +882,11 @@ fn face_json(face: &Face) -> Value {
     if let Some(a) = face.allowance() {
         f["allowance"] = json!(a);
     }
+    if let Some(b) = face.boundary() {
+        // Edge loops have no representation in the model format yet: written as a marker that
+        // the reader refuses (an unknown field), never dropped silently.
+        f["boundary_loops"] = json!(b.loops.len());
+    }
     if let Some((u, v)) = face.trim() {
         f["trim"] = json!({"u": [u.min, u.max], "v": [v.min, v.max]});
     }

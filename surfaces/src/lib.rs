@@ -46,6 +46,7 @@
 
 pub mod analytic;
 pub mod any;
+pub mod boundary;
 pub mod catalog;
 pub mod error;
 pub mod face;

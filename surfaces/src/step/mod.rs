@@ -20,10 +20,12 @@
 //! an [`part21::Exchange`]: instance number → entity, with the line of each for messages. Every
 //! error names the line and the instance; no input makes it panic (fuzzed in the tests).
 //!
-//! Not yet here: the B-rep entities above it (faces, loops, edges, the surfaces and curves) and
-//! their conversion to the faces of [`crate::Model`]; those build on this reader.
+//! [`brep`] reads the boundary representation on top of it into the faces of a
+//! [`crate::Model`], bounded by their loops.
 
+pub mod brep;
 pub mod lexer;
 pub mod part21;
 
+pub use brep::{import, ImportError, ImportOptions, Imported};
 pub use part21::{parse, Entity, Exchange, Instance, Value};

@@ -1,0 +1,100 @@
+//! STEP parts written by OpenCASCADE (`surfaces/tests/step/make_corpus.py`): every face imports
+//! with its exact surface type, and the foot points on the trimmed faces agree with OCCT's exact
+//! distances (`BRepExtrema_DistShapeShape`) at 600 points per part — to each face and to the
+//! nearest face — around the part, beyond its edges and inside its holes and the material.
+
+use homing::HomeSurface;
+use nalgebra::Vector3;
+use surfaces::step::{import, parse, ImportOptions};
+
+fn corpus(name: &str) -> (surfaces::step::Imported, serde_json::Value) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../surfaces/tests/step");
+    let text = std::fs::read_to_string(dir.join(format!("{name}.step"))).unwrap();
+    let x = parse(&text).unwrap();
+    let imported = import(&x, name, &ImportOptions::default()).unwrap();
+    let r: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join(format!("{name}.ref.json"))).unwrap(),
+    )
+    .unwrap();
+    (imported, r)
+}
+
+fn check(name: &str) {
+    let (imp, r) = corpus(name);
+    let faces = imp.model.faces();
+    let want: Vec<&str> = r["faces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["type"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        imp.surface_types, want,
+        "{name}: the faces and their types, in order"
+    );
+    let solvers: Vec<HomeSurface> = faces.iter().map(HomeSurface::new).collect();
+    let (mut worst_face, mut worst_shape, mut nearer) = (0.0f64, 0.0f64, 0usize);
+    for row in r["points"].as_array().unwrap() {
+        let p: Vec<f64> = row["point"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let q = Vector3::new(p[0], p[1], p[2]);
+        let mut best = f64::INFINITY;
+        for (i, s) in solvers.iter().enumerate() {
+            let ours = s.foot_point(&q, None).unwrap().signed_distance.abs();
+            let occt = row["faces"][i].as_f64().unwrap();
+            best = best.min(ours);
+            assert!(
+                ours <= occt + 1e-9,
+                "{name}: face {} ({}) at {q}: ours {ours} farther than OCCT's {occt}",
+                faces[i].id(),
+                want[i]
+            );
+            if ours < occt - 1e-6 {
+                nearer += 1;
+            }
+            worst_face = worst_face.max((ours - occt).abs());
+        }
+        // OCCT's distance to the solid is 0 inside it; to its boundary it is the nearest face's.
+        let occt = row["faces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        let solid = row["shape"].as_f64().unwrap();
+        assert!(
+            solid == 0.0 || (solid - occt).abs() < 1e-9,
+            "{name}: the reference itself at {q}"
+        );
+        assert!(
+            best <= occt + 1e-9,
+            "{name}: nearest face at {q}: ours {best}, OCCT {occt}"
+        );
+        worst_shape = worst_shape.max((best - occt).abs());
+    }
+    eprintln!("{name}: {} faces; worst |ours − OCCT| per face {worst_face:.1e} mm, nearest face {worst_shape:.1e} mm; {nearer} face distances nearer than OCCT's by > 1e-6", faces.len());
+    assert!(worst_face <= 1e-6, "{name}: {worst_face}");
+    assert!(worst_shape <= 1e-6, "{name}: {worst_shape}");
+}
+
+#[test]
+fn block_with_a_bore_and_a_counterbore() {
+    check("block-bore");
+}
+
+#[test]
+fn block_with_fillets_and_a_chamfered_bore() {
+    check("block-blends");
+}
+
+#[test]
+fn the_block_written_in_inches_reads_in_millimetres() {
+    let (imp, _) = corpus("block-bore-inch");
+    assert_eq!(imp.unit.0, "INCH");
+    assert_eq!(imp.unit.1, 25.4);
+    check("block-bore-inch");
+}

@@ -1,0 +1,351 @@
+//! Faces bounded by edge loops (the trimmed faces of a B-rep): the loops as 3-D edge curves in
+//! the model frame, and as closed polygons in the surface's parameter plane for the
+//! point-in-face test.
+//!
+//! A face is its surface restricted to the region of the (u, v) plane inside its outer loop and
+//! outside its holes. The parameter polygons come from the edges sampled densely (a straight
+//! edge of a plane exactly, curved edges at most 2° of turning per segment), mapped to the
+//! surface's parameters and unwrapped along periodic directions so that a loop is continuous;
+//! the test is the even-odd rule over every loop, at u and u ± one period for periodic
+//! surfaces. The nearest point of the boundary is exact for segments and circular arcs (the
+//! squared distance to an arc depends only on the angle to the query's projection) and by
+//! sampling and golden-section refinement for B-spline edges.
+
+use crate::nurbs::NurbsCurve;
+use nalgebra::Vector3;
+
+/// One edge of a loop, traversed in the loop's direction.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EdgeCurve {
+    /// The straight segment from the first point to the second.
+    Segment(Vector3<f64>, Vector3<f64>),
+    /// A circular arc: points c + r (cos t · x + sin t · y) for t from `t0` to `t1` (t1 < t0
+    /// runs backwards); x and y orthonormal.
+    Arc {
+        /// Centre.
+        centre: Vector3<f64>,
+        /// Unit vector of t = 0.
+        x: Vector3<f64>,
+        /// Unit vector of t = π/2.
+        y: Vector3<f64>,
+        /// Radius.
+        radius: f64,
+        /// Start angle.
+        t0: f64,
+        /// End angle.
+        t1: f64,
+    },
+    /// A span of a B-spline curve from parameter `t0` to `t1` (t1 < t0 runs backwards).
+    Nurbs {
+        /// The curve.
+        curve: NurbsCurve,
+        /// Start parameter.
+        t0: f64,
+        /// End parameter.
+        t1: f64,
+    },
+}
+
+impl EdgeCurve {
+    /// The point at s ∈ [0, 1] along the edge.
+    pub fn point(&self, s: f64) -> Vector3<f64> {
+        match self {
+            Self::Segment(a, b) => a + (b - a) * s,
+            Self::Arc {
+                centre,
+                x,
+                y,
+                radius,
+                t0,
+                t1,
+            } => {
+                let t = t0 + (t1 - t0) * s;
+                centre + (x * t.cos() + y * t.sin()) * *radius
+            }
+            Self::Nurbs { curve, t0, t1 } => curve.eval(t0 + (t1 - t0) * s).point,
+        }
+    }
+
+    /// Points along the edge from its start to its end: 2 for a segment, one per 2° of an arc,
+    /// 8 per knot span of a B-spline (at least 32).
+    pub fn samples(&self) -> Vec<Vector3<f64>> {
+        let n = match self {
+            Self::Segment(..) => 1,
+            Self::Arc { t0, t1, .. } => {
+                ((t1 - t0).abs() / 2f64.to_radians()).ceil().max(4.0) as usize
+            }
+            Self::Nurbs { curve, .. } => (8 * curve.knots().len()).max(32),
+        };
+        (0..=n).map(|k| self.point(k as f64 / n as f64)).collect()
+    }
+
+    /// The nearest point of the edge to `q`.
+    pub fn nearest(&self, q: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            Self::Segment(a, b) => {
+                let d = b - a;
+                let l2 = d.norm_squared();
+                let s = if l2 > 0.0 {
+                    ((q - a).dot(&d) / l2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                a + d * s
+            }
+            Self::Arc {
+                centre,
+                x,
+                y,
+                t0,
+                t1,
+                ..
+            } => {
+                let w = q - centre;
+                let (px, py) = (w.dot(x), w.dot(y));
+                let (lo, hi) = if t0 <= t1 { (*t0, *t1) } else { (*t1, *t0) };
+                let s = |t: f64| (t - t0) / (t1 - t0);
+                if px == 0.0 && py == 0.0 {
+                    // On the axis: every point of the arc is as near.
+                    return self.point(0.0);
+                }
+                let phi = py.atan2(px);
+                let tau = core::f64::consts::TAU;
+                let w = lo + (phi - lo).rem_euclid(tau);
+                let t = if w <= hi {
+                    w
+                } else if w - hi <= lo + tau - w {
+                    hi
+                } else {
+                    lo
+                };
+                self.point(s(t))
+            }
+            Self::Nurbs { .. } => {
+                let n = 200;
+                let d = |s: f64| (self.point(s) - q).norm_squared();
+                let mut best = (0, f64::INFINITY);
+                for k in 0..=n {
+                    let v = d(k as f64 / n as f64);
+                    if v < best.1 {
+                        best = (k, v);
+                    }
+                }
+                let (mut a, mut b) = (
+                    (best.0 as f64 - 1.0).max(0.0) / n as f64,
+                    (best.0 as f64 + 1.0).min(n as f64) / n as f64,
+                );
+                let g = (5f64.sqrt() - 1.0) / 2.0;
+                for _ in 0..80 {
+                    let (c, e) = (b - g * (b - a), a + g * (b - a));
+                    if d(c) < d(e) {
+                        b = e
+                    } else {
+                        a = c
+                    }
+                }
+                let s = 0.5 * (a + b);
+                let s = if d(s) <= best.1 {
+                    s
+                } else {
+                    best.0 as f64 / n as f64
+                };
+                self.point(s)
+            }
+        }
+    }
+}
+
+/// One closed loop of edges, with its polygon in the parameter plane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundaryLoop {
+    /// The edges in order, each from where the previous ended.
+    pub edges: Vec<EdgeCurve>,
+    /// The closed polygon in (u, v) (the last vertex joins the first).
+    pub uv: Vec<[f64; 2]>,
+    /// The outer loop (false: a hole).
+    pub outer: bool,
+}
+
+/// The loops that bound a face.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceBoundary {
+    /// The loops (one outer, any number of holes).
+    pub loops: Vec<BoundaryLoop>,
+    /// The period of u when the surface is closed in u (2π for cylinders, cones, spheres, tori).
+    pub period_u: Option<f64>,
+    /// The period of v when closed in v (2π for tori).
+    pub period_v: Option<f64>,
+}
+
+impl FaceBoundary {
+    /// Whether (u, v) lies inside the face (even-odd rule over every loop; periodic directions
+    /// tried at ± one period).
+    pub fn contains(&self, u: f64, v: f64) -> bool {
+        let shifts = |p: Option<f64>| match p {
+            Some(p) => vec![0.0, -p, p, -2.0 * p, 2.0 * p],
+            None => vec![0.0],
+        };
+        for du in shifts(self.period_u) {
+            for dv in shifts(self.period_v) {
+                if self.contains_exactly(u + du, v + dv) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    fn contains_exactly(&self, u: f64, v: f64) -> bool {
+        let mut inside = false;
+        for l in &self.loops {
+            let n = l.uv.len();
+            for i in 0..n {
+                let [ua, va] = l.uv[i];
+                let [ub, vb] = l.uv[(i + 1) % n];
+                if (va > v) != (vb > v) {
+                    let at = ua + (v - va) / (vb - va) * (ub - ua);
+                    if u < at {
+                        inside = !inside;
+                    }
+                }
+            }
+        }
+        inside
+    }
+
+    /// The bounding box of the loops in (u, v): ((u_min, u_max), (v_min, v_max)).
+    pub fn uv_box(&self) -> ([f64; 2], [f64; 2]) {
+        let mut b = (
+            [f64::INFINITY, f64::NEG_INFINITY],
+            [f64::INFINITY, f64::NEG_INFINITY],
+        );
+        for p in self.loops.iter().flat_map(|l| &l.uv) {
+            b.0[0] = b.0[0].min(p[0]);
+            b.0[1] = b.0[1].max(p[0]);
+            b.1[0] = b.1[0].min(p[1]);
+            b.1[1] = b.1[1].max(p[1]);
+        }
+        b
+    }
+
+    /// The nearest point of the boundary to `q` (model frame): (point, loop, edge).
+    pub fn nearest(&self, q: &Vector3<f64>) -> Option<(Vector3<f64>, usize, usize)> {
+        let mut best: Option<(Vector3<f64>, usize, usize, f64)> = None;
+        for (li, l) in self.loops.iter().enumerate() {
+            for (ei, e) in l.edges.iter().enumerate() {
+                let p = e.nearest(q);
+                let d = (p - q).norm_squared();
+                if best.as_ref().is_none_or(|b| d < b.3) {
+                    best = Some((p, li, ei, d));
+                }
+            }
+        }
+        best.map(|(p, l, e, _)| (p, l, e))
+    }
+}
+
+/// Unwraps a sequence of parameter values of period `p` so that consecutive values differ by
+/// less than p/2 (continuing from `from` when given).
+pub fn unwrap(values: &mut [f64], p: f64, from: Option<f64>) {
+    let mut prev = from;
+    for x in values.iter_mut() {
+        if let Some(q) = prev {
+            *x += ((q - *x) / p).round() * p;
+        }
+        prev = Some(*x);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(lo: f64, hi: f64, outer: bool) -> BoundaryLoop {
+        BoundaryLoop {
+            edges: vec![],
+            uv: vec![[lo, lo], [hi, lo], [hi, hi], [lo, hi]],
+            outer,
+        }
+    }
+
+    #[test]
+    fn a_square_with_a_square_hole() {
+        let b = FaceBoundary {
+            loops: vec![square(0.0, 10.0, true), square(4.0, 6.0, false)],
+            period_u: None,
+            period_v: None,
+        };
+        assert!(b.contains(1.0, 1.0));
+        assert!(b.contains(9.0, 5.0));
+        assert!(!b.contains(5.0, 5.0));
+        assert!(!b.contains(11.0, 5.0));
+        assert!(!b.contains(-1.0, 5.0));
+        assert_eq!(b.uv_box(), ([0.0, 10.0], [0.0, 10.0]));
+    }
+
+    #[test]
+    fn periodic_parameters_are_tried_a_period_away() {
+        let tau = core::f64::consts::TAU;
+        let b = FaceBoundary {
+            loops: vec![BoundaryLoop {
+                edges: vec![],
+                uv: vec![[5.0, 0.0], [7.0, 0.0], [7.0, 1.0], [5.0, 1.0]],
+                outer: true,
+            }],
+            period_u: Some(tau),
+            period_v: None,
+        };
+        assert!(b.contains(6.5, 0.5));
+        assert!(b.contains(6.5 - tau, 0.5));
+        assert!(b.contains(0.3, 0.5)); // 0.3 + 2π = 6.58
+        assert!(!b.contains(2.0, 0.5));
+    }
+
+    #[test]
+    fn nearest_points_of_segments_and_arcs() {
+        let s = EdgeCurve::Segment(Vector3::zeros(), Vector3::new(10.0, 0.0, 0.0));
+        assert_eq!(s.nearest(&Vector3::new(-3.0, 4.0, 0.0)), Vector3::zeros());
+        assert_eq!(
+            s.nearest(&Vector3::new(3.0, 4.0, 1.0)),
+            Vector3::new(3.0, 0.0, 0.0)
+        );
+        let a = EdgeCurve::Arc {
+            centre: Vector3::zeros(),
+            x: Vector3::x(),
+            y: Vector3::y(),
+            radius: 2.0,
+            t0: 0.0,
+            t1: core::f64::consts::FRAC_PI_2,
+        };
+        // Within the arc's angles: the radial projection.
+        let p = a.nearest(&Vector3::new(1.0, 1.0, 5.0));
+        assert!((p - Vector3::new(2f64.sqrt(), 2f64.sqrt(), 0.0)).norm() < 1e-12);
+        // Beyond it: the nearer end (by angle), checked against 10⁵ samples of the arc.
+        for q in [
+            Vector3::new(-1.0, -0.1, 0.3),
+            Vector3::new(-0.1, -1.0, -2.0),
+            Vector3::new(-3.0, 3.0, 1.0),
+        ] {
+            let p = a.nearest(&q);
+            let brute = (0..=100_000)
+                .map(|k| (a.point(k as f64 / 1e5) - q).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                ((p - q).norm() - brute).abs() < 1e-9,
+                "{q}: {} vs {brute}",
+                (p - q).norm()
+            );
+        }
+    }
+
+    #[test]
+    fn unwrapping_keeps_a_loop_continuous() {
+        let tau = core::f64::consts::TAU;
+        let mut v = vec![6.0, 6.2, 0.1, 0.3, 6.1];
+        unwrap(&mut v, tau, None);
+        assert!(
+            (v[2] - (0.1 + tau)).abs() < 1e-12 && (v[4] - 6.1).abs() < 1e-12,
+            "{v:?}"
+        );
+    }
+}

@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+"""The STEP test corpus and its reference distances, by OpenCASCADE (pip install cadquery-ocp).
+
+    python3 surfaces/tests/step/make_corpus.py
+
+Writes, beside this script, for each part NAME: NAME.step (AP214, millimetres unless noted) and
+NAME.ref.json: for 600 random points (around the part, beyond its edges, inside its holes) the
+exact distance to the whole shape (BRepExtrema_DistShapeShape) and to every face, the faces in
+the order of the shell (the order in which the file lists them), with each face's surface type
+and area (BRepGProp). The tests read only the committed outputs.
+"""
+import json
+import os
+import random
+
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut
+from OCP.BRepAdaptor import BRepAdaptor_Curve, BRepAdaptor_Surface
+from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeVertex
+from OCP.BRepExtrema import BRepExtrema_DistShapeShape
+from OCP.BRepFilletAPI import BRepFilletAPI_MakeChamfer, BRepFilletAPI_MakeFillet
+from OCP.BRepGProp import BRepGProp
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox, BRepPrimAPI_MakeCylinder
+from OCP.GeomAbs import GeomAbs_Cone, GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere, GeomAbs_Torus, GeomAbs_BSplineSurface
+from OCP.GProp import GProp_GProps
+from OCP.IFSelect import IFSelect_RetDone
+from OCP.Interface import Interface_Static
+from OCP.STEPControl import STEPControl_AsIs, STEPControl_Reader, STEPControl_Writer
+from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE
+from OCP.TopExp import TopExp_Explorer
+from OCP.TopoDS import TopoDS
+from OCP.gp import gp_Ax2, gp_Dir, gp_Pnt
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TYPES = {GeomAbs_Plane: "PLANE", GeomAbs_Cylinder: "CYLINDRICAL_SURFACE", GeomAbs_Cone: "CONICAL_SURFACE",
+         GeomAbs_Sphere: "SPHERICAL_SURFACE", GeomAbs_Torus: "TOROIDAL_SURFACE", GeomAbs_BSplineSurface: "B_SPLINE_SURFACE_WITH_KNOTS"}
+
+
+def block_with_bore():
+    """60 × 40 × 20 block, a through bore ⌀12 and a counterbore ⌀20 × 5 deep."""
+    box = BRepPrimAPI_MakeBox(60.0, 40.0, 20.0).Shape()
+    bore = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(30, 20, -1), gp_Dir(0, 0, 1)), 6.0, 22.0).Shape()
+    cb = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(30, 20, 15), gp_Dir(0, 0, 1)), 10.0, 6.0).Shape()
+    return BRepAlgoAPI_Cut(BRepAlgoAPI_Cut(box, bore).Shape(), cb).Shape()
+
+
+def block_with_blends():
+    """The same block with its four vertical edges filleted (r 5: cylinders), one top edge
+    chamfered (2 mm: a plane) — and the bore's top edge chamfered (a cone)."""
+    box = BRepPrimAPI_MakeBox(60.0, 40.0, 20.0).Shape()
+    bore = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(30, 20, -1), gp_Dir(0, 0, 1)), 6.0, 22.0).Shape()
+    shape = BRepAlgoAPI_Cut(box, bore).Shape()
+    fil = BRepFilletAPI_MakeFillet(shape)
+    ex = TopExp_Explorer(shape, TopAbs_EDGE)
+    bore_top = None
+    while ex.More():
+        e = TopoDS.Edge(ex.Current())
+        c = BRepAdaptor_Curve(e)
+        a, b = c.FirstParameter(), c.LastParameter()
+        p, q = c.Value(a), c.Value(b)
+        vertical = abs(p.X() - q.X()) < 1e-9 and abs(p.Y() - q.Y()) < 1e-9 and abs(p.Z() - q.Z()) > 1
+        on_corner = (abs(p.X()) < 1e-9 or abs(p.X() - 60) < 1e-9) and (abs(p.Y()) < 1e-9 or abs(p.Y() - 40) < 1e-9)
+        if vertical and on_corner:
+            fil.Add(5.0, e)
+        if abs(p.Z() - 20) < 1e-9 and abs(q.Z() - 20) < 1e-9 and abs(((p.X() - 30) ** 2 + (p.Y() - 20) ** 2) ** 0.5 - 6) < 1e-6:
+            bore_top = e
+        ex.Next()
+    shape = fil.Shape()
+    # Chamfer the bore's top circle (a cone), found again on the filleted shape.
+    ch = BRepFilletAPI_MakeChamfer(shape)
+    ex = TopExp_Explorer(shape, TopAbs_EDGE)
+    while ex.More():
+        e = TopoDS.Edge(ex.Current())
+        c = BRepAdaptor_Curve(e)
+        a, b = c.FirstParameter(), c.LastParameter()
+        m = c.Value(0.5 * (a + b))
+        if abs(m.Z() - 20) < 1e-9 and abs(((m.X() - 30) ** 2 + (m.Y() - 20) ** 2) ** 0.5 - 6) < 1e-6:
+            ch.Add(1.5, e)
+        ex.Next()
+    return ch.Shape()
+
+
+def write(shape, path, unit="MM"):
+    Interface_Static.SetCVal_s("write.step.schema", "AP214IS")
+    Interface_Static.SetCVal_s("write.step.unit", unit)
+    w = STEPControl_Writer()
+    w.Transfer(shape, STEPControl_AsIs)
+    assert w.Write(path) == IFSelect_RetDone
+
+
+def read(path):
+    r = STEPControl_Reader()
+    assert r.ReadFile(path) == IFSelect_RetDone
+    r.TransferRoots()
+    return r.OneShape()
+
+
+def faces(shape):
+    out = []
+    ex = TopExp_Explorer(shape, TopAbs_FACE)
+    while ex.More():
+        out.append(TopoDS.Face(ex.Current()))
+        ex.Next()
+    return out
+
+
+def distance(a, b):
+    d = BRepExtrema_DistShapeShape(a, b)
+    d.Perform()
+    assert d.IsDone()
+    return d.Value()
+
+
+def reference(name, shape, scale=1.0):
+    """Reads the written file back (the reference is of what the file holds) and samples."""
+    path = os.path.join(HERE, f"{name}.step")
+    s = read(path)
+    fs = faces(s)
+    info = []
+    for f in fs:
+        g = GProp_GProps()
+        BRepGProp.SurfaceProperties_s(f, g)
+        info.append({"type": TYPES.get(BRepAdaptor_Surface(f).GetType(), "OTHER"), "area": g.Mass() * scale * scale})
+    rng = random.Random(7)
+    pts = []
+    for k in range(600):
+        if k % 3 == 0:  # near the bore's axis, inside the hole, above and below
+            p = (30 + rng.uniform(-8, 8), 20 + rng.uniform(-8, 8), rng.uniform(-10, 30))
+        else:
+            p = (rng.uniform(-15, 75), rng.uniform(-15, 55), rng.uniform(-12, 32))
+        pts.append(p)
+    rows = []
+    for p in pts:
+        q = [c / scale for c in p]  # in the file's unit
+        v = BRepBuilderAPI_MakeVertex(gp_Pnt(*q)).Vertex()
+        rows.append({"point": list(p), "shape": distance(v, s) * scale, "faces": [distance(v, f) * scale for f in fs]})
+    with open(os.path.join(HERE, f"{name}.ref.json"), "w") as f:
+        json.dump({"part": name, "faces": info, "points": rows}, f)
+
+
+if __name__ == "__main__":
+    a = block_with_bore()
+    write(a, os.path.join(HERE, "block-bore.step"))
+    reference("block-bore", a)
+    b = block_with_blends()
+    write(b, os.path.join(HERE, "block-blends.step"))
+    reference("block-blends", b)
+    write(a, os.path.join(HERE, "block-bore-inch.step"), unit="INCH")
+    # OCCT converts the file's inches to its session unit (mm) when it reads: no scaling here.
+    reference("block-bore-inch", a)
+    print("wrote", HERE)
