@@ -32,6 +32,20 @@ fn check(name: &str) {
         imp.surface_types, want,
         "{name}: the faces and their types, in order"
     );
+    let mut worst_area = 0.0f64;
+    for (i, f) in r["faces"].as_array().unwrap().iter().enumerate() {
+        let occt = f["area"].as_f64().unwrap();
+        let rel = (imp.areas[i] - occt).abs() / occt;
+        worst_area = worst_area.max(rel);
+        assert!(
+            rel <= 1e-6,
+            "{name}: face {} ({}) area {} vs OCCT's {occt}",
+            faces[i].id(),
+            want[i],
+            imp.areas[i]
+        );
+    }
+    eprintln!("{name}: areas within {worst_area:.1e} relative of OCCT's");
     let solvers: Vec<HomeSurface> = faces.iter().map(HomeSurface::new).collect();
     let (mut worst_face, mut worst_shape, mut nearer) = (0.0f64, 0.0f64, 0usize);
     for row in r["points"].as_array().unwrap() {

@@ -67,14 +67,15 @@ impl EdgeCurve {
     }
 
     /// Points along the edge from its start to its end: 2 for a segment, one per 2° of an arc,
-    /// 8 per knot span of a B-spline (at least 32).
-    pub fn samples(&self) -> Vec<Vector3<f64>> {
+    /// 8 per knot span of a B-spline (at least 32); `refine` times as many pieces on curved
+    /// edges.
+    pub fn samples(&self, refine: usize) -> Vec<Vector3<f64>> {
         let n = match self {
             Self::Segment(..) => 1,
             Self::Arc { t0, t1, .. } => {
-                ((t1 - t0).abs() / 2f64.to_radians()).ceil().max(4.0) as usize
+                ((t1 - t0).abs() / 2f64.to_radians()).ceil().max(4.0) as usize * refine.max(1)
             }
-            Self::Nurbs { curve, .. } => (8 * curve.knots().len()).max(32),
+            Self::Nurbs { curve, .. } => (8 * curve.knots().len()).max(32) * refine.max(1),
         };
         (0..=n).map(|k| self.point(k as f64 / n as f64)).collect()
     }

@@ -168,12 +168,36 @@ pub(crate) fn read_file(path: &str) -> Result<String, Failure> {
     std::fs::read_to_string(path).map_err(|e| Failure::input(format!("{path}: cannot read: {e}")))
 }
 
-/// A model file, or the name of a catalog model when no such file exists.
+/// A model file (model JSON, or STEP by its extension `.step`/`.stp` with the sidecar
+/// `PART.step.json` when present), or the name of a catalog model when no such file exists.
 pub(crate) fn load_model(arg: &str) -> Result<Model, Failure> {
     if !std::path::Path::new(arg).exists() && catalog::NAMES.contains(&arg) {
         return Model::catalog(arg).map_err(|e| Failure::input(format!("{arg}: {e}")));
     }
+    if crate::io::step::is_step(arg) {
+        return Ok(load_step(arg, &surfaces::step::ImportOptions::default())?.model);
+    }
     Model::from_json_str(&read_file(arg)?).map_err(|e| Failure::input(format!("{arg}: {e}")))
+}
+
+/// A STEP file and its sidecar `PART.step.json` when present.
+pub(crate) fn load_step(
+    path: &str,
+    options: &surfaces::step::ImportOptions,
+) -> Result<surfaces::step::Imported, Failure> {
+    let bytes =
+        std::fs::read(path).map_err(|e| Failure::input(format!("{path}: cannot read: {e}")))?;
+    let side_path = format!("{path}.json");
+    let side = std::path::Path::new(&side_path)
+        .exists()
+        .then(|| read_file(&side_path))
+        .transpose()?;
+    Ok(crate::io::step::read_step(
+        &bytes,
+        path,
+        side.as_deref().map(|t| (side_path.as_str(), t)),
+        options,
+    )?)
 }
 
 /// A points CSV.

@@ -17,6 +17,7 @@
 pub mod cloud;
 pub mod ply;
 mod points;
+pub mod step;
 pub mod table;
 
 pub use cloud::parse_cloud;

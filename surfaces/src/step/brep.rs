@@ -71,6 +71,9 @@ pub struct Imported {
     pub instances: Vec<u64>,
     /// The STEP type of each face's surface, in order (PLANE, CYLINDRICAL_SURFACE, …).
     pub surface_types: Vec<String>,
+    /// The area of each face (mm²), in order: Green's theorem over its loops in the parameter
+    /// plane, on polygons of the edges 64 times finer than those of the point-in-face test (0.03° per piece of an arc).
+    pub areas: Vec<f64>,
     /// The faces skipped (with `skip_unsupported`) and why.
     pub skipped: Vec<String>,
     /// The file's length unit and its size in millimetres.
@@ -375,6 +378,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
     let mut out = Vec::new();
     let mut instances = Vec::new();
     let mut types = Vec::new();
+    let mut areas = Vec::new();
     let mut skipped = Vec::new();
     for &f in &faces {
         r.face = Some(f);
@@ -391,10 +395,11 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
             format!("f{f}")
         };
         match face(&r, f, p, &id) {
-            Ok((face, ty)) => {
+            Ok((face, ty, area)) => {
                 out.push(face);
                 instances.push(f);
                 types.push(ty);
+                areas.push(area);
             }
             Err(e) if options.skip_unsupported && e.message.contains("not supported") => {
                 skipped.push(e.to_string());
@@ -411,13 +416,14 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         model,
         instances,
         surface_types: types,
+        areas,
         skipped,
         unit,
     })
 }
 
-/// One face: its surface, placement, orientation and loops.
-fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String)> {
+/// One face: its surface, placement, orientation and loops; its STEP surface type and area.
+fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)> {
     let bounds = r.list(f, p, 1)?;
     let surface_ref = r.reference(f, p, 2)?;
     let same_sense = r.boolean(f, p, 3)?;
@@ -426,6 +432,7 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String)> {
     let period_u = surface.domain().periodic_u.then_some(TAU);
     let period_v = surface.domain().periodic_v.then_some(TAU);
     let mut loops = Vec::new();
+    let mut loop_areas = Vec::new();
     for b in bounds {
         let b = b
             .as_ref_id()
@@ -468,27 +475,10 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String)> {
                 ));
             }
         }
-        let mut uv: Vec<[f64; 2]> = Vec::new();
-        for e in &edges {
-            let s = e.samples();
-            for q in &s[..s.len() - 1] {
-                uv.push(parameters(r, f, &surface, &local.act_point(q))?);
-            }
-        }
-        if let Some(p) = period_u {
-            let mut us: Vec<f64> = uv.iter().map(|x| x[0]).collect();
-            unwrap(&mut us, p, None);
-            for (x, u) in uv.iter_mut().zip(us) {
-                x[0] = u;
-            }
-        }
-        if let Some(p) = period_v {
-            let mut vs: Vec<f64> = uv.iter().map(|x| x[1]).collect();
-            unwrap(&mut vs, p, None);
-            for (x, v) in uv.iter_mut().zip(vs) {
-                x[1] = v;
-            }
-        }
+        let uv = loop_uv(r, f, &surface, &local, &edges, 1, period_u, period_v)?;
+        // The area inside the loop (Green's theorem on a 64× finer polygon).
+        let fine = loop_uv(r, f, &surface, &local, &edges, 64, period_u, period_v)?;
+        loop_areas.push(green(&surface, &fine));
         if let (Some(first), Some(last)) = (uv.first(), uv.last()) {
             // Unwrapped, a loop that goes round a periodic direction (without a seam) does not
             // close in the parameter plane.
@@ -507,8 +497,11 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String)> {
     if loops.is_empty() {
         return Err(r.err(Some(f), "the face has no edge loop"));
     }
-    if !loops.iter().any(|l| l.outer) && loops.len() == 1 {
-        loops[0].outer = true;
+    if !loops.iter().any(|l| l.outer) {
+        // Writers may give every loop as a FACE_BOUND: the outer one encloses the most.
+        if let Some(k) = (0..loops.len()).max_by(|&a, &b| loop_areas[a].total_cmp(&loop_areas[b])) {
+            loops[k].outer = true;
+        }
     }
     if let AnySurface::Nurbs(n) = &surface {
         // A B-spline face: only its natural boundary (every loop point on the box edge).
@@ -527,6 +520,21 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String)> {
             ));
         }
     }
+    // The outer loop's area less the holes'.
+    let area = match &surface {
+        AnySurface::Nurbs(n) => nurbs_area(n),
+        _ => {
+            let (mut outer, mut holes) = (0.0, 0.0);
+            for (l, a) in loops.iter().zip(&loop_areas) {
+                if l.outer {
+                    outer += a;
+                } else {
+                    holes += a;
+                }
+            }
+            outer - holes
+        }
+    };
     let boundary = FaceBoundary {
         loops,
         period_u,
@@ -536,7 +544,95 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String)> {
         .reversed(!same_sense)
         .bounded(boundary)
         .map_err(|e| r.err(Some(f), e.to_string()))?;
-    Ok((face, ty))
+    Ok((face, ty, area))
+}
+
+/// The closed polygon in (u, v) of a loop's edges, `refine` times finer than the edges'
+/// samples on curved edges, unwrapped along periodic directions.
+#[allow(clippy::too_many_arguments)]
+fn loop_uv(
+    r: &Reader<'_>,
+    f: u64,
+    surface: &AnySurface,
+    local: &SE3<f64>,
+    edges: &[EdgeCurve],
+    refine: usize,
+    period_u: Option<f64>,
+    period_v: Option<f64>,
+) -> R<Vec<[f64; 2]>> {
+    let mut uv: Vec<[f64; 2]> = Vec::new();
+    for e in edges {
+        let s = e.samples(refine);
+        for q in &s[..s.len() - 1] {
+            uv.push(parameters(r, f, surface, &local.act_point(q))?);
+        }
+    }
+    for (k, period) in [(0, period_u), (1, period_v)] {
+        if let Some(p) = period {
+            let mut xs: Vec<f64> = uv.iter().map(|x| x[k]).collect();
+            unwrap(&mut xs, p, None);
+            for (x, t) in uv.iter_mut().zip(xs) {
+                x[k] = t;
+            }
+        }
+    }
+    Ok(uv)
+}
+
+/// The area of the surface inside a closed (u, v) polygon: ∬ g(v) du dv = |∮ G(v) du| with
+/// g = ‖ψ_u × ψ_v‖ (1 for a plane, R for a cylinder, v sin α for a cone, R² cos v for a sphere,
+/// r (R + r cos v) for a torus) and G' = g; the trapezoidal rule on each polygon side.
+fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
+    let big_g = |v: f64| match s {
+        AnySurface::Cylinder(c) => c.radius() * v,
+        AnySurface::Cone(c) => 0.5 * v * v * c.half_angle().sin(),
+        AnySurface::Sphere(sp) => sp.radius() * sp.radius() * v.sin(),
+        AnySurface::Torus(t) => {
+            t.minor_radius() * (t.major_radius() * v + t.minor_radius() * v.sin())
+        }
+        _ => v,
+    };
+    let n = uv.len();
+    let mut sum = 0.0;
+    for i in 0..n {
+        let [ua, va] = uv[i];
+        let [ub, vb] = uv[(i + 1) % n];
+        sum += 0.5 * (big_g(va) + big_g(vb)) * (ub - ua);
+    }
+    sum.abs()
+}
+
+/// The area of a whole B-spline patch: Gauss–Legendre, 4 × 4 points in each of 64 × 64 cells.
+fn nurbs_area(n: &NurbsSurface) -> f64 {
+    let d = n.domain();
+    let x = [
+        -0.861_136_311_594_052_6,
+        -0.339_981_043_584_856_3,
+        0.339_981_043_584_856_3,
+        0.861_136_311_594_052_6,
+    ];
+    let w = [
+        0.347_854_845_137_453_9,
+        0.652_145_154_862_546_1,
+        0.652_145_154_862_546_1,
+        0.347_854_845_137_453_9,
+    ];
+    let k = 64;
+    let (hu, hv) = (d.u.length() / k as f64, d.v.length() / k as f64);
+    let mut a = 0.0;
+    for i in 0..k {
+        for j in 0..k {
+            for (xa, wa) in x.iter().zip(&w) {
+                for (xb, wb) in x.iter().zip(&w) {
+                    let u = d.u.min + hu * (i as f64 + 0.5 + 0.5 * xa);
+                    let v = d.v.min + hv * (j as f64 + 0.5 + 0.5 * xb);
+                    let der = n.derivatives(u, v);
+                    a += wa * wb * 0.25 * hu * hv * der.du.cross(&der.dv).norm();
+                }
+            }
+        }
+    }
+    a
 }
 
 /// The surface of a face in its local frame, and the placement local → model.
