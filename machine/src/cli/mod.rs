@@ -17,6 +17,7 @@
 
 pub mod args;
 pub mod demo;
+pub mod deviations;
 pub mod fit;
 pub mod gdt;
 pub mod hybrid;
@@ -82,6 +83,9 @@ enum Command {
     /// Write the inspection report of a result: one self-contained HTML page with the 3-D
     /// deviation map, the pose, the bounds and a table per face.
     Report(report::Args),
+    /// The deviation of every point from its face (foot point, outward normal, signed
+    /// distance) at a pose, and a summary per face.
+    Deviations(deviations::Args),
 }
 
 /// A failure to report: exit status and one-line message.
@@ -153,6 +157,7 @@ where
         Command::Fit(a) => fit::run(a, &mut io),
         Command::Report(a) => report::run(a, &mut io),
         Command::Gdt(a) => gdt::run(a, &mut io),
+        Command::Deviations(a) => deviations::run(a, &mut io),
     };
     match result {
         Ok(code) => code,

@@ -1,16 +1,32 @@
-//! `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON.
+//! `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON;
+//! `cas model info PART.step` lists the faces of a STEP file (id, surface type, STEP instance,
+//! area, bounding box); `cas model import PART.step [--out PART.json]` writes what can be
+//! carried into the model format (see [`import`]).
 
-use super::{print, Failure, Streams};
+use super::{load_step, print, Failure, Streams};
+use std::fmt::Write as _;
 use surfaces::catalog;
+use surfaces::step::ImportOptions;
 
 /// The arguments of `cas model`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The catalog model to print.
+    /// The catalog model to print, or `info` / `import` followed by a STEP file.
     name: Option<String>,
+    /// The STEP file of `info` and `import`.
+    file: Option<String>,
     /// List the catalog models.
     #[arg(long)]
     list: bool,
+    /// `import`: the model JSON to write (default: PART.json beside the STEP file).
+    #[arg(long)]
+    out: Option<String>,
+    /// Import the faces that are supported and list the others instead of failing.
+    #[arg(long)]
+    skip_unsupported: bool,
+    /// `info` as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Runs `cas model`.
@@ -24,10 +40,177 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         print(io, &s)?;
         return Ok(0);
     }
-    let Some(name) = a.name else {
-        return Err(Failure::input("cas model: give a model name or --list"));
+    let Some(name) = a.name.as_deref() else {
+        return Err(Failure::input(
+            "cas model: give a model name, --list, or info/import PART.step",
+        ));
     };
-    let json = catalog::json(&name).map_err(|e| Failure::input(e.to_string()))?;
-    print(io, &format!("{json}\n"))?;
+    match name {
+        "info" | "import" => {
+            let Some(file) = a.file.as_deref() else {
+                return Err(Failure::input(format!(
+                    "cas model {name}: give the STEP file"
+                )));
+            };
+            let mut options = ImportOptions::default();
+            if a.skip_unsupported {
+                options = options.skipping_unsupported();
+            }
+            let imported = load_step(file, &options)?;
+            if name == "info" {
+                info(&imported, file, a.json, io)
+            } else {
+                import(&imported, file, a.out.as_deref(), io)
+            }
+        }
+        _ => {
+            if a.file.is_some() {
+                return Err(Failure::input(format!(
+                    "cas model {name}: unexpected second argument; use cas model info PART.step or cas model import PART.step"
+                )));
+            }
+            let json = catalog::json(name).map_err(|e| Failure::input(e.to_string()))?;
+            print(io, &format!("{json}\n"))?;
+            Ok(0)
+        }
+    }
+}
+
+/// The box of a face's boundary (or of a grid of its parameter box when unbounded by loops).
+fn bounding_box(f: &surfaces::Face) -> ([f64; 3], [f64; 3]) {
+    let mut pts = Vec::new();
+    if let Some(b) = f.boundary() {
+        for l in &b.loops {
+            for e in &l.edges {
+                pts.extend(e.samples(4));
+            }
+        }
+    }
+    let d = f.domain();
+    if d.u.is_bounded() && d.v.is_bounded() {
+        for i in 0..=16 {
+            for j in 0..=16 {
+                let (u, v) = (
+                    d.u.min + d.u.length() * i as f64 / 16.0,
+                    d.v.min + d.v.length() * j as f64 / 16.0,
+                );
+                if f.boundary().is_none_or(|b| b.contains(u, v)) {
+                    pts.push(f.point(u, v));
+                }
+            }
+        }
+    }
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in pts {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+fn info(
+    imp: &surfaces::step::Imported,
+    file: &str,
+    json: bool,
+    io: &mut Streams<'_>,
+) -> Result<u8, Failure> {
+    let faces = imp.model.faces();
+    if json {
+        let rows: Vec<serde_json::Value> = faces
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let (lo, hi) = bounding_box(f);
+                serde_json::json!({
+                    "id": f.id(),
+                    "type": imp.surface_types[i],
+                    "instance": imp.instances[i],
+                    "area": imp.areas[i],
+                    "bounding_box": {"min": lo, "max": hi},
+                    "loops": f.boundary().map_or(0, |b| b.loops.len()),
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "file": file,
+            "unit": {"name": imp.unit.0, "mm": imp.unit.1},
+            "faces": rows,
+            "skipped": imp.skipped,
+        });
+        print(io, &format!("{doc}\n"))?;
+        return Ok(0);
+    }
+    let mut s = format!(
+        "{file}: {} faces, length unit {} ({} mm)\n{:<16} {:<28} {:>9} {:>14}  bounding box (mm)\n",
+        faces.len(),
+        imp.unit.0,
+        imp.unit.1,
+        "id",
+        "surface",
+        "instance",
+        "area (mm²)"
+    );
+    for (i, f) in faces.iter().enumerate() {
+        let (lo, hi) = bounding_box(f);
+        let _ = writeln!(
+            s,
+            "{:<16} {:<28} {:>9} {:>14.6}  [{:.3}, {:.3}, {:.3}] – [{:.3}, {:.3}, {:.3}]",
+            f.id(),
+            imp.surface_types[i],
+            format!("#{}", imp.instances[i]),
+            imp.areas[i],
+            lo[0],
+            lo[1],
+            lo[2],
+            hi[0],
+            hi[1],
+            hi[2]
+        );
+    }
+    for k in &imp.skipped {
+        let _ = writeln!(s, "skipped: {k}");
+    }
+    print(io, &s)?;
+    Ok(0)
+}
+
+/// `cas model import`: the faces' ids, surface types and STEP instances with the fields a user
+/// adds (role, tolerance, allowance), written as the sidecar `PART.step.json` that `--model
+/// PART.step` reads — the exact trimmed faces stay in the STEP file, which the model format
+/// cannot carry yet.
+fn import(
+    imp: &surfaces::step::Imported,
+    file: &str,
+    out: Option<&str>,
+    io: &mut Streams<'_>,
+) -> Result<u8, Failure> {
+    let mut faces = serde_json::Map::new();
+    for f in imp.model.faces() {
+        let mut o = serde_json::Map::new();
+        o.insert("role".into(), f.role().as_str().into());
+        if let Some(t) = f.tolerance() {
+            o.insert("tolerance".into(), t.into());
+        }
+        if let Some(a) = f.allowance() {
+            o.insert("allowance".into(), a.into());
+        }
+        faces.insert(f.id().to_string(), serde_json::Value::Object(o));
+    }
+    let doc = serde_json::json!({ "faces": faces });
+    let path = out.map_or_else(|| format!("{file}.json"), str::to_string);
+    let text = serde_json::to_string_pretty(&doc)
+        .map_err(|e| Failure(1, format!("cannot write JSON: {e}")))?;
+    std::fs::write(&path, format!("{text}\n"))
+        .map_err(|e| Failure(1, format!("{path}: cannot write: {e}")))?;
+    print(
+        io,
+        &format!(
+            "{path}: the {} faces of {file} (roles and tolerances to edit; read by --model {file})\n",
+            imp.model.faces().len()
+        ),
+    )?;
     Ok(0)
 }

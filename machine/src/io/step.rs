@@ -93,18 +93,19 @@ pub fn apply_sidecar(model: &Model, text: &str, file: &str) -> Result<Model, Inp
         };
         let mut f = faces[k].clone();
         if let Some(r) = &extra.role {
-            f =
-                f.with_role(match r.as_str() {
-                    "finished" => Role::Finished,
-                    "unfinished" => Role::Unfinished,
-                    other => return Err(InputError::new(
+            f = f.with_role(match r.as_str() {
+                "finished" => Role::Finished,
+                "unfinished" => Role::Unfinished,
+                other => {
+                    return Err(InputError::new(
                         file,
                         0,
                         format!(
                             "faces.{id}.role: '{other}' is not a role: use finished or unfinished"
                         ),
-                    )),
-                });
+                    ))
+                }
+            });
         }
         if let Some(t) = extra.tolerance {
             f = f

@@ -1,0 +1,201 @@
+//! `cas deviations --model M --points P [--transform RESULT.json] [--format csv|xyz|ply]
+//! [--max-distance D] [--json]`: the basic deviation report of an inspection. For each point y
+//! (machine frame), its model-frame position q = g⁻¹y (g from `--transform`, the identity
+//! without it), its face (the labelled one, or for a point without a face the nearest face of
+//! the model), the foot point on that face (exact trimmed faces included), the outward normal
+//! there and the signed distance, positive outside the material; then a summary per face
+//! (count, min, max, mean, RMS). With `--max-distance` the points farther than D from their
+//! face are listed as `outliers` and left out of the summary.
+//!
+//! JSON: `transform`, `points` [{`index`, `face`, `point` (q), `foot`, `normal`, `deviation`}],
+//! `faces` [{`id`, `count`, `min`, `max`, `mean`, `rms`}], `outliers` (indices).
+
+use super::args::FormatArg;
+use super::{load_model, load_pose, load_scan_points, print, Failure, Streams};
+use lie::SE3;
+use std::fmt::Write as _;
+
+/// The arguments of `cas deviations`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model: model JSON, STEP (.step/.stp) or a catalog name.
+    #[arg(long)]
+    model: String,
+    /// The points (machine frame): CSV with x,y,z and optionally face; PLY; XYZ.
+    #[arg(long)]
+    points: String,
+    /// The pose (a JSON object with a `transform`, e.g. the output of cas localize --json);
+    /// default: the identity (the points are in the model frame).
+    #[arg(long)]
+    transform: Option<String>,
+    /// The points file's format (default: from its extension).
+    #[arg(long, value_enum)]
+    format: Option<FormatArg>,
+    /// Points farther than this from their face are outliers: listed, not summarized.
+    #[arg(long)]
+    max_distance: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+struct Row {
+    face: usize,
+    q: nalgebra::Vector3<f64>,
+    foot: homing::FootPoint,
+}
+
+/// Runs `cas deviations`.
+pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
+    let model = load_model(&a.model)?;
+    let ms = load_scan_points(&a.points, a.format)?;
+    if ms.is_empty() {
+        return Err(Failure::input(format!("{}: no points", a.points)));
+    }
+    if let Some(d) = a.max_distance.filter(|d| !(d.is_finite() && *d > 0.0)) {
+        return Err(Failure::input(format!(
+            "--max-distance {d}: must be a positive distance"
+        )));
+    }
+    let pose = match &a.transform {
+        Some(p) => load_pose(p)?,
+        None => SE3::identity(),
+    };
+    let h = homing::ModelHoming::new(&model);
+    let q: Vec<nalgebra::Vector3<f64>> = ms
+        .iter()
+        .map(|m| pose.inverse_act_point(&m.point))
+        .collect();
+    let mut faces = vec![0usize; ms.len()];
+    let mut unl = Vec::new();
+    for (i, m) in ms.iter().enumerate() {
+        if m.face.is_empty() {
+            unl.push(i);
+        } else {
+            faces[i] =
+                model.face_index(&m.face).ok_or_else(|| {
+                    Failure::input(format!(
+                    "{}: point {} names face '{}', which the model does not have (its faces: {})",
+                    a.points,
+                    i,
+                    m.face,
+                    model.faces().iter().map(|f| f.id()).collect::<Vec<_>>().join(", ")
+                ))
+                })?;
+        }
+    }
+    let fail = |e: homing::Error| Failure::input(format!("{}: {e}", a.points));
+    let near = h
+        .nearest_faces(&unl.iter().map(|&i| q[i]).collect::<Vec<_>>())
+        .map_err(fail)?;
+    for (k, &i) in unl.iter().enumerate() {
+        faces[i] = near[k].0;
+    }
+    let feet = h
+        .foot_points(&q, &faces, &vec![None; q.len()])
+        .map_err(fail)?;
+    let rows: Vec<Row> = q
+        .into_iter()
+        .zip(feet)
+        .zip(&faces)
+        .map(|((q, foot), &face)| Row { face, q, foot })
+        .collect();
+    let outliers: Vec<usize> = match a.max_distance {
+        Some(d) => (0..rows.len())
+            .filter(|&i| rows[i].foot.signed_distance.abs() > d)
+            .collect(),
+        None => Vec::new(),
+    };
+    // The summary per face, in model order, of the points kept.
+    let mut summary = Vec::new();
+    for (f, face) in model.faces().iter().enumerate() {
+        let d: Vec<f64> = rows
+            .iter()
+            .enumerate()
+            .filter(|(i, r)| r.face == f && outliers.binary_search(i).is_err())
+            .map(|(_, r)| r.foot.signed_distance)
+            .collect();
+        if d.is_empty() {
+            continue;
+        }
+        let n = d.len() as f64;
+        summary.push((
+            face.id(),
+            d.len(),
+            d.iter().copied().fold(f64::INFINITY, f64::min),
+            d.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            d.iter().sum::<f64>() / n,
+            (d.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+        ));
+    }
+    if a.json {
+        let points: Vec<serde_json::Value> = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                serde_json::json!({
+                    "index": i,
+                    "face": model.faces()[r.face].id(),
+                    "point": [r.q.x, r.q.y, r.q.z],
+                    "foot": [r.foot.point.x, r.foot.point.y, r.foot.point.z],
+                    "normal": [r.foot.normal.x, r.foot.normal.y, r.foot.normal.z],
+                    "deviation": r.foot.signed_distance,
+                })
+            })
+            .collect();
+        let faces: Vec<serde_json::Value> = summary
+            .iter()
+            .map(|(id, n, lo, hi, mean, rms)| {
+                serde_json::json!({"id": id, "count": n, "min": lo, "max": hi, "mean": mean, "rms": rms})
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "transform": crate::io::pose_json(&pose),
+            "points": points,
+            "faces": faces,
+            "outliers": outliers,
+        });
+        print(io, &format!("{doc}\n"))?;
+        return Ok(0);
+    }
+    let mut s = format!(
+        "{:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n",
+        "face", "points", "min", "max", "mean", "rms"
+    );
+    for (id, n, lo, hi, mean, rms) in &summary {
+        let _ = writeln!(
+            s,
+            "{id:<16} {n:>8} {lo:>12.6} {hi:>12.6} {mean:>12.6} {rms:>12.6}"
+        );
+    }
+    if !outliers.is_empty() {
+        let _ = writeln!(
+            s,
+            "outliers    {} points beyond --max-distance",
+            outliers.len()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nindex,face,x,y,z,foot_x,foot_y,foot_z,nx,ny,nz,deviation"
+    );
+    for (i, r) in rows.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{i},{},{},{},{},{},{},{},{},{},{},{}",
+            model.faces()[r.face].id(),
+            r.q.x,
+            r.q.y,
+            r.q.z,
+            r.foot.point.x,
+            r.foot.point.y,
+            r.foot.point.z,
+            r.foot.normal.x,
+            r.foot.normal.y,
+            r.foot.normal.z,
+            r.foot.signed_distance
+        );
+    }
+    print(io, &s)?;
+    Ok(0)
+}

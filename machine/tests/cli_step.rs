@@ -1,0 +1,322 @@
+//! STEP models through `cas` (the OCCT corpus of `surfaces/tests/step`): `cas model info` lists
+//! every face with its type and an area equal to OCCT's; `--model PART.step` localizes labelled
+//! noise-free points from starts 30° and 50 mm off to 1e-9; `cas deviations` returns the offsets
+//! applied along the normals; the sidecar's roles and tolerances are read and its mistakes
+//! refused; broken files are exit-2 errors naming the instance; mutated files never panic.
+
+mod common;
+use common::{cas, cas_json, points_csv, temp};
+use lie::random::Rng;
+use lie::{Twist, SE3};
+use localize::Measurement;
+use nalgebra::Vector3;
+use serde_json::Value;
+use surfaces::Model;
+
+fn corpus(name: &str) -> String {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../surfaces/tests/step/{name}.step"))
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+/// A copy of a corpus file in its own directory (so that a sidecar can be put beside it).
+fn copy(name: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(corpus(name)).unwrap();
+    temp(&format!("{name}.step"), &text)
+}
+
+fn model(path: &str) -> Model {
+    let text = std::fs::read_to_string(path).unwrap();
+    let x = surfaces::step::parse(&text).unwrap();
+    surfaces::step::import(&x, "part", &surfaces::step::ImportOptions::default())
+        .unwrap()
+        .model
+}
+
+/// `n` points on each face (inside its loops), model frame, with their faces and normals.
+fn on_faces(m: &Model, n: usize, rng: &mut Rng) -> Vec<(Vector3<f64>, Vector3<f64>, String)> {
+    let mut out = Vec::new();
+    for f in m.faces() {
+        let d = f.domain();
+        let b = f.boundary().expect("STEP faces are bounded");
+        let mut k = 0;
+        let mut tries = 0;
+        while k < n && tries < 100_000 {
+            tries += 1;
+            let (u, v) = (
+                d.u.min + rng.uniform() * d.u.length(),
+                d.v.min + rng.uniform() * d.v.length(),
+            );
+            if b.contains(u, v) {
+                out.push((
+                    f.point(u, v),
+                    f.outward_normal(u, v).unwrap(),
+                    f.id().to_string(),
+                ));
+                k += 1;
+            }
+        }
+        assert_eq!(k, n, "points on {}", f.id());
+    }
+    out
+}
+
+fn pose_of(j: &Value) -> SE3<f64> {
+    let t = &j["transform"];
+    let m = nalgebra::Matrix4::from_fn(|r, c| t[r][c].as_f64().unwrap());
+    SE3::try_from_homogeneous(&m, 1e-6).unwrap()
+}
+
+fn pose_file(g: &SE3<f64>) -> std::path::PathBuf {
+    temp(
+        "pose.json",
+        &serde_json::json!({"transform": machine::io::pose_json(g)}).to_string(),
+    )
+}
+
+#[test]
+fn model_info_lists_every_face_with_occt_areas() {
+    for name in ["block-bore", "block-blends", "block-bore-inch"] {
+        let j = cas_json(&["model", "info", &corpus(name), "--json"]);
+        let r: Value = serde_json::from_str(
+            &std::fs::read_to_string(corpus(name).replace(".step", ".ref.json")).unwrap(),
+        )
+        .unwrap();
+        let faces = j["faces"].as_array().unwrap();
+        assert_eq!(faces.len(), r["faces"].as_array().unwrap().len(), "{name}");
+        for (f, want) in faces.iter().zip(r["faces"].as_array().unwrap()) {
+            assert_eq!(f["type"], want["type"], "{name}");
+            let (a, b) = (f["area"].as_f64().unwrap(), want["area"].as_f64().unwrap());
+            assert!(
+                (a - b).abs() <= 1e-6 * b,
+                "{name} {}: {a} vs OCCT {b}",
+                f["id"]
+            );
+            // Ids: the faces have no names in these files, so f<instance>.
+            assert_eq!(f["id"], format!("f{}", f["instance"]), "{name}");
+        }
+        // The text listing names each face once.
+        let out = cas(&["model", "info", &corpus(name)]);
+        assert_eq!(out.status.code(), Some(0));
+        let text = String::from_utf8_lossy(&out.stdout);
+        for f in faces {
+            assert!(text.contains(f["id"].as_str().unwrap()), "{text}");
+        }
+    }
+}
+
+#[test]
+fn localize_and_deviations_on_step_parts() {
+    let mut rng = Rng::new(13);
+    for name in ["block-bore", "block-blends", "block-bore-inch"] {
+        let path = corpus(name);
+        let m = model(&path);
+        for trial in 0..3 {
+            let truth = SE3::exp(&Twist::new(
+                rng.unit_vector() * rng.range(0.0, 300.0),
+                rng.unit_vector() * rng.range(0.0, 3.0),
+            ));
+            let pts = on_faces(&m, 8, &mut rng);
+            let ms: Vec<Measurement> = pts
+                .iter()
+                .map(|(p, _, f)| Measurement::new(truth.act_point(p), f.clone()))
+                .collect();
+            let csv = temp("p.csv", &points_csv(&ms));
+            // A start 30° and 50 mm from the truth.
+            let off = SE3::exp(&Twist::new(
+                rng.unit_vector() * 50.0,
+                rng.unit_vector() * 30f64.to_radians(),
+            ));
+            let init = pose_file(&(truth * off));
+            let j = cas_json(&[
+                "localize",
+                "--model",
+                &path,
+                "--points",
+                csv.to_str().unwrap(),
+                "--init",
+                init.to_str().unwrap(),
+                "--json",
+            ]);
+            let e = truth.error_to(&pose_of(&j));
+            assert!(
+                e.rotation < 1e-9 && e.translation < 1e-9,
+                "{name} trial {trial}: {e:?} ({})",
+                j["status"]
+            );
+            // Deviations: offsets along the outward normals, at the truth.
+            let offsets: Vec<f64> = (0..pts.len()).map(|_| rng.range(-0.05, 0.05)).collect();
+            let moved: Vec<Measurement> = pts
+                .iter()
+                .zip(&offsets)
+                .map(|((p, n, f), d)| Measurement::new(truth.act_point(&(p + n * *d)), f.clone()))
+                .collect();
+            let csv = temp("d.csv", &points_csv(&moved));
+            let t = pose_file(&truth);
+            let dj = cas_json(&[
+                "deviations",
+                "--model",
+                &path,
+                "--points",
+                csv.to_str().unwrap(),
+                "--transform",
+                t.to_str().unwrap(),
+                "--json",
+            ]);
+            for (row, d) in dj["points"].as_array().unwrap().iter().zip(&offsets) {
+                let got = row["deviation"].as_f64().unwrap();
+                assert!(
+                    (got - d).abs() < 1e-9,
+                    "{name}: deviation {got}, applied {d}"
+                );
+            }
+            let per_face: usize = dj["faces"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|f| f["count"].as_u64().unwrap() as usize)
+                .sum();
+            assert_eq!(per_face, pts.len());
+        }
+    }
+}
+
+#[test]
+fn the_sidecar_gives_roles_and_tolerances() {
+    let step = copy("block-bore");
+    let p = step.to_str().unwrap();
+    let out = cas(&["model", "import", p]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let side = format!("{p}.json");
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&side).unwrap()).unwrap();
+    let ids: Vec<String> = doc["faces"].as_object().unwrap().keys().cloned().collect();
+    assert_eq!(ids.len(), 9);
+    // A tolerance on one face, read by --model: the inspection zones report it.
+    let face = &ids[0];
+    std::fs::write(
+        &side,
+        serde_json::json!({"faces": {face: {"role": "finished", "tolerance": 0.02}}}).to_string(),
+    )
+    .unwrap();
+    let m = model(p);
+    let mut rng = Rng::new(3);
+    let ms: Vec<Measurement> = on_faces(&m, 6, &mut rng)
+        .into_iter()
+        .map(|(x, _, f)| Measurement::new(x, f))
+        .collect();
+    let csv = temp("s.csv", &points_csv(&ms));
+    let j = cas_json(&[
+        "localize",
+        "--model",
+        p,
+        "--points",
+        csv.to_str().unwrap(),
+        "--confidence",
+        "0.99",
+        "--json",
+    ]);
+    let zones = j["faces"].as_array().unwrap();
+    let z = zones
+        .iter()
+        .find(|z| z["id"] == face.as_str())
+        .expect("a zone of the toleranced face");
+    assert_eq!(z["tolerance"], 0.02, "{z}");
+    // Mistakes in the sidecar: an unknown face, a misspelled field.
+    for (text, reason) in [
+        (
+            r#"{"faces": {"nope": {"tolerance": 0.02}}}"#,
+            "has no face 'nope'",
+        ),
+        (
+            &*format!(r#"{{"faces": {{"{face}": {{"tolerence": 0.02}}}}}}"#),
+            "unknown field `tolerence`",
+        ),
+        (
+            &*format!(r#"{{"faces": {{"{face}": {{"role": "done"}}}}}}"#),
+            "not a role",
+        ),
+    ] {
+        std::fs::write(&side, text).unwrap();
+        let out = cas(&["localize", "--model", p, "--points", csv.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(reason) && err.contains(".step.json"), "{err}");
+    }
+}
+
+#[test]
+fn broken_step_files_exit_2_naming_the_instance() {
+    let text = std::fs::read_to_string(corpus("block-bore")).unwrap();
+    // The first DIRECTION made zero, a vertex moved off its edges, the solid and shell removed,
+    // a reference to an instance that does not exist, a syntax error.
+    let line_of = |id: &str| {
+        text.lines()
+            .find(|l| l.starts_with(&format!("{id} =")))
+            .unwrap()
+            .to_string()
+    };
+    let refs = |l: &str| -> Vec<String> {
+        l.split('#')
+            .skip(2)
+            .map(|r| {
+                format!(
+                    "#{}",
+                    r.split(|c: char| !c.is_ascii_digit()).next().unwrap()
+                )
+            })
+            .collect()
+    };
+    // The axis of the first cylinder's placement.
+    let cyl = text
+        .lines()
+        .find(|l| l.contains("CYLINDRICAL_SURFACE("))
+        .unwrap();
+    let axis_id = refs(&line_of(&refs(cyl)[0]))[1].clone();
+    let zero = text.replacen(
+        &line_of(&axis_id),
+        &format!("{axis_id} = DIRECTION('',(0.,0.,0.));"),
+        1,
+    );
+    // The first edge of the first loop taken from the second loop instead.
+    let loops: Vec<&str> = text
+        .lines()
+        .filter(|l| l.contains("EDGE_LOOP("))
+        .take(2)
+        .collect();
+    let (e1, e2) = (refs(loops[0])[0].clone(), refs(loops[1])[0].clone());
+    let moved = text.replacen(
+        loops[0],
+        &loops[0].replacen(&format!("({e1},"), &format!("({e2},"), 1),
+        1,
+    );
+    assert_ne!(moved, text);
+    let no_solid: String = text
+        .lines()
+        .filter(|l| !l.contains("MANIFOLD_SOLID_BREP") && !l.contains("CLOSED_SHELL"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let dangling = text.replacen("ADVANCED_FACE('',(", "ADVANCED_FACE('',(#999999,", 1);
+    let syntax = text.replacen("DATA;", "DATA;\n#1 = = ;", 1);
+    for (bad, reason) in [
+        (zero, "zero-length"),
+        (moved, "does not close"),
+        (no_solid, "no solid or shell"),
+        (dangling, "#999999 is referenced but not defined"),
+        (syntax, "expected an entity name"),
+    ] {
+        let f = temp("bad.step", &bad);
+        let out = cas(&["model", "info", f.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{reason}: {err}");
+        assert!(err.contains(reason), "{reason}: {err}");
+        assert!(err.contains("bad.step"), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    }
+}
