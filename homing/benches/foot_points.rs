@@ -179,5 +179,49 @@ fn bench_batch(c: &mut Criterion) {
     grp.finish();
 }
 
-criterion_group!(benches, bench_analytic, bench_nurbs, bench_batch);
+/// STEP: importing the largest corpus part (parse + B-rep + loops + areas), and foot points on
+/// its bounded top face (a plane with the bore's chamfer cut out of it): interior, beyond an
+/// outer edge, and inside the hole.
+fn bench_step(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../surfaces/tests/step/block-blends.step");
+    let text = std::fs::read_to_string(path).unwrap();
+    let options = surfaces::step::ImportOptions::default();
+    c.bench_function("step import block-blends (12 faces)", |b| {
+        b.iter(|| {
+            let x = surfaces::step::parse(black_box(&text)).unwrap();
+            surfaces::step::import(&x, "part", &options).unwrap()
+        })
+    });
+    let m = surfaces::step::import(&surfaces::step::parse(&text).unwrap(), "part", &options)
+        .unwrap()
+        .model;
+    let top = m
+        .faces()
+        .iter()
+        .find(|f| {
+            matches!(f.surface(), AnySurface::Plane(_))
+                && f.outward_normal(0.0, 0.0).is_some_and(|n| n.z > 0.9)
+                && f.boundary().is_some_and(|b| b.loops.len() == 2)
+        })
+        .expect("the top face");
+    let solver = HomeSurface::new(top);
+    for (what, q) in [
+        ("interior", Vector3::new(10.0, 10.0, 21.0)),
+        ("beyond an edge", Vector3::new(-3.0, 20.0, 21.0)),
+        ("inside the hole", Vector3::new(30.5, 20.5, 21.0)),
+    ] {
+        c.bench_function(&format!("bounded plane (2 loops), {what}"), |b| {
+            b.iter(|| solver.foot_point(black_box(&q), None).unwrap())
+        });
+    }
+}
+
+criterion_group!(
+    benches,
+    bench_analytic,
+    bench_nurbs,
+    bench_batch,
+    bench_step
+);
 criterion_main!(benches);

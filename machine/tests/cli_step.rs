@@ -320,3 +320,47 @@ fn broken_step_files_exit_2_naming_the_instance() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     }
 }
+
+/// The scan issue on a STEP part: noise-free unlabelled points (no face column) on the block
+/// with a bore and a counterbore, from starts 1e-9 to 30° (and 2 mm) off, end at the pose of the
+/// labelled fit, the truth.
+#[test]
+fn unlabelled_points_on_a_step_part() {
+    let path = corpus("block-bore");
+    let m = model(&path);
+    let mut rng = Rng::new(29);
+    for (k, angle) in [1e-9f64, 1e-3, 0.1, 10.0, 30.0].into_iter().enumerate() {
+        let truth = SE3::exp(&Twist::new(
+            rng.unit_vector() * rng.range(0.0, 200.0),
+            rng.unit_vector() * rng.range(0.0, 3.0),
+        ));
+        let pts = on_faces(&m, 12, &mut rng);
+        let ms: Vec<Measurement> = pts
+            .iter()
+            .map(|(p, _, _)| Measurement::new(truth.act_point(p), String::new()))
+            .collect();
+        let csv = temp("u.csv", &points_csv(&ms));
+        let off = SE3::exp(&Twist::new(
+            rng.unit_vector() * 2.0 * (angle / 30.0),
+            rng.unit_vector() * angle.to_radians(),
+        ));
+        let init = pose_file(&(truth * off));
+        let j = cas_json(&[
+            "localize",
+            "--model",
+            &path,
+            "--points",
+            csv.to_str().unwrap(),
+            "--init",
+            init.to_str().unwrap(),
+            "--json",
+        ]);
+        let e = truth.error_to(&pose_of(&j));
+        assert!(
+            e.rotation < 1e-9 && e.translation < 1e-9,
+            "start {k} ({angle}°): {e:?} ({})",
+            j["status"]
+        );
+        assert_eq!(j["assignment"].as_array().unwrap().len(), ms.len());
+    }
+}

@@ -1,7 +1,8 @@
 //! `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON;
 //! `cas model info PART.step` lists the faces of a STEP file (id, surface type, STEP instance,
-//! area, bounding box); `cas model import PART.step [--out PART.json]` writes what can be
-//! carried into the model format (see [`import`]).
+//! area, bounding box); `cas model import PART.step [--out FILE]` writes what can be
+//! carried into the model format: the sidecar `PART.step.json` of the faces' roles and
+//! tolerances, which `--model PART.step` reads.
 
 use super::{load_step, print, Failure, Streams};
 use std::fmt::Write as _;

@@ -37,7 +37,7 @@ fn range(lo: f64, hi: f64, measured: &[f64], fallback: f64) -> (f64, f64) {
     ((a - pad).max(lo), (b + pad).min(hi))
 }
 
-/// The mesh of `face`; `uv` are the foot-point parameters of its measured points (used where
+/// The mesh of `face` (for a face bounded by loops, the cells inside them); `uv` are the foot-point parameters of its measured points (used where
 /// the face is unbounded), `size` the model's size.
 pub fn tessellate(face: &Face, uv: &[(f64, f64)], size: f64) -> FaceMesh {
     let d = face.domain();
@@ -61,8 +61,19 @@ pub fn tessellate(face: &Face, uv: &[(f64, f64)], size: f64) -> FaceMesh {
     }
     let mut triangles = Vec::with_capacity(6 * CELLS * CELLS);
     let at = |i: usize, j: usize| i * n + j;
+    let boundary = face.boundary();
     for i in 0..CELLS {
         for j in 0..CELLS {
+            // A face bounded by loops (STEP): the cells whose centre lies inside them.
+            if let Some(b) = boundary {
+                let (uc, vc) = (
+                    u0 + (u1 - u0) * (i as f64 + 0.5) / CELLS as f64,
+                    v0 + (v1 - v0) * (j as f64 + 0.5) / CELLS as f64,
+                );
+                if !b.contains(uc, vc) {
+                    continue;
+                }
+            }
             let (a, b, c, e) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
             for t in [[a, b, c], [a, c, e]] {
                 if t.iter().all(|&k| ok[k]) {

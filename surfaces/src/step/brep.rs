@@ -1,8 +1,8 @@
 //! The B-rep of an exchange file as the faces of a [`Model`]: shells, advanced faces, their
 //! loops and edges, the surfaces and curves, and the length unit.
 //!
-//! Analytic STEP surfaces become the analytic surfaces of this crate (a PLANE a
-//! [`Plane`](crate::analytic::Plane), a TOROIDAL_SURFACE a [`Torus`](crate::analytic::Torus), …), placed by their
+//! Analytic STEP surfaces become the analytic surfaces of this crate (a PLANE a [`Plane`], a
+//! TOROIDAL_SURFACE a [`Torus`], …), placed by their
 //! AXIS2_PLACEMENT_3D, so that the symmetry of a face and its closed-form foot points are found
 //! as for any other model; B-spline surfaces (rational too) become [`NurbsSurface`]s. Each face
 //! is bounded by its loops ([`crate::boundary`]); its outward normal is the surface normal,
