@@ -8,10 +8,17 @@ use nalgebra::Vector3;
 use surfaces::step::{import, parse, ImportOptions};
 
 fn corpus(name: &str) -> (surfaces::step::Imported, serde_json::Value) {
+    corpus_with(name, &ImportOptions::default())
+}
+
+fn corpus_with(
+    name: &str,
+    options: &ImportOptions,
+) -> (surfaces::step::Imported, serde_json::Value) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../surfaces/tests/step");
     let text = std::fs::read_to_string(dir.join(format!("{name}.step"))).unwrap();
     let x = parse(&text).unwrap();
-    let imported = import(&x, name, &ImportOptions::default()).unwrap();
+    let imported = import(&x, name, options).unwrap();
     let r: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join(format!("{name}.ref.json"))).unwrap(),
     )
@@ -20,21 +27,33 @@ fn corpus(name: &str) -> (surfaces::step::Imported, serde_json::Value) {
 }
 
 fn check(name: &str) {
-    let (imp, r) = corpus(name);
+    check_with(name, &ImportOptions::default());
+}
+
+/// The reference's faces that were imported: all, or with `skip_unsupported` those of a
+/// supported type (the order of the shell is kept by both).
+fn check_with(name: &str, options: &ImportOptions) {
+    let (imp, r) = corpus_with(name, options);
     let faces = imp.model.faces();
-    let want: Vec<&str> = r["faces"]
+    let kept: Vec<usize> = r["faces"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|f| f["type"].as_str().unwrap())
+        .enumerate()
+        .filter(|(_, f)| f["type"] != "SURFACE_OF_LINEAR_EXTRUSION" || !options.skip_unsupported)
+        .map(|(i, _)| i)
+        .collect();
+    let want: Vec<&str> = kept
+        .iter()
+        .map(|&i| r["faces"][i]["type"].as_str().unwrap())
         .collect();
     assert_eq!(
         imp.surface_types, want,
         "{name}: the faces and their types, in order"
     );
     let mut worst_area = 0.0f64;
-    for (i, f) in r["faces"].as_array().unwrap().iter().enumerate() {
-        let occt = f["area"].as_f64().unwrap();
+    for (i, &k) in kept.iter().enumerate() {
+        let occt = r["faces"][k]["area"].as_f64().unwrap();
         let rel = (imp.areas[i] - occt).abs() / occt;
         worst_area = worst_area.max(rel);
         assert!(
@@ -59,7 +78,7 @@ fn check(name: &str) {
         let mut best = f64::INFINITY;
         for (i, s) in solvers.iter().enumerate() {
             let ours = s.foot_point(&q, None).unwrap().signed_distance.abs();
-            let occt = row["faces"][i].as_f64().unwrap();
+            let occt = row["faces"][kept[i]].as_f64().unwrap();
             best = best.min(ours);
             assert!(
                 ours <= occt + 1e-9,
@@ -73,16 +92,20 @@ fn check(name: &str) {
             worst_face = worst_face.max((ours - occt).abs());
         }
         // OCCT's distance to the solid is 0 inside it; to its boundary it is the nearest face's.
-        let occt = row["faces"]
+        let all = row["faces"]
             .as_array()
             .unwrap()
             .iter()
             .map(|x| x.as_f64().unwrap())
             .fold(f64::INFINITY, f64::min);
+        let occt = kept
+            .iter()
+            .map(|&k| row["faces"][k].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min);
         let solid = row["shape"].as_f64().unwrap();
         assert!(
-            solid == 0.0 || (solid - occt).abs() < 1e-9,
-            "{name}: the reference itself at {q}"
+            solid == 0.0 || (solid - all).abs() < 1e-9,
+            "{name}: the reference itself at {q}: solid {solid}, faces {all}"
         );
         assert!(
             best <= occt + 1e-9,
@@ -111,4 +134,41 @@ fn the_block_written_in_inches_reads_in_millimetres() {
     assert_eq!(imp.unit.0, "INCH");
     assert_eq!(imp.unit.1, 25.4);
     check("block-bore-inch");
+}
+
+#[test]
+fn turned_shaft_with_cone_ball_end_and_groove() {
+    check("shaft");
+}
+
+#[test]
+fn flange_with_a_bolt_hole_pattern() {
+    check("flange");
+}
+
+#[test]
+fn an_ap242_file() {
+    let (imp, _) = corpus("block-bore-ap242");
+    assert_eq!(imp.model.faces().len(), 9);
+    check("block-bore-ap242");
+}
+
+/// The freeform part: its B-spline top and bottom import (natural boundaries); its sides,
+/// extrusions, are not supported yet — an error naming the face, or skipped and listed.
+#[test]
+fn freeform_part_with_b_spline_faces_and_extruded_sides() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../surfaces/tests/step");
+    let x = parse(&std::fs::read_to_string(dir.join("freeform.step")).unwrap()).unwrap();
+    let e = import(&x, "freeform", &ImportOptions::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("SURFACE_OF_LINEAR_EXTRUSION is not supported yet"),
+        "{e}"
+    );
+    assert!(e.face.is_some(), "{e}");
+    let options = ImportOptions::default().skipping_unsupported();
+    let (imp, _) = corpus_with("freeform", &options);
+    assert_eq!(imp.skipped.len(), 4, "{:?}", imp.skipped);
+    assert_eq!(imp.model.faces().len(), 2);
+    check_with("freeform", &options);
 }

@@ -78,7 +78,14 @@ fn pose_file(g: &SE3<f64>) -> std::path::PathBuf {
 
 #[test]
 fn model_info_lists_every_face_with_occt_areas() {
-    for name in ["block-bore", "block-blends", "block-bore-inch"] {
+    for name in [
+        "block-bore",
+        "block-blends",
+        "block-bore-inch",
+        "block-bore-ap242",
+        "shaft",
+        "flange",
+    ] {
         let j = cas_json(&["model", "info", &corpus(name), "--json"]);
         let r: Value = serde_json::from_str(
             &std::fs::read_to_string(corpus(name).replace(".step", ".ref.json")).unwrap(),
@@ -110,7 +117,8 @@ fn model_info_lists_every_face_with_occt_areas() {
 #[test]
 fn localize_and_deviations_on_step_parts() {
     let mut rng = Rng::new(13);
-    for name in ["block-bore", "block-blends", "block-bore-inch"] {
+    // (The shaft is a solid of revolution: its pose about the axis is free, a coset.)
+    for name in ["block-bore", "block-blends", "block-bore-inch", "flange"] {
         let path = corpus(name);
         let m = model(&path);
         for trial in 0..3 {
@@ -362,5 +370,30 @@ fn unlabelled_points_on_a_step_part() {
             j["status"]
         );
         assert_eq!(j["assignment"].as_array().unwrap().len(), ms.len());
+    }
+}
+
+/// The freeform part's extruded sides are not supported yet: `cas model info` says so (exit 2,
+/// naming the face), and with `--skip-unsupported` lists the B-spline top and bottom and the
+/// four skipped faces.
+#[test]
+fn unsupported_faces_are_named_or_skipped() {
+    let path = corpus("freeform");
+    let out = cas(&["model", "info", &path]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("SURFACE_OF_LINEAR_EXTRUSION is not supported yet"),
+        "{err}"
+    );
+    assert!(
+        err.contains("--skip-unsupported") && err.contains("in face #"),
+        "{err}"
+    );
+    let j = cas_json(&["model", "info", &path, "--skip-unsupported", "--json"]);
+    assert_eq!(j["faces"].as_array().unwrap().len(), 2);
+    assert_eq!(j["skipped"].as_array().unwrap().len(), 4);
+    for f in j["faces"].as_array().unwrap() {
+        assert_eq!(f["type"], "B_SPLINE_SURFACE_WITH_KNOTS");
     }
 }

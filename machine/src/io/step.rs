@@ -61,7 +61,12 @@ pub fn read_step(
             e2.message = format!("#{n} ({t}): {}", e.message);
             e2.instance = None;
         }
-        InputError::new(path, line, e2.to_string())
+        let hint = if e.message.contains("not supported") && !options.skip_unsupported {
+            "; --skip-unsupported imports the other faces and lists this one"
+        } else {
+            ""
+        };
+        InputError::new(path, line, format!("{e2}{hint}"))
     })?;
     if let Some((side_path, text)) = sidecar {
         imported.model = apply_sidecar(&imported.model, text, side_path)?;

@@ -476,9 +476,14 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
             }
         }
         let uv = loop_uv(r, f, &surface, &local, &edges, 1, period_u, period_v)?;
-        // The area inside the loop (Green's theorem on a 64× finer polygon).
-        let fine = loop_uv(r, f, &surface, &local, &edges, 64, period_u, period_v)?;
-        loop_areas.push(green(&surface, &fine));
+        // The area inside the loop (Green's theorem on a 64× finer polygon; a B-spline face,
+        // bounded by its natural boundary, is integrated over its box instead).
+        if matches!(surface, AnySurface::Nurbs(_)) {
+            loop_areas.push(green(&surface, &uv));
+        } else {
+            let fine = loop_uv(r, f, &surface, &local, &edges, 64, period_u, period_v)?;
+            loop_areas.push(green(&surface, &fine));
+        }
         if let (Some(first), Some(last)) = (uv.first(), uv.last()) {
             // Unwrapped, a loop that goes round a periodic direction (without a seam) does not
             // close in the parameter plane.
@@ -561,10 +566,24 @@ fn loop_uv(
     period_v: Option<f64>,
 ) -> R<Vec<[f64; 2]>> {
     let mut uv: Vec<[f64; 2]> = Vec::new();
+    let mut singular: Vec<bool> = Vec::new();
     for e in edges {
         let s = e.samples(refine);
         for q in &s[..s.len() - 1] {
-            uv.push(parameters(r, f, surface, &local.act_point(q))?);
+            let ql = local.act_point(q);
+            uv.push(parameters(r, f, surface, &ql)?);
+            singular.push(on_axis(surface, &ql));
+        }
+    }
+    // At a pole or apex u is arbitrary: continue from the previous sample.
+    for i in 0..uv.len() {
+        if singular[i] {
+            let prev = if i > 0 {
+                uv[i - 1][0]
+            } else {
+                uv[(i + 1) % uv.len()][0]
+            };
+            uv[i][0] = prev;
         }
     }
     for (k, period) in [(0, period_u), (1, period_v)] {
@@ -576,7 +595,31 @@ fn loop_uv(
             }
         }
     }
+    // A loop through a pole that goes once round in u (a hemisphere: up the seam, down the
+    // seam on its other side, round the equator) closes across the pole: the samples after it
+    // move by one period.
+    if let (Some(p), Some(s)) = (period_u, singular.iter().position(|&x| x)) {
+        if let (Some(first), Some(last)) = (uv.first().copied(), uv.last().copied()) {
+            let turns = ((last[0] - first[0]) / p).round();
+            if turns != 0.0 {
+                for x in &mut uv[s + 1..] {
+                    x[0] -= turns * p;
+                }
+            }
+        }
+    }
     Ok(uv)
+}
+
+/// Whether a point (local frame) is at a singular point of the surface's parameters: a pole of
+/// a sphere, the apex of a cone.
+fn on_axis(s: &AnySurface, q: &Vector3<f64>) -> bool {
+    let rho = q.xy().norm();
+    match s {
+        AnySurface::Sphere(sp) => rho <= 1e-9 * sp.radius(),
+        AnySurface::Cone(_) => q.norm() <= 1e-9 * (1.0 + q.norm()) || rho <= 1e-12,
+        _ => false,
+    }
 }
 
 /// The area of the surface inside a closed (u, v) polygon: ∬ g(v) du dv = |∮ G(v) du| with

@@ -19,7 +19,13 @@ from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeVertex
 from OCP.BRepExtrema import BRepExtrema_DistShapeShape
 from OCP.BRepFilletAPI import BRepFilletAPI_MakeChamfer, BRepFilletAPI_MakeFillet
 from OCP.BRepGProp import BRepGProp
-from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox, BRepPrimAPI_MakeCylinder
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Fuse
+from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox, BRepPrimAPI_MakeCone, BRepPrimAPI_MakeCylinder, BRepPrimAPI_MakePrism, BRepPrimAPI_MakeSphere, BRepPrimAPI_MakeTorus
+from OCP.Geom import Geom_BSplineSurface
+from OCP.OCP.collections import Array1_double, Array1_int, Array2_gp_Pnt
+from OCP.GeomAbs import GeomAbs_SurfaceOfExtrusion
+from OCP.gp import gp_Vec
 from OCP.GeomAbs import GeomAbs_Cone, GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere, GeomAbs_Torus, GeomAbs_BSplineSurface
 from OCP.GProp import GProp_GProps
 from OCP.IFSelect import IFSelect_RetDone
@@ -32,7 +38,7 @@ from OCP.gp import gp_Ax2, gp_Dir, gp_Pnt
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TYPES = {GeomAbs_Plane: "PLANE", GeomAbs_Cylinder: "CYLINDRICAL_SURFACE", GeomAbs_Cone: "CONICAL_SURFACE",
-         GeomAbs_Sphere: "SPHERICAL_SURFACE", GeomAbs_Torus: "TOROIDAL_SURFACE", GeomAbs_BSplineSurface: "B_SPLINE_SURFACE_WITH_KNOTS"}
+         GeomAbs_Sphere: "SPHERICAL_SURFACE", GeomAbs_Torus: "TOROIDAL_SURFACE", GeomAbs_BSplineSurface: "B_SPLINE_SURFACE_WITH_KNOTS", GeomAbs_SurfaceOfExtrusion: "SURFACE_OF_LINEAR_EXTRUSION"}
 
 
 def block_with_bore():
@@ -79,8 +85,53 @@ def block_with_blends():
     return ch.Shape()
 
 
-def write(shape, path, unit="MM"):
-    Interface_Static.SetCVal_s("write.step.schema", "AP214IS")
+def shaft():
+    """A turned shaft along z: ⌀30 × 40, a cone to ⌀20 over 15, ⌀20 × 25, a ball end of
+    radius 10, and a groove (a torus of tube radius 2) in the ⌀30 part."""
+    ax = gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1))
+    a = BRepPrimAPI_MakeCylinder(ax, 15.0, 40.0).Shape()
+    b = BRepPrimAPI_MakeCone(gp_Ax2(gp_Pnt(0, 0, 40), gp_Dir(0, 0, 1)), 15.0, 10.0, 15.0).Shape()
+    c = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, 55), gp_Dir(0, 0, 1)), 10.0, 25.0).Shape()
+    d = BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 80), 10.0).Shape()
+    s = BRepAlgoAPI_Fuse(BRepAlgoAPI_Fuse(BRepAlgoAPI_Fuse(a, b).Shape(), c).Shape(), d).Shape()
+    groove = BRepPrimAPI_MakeTorus(gp_Ax2(gp_Pnt(0, 0, 20), gp_Dir(0, 0, 1)), 15.0, 2.0).Shape()
+    return BRepAlgoAPI_Cut(s, groove).Shape()
+
+
+def flange():
+    """A flange: a disc ⌀100 × 12 with a ⌀40 bore and six ⌀10 bolt holes on a ⌀75 circle."""
+    import math
+    ax = gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1))
+    s = BRepPrimAPI_MakeCylinder(ax, 50.0, 12.0).Shape()
+    s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, -1), gp_Dir(0, 0, 1)), 20.0, 14.0).Shape()).Shape()
+    for k in range(6):
+        t = k * math.pi / 3
+        h = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(37.5 * math.cos(t), 37.5 * math.sin(t), -1), gp_Dir(0, 0, 1)), 5.0, 14.0).Shape()
+        s = BRepAlgoAPI_Cut(s, h).Shape()
+    return s
+
+
+def freeform():
+    """A bicubic B-spline top over 60 × 40 (a wavy surface, 4 × 4 control points), swept down
+    by 15: its sides are extrusions of its boundary curves, its bottom a copy of the top."""
+    import math
+    pts = Array2_gp_Pnt(1, 4, 1, 4)
+    for i in range(4):
+        for j in range(4):
+            pts.SetValue(i + 1, j + 1, gp_Pnt(20.0 * i, 40.0 / 3 * j, 20 + 3 * math.sin(i + 0.7 * j)))
+    uk = Array1_double(1, 2)
+    uk.SetValue(1, 0.0)
+    uk.SetValue(2, 1.0)
+    um = Array1_int(1, 2)
+    um.SetValue(1, 4)
+    um.SetValue(2, 4)
+    surf = Geom_BSplineSurface(pts, uk, uk, um, um, 3, 3)
+    face = BRepBuilderAPI_MakeFace(surf, 1e-9).Face()
+    return BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, -15)).Shape()
+
+
+def write(shape, path, unit="MM", schema="AP214IS"):
+    Interface_Static.SetCVal_s("write.step.schema", schema)
     Interface_Static.SetCVal_s("write.step.unit", unit)
     w = STEPControl_Writer()
     w.Transfer(shape, STEPControl_AsIs)
@@ -110,7 +161,7 @@ def distance(a, b):
     return d.Value()
 
 
-def reference(name, shape, scale=1.0):
+def reference(name, shape, scale=1.0, box=((-15, 75), (-15, 55), (-12, 32)), hole=(30, 20)):
     """Reads the written file back (the reference is of what the file holds) and samples."""
     path = os.path.join(HERE, f"{name}.step")
     s = read(path)
@@ -124,9 +175,9 @@ def reference(name, shape, scale=1.0):
     pts = []
     for k in range(600):
         if k % 3 == 0:  # near the bore's axis, inside the hole, above and below
-            p = (30 + rng.uniform(-8, 8), 20 + rng.uniform(-8, 8), rng.uniform(-10, 30))
+            p = (hole[0] + rng.uniform(-8, 8), hole[1] + rng.uniform(-8, 8), rng.uniform(*box[2]))
         else:
-            p = (rng.uniform(-15, 75), rng.uniform(-15, 55), rng.uniform(-12, 32))
+            p = tuple(rng.uniform(*r) for r in box)
         pts.append(p)
     rows = []
     for p in pts:
@@ -147,4 +198,12 @@ if __name__ == "__main__":
     write(a, os.path.join(HERE, "block-bore-inch.step"), unit="INCH")
     # OCCT converts the file's inches to its session unit (mm) when it reads: no scaling here.
     reference("block-bore-inch", a)
+    write(shaft(), os.path.join(HERE, "shaft.step"))
+    reference("shaft", None, box=((-25, 25), (-25, 25), (-10, 100)), hole=(0, 0))
+    write(flange(), os.path.join(HERE, "flange.step"))
+    reference("flange", None, box=((-60, 60), (-60, 60), (-8, 20)), hole=(37.5, 0))
+    write(freeform(), os.path.join(HERE, "freeform.step"))
+    reference("freeform", None, box=((-10, 70), (-10, 50), (-5, 35)), hole=(30, 20))
+    write(a, os.path.join(HERE, "block-bore-ap242.step"), schema="AP242DIS")
+    reference("block-bore-ap242", a)
     print("wrote", HERE)
