@@ -153,22 +153,32 @@ fn an_ap242_file() {
     check("block-bore-ap242");
 }
 
-/// The freeform part: its B-spline top and bottom import (natural boundaries); its sides,
-/// extrusions, are not supported yet — an error naming the face, or skipped and listed.
+/// The freeform part: a B-spline top and bottom (natural boundaries) and four sides that are
+/// extrusions of B-spline curves; and the same file with the sides made a surface this reader
+/// does not support (OFFSET_SURFACE): an error naming the face, or skipped and listed.
 #[test]
 fn freeform_part_with_b_spline_faces_and_extruded_sides() {
+    let (imp, _) = corpus("freeform");
+    assert_eq!(imp.model.faces().len(), 6);
+    check("freeform");
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../surfaces/tests/step");
-    let x = parse(&std::fs::read_to_string(dir.join("freeform.step")).unwrap()).unwrap();
+    let text = std::fs::read_to_string(dir.join("freeform.step"))
+        .unwrap()
+        .replace("SURFACE_OF_LINEAR_EXTRUSION", "OFFSET_SURFACE");
+    let x = parse(&text).unwrap();
     let e = import(&x, "freeform", &ImportOptions::default()).unwrap_err();
     assert!(
         e.to_string()
-            .contains("SURFACE_OF_LINEAR_EXTRUSION is not supported yet"),
+            .contains("OFFSET_SURFACE is not supported yet"),
         "{e}"
     );
     assert!(e.face.is_some(), "{e}");
-    let options = ImportOptions::default().skipping_unsupported();
-    let (imp, _) = corpus_with("freeform", &options);
-    assert_eq!(imp.skipped.len(), 4, "{:?}", imp.skipped);
-    assert_eq!(imp.model.faces().len(), 2);
-    check_with("freeform", &options);
+    let skipped = import(
+        &x,
+        "freeform",
+        &ImportOptions::default().skipping_unsupported(),
+    )
+    .unwrap();
+    assert_eq!(skipped.skipped.len(), 4, "{:?}", skipped.skipped);
+    assert_eq!(skipped.model.faces().len(), 2);
 }

@@ -85,6 +85,7 @@ fn model_info_lists_every_face_with_occt_areas() {
         "block-bore-ap242",
         "shaft",
         "flange",
+        "freeform",
     ] {
         let j = cas_json(&["model", "info", &corpus(name), "--json"]);
         let r: Value = serde_json::from_str(
@@ -118,7 +119,13 @@ fn model_info_lists_every_face_with_occt_areas() {
 fn localize_and_deviations_on_step_parts() {
     let mut rng = Rng::new(13);
     // (The shaft is a solid of revolution: its pose about the axis is free, a coset.)
-    for name in ["block-bore", "block-blends", "block-bore-inch", "flange"] {
+    for name in [
+        "block-bore",
+        "block-blends",
+        "block-bore-inch",
+        "flange",
+        "freeform",
+    ] {
         let path = corpus(name);
         let m = model(&path);
         for trial in 0..3 {
@@ -373,24 +380,25 @@ fn unlabelled_points_on_a_step_part() {
     }
 }
 
-/// The freeform part's extruded sides are not supported yet: `cas model info` says so (exit 2,
-/// naming the face), and with `--skip-unsupported` lists the B-spline top and bottom and the
-/// four skipped faces.
+/// A surface this reader does not support (the freeform part's sides turned into
+/// OFFSET_SURFACE): `cas model info` says so (exit 2, naming the face and the option), and with
+/// `--skip-unsupported` lists the B-spline top and bottom and the four skipped faces.
 #[test]
 fn unsupported_faces_are_named_or_skipped() {
-    let path = corpus("freeform");
-    let out = cas(&["model", "info", &path]);
+    let text = std::fs::read_to_string(corpus("freeform"))
+        .unwrap()
+        .replace("SURFACE_OF_LINEAR_EXTRUSION", "OFFSET_SURFACE");
+    let f = temp("offset.step", &text);
+    let path = f.to_str().unwrap();
+    let out = cas(&["model", "info", path]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("SURFACE_OF_LINEAR_EXTRUSION is not supported yet"),
-        "{err}"
-    );
+    assert!(err.contains("OFFSET_SURFACE is not supported yet"), "{err}");
     assert!(
         err.contains("--skip-unsupported") && err.contains("in face #"),
         "{err}"
     );
-    let j = cas_json(&["model", "info", &path, "--skip-unsupported", "--json"]);
+    let j = cas_json(&["model", "info", path, "--skip-unsupported", "--json"]);
     assert_eq!(j["faces"].as_array().unwrap().len(), 2);
     assert_eq!(j["skipped"].as_array().unwrap().len(), 4);
     for f in j["faces"].as_array().unwrap() {

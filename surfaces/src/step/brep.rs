@@ -571,7 +571,8 @@ fn loop_uv(
         let s = e.samples(refine);
         for q in &s[..s.len() - 1] {
             let ql = local.act_point(q);
-            uv.push(parameters(r, f, surface, &ql)?);
+            let prev = uv.last().copied();
+            uv.push(parameters(r, f, surface, &ql, prev)?);
             singular.push(on_axis(surface, &ql));
         }
     }
@@ -637,6 +638,16 @@ fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
     };
     let n = uv.len();
     let mut sum = 0.0;
+    if let AnySurface::Extrusion(e) = s {
+        // g = ‖c'(u)‖ depends on u: ∬ g du dv = |∮ v g(u) du|.
+        let h = |u: f64, v: f64| v * e.curve().eval(u).d1.norm();
+        for i in 0..n {
+            let [ua, va] = uv[i];
+            let [ub, vb] = uv[(i + 1) % n];
+            sum += 0.5 * (h(ua, va) + h(ub, vb)) * (ub - ua);
+        }
+        return sum.abs();
+    }
     for i in 0..n {
         let [ua, va] = uv[i];
         let [ub, vb] = uv[(i + 1) % n];
@@ -690,6 +701,10 @@ fn surface(r: &Reader<'_>, s: u64) -> R<(String, AnySurface, SE3<f64>)> {
             SE3::identity(),
         ));
     }
+    if let Some(e) = inst.part("SURFACE_OF_LINEAR_EXTRUSION") {
+        let (surface, g) = extrusion(r, s, &e.params)?;
+        return Ok(("SURFACE_OF_LINEAR_EXTRUSION".into(), surface, g));
+    }
     let (name, p) = r
         .params(
             s,
@@ -734,6 +749,96 @@ fn surface(r: &Reader<'_>, s: u64) -> R<(String, AnySurface, SE3<f64>)> {
         }
     };
     Ok((name.to_string(), out.0, out.1))
+}
+
+/// A SURFACE_OF_LINEAR_EXTRUSION(name, swept curve, VECTOR): the same surface as the extrusion
+/// of the curve's projection on the plane normal to the direction (every point moves along the
+/// direction only), placed with its local z on the direction: (surface, placement).
+fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> {
+    let curve = r.reference(s, p, 1)?;
+    let vector = r.reference(s, p, 2)?;
+    let (_, vp) = r.params(vector, &["VECTOR"])?;
+    let d = r.direction(r.reference(vector, vp, 1)?)?;
+    let c = bspline_curve(r, curve).map_err(|_| {
+        r.err(
+            Some(curve),
+            "an extrusion of this curve is not supported yet (B-spline curves are)",
+        )
+    })?;
+    let x0 = if d.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let x = (x0 - d * x0.dot(&d)).normalize();
+    let y = d.cross(&x);
+    let o = c.control_points()[0];
+    let g = SE3::from_parts(
+        SO3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, d])),
+        o,
+    );
+    let local: Vec<Vector3<f64>> = c
+        .control_points()
+        .iter()
+        .map(|q| {
+            let w = q - o;
+            Vector3::new(w.dot(&x), w.dot(&y), 0.0)
+        })
+        .collect();
+    let flat = NurbsCurve::new(
+        c.degree(),
+        c.knots().to_vec(),
+        local,
+        Some(c.weights().to_vec()),
+    )
+    .map_err(|e| r.err(Some(curve), format!("inconsistent B-spline curve: {e}")))?;
+    let e = crate::swept::Extrusion::new(flat).map_err(|e| r.err(Some(s), e.to_string()))?;
+    Ok((AnySurface::Extrusion(e), g))
+}
+
+/// The parameter of the point of a planar curve (local xy) nearest (x, y): the best of 257
+/// samples, then Newton steps kept in the domain.
+fn invert_curve(c: &NurbsCurve, x: f64, y: f64, hint: Option<f64>) -> f64 {
+    let d = c.domain();
+    let q = Vector3::new(x, y, 0.0);
+    // From the previous sample of a loop (continuation), kept when it lands on the point.
+    if let Some(h) = hint {
+        let t = newton_on_curve(c, &q, d.clamp(h));
+        if (c.eval(t).point - q).norm() <= 1e-9 * (1.0 + q.norm()) {
+            return t;
+        }
+    }
+    let n = 256;
+    let t = (0..=n)
+        .map(|k| d.min + d.length() * k as f64 / n as f64)
+        .min_by(|a, b| {
+            (c.eval(*a).point - q)
+                .norm()
+                .total_cmp(&(c.eval(*b).point - q).norm())
+        })
+        .unwrap_or(d.min);
+    newton_on_curve(c, &q, t)
+}
+
+/// Newton's method for the foot of `q` on a curve from `t`, kept in the domain.
+fn newton_on_curve(c: &NurbsCurve, q: &Vector3<f64>, mut t: f64) -> f64 {
+    let d = c.domain();
+    for _ in 0..30 {
+        let e = c.eval(t);
+        let r = e.point - q;
+        let f1 = r.dot(&e.d1);
+        let f2 = e.d1.dot(&e.d1) + r.dot(&e.d2);
+        if f2.abs() <= 0.0 || !f2.is_finite() {
+            break;
+        }
+        let next = d.clamp(t - f1 / f2);
+        let done = (next - t).abs() < 1e-15 * (1.0 + d.length());
+        t = next;
+        if done {
+            break;
+        }
+    }
+    t
 }
 
 /// Knots with multiplicities expanded.
@@ -993,8 +1098,15 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
     ))
 }
 
-/// The parameters (u, v) of a point `q` of the surface (local frame).
-fn parameters(r: &Reader<'_>, f: u64, s: &AnySurface, q: &Vector3<f64>) -> R<[f64; 2]> {
+/// The parameters (u, v) of a point `q` of the surface (local frame); `prev`, those of the
+/// previous point of a loop, seed the inversion of swept curves.
+fn parameters(
+    r: &Reader<'_>,
+    f: u64,
+    s: &AnySurface,
+    q: &Vector3<f64>,
+    prev: Option<[f64; 2]>,
+) -> R<[f64; 2]> {
     let ang = |y: f64, x: f64| y.atan2(x).rem_euclid(TAU);
     Ok(match s {
         AnySurface::Plane(_) => [q.x, q.y],
@@ -1003,6 +1115,7 @@ fn parameters(r: &Reader<'_>, f: u64, s: &AnySurface, q: &Vector3<f64>) -> R<[f6
         AnySurface::Sphere(_) => [ang(q.y, q.x), q.z.atan2(q.xy().norm())],
         AnySurface::Torus(t) => [ang(q.y, q.x), q.z.atan2(q.xy().norm() - t.major_radius())],
         AnySurface::Nurbs(n) => invert(n, q),
+        AnySurface::Extrusion(e) => [invert_curve(e.curve(), q.x, q.y, prev.map(|p| p[0])), q.z],
         _ => return Err(r.err(Some(f), "no parameters for this surface")),
     })
 }
