@@ -319,7 +319,16 @@ fn broken_step_files_exit_2_naming_the_instance() {
         .join("\n");
     let dangling = text.replacen("ADVANCED_FACE('',(", "ADVANCED_FACE('',(#999999,", 1);
     let syntax = text.replacen("DATA;", "DATA;\n#1 = = ;", 1);
+    // A B-spline surface whose knots do not fit its control grid (multiplicities 4, 3).
+    let free = std::fs::read_to_string(corpus("freeform")).unwrap();
+    let knots = free.replacen(
+        ".F.,.F.,.F.,(4,4),(4,4),(0.,1.),(0.,1.),",
+        ".F.,.F.,.F.,(4,3),(4,4),(0.,1.),(0.,1.),",
+        1,
+    );
+    assert_ne!(knots, free);
     for (bad, reason) in [
+        (knots, "inconsistent B-spline surface"),
         (zero, "zero-length"),
         (moved, "does not close"),
         (no_solid, "no solid or shell"),

@@ -176,9 +176,43 @@ pub struct FaceBoundary {
     pub period_u: Option<f64>,
     /// The period of v when closed in v (2π for tori).
     pub period_v: Option<f64>,
+    /// Each loop's box in (u, v): [u_min, u_max, v_min, v_max] ([`FaceBoundary::new`] fills it;
+    /// empty: not used).
+    pub boxes: Vec<[f64; 4]>,
 }
 
 impl FaceBoundary {
+    /// The boundary of `loops`, with their boxes for the point-in-face test.
+    pub fn new(loops: Vec<BoundaryLoop>, period_u: Option<f64>, period_v: Option<f64>) -> Self {
+        let boxes = loops
+            .iter()
+            .map(|l| {
+                l.uv.iter().fold(
+                    [
+                        f64::INFINITY,
+                        f64::NEG_INFINITY,
+                        f64::INFINITY,
+                        f64::NEG_INFINITY,
+                    ],
+                    |b, p| {
+                        [
+                            b[0].min(p[0]),
+                            b[1].max(p[0]),
+                            b[2].min(p[1]),
+                            b[3].max(p[1]),
+                        ]
+                    },
+                )
+            })
+            .collect();
+        Self {
+            loops,
+            period_u,
+            period_v,
+            boxes,
+        }
+    }
+
     /// Whether (u, v) lies inside the face (even-odd rule over every loop; periodic directions
     /// tried at ± one period).
     pub fn contains(&self, u: f64, v: f64) -> bool {
@@ -198,7 +232,13 @@ impl FaceBoundary {
 
     fn contains_exactly(&self, u: f64, v: f64) -> bool {
         let mut inside = false;
-        for l in &self.loops {
+        for (k, l) in self.loops.iter().enumerate() {
+            // A loop whose box is below, above or left of the point cannot cross its ray (+u).
+            if let Some(b) = self.boxes.get(k) {
+                if v < b[2] || v > b[3] || u > b[1] {
+                    continue;
+                }
+            }
             let n = l.uv.len();
             for i in 0..n {
                 let [ua, va] = l.uv[i];
@@ -271,11 +311,11 @@ mod tests {
 
     #[test]
     fn a_square_with_a_square_hole() {
-        let b = FaceBoundary {
-            loops: vec![square(0.0, 10.0, true), square(4.0, 6.0, false)],
-            period_u: None,
-            period_v: None,
-        };
+        let b = FaceBoundary::new(
+            vec![square(0.0, 10.0, true), square(4.0, 6.0, false)],
+            None,
+            None,
+        );
         assert!(b.contains(1.0, 1.0));
         assert!(b.contains(9.0, 5.0));
         assert!(!b.contains(5.0, 5.0));
@@ -287,15 +327,15 @@ mod tests {
     #[test]
     fn periodic_parameters_are_tried_a_period_away() {
         let tau = core::f64::consts::TAU;
-        let b = FaceBoundary {
-            loops: vec![BoundaryLoop {
+        let b = FaceBoundary::new(
+            vec![BoundaryLoop {
                 edges: vec![],
                 uv: vec![[5.0, 0.0], [7.0, 0.0], [7.0, 1.0], [5.0, 1.0]],
                 outer: true,
             }],
-            period_u: Some(tau),
-            period_v: None,
-        };
+            Some(tau),
+            None,
+        );
         assert!(b.contains(6.5, 0.5));
         assert!(b.contains(6.5 - tau, 0.5));
         assert!(b.contains(0.3, 0.5)); // 0.3 + 2π = 6.58

@@ -88,7 +88,9 @@ fn bounding_box(f: &surfaces::Face) -> ([f64; 3], [f64; 3]) {
         }
     }
     let d = f.domain();
-    if d.u.is_bounded() && d.v.is_bounded() {
+    // A plane's extreme points are on its boundary; a curved face may bulge inside it.
+    let planar = matches!(f.surface(), surfaces::AnySurface::Plane(_)) && f.boundary().is_some();
+    if d.u.is_bounded() && d.v.is_bounded() && !planar {
         for i in 0..=16 {
             for j in 0..=16 {
                 let (u, v) = (

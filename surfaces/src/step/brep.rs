@@ -16,11 +16,11 @@
 //! EDGE_LOOP, VERTEX_LOOP (skipped: no extent), ORIENTED_EDGE, EDGE_CURVE, VERTEX_POINT;
 //! PLANE, CYLINDRICAL_SURFACE, CONICAL_SURFACE, SPHERICAL_SURFACE, TOROIDAL_SURFACE,
 //! B_SPLINE_SURFACE_WITH_KNOTS and its rational complex form (B-spline faces bounded by their
-//! natural boundary only); LINE, CIRCLE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE
+//! natural boundary only), SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve; LINE, CIRCLE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE
 //! and SEAM_CURVE (their 3-D curve); lengths in metres with an SI prefix or a
 //! CONVERSION_BASED_UNIT (inch, foot), angles in radians or degrees. The rest
-//! (SURFACE_OF_REVOLUTION, SURFACE_OF_LINEAR_EXTRUSION, OFFSET_SURFACE, ELLIPSE edges, trimmed
-//! B-spline faces) is an error naming the face, or skipped and listed with `skip_unsupported`.
+//! (SURFACE_OF_REVOLUTION, OFFSET_SURFACE, other extrusions, ELLIPSE edges, trimmed B-spline
+//! faces) is an error naming the face, or skipped and listed with `skip_unsupported`.
 
 use super::part21::{Exchange, Instance, Value};
 use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
@@ -72,7 +72,8 @@ pub struct Imported {
     /// The STEP type of each face's surface, in order (PLANE, CYLINDRICAL_SURFACE, …).
     pub surface_types: Vec<String>,
     /// The area of each face (mm²), in order: Green's theorem over its loops in the parameter
-    /// plane, on polygons of the edges 64 times finer than those of the point-in-face test (0.03° per piece of an arc).
+    /// plane, on polygons of the edges 4 and 8 times finer than those of the point-in-face
+    /// test, extrapolated to zero step (Richardson).
     pub areas: Vec<f64>,
     /// The faces skipped (with `skip_unsupported`) and why.
     pub skipped: Vec<String>,
@@ -476,13 +477,21 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
             }
         }
         let uv = loop_uv(r, f, &surface, &local, &edges, 1, period_u, period_v)?;
-        // The area inside the loop (Green's theorem on a 64× finer polygon; a B-spline face,
-        // bounded by its natural boundary, is integrated over its box instead).
+        // The area inside the loop (Green's theorem on 4× and 8× finer polygons, extrapolated;
+        // a B-spline face, bounded by its natural boundary, is integrated over its box instead).
         if matches!(surface, AnySurface::Nurbs(_)) {
             loop_areas.push(green(&surface, &uv));
         } else {
-            let fine = loop_uv(r, f, &surface, &local, &edges, 64, period_u, period_v)?;
-            loop_areas.push(green(&surface, &fine));
+            // Richardson: the trapezoidal error is c h² on the curved edges.
+            let a4 = green(
+                &surface,
+                &loop_uv(r, f, &surface, &local, &edges, 4, period_u, period_v)?,
+            );
+            let a8 = green(
+                &surface,
+                &loop_uv(r, f, &surface, &local, &edges, 8, period_u, period_v)?,
+            );
+            loop_areas.push((4.0 * a8 - a4) / 3.0);
         }
         if let (Some(first), Some(last)) = (uv.first(), uv.last()) {
             // Unwrapped, a loop that goes round a periodic direction (without a seam) does not
@@ -540,11 +549,7 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
             outer - holes
         }
     };
-    let boundary = FaceBoundary {
-        loops,
-        period_u,
-        period_v,
-    };
+    let boundary = FaceBoundary::new(loops, period_u, period_v);
     let face = Face::new(id, surface, placement)
         .reversed(!same_sense)
         .bounded(boundary)

@@ -188,7 +188,26 @@ def reference(name, shape, scale=1.0, box=((-15, 75), (-15, 55), (-12, 32)), hol
         json.dump({"part": name, "faces": info, "points": rows}, f)
 
 
+def perforated_plate(n=22):
+    """A 230 × 230 × 5 plate with n × n through holes ⌀4 (n² + 6 faces): the import-time
+    benchmark part (not committed; `python3 make_corpus.py --large OUT.step`)."""
+    from OCP.BRep import BRep_Builder
+    from OCP.TopoDS import TopoDS_Compound
+    s = BRepPrimAPI_MakeBox(230.0, 230.0, 5.0).Shape()
+    holes = TopoDS_Compound()
+    b = BRep_Builder()
+    b.MakeCompound(holes)
+    for i in range(n):
+        for j in range(n):
+            b.Add(holes, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(10 + 10 * i, 10 + 10 * j, -1), gp_Dir(0, 0, 1)), 2.0, 7.0).Shape())
+    return BRepAlgoAPI_Cut(s, holes).Shape()
+
+
 if __name__ == "__main__":
+    import sys
+    if len(sys.argv) == 3 and sys.argv[1] == "--large":
+        write(perforated_plate(), sys.argv[2])
+        sys.exit(0)
     a = block_with_bore()
     write(a, os.path.join(HERE, "block-bore.step"))
     reference("block-bore", a)
