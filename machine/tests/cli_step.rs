@@ -76,6 +76,36 @@ fn pose_file(g: &SE3<f64>) -> std::path::PathBuf {
     )
 }
 
+/// `cas localize --model PATH` of `ms` from `truth · off`: the JSON, after checking that it
+/// ends on the truth within 1e-9 (rad, mm).
+fn localized_at_truth(
+    path: &str,
+    ms: &[Measurement],
+    truth: &SE3<f64>,
+    off: &SE3<f64>,
+    what: &str,
+) -> Value {
+    let csv = temp("p.csv", &points_csv(ms));
+    let init = pose_file(&(*truth * *off));
+    let j = cas_json(&[
+        "localize",
+        "--model",
+        path,
+        "--points",
+        csv.to_str().unwrap(),
+        "--init",
+        init.to_str().unwrap(),
+        "--json",
+    ]);
+    let e = truth.error_to(&pose_of(&j));
+    assert!(
+        e.rotation < 1e-9 && e.translation < 1e-9,
+        "{what}: {e:?} ({})",
+        j["status"]
+    );
+    j
+}
+
 #[test]
 fn model_info_lists_every_face_with_occt_areas() {
     for name in [
@@ -138,29 +168,13 @@ fn localize_and_deviations_on_step_parts() {
                 .iter()
                 .map(|(p, _, f)| Measurement::new(truth.act_point(p), f.clone()))
                 .collect();
-            let csv = temp("p.csv", &points_csv(&ms));
             // A start 30° and 50 mm from the truth.
             let off = SE3::exp(&Twist::new(
                 rng.unit_vector() * 50.0,
                 rng.unit_vector() * 30f64.to_radians(),
             ));
-            let init = pose_file(&(truth * off));
-            let j = cas_json(&[
-                "localize",
-                "--model",
-                &path,
-                "--points",
-                csv.to_str().unwrap(),
-                "--init",
-                init.to_str().unwrap(),
-                "--json",
-            ]);
-            let e = truth.error_to(&pose_of(&j));
-            assert!(
-                e.rotation < 1e-9 && e.translation < 1e-9,
-                "{name} trial {trial}: {e:?} ({})",
-                j["status"]
-            );
+            let j = localized_at_truth(&path, &ms, &truth, &off, &format!("{name} trial {trial}"));
+            assert_eq!(j["status"], "converged");
             // Deviations: offsets along the outward normals, at the truth.
             let offsets: Vec<f64> = (0..pts.len()).map(|_| rng.range(-0.05, 0.05)).collect();
             let moved: Vec<Measurement> = pts
@@ -363,28 +377,11 @@ fn unlabelled_points_on_a_step_part() {
             .iter()
             .map(|(p, _, _)| Measurement::new(truth.act_point(p), String::new()))
             .collect();
-        let csv = temp("u.csv", &points_csv(&ms));
         let off = SE3::exp(&Twist::new(
             rng.unit_vector() * 2.0 * (angle / 30.0),
             rng.unit_vector() * angle.to_radians(),
         ));
-        let init = pose_file(&(truth * off));
-        let j = cas_json(&[
-            "localize",
-            "--model",
-            &path,
-            "--points",
-            csv.to_str().unwrap(),
-            "--init",
-            init.to_str().unwrap(),
-            "--json",
-        ]);
-        let e = truth.error_to(&pose_of(&j));
-        assert!(
-            e.rotation < 1e-9 && e.translation < 1e-9,
-            "start {k} ({angle}°): {e:?} ({})",
-            j["status"]
-        );
+        let j = localized_at_truth(&path, &ms, &truth, &off, &format!("start {k} ({angle}°)"));
         assert_eq!(j["assignment"].as_array().unwrap().len(), ms.len());
     }
 }
