@@ -67,6 +67,8 @@ fn check_with(name: &str, options: &ImportOptions) {
     eprintln!("{name}: areas within {worst_area:.1e} relative of OCCT's");
     let solvers: Vec<HomeSurface> = faces.iter().map(HomeSurface::new).collect();
     let (mut worst_face, mut worst_shape, mut nearer) = (0.0f64, 0.0f64, 0usize);
+    let mut farther: Vec<f64> = Vec::new();
+    let slack = 1e-9;
     for row in r["points"].as_array().unwrap() {
         let p: Vec<f64> = row["point"]
             .as_array()
@@ -80,8 +82,11 @@ fn check_with(name: &str, options: &ImportOptions) {
             let ours = s.foot_point(&q, None).unwrap().signed_distance.abs();
             let occt = row["faces"][kept[i]].as_f64().unwrap();
             best = best.min(ours);
+            if ours > occt + 1e-9 {
+                farther.push(ours - occt);
+            }
             assert!(
-                ours <= occt + 1e-9,
+                ours <= occt + slack,
                 "{name}: face {} ({}) at {q}: ours {ours} farther than OCCT's {occt}",
                 faces[i].id(),
                 want[i]
@@ -108,12 +113,13 @@ fn check_with(name: &str, options: &ImportOptions) {
             "{name}: the reference itself at {q}: solid {solid}, faces {all}"
         );
         assert!(
-            best <= occt + 1e-9,
+            best <= occt + slack,
             "{name}: nearest face at {q}: ours {best}, OCCT {occt}"
         );
         worst_shape = worst_shape.max((best - occt).abs());
     }
-    eprintln!("{name}: {} faces; worst |ours − OCCT| per face {worst_face:.1e} mm, nearest face {worst_shape:.1e} mm; {nearer} face distances nearer than OCCT's by > 1e-6", faces.len());
+    eprintln!("{name}: {} faces; worst |ours − OCCT| per face {worst_face:.1e} mm, nearest face {worst_shape:.1e} mm; {nearer} face distances nearer than OCCT's by > 1e-6; {} farther by > 1e-9 (worst {:.1e})", faces.len(), farther.len(), farther.iter().copied().fold(0.0, f64::max));
+    assert!(farther.is_empty());
     assert!(worst_face <= 1e-6, "{name}: {worst_face}");
     assert!(worst_shape <= 1e-6, "{name}: {worst_shape}");
 }
@@ -139,6 +145,11 @@ fn the_block_written_in_inches_reads_in_millimetres() {
 #[test]
 fn turned_shaft_with_cone_ball_end_and_groove() {
     check("shaft");
+}
+
+#[test]
+fn inclined_hole_with_elliptic_edges() {
+    check("inclined-hole");
 }
 
 #[test]

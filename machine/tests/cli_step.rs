@@ -116,6 +116,7 @@ fn model_info_lists_every_face_with_occt_areas() {
         "shaft",
         "flange",
         "freeform",
+        "inclined-hole",
     ] {
         let j = cas_json(&["model", "info", &corpus(name), "--json"]);
         let r: Value = serde_json::from_str(

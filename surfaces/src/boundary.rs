@@ -35,6 +35,24 @@ pub enum EdgeCurve {
         /// End angle.
         t1: f64,
     },
+    /// An elliptic arc: points c + a cos t · x + b sin t · y for t from `t0` to `t1`; x and y
+    /// orthonormal (x along the major axis).
+    Ellipse {
+        /// Centre.
+        centre: Vector3<f64>,
+        /// Unit vector of the first semi-axis.
+        x: Vector3<f64>,
+        /// Unit vector of the second semi-axis.
+        y: Vector3<f64>,
+        /// First semi-axis.
+        a: f64,
+        /// Second semi-axis.
+        b: f64,
+        /// Start angle.
+        t0: f64,
+        /// End angle.
+        t1: f64,
+    },
     /// A span of a B-spline curve from parameter `t0` to `t1` (t1 < t0 runs backwards).
     Nurbs {
         /// The curve.
@@ -62,6 +80,18 @@ impl EdgeCurve {
                 let t = t0 + (t1 - t0) * s;
                 centre + (x * t.cos() + y * t.sin()) * *radius
             }
+            Self::Ellipse {
+                centre,
+                x,
+                y,
+                a,
+                b,
+                t0,
+                t1,
+            } => {
+                let t = t0 + (t1 - t0) * s;
+                centre + x * (a * t.cos()) + y * (b * t.sin())
+            }
             Self::Nurbs { curve, t0, t1 } => curve.eval(t0 + (t1 - t0) * s).point,
         }
     }
@@ -73,6 +103,9 @@ impl EdgeCurve {
         let n = match self {
             Self::Segment(..) => 1,
             Self::Arc { t0, t1, .. } => {
+                ((t1 - t0).abs() / 2f64.to_radians()).ceil().max(4.0) as usize * refine.max(1)
+            }
+            Self::Ellipse { t0, t1, .. } => {
                 ((t1 - t0).abs() / 2f64.to_radians()).ceil().max(4.0) as usize * refine.max(1)
             }
             Self::Nurbs { curve, .. } => (8 * curve.knots().len()).max(32) * refine.max(1),
@@ -121,7 +154,9 @@ impl EdgeCurve {
                 };
                 self.point(s(t))
             }
-            Self::Nurbs { .. } => {
+            Self::Ellipse { .. } | Self::Nurbs { .. } => {
+                // Dense samples, then golden section about the best (the distance along an
+                // ellipse or a B-spline span has no closed-form minimum).
                 let n = 200;
                 let d = |s: f64| (self.point(s) - q).norm_squared();
                 let mut best = (0, f64::INFINITY);
@@ -131,25 +166,35 @@ impl EdgeCurve {
                         best = (k, v);
                     }
                 }
-                let (mut a, mut b) = (
-                    (best.0 as f64 - 1.0).max(0.0) / n as f64,
-                    (best.0 as f64 + 1.0).min(n as f64) / n as f64,
-                );
+                // About the best sample, and for a closed edge (start = end) about the other
+                // end as well: a minimum just before the end ties with the start's sample.
+                let closed = (self.point(0.0) - self.point(1.0)).norm_squared()
+                    <= 1e-24 * (1.0 + self.point(0.0).norm_squared());
+                let mut starts = vec![best.0];
+                if closed && (best.0 == 0 || best.0 == n) {
+                    starts.push(n - best.0);
+                }
                 let g = (5f64.sqrt() - 1.0) / 2.0;
-                for _ in 0..80 {
-                    let (c, e) = (b - g * (b - a), a + g * (b - a));
-                    if d(c) < d(e) {
-                        b = e
-                    } else {
-                        a = c
+                let mut pick = (best.0 as f64 / n as f64, best.1);
+                for k in starts {
+                    let (mut a, mut b) = (
+                        (k as f64 - 1.0).max(0.0) / n as f64,
+                        (k as f64 + 1.0).min(n as f64) / n as f64,
+                    );
+                    for _ in 0..80 {
+                        let (c, e) = (b - g * (b - a), a + g * (b - a));
+                        if d(c) < d(e) {
+                            b = e
+                        } else {
+                            a = c
+                        }
+                    }
+                    let s = 0.5 * (a + b);
+                    if d(s) < pick.1 {
+                        pick = (s, d(s));
                     }
                 }
-                let s = 0.5 * (a + b);
-                let s = if d(s) <= best.1 {
-                    s
-                } else {
-                    best.0 as f64 / n as f64
-                };
+                let s = pick.0;
                 self.point(s)
             }
         }

@@ -16,11 +16,12 @@
 //! EDGE_LOOP, VERTEX_LOOP (skipped: no extent), ORIENTED_EDGE, EDGE_CURVE, VERTEX_POINT;
 //! PLANE, CYLINDRICAL_SURFACE, CONICAL_SURFACE, SPHERICAL_SURFACE, TOROIDAL_SURFACE,
 //! B_SPLINE_SURFACE_WITH_KNOTS and its rational complex form (B-spline faces bounded by their
-//! natural boundary only), SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve; LINE, CIRCLE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE
-//! and SEAM_CURVE (their 3-D curve); lengths in metres with an SI prefix or a
-//! CONVERSION_BASED_UNIT (inch, foot), angles in radians or degrees. The rest
-//! (SURFACE_OF_REVOLUTION, OFFSET_SURFACE, other extrusions, ELLIPSE edges, trimmed B-spline
-//! faces) is an error naming the face, or skipped and listed with `skip_unsupported`.
+//! natural boundary only), SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve; LINE, CIRCLE,
+//! ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE and SEAM_CURVE (their 3-D
+//! curve); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot), angles
+//! in radians or degrees. The rest (SURFACE_OF_REVOLUTION, OFFSET_SURFACE, other extrusions,
+//! trimmed B-spline faces) is an error naming the face, or skipped and listed with
+//! `skip_unsupported`.
 
 use super::part21::{Exchange, Instance, Value};
 use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
@@ -476,7 +477,22 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
                 ));
             }
         }
-        let uv = loop_uv(r, f, &surface, &local, &edges, 1, period_u, period_v)?;
+        // The polygon of the point-in-face test: 2° pieces, 4× finer where an ellipse or a
+        // B-spline edge lies on a curved surface (its image in (u, v) bends there).
+        let bends = !matches!(surface, AnySurface::Plane(_))
+            && edges
+                .iter()
+                .any(|e| matches!(e, EdgeCurve::Ellipse { .. } | EdgeCurve::Nurbs { .. }));
+        let uv = loop_uv(
+            r,
+            f,
+            &surface,
+            &local,
+            &edges,
+            if bends { 4 } else { 1 },
+            period_u,
+            period_v,
+        )?;
         // The area inside the loop (Green's theorem on 4× and 8× finer polygons, extrapolated;
         // a B-spline face, bounded by its natural boundary, is integrated over its box instead).
         if matches!(surface, AnySurface::Nurbs(_)) {
@@ -1069,6 +1085,41 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
             y,
             radius,
             t0: a,
+            t1,
+        });
+    }
+    if let Some(el) = inst.part("ELLIPSE") {
+        let g = r.placement(r.reference(curve, &el.params, 1)?)?;
+        let (a, b) = (
+            r.length(curve, &el.params, 2)?,
+            r.length(curve, &el.params, 3)?,
+        );
+        if !(a > 0.0 && b > 0.0) {
+            return Err(r.err(Some(curve), "the semi-axes of an ellipse must be positive"));
+        }
+        let (centre, x, y) = (
+            *g.translation(),
+            g.act_vector(&Vector3::x()),
+            g.act_vector(&Vector3::y()),
+        );
+        // The parameter of a point of the ellipse: the angle of its scaled coordinates.
+        let param = |q: &Vector3<f64>| ((q - centre).dot(&y) / b).atan2((q - centre).dot(&x) / a);
+        let (s, e) = (param(&start), param(&end));
+        let closed = (start - end).norm() <= 1e-9 * (1.0 + a);
+        let t1 = if forward {
+            let d = (e - s).rem_euclid(TAU);
+            s + if closed || d == 0.0 { TAU } else { d }
+        } else {
+            let d = (s - e).rem_euclid(TAU);
+            s - if closed || d == 0.0 { TAU } else { d }
+        };
+        return Ok(EdgeCurve::Ellipse {
+            centre,
+            x,
+            y,
+            a,
+            b,
+            t0: s,
             t1,
         });
     }

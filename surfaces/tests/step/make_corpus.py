@@ -130,6 +130,16 @@ def freeform():
     return BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, -15)).Shape()
 
 
+def inclined_hole():
+    """A 60 × 40 × 20 block with a ⌀10 hole drilled at 30° from the vertical through it: the
+    hole meets the top and bottom faces in ellipses."""
+    import math
+    box = BRepPrimAPI_MakeBox(60.0, 40.0, 20.0).Shape()
+    d = gp_Dir(math.sin(math.radians(30)), 0, math.cos(math.radians(30)))
+    hole = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(30 - 20 * math.tan(math.radians(30)), 20, -10), d), 5.0, 60.0).Shape()
+    return BRepAlgoAPI_Cut(box, hole).Shape()
+
+
 def write(shape, path, unit="MM", schema="AP214IS"):
     Interface_Static.SetCVal_s("write.step.schema", schema)
     Interface_Static.SetCVal_s("write.step.unit", unit)
@@ -223,6 +233,8 @@ if __name__ == "__main__":
     reference("flange", None, box=((-60, 60), (-60, 60), (-8, 20)), hole=(37.5, 0))
     write(freeform(), os.path.join(HERE, "freeform.step"))
     reference("freeform", None, box=((-10, 70), (-10, 50), (-5, 35)), hole=(30, 20))
+    write(inclined_hole(), os.path.join(HERE, "inclined-hole.step"))
+    reference("inclined-hole", None, hole=(30, 20))
     write(a, os.path.join(HERE, "block-bore-ap242.step"), schema="AP242DIS")
     reference("block-bore-ap242", a)
     print("wrote", HERE)
