@@ -1037,6 +1037,17 @@ fn bspline_curve(r: &Reader<'_>, c: u64) -> R<NurbsCurve> {
         .map_err(|e| r.err(Some(c), format!("inconsistent B-spline curve: {e}")))
 }
 
+/// The end angle of an arc from angle `a` to the angle `b` of its end point, running forward
+/// (increasing) or backward; a whole turn when the edge is closed.
+fn angle_end(a: f64, b: f64, closed: bool, forward: bool) -> f64 {
+    let turn = |d: f64| if closed || d == 0.0 { TAU } else { d };
+    if forward {
+        a + turn((b - a).rem_euclid(TAU))
+    } else {
+        a - turn((a - b).rem_euclid(TAU))
+    }
+}
+
 /// An ORIENTED_EDGE as the curve traversed from its start to its end.
 fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
     let (_, p) = r.params(oe, &["ORIENTED_EDGE"])?;
@@ -1072,13 +1083,7 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
         let angle = |q: &Vector3<f64>| (q - centre).dot(&y).atan2((q - centre).dot(&x));
         let (a, b) = (angle(&start), angle(&end));
         let closed = (start - end).norm() <= 1e-9 * (1.0 + radius);
-        let t1 = if forward {
-            let d = (b - a).rem_euclid(TAU);
-            a + if closed || d == 0.0 { TAU } else { d }
-        } else {
-            let d = (a - b).rem_euclid(TAU);
-            a - if closed || d == 0.0 { TAU } else { d }
-        };
+        let t1 = angle_end(a, b, closed, forward);
         return Ok(EdgeCurve::Arc {
             centre,
             x,
@@ -1106,13 +1111,7 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
         let param = |q: &Vector3<f64>| ((q - centre).dot(&y) / b).atan2((q - centre).dot(&x) / a);
         let (s, e) = (param(&start), param(&end));
         let closed = (start - end).norm() <= 1e-9 * (1.0 + a);
-        let t1 = if forward {
-            let d = (e - s).rem_euclid(TAU);
-            s + if closed || d == 0.0 { TAU } else { d }
-        } else {
-            let d = (s - e).rem_euclid(TAU);
-            s - if closed || d == 0.0 { TAU } else { d }
-        };
+        let t1 = angle_end(s, e, closed, forward);
         return Ok(EdgeCurve::Ellipse {
             centre,
             x,
