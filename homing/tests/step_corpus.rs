@@ -68,7 +68,6 @@ fn check_with(name: &str, options: &ImportOptions) {
     let solvers: Vec<HomeSurface> = faces.iter().map(HomeSurface::new).collect();
     let (mut worst_face, mut worst_shape, mut nearer) = (0.0f64, 0.0f64, 0usize);
     let mut farther: Vec<f64> = Vec::new();
-    let slack = 1e-9;
     for row in r["points"].as_array().unwrap() {
         let p: Vec<f64> = row["point"]
             .as_array()
@@ -86,7 +85,7 @@ fn check_with(name: &str, options: &ImportOptions) {
                 farther.push(ours - occt);
             }
             assert!(
-                ours <= occt + slack,
+                ours <= occt + 1e-9,
                 "{name}: face {} ({}) at {q}: ours {ours} farther than OCCT's {occt}",
                 faces[i].id(),
                 want[i]
@@ -113,7 +112,7 @@ fn check_with(name: &str, options: &ImportOptions) {
             "{name}: the reference itself at {q}: solid {solid}, faces {all}"
         );
         assert!(
-            best <= occt + slack,
+            best <= occt + 1e-9,
             "{name}: nearest face at {q}: ours {best}, OCCT {occt}"
         );
         worst_shape = worst_shape.max((best - occt).abs());

@@ -131,19 +131,7 @@ impl Problem {
                     weight: m.weight,
                 });
             }
-            let f = model
-                .face_index(&m.face)
-                .ok_or_else(|| Error::UnknownFace {
-                    index: i,
-                    face: m.face.clone(),
-                    available: model
-                        .faces()
-                        .iter()
-                        .map(|f| f.id())
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                })?;
-            faces.push(f);
+            faces.push(face_of(&model, i, &m.face)?);
         }
         let length_scale = length_scale.unwrap_or_else(|| model.size()).max(1e-9);
         // Each point fixes at most one motion (its normal distance): at least as many points as
@@ -372,6 +360,21 @@ impl Problem {
             / w;
         SE3::from_translation(self.centroid() - xbar)
     }
+}
+
+/// The index of face `face` of `model`, or the error naming measurement `index` and the faces
+/// there are.
+pub(crate) fn face_of(model: &Model, index: usize, face: &str) -> Result<usize> {
+    model.face_index(face).ok_or_else(|| Error::UnknownFace {
+        index,
+        face: face.to_string(),
+        available: model
+            .faces()
+            .iter()
+            .map(|f| f.id())
+            .collect::<Vec<_>>()
+            .join(", "),
+    })
 }
 
 /// The gradient of the signed distance of `q` to its face at the foot point `f`: the face's

@@ -98,7 +98,9 @@ pub fn robust_localize_unlabelled(
         5,
         Some(options),
     )?;
-    let (residuals, weights, scale) = s.robust.expect("robust weights of a robust run");
+    let (residuals, weights, scale) = s
+        .robust
+        .ok_or_else(|| Error::Setup("the robust fit ended without its weights".into()))?;
     let outliers = crate::robust::outliers_of(&weights);
     let pose = s.result.fit.pose;
     Ok(RobustScanResult {
@@ -144,19 +146,7 @@ fn unlabelled_with(
             if m.face.is_empty() {
                 Ok(None)
             } else {
-                model
-                    .face_index(&m.face)
-                    .map(Some)
-                    .ok_or_else(|| Error::UnknownFace {
-                        index: i,
-                        face: m.face.clone(),
-                        available: model
-                            .faces()
-                            .iter()
-                            .map(|f| f.id())
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                    })
+                crate::problem::face_of(model, i, &m.face).map(Some)
             }
         })
         .collect::<Result<_>>()?;

@@ -85,20 +85,32 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         }
     }
     let fail = |e: homing::Error| Failure::input(format!("{}: {e}", a.points));
+    // Unlabelled points: the nearest-face search gives their foot points; labelled ones are
+    // homed on their own face.
     let near = h
         .nearest_faces(&unl.iter().map(|&i| q[i]).collect::<Vec<_>>())
         .map_err(fail)?;
-    for (k, &i) in unl.iter().enumerate() {
-        faces[i] = near[k].0;
-    }
-    let feet = h
-        .foot_points(&q, &faces, &vec![None; q.len()])
+    let lab: Vec<usize> = (0..ms.len()).filter(|i| !ms[*i].face.is_empty()).collect();
+    let lab_feet = h
+        .foot_points(
+            &lab.iter().map(|&i| q[i]).collect::<Vec<_>>(),
+            &lab.iter().map(|&i| faces[i]).collect::<Vec<_>>(),
+            &vec![None; lab.len()],
+        )
         .map_err(fail)?;
+    let mut feet: Vec<Option<homing::FootPoint>> = vec![None; ms.len()];
+    for (&i, (f, foot)) in unl.iter().zip(near) {
+        faces[i] = f;
+        feet[i] = Some(foot);
+    }
+    for (&i, foot) in lab.iter().zip(lab_feet) {
+        feet[i] = Some(foot);
+    }
     let rows: Vec<Row> = q
         .into_iter()
         .zip(feet)
         .zip(&faces)
-        .map(|((q, foot), &face)| Row { face, q, foot })
+        .filter_map(|((q, foot), &face)| foot.map(|foot| Row { face, q, foot }))
         .collect();
     let outliers: Vec<usize> = match a.max_distance {
         Some(d) => (0..rows.len())
