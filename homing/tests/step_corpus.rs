@@ -165,7 +165,7 @@ fn an_ap242_file() {
 
 /// The freeform part: a B-spline top and bottom (natural boundaries) and four sides that are
 /// extrusions of B-spline curves; and the same file with the sides made a surface this reader
-/// does not support (OFFSET_SURFACE): an error naming the face, or skipped and listed.
+/// does not support (CURVE_BOUNDED_SURFACE): an error naming the face, or skipped and listed.
 #[test]
 fn freeform_part_with_b_spline_faces_and_extruded_sides() {
     let (imp, _) = corpus("freeform");
@@ -174,12 +174,12 @@ fn freeform_part_with_b_spline_faces_and_extruded_sides() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../surfaces/tests/step");
     let text = std::fs::read_to_string(dir.join("freeform.step"))
         .unwrap()
-        .replace("SURFACE_OF_LINEAR_EXTRUSION", "OFFSET_SURFACE");
+        .replace("SURFACE_OF_LINEAR_EXTRUSION", "CURVE_BOUNDED_SURFACE");
     let x = parse(&text).unwrap();
     let e = import(&x, "freeform", &ImportOptions::default()).unwrap_err();
     assert!(
         e.to_string()
-            .contains("OFFSET_SURFACE is not supported yet"),
+            .contains("CURVE_BOUNDED_SURFACE is not supported yet"),
         "{e}"
     );
     assert!(e.face.is_some(), "{e}");
@@ -191,4 +191,36 @@ fn freeform_part_with_b_spline_faces_and_extruded_sides() {
     .unwrap();
     assert_eq!(skipped.skipped.len(), 4, "{:?}", skipped.skipped);
     assert_eq!(skipped.model.faces().len(), 2);
+}
+
+/// A knob turned from a B-spline profile: its side a SURFACE_OF_REVOLUTION (kept a surface of
+/// revolution of that profile, seam on the curve), holed by a cross bore whose edges are
+/// B-spline intersection curves.
+#[test]
+fn knob_with_a_surface_of_revolution_and_a_cross_hole() {
+    let (imp, _) = corpus("knob");
+    let kinds: Vec<&str> = imp
+        .model
+        .faces()
+        .iter()
+        .map(|f| f.surface().type_name())
+        .collect();
+    assert_eq!(kinds, ["plane", "revolution", "plane", "cylinder"]);
+    check("knob");
+}
+
+/// Five faces on OFFSET_SURFACEs of a plane, a cylinder, a sphere, a cone and a torus, some
+/// moved outwards and some inwards: each becomes the analytic surface of its basis type, and
+/// the distances agree with OCCT's.
+#[test]
+fn offsets_of_analytic_surfaces_stay_analytic() {
+    let (imp, _) = corpus("offsets");
+    let kinds: Vec<&str> = imp
+        .model
+        .faces()
+        .iter()
+        .map(|f| f.surface().type_name())
+        .collect();
+    assert_eq!(kinds, ["plane", "cylinder", "sphere", "cone", "torus"]);
+    check("offsets");
 }

@@ -117,6 +117,8 @@ fn model_info_lists_every_face_with_occt_areas() {
         "flange",
         "freeform",
         "inclined-hole",
+        "knob",
+        "offsets",
     ] {
         let j = cas_json(&["model", "info", &corpus(name), "--json"]);
         let r: Value = serde_json::from_str(
@@ -156,6 +158,9 @@ fn localize_and_deviations_on_step_parts() {
         "block-bore-inch",
         "flange",
         "freeform",
+        "inclined-hole",
+        "knob",
+        "offsets",
     ] {
         let path = corpus(name);
         let m = model(&path);
@@ -196,7 +201,8 @@ fn localize_and_deviations_on_step_parts() {
                 "--json",
             ]);
             for (row, d) in dj["points"].as_array().unwrap().iter().zip(&offsets) {
-                let got = row["deviation"].as_f64().unwrap();
+                let got = row["distance"].as_f64().unwrap();
+                assert_eq!(row["deviation"], row["distance"]);
                 assert!(
                     (got - d).abs() < 1e-9,
                     "{name}: deviation {got}, applied {d}"
@@ -206,10 +212,68 @@ fn localize_and_deviations_on_step_parts() {
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|f| f["count"].as_u64().unwrap() as usize)
+                .map(|f| f["points"].as_u64().unwrap() as usize)
                 .sum();
             assert_eq!(per_face, pts.len());
         }
+    }
+}
+
+/// The shaft is a solid of revolution: its pose is found up to a rotation about its axis (the
+/// model's z-axis): `cas localize` ends on the coset truth · Rot_z(θ) within 1e-9 and reports
+/// that one twist of G0 is free.
+#[test]
+fn the_shaft_is_localized_up_to_a_rotation_about_its_axis() {
+    let mut rng = Rng::new(29);
+    let path = corpus("shaft");
+    let m = model(&path);
+    for trial in 0..3 {
+        let truth = SE3::exp(&Twist::new(
+            rng.unit_vector() * rng.range(0.0, 300.0),
+            rng.unit_vector() * rng.range(0.0, 3.0),
+        ));
+        let ms: Vec<Measurement> = on_faces(&m, 8, &mut rng)
+            .iter()
+            .map(|(p, _, f)| Measurement::new(truth.act_point(p), f.clone()))
+            .collect();
+        let off = SE3::exp(&Twist::new(
+            rng.unit_vector() * 50.0,
+            rng.unit_vector() * 30f64.to_radians(),
+        ));
+        let csv = temp("p.csv", &points_csv(&ms));
+        let init = pose_file(&(truth * off));
+        let j = cas_json(&[
+            "localize",
+            "--model",
+            &path,
+            "--points",
+            csv.to_str().unwrap(),
+            "--init",
+            init.to_str().unwrap(),
+            "--json",
+        ]);
+        // The free direction: one twist, the rotation about the model's z (v = 0, ω ∥ z).
+        assert_eq!(j["status"], "degenerate", "trial {trial}");
+        let free = j["free_twists"].as_array().unwrap();
+        assert_eq!(free.len(), 1, "trial {trial}: {free:?}");
+        let xi: Vec<f64> = free[0]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let n = xi.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!(
+            xi[..5].iter().all(|x| x.abs() < 1e-9 * n),
+            "trial {trial}: {xi:?}"
+        );
+        // h = truth⁻¹ · result: a rotation about z through the origin.
+        let h = truth.inverse() * pose_of(&j);
+        let z = h.act_vector(&Vector3::z());
+        assert!(
+            (z - Vector3::z()).norm() < 1e-9 && h.translation().norm() < 1e-9,
+            "trial {trial}: truth⁻¹ · result = {h:?}"
+        );
     }
 }
 
@@ -342,7 +406,21 @@ fn broken_step_files_exit_2_naming_the_instance() {
         1,
     );
     assert_ne!(knots, free);
+    // A component placed 10 mm along x (an assembly): refused; placed where it is: accepted.
+    let placed = |x: f64| {
+        text.replacen(
+            "DATA;",
+            &format!("DATA;\n#900001 = ITEM_DEFINED_TRANSFORMATION('','',#900002,#900003);\n#900002 = AXIS2_PLACEMENT_3D('',#900004,$,$);\n#900003 = AXIS2_PLACEMENT_3D('',#900005,$,$);\n#900004 = CARTESIAN_POINT('',(0.,0.,0.));\n#900005 = CARTESIAN_POINT('',({x:.1},0.,0.));"),
+            1,
+        )
+    };
+    let f = temp("identity.step", &placed(0.0));
+    assert_eq!(
+        cas(&["model", "info", f.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
     for (bad, reason) in [
+        (placed(10.0), "an assembly placing a component 1.000e1 mm"),
         (knots, "inconsistent B-spline surface"),
         (zero, "zero-length"),
         (moved, "does not close"),
@@ -388,19 +466,22 @@ fn unlabelled_points_on_a_step_part() {
 }
 
 /// A surface this reader does not support (the freeform part's sides turned into
-/// OFFSET_SURFACE): `cas model info` says so (exit 2, naming the face and the option), and with
+/// CURVE_BOUNDED_SURFACE): `cas model info` says so (exit 2, naming the face and the option), and with
 /// `--skip-unsupported` lists the B-spline top and bottom and the four skipped faces.
 #[test]
 fn unsupported_faces_are_named_or_skipped() {
     let text = std::fs::read_to_string(corpus("freeform"))
         .unwrap()
-        .replace("SURFACE_OF_LINEAR_EXTRUSION", "OFFSET_SURFACE");
+        .replace("SURFACE_OF_LINEAR_EXTRUSION", "CURVE_BOUNDED_SURFACE");
     let f = temp("offset.step", &text);
     let path = f.to_str().unwrap();
     let out = cas(&["model", "info", path]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("OFFSET_SURFACE is not supported yet"), "{err}");
+    assert!(
+        err.contains("CURVE_BOUNDED_SURFACE is not supported yet"),
+        "{err}"
+    );
     assert!(
         err.contains("--skip-unsupported") && err.contains("in face #"),
         "{err}"

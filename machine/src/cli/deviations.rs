@@ -7,8 +7,9 @@
 //! (count, min, max, mean, RMS). With `--max-distance` the points farther than D from their
 //! face are listed as `outliers` and left out of the summary.
 //!
-//! JSON: `transform`, `points` [{`index`, `face`, `point` (q), `foot`, `normal`, `deviation`}],
-//! `faces` [{`id`, `count`, `min`, `max`, `mean`, `rms`}], `outliers` (indices).
+//! JSON (keys pinned): `transform`, `points` [{`index`, `face`, `point` (q), `foot`, `normal`,
+//! `distance` (the signed distance; also as `deviation`)}], `faces` [{`id`, `points` (the
+//! count; also as `count`), `min`, `max`, `mean`, `rms`}], `outliers` (indices).
 
 use super::args::FormatArg;
 use super::{load_model, load_pose, load_scan_points, print, Failure, Streams};
@@ -151,6 +152,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                     "point": [r.q.x, r.q.y, r.q.z],
                     "foot": [r.foot.point.x, r.foot.point.y, r.foot.point.z],
                     "normal": [r.foot.normal.x, r.foot.normal.y, r.foot.normal.z],
+                    "distance": r.foot.signed_distance,
                     "deviation": r.foot.signed_distance,
                 })
             })
@@ -158,7 +160,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         let faces: Vec<serde_json::Value> = summary
             .iter()
             .map(|(id, n, lo, hi, mean, rms)| {
-                serde_json::json!({"id": id, "count": n, "min": lo, "max": hi, "mean": mean, "rms": rms})
+                serde_json::json!({"id": id, "points": n, "count": n, "min": lo, "max": hi, "mean": mean, "rms": rms})
             })
             .collect();
         let doc = serde_json::json!({

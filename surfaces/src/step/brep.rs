@@ -16,21 +16,28 @@
 //! EDGE_LOOP, VERTEX_LOOP (skipped: no extent), ORIENTED_EDGE, EDGE_CURVE, VERTEX_POINT;
 //! PLANE, CYLINDRICAL_SURFACE, CONICAL_SURFACE, SPHERICAL_SURFACE, TOROIDAL_SURFACE,
 //! B_SPLINE_SURFACE_WITH_KNOTS and its rational complex form (B-spline faces bounded by their
-//! natural boundary only), SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve; LINE, CIRCLE,
-//! ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE and SEAM_CURVE (their 3-D
-//! curve); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot), angles
-//! in radians or degrees. The rest (SURFACE_OF_REVOLUTION, OFFSET_SURFACE, other extrusions,
-//! trimmed B-spline faces) is an error naming the face, or skipped and listed with
-//! `skip_unsupported`.
+//! natural boundary only), SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve,
+//! SURFACE_OF_REVOLUTION of a B-spline curve in a plane through the axis, OFFSET_SURFACE of an
+//! analytic surface (itself analytic: a plane, a cylinder or sphere of another radius, …);
+//! LINE, CIRCLE, ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE and
+//! SEAM_CURVE (their 3-D curve; the boundary in (u, v) is the 3-D edges' projection, PCURVEs are
+//! not read); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot),
+//! angles in radians or degrees. The rest (offsets of B-spline and swept surfaces, extrusions
+//! and revolutions of other curves, B-spline faces trimmed inside their box, loops that go round
+//! a periodic direction without a seam edge) is an error naming the face, or skipped and listed
+//! with `skip_unsupported`. Assemblies that place components (ITEM_DEFINED_TRANSFORMATION
+//! between different placements, MAPPED_ITEM) are refused: every shell is read in the file's
+//! one coordinate system.
 
-use super::part21::{Exchange, Instance, Value};
-use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
+use super::geometry::{bspline_curve, parameters, surface};
+use super::part21::{Exchange, Value};
+use super::reader::{Reader, R};
 use crate::boundary::{unwrap, BoundaryLoop, EdgeCurve, FaceBoundary};
-use crate::nurbs::{NurbsCurve, NurbsSurface};
+use crate::nurbs::NurbsSurface;
 use crate::{AnySurface, Face, Model, Surface};
 use core::f64::consts::TAU;
-use lie::{SE3, SO3};
-use nalgebra::{Matrix3, Vector3};
+use lie::SE3;
+use nalgebra::Vector3;
 use std::collections::HashMap;
 
 /// What went wrong in a file: the instance (number, type, line), the face that needed it, and
@@ -80,131 +87,6 @@ pub struct Imported {
     pub skipped: Vec<String>,
     /// The file's length unit and its size in millimetres.
     pub unit: (String, f64),
-}
-
-struct Reader<'x> {
-    x: &'x Exchange,
-    scale: f64,
-    angle: f64,
-    face: Option<u64>,
-}
-
-type R<T> = Result<T, ImportError>;
-
-impl<'x> Reader<'x> {
-    fn err(&self, n: Option<u64>, message: impl Into<String>) -> ImportError {
-        ImportError {
-            instance: n.and_then(|n| self.x.instances.get(&n).map(|i| (n, i.type_name(), i.line))),
-            face: self.face,
-            message: message.into(),
-        }
-    }
-    fn get(&self, n: u64) -> R<&'x Instance> {
-        self.x
-            .instances
-            .get(&n)
-            .ok_or_else(|| self.err(None, format!("#{n} is referenced but not defined")))
-    }
-    /// The parameters of instance `n`, which must be one of `names`.
-    fn params(&self, n: u64, names: &[&str]) -> R<(&'x str, &'x [Value])> {
-        let i = self.get(n)?;
-        for e in &i.parts {
-            if names.contains(&e.name.as_str()) {
-                return Ok((e.name.as_str(), &e.params));
-            }
-        }
-        Err(self.err(Some(n), format!("expected {}", names.join(" or "))))
-    }
-    fn param<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p Value> {
-        p.get(k)
-            .ok_or_else(|| self.err(Some(n), format!("parameter {} is missing", k + 1)))
-    }
-    fn reference(&self, n: u64, p: &[Value], k: usize) -> R<u64> {
-        self.param(n, p, k)?.as_ref_id().ok_or_else(|| {
-            self.err(
-                Some(n),
-                format!("parameter {} must be a reference #…", k + 1),
-            )
-        })
-    }
-    fn number(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
-        let v = match self.param(n, p, k)? {
-            Value::Typed(_, v) => v.as_ref(),
-            v => v,
-        };
-        v.as_f64()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| self.err(Some(n), format!("parameter {} must be a number", k + 1)))
-    }
-    fn boolean(&self, n: u64, p: &[Value], k: usize) -> R<bool> {
-        match self.param(n, p, k)? {
-            Value::Enum(e) if e == "T" => Ok(true),
-            Value::Enum(e) if e == "F" => Ok(false),
-            _ => Err(self.err(Some(n), format!("parameter {} must be .T. or .F.", k + 1))),
-        }
-    }
-    fn list<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p [Value]> {
-        self.param(n, p, k)?
-            .as_list()
-            .ok_or_else(|| self.err(Some(n), format!("parameter {} must be a list (…)", k + 1)))
-    }
-    /// A CARTESIAN_POINT in millimetres.
-    fn point(&self, n: u64) -> R<Vector3<f64>> {
-        let (_, p) = self.params(n, &["CARTESIAN_POINT"])?;
-        let c = self.list(n, p, 1)?;
-        let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
-        if xs.len() != c.len() || !(2..=3).contains(&xs.len()) || !xs.iter().all(|x| x.is_finite())
-        {
-            return Err(self.err(Some(n), "the coordinates must be 2 or 3 finite numbers"));
-        }
-        Ok(Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0)) * self.scale)
-    }
-    /// A DIRECTION, normalized.
-    fn direction(&self, n: u64) -> R<Vector3<f64>> {
-        let (_, p) = self.params(n, &["DIRECTION"])?;
-        let c = self.list(n, p, 1)?;
-        let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
-        if xs.len() != c.len() || !(2..=3).contains(&xs.len()) {
-            return Err(self.err(Some(n), "the direction ratios must be 2 or 3 numbers"));
-        }
-        let d = Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0));
-        let l = d.norm();
-        if !(l.is_finite() && l > 1e-300) {
-            return Err(self.err(Some(n), "a zero-length (or non-finite) direction"));
-        }
-        Ok(d / l)
-    }
-    /// An AXIS2_PLACEMENT_3D as a rigid motion local → model (x = ref_direction made
-    /// orthogonal to the axis z).
-    fn placement(&self, n: u64) -> R<SE3<f64>> {
-        let (_, p) = self.params(n, &["AXIS2_PLACEMENT_3D"])?;
-        let o = self.point(self.reference(n, p, 1)?)?;
-        let z = match self.param(n, p, 2)? {
-            Value::Unset => Vector3::z(),
-            _ => self.direction(self.reference(n, p, 2)?)?,
-        };
-        let x0 = match p.get(3) {
-            Some(Value::Ref(r)) => self.direction(*r)?,
-            _ => {
-                if z.x.abs() < 0.9 {
-                    Vector3::x()
-                } else {
-                    Vector3::y()
-                }
-            }
-        };
-        let x = x0 - z * x0.dot(&z);
-        if x.norm() < 1e-9 {
-            return Err(self.err(Some(n), "the reference direction is parallel to the axis"));
-        }
-        let x = x.normalize();
-        let y = z.cross(&x);
-        let m = Matrix3::from_columns(&[x, y, z]);
-        Ok(SE3::from_parts(SO3::from_matrix_unchecked(m), o))
-    }
-    fn length(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
-        Ok(self.number(n, p, k)? * self.scale)
-    }
 }
 
 /// The size of the file's length unit in millimetres and its name; the size of its plane-angle
@@ -320,6 +202,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         angle,
         face: None,
     };
+    placements_are_identities(&r)?;
     // Faces of the shells, in the order of the shells and their face lists.
     let mut shells: Vec<u64> = Vec::new();
     for (n, i) in &x.instances {
@@ -422,6 +305,36 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         skipped,
         unit,
     })
+}
+
+/// Assemblies are not read: every shell is taken in the file's one coordinate system. A file
+/// that places a component elsewhere (an ITEM_DEFINED_TRANSFORMATION between two different
+/// placements, a MAPPED_ITEM) would be imported wrong, so it is refused; identity placements,
+/// as writers give a single part, are accepted.
+fn placements_are_identities(r: &Reader<'_>) -> R<()> {
+    for (n, i) in &r.x.instances {
+        if i.part("MAPPED_ITEM").is_some() {
+            return Err(r.err(
+                Some(*n),
+                "a mapped item (a placed copy of a representation) is not supported yet: export the part as one solid",
+            ));
+        }
+        if let Some(t) = i.part("ITEM_DEFINED_TRANSFORMATION") {
+            let a = r.placement(r.reference(*n, &t.params, 2)?)?;
+            let b = r.placement(r.reference(*n, &t.params, 3)?)?;
+            let e = a.error_to(&b);
+            if e.rotation > 1e-12 || e.translation > 1e-9 {
+                return Err(r.err(
+                    Some(*n),
+                    format!(
+                        "an assembly placing a component {:.3e} mm and {:.3e} rad away is not supported yet: export the part as one solid",
+                        e.translation, e.rotation
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// One face: its surface, placement, orientation and loops; its STEP surface type and area.
@@ -634,12 +547,13 @@ fn loop_uv(
 }
 
 /// Whether a point (local frame) is at a singular point of the surface's parameters: a pole of
-/// a sphere, the apex of a cone.
+/// a sphere, the apex of a cone, where a surface of revolution meets its axis.
 fn on_axis(s: &AnySurface, q: &Vector3<f64>) -> bool {
     let rho = q.xy().norm();
     match s {
         AnySurface::Sphere(sp) => rho <= 1e-9 * sp.radius(),
         AnySurface::Cone(_) => q.norm() <= 1e-9 * (1.0 + q.norm()) || rho <= 1e-12,
+        AnySurface::Revolution(rev) => rho <= 1e-9 * (1.0 + rev.size()),
         _ => false,
     }
 }
@@ -666,6 +580,19 @@ fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
             let [ua, va] = uv[i];
             let [ub, vb] = uv[(i + 1) % n];
             sum += 0.5 * (h(ua, va) + h(ub, vb)) * (ub - ua);
+        }
+        return sum.abs();
+    }
+    if let AnySurface::Revolution(rev) = s {
+        // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = |∮ u g(v) dv|.
+        let h = |u: f64, v: f64| {
+            let c = rev.profile().eval(v);
+            u * c.point.x * c.d1.norm()
+        };
+        for i in 0..n {
+            let [ua, va] = uv[i];
+            let [ub, vb] = uv[(i + 1) % n];
+            sum += 0.5 * (h(ua, va) + h(ub, vb)) * (vb - va);
         }
         return sum.abs();
     }
@@ -708,333 +635,6 @@ fn nurbs_area(n: &NurbsSurface) -> f64 {
         }
     }
     a
-}
-
-/// The surface of a face in its local frame, and the placement local → model.
-fn surface(r: &Reader<'_>, s: u64) -> R<(String, AnySurface, SE3<f64>)> {
-    let inst = r.get(s)?;
-    let bad = |e: crate::Error| r.err(Some(s), e.to_string());
-    if inst.part("B_SPLINE_SURFACE_WITH_KNOTS").is_some() || inst.part("B_SPLINE_SURFACE").is_some()
-    {
-        return Ok((
-            "B_SPLINE_SURFACE_WITH_KNOTS".into(),
-            AnySurface::Nurbs(bspline_surface(r, s)?),
-            SE3::identity(),
-        ));
-    }
-    if let Some(e) = inst.part("SURFACE_OF_LINEAR_EXTRUSION") {
-        let (surface, g) = extrusion(r, s, &e.params)?;
-        return Ok(("SURFACE_OF_LINEAR_EXTRUSION".into(), surface, g));
-    }
-    let (name, p) = r
-        .params(
-            s,
-            &[
-                "PLANE",
-                "CYLINDRICAL_SURFACE",
-                "CONICAL_SURFACE",
-                "SPHERICAL_SURFACE",
-                "TOROIDAL_SURFACE",
-            ],
-        )
-        .map_err(|_| {
-            r.err(
-                Some(s),
-                format!("the surface {} is not supported yet", inst.type_name()),
-            )
-        })?;
-    let g = r.placement(r.reference(s, p, 1)?)?;
-    let out = match name {
-        "PLANE" => (AnySurface::Plane(Plane), g),
-        "CYLINDRICAL_SURFACE" => (
-            AnySurface::Cylinder(Cylinder::new(r.length(s, p, 2)?).map_err(bad)?),
-            g,
-        ),
-        "SPHERICAL_SURFACE" => (
-            AnySurface::Sphere(Sphere::new(r.length(s, p, 2)?).map_err(bad)?),
-            g,
-        ),
-        "TOROIDAL_SURFACE" => (
-            AnySurface::Torus(Torus::new(r.length(s, p, 2)?, r.length(s, p, 3)?).map_err(bad)?),
-            g,
-        ),
-        _ => {
-            // CONICAL_SURFACE: radius R at the placement, semi-angle α; the apex R / tan α
-            // behind it along the axis (this crate's cone has its apex at the local origin).
-            let radius = r.length(s, p, 2)?;
-            let alpha = r.number(s, p, 3)? * r.angle;
-            let cone = Cone::new(alpha).map_err(bad)?;
-            let back = radius / alpha.tan();
-            let apex = g.act_point(&Vector3::new(0.0, 0.0, -back));
-            (AnySurface::Cone(cone), SE3::from_parts(*g.rotation(), apex))
-        }
-    };
-    Ok((name.to_string(), out.0, out.1))
-}
-
-/// A SURFACE_OF_LINEAR_EXTRUSION(name, swept curve, VECTOR): the same surface as the extrusion
-/// of the curve's projection on the plane normal to the direction (every point moves along the
-/// direction only), placed with its local z on the direction: (surface, placement).
-fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> {
-    let curve = r.reference(s, p, 1)?;
-    let vector = r.reference(s, p, 2)?;
-    let (_, vp) = r.params(vector, &["VECTOR"])?;
-    let d = r.direction(r.reference(vector, vp, 1)?)?;
-    let c = bspline_curve(r, curve).map_err(|_| {
-        r.err(
-            Some(curve),
-            "an extrusion of this curve is not supported yet (B-spline curves are)",
-        )
-    })?;
-    let x0 = if d.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let x = (x0 - d * x0.dot(&d)).normalize();
-    let y = d.cross(&x);
-    let o = c.control_points()[0];
-    let g = SE3::from_parts(
-        SO3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, d])),
-        o,
-    );
-    let local: Vec<Vector3<f64>> = c
-        .control_points()
-        .iter()
-        .map(|q| {
-            let w = q - o;
-            Vector3::new(w.dot(&x), w.dot(&y), 0.0)
-        })
-        .collect();
-    let flat = NurbsCurve::new(
-        c.degree(),
-        c.knots().to_vec(),
-        local,
-        Some(c.weights().to_vec()),
-    )
-    .map_err(|e| r.err(Some(curve), format!("inconsistent B-spline curve: {e}")))?;
-    let e = crate::swept::Extrusion::new(flat).map_err(|e| r.err(Some(s), e.to_string()))?;
-    Ok((AnySurface::Extrusion(e), g))
-}
-
-/// The parameter of the point of a planar curve (local xy) nearest (x, y): the best of 257
-/// samples, then Newton steps kept in the domain.
-fn invert_curve(c: &NurbsCurve, x: f64, y: f64, hint: Option<f64>) -> f64 {
-    let d = c.domain();
-    let q = Vector3::new(x, y, 0.0);
-    // From the previous sample of a loop (continuation), kept when it lands on the point.
-    if let Some(h) = hint {
-        let t = newton_on_curve(c, &q, d.clamp(h));
-        if (c.eval(t).point - q).norm() <= 1e-9 * (1.0 + q.norm()) {
-            return t;
-        }
-    }
-    let n = 256;
-    let t = (0..=n)
-        .map(|k| d.min + d.length() * k as f64 / n as f64)
-        .min_by(|a, b| {
-            (c.eval(*a).point - q)
-                .norm()
-                .total_cmp(&(c.eval(*b).point - q).norm())
-        })
-        .unwrap_or(d.min);
-    newton_on_curve(c, &q, t)
-}
-
-/// Newton's method for the foot of `q` on a curve from `t`, kept in the domain.
-fn newton_on_curve(c: &NurbsCurve, q: &Vector3<f64>, mut t: f64) -> f64 {
-    let d = c.domain();
-    for _ in 0..30 {
-        let e = c.eval(t);
-        let r = e.point - q;
-        let f1 = r.dot(&e.d1);
-        let f2 = e.d1.dot(&e.d1) + r.dot(&e.d2);
-        if f2.abs() <= 0.0 || !f2.is_finite() {
-            break;
-        }
-        let next = d.clamp(t - f1 / f2);
-        let done = (next - t).abs() < 1e-15 * (1.0 + d.length());
-        t = next;
-        if done {
-            break;
-        }
-    }
-    t
-}
-
-/// Knots with multiplicities expanded.
-fn knots(r: &Reader<'_>, n: u64, mults: &[Value], values: &[Value]) -> R<Vec<f64>> {
-    if mults.len() != values.len() {
-        return Err(r.err(
-            Some(n),
-            format!(
-                "{} knot multiplicities for {} knots",
-                mults.len(),
-                values.len()
-            ),
-        ));
-    }
-    let mut out = Vec::new();
-    for (m, k) in mults.iter().zip(values) {
-        let m = match m {
-            Value::Integer(i) if (1..=64).contains(i) => *i as usize,
-            _ => {
-                return Err(r.err(
-                    Some(n),
-                    "a knot multiplicity must be an integer from 1 to 64",
-                ))
-            }
-        };
-        let k = k
-            .as_f64()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| r.err(Some(n), "a knot must be a number"))?;
-        out.extend(std::iter::repeat_n(k, m));
-    }
-    Ok(out)
-}
-
-fn bspline_surface(r: &Reader<'_>, s: u64) -> R<NurbsSurface> {
-    let inst = r.get(s)?;
-    let base = inst
-        .part("B_SPLINE_SURFACE_WITH_KNOTS")
-        .filter(|e| e.params.len() >= 12)
-        .map(|e| (e.params.as_slice(), None))
-        .or_else(|| {
-            inst.part("B_SPLINE_SURFACE").map(|e| {
-                (
-                    e.params.as_slice(),
-                    inst.part("B_SPLINE_SURFACE_WITH_KNOTS"),
-                )
-            })
-        })
-        .ok_or_else(|| r.err(Some(s), "expected B_SPLINE_SURFACE_WITH_KNOTS"))?;
-    // Simple form: (name, du, dv, grid, form, uc, vc, si, um, vm, uk, vk, spec); complex form:
-    // B_SPLINE_SURFACE(du, dv, grid, form, uc, vc, si) B_SPLINE_SURFACE_WITH_KNOTS(um, vm, uk, vk, spec).
-    let (p, k): (&[Value], &[Value]) = match base {
-        (p, None) => (&p[1..], &p[8..12]),
-        (p, Some(kw)) => {
-            let p = if matches!(p.first(), Some(Value::Str(_))) {
-                &p[1..]
-            } else {
-                p
-            };
-            (p, kw.params.as_slice())
-        }
-    };
-    let int = |v: &Value| match v {
-        Value::Integer(i) if (1..=crate::nurbs::MAX_DEGREE as i64).contains(i) => Ok(*i as usize),
-        _ => Err(r.err(
-            Some(s),
-            "a degree must be an integer from 1 to the supported maximum",
-        )),
-    };
-    let du = int(r.param(s, p, 0)?)?;
-    let dv = int(r.param(s, p, 1)?)?;
-    let grid = r.list(s, p, 2)?;
-    let mut points = Vec::new();
-    for row in grid {
-        let row = row
-            .as_list()
-            .ok_or_else(|| r.err(Some(s), "the control grid must be a list of lists"))?;
-        let mut out = Vec::new();
-        for c in row {
-            out.push(
-                r.point(
-                    c.as_ref_id()
-                        .ok_or_else(|| r.err(Some(s), "a control point must be a reference"))?,
-                )?,
-            );
-        }
-        points.push(out);
-    }
-    let lists = |k: &[Value], i: usize| -> R<Vec<Value>> {
-        k.get(i)
-            .and_then(Value::as_list)
-            .map(<[Value]>::to_vec)
-            .ok_or_else(|| r.err(Some(s), "the knot lists are missing"))
-    };
-    let ku = knots(r, s, &lists(k, 0)?, &lists(k, 2)?)?;
-    let kv = knots(r, s, &lists(k, 1)?, &lists(k, 3)?)?;
-    let weights = match inst.part("RATIONAL_B_SPLINE_SURFACE") {
-        None => None,
-        Some(w) => {
-            let rows = w
-                .params
-                .first()
-                .and_then(Value::as_list)
-                .ok_or_else(|| r.err(Some(s), "the weights must be a list of lists"))?;
-            Some(
-                rows.iter()
-                    .map(|row| {
-                        row.as_list()
-                            .map(|v| v.iter().filter_map(Value::as_f64).collect::<Vec<f64>>())
-                            .ok_or_else(|| r.err(Some(s), "the weights must be a list of lists"))
-                    })
-                    .collect::<R<Vec<_>>>()?,
-            )
-        }
-    };
-    NurbsSurface::new(du, dv, ku, kv, points, weights)
-        .map_err(|e| r.err(Some(s), format!("inconsistent B-spline surface: {e}")))
-}
-
-fn bspline_curve(r: &Reader<'_>, c: u64) -> R<NurbsCurve> {
-    let inst = r.get(c)?;
-    let (p, k): (&[Value], &[Value]) = if let Some(e) = inst
-        .part("B_SPLINE_CURVE_WITH_KNOTS")
-        .filter(|e| e.params.len() >= 9)
-    {
-        (&e.params[1..], &e.params[6..9])
-    } else {
-        let b = inst
-            .part("B_SPLINE_CURVE")
-            .ok_or_else(|| r.err(Some(c), "expected B_SPLINE_CURVE_WITH_KNOTS"))?;
-        let kw = inst
-            .part("B_SPLINE_CURVE_WITH_KNOTS")
-            .ok_or_else(|| r.err(Some(c), "expected B_SPLINE_CURVE_WITH_KNOTS"))?;
-        let p = if matches!(b.params.first(), Some(Value::Str(_))) {
-            &b.params[1..]
-        } else {
-            &b.params[..]
-        };
-        (p, &kw.params[..])
-    };
-    let degree = match r.param(c, p, 0)? {
-        Value::Integer(i) if (1..=crate::nurbs::MAX_DEGREE as i64).contains(i) => *i as usize,
-        _ => {
-            return Err(r.err(
-                Some(c),
-                "the degree must be an integer from 1 to the supported maximum",
-            ))
-        }
-    };
-    let pts = r
-        .list(c, p, 1)?
-        .iter()
-        .map(|v| {
-            r.point(
-                v.as_ref_id()
-                    .ok_or_else(|| r.err(Some(c), "a control point must be a reference"))?,
-            )
-        })
-        .collect::<R<Vec<_>>>()?;
-    let mults = k
-        .first()
-        .and_then(Value::as_list)
-        .ok_or_else(|| r.err(Some(c), "the knot multiplicities are missing"))?;
-    let values = k
-        .get(1)
-        .and_then(Value::as_list)
-        .ok_or_else(|| r.err(Some(c), "the knots are missing"))?;
-    let kn = knots(r, c, mults, values)?;
-    let weights = inst
-        .part("RATIONAL_B_SPLINE_CURVE")
-        .and_then(|w| w.params.first())
-        .and_then(Value::as_list)
-        .map(|v| v.iter().filter_map(Value::as_f64).collect());
-    NurbsCurve::new(degree, kn, pts, weights)
-        .map_err(|e| r.err(Some(c), format!("inconsistent B-spline curve: {e}")))
 }
 
 /// The end angle of an arc from angle `a` to the angle `b` of its end point, running forward
@@ -1151,65 +751,4 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
         Some(curve),
         format!("the edge curve {} is not supported yet", inst.type_name()),
     ))
-}
-
-/// The parameters (u, v) of a point `q` of the surface (local frame); `prev`, those of the
-/// previous point of a loop, seed the inversion of swept curves.
-fn parameters(
-    r: &Reader<'_>,
-    f: u64,
-    s: &AnySurface,
-    q: &Vector3<f64>,
-    prev: Option<[f64; 2]>,
-) -> R<[f64; 2]> {
-    let ang = |y: f64, x: f64| y.atan2(x).rem_euclid(TAU);
-    Ok(match s {
-        AnySurface::Plane(_) => [q.x, q.y],
-        AnySurface::Cylinder(_) => [ang(q.y, q.x), q.z],
-        AnySurface::Cone(c) => [ang(q.y, q.x), q.z / c.half_angle().cos()],
-        AnySurface::Sphere(_) => [ang(q.y, q.x), q.z.atan2(q.xy().norm())],
-        AnySurface::Torus(t) => [ang(q.y, q.x), q.z.atan2(q.xy().norm() - t.major_radius())],
-        AnySurface::Nurbs(n) => invert(n, q),
-        AnySurface::Extrusion(e) => [invert_curve(e.curve(), q.x, q.y, prev.map(|p| p[0])), q.z],
-        _ => return Err(r.err(Some(f), "no parameters for this surface")),
-    })
-}
-
-/// The parameters of the point of a B-spline surface nearest `q`: the best of a 33 × 33 grid,
-/// then Gauss–Newton steps kept in the box.
-fn invert(n: &NurbsSurface, q: &Vector3<f64>) -> [f64; 2] {
-    let d = n.domain();
-    let k = 32;
-    let mut best = (d.u.min, d.v.min, f64::INFINITY);
-    for i in 0..=k {
-        for j in 0..=k {
-            let (u, v) = (
-                d.u.min + d.u.length() * i as f64 / k as f64,
-                d.v.min + d.v.length() * j as f64 / k as f64,
-            );
-            let e = (n.point(u, v) - q).norm_squared();
-            if e < best.2 {
-                best = (u, v, e);
-            }
-        }
-    }
-    let (mut u, mut v) = (best.0, best.1);
-    for _ in 0..30 {
-        let der = n.derivatives(u, v);
-        let r = der.point - q;
-        let a = nalgebra::Matrix2::new(
-            der.du.dot(&der.du),
-            der.du.dot(&der.dv),
-            der.du.dot(&der.dv),
-            der.dv.dot(&der.dv),
-        );
-        let b = nalgebra::Vector2::new(-r.dot(&der.du), -r.dot(&der.dv));
-        let Some(step) = a.lu().solve(&b) else { break };
-        u = d.u.clamp(u + step.x);
-        v = d.v.clamp(v + step.y);
-        if step.norm() < 1e-14 * (1.0 + d.u.length() + d.v.length()) {
-            break;
-        }
-    }
-    [u, v]
 }

@@ -24,8 +24,10 @@
 //! [`crate::Model`], bounded by their loops.
 
 pub mod brep;
+mod geometry;
 pub mod lexer;
 pub mod part21;
+mod reader;
 
 pub use brep::{import, ImportError, ImportOptions, Imported};
 pub use part21::{parse, Entity, Exchange, Instance, Value};

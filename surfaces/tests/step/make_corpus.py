@@ -7,7 +7,7 @@ Writes, beside this script, for each part NAME: NAME.step (AP214, millimetres un
 NAME.ref.json: for 600 random points (around the part, beyond its edges, inside its holes) the
 exact distance to the whole shape (BRepExtrema_DistShapeShape) and to every face, the faces in
 the order of the shell (the order in which the file lists them), with each face's surface type
-and area (BRepGProp). The tests read only the committed outputs.
+and area (BRepGProp, adaptive to 1e-12). The tests read only the committed outputs.
 """
 import json
 import os
@@ -24,7 +24,7 @@ from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace
 from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox, BRepPrimAPI_MakeCone, BRepPrimAPI_MakeCylinder, BRepPrimAPI_MakePrism, BRepPrimAPI_MakeSphere, BRepPrimAPI_MakeTorus
 from OCP.Geom import Geom_BSplineSurface
 from OCP.OCP.collections import Array1_double, Array1_int, Array2_gp_Pnt
-from OCP.GeomAbs import GeomAbs_SurfaceOfExtrusion
+from OCP.GeomAbs import GeomAbs_OffsetSurface, GeomAbs_SurfaceOfExtrusion, GeomAbs_SurfaceOfRevolution
 from OCP.gp import gp_Vec
 from OCP.GeomAbs import GeomAbs_Cone, GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere, GeomAbs_Torus, GeomAbs_BSplineSurface
 from OCP.GProp import GProp_GProps
@@ -38,7 +38,8 @@ from OCP.gp import gp_Ax2, gp_Dir, gp_Pnt
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TYPES = {GeomAbs_Plane: "PLANE", GeomAbs_Cylinder: "CYLINDRICAL_SURFACE", GeomAbs_Cone: "CONICAL_SURFACE",
-         GeomAbs_Sphere: "SPHERICAL_SURFACE", GeomAbs_Torus: "TOROIDAL_SURFACE", GeomAbs_BSplineSurface: "B_SPLINE_SURFACE_WITH_KNOTS", GeomAbs_SurfaceOfExtrusion: "SURFACE_OF_LINEAR_EXTRUSION"}
+         GeomAbs_Sphere: "SPHERICAL_SURFACE", GeomAbs_Torus: "TOROIDAL_SURFACE", GeomAbs_BSplineSurface: "B_SPLINE_SURFACE_WITH_KNOTS", GeomAbs_SurfaceOfExtrusion: "SURFACE_OF_LINEAR_EXTRUSION",
+         GeomAbs_SurfaceOfRevolution: "SURFACE_OF_REVOLUTION", GeomAbs_OffsetSurface: "OFFSET_SURFACE"}
 
 
 def block_with_bore():
@@ -140,6 +141,58 @@ def inclined_hole():
     return BRepAlgoAPI_Cut(box, hole).Shape()
 
 
+def knob():
+    """A knob turned from a B-spline profile (degree 4, radius 12 at z = 0 to 11 at z = 30,
+    bulging to 17 and waisted to 8): its side is a surface of revolution, with a ⌀6 cross hole
+    along y at z = 12 whose edges on the side are B-spline intersection curves."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakeRevol
+    from OCP.Geom import Geom_BSplineCurve
+    from OCP.OCP.collections import Array1_gp_Pnt
+    from OCP.gp import gp_Ax1
+    pts = [(12, 0, 0), (17, 0, 8), (8, 0, 16), (13, 0, 24), (11, 0, 30)]
+    arr = Array1_gp_Pnt(1, len(pts))
+    for i, p in enumerate(pts):
+        arr.SetValue(i + 1, gp_Pnt(*p))
+    k = Array1_double(1, 2)
+    k.SetValue(1, 0.0)
+    k.SetValue(2, 1.0)
+    m = Array1_int(1, 2)
+    m.SetValue(1, 5)
+    m.SetValue(2, 5)
+    profile = BRepBuilderAPI_MakeEdge(Geom_BSplineCurve(arr, k, m, 4)).Edge()
+    edge = lambda a, b: BRepBuilderAPI_MakeEdge(gp_Pnt(*a), gp_Pnt(*b)).Edge()
+    w = BRepBuilderAPI_MakeWire(edge((0, 0, 0), (12, 0, 0)), profile, edge((11, 0, 30), (0, 0, 30)), edge((0, 0, 30), (0, 0, 0))).Wire()
+    s = BRepPrimAPI_MakeRevol(BRepBuilderAPI_MakeFace(w).Face(), gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1))).Shape()
+    hole = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, -30, 12), gp_Dir(0, 1, 0)), 3.0, 60.0).Shape()
+    return BRepAlgoAPI_Cut(s, hole).Shape()
+
+
+def offsets():
+    """An open shell of five separate faces on offset surfaces (OFFSET_SURFACE in the file): a
+    plane moved by 2.5, a cylinder R 8 moved by -1.5, a sphere R 8 by 2, a cone (25°, R 6) by
+    1.5, a torus (12, 3) by -1, each trimmed to a parameter rectangle."""
+    import math
+    from OCP.BRep import BRep_Builder
+    from OCP.Geom import Geom_ConicalSurface, Geom_CylindricalSurface, Geom_OffsetSurface, Geom_Plane, Geom_SphericalSurface, Geom_ToroidalSurface
+    from OCP.TopoDS import TopoDS_Shell
+    from OCP.gp import gp_Ax3
+    ax = lambda x, y: gp_Ax3(gp_Pnt(x, y, 0), gp_Dir(0, 0, 1), gp_Dir(1, 0, 0))
+    surfaces = [
+        (Geom_OffsetSurface(Geom_Plane(ax(0, 0)), 2.5), (0, 20, 0, 10)),
+        (Geom_OffsetSurface(Geom_CylindricalSurface(ax(40, 0), 8.0), -1.5), (0, 4, 0, 15)),
+        (Geom_OffsetSurface(Geom_SphericalSurface(ax(0, 40), 8.0), 2.0), (0, 3, -0.5, 1.0)),
+        (Geom_OffsetSurface(Geom_ConicalSurface(ax(40, 40), math.radians(25), 6.0), 1.5), (0, 4, 0, 12)),
+        (Geom_OffsetSurface(Geom_ToroidalSurface(ax(20, 80), 12.0, 3.0), -1.0), (0, 4, -2, 2)),
+    ]
+    b = BRep_Builder()
+    shell = TopoDS_Shell()
+    b.MakeShell(shell)
+    for s, (u0, u1, v0, v1) in surfaces:
+        b.Add(shell, BRepBuilderAPI_MakeFace(s, u0, u1, v0, v1, 1e-9).Face())
+    return shell
+
+
 def write(shape, path, unit="MM", schema="AP214IS"):
     Interface_Static.SetCVal_s("write.step.schema", schema)
     Interface_Static.SetCVal_s("write.step.unit", unit)
@@ -179,7 +232,8 @@ def reference(name, shape, scale=1.0, box=((-15, 75), (-15, 55), (-12, 32)), hol
     info = []
     for f in fs:
         g = GProp_GProps()
-        BRepGProp.SurfaceProperties_s(f, g)
+        # The adaptive integration to 1e-12 (the default one is off by 2e-7 on the knob's side).
+        BRepGProp.SurfaceProperties_s(f, g, 1e-12)
         info.append({"type": TYPES.get(BRepAdaptor_Surface(f).GetType(), "OTHER"), "area": g.Mass() * scale * scale})
     rng = random.Random(7)
     pts = []
@@ -237,4 +291,8 @@ if __name__ == "__main__":
     reference("inclined-hole", None, hole=(30, 20))
     write(a, os.path.join(HERE, "block-bore-ap242.step"), schema="AP242DIS")
     reference("block-bore-ap242", a)
+    write(knob(), os.path.join(HERE, "knob.step"))
+    reference("knob", None, box=((-22, 22), (-22, 22), (-6, 36)), hole=(0, 0))
+    write(offsets(), os.path.join(HERE, "offsets.step"))
+    reference("offsets", None, box=((-15, 60), (-15, 100), (-8, 20)), hole=(40, 40))
     print("wrote", HERE)

@@ -1,0 +1,132 @@
+//! The reader of a B-rep's instances: typed access to their parameters (references, numbers,
+//! points in millimetres, unit directions, placements) with errors that name the instance.
+
+use super::brep::ImportError;
+use super::part21::{Exchange, Instance, Value};
+use lie::{SE3, SO3};
+use nalgebra::{Matrix3, Vector3};
+
+pub(super) struct Reader<'x> {
+    pub(super) x: &'x Exchange,
+    pub(super) scale: f64,
+    pub(super) angle: f64,
+    pub(super) face: Option<u64>,
+}
+
+pub(super) type R<T> = Result<T, ImportError>;
+
+impl<'x> Reader<'x> {
+    pub(super) fn err(&self, n: Option<u64>, message: impl Into<String>) -> ImportError {
+        ImportError {
+            instance: n.and_then(|n| self.x.instances.get(&n).map(|i| (n, i.type_name(), i.line))),
+            face: self.face,
+            message: message.into(),
+        }
+    }
+    pub(super) fn get(&self, n: u64) -> R<&'x Instance> {
+        self.x
+            .instances
+            .get(&n)
+            .ok_or_else(|| self.err(None, format!("#{n} is referenced but not defined")))
+    }
+    /// The parameters of instance `n`, which must be one of `names`.
+    pub(super) fn params(&self, n: u64, names: &[&str]) -> R<(&'x str, &'x [Value])> {
+        let i = self.get(n)?;
+        for e in &i.parts {
+            if names.contains(&e.name.as_str()) {
+                return Ok((e.name.as_str(), &e.params));
+            }
+        }
+        Err(self.err(Some(n), format!("expected {}", names.join(" or "))))
+    }
+    pub(super) fn param<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p Value> {
+        p.get(k)
+            .ok_or_else(|| self.err(Some(n), format!("parameter {} is missing", k + 1)))
+    }
+    pub(super) fn reference(&self, n: u64, p: &[Value], k: usize) -> R<u64> {
+        self.param(n, p, k)?.as_ref_id().ok_or_else(|| {
+            self.err(
+                Some(n),
+                format!("parameter {} must be a reference #…", k + 1),
+            )
+        })
+    }
+    pub(super) fn number(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
+        let v = match self.param(n, p, k)? {
+            Value::Typed(_, v) => v.as_ref(),
+            v => v,
+        };
+        v.as_f64()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| self.err(Some(n), format!("parameter {} must be a number", k + 1)))
+    }
+    pub(super) fn boolean(&self, n: u64, p: &[Value], k: usize) -> R<bool> {
+        match self.param(n, p, k)? {
+            Value::Enum(e) if e == "T" => Ok(true),
+            Value::Enum(e) if e == "F" => Ok(false),
+            _ => Err(self.err(Some(n), format!("parameter {} must be .T. or .F.", k + 1))),
+        }
+    }
+    pub(super) fn list<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p [Value]> {
+        self.param(n, p, k)?
+            .as_list()
+            .ok_or_else(|| self.err(Some(n), format!("parameter {} must be a list (…)", k + 1)))
+    }
+    /// A CARTESIAN_POINT in millimetres.
+    pub(super) fn point(&self, n: u64) -> R<Vector3<f64>> {
+        let (_, p) = self.params(n, &["CARTESIAN_POINT"])?;
+        let c = self.list(n, p, 1)?;
+        let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
+        if xs.len() != c.len() || !(2..=3).contains(&xs.len()) || !xs.iter().all(|x| x.is_finite())
+        {
+            return Err(self.err(Some(n), "the coordinates must be 2 or 3 finite numbers"));
+        }
+        Ok(Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0)) * self.scale)
+    }
+    /// A DIRECTION, normalized.
+    pub(super) fn direction(&self, n: u64) -> R<Vector3<f64>> {
+        let (_, p) = self.params(n, &["DIRECTION"])?;
+        let c = self.list(n, p, 1)?;
+        let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
+        if xs.len() != c.len() || !(2..=3).contains(&xs.len()) {
+            return Err(self.err(Some(n), "the direction ratios must be 2 or 3 numbers"));
+        }
+        let d = Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0));
+        let l = d.norm();
+        if !(l.is_finite() && l > 1e-300) {
+            return Err(self.err(Some(n), "a zero-length (or non-finite) direction"));
+        }
+        Ok(d / l)
+    }
+    /// An AXIS2_PLACEMENT_3D as a rigid motion local → model (x = ref_direction made
+    /// orthogonal to the axis z).
+    pub(super) fn placement(&self, n: u64) -> R<SE3<f64>> {
+        let (_, p) = self.params(n, &["AXIS2_PLACEMENT_3D"])?;
+        let o = self.point(self.reference(n, p, 1)?)?;
+        let z = match self.param(n, p, 2)? {
+            Value::Unset => Vector3::z(),
+            _ => self.direction(self.reference(n, p, 2)?)?,
+        };
+        let x0 = match p.get(3) {
+            Some(Value::Ref(r)) => self.direction(*r)?,
+            _ => {
+                if z.x.abs() < 0.9 {
+                    Vector3::x()
+                } else {
+                    Vector3::y()
+                }
+            }
+        };
+        let x = x0 - z * x0.dot(&z);
+        if x.norm() < 1e-9 {
+            return Err(self.err(Some(n), "the reference direction is parallel to the axis"));
+        }
+        let x = x.normalize();
+        let y = z.cross(&x);
+        let m = Matrix3::from_columns(&[x, y, z]);
+        Ok(SE3::from_parts(SO3::from_matrix_unchecked(m), o))
+    }
+    pub(super) fn length(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
+        Ok(self.number(n, p, k)? * self.scale)
+    }
+}
