@@ -66,6 +66,12 @@ fn check_with(name: &str, options: &ImportOptions) {
     }
     eprintln!("{name}: areas within {worst_area:.1e} relative of OCCT's");
     let solvers: Vec<HomeSurface> = faces.iter().map(HomeSurface::new).collect();
+    // The same faces through the model JSON (`boundary` carries the loops): the same distances.
+    let text = imp.model.to_json_string();
+    let back = surfaces::Model::from_json_str(&text).unwrap();
+    assert_eq!(back.to_json_string(), text, "{name}: the JSON round trip");
+    let from_json: Vec<HomeSurface> = back.faces().iter().map(HomeSurface::new).collect();
+    let mut worst_json = 0.0f64;
     let (mut worst_face, mut worst_shape, mut nearer) = (0.0f64, 0.0f64, 0usize);
     let mut farther: Vec<f64> = Vec::new();
     for row in r["points"].as_array().unwrap() {
@@ -79,6 +85,12 @@ fn check_with(name: &str, options: &ImportOptions) {
         let mut best = f64::INFINITY;
         for (i, s) in solvers.iter().enumerate() {
             let ours = s.foot_point(&q, None).unwrap().signed_distance.abs();
+            let json = from_json[i]
+                .foot_point(&q, None)
+                .unwrap()
+                .signed_distance
+                .abs();
+            worst_json = worst_json.max((json - ours).abs());
             let occt = row["faces"][kept[i]].as_f64().unwrap();
             best = best.min(ours);
             if ours > occt + 1e-9 {
@@ -119,6 +131,10 @@ fn check_with(name: &str, options: &ImportOptions) {
     }
     eprintln!("{name}: {} faces; worst |ours − OCCT| per face {worst_face:.1e} mm, nearest face {worst_shape:.1e} mm; {nearer} face distances nearer than OCCT's by > 1e-6; {} farther by > 1e-9 (worst {:.1e})", faces.len(), farther.len(), farther.iter().copied().fold(0.0, f64::max));
     assert!(farther.is_empty());
+    assert!(
+        worst_json <= 1e-12,
+        "{name}: read back from the model JSON, distances differ by {worst_json:e}"
+    );
     assert!(worst_face <= 1e-6, "{name}: {worst_face}");
     assert!(worst_shape <= 1e-6, "{name}: {worst_shape}");
 }

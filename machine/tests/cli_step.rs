@@ -281,7 +281,7 @@ fn the_shaft_is_localized_up_to_a_rotation_about_its_axis() {
 fn the_sidecar_gives_roles_and_tolerances() {
     let step = copy("block-bore");
     let p = step.to_str().unwrap();
-    let out = cas(&["model", "import", p]);
+    let out = cas(&["model", "import", p, "--sidecar"]);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -343,6 +343,50 @@ fn the_sidecar_gives_roles_and_tolerances() {
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(err.contains(reason) && err.contains(".step.json"), "{err}");
     }
+    // `cas model import` (without --sidecar) converts to the model JSON, taking the sidecar's
+    // tolerance along: the same fit from PART.json as from PART.step.
+    std::fs::write(
+        &side,
+        serde_json::json!({"faces": {face: {"role": "finished", "tolerance": 0.02}}}).to_string(),
+    )
+    .unwrap();
+    let json_path = step.with_extension("json");
+    let out = cas(&["model", "import", p]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    let faces = doc["faces"].as_array().unwrap();
+    assert_eq!(faces.len(), 9);
+    assert!(faces.iter().all(|f| f["boundary"]["loops"].is_array()));
+    let toleranced: Vec<&Value> = faces.iter().filter(|f| f["tolerance"] == 0.02).collect();
+    assert_eq!(toleranced.len(), 1);
+    assert_eq!(toleranced[0]["id"], face.as_str());
+    let from_json = cas_json(&[
+        "localize",
+        "--model",
+        json_path.to_str().unwrap(),
+        "--points",
+        csv.to_str().unwrap(),
+        "--confidence",
+        "0.99",
+        "--json",
+    ]);
+    let from_step = cas_json(&[
+        "localize",
+        "--model",
+        p,
+        "--points",
+        csv.to_str().unwrap(),
+        "--confidence",
+        "0.99",
+        "--json",
+    ]);
+    assert_eq!(from_json["transform"], from_step["transform"]);
+    assert_eq!(from_json["faces"], from_step["faces"]);
 }
 
 #[test]

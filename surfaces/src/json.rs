@@ -15,7 +15,8 @@
 //!
 //! Face fields: `id` (required, unique), `role` (`finished`, the default, or `unfinished`),
 //! `tolerance` (> 0), `allowance` (≥ 0), `reversed` (flips the outward normal), `trim`
-//! (`{"u": [min, max], "v": [min, max]}` in the surface's local parameters) and `surface`.
+//! (`{"u": [min, max], "v": [min, max]}` in the surface's local parameters), `boundary` (the
+//! edge loops of a trimmed B-rep face, as imported from STEP: see [`boundary`]) and `surface`.
 //!
 //! Surface types and fields: `plane` {origin, normal}; `sphere` {center, radius}; `cylinder`
 //! {origin (on the axis), axis, radius}; `cone` {apex, axis (from the apex into the cone),
@@ -46,6 +47,8 @@ use lie::SE3;
 use nalgebra::Vector3;
 use serde::Deserialize;
 use serde_json::{json, Value};
+
+pub mod boundary;
 
 /// The model document. Every level denies unknown fields: a misspelled field is an error that
 /// names its path and the fields allowed there, never a silently dropped value.
@@ -79,6 +82,8 @@ struct FaceDoc<'a> {
     reversed: Option<bool>,
     #[serde(default)]
     trim: Option<TrimDoc>,
+    #[serde(default)]
+    boundary: Option<boundary::BoundaryDoc>,
     /// Read in a second step, by its `type` (so that errors inside it name their field).
     #[serde(borrow)]
     surface: &'a serde_json::value::RawValue,
@@ -703,6 +708,12 @@ fn face(src: &Source<'_>, i: usize, doc: &FaceDoc<'_>) -> Result<Face> {
             .trimmed(range("u", &t.u)?, range("v", &t.v)?)
             .map_err(c.lift("trim"))?;
     }
+    if let Some(b) = &doc.boundary {
+        let domain = crate::surface::Surface::domain(face.surface());
+        face = face
+            .bounded(boundary::read(&c, b, &domain)?)
+            .map_err(c.lift("boundary"))?;
+    }
     Ok(face)
 }
 
@@ -883,9 +894,7 @@ fn face_json(face: &Face) -> Value {
         f["allowance"] = json!(a);
     }
     if let Some(b) = face.boundary() {
-        // Edge loops have no representation in the model format yet: written as a marker that
-        // the reader refuses (an unknown field), never dropped silently.
-        f["boundary_loops"] = json!(b.loops.len());
+        f["boundary"] = boundary::write(b);
     }
     if let Some((u, v)) = face.trim() {
         f["trim"] = json!({"u": [u.min, u.max], "v": [v.min, v.max]});

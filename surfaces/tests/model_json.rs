@@ -276,3 +276,104 @@ fn a_misspelled_field_is_an_error_naming_its_path_line_and_the_allowed_fields() 
         "{e}"
     );
 }
+
+/// A square plate 0..10 × 0..10 bounded by four segments, with `edit` applied to its boundary.
+fn plate_with(edit: impl Fn(&mut serde_json::Value)) -> Result<surfaces::Model, String> {
+    let corners = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]];
+    let edges: Vec<serde_json::Value> = (0..4)
+        .map(|k| {
+            let (a, b) = (corners[k], corners[(k + 1) % 4]);
+            json!({"type": "segment", "from": [a[0], a[1], 0.0], "to": [b[0], b[1], 0.0]})
+        })
+        .collect();
+    let mut m = json!({"name": "plate", "faces": [{"id": "P1",
+        "surface": {"type": "plane", "origin": [0, 0, 0], "normal": [0, 0, 1], "x_axis": [1, 0, 0]},
+        "boundary": {"loops": [{"outer": true, "edges": edges, "uv": corners}]}}]});
+    edit(&mut m["faces"][0]["boundary"]);
+    surfaces::Model::from_json_str(&m.to_string()).map_err(|e| e.to_string())
+}
+
+/// The `boundary` of a face (edge loops, as imported from STEP): a valid one bounds the face
+/// (its box becomes the trim) and writes back unchanged; each broken one is an error naming the
+/// face and the field.
+#[test]
+fn face_boundaries_read_back_and_bad_ones_are_named() {
+    let m = plate_with(|_| {}).unwrap();
+    let f = &m.faces()[0];
+    let b = f.boundary().expect("bounded");
+    assert!(b.contains(5.0, 5.0) && !b.contains(11.0, 5.0));
+    let (u, v) = f.trim().unwrap();
+    assert_eq!((u.min, u.max, v.min, v.max), (0.0, 10.0, 0.0, 10.0));
+    let text = m.to_json_string();
+    assert_eq!(
+        surfaces::Model::from_json_str(&text)
+            .unwrap()
+            .to_json_string(),
+        text
+    );
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(Edit, Vec<&str>)> = vec![
+        (
+            Box::new(|b| b["loops"][0]["edges"][1]["to"] = json!([10.0, 9.0, 0.0])),
+            vec!["P1", "boundary.loops[0].edges[1]", "a loop must close"],
+        ),
+        (
+            Box::new(|b| b["loops"][0]["outer"] = json!(false)),
+            vec!["P1", "boundary.loops", "outer loop"],
+        ),
+        (
+            Box::new(|b| b["loops"][0]["uv"] = json!([[0, 0], [1, 0]])),
+            vec!["P1", "boundary.loops[0].uv", "at least 3"],
+        ),
+        (
+            Box::new(|b| b["loops"] = json!([])),
+            vec!["P1", "boundary.loops", "at least one loop"],
+        ),
+        (
+            Box::new(|b| b["loops"][0]["edges"][0]["form"] = json!([0, 0, 0])),
+            vec!["P1", "boundary.loops[0].edges[0]", "unknown field `form`"],
+        ),
+        (
+            Box::new(|b| b["loops"][0]["edges"][0]["type"] = json!("spline")),
+            vec!["P1", "boundary.loops[0].edges[0]", "spline"],
+        ),
+        (
+            Box::new(
+                |b| b["loops"][0]["edges"][0] = json!({"type": "arc", "center": [5, 0, 0], "x_axis": [1, 0, 0], "y_axis": [0.5, 1, 0], "radius": 5, "t0": 3.141592653589793, "t1": 6.283185307179586}),
+            ),
+            vec!["P1", "boundary.loops[0].edges[0].x_axis", "orthogonal unit"],
+        ),
+        (
+            Box::new(
+                |b| b["loops"][0]["edges"][0] = json!({"type": "nurbs", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 0, 0], [10, 0, 0]], "t0": 0, "t1": 2}),
+            ),
+            vec!["P1", "boundary.loops[0].edges[0].t0", "domain [0, 1]"],
+        ),
+        (
+            Box::new(
+                |b| b["loops"][0]["edges"][0] = json!({"type": "nurbs", "degree": 1, "knots": [0, 1, 1], "control_points": [[0, 0, 0], [10, 0, 0]], "t0": 0, "t1": 1}),
+            ),
+            vec!["P1", "boundary.loops[0].edges[0]", "knots"],
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (edit, needles) in cases {
+        match plate_with(edit) {
+            Ok(_) => failures.push(format!("accepted: should fail with {needles:?}")),
+            Err(e) => {
+                for n in &needles {
+                    if !e.contains(n) {
+                        failures.push(format!("error should contain {n:?}: {e}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // A nurbs edge that is valid: the same plate with its first side a B-spline segment.
+    let m = plate_with(|b| {
+        b["loops"][0]["edges"][0] = json!({"type": "nurbs", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 0, 0], [10, 0, 0]], "t0": 0, "t1": 1})
+    })
+    .unwrap();
+    assert!(m.faces()[0].boundary().unwrap().contains(5.0, 0.5));
+}

@@ -1,8 +1,10 @@
 //! `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON;
 //! `cas model info PART.step` lists the faces of a STEP file (id, surface type, STEP instance,
-//! area, bounding box); `cas model import PART.step [--out FILE]` writes what can be
-//! carried into the model format: the sidecar `PART.step.json` of the faces' roles and
-//! tolerances, which `--model PART.step` reads.
+//! area, bounding box); `cas model import PART.step [--out PART.json]` converts it to the model
+//! JSON (every face with its exact surface, its edge loops as `boundary`, and the roles and
+//! tolerances of the sidecar `PART.step.json` when there is one), ready for a user to add
+//! roles and tolerances; with `--sidecar` it writes a sidecar `PART.step.json` listing the faces
+//! instead (the STEP file then stays the model: `--model PART.step` reads both).
 
 use super::{load_step, print, Failure, Streams};
 use std::fmt::Write as _;
@@ -19,9 +21,13 @@ pub struct Args {
     /// List the catalog models.
     #[arg(long)]
     list: bool,
-    /// `import`: the model JSON to write (default: PART.json beside the STEP file).
+    /// `import`: the file to write (default: PART.json beside the STEP file; with `--sidecar`,
+    /// PART.step.json).
     #[arg(long)]
     out: Option<String>,
+    /// `import`: write the sidecar of the faces' roles and tolerances instead of the model.
+    #[arg(long)]
+    sidecar: bool,
     /// Import the faces that are supported and list the others instead of failing.
     #[arg(long)]
     skip_unsupported: bool,
@@ -61,7 +67,12 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             if name == "info" {
                 info(&imported, file, a.json, io)
             } else {
-                import(&imported, file, a.out.as_deref(), io)
+                let out = a.out.clone();
+                if a.sidecar {
+                    sidecar(&imported, file, out.as_deref(), io)
+                } else {
+                    import(&imported, file, out.as_deref(), io)
+                }
             }
         }
         _ => {
@@ -180,11 +191,40 @@ fn info(
     Ok(0)
 }
 
-/// `cas model import`: the faces' ids, surface types and STEP instances with the fields a user
-/// adds (role, tolerance, allowance), written as the sidecar `PART.step.json` that `--model
-/// PART.step` reads — the exact trimmed faces stay in the STEP file, which the model format
-/// cannot carry yet.
+/// `cas model import`: the model JSON of the imported faces (exact surfaces, edge loops,
+/// sidecar roles and tolerances), to `out` or PART.json beside the STEP file.
 fn import(
+    imp: &surfaces::step::Imported,
+    file: &str,
+    out: Option<&str>,
+    io: &mut Streams<'_>,
+) -> Result<u8, Failure> {
+    let path = out.map_or_else(
+        || {
+            std::path::Path::new(file)
+                .with_extension("json")
+                .to_string_lossy()
+                .into_owned()
+        },
+        str::to_string,
+    );
+    let text = serde_json::to_string_pretty(&imp.model.to_json_value())
+        .map_err(|e| Failure(1, format!("cannot write JSON: {e}")))?;
+    std::fs::write(&path, format!("{text}\n"))
+        .map_err(|e| Failure(1, format!("{path}: cannot write: {e}")))?;
+    print(
+        io,
+        &format!(
+            "{path}: the model of {file}, {} faces with their edge loops (add roles and tolerances; read by --model {path})\n",
+            imp.model.faces().len()
+        ),
+    )?;
+    Ok(0)
+}
+
+/// `cas model import --sidecar`: the faces' ids with the fields a user adds (role, tolerance,
+/// allowance), written as the sidecar `PART.step.json` that `--model PART.step` reads.
+fn sidecar(
     imp: &surfaces::step::Imported,
     file: &str,
     out: Option<&str>,

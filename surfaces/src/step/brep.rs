@@ -1,8 +1,8 @@
 //! The B-rep of an exchange file as the faces of a [`Model`]: shells, advanced faces, their
 //! loops and edges, the surfaces and curves, and the length unit.
 //!
-//! Analytic STEP surfaces become the analytic surfaces of this crate (a PLANE a [`Plane`], a
-//! TOROIDAL_SURFACE a [`Torus`], …), placed by their
+//! Analytic STEP surfaces become the analytic surfaces of this crate (a PLANE a [`crate::analytic::Plane`], a
+//! TOROIDAL_SURFACE a [`crate::analytic::Torus`], …), placed by their
 //! AXIS2_PLACEMENT_3D, so that the symmetry of a face and its closed-form foot points are found
 //! as for any other model; B-spline surfaces (rational too) become [`NurbsSurface`]s. Each face
 //! is bounded by its loops ([`crate::boundary`]); its outward normal is the surface normal,
@@ -32,7 +32,7 @@
 use super::geometry::{bspline_curve, parameters, surface};
 use super::part21::{Exchange, Value};
 use super::reader::{Reader, R};
-use crate::boundary::{unwrap, BoundaryLoop, EdgeCurve, FaceBoundary};
+use crate::boundary::{first_gap, periods, unwrap, BoundaryLoop, EdgeCurve, FaceBoundary};
 use crate::nurbs::NurbsSurface;
 use crate::{AnySurface, Face, Model, Surface};
 use core::f64::consts::TAU;
@@ -344,8 +344,7 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
     let same_sense = r.boolean(f, p, 3)?;
     let (ty, surface, placement) = surface(r, surface_ref)?;
     let local = placement.inverse();
-    let period_u = surface.domain().periodic_u.then_some(TAU);
-    let period_v = surface.domain().periodic_v.then_some(TAU);
+    let (period_u, period_v) = periods(&surface.domain());
     let mut loops = Vec::new();
     let mut loop_areas = Vec::new();
     for b in bounds {
@@ -369,26 +368,15 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
             return Err(r.err(Some(lp), "an edge loop without edges"));
         }
         // Closed: each edge starts where the previous ended.
-        let tol = 1e-6
-            * (1.0
-                + edges
-                    .iter()
-                    .map(|e| e.point(0.0).norm())
-                    .fold(0.0, f64::max));
-        for k in 0..edges.len() {
-            let end = edges[k].point(1.0);
-            let next = edges[(k + 1) % edges.len()].point(0.0);
-            if (end - next).norm() > tol.max(1e-6) {
-                return Err(r.err(
-                    Some(lp),
-                    format!(
-                        "the loop does not close: edge {} ends {:.3e} mm from where edge {} starts",
-                        k + 1,
-                        (end - next).norm(),
-                        (k + 2 - 1) % edges.len() + 1
-                    ),
-                ));
-            }
+        if let Some((k, gap)) = first_gap(&edges) {
+            return Err(r.err(
+                Some(lp),
+                format!(
+                    "the loop does not close: edge {} ends {gap:.3e} mm from where edge {} starts",
+                    k + 1,
+                    (k + 1) % edges.len() + 1
+                ),
+            ));
         }
         // The polygon of the point-in-face test: 2° pieces, 4× finer where an ellipse or a
         // B-spline edge lies on a curved surface (its image in (u, v) bends there).
