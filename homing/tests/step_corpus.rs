@@ -72,6 +72,7 @@ fn check_with(name: &str, options: &ImportOptions) {
     assert_eq!(back.to_json_string(), text, "{name}: the JSON round trip");
     let from_json: Vec<HomeSurface> = back.faces().iter().map(HomeSurface::new).collect();
     let mut worst_json = 0.0f64;
+    let mut worst_at = String::new();
     let (mut worst_face, mut worst_shape, mut nearer) = (0.0f64, 0.0f64, 0usize);
     let mut farther: Vec<f64> = Vec::new();
     for row in r["points"].as_array().unwrap() {
@@ -105,7 +106,15 @@ fn check_with(name: &str, options: &ImportOptions) {
             if ours < occt - 1e-6 {
                 nearer += 1;
             }
-            worst_face = worst_face.max((ours - occt).abs());
+            if (ours - occt).abs() > worst_face {
+                worst_face = (ours - occt).abs();
+                worst_at = format!(
+                    "face {} ({}) at {:?}, ours {ours:.9} OCCT {occt:.9}",
+                    faces[i].id(),
+                    want[i],
+                    p
+                );
+            }
         }
         // OCCT's distance to the solid is 0 inside it; to its boundary it is the nearest face's.
         let all = row["faces"]
@@ -130,13 +139,16 @@ fn check_with(name: &str, options: &ImportOptions) {
         worst_shape = worst_shape.max((best - occt).abs());
     }
     eprintln!("{name}: {} faces; worst |ours − OCCT| per face {worst_face:.1e} mm, nearest face {worst_shape:.1e} mm; {nearer} face distances nearer than OCCT's by > 1e-6; {} farther by > 1e-9 (worst {:.1e})", faces.len(), farther.len(), farther.iter().copied().fold(0.0, f64::max));
+    eprintln!("{name}: the largest difference: {worst_at}");
     assert!(farther.is_empty());
     assert!(
         worst_json <= 1e-12,
         "{name}: read back from the model JSON, distances differ by {worst_json:e}"
     );
-    assert!(worst_face <= 1e-6, "{name}: {worst_face}");
-    assert!(worst_shape <= 1e-6, "{name}: {worst_shape}");
+    // The acceptance asks for 1e-6; every part agrees to 6e-12, and 1e-9 catches what 1e-6
+    // let through (B-spline edge ends found on 400 samples only: 5.9e-7 mm on freeform-holed).
+    assert!(worst_face <= 1e-9, "{name}: {worst_face}");
+    assert!(worst_shape <= 1e-9, "{name}: {worst_shape}");
 }
 
 #[test]
@@ -239,4 +251,25 @@ fn offsets_of_analytic_surfaces_stay_analytic() {
         .collect();
     assert_eq!(kinds, ["plane", "cylinder", "sphere", "cone", "torus"]);
     check("offsets");
+}
+
+/// The freeform part drilled through and with a corner cut away: its B-spline top and bottom
+/// are trimmed inside their parameter box (outer loops crossing the box, a hole each), bounded
+/// by B-spline intersection curves.
+#[test]
+fn b_spline_faces_trimmed_inside_their_box() {
+    let (imp, _) = corpus("freeform-holed");
+    let holed: Vec<usize> = imp
+        .model
+        .faces()
+        .iter()
+        .filter(|f| f.surface().type_name() == "nurbs")
+        .map(|f| f.boundary().unwrap().loops.len())
+        .collect();
+    assert_eq!(
+        holed,
+        [2, 2],
+        "two B-spline faces, each an outer loop and a hole"
+    );
+    check("freeform-holed");
 }

@@ -119,6 +119,7 @@ fn model_info_lists_every_face_with_occt_areas() {
         "inclined-hole",
         "knob",
         "offsets",
+        "freeform-holed",
     ] {
         let j = cas_json(&["model", "info", &corpus(name), "--json"]);
         let r: Value = serde_json::from_str(
@@ -161,6 +162,7 @@ fn localize_and_deviations_on_step_parts() {
         "inclined-hole",
         "knob",
         "offsets",
+        "freeform-holed",
     ] {
         let path = corpus(name);
         let m = model(&path);

@@ -15,21 +15,22 @@
 //! SHELL_BASED_SURFACE_MODEL, ADVANCED_FACE (and FACE_SURFACE), FACE_OUTER_BOUND, FACE_BOUND,
 //! EDGE_LOOP, VERTEX_LOOP (skipped: no extent), ORIENTED_EDGE, EDGE_CURVE, VERTEX_POINT;
 //! PLANE, CYLINDRICAL_SURFACE, CONICAL_SURFACE, SPHERICAL_SURFACE, TOROIDAL_SURFACE,
-//! B_SPLINE_SURFACE_WITH_KNOTS and its rational complex form (B-spline faces bounded by their
-//! natural boundary only), SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve,
+//! B_SPLINE_SURFACE_WITH_KNOTS and its rational complex form (trimmed by any loops: the edges
+//! are mapped into (u, v) by Gauss–Newton inversion, continued from sample to sample),
+//! SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve,
 //! SURFACE_OF_REVOLUTION of a B-spline curve in a plane through the axis, OFFSET_SURFACE of an
 //! analytic surface (itself analytic: a plane, a cylinder or sphere of another radius, …);
 //! LINE, CIRCLE, ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE and
 //! SEAM_CURVE (their 3-D curve; the boundary in (u, v) is the 3-D edges' projection, PCURVEs are
 //! not read); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot),
 //! angles in radians or degrees. The rest (offsets of B-spline and swept surfaces, extrusions
-//! and revolutions of other curves, B-spline faces trimmed inside their box, loops that go round
+//! and revolutions of other curves, loops that go round
 //! a periodic direction without a seam edge) is an error naming the face, or skipped and listed
 //! with `skip_unsupported`. Assemblies that place components (ITEM_DEFINED_TRANSFORMATION
 //! between different placements, MAPPED_ITEM) are refused: every shell is read in the file's
 //! one coordinate system.
 
-use super::geometry::{bspline_curve, parameters, surface};
+use super::geometry::{bspline_curve, invert_curve, parameters, surface};
 use super::part21::{Exchange, Value};
 use super::reader::{Reader, R};
 use crate::boundary::{first_gap, periods, unwrap, BoundaryLoop, EdgeCurve, FaceBoundary};
@@ -394,22 +395,17 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
             period_u,
             period_v,
         )?;
-        // The area inside the loop (Green's theorem on 4× and 8× finer polygons, extrapolated;
-        // a B-spline face, bounded by its natural boundary, is integrated over its box instead).
-        if matches!(surface, AnySurface::Nurbs(_)) {
-            loop_areas.push(green(&surface, &uv));
-        } else {
-            // Richardson: the trapezoidal error is c h² on the curved edges.
-            let a4 = green(
-                &surface,
-                &loop_uv(r, f, &surface, &local, &edges, 4, period_u, period_v)?,
-            );
-            let a8 = green(
-                &surface,
-                &loop_uv(r, f, &surface, &local, &edges, 8, period_u, period_v)?,
-            );
-            loop_areas.push((4.0 * a8 - a4) / 3.0);
-        }
+        // The area inside the loop: Green's theorem on 4× and 8× finer polygons, extrapolated
+        // (Richardson: the trapezoidal error is c h² on the curved edges).
+        let a4 = green(
+            &surface,
+            &loop_uv(r, f, &surface, &local, &edges, 4, period_u, period_v)?,
+        );
+        let a8 = green(
+            &surface,
+            &loop_uv(r, f, &surface, &local, &edges, 8, period_u, period_v)?,
+        );
+        loop_areas.push((4.0 * a8 - a4) / 3.0);
         if let (Some(first), Some(last)) = (uv.first(), uv.last()) {
             // Unwrapped, a loop that goes round a periodic direction (without a seam) does not
             // close in the parameter plane.
@@ -434,26 +430,25 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
             loops[k].outer = true;
         }
     }
-    if let AnySurface::Nurbs(n) = &surface {
-        // A B-spline face: only its natural boundary (every loop point on the box edge).
-        let d = n.domain();
-        let on_edge = |p: &[f64; 2]| {
+    // A B-spline face bounded by its natural boundary (one loop, every point on the box's
+    // edges): its area is that of the whole patch.
+    let natural = match &surface {
+        AnySurface::Nurbs(n) => {
+            let d = n.domain();
             let e = 1e-6 * (d.u.length() + d.v.length());
-            (p[0] - d.u.min).abs() < e
-                || (p[0] - d.u.max).abs() < e
-                || (p[1] - d.v.min).abs() < e
-                || (p[1] - d.v.max).abs() < e
-        };
-        if loops.len() != 1 || !loops[0].uv.iter().all(on_edge) {
-            return Err(r.err(
-                Some(f),
-                "a B-spline face trimmed inside its parameter box is not supported yet",
-            ));
+            let on_edge = |p: &[f64; 2]| {
+                (p[0] - d.u.min).abs() < e
+                    || (p[0] - d.u.max).abs() < e
+                    || (p[1] - d.v.min).abs() < e
+                    || (p[1] - d.v.max).abs() < e
+            };
+            loops.len() == 1 && loops[0].uv.iter().all(on_edge)
         }
-    }
+        _ => false,
+    };
     // The outer loop's area less the holes'.
     let area = match &surface {
-        AnySurface::Nurbs(n) => nurbs_area(n),
+        AnySurface::Nurbs(n) if natural => nurbs_area(n),
         _ => {
             let (mut outer, mut holes) = (0.0, 0.0);
             for (l, a) in loops.iter().zip(&loop_areas) {
@@ -571,6 +566,17 @@ fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
         }
         return sum.abs();
     }
+    if let AnySurface::Nurbs(n) = s {
+        // g = ‖ψ_u × ψ_v‖ depends on both: ∬ g du dv = |∮ M(u, v) dv| with
+        // M(u, v) = ∫ g(s, v) ds from the box's u_min to u (Gauss–Legendre on the knot spans).
+        let m: Vec<f64> = uv.iter().map(|&[u, v]| nurbs_strip(n, u, v)).collect();
+        let k = uv.len();
+        for i in 0..k {
+            let j = (i + 1) % k;
+            sum += 0.5 * (m[i] + m[j]) * (uv[j][1] - uv[i][1]);
+        }
+        return sum.abs();
+    }
     if let AnySurface::Revolution(rev) = s {
         // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = |∮ u g(v) dv|.
         let h = |u: f64, v: f64| {
@@ -592,28 +598,61 @@ fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
     sum.abs()
 }
 
+/// ∫ ‖ψ_u × ψ_v‖(s, v) ds from the domain's u_min to u: 4-point Gauss–Legendre on each knot
+/// span, each span split in 4.
+fn nurbs_strip(n: &NurbsSurface, u: f64, v: f64) -> f64 {
+    let d = n.domain();
+    let u = d.u.clamp(u);
+    let mut cuts: Vec<f64> = n
+        .knots_u()
+        .iter()
+        .copied()
+        .filter(|k| *k > d.u.min && *k < u)
+        .collect();
+    cuts.dedup();
+    cuts.insert(0, d.u.min);
+    cuts.push(u);
+    let mut total = 0.0;
+    for w in cuts.windows(2) {
+        for k in 0..4 {
+            let (a, b) = (
+                w[0] + (w[1] - w[0]) * k as f64 / 4.0,
+                w[0] + (w[1] - w[0]) * (k + 1) as f64 / 4.0,
+            );
+            for (x, wt) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
+                let s = 0.5 * (a + b) + 0.5 * (b - a) * x;
+                let der = n.derivatives(s, v);
+                total += wt * 0.5 * (b - a) * der.du.cross(&der.dv).norm();
+            }
+        }
+    }
+    total
+}
+
+/// The 4-point Gauss–Legendre nodes on [-1, 1] and their weights.
+const GAUSS4: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
+];
+const GAUSS4_WEIGHTS: [f64; 4] = [
+    0.347_854_845_137_453_9,
+    0.652_145_154_862_546_1,
+    0.652_145_154_862_546_1,
+    0.347_854_845_137_453_9,
+];
+
 /// The area of a whole B-spline patch: Gauss–Legendre, 4 × 4 points in each of 64 × 64 cells.
 fn nurbs_area(n: &NurbsSurface) -> f64 {
     let d = n.domain();
-    let x = [
-        -0.861_136_311_594_052_6,
-        -0.339_981_043_584_856_3,
-        0.339_981_043_584_856_3,
-        0.861_136_311_594_052_6,
-    ];
-    let w = [
-        0.347_854_845_137_453_9,
-        0.652_145_154_862_546_1,
-        0.652_145_154_862_546_1,
-        0.347_854_845_137_453_9,
-    ];
     let k = 64;
     let (hu, hv) = (d.u.length() / k as f64, d.v.length() / k as f64);
     let mut a = 0.0;
     for i in 0..k {
         for j in 0..k {
-            for (xa, wa) in x.iter().zip(&w) {
-                for (xb, wb) in x.iter().zip(&w) {
+            for (xa, wa) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
+                for (xb, wb) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
                     let u = d.u.min + hu * (i as f64 + 0.5 + 0.5 * xa);
                     let v = d.v.min + hv * (j as f64 + 0.5 + 0.5 * xb);
                     let der = n.derivatives(u, v);
@@ -713,17 +752,8 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
     if inst.part("B_SPLINE_CURVE_WITH_KNOTS").is_some() {
         let c = bspline_curve(r, curve)?;
         let dom = c.domain();
-        let param_of = |q: &Vector3<f64>| {
-            let n = 400;
-            (0..=n)
-                .map(|k| dom.min + dom.length() * k as f64 / n as f64)
-                .min_by(|a, b| {
-                    (c.eval(*a).point - q)
-                        .norm()
-                        .total_cmp(&(c.eval(*b).point - q).norm())
-                })
-                .unwrap_or(dom.min)
-        };
+        // The vertices' parameters: the nearest sample, refined by Newton's method.
+        let param_of = |q: &Vector3<f64>| invert_curve(&c, *q, None);
         let (t0, t1) = if (start - end).norm() <= 1e-9 * (1.0 + start.norm()) {
             if forward {
                 (dom.min, dom.max)

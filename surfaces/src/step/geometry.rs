@@ -248,8 +248,8 @@ fn offset(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> {
     })
 }
 
-/// The parameter of the point of a planar curve nearest `q` (in the curve's plane): the best
-/// of 257 samples, then Newton steps kept in the domain.
+/// The parameter of the point of a curve nearest `q`: the best of 257 samples, then Newton
+/// steps kept in the domain.
 pub(super) fn invert_curve(c: &NurbsCurve, q: Vector3<f64>, hint: Option<f64>) -> f64 {
     let d = c.domain();
     // From the previous sample of a loop (continuation), kept when it lands on the point.
@@ -483,7 +483,7 @@ pub(super) fn parameters(
         AnySurface::Cone(c) => [ang(q.y, q.x), q.z / c.half_angle().cos()],
         AnySurface::Sphere(_) => [ang(q.y, q.x), q.z.atan2(q.xy().norm())],
         AnySurface::Torus(t) => [ang(q.y, q.x), q.z.atan2(q.xy().norm() - t.major_radius())],
-        AnySurface::Nurbs(n) => invert(n, q),
+        AnySurface::Nurbs(n) => invert(n, q, prev),
         AnySurface::Extrusion(e) => [
             invert_curve(e.curve(), Vector3::new(q.x, q.y, 0.0), prev.map(|p| p[0])),
             q.z,
@@ -500,9 +500,17 @@ pub(super) fn parameters(
     })
 }
 
-/// The parameters of the point of a B-spline surface nearest `q`: the best of a 33 × 33 grid,
-/// then Gauss–Newton steps kept in the box.
-fn invert(n: &NurbsSurface, q: &Vector3<f64>) -> [f64; 2] {
+/// The parameters of the point of a B-spline surface nearest `q`: from `hint` (the previous
+/// sample of a loop) when Gauss–Newton steps from there converge onto the point (within 1e-6
+/// of the surface's size: intersection edges lie within their tolerance of the surface), else
+/// the best of a 33 × 33 grid, then Gauss–Newton steps kept in the box.
+fn invert(n: &NurbsSurface, q: &Vector3<f64>, hint: Option<[f64; 2]>) -> [f64; 2] {
+    if let Some([u, v]) = hint {
+        let (u, v, converged) = gauss_newton(n, q, u, v);
+        if converged && (n.point(u, v) - q).norm() <= 1e-6 * (1.0 + n.size()) {
+            return [u, v];
+        }
+    }
     let d = n.domain();
     let k = 32;
     let mut best = (d.u.min, d.v.min, f64::INFINITY);
@@ -518,7 +526,14 @@ fn invert(n: &NurbsSurface, q: &Vector3<f64>) -> [f64; 2] {
             }
         }
     }
-    let (mut u, mut v) = (best.0, best.1);
+    let (u, v, _) = gauss_newton(n, q, best.0, best.1);
+    [u, v]
+}
+
+/// Gauss–Newton steps for the foot of `q` on a B-spline surface from (u, v), kept in the box:
+/// (u, v, whether the steps converged).
+fn gauss_newton(n: &NurbsSurface, q: &Vector3<f64>, mut u: f64, mut v: f64) -> (f64, f64, bool) {
+    let d = n.domain();
     for _ in 0..30 {
         let der = n.derivatives(u, v);
         let r = der.point - q;
@@ -529,12 +544,15 @@ fn invert(n: &NurbsSurface, q: &Vector3<f64>) -> [f64; 2] {
             der.dv.dot(&der.dv),
         );
         let b = nalgebra::Vector2::new(-r.dot(&der.du), -r.dot(&der.dv));
-        let Some(step) = a.lu().solve(&b) else { break };
-        u = d.u.clamp(u + step.x);
-        v = d.v.clamp(v + step.y);
-        if step.norm() < 1e-14 * (1.0 + d.u.length() + d.v.length()) {
-            break;
+        let Some(step) = a.lu().solve(&b) else {
+            return (u, v, false);
+        };
+        let (nu, nv) = (d.u.clamp(u + step.x), d.v.clamp(v + step.y));
+        let moved = (nu - u).hypot(nv - v);
+        (u, v) = (nu, nv);
+        if moved < 1e-14 * (1.0 + d.u.length() + d.v.length()) {
+            return (u, v, true);
         }
     }
-    [u, v]
+    (u, v, false)
 }

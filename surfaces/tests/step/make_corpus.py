@@ -131,6 +131,17 @@ def freeform():
     return BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, -15)).Shape()
 
 
+def freeform_holed():
+    """The freeform part with a ⌀10 hole drilled through at (30, 20) and the corner beyond
+    x = 45, y = 28 cut away: its B-spline top and bottom are trimmed inside their parameter box
+    (outer loops through the box, holes), bounded by B-spline intersection edges."""
+    s = freeform()
+    hole = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(30, 20, -30), gp_Dir(0, 0, 1)), 5.0, 80.0).Shape()
+    s = BRepAlgoAPI_Cut(s, hole).Shape()
+    corner = BRepPrimAPI_MakeBox(gp_Pnt(45, 28, -30), 30.0, 30.0, 80.0).Shape()
+    return BRepAlgoAPI_Cut(s, corner).Shape()
+
+
 def inclined_hole():
     """A 60 × 40 × 20 block with a ⌀10 hole drilled at 30° from the vertical through it: the
     hole meets the top and bottom faces in ellipses."""
@@ -291,6 +302,8 @@ if __name__ == "__main__":
     reference("inclined-hole", None, hole=(30, 20))
     write(a, os.path.join(HERE, "block-bore-ap242.step"), schema="AP242DIS")
     reference("block-bore-ap242", a)
+    write(freeform_holed(), os.path.join(HERE, "freeform-holed.step"))
+    reference("freeform-holed", None, box=((-10, 70), (-10, 50), (-5, 35)), hole=(30, 20))
     write(knob(), os.path.join(HERE, "knob.step"))
     reference("knob", None, box=((-22, 22), (-22, 22), (-6, 36)), hole=(0, 0))
     write(offsets(), os.path.join(HERE, "offsets.step"))
