@@ -201,6 +201,43 @@ impl EdgeCurve {
     }
 }
 
+/// Whether `test(shift)` holds for a shift of x by whole periods (0 when not periodic) that
+/// puts x into [lo, hi]; the shifts −2p … 2p are tried.
+fn within_some_shift(
+    x: f64,
+    lo: f64,
+    hi: f64,
+    period: Option<f64>,
+    test: impl Fn(f64) -> bool,
+) -> bool {
+    let shifts: &[f64] = match period {
+        Some(_) => &[0.0, -1.0, 1.0, -2.0, 2.0],
+        None => &[0.0],
+    };
+    let p = period.unwrap_or(0.0);
+    shifts.iter().any(|k| {
+        let s = k * p;
+        x + s >= lo && x + s <= hi && test(s)
+    })
+}
+
+/// The even-odd rule for a closed polygon (a ray towards +u).
+fn in_polygon(uv: &[[f64; 2]], u: f64, v: f64) -> bool {
+    let mut inside = false;
+    let n = uv.len();
+    for i in 0..n {
+        let [ua, va] = uv[i];
+        let [ub, vb] = uv[(i + 1) % n];
+        if (va > v) != (vb > v) {
+            let at = ua + (v - va) / (vb - va) * (ub - ua);
+            if u < at {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
 /// The first place where a loop of edges does not close: (k, gap) when edge k (from 0) ends
 /// more than 1e-6 (relative to the loop's size, and at least 1e-6 mm) from where edge k + 1
 /// (cyclically) starts.
@@ -283,42 +320,25 @@ impl FaceBoundary {
         }
     }
 
-    /// Whether (u, v) lies inside the face (even-odd rule over every loop; periodic directions
-    /// tried at ± one period).
+    /// Whether (u, v) lies inside the face: the even-odd rule over the loops, each loop's
+    /// polygon tested at the point shifted by whole periods into its box (a loop spans at most
+    /// one period, so on a periodic surface a point is inside a loop for one shift or none; a
+    /// hole across the seam is found whichever side of it the point is given on).
     pub fn contains(&self, u: f64, v: f64) -> bool {
-        let shifts = |p: Option<f64>| match p {
-            Some(p) => vec![0.0, -p, p, -2.0 * p, 2.0 * p],
-            None => vec![0.0],
-        };
-        for du in shifts(self.period_u) {
-            for dv in shifts(self.period_v) {
-                if self.contains_exactly(u + du, v + dv) {
-                    return true;
-                }
-            }
-        }
-        false
-    }
-
-    fn contains_exactly(&self, u: f64, v: f64) -> bool {
         let mut inside = false;
         for (k, l) in self.loops.iter().enumerate() {
-            // A loop whose box is below, above or left of the point cannot cross its ray (+u).
-            if let Some(b) = self.boxes.get(k) {
-                if v < b[2] || v > b[3] || u > b[1] {
-                    continue;
-                }
-            }
-            let n = l.uv.len();
-            for i in 0..n {
-                let [ua, va] = l.uv[i];
-                let [ub, vb] = l.uv[(i + 1) % n];
-                if (va > v) != (vb > v) {
-                    let at = ua + (v - va) / (vb - va) * (ub - ua);
-                    if u < at {
-                        inside = !inside;
-                    }
-                }
+            let b = self.boxes.get(k).copied().unwrap_or([
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+            ]);
+            if within_some_shift(u, b[0], b[1], self.period_u, |du| {
+                within_some_shift(v, b[2], b[3], self.period_v, |dv| {
+                    in_polygon(&l.uv, u + du, v + dv)
+                })
+            }) {
+                inside = !inside;
             }
         }
         inside
@@ -410,6 +430,32 @@ mod tests {
         assert!(b.contains(6.5 - tau, 0.5));
         assert!(b.contains(0.3, 0.5)); // 0.3 + 2π = 6.58
         assert!(!b.contains(2.0, 0.5));
+    }
+
+    /// A cylinder's band u ∈ [0, 2π], v ∈ [0, 1] with a hole across the seam (u ∈ [−0.2, 0.2]):
+    /// a point in the hole is outside whichever side of the seam it is given on (each loop is
+    /// tested at its own shift; one shift for all loops found the band without the hole).
+    #[test]
+    fn a_hole_across_the_seam() {
+        let tau = core::f64::consts::TAU;
+        let hole = BoundaryLoop {
+            edges: vec![],
+            uv: vec![[-0.2, 0.4], [0.2, 0.4], [0.2, 0.6], [-0.2, 0.6]],
+            outer: false,
+        };
+        let band = BoundaryLoop {
+            edges: vec![],
+            uv: vec![[0.0, 0.0], [tau, 0.0], [tau, 1.0], [0.0, 1.0]],
+            outer: true,
+        };
+        let b = FaceBoundary::new(vec![band, hole], Some(tau), None);
+        assert!(!b.contains(0.1, 0.5));
+        assert!(!b.contains(tau - 0.1, 0.5));
+        assert!(!b.contains(-0.1, 0.5));
+        assert!(b.contains(tau - 0.3, 0.5));
+        assert!(b.contains(3.0, 0.5));
+        assert!(b.contains(-0.1, 0.3));
+        assert!(!b.contains(3.0, 1.5));
     }
 
     #[test]

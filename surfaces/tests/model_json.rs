@@ -339,7 +339,7 @@ fn face_boundaries_read_back_and_bad_ones_are_named() {
         ),
         (
             Box::new(
-                |b| b["loops"][0]["edges"][0] = json!({"type": "arc", "center": [5, 0, 0], "x_axis": [1, 0, 0], "y_axis": [0.5, 1, 0], "radius": 5, "t0": 3.141592653589793, "t1": 6.283185307179586}),
+                |b| b["loops"][0]["edges"][0] = json!({"type": "arc", "center": [5, 0, 0], "x_axis": [1, 0, 0], "y_axis": [0.5, 1, 0], "radius": 5, "t0": std::f64::consts::PI, "t1": std::f64::consts::TAU}),
             ),
             vec!["P1", "boundary.loops[0].edges[0].x_axis", "orthogonal unit"],
         ),

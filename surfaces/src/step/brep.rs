@@ -23,10 +23,11 @@
 //! LINE, CIRCLE, ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE and
 //! SEAM_CURVE (their 3-D curve; the boundary in (u, v) is the 3-D edges' projection, PCURVEs are
 //! not read); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot),
-//! angles in radians or degrees. The rest (offsets of B-spline and swept surfaces, extrusions
-//! and revolutions of other curves, loops that go round
-//! a periodic direction without a seam edge) is an error naming the face, or skipped and listed
-//! with `skip_unsupported`. Assemblies that place components (ITEM_DEFINED_TRANSFORMATION
+//! angles in radians or degrees. Periodic faces may come with seam edges or without them (a
+//! cylinder between two circles, a spherical cap inside one: see the face reader). The rest
+//! (offsets of B-spline and swept surfaces, extrusions and revolutions of other curves, loops
+//! that go round v, or round u more than once, without a seam edge) is an error naming the
+//! face, or skipped and listed with `skip_unsupported`. Assemblies that place components (ITEM_DEFINED_TRANSFORMATION
 //! between different placements, MAPPED_ITEM) are refused: every shell is read in the file's
 //! one coordinate system.
 
@@ -338,7 +339,67 @@ fn placements_are_identities(r: &Reader<'_>) -> R<()> {
     Ok(())
 }
 
+/// A loop of a face as the file gives it: its edges (each from where the previous ended),
+/// whether it is the FACE_OUTER_BOUND, and the bound's orientation flag.
+struct RawLoop {
+    n: u64,
+    edges: Vec<EdgeCurve>,
+    outer: bool,
+    sense: bool,
+}
+
+/// The loop of a face bound `b` (none for a VERTEX_LOOP, which has no extent).
+fn read_loop(r: &Reader<'_>, f: u64, b: &Value) -> R<Option<RawLoop>> {
+    let b = b
+        .as_ref_id()
+        .ok_or_else(|| r.err(Some(f), "a face's bounds must be references"))?;
+    let (kind, bp) = r.params(b, &["FACE_OUTER_BOUND", "FACE_BOUND"])?;
+    let lp = r.reference(b, bp, 1)?;
+    let sense = r.boolean(b, bp, 2).unwrap_or(true);
+    if r.params(lp, &["VERTEX_LOOP"]).is_ok() {
+        return Ok(None);
+    }
+    let (_, lpp) = r.params(lp, &["EDGE_LOOP"])?;
+    let mut edges = Vec::new();
+    for oe in r.list(lp, lpp, 1)? {
+        let oe = oe
+            .as_ref_id()
+            .ok_or_else(|| r.err(Some(lp), "a loop's edges must be references"))?;
+        edges.push(oriented_edge(r, oe)?);
+    }
+    if edges.is_empty() {
+        return Err(r.err(Some(lp), "an edge loop without edges"));
+    }
+    // Closed: each edge starts where the previous ended.
+    if let Some((k, gap)) = first_gap(&edges) {
+        return Err(r.err(
+            Some(lp),
+            format!(
+                "the loop does not close: edge {} ends {gap:.3e} mm from where edge {} starts",
+                k + 1,
+                (k + 1) % edges.len() + 1
+            ),
+        ));
+    }
+    Ok(Some(RawLoop {
+        n: lp,
+        edges,
+        outer: kind == "FACE_OUTER_BOUND",
+        sense,
+    }))
+}
+
 /// One face: its surface, placement, orientation and loops; its STEP surface type and area.
+///
+/// A loop that goes once round the periodic direction u without a seam edge (a full cylinder
+/// bounded by two circles, a spherical cap by one, as some writers give them) is not closed in
+/// the unwrapped parameter plane: it is closed there by the level v = V, up from its end, back
+/// along V and down to its start. With V above every such loop, the even-odd rule gives the
+/// band between two of them; a face with an odd number of them holds a pole, and V is the
+/// domain's end on the side the loops' orientation puts the face (the face lies left of its
+/// loops seen from its outward normal: above a loop that runs towards +u when the face agrees
+/// with ψ_u × ψ_v). Its area is the sum of the closed polygons' signed areas (the levels
+/// cancel), less the holes'.
 fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)> {
     let bounds = r.list(f, p, 1)?;
     let surface_ref = r.reference(f, p, 2)?;
@@ -346,87 +407,90 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
     let (ty, surface, placement) = surface(r, surface_ref)?;
     let local = placement.inverse();
     let (period_u, period_v) = periods(&surface.domain());
-    let mut loops = Vec::new();
-    let mut loop_areas = Vec::new();
+    let mut raws = Vec::new();
     for b in bounds {
-        let b = b
-            .as_ref_id()
-            .ok_or_else(|| r.err(Some(f), "a face's bounds must be references"))?;
-        let (kind, bp) = r.params(b, &["FACE_OUTER_BOUND", "FACE_BOUND"])?;
-        let lp = r.reference(b, bp, 1)?;
-        if r.params(lp, &["VERTEX_LOOP"]).is_ok() {
-            continue; // a point: no extent
-        }
-        let (_, lpp) = r.params(lp, &["EDGE_LOOP"])?;
-        let mut edges = Vec::new();
-        for oe in r.list(lp, lpp, 1)? {
-            let oe = oe
-                .as_ref_id()
-                .ok_or_else(|| r.err(Some(lp), "a loop's edges must be references"))?;
-            edges.push(oriented_edge(r, oe)?);
-        }
-        if edges.is_empty() {
-            return Err(r.err(Some(lp), "an edge loop without edges"));
-        }
-        // Closed: each edge starts where the previous ended.
-        if let Some((k, gap)) = first_gap(&edges) {
-            return Err(r.err(
-                Some(lp),
-                format!(
-                    "the loop does not close: edge {} ends {gap:.3e} mm from where edge {} starts",
-                    k + 1,
-                    (k + 1) % edges.len() + 1
-                ),
-            ));
-        }
-        // The polygon of the point-in-face test: 2° pieces, 4× finer where an ellipse or a
-        // B-spline edge lies on a curved surface (its image in (u, v) bends there).
-        let bends = !matches!(surface, AnySurface::Plane(_))
-            && edges
-                .iter()
-                .any(|e| matches!(e, EdgeCurve::Ellipse { .. } | EdgeCurve::Nurbs { .. }));
-        let uv = loop_uv(
-            r,
-            f,
-            &surface,
-            &local,
-            &edges,
-            if bends { 4 } else { 1 },
-            period_u,
-            period_v,
-        )?;
-        // The area inside the loop: Green's theorem on 4× and 8× finer polygons, extrapolated
-        // (Richardson: the trapezoidal error is c h² on the curved edges).
-        let a4 = green(
-            &surface,
-            &loop_uv(r, f, &surface, &local, &edges, 4, period_u, period_v)?,
-        );
-        let a8 = green(
-            &surface,
-            &loop_uv(r, f, &surface, &local, &edges, 8, period_u, period_v)?,
-        );
-        loop_areas.push((4.0 * a8 - a4) / 3.0);
-        if let (Some(first), Some(last)) = (uv.first(), uv.last()) {
-            // Unwrapped, a loop that goes round a periodic direction (without a seam) does not
-            // close in the parameter plane.
-            let open_u = period_u.is_some_and(|p| (first[0] - last[0]).abs() > 0.5 * p);
-            let open_v = period_v.is_some_and(|p| (first[1] - last[1]).abs() > 0.5 * p);
-            if open_u || open_v {
-                return Err(r.err(Some(lp), "the loop runs round the surface's periodic direction without a seam edge: not supported yet"));
-            }
-        }
-        loops.push(BoundaryLoop {
-            edges,
-            uv,
-            outer: kind == "FACE_OUTER_BOUND",
-        });
+        raws.extend(read_loop(r, f, b)?);
     }
-    if loops.is_empty() {
+    if raws.is_empty() {
         return Err(r.err(Some(f), "the face has no edge loop"));
     }
+    let polygon = |l: &RawLoop, refine: usize| {
+        loop_uv(r, f, &surface, &local, &l.edges, refine, period_u, period_v)
+    };
+    // The polygons of the point-in-face test: 2° pieces, 4× finer where an ellipse or a
+    // B-spline edge lies on a curved surface (its image in (u, v) bends there).
+    let mut base = Vec::new();
+    for l in &raws {
+        let bends = !matches!(surface, AnySurface::Plane(_))
+            && l.edges
+                .iter()
+                .any(|e| matches!(e, EdgeCurve::Ellipse { .. } | EdgeCurve::Nurbs { .. }));
+        base.push(polygon(l, if bends { 4 } else { 1 })?);
+    }
+    // How many times each loop goes round u (and v).
+    let mut turns = Vec::new();
+    for (l, uv) in raws.iter().zip(&base) {
+        let (Some(first), Some(last)) = (uv.first(), uv.last()) else {
+            return Err(r.err(Some(l.n), "an edge loop without points"));
+        };
+        let round =
+            |i: usize, p: Option<f64>| p.map_or(0.0, |p| ((last[i] - first[i]) / p).round());
+        let (ku, kv) = (round(0, period_u), round(1, period_v));
+        if kv != 0.0 || ku.abs() > 1.0 {
+            return Err(r.err(Some(l.n), "the loop runs round the surface's v direction, or more than once round u, without a seam edge: not supported yet"));
+        }
+        turns.push(ku);
+    }
+    let (level, shift) = closing_level(r, f, &surface, same_sense, &raws, &base, &turns, period_v)?;
+    // A loop's polygon shifted and closed; the closing sides in `pieces` steps each (the
+    // area's integrands vary along them).
+    let close = |mut uv: Vec<[f64; 2]>, i: usize, pieces: usize| {
+        let k = turns[i];
+        for p in &mut uv {
+            p[1] += shift[i];
+        }
+        if let (Some(p), Some(v_level), Some(&[u0, v0])) = (period_u, level, uv.first()) {
+            if k != 0.0 {
+                for to in [[u0 + k * p, v0], [u0 + k * p, v_level], [u0, v_level]] {
+                    let from = uv.last().copied().unwrap_or(to);
+                    for s in 1..=pieces {
+                        let t = s as f64 / pieces as f64;
+                        uv.push([
+                            from[0] + t * (to[0] - from[0]),
+                            from[1] + t * (to[1] - from[1]),
+                        ]);
+                    }
+                }
+            }
+        }
+        uv
+    };
+    // Each loop's signed area: Green's theorem on 4× and 8× finer polygons, extrapolated
+    // (Richardson: the trapezoidal error is c h² on the curved edges).
+    let mut signed = Vec::new();
+    for (i, l) in raws.iter().enumerate() {
+        let a4 = signed_green(&surface, &close(polygon(l, 4)?, i, 4 * 64));
+        let a8 = signed_green(&surface, &close(polygon(l, 8)?, i, 8 * 64));
+        signed.push((4.0 * a8 - a4) / 3.0);
+    }
+    let winding = turns.iter().any(|k| *k != 0.0);
+    let mut loops: Vec<BoundaryLoop> = raws
+        .iter()
+        .zip(base)
+        .zip(&turns)
+        .enumerate()
+        .map(|(i, ((l, uv), &k))| BoundaryLoop {
+            edges: l.edges.clone(),
+            uv: close(uv, i, 1),
+            // With loops round u, those are the outer ones; the others are holes.
+            outer: if winding { k != 0.0 } else { l.outer },
+        })
+        .collect();
     if !loops.iter().any(|l| l.outer) {
         // Writers may give every loop as a FACE_BOUND: the outer one encloses the most.
-        if let Some(k) = (0..loops.len()).max_by(|&a, &b| loop_areas[a].total_cmp(&loop_areas[b])) {
+        if let Some(k) =
+            (0..loops.len()).max_by(|&a, &b| signed[a].abs().total_cmp(&signed[b].abs()))
+        {
             loops[k].outer = true;
         }
     }
@@ -446,19 +510,33 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
         }
         _ => false,
     };
-    // The outer loop's area less the holes'.
+    let holes: f64 = loops
+        .iter()
+        .zip(&signed)
+        .filter(|(l, _)| !l.outer)
+        .map(|(_, a)| a.abs())
+        .sum();
     let area = match &surface {
         AnySurface::Nurbs(n) if natural => nurbs_area(n),
+        // The closed polygons' signed areas, each in the direction its bound gives it.
+        _ if winding => {
+            raws.iter()
+                .zip(&signed)
+                .zip(&turns)
+                .filter(|(_, k)| **k != 0.0)
+                .map(|((l, a), _)| if l.sense { *a } else { -a })
+                .sum::<f64>()
+                .abs()
+                - holes
+        }
         _ => {
-            let (mut outer, mut holes) = (0.0, 0.0);
-            for (l, a) in loops.iter().zip(&loop_areas) {
-                if l.outer {
-                    outer += a;
-                } else {
-                    holes += a;
-                }
-            }
-            outer - holes
+            loops
+                .iter()
+                .zip(&signed)
+                .filter(|(l, _)| l.outer)
+                .map(|(_, a)| a.abs())
+                .sum::<f64>()
+                - holes
         }
     };
     let boundary = FaceBoundary::new(loops, period_u, period_v);
@@ -467,6 +545,73 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
         .bounded(boundary)
         .map_err(|e| r.err(Some(f), e.to_string()))?;
     Ok((face, ty, area))
+}
+
+/// The level V at which the loops that go round u are closed (none without such loops), and
+/// the shift in v of each loop. Seen from the outward normal a face lies left of its loops:
+/// above (+v) a loop that runs towards +u when the face's normal is ψ_u × ψ_v. On a surface
+/// closed in v (a torus) the loops' order is cyclic: the lowest loop moves up a period until
+/// the face lies below the highest one (between two loops). Then V lies above them all when
+/// they are even in number; with an odd number the face holds a pole, and V is the end of the v
+/// domain on the face's side of the highest loop.
+#[allow(clippy::too_many_arguments)]
+fn closing_level(
+    r: &Reader<'_>,
+    f: u64,
+    surface: &AnySurface,
+    same_sense: bool,
+    raws: &[RawLoop],
+    base: &[Vec<[f64; 2]>],
+    turns: &[f64],
+    period_v: Option<f64>,
+) -> R<(Option<f64>, Vec<f64>)> {
+    let mut shift = vec![0.0; raws.len()];
+    let round: Vec<usize> = (0..raws.len()).filter(|&i| turns[i] != 0.0).collect();
+    let face_above = |i: usize| ((turns[i] > 0.0) == raws[i].sense) == same_sense;
+    let extreme = |shift: &[f64], high: bool| {
+        let level = |i: &usize| {
+            let vs = base[*i].iter().map(|p| p[1] + shift[*i]);
+            if high {
+                vs.fold(f64::NEG_INFINITY, f64::max)
+            } else {
+                -vs.fold(f64::INFINITY, f64::min)
+            }
+        };
+        round
+            .iter()
+            .copied()
+            .max_by(|a, b| level(a).total_cmp(&level(b)))
+    };
+    let Some(mut highest) = extreme(&shift, true) else {
+        return Ok((None, shift));
+    };
+    if let Some(p) = period_v {
+        for _ in 0..round.len() {
+            if !face_above(highest) {
+                break;
+            }
+            if let Some(lowest) = extreme(&shift, false) {
+                shift[lowest] += p;
+            }
+            highest = extreme(&shift, true).unwrap_or(highest);
+        }
+    }
+    let top = base[highest]
+        .iter()
+        .map(|p| p[1] + shift[highest])
+        .fold(f64::NEG_INFINITY, f64::max);
+    if round.len() % 2 == 0 {
+        return Ok((Some(top), shift));
+    }
+    let d = surface.domain().v;
+    let v = if face_above(highest) { d.max } else { d.min };
+    if !v.is_finite() {
+        return Err(r.err(
+            Some(f),
+            "a loop round the surface bounds no finite face (the surface is open on the face's side)",
+        ));
+    }
+    Ok((Some(v), shift))
 }
 
 /// The closed polygon in (u, v) of a loop's edges, `refine` times finer than the edges'
@@ -541,10 +686,11 @@ fn on_axis(s: &AnySurface, q: &Vector3<f64>) -> bool {
     }
 }
 
-/// The area of the surface inside a closed (u, v) polygon: ∬ g(v) du dv = |∮ G(v) du| with
-/// g = ‖ψ_u × ψ_v‖ (1 for a plane, R for a cylinder, v sin α for a cone, R² cos v for a sphere,
-/// r (R + r cos v) for a torus) and G' = g; the trapezoidal rule on each polygon side.
-fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
+/// The signed area of the surface inside a closed (u, v) polygon, positive when the polygon
+/// runs counterclockwise: ∬ g(v) du dv = −∮ G(v) du (Green's theorem) with g = ‖ψ_u × ψ_v‖ (1
+/// for a plane, R for a cylinder, v sin α for a cone, R² cos v for a sphere, r (R + r cos v) for
+/// a torus) and G' = g; the trapezoidal rule on each polygon side.
+fn signed_green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
     let big_g = |v: f64| match s {
         AnySurface::Cylinder(c) => c.radius() * v,
         AnySurface::Cone(c) => 0.5 * v * v * c.half_angle().sin(),
@@ -557,17 +703,17 @@ fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
     let n = uv.len();
     let mut sum = 0.0;
     if let AnySurface::Extrusion(e) = s {
-        // g = ‖c'(u)‖ depends on u: ∬ g du dv = |∮ v g(u) du|.
+        // g = ‖c'(u)‖ depends on u: ∬ g du dv = −∮ v g(u) du.
         let h = |u: f64, v: f64| v * e.curve().eval(u).d1.norm();
         for i in 0..n {
             let [ua, va] = uv[i];
             let [ub, vb] = uv[(i + 1) % n];
             sum += 0.5 * (h(ua, va) + h(ub, vb)) * (ub - ua);
         }
-        return sum.abs();
+        return -sum;
     }
     if let AnySurface::Nurbs(n) = s {
-        // g = ‖ψ_u × ψ_v‖ depends on both: ∬ g du dv = |∮ M(u, v) dv| with
+        // g = ‖ψ_u × ψ_v‖ depends on both: ∬ g du dv = ∮ M(u, v) dv with
         // M(u, v) = ∫ g(s, v) ds from the box's u_min to u (Gauss–Legendre on the knot spans).
         let m: Vec<f64> = uv.iter().map(|&[u, v]| nurbs_strip(n, u, v)).collect();
         let k = uv.len();
@@ -575,10 +721,10 @@ fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
             let j = (i + 1) % k;
             sum += 0.5 * (m[i] + m[j]) * (uv[j][1] - uv[i][1]);
         }
-        return sum.abs();
+        return sum;
     }
     if let AnySurface::Revolution(rev) = s {
-        // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = |∮ u g(v) dv|.
+        // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = ∮ u g(v) dv.
         let h = |u: f64, v: f64| {
             let c = rev.profile().eval(v);
             u * c.point.x * c.d1.norm()
@@ -588,14 +734,14 @@ fn green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
             let [ub, vb] = uv[(i + 1) % n];
             sum += 0.5 * (h(ua, va) + h(ub, vb)) * (vb - va);
         }
-        return sum.abs();
+        return sum;
     }
     for i in 0..n {
         let [ua, va] = uv[i];
         let [ub, vb] = uv[(i + 1) % n];
         sum += 0.5 * (big_g(va) + big_g(vb)) * (ub - ua);
     }
-    sum.abs()
+    -sum
 }
 
 /// ∫ ‖ψ_u × ψ_v‖(s, v) ds from the domain's u_min to u: 4-point Gauss–Legendre on each knot
