@@ -215,6 +215,42 @@ fn bench_step(c: &mut Criterion) {
             b.iter(|| solver.foot_point(black_box(&q), None).unwrap())
         });
     }
+    // A B-spline face trimmed inside its box (the drilled freeform part's top: an outer loop
+    // through the box, a hole; B-spline intersection edges).
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../surfaces/tests/step/freeform-holed.step");
+    let text = std::fs::read_to_string(path).unwrap();
+    c.bench_function(
+        "step import freeform-holed (9 faces, trimmed B-splines)",
+        |b| {
+            b.iter(|| {
+                let x = surfaces::step::parse(black_box(&text)).unwrap();
+                surfaces::step::import(&x, "part", &options).unwrap()
+            })
+        },
+    );
+    let m = surfaces::step::import(&surfaces::step::parse(&text).unwrap(), "part", &options)
+        .unwrap()
+        .model;
+    let top = m
+        .faces()
+        .iter()
+        .filter(|f| matches!(f.surface(), AnySurface::Nurbs(_)))
+        .max_by(|a, b| {
+            let z = |f: &surfaces::Face| f.point(0.5, 0.5).z;
+            z(a).total_cmp(&z(b))
+        })
+        .expect("the top face");
+    let solver = HomeSurface::new(top);
+    for (what, q) in [
+        ("interior", Vector3::new(15.0, 10.0, 24.0)),
+        ("beyond an edge", Vector3::new(55.0, 35.0, 24.0)),
+        ("inside the hole", Vector3::new(30.5, 20.5, 24.0)),
+    ] {
+        c.bench_function(&format!("trimmed B-spline (2 loops), {what}"), |b| {
+            b.iter(|| solver.foot_point(black_box(&q), None).unwrap())
+        });
+    }
 }
 
 criterion_group!(

@@ -538,4 +538,18 @@ fn unsupported_faces_are_named_or_skipped() {
     for f in j["faces"].as_array().unwrap() {
         assert_eq!(f["type"], "B_SPLINE_SURFACE_WITH_KNOTS");
     }
+    // The way on that the message names: the model of the supported faces, as model JSON.
+    let out_json = temp("supported.json", "");
+    let out = cas(&[
+        "model",
+        "import",
+        path,
+        "--skip-unsupported",
+        "--out",
+        out_json.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let m = Model::from_json_str(&std::fs::read_to_string(&out_json).unwrap()).unwrap();
+    assert_eq!(m.faces().len(), 2);
+    assert!(m.faces().iter().all(|f| f.boundary().is_some()));
 }

@@ -473,29 +473,34 @@ fn ply_and_xyz_scan_readers() {
 
 #[test]
 fn step_reader() {
-    // The OCCT corpus part with fillets and a chamfered bore, mutated, through cas model info
-    // and cas deviations (import, loops, areas, foot points on the bounded faces).
+    // OCCT corpus parts, mutated, through cas model info and cas deviations (import, loops,
+    // areas, foot points on the bounded faces): the block with fillets and a chamfered bore,
+    // the knob (a surface of revolution, B-spline intersection edges), the drilled freeform
+    // part (B-spline faces trimmed inside their box) and the offset faces.
     let d = dir("step");
     let mut rng = Rng::new(seed() + 29);
-    let text = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../surfaces/tests/step/block-blends.step"),
-    )
-    .unwrap();
     let p = d.join("part.step");
     let pts = d.join("pts.xyz");
-    std::fs::write(&pts, "30 20 25\n-5 -5 10\n30 20 10\n61 41 21\n").unwrap();
-    for args in [
-        s(&["model", "info", p.to_str().unwrap()]),
-        s(&[
-            "deviations",
-            "--model",
-            p.to_str().unwrap(),
-            "--points",
-            pts.to_str().unwrap(),
-            "--json",
-        ]),
-    ] {
-        campaign("step", &text, &p, &args, &mut rng);
+    std::fs::write(&pts, "30 20 25\n-5 -5 10\n30 20 10\n61 41 21\n0 0 12\n").unwrap();
+    for part in ["block-blends", "knob", "freeform-holed", "offsets"] {
+        let text = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join(format!("../surfaces/tests/step/{part}.step")),
+        )
+        .unwrap();
+        let mut runs = vec![s(&["model", "info", p.to_str().unwrap()])];
+        if part == "block-blends" || part == "knob" {
+            runs.push(s(&[
+                "deviations",
+                "--model",
+                p.to_str().unwrap(),
+                "--points",
+                pts.to_str().unwrap(),
+                "--json",
+            ]));
+        }
+        for args in runs {
+            campaign(&format!("step {part}"), &text, &p, &args, &mut rng);
+        }
     }
 }

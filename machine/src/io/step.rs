@@ -62,9 +62,9 @@ pub fn read_step(
             e2.instance = None;
         }
         let hint = if e.message.contains("not supported") && !options.skip_unsupported {
-            "; --skip-unsupported imports the other faces and lists this one"
+            format!("; `cas model import {path} --skip-unsupported` lists this face and writes the model of the others")
         } else {
-            ""
+            String::new()
         };
         InputError::new(path, line, format!("{e2}{hint}"))
     })?;
