@@ -14,6 +14,9 @@
 use crate::nurbs::NurbsCurve;
 use nalgebra::Vector3;
 
+/// An axis-aligned box in space: (min, max).
+pub type Aabb = (Vector3<f64>, Vector3<f64>);
+
 /// One edge of a loop, traversed in the loop's direction.
 #[derive(Debug, Clone, PartialEq)]
 pub enum EdgeCurve {
@@ -113,6 +116,36 @@ impl EdgeCurve {
         (0..=n).map(|k| self.point(k as f64 / n as f64)).collect()
     }
 
+    /// A box that holds the edge, (min, max): exact for a segment; the whole circle's or
+    /// ellipse's box for an arc; the control points' box for a B-spline span (a NURBS curve with
+    /// positive weights lies in the convex hull of its control points).
+    pub fn bounding_box(&self) -> Aabb {
+        let around = |c: &Vector3<f64>, x: &Vector3<f64>, y: &Vector3<f64>, a: f64, b: f64| {
+            let e = Vector3::from_fn(|i, _| (a * x[i]).hypot(b * y[i]));
+            (c - e, c + e)
+        };
+        match self {
+            Self::Segment(a, b) => (a.inf(b), a.sup(b)),
+            Self::Arc {
+                centre,
+                x,
+                y,
+                radius,
+                ..
+            } => around(centre, x, y, *radius, *radius),
+            Self::Ellipse {
+                centre, x, y, a, b, ..
+            } => around(centre, x, y, *a, *b),
+            Self::Nurbs { curve, .. } => curve.control_points().iter().fold(
+                (
+                    Vector3::repeat(f64::INFINITY),
+                    Vector3::repeat(f64::NEG_INFINITY),
+                ),
+                |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+            ),
+        }
+    }
+
     /// The nearest point of the edge to `q`.
     pub fn nearest(&self, q: &Vector3<f64>) -> Vector3<f64> {
         match self {
@@ -181,6 +214,14 @@ impl EdgeCurve {
                         (k as f64 - 1.0).max(0.0) / n as f64,
                         (k as f64 + 1.0).min(n as f64) / n as f64,
                     );
+                    if let Self::Nurbs { curve, t0, t1 } = self {
+                        // Newton's method on the curve's parameter, kept in the bracket.
+                        let s = newton_in_bracket(curve, *t0, *t1, q, k as f64 / n as f64, a, b);
+                        if d(s) < pick.1 {
+                            pick = (s, d(s));
+                        }
+                        continue;
+                    }
                     for _ in 0..80 {
                         let (c, e) = (b - g * (b - a), a + g * (b - a));
                         if d(c) < d(e) {
@@ -199,6 +240,48 @@ impl EdgeCurve {
             }
         }
     }
+}
+
+/// The nearest point of the span t0 + (t1 − t0) s of a curve to `q` for s in [a, b], by
+/// Newton's method from s (steps kept in the bracket; the bracket holds a single minimum of
+/// the dense samples).
+fn newton_in_bracket(
+    curve: &NurbsCurve,
+    t0: f64,
+    t1: f64,
+    q: &Vector3<f64>,
+    mut s: f64,
+    a: f64,
+    b: f64,
+) -> f64 {
+    let h = t1 - t0;
+    for _ in 0..30 {
+        let e = curve.eval(t0 + h * s);
+        let r = e.point - q;
+        // d/ds of ½|r|² and its derivative (chain rule through t = t0 + h s).
+        let f1 = h * r.dot(&e.d1);
+        let f2 = h * h * (e.d1.dot(&e.d1) + r.dot(&e.d2));
+        if !(f2 > 0.0) {
+            break;
+        }
+        let next = (s - f1 / f2).clamp(a, b);
+        let done = (next - s).abs() <= 1e-15;
+        s = next;
+        if done {
+            break;
+        }
+    }
+    s
+}
+
+/// The squared distance from `q` to a box (0 inside).
+fn box_distance2(q: &Vector3<f64>, (lo, hi): &Aabb) -> f64 {
+    (0..3)
+        .map(|i| {
+            let d = (lo[i] - q[i]).max(q[i] - hi[i]).max(0.0);
+            d * d
+        })
+        .sum()
 }
 
 /// Whether `test(shift)` holds for a shift of x by whole periods (0 when not periodic) that
@@ -286,6 +369,8 @@ pub struct FaceBoundary {
     /// Each loop's box in (u, v): [u_min, u_max, v_min, v_max] ([`FaceBoundary::new`] fills it;
     /// empty: not used).
     pub boxes: Vec<[f64; 4]>,
+    /// Each edge's box in space, (loop, edge, box), for the nearest-point search.
+    edge_boxes: Vec<(usize, usize, Aabb)>,
 }
 
 impl FaceBoundary {
@@ -312,11 +397,22 @@ impl FaceBoundary {
                 )
             })
             .collect();
+        let edge_boxes = loops
+            .iter()
+            .enumerate()
+            .flat_map(|(li, l)| {
+                l.edges
+                    .iter()
+                    .enumerate()
+                    .map(move |(ei, e)| (li, ei, e.bounding_box()))
+            })
+            .collect();
         Self {
             loops,
             period_u,
             period_v,
             boxes,
+            edge_boxes,
         }
     }
 
@@ -359,16 +455,25 @@ impl FaceBoundary {
         b
     }
 
-    /// The nearest point of the boundary to `q` (model frame): (point, loop, edge).
+    /// The nearest point of the boundary to `q` (model frame): (point, loop, edge). The edges
+    /// are visited nearest box first, and those whose box is no nearer than the best point so
+    /// far are skipped.
     pub fn nearest(&self, q: &Vector3<f64>) -> Option<(Vector3<f64>, usize, usize)> {
+        let mut order: Vec<(f64, usize, usize)> = self
+            .edge_boxes
+            .iter()
+            .map(|(l, e, b)| (box_distance2(q, b), *l, *e))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<(Vector3<f64>, usize, usize, f64)> = None;
-        for (li, l) in self.loops.iter().enumerate() {
-            for (ei, e) in l.edges.iter().enumerate() {
-                let p = e.nearest(q);
-                let d = (p - q).norm_squared();
-                if best.as_ref().is_none_or(|b| d < b.3) {
-                    best = Some((p, li, ei, d));
-                }
+        for (lower, li, ei) in order {
+            if best.as_ref().is_some_and(|b| lower >= b.3) {
+                break;
+            }
+            let p = self.loops[li].edges[ei].nearest(q);
+            let d = (p - q).norm_squared();
+            if best.as_ref().is_none_or(|b| d < b.3) {
+                best = Some((p, li, ei, d));
             }
         }
         best.map(|(p, l, e, _)| (p, l, e))

@@ -467,10 +467,19 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
     };
     // Each loop's signed area: Green's theorem on 4× and 8× finer polygons, extrapolated
     // (Richardson: the trapezoidal error is c h² on the curved edges).
+    // (On a B-spline face every vertex costs a strip integral: refinements 2 and 4 there.)
+    let coarse = if matches!(surface, AnySurface::Nurbs(_)) {
+        2
+    } else {
+        4
+    };
     let mut signed = Vec::new();
     for (i, l) in raws.iter().enumerate() {
-        let a4 = signed_green(&surface, &close(polygon(l, 4)?, i, 4 * 64));
-        let a8 = signed_green(&surface, &close(polygon(l, 8)?, i, 8 * 64));
+        let a4 = signed_green(&surface, &close(polygon(l, coarse)?, i, coarse * 64));
+        let a8 = signed_green(
+            &surface,
+            &close(polygon(l, 2 * coarse)?, i, 2 * coarse * 64),
+        );
         signed.push((4.0 * a8 - a4) / 3.0);
     }
     let winding = turns.iter().any(|k| *k != 0.0);
@@ -745,7 +754,7 @@ fn signed_green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
 }
 
 /// ∫ ‖ψ_u × ψ_v‖(s, v) ds from the domain's u_min to u: 4-point Gauss–Legendre on each knot
-/// span, each span split in 4.
+/// span, each span split in 2.
 fn nurbs_strip(n: &NurbsSurface, u: f64, v: f64) -> f64 {
     let d = n.domain();
     let u = d.u.clamp(u);
@@ -760,10 +769,10 @@ fn nurbs_strip(n: &NurbsSurface, u: f64, v: f64) -> f64 {
     cuts.push(u);
     let mut total = 0.0;
     for w in cuts.windows(2) {
-        for k in 0..4 {
+        for k in 0..2 {
             let (a, b) = (
-                w[0] + (w[1] - w[0]) * k as f64 / 4.0,
-                w[0] + (w[1] - w[0]) * (k + 1) as f64 / 4.0,
+                w[0] + (w[1] - w[0]) * k as f64 / 2.0,
+                w[0] + (w[1] - w[0]) * (k + 1) as f64 / 2.0,
             );
             for (x, wt) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
                 let s = 0.5 * (a + b) + 0.5 * (b - a) * x;
