@@ -187,9 +187,10 @@ impl EdgeCurve {
                 };
                 self.point(s(t))
             }
-            Self::Ellipse { .. } | Self::Nurbs { .. } => {
+            Self::Nurbs { curve, t0, t1 } => nurbs_nearest(curve, *t0, *t1, q),
+            Self::Ellipse { .. } => {
                 // Dense samples, then golden section about the best (the distance along an
-                // ellipse or a B-spline span has no closed-form minimum).
+                // ellipse has no closed-form minimum).
                 let n = 200;
                 let d = |s: f64| (self.point(s) - q).norm_squared();
                 let mut best = (0, f64::INFINITY);
@@ -214,14 +215,6 @@ impl EdgeCurve {
                         (k as f64 - 1.0).max(0.0) / n as f64,
                         (k as f64 + 1.0).min(n as f64) / n as f64,
                     );
-                    if let Self::Nurbs { curve, t0, t1 } = self {
-                        // Newton's method on the curve's parameter, kept in the bracket.
-                        let s = newton_in_bracket(curve, *t0, *t1, q, k as f64 / n as f64, a, b);
-                        if d(s) < pick.1 {
-                            pick = (s, d(s));
-                        }
-                        continue;
-                    }
                     for _ in 0..80 {
                         let (c, e) = (b - g * (b - a), a + g * (b - a));
                         if d(c) < d(e) {
@@ -242,36 +235,74 @@ impl EdgeCurve {
     }
 }
 
-/// The nearest point of the span t0 + (t1 − t0) s of a curve to `q` for s in [a, b], by
-/// Newton's method from s (steps kept in the bracket; the bracket holds a single minimum of
-/// the dense samples).
-fn newton_in_bracket(
-    curve: &NurbsCurve,
-    t0: f64,
-    t1: f64,
-    q: &Vector3<f64>,
-    mut s: f64,
-    a: f64,
-    b: f64,
-) -> f64 {
-    let h = t1 - t0;
-    for _ in 0..30 {
-        let e = curve.eval(t0 + h * s);
-        let r = e.point - q;
-        // d/ds of ½|r|² and its derivative (chain rule through t = t0 + h s).
-        let f1 = h * r.dot(&e.d1);
-        let f2 = h * h * (e.d1.dot(&e.d1) + r.dot(&e.d2));
-        if !(f2 > 0.0) {
+/// The nearest point to `q` of a B-spline curve between parameters t0 and t1. Each knot span
+/// lies in the box of the p + 1 control points that act on it (the convex hull property,
+/// positive weights); the spans are visited nearest box first, skipped once their box is no
+/// nearer than the best point so far, and searched by 16 samples and Newton's method about the
+/// best (kept between its neighbours); the edge's ends compete too.
+fn nurbs_nearest(curve: &NurbsCurve, t0: f64, t1: f64, q: &Vector3<f64>) -> Vector3<f64> {
+    let (lo, hi) = (t0.min(t1), t0.max(t1));
+    let (k, p, cps) = (curve.knots(), curve.degree(), curve.control_points());
+    let d2 = |t: f64| (curve.eval(t).point - q).norm_squared();
+    let mut spans: Vec<(f64, f64, f64)> = Vec::new();
+    for i in p..cps.len() {
+        let (a, b) = (k[i].max(lo), k[i + 1].min(hi));
+        if b > a {
+            let b0 = cps[i - p..=i].iter().fold(
+                (
+                    Vector3::repeat(f64::INFINITY),
+                    Vector3::repeat(f64::NEG_INFINITY),
+                ),
+                |(l, h), c| (l.inf(c), h.sup(c)),
+            );
+            spans.push((box_distance2(q, &b0), a, b));
+        }
+    }
+    spans.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut best = [lo, hi]
+        .map(|t| (t, d2(t)))
+        .into_iter()
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .unwrap_or((lo, f64::INFINITY));
+    for (lower, a, b) in spans {
+        if lower >= best.1 {
             break;
         }
-        let next = (s - f1 / f2).clamp(a, b);
-        let done = (next - s).abs() <= 1e-15;
-        s = next;
+        let m = 16;
+        let at = |j: usize| a + (b - a) * j as f64 / m as f64;
+        let (j, _) = (0..=m)
+            .map(|j| (j, d2(at(j))))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .unwrap_or((0, f64::INFINITY));
+        let t = newton_in_bracket(curve, q, at(j), at(j.saturating_sub(1)), at((j + 1).min(m)));
+        for t in [t, at(j)] {
+            let d = d2(t);
+            if d < best.1 {
+                best = (t, d);
+            }
+        }
+    }
+    curve.eval(best.0).point
+}
+
+/// Newton's method for the foot of `q` on a curve from parameter t, kept in [a, b].
+fn newton_in_bracket(curve: &NurbsCurve, q: &Vector3<f64>, mut t: f64, a: f64, b: f64) -> f64 {
+    for _ in 0..30 {
+        let e = curve.eval(t);
+        let r = e.point - q;
+        let f1 = r.dot(&e.d1);
+        let f2 = e.d1.dot(&e.d1) + r.dot(&e.d2);
+        if f2.is_nan() || f2 <= 0.0 {
+            break;
+        }
+        let next = (t - f1 / f2).clamp(a, b);
+        let done = (next - t).abs() <= 1e-15 * (1.0 + t.abs());
+        t = next;
         if done {
             break;
         }
     }
-    s
+    t
 }
 
 /// The squared distance from `q` to a box (0 inside).
@@ -561,6 +592,70 @@ mod tests {
         assert!(b.contains(3.0, 0.5));
         assert!(b.contains(-0.1, 0.3));
         assert!(!b.contains(3.0, 1.5));
+    }
+
+    /// The nearest point of a B-spline edge (degree 5, 14 control points, a span of it from
+    /// t = 0.13 to 0.91 and backwards) against brute force: 5·10⁴ samples of the span, the best
+    /// refined by golden section. Ours is never farther, and the same point to 1e-9.
+    #[test]
+    fn nearest_points_of_b_spline_edges_against_brute_force() {
+        // A small xorshift generator (this crate's tests do not pull in lie's fixtures).
+        struct Rng(u64);
+        impl Rng {
+            fn range(&mut self, a: f64, b: f64) -> f64 {
+                self.0 ^= self.0 << 13;
+                self.0 ^= self.0 >> 7;
+                self.0 ^= self.0 << 17;
+                a + (b - a) * (self.0 >> 11) as f64 / (1u64 << 53) as f64
+            }
+        }
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let cps: Vec<Vector3<f64>> = (0..14)
+            .map(|i| {
+                Vector3::new(
+                    5.0 * i as f64,
+                    rng.range(-8.0, 8.0),
+                    rng.range(-3.0, 3.0),
+                )
+            })
+            .collect();
+        let curve = NurbsCurve::clamped_uniform(5, cps).unwrap();
+        for (t0, t1) in [(0.13, 0.91), (0.91, 0.13)] {
+            let e = EdgeCurve::Nurbs {
+                curve: curve.clone(),
+                t0,
+                t1,
+            };
+            for _ in 0..60 {
+                let q = Vector3::new(
+                    rng.range(-10.0, 75.0),
+                    rng.range(-15.0, 15.0),
+                    rng.range(-8.0, 8.0),
+                );
+                let d = |s: f64| (e.point(s) - q).norm();
+                let n = 50_000;
+                let k = (0..=n)
+                    .min_by(|a, b| d(*a as f64 / n as f64).total_cmp(&d(*b as f64 / n as f64)))
+                    .unwrap();
+                let (mut a, mut b) = (
+                    (k.max(1) - 1) as f64 / n as f64,
+                    (k + 1).min(n) as f64 / n as f64,
+                );
+                for _ in 0..100 {
+                    let g = 0.618_033_988_749_894_9;
+                    let (c, f) = (b - g * (b - a), a + g * (b - a));
+                    if d(c) < d(f) {
+                        b = f
+                    } else {
+                        a = c
+                    }
+                }
+                let brute = d(0.5 * (a + b)).min(d(k as f64 / n as f64));
+                let ours = (e.nearest(&q) - q).norm();
+                assert!(ours <= brute + 1e-12, "{q}: ours {ours}, brute force {brute}");
+                assert!(ours >= brute - 1e-9, "{q}: ours {ours}, brute force {brute}");
+            }
+        }
     }
 
     #[test]
