@@ -40,6 +40,14 @@ struct Samples {
     /// Grid indices (i, j) of each sample.
     cells: Vec<(i32, i32)>,
     tree: KdTree,
+    /// The local-frame points, in grid order (index i · nv + j on a two-way grid).
+    points: Vec<Vector3<f64>>,
+    /// The grid's counts (nu, nv).
+    dims: (usize, usize),
+    /// For a face bounded by loops: whether each sample lies inside them.
+    inside: Option<Vec<bool>>,
+    /// The largest distance between grid neighbours (along u, v or a diagonal).
+    spacing: f64,
 }
 
 /// The foot-point solver of one face. Build it once per face and query it many times.
@@ -80,7 +88,10 @@ impl HomeSurface {
         let surface = face.surface();
         let scale = face.size().max(surface.size()).max(1e-9);
         let (nu, nv) = grid_counts(surface);
-        let samples = sample(surface, &bounds, nu, nv);
+        let mut samples = sample(surface, &bounds, nu, nv);
+        if let (Some(s), Some(b)) = (&mut samples, face.boundary()) {
+            s.inside = Some(s.params.iter().map(|&(u, v)| b.contains(u, v)).collect());
+        }
         Self {
             face: face.clone(),
             to_local: face.placement().inverse(),
@@ -138,10 +149,17 @@ impl HomeSurface {
         let Some((p, l, e)) = b.nearest(q) else {
             return Ok(f);
         };
-        // The surface's normal at the boundary point, for the side of q.
-        let at = self.foot_in_box(&p, None)?;
         let diff = q - p;
         let dist = diff.norm();
+        // A freeform face can have another local minimum inside its loops, nearer than the
+        // boundary: from the seeds inside the loops.
+        if let Some(r) = self.interior_minimum(q, b, dist) {
+            if r.dist2 < dist * dist {
+                return Ok(self.finish(q, &r, f.status));
+            }
+        }
+        // The surface's normal at the boundary point, for the side of q.
+        let at = self.foot_in_box(&p, None)?;
         let sign = if diff.dot(&at.normal) < 0.0 {
             -1.0
         } else {
@@ -160,6 +178,50 @@ impl HomeSurface {
             status: f.status,
             iterations: f.iterations,
         })
+    }
+
+    /// The nearest interior local minimum of the distance inside the loops of a bounded freeform
+    /// face (B-spline, swept or custom surface) nearer than `reach` (the boundary's distance):
+    /// Newton from the seeds of the reference grid (or the section or meridian samples) that lie
+    /// inside the loops; none on analytic surfaces, whose one interior minimum the closed form
+    /// finds.
+    fn interior_minimum(
+        &self,
+        q: &Vector3<f64>,
+        b: &surfaces::boundary::FaceBoundary,
+        reach: f64,
+    ) -> Option<Refined> {
+        let surface = self.face.surface();
+        if !matches!(
+            surface,
+            AnySurface::Nurbs(_)
+                | AnySurface::Extrusion(_)
+                | AnySurface::Revolution(_)
+                | AnySurface::Custom(_)
+        ) {
+            return None;
+        }
+        let ql = self.to_local.act_point(q);
+        let mut seeds = self.custom_seeds(&ql);
+        if let (true, Some(s)) = (
+            matches!(surface, AnySurface::Nurbs(_) | AnySurface::Custom(_)),
+            &self.samples,
+        ) {
+            seeds.extend(
+                grid_minima(s, &ql, 8, reach)
+                    .into_iter()
+                    .map(|i| s.params[i]),
+            );
+        }
+        let mut best: Option<Refined> = None;
+        for (u, v) in seeds.into_iter().filter(|&(u, v)| b.contains(u, v)) {
+            let r = refine(surface, &ql, u, v, &self.bounds, self.scale);
+            let interior = r.at_u.is_none() && r.at_v.is_none() && b.contains(r.u, r.v);
+            if interior && best.as_ref().is_none_or(|x| r.dist2 < x.dist2) {
+                best = Some(r);
+            }
+        }
+        best
     }
 
     /// The nearest point of the face's parameter box to `q`.
@@ -438,6 +500,53 @@ impl HomeSurface {
     }
 }
 
+/// The samples inside a bounded face's loops that are nearer `ql` than their grid neighbours
+/// inside the loops (the discrete local minima of the distance: each lies by a basin of the
+/// face), the `k` nearest of them within `reach` + the grid's spacing (a minimum nearer than
+/// `reach` has a sample within the spacing of it).
+fn grid_minima(s: &Samples, ql: &Vector3<f64>, k: usize, reach: f64) -> Vec<usize> {
+    let Some(inside) = &s.inside else {
+        return Vec::new();
+    };
+    let (nu, nv) = s.dims;
+    if nu * nv != s.points.len() {
+        return Vec::new();
+    }
+    let d2: Vec<f64> = s
+        .points
+        .iter()
+        .zip(inside)
+        .map(|(p, &i)| {
+            if i {
+                (p - ql).norm_squared()
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    let cutoff = (reach + s.spacing).powi(2);
+    let mut minima: Vec<usize> = (0..d2.len())
+        .filter(|&idx| {
+            let (i, j) = ((idx / nv) as i64, (idx % nv) as i64);
+            d2[idx] < cutoff
+                && (-1..=1).all(|di| {
+                    (-1..=1).all(|dj| {
+                        let (a, b) = (i + di, j + dj);
+                        (di, dj) == (0, 0)
+                            || a < 0
+                            || b < 0
+                            || a >= nu as i64
+                            || b >= nv as i64
+                            || d2[(a as usize) * nv + b as usize] >= d2[idx]
+                    })
+                })
+        })
+        .collect();
+    minima.sort_by(|a, b| d2[*a].total_cmp(&d2[*b]));
+    minima.truncate(k);
+    minima
+}
+
 /// Samples the reference grid of a face: a bounded box in both directions, or for an
 /// extrusion the section curve (v = 0), or for a surface of revolution the profile (u = 0).
 fn sample(s: &AnySurface, b: &ParamBox, nu: usize, nv: usize) -> Option<Samples> {
@@ -474,9 +583,35 @@ fn sample(s: &AnySurface, b: &ParamBox, nu: usize, nv: usize) -> Option<Samples>
         _ => return None,
     }
     let points: Vec<Vector3<f64>> = params.iter().map(|(u, v)| s.point(*u, *v)).collect();
+    let dims = cells.iter().fold((0, 0), |(a, b), &(i, j)| {
+        (a.max(i as usize + 1), b.max(j as usize + 1))
+    });
+    let spacing = if dims.0 * dims.1 == points.len() {
+        let at = |i: usize, j: usize| points[i * dims.1 + j];
+        let mut h = 0.0f64;
+        for i in 0..dims.0 {
+            for j in 0..dims.1 {
+                for (a, b) in [(i + 1, j), (i, j + 1), (i + 1, j + 1)] {
+                    if a < dims.0 && b < dims.1 {
+                        h = h.max((at(a, b) - at(i, j)).norm());
+                    }
+                }
+                if i + 1 < dims.0 && j > 0 {
+                    h = h.max((at(i + 1, j - 1) - at(i, j)).norm());
+                }
+            }
+        }
+        h
+    } else {
+        f64::INFINITY
+    };
     Some(Samples {
         tree: KdTree::new(&points),
         params,
         cells,
+        points,
+        dims,
+        inside: None,
+        spacing,
     })
 }

@@ -215,3 +215,193 @@ fn warm_starts_agree_with_cold_searches() {
         }
     }
 }
+
+/// The wavy patch bounded by edge loops: its natural boundary and a hole over the middle of its
+/// parameter square, each side an exact iso-parameter B-spline curve of the surface. The foot
+/// point is never farther than any point of the face that a brute-force search visits (a
+/// 240 × 240 grid of the parameter square outside the hole, and the edges' own nearest points),
+/// nor more than the grid's resolution nearer: an interior local minimum beside the hole is
+/// found even when the box's own foot falls in the hole.
+#[test]
+fn a_holed_freeform_face_against_brute_force() {
+    let s = wavy_patch();
+    let mut rng = Rng::new(31);
+    // Over the hole, above and below the surface.
+    let n = holed_against_brute_force(
+        &s,
+        [0.3, 0.7, 0.3, 0.7],
+        |s, d, rng| {
+            let (u, v) = (
+                rng.range(d.u.min + 0.3 * d.u.length(), d.u.min + 0.7 * d.u.length()),
+                rng.range(d.v.min + 0.3 * d.v.length(), d.v.min + 0.7 * d.v.length()),
+            );
+            let der = s.derivatives(u, v);
+            der.point + der.du.cross(&der.dv).normalize() * rng.range(-25.0, 25.0)
+        },
+        &mut rng,
+    );
+    eprintln!("wavy patch: {n} of 300 feet inside the loops, nearer than the boundary");
+    // Two valleys, z = 3 cos(2π x / 30), the one at x = 15 in the hole: from far below between
+    // them the box's foot is in the hole, the face's in the other valley (nearer than the
+    // hole's edge).
+    let rows: Vec<Vec<Vector3<f64>>> = (0..=24)
+        .map(|i| {
+            let x = 2.5 * i as f64;
+            (0..=4)
+                .map(|j| {
+                    Vector3::new(
+                        x,
+                        15.0 * j as f64,
+                        3.0 * (core::f64::consts::TAU * x / 30.0).cos(),
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    let valleys = interpolate_grid(&rows, 3, 3).unwrap();
+    let n = holed_against_brute_force(
+        &valleys,
+        [0.05, 0.45, 0.05, 0.95],
+        |_, _, rng| {
+            Vector3::new(
+                rng.range(28.0, 30.0),
+                rng.range(25.0, 35.0),
+                rng.range(-42.0, -38.0),
+            )
+        },
+        &mut rng,
+    );
+    eprintln!("two valleys: {n} of 300 feet inside the loops, nearer than the boundary");
+    assert!(n > 250, "{n}");
+}
+
+/// The foot points of 300 queries on the surface `s` bounded by its natural boundary and a
+/// hole (the fractions [u_a, u_b, v_a, v_b] of its parameter square) against brute force; the
+/// number of feet inside the loops nearer than the boundary.
+fn holed_against_brute_force(
+    s: &NurbsSurface,
+    hole: [f64; 4],
+    query: impl Fn(&NurbsSurface, &surfaces::Domain, &mut Rng) -> Vector3<f64>,
+    rng: &mut Rng,
+) -> usize {
+    use surfaces::boundary::{BoundaryLoop, EdgeCurve, FaceBoundary};
+    use surfaces::nurbs::NurbsCurve;
+    let d = s.domain();
+    let (ua, ub) = (
+        d.u.min + hole[0] * d.u.length(),
+        d.u.min + hole[1] * d.u.length(),
+    );
+    let (va, vb) = (
+        d.v.min + hole[2] * d.v.length(),
+        d.v.min + hole[3] * d.v.length(),
+    );
+    let (p, q) = s.degrees();
+    let grid = s.control_grid();
+    // The iso-curve v = v0 (a B-spline in u whose control points are each row's curve at v0)
+    // and u = u0 (likewise by columns).
+    let iso_v = |v0: f64| {
+        let cps = grid
+            .iter()
+            .map(|row| {
+                NurbsCurve::new(q, s.knots_v().to_vec(), row.clone(), None)
+                    .unwrap()
+                    .eval(v0)
+                    .point
+            })
+            .collect();
+        NurbsCurve::new(p, s.knots_u().to_vec(), cps, None).unwrap()
+    };
+    let iso_u = |u0: f64| {
+        let cps = (0..grid[0].len())
+            .map(|j| {
+                let col: Vec<Vector3<f64>> = grid.iter().map(|row| row[j]).collect();
+                NurbsCurve::new(p, s.knots_u().to_vec(), col, None)
+                    .unwrap()
+                    .eval(u0)
+                    .point
+            })
+            .collect();
+        NurbsCurve::new(q, s.knots_v().to_vec(), cps, None).unwrap()
+    };
+    // A rectangle in (u, v), counterclockwise.
+    let rect = |u0: f64, u1: f64, v0: f64, v1: f64, outer: bool| BoundaryLoop {
+        edges: vec![
+            EdgeCurve::Nurbs {
+                curve: iso_v(v0),
+                t0: u0,
+                t1: u1,
+            },
+            EdgeCurve::Nurbs {
+                curve: iso_u(u1),
+                t0: v0,
+                t1: v1,
+            },
+            EdgeCurve::Nurbs {
+                curve: iso_v(v1),
+                t0: u1,
+                t1: u0,
+            },
+            EdgeCurve::Nurbs {
+                curve: iso_u(u0),
+                t0: v1,
+                t1: v0,
+            },
+        ],
+        uv: vec![[u0, v0], [u1, v0], [u1, v1], [u0, v1]],
+        outer,
+    };
+    let boundary = FaceBoundary::new(
+        vec![
+            rect(d.u.min, d.u.max, d.v.min, d.v.max, true),
+            rect(ua, ub, va, vb, false),
+        ],
+        None,
+        None,
+    );
+    let face = Face::new("holed", AnySurface::Nurbs(s.clone()), SE3::identity())
+        .bounded(boundary.clone())
+        .unwrap();
+    let solver = HomeSurface::new(&face);
+    let n = 240;
+    let mut dense = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n {
+            let (u, v) = (
+                d.u.min + d.u.length() * i as f64 / n as f64,
+                d.v.min + d.v.length() * j as f64 / n as f64,
+            );
+            if boundary.contains(u, v) {
+                dense.push(s.point(u, v));
+            }
+        }
+    }
+    let mut interior_beside_the_hole = 0;
+    for _ in 0..300 {
+        let q = query(s, &d, rng);
+        let f = solver.foot_point(&q, None).unwrap();
+        let got = f.signed_distance.abs();
+        let on_grid = dense
+            .iter()
+            .map(|p| (p - q).norm())
+            .fold(f64::INFINITY, f64::min);
+        let on_edges = boundary
+            .loops
+            .iter()
+            .flat_map(|l| &l.edges)
+            .map(|e| (e.nearest(&q) - q).norm())
+            .fold(f64::INFINITY, f64::min);
+        let brute = on_grid.min(on_edges);
+        assert!(
+            got <= brute + 1e-9,
+            "q = {q:?}: ours {got}, a face point at {brute}"
+        );
+        assert!(
+            got >= brute - 0.05,
+            "q = {q:?}: ours {got}, brute force {brute}"
+        );
+        if matches!(f.location, Location::Interior) && got < on_edges - 1e-6 {
+            interior_beside_the_hole += 1;
+        }
+    }
+    interior_beside_the_hole
+}

@@ -611,13 +611,7 @@ mod tests {
         }
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         let cps: Vec<Vector3<f64>> = (0..14)
-            .map(|i| {
-                Vector3::new(
-                    5.0 * i as f64,
-                    rng.range(-8.0, 8.0),
-                    rng.range(-3.0, 3.0),
-                )
-            })
+            .map(|i| Vector3::new(5.0 * i as f64, rng.range(-8.0, 8.0), rng.range(-3.0, 3.0)))
             .collect();
         let curve = NurbsCurve::clamped_uniform(5, cps).unwrap();
         for (t0, t1) in [(0.13, 0.91), (0.91, 0.13)] {
@@ -652,8 +646,14 @@ mod tests {
                 }
                 let brute = d(0.5 * (a + b)).min(d(k as f64 / n as f64));
                 let ours = (e.nearest(&q) - q).norm();
-                assert!(ours <= brute + 1e-12, "{q}: ours {ours}, brute force {brute}");
-                assert!(ours >= brute - 1e-9, "{q}: ours {ours}, brute force {brute}");
+                assert!(
+                    ours <= brute + 1e-12,
+                    "{q}: ours {ours}, brute force {brute}"
+                );
+                assert!(
+                    ours >= brute - 1e-9,
+                    "{q}: ours {ours}, brute force {brute}"
+                );
             }
         }
     }
