@@ -182,20 +182,25 @@ fn bench_batch(c: &mut Criterion) {
 /// STEP: importing the largest corpus part (parse + B-rep + loops + areas), and foot points on
 /// its bounded top face (a plane with the bore's chamfer cut out of it): interior, beyond an
 /// outer edge, and inside the hole.
-fn bench_step(c: &mut Criterion) {
+/// Benchmarks the import (parse and B-rep) of the corpus part `name` and returns its model.
+fn bench_import(c: &mut Criterion, name: &str, what: &str) -> surfaces::Model {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../surfaces/tests/step/block-blends.step");
+        .join(format!("../surfaces/tests/step/{name}.step"));
     let text = std::fs::read_to_string(path).unwrap();
     let options = surfaces::step::ImportOptions::default();
-    c.bench_function("step import block-blends (12 faces)", |b| {
+    c.bench_function(&format!("step import {name} ({what})"), |b| {
         b.iter(|| {
             let x = surfaces::step::parse(black_box(&text)).unwrap();
             surfaces::step::import(&x, "part", &options).unwrap()
         })
     });
-    let m = surfaces::step::import(&surfaces::step::parse(&text).unwrap(), "part", &options)
+    surfaces::step::import(&surfaces::step::parse(&text).unwrap(), "part", &options)
         .unwrap()
-        .model;
+        .model
+}
+
+fn bench_step(c: &mut Criterion) {
+    let m = bench_import(c, "block-blends", "12 faces");
     let top = m
         .faces()
         .iter()
@@ -217,21 +222,7 @@ fn bench_step(c: &mut Criterion) {
     }
     // A B-spline face trimmed inside its box (the drilled freeform part's top: an outer loop
     // through the box, a hole; B-spline intersection edges).
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../surfaces/tests/step/freeform-holed.step");
-    let text = std::fs::read_to_string(path).unwrap();
-    c.bench_function(
-        "step import freeform-holed (9 faces, trimmed B-splines)",
-        |b| {
-            b.iter(|| {
-                let x = surfaces::step::parse(black_box(&text)).unwrap();
-                surfaces::step::import(&x, "part", &options).unwrap()
-            })
-        },
-    );
-    let m = surfaces::step::import(&surfaces::step::parse(&text).unwrap(), "part", &options)
-        .unwrap()
-        .model;
+    let m = bench_import(c, "freeform-holed", "9 faces, trimmed B-splines");
     let top = m
         .faces()
         .iter()

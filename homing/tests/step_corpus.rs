@@ -239,19 +239,22 @@ fn freeform_part_with_b_spline_faces_and_extruded_sides() {
     assert_eq!(skipped.model.faces().len(), 2);
 }
 
+/// The surface types of the faces of a corpus part, in file order.
+fn kinds(name: &str) -> Vec<&'static str> {
+    let (imp, _) = corpus(name);
+    imp.model
+        .faces()
+        .iter()
+        .map(|f| f.surface().type_name())
+        .collect()
+}
+
 /// A knob turned from a B-spline profile: its side a SURFACE_OF_REVOLUTION (kept a surface of
 /// revolution of that profile, seam on the curve), holed by a cross bore whose edges are
 /// B-spline intersection curves.
 #[test]
 fn knob_with_a_surface_of_revolution_and_a_cross_hole() {
-    let (imp, _) = corpus("knob");
-    let kinds: Vec<&str> = imp
-        .model
-        .faces()
-        .iter()
-        .map(|f| f.surface().type_name())
-        .collect();
-    assert_eq!(kinds, ["plane", "revolution", "plane", "cylinder"]);
+    assert_eq!(kinds("knob"), ["plane", "revolution", "plane", "cylinder"]);
     check("knob");
 }
 
@@ -260,14 +263,10 @@ fn knob_with_a_surface_of_revolution_and_a_cross_hole() {
 /// the distances agree with OCCT's.
 #[test]
 fn offsets_of_analytic_surfaces_stay_analytic() {
-    let (imp, _) = corpus("offsets");
-    let kinds: Vec<&str> = imp
-        .model
-        .faces()
-        .iter()
-        .map(|f| f.surface().type_name())
-        .collect();
-    assert_eq!(kinds, ["plane", "cylinder", "sphere", "cone", "torus"]);
+    assert_eq!(
+        kinds("offsets"),
+        ["plane", "cylinder", "sphere", "cone", "torus"]
+    );
     check("offsets");
 }
 

@@ -76,6 +76,22 @@ fn pose_file(g: &SE3<f64>) -> std::path::PathBuf {
     )
 }
 
+/// `cas localize --json` of the labelled points `ms` on the STEP part `path`, started at `start`.
+fn localized_from(path: &str, ms: &[Measurement], start: &SE3<f64>) -> Value {
+    let csv = temp("p.csv", &points_csv(ms));
+    let init = pose_file(start);
+    cas_json(&[
+        "localize",
+        "--model",
+        path,
+        "--points",
+        csv.to_str().unwrap(),
+        "--init",
+        init.to_str().unwrap(),
+        "--json",
+    ])
+}
+
 /// `cas localize --model PATH` of `ms` from `truth · off`: the JSON, after checking that it
 /// ends on the truth within 1e-9 (rad, mm).
 fn localized_at_truth(
@@ -85,18 +101,7 @@ fn localized_at_truth(
     off: &SE3<f64>,
     what: &str,
 ) -> Value {
-    let csv = temp("p.csv", &points_csv(ms));
-    let init = pose_file(&(*truth * *off));
-    let j = cas_json(&[
-        "localize",
-        "--model",
-        path,
-        "--points",
-        csv.to_str().unwrap(),
-        "--init",
-        init.to_str().unwrap(),
-        "--json",
-    ]);
+    let j = localized_from(path, ms, &(*truth * *off));
     let e = truth.error_to(&pose_of(&j));
     assert!(
         e.rotation < 1e-9 && e.translation < 1e-9,
@@ -242,18 +247,7 @@ fn the_shaft_is_localized_up_to_a_rotation_about_its_axis() {
             rng.unit_vector() * 50.0,
             rng.unit_vector() * 30f64.to_radians(),
         ));
-        let csv = temp("p.csv", &points_csv(&ms));
-        let init = pose_file(&(truth * off));
-        let j = cas_json(&[
-            "localize",
-            "--model",
-            &path,
-            "--points",
-            csv.to_str().unwrap(),
-            "--init",
-            init.to_str().unwrap(),
-            "--json",
-        ]);
+        let j = localized_from(&path, &ms, &(truth * off));
         // The free direction: one twist, the rotation about the model's z (v = 0, ω ∥ z).
         assert_eq!(j["status"], "degenerate", "trial {trial}");
         let free = j["free_twists"].as_array().unwrap();

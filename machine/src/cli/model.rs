@@ -208,10 +208,7 @@ fn import(
         },
         str::to_string,
     );
-    let text = serde_json::to_string_pretty(&imp.model.to_json_value())
-        .map_err(|e| Failure(1, format!("cannot write JSON: {e}")))?;
-    std::fs::write(&path, format!("{text}\n"))
-        .map_err(|e| Failure(1, format!("{path}: cannot write: {e}")))?;
+    write_json(&path, &imp.model.to_json_value())?;
     print(
         io,
         &format!(
@@ -244,10 +241,7 @@ fn sidecar(
     }
     let doc = serde_json::json!({ "faces": faces });
     let path = out.map_or_else(|| format!("{file}.json"), str::to_string);
-    let text = serde_json::to_string_pretty(&doc)
-        .map_err(|e| Failure(1, format!("cannot write JSON: {e}")))?;
-    std::fs::write(&path, format!("{text}\n"))
-        .map_err(|e| Failure(1, format!("{path}: cannot write: {e}")))?;
+    write_json(&path, &doc)?;
     print(
         io,
         &format!(
@@ -256,4 +250,12 @@ fn sidecar(
         ),
     )?;
     Ok(0)
+}
+
+/// Writes `value` as pretty JSON with a final newline to `path`.
+fn write_json(path: &str, value: &serde_json::Value) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(value)
+        .map_err(|e| Failure(1, format!("cannot write JSON: {e}")))?;
+    std::fs::write(path, format!("{text}\n"))
+        .map_err(|e| Failure(1, format!("{path}: cannot write: {e}")))
 }

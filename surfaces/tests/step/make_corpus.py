@@ -112,6 +112,17 @@ def flange():
     return s
 
 
+def bezier_knots(degree):
+    """The knots 0, 1 and their multiplicities degree + 1 of a Bézier span, as OCCT arrays."""
+    k = Array1_double(1, 2)
+    k.SetValue(1, 0.0)
+    k.SetValue(2, 1.0)
+    m = Array1_int(1, 2)
+    m.SetValue(1, degree + 1)
+    m.SetValue(2, degree + 1)
+    return k, m
+
+
 def freeform():
     """A bicubic B-spline top over 60 × 40 (a wavy surface, 4 × 4 control points), swept down
     by 15: its sides are extrusions of its boundary curves, its bottom a copy of the top."""
@@ -120,12 +131,7 @@ def freeform():
     for i in range(4):
         for j in range(4):
             pts.SetValue(i + 1, j + 1, gp_Pnt(20.0 * i, 40.0 / 3 * j, 20 + 3 * math.sin(i + 0.7 * j)))
-    uk = Array1_double(1, 2)
-    uk.SetValue(1, 0.0)
-    uk.SetValue(2, 1.0)
-    um = Array1_int(1, 2)
-    um.SetValue(1, 4)
-    um.SetValue(2, 4)
+    uk, um = bezier_knots(3)
     surf = Geom_BSplineSurface(pts, uk, uk, um, um, 3, 3)
     face = BRepBuilderAPI_MakeFace(surf, 1e-9).Face()
     return BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, -15)).Shape()
@@ -165,12 +171,7 @@ def knob():
     arr = Array1_gp_Pnt(1, len(pts))
     for i, p in enumerate(pts):
         arr.SetValue(i + 1, gp_Pnt(*p))
-    k = Array1_double(1, 2)
-    k.SetValue(1, 0.0)
-    k.SetValue(2, 1.0)
-    m = Array1_int(1, 2)
-    m.SetValue(1, 5)
-    m.SetValue(2, 5)
+    k, m = bezier_knots(4)
     profile = BRepBuilderAPI_MakeEdge(Geom_BSplineCurve(arr, k, m, 4)).Edge()
     edge = lambda a, b: BRepBuilderAPI_MakeEdge(gp_Pnt(*a), gp_Pnt(*b)).Edge()
     w = BRepBuilderAPI_MakeWire(edge((0, 0, 0), (12, 0, 0)), profile, edge((11, 0, 30), (0, 0, 30)), edge((0, 0, 30), (0, 0, 0))).Wire()
