@@ -17,15 +17,19 @@
 //! PLANE, CYLINDRICAL_SURFACE, CONICAL_SURFACE, SPHERICAL_SURFACE, TOROIDAL_SURFACE,
 //! B_SPLINE_SURFACE_WITH_KNOTS and its rational complex form (trimmed by any loops: the edges
 //! are mapped into (u, v) by Gauss–Newton inversion, continued from sample to sample),
-//! SURFACE_OF_LINEAR_EXTRUSION of a B-spline curve,
-//! SURFACE_OF_REVOLUTION of a B-spline curve in a plane through the axis, OFFSET_SURFACE of an
+//! SURFACE_OF_LINEAR_EXTRUSION and SURFACE_OF_REVOLUTION of lines, circles, ellipses and
+//! B-spline curves (analytic where the sweep is: a line extruded is a plane, a circle extruded
+//! along its normal a cylinder, a line revolved in a plane with the axis a cylinder, plane or
+//! cone, a circle revolved in a plane through the axis a sphere or torus; the others sweeps of
+//! exact B-splines, ellipses as rational quadratics), OFFSET_SURFACE of an
 //! analytic surface (itself analytic: a plane, a cylinder or sphere of another radius, …);
 //! LINE, CIRCLE, ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE and
 //! SEAM_CURVE (their 3-D curve; the boundary in (u, v) is the 3-D edges' projection, PCURVEs are
 //! not read); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot),
 //! angles in radians or degrees. Periodic faces may come with seam edges or without them (a
 //! cylinder between two circles, a spherical cap inside one: see the face reader). The rest
-//! (offsets of B-spline and swept surfaces, extrusions and revolutions of other curves, loops
+//! (offsets of B-spline and swept surfaces, sweeps of other curves or off a plane through the
+//! axis, loops
 //! that go round v, or round u more than once, without a seam edge) is an error naming the
 //! face, or skipped and listed with `skip_unsupported`. Assemblies that place components (ITEM_DEFINED_TRANSFORMATION
 //! between different placements, MAPPED_ITEM) are refused: every shell is read in the file's
@@ -403,8 +407,10 @@ fn read_loop(r: &Reader<'_>, f: u64, b: &Value) -> R<Option<RawLoop>> {
 fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)> {
     let bounds = r.list(f, p, 1)?;
     let surface_ref = r.reference(f, p, 2)?;
-    let same_sense = r.boolean(f, p, 3)?;
-    let (ty, surface, placement) = surface(r, surface_ref)?;
+    let (ty, placed) = surface(r, surface_ref)?;
+    let (surface, placement) = (placed.surface, placed.placement);
+    // The face's normal against the natural normal of this crate's surface.
+    let same_sense = r.boolean(f, p, 3)? != placed.reversed;
     let local = placement.inverse();
     let (period_u, period_v) = periods(&surface.domain());
     let mut raws = Vec::new();
@@ -712,8 +718,10 @@ fn signed_green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
     let n = uv.len();
     let mut sum = 0.0;
     if let AnySurface::Extrusion(e) = s {
-        // g = ‖c'(u)‖ depends on u: ∬ g du dv = −∮ v g(u) du.
-        let h = |u: f64, v: f64| v * e.curve().eval(u).d1.norm();
+        // g = ‖c'(u)‖ depends on u: ∬ g du dv = −∮ v g(u) du (u unwrapped round a closed
+        // curve: evaluated in its domain).
+        let d = e.curve().domain();
+        let h = |u: f64, v: f64| v * e.curve().eval(wrap(u, d)).d1.norm();
         for i in 0..n {
             let [ua, va] = uv[i];
             let [ub, vb] = uv[(i + 1) % n];
@@ -734,8 +742,9 @@ fn signed_green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
     }
     if let AnySurface::Revolution(rev) = s {
         // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = ∮ u g(v) dv.
+        let d = rev.profile().domain();
         let h = |u: f64, v: f64| {
-            let c = rev.profile().eval(v);
+            let c = rev.profile().eval(wrap(v, d));
             u * c.point.x * c.d1.norm()
         };
         for i in 0..n {
@@ -751,6 +760,15 @@ fn signed_green(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
         sum += 0.5 * (big_g(va) + big_g(vb)) * (ub - ua);
     }
     -sum
+}
+
+/// A parameter unwrapped round a closed curve, brought back into the curve's domain `d`.
+fn wrap(t: f64, d: crate::Interval) -> f64 {
+    if d.contains(t, 0.0) || !(d.length() > 0.0) {
+        t
+    } else {
+        d.min + (t - d.min).rem_euclid(d.length())
+    }
 }
 
 /// ∫ ‖ψ_u × ψ_v‖(s, v) ds from the domain's u_min to u: 4-point Gauss–Legendre on each knot

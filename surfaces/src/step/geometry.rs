@@ -8,32 +8,57 @@ use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
 use crate::{AnySurface, Surface};
 use core::f64::consts::TAU;
-use lie::{SE3, SO3};
-use nalgebra::{Matrix3, Vector3};
+use lie::SE3;
+use nalgebra::Vector3;
 
-/// The surface of a face in its local frame, and the placement local → model.
-pub(super) fn surface(r: &Reader<'_>, s: u64) -> R<(String, AnySurface, SE3<f64>)> {
+/// A surface of this crate for a STEP surface: the surface in its local frame, the placement
+/// local → model, and whether its natural normal is opposite to the file's ψ_u × ψ_v (a swept
+/// surface recognized as analytic may be).
+pub(super) struct Placed {
+    /// The surface, local frame.
+    pub surface: AnySurface,
+    /// Local → model.
+    pub placement: SE3<f64>,
+    /// The surface's normal is −(ψ_u × ψ_v) of the file's surface.
+    pub reversed: bool,
+}
+
+impl Placed {
+    /// A surface whose normal is the file's.
+    fn same(surface: AnySurface, placement: SE3<f64>) -> Self {
+        Self {
+            surface,
+            placement,
+            reversed: false,
+        }
+    }
+}
+
+/// The STEP type and the surface of a face ([`Placed`]).
+pub(super) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
     let inst = r.get(s)?;
     let bad = |e: crate::Error| r.err(Some(s), e.to_string());
     if inst.part("B_SPLINE_SURFACE_WITH_KNOTS").is_some() || inst.part("B_SPLINE_SURFACE").is_some()
     {
         return Ok((
             "B_SPLINE_SURFACE_WITH_KNOTS".into(),
-            AnySurface::Nurbs(bspline_surface(r, s)?),
-            SE3::identity(),
+            Placed::same(AnySurface::Nurbs(bspline_surface(r, s)?), SE3::identity()),
         ));
     }
     if let Some(e) = inst.part("SURFACE_OF_LINEAR_EXTRUSION") {
-        let (surface, g) = extrusion(r, s, &e.params)?;
-        return Ok(("SURFACE_OF_LINEAR_EXTRUSION".into(), surface, g));
+        return Ok((
+            "SURFACE_OF_LINEAR_EXTRUSION".into(),
+            super::sweeps::extrusion(r, s, &e.params)?,
+        ));
     }
     if let Some(e) = inst.part("SURFACE_OF_REVOLUTION") {
-        let (surface, g) = revolution(r, s, &e.params)?;
-        return Ok(("SURFACE_OF_REVOLUTION".into(), surface, g));
+        return Ok((
+            "SURFACE_OF_REVOLUTION".into(),
+            super::sweeps::revolution(r, s, &e.params)?,
+        ));
     }
     if let Some(e) = inst.part("OFFSET_SURFACE") {
-        let (surface, g) = offset(r, s, &e.params)?;
-        return Ok(("OFFSET_SURFACE".into(), surface, g));
+        return Ok(("OFFSET_SURFACE".into(), offset(r, s, &e.params)?));
     }
     let (name, p) = r
         .params(
@@ -78,127 +103,7 @@ pub(super) fn surface(r: &Reader<'_>, s: u64) -> R<(String, AnySurface, SE3<f64>
             (AnySurface::Cone(cone), SE3::from_parts(*g.rotation(), apex))
         }
     };
-    Ok((name.to_string(), out.0, out.1))
-}
-
-/// A SURFACE_OF_LINEAR_EXTRUSION(name, swept curve, VECTOR): the same surface as the extrusion
-/// of the curve's projection on the plane normal to the direction (every point moves along the
-/// direction only), placed with its local z on the direction: (surface, placement).
-fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> {
-    let curve = r.reference(s, p, 1)?;
-    let vector = r.reference(s, p, 2)?;
-    let (_, vp) = r.params(vector, &["VECTOR"])?;
-    let d = r.direction(r.reference(vector, vp, 1)?)?;
-    let c = swept_curve(r, curve, "an extrusion")?;
-    let x0 = if d.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let x = (x0 - d * x0.dot(&d)).normalize();
-    let y = d.cross(&x);
-    let o = c.control_points()[0];
-    let g = SE3::from_parts(
-        SO3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, d])),
-        o,
-    );
-    let local: Vec<Vector3<f64>> = c
-        .control_points()
-        .iter()
-        .map(|q| {
-            let w = q - o;
-            Vector3::new(w.dot(&x), w.dot(&y), 0.0)
-        })
-        .collect();
-    let flat = NurbsCurve::new(
-        c.degree(),
-        c.knots().to_vec(),
-        local,
-        Some(c.weights().to_vec()),
-    )
-    .map_err(|e| r.err(Some(curve), format!("inconsistent B-spline curve: {e}")))?;
-    let e = crate::swept::Extrusion::new(flat).map_err(|e| r.err(Some(s), e.to_string()))?;
-    Ok((AnySurface::Extrusion(e), g))
-}
-
-/// The B-spline curve swept by a swept surface (`what`: "an extrusion", …); other curves are
-/// not supported yet.
-fn swept_curve(r: &Reader<'_>, curve: u64, what: &str) -> R<NurbsCurve> {
-    let inst = r.get(curve)?;
-    if inst.part("B_SPLINE_CURVE_WITH_KNOTS").is_none() {
-        return Err(r.err(
-            Some(curve),
-            format!(
-                "{what} of a {} is not supported yet (of B-spline curves it is)",
-                inst.type_name()
-            ),
-        ));
-    }
-    bspline_curve(r, curve)
-}
-
-/// A SURFACE_OF_REVOLUTION(name, swept curve, AXIS1_PLACEMENT): the curve is rotated by the
-/// angle u about the axis, ψ(u, v) = Rot(u) c(v), u = 0 on the curve itself. A B-spline curve
-/// in a plane through the axis (a meridian) is the profile of a [`crate::swept::Revolution`]
-/// placed with its local z on the axis and its local x towards the curve (so that u and v are
-/// the file's). A curve off that plane is not supported yet.
-fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> {
-    let curve = r.reference(s, p, 1)?;
-    let axis = r.reference(s, p, 2)?;
-    let (_, ap) = r.params(axis, &["AXIS1_PLACEMENT"])?;
-    let o = r.point(r.reference(axis, ap, 1)?)?;
-    let z = match r.param(axis, ap, 2)? {
-        Value::Unset => Vector3::z(),
-        _ => r.direction(r.reference(axis, ap, 2)?)?,
-    };
-    let c = swept_curve(r, curve, "a surface of revolution")?;
-    let radial = |q: &Vector3<f64>| {
-        let w = q - o;
-        w - z * w.dot(&z)
-    };
-    let size = c
-        .control_points()
-        .iter()
-        .map(|q| (q - o).norm())
-        .fold(0.0, f64::max);
-    let far = c
-        .control_points()
-        .iter()
-        .map(radial)
-        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-        .filter(|w| w.norm() > 1e-12 * (1.0 + size))
-        .ok_or_else(|| r.err(Some(s), "the swept curve lies on the axis: no surface"))?;
-    let x = far.normalize();
-    let y = z.cross(&x);
-    let tol = 1e-9 * (1.0 + size);
-    let mut profile = Vec::new();
-    for q in c.control_points() {
-        let w = q - o;
-        let (px, py, pz) = (w.dot(&x), w.dot(&y), w.dot(&z));
-        if py.abs() > tol || px < -tol {
-            return Err(r.err(
-                Some(curve),
-                format!(
-                    "a surface of revolution whose curve leaves the half-plane through the axis \
-                     ({py:.3e} mm off it, {px:.3e} mm from the axis) is not supported yet"
-                ),
-            ));
-        }
-        profile.push(Vector3::new(px.max(0.0), 0.0, pz));
-    }
-    let profile = NurbsCurve::new(
-        c.degree(),
-        c.knots().to_vec(),
-        profile,
-        Some(c.weights().to_vec()),
-    )
-    .map_err(|e| r.err(Some(curve), format!("inconsistent B-spline curve: {e}")))?;
-    let rev = crate::swept::Revolution::new(profile).map_err(|e| r.err(Some(s), e.to_string()))?;
-    let g = SE3::from_parts(
-        SO3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
-        o,
-    );
-    Ok((AnySurface::Revolution(rev), g))
+    Ok((name.to_string(), Placed::same(out.0, out.1)))
 }
 
 /// An OFFSET_SURFACE(name, basis, distance, self_intersect): every point of the basis moved by
@@ -208,15 +113,17 @@ fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> 
 /// centre; r − d when it points in); a cone of semi-angle α keeps α, its apex moving along the
 /// axis by d (n_z − n_ρ / tan α), with (n_ρ, n_z) the normal's radial and axial parts (a point
 /// at (ρ, z) on ρ = z tan α goes to (ρ + d n_ρ, z + d n_z)). Other bases are not supported yet.
-fn offset(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> {
+fn offset(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     let basis = r.reference(s, p, 1)?;
     let d = r.length(s, p, 2)?;
-    let (_, surface, g) = self::surface(r, basis)?;
-    // The basis normal where it is simplest: at u = 0 (on the local xz-plane), v = 1.
-    let n = surface.normal(0.0, 1.0).unwrap_or_else(Vector3::z);
+    let (_, placed) = self::surface(r, basis)?;
+    let (surface, g, reversed) = (placed.surface, placed.placement, placed.reversed);
+    // The basis normal where it is simplest: at u = 0 (on the local xz-plane), v = 1; the
+    // file's normal, which the offset follows.
+    let n = surface.normal(0.0, 1.0).unwrap_or_else(Vector3::z) * if reversed { -1.0 } else { 1.0 };
     let bad = |e: crate::Error| r.err(Some(s), format!("the offset surface: {e}"));
     let along = |t: Vector3<f64>| SE3::from_parts(*g.rotation(), g.act_point(&t));
-    Ok(match surface {
+    let (surface, placement) = match surface {
         AnySurface::Plane(_) => (surface, along(Vector3::new(0.0, 0.0, d * n.z))),
         AnySurface::Cylinder(c) => (
             AnySurface::Cylinder(Cylinder::new(c.radius() + d * n.x.signum()).map_err(bad)?),
@@ -245,6 +152,11 @@ fn offset(r: &Reader<'_>, s: u64, p: &[Value]) -> R<(AnySurface, SE3<f64>)> {
                 ),
             ))
         }
+    };
+    Ok(Placed {
+        surface,
+        placement,
+        reversed,
     })
 }
 

@@ -28,6 +28,7 @@ mod geometry;
 pub mod lexer;
 pub mod part21;
 mod reader;
+mod sweeps;
 
 pub use brep::{import, ImportError, ImportOptions, Imported};
 pub use part21::{parse, Entity, Exchange, Instance, Value};
