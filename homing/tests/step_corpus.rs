@@ -246,14 +246,14 @@ fn freeform_part_with_b_spline_faces_and_extruded_sides() {
     assert_eq!(skipped.model.faces().len(), 2);
 }
 
+/// The surface types of this crate of a model's faces, in order.
+fn types(m: &surfaces::Model) -> Vec<&'static str> {
+    m.faces().iter().map(|f| f.surface().type_name()).collect()
+}
+
 /// The surface types of the faces of a corpus part, in file order.
 fn kinds(name: &str) -> Vec<&'static str> {
-    let (imp, _) = corpus(name);
-    imp.model
-        .faces()
-        .iter()
-        .map(|f| f.surface().type_name())
-        .collect()
+    types(&corpus(name).0.model)
 }
 
 /// A knob turned from a B-spline profile: its side a SURFACE_OF_REVOLUTION (kept a surface of
@@ -661,11 +661,7 @@ fn check_sweeps(name: &str, want: usize, reverse: bool, conics: bool) -> Vec<&'s
             );
         }
     }
-    imp.model
-        .faces()
-        .iter()
-        .map(|f| f.surface().type_name())
-        .collect()
+    types(&imp.model)
 }
 
 /// Analytic surfaces written as sweeps (SURFACE_OF_LINEAR_EXTRUSION of a line or a circle,

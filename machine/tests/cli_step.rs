@@ -76,6 +76,20 @@ fn pose_file(g: &SE3<f64>) -> std::path::PathBuf {
     )
 }
 
+/// `cas localize --confidence 0.99 --json` of the points in `csv` on the model `model`.
+fn localized_with_zones(model: &str, csv: &std::path::Path) -> Value {
+    cas_json(&[
+        "localize",
+        "--model",
+        model,
+        "--points",
+        csv.to_str().unwrap(),
+        "--confidence",
+        "0.99",
+        "--json",
+    ])
+}
+
 /// `cas localize --json` of the labelled points `ms` on the STEP part `path`, started at `start`.
 fn localized_from(path: &str, ms: &[Measurement], start: &SE3<f64>) -> Value {
     let csv = temp("p.csv", &points_csv(ms));
@@ -302,16 +316,7 @@ fn the_sidecar_gives_roles_and_tolerances() {
         .map(|(x, _, f)| Measurement::new(x, f))
         .collect();
     let csv = temp("s.csv", &points_csv(&ms));
-    let j = cas_json(&[
-        "localize",
-        "--model",
-        p,
-        "--points",
-        csv.to_str().unwrap(),
-        "--confidence",
-        "0.99",
-        "--json",
-    ]);
+    let j = localized_with_zones(p, &csv);
     let zones = j["faces"].as_array().unwrap();
     let z = zones
         .iter()
@@ -361,26 +366,8 @@ fn the_sidecar_gives_roles_and_tolerances() {
     let toleranced: Vec<&Value> = faces.iter().filter(|f| f["tolerance"] == 0.02).collect();
     assert_eq!(toleranced.len(), 1);
     assert_eq!(toleranced[0]["id"], face.as_str());
-    let from_json = cas_json(&[
-        "localize",
-        "--model",
-        json_path.to_str().unwrap(),
-        "--points",
-        csv.to_str().unwrap(),
-        "--confidence",
-        "0.99",
-        "--json",
-    ]);
-    let from_step = cas_json(&[
-        "localize",
-        "--model",
-        p,
-        "--points",
-        csv.to_str().unwrap(),
-        "--confidence",
-        "0.99",
-        "--json",
-    ]);
+    let from_json = localized_with_zones(json_path.to_str().unwrap(), &csv);
+    let from_step = localized_with_zones(p, &csv);
     assert_eq!(from_json["transform"], from_step["transform"]);
     assert_eq!(from_json["faces"], from_step["faces"]);
 }
