@@ -421,14 +421,16 @@ fn periodic_faces_without_seam_edges() {
 /// face's same_sense (and an offset's distance) is flipped to keep the same solid. The number
 /// of surfaces rewritten.
 fn as_sweeps(text: &str, reverse: bool) -> (String, usize) {
-    as_sweeps_with(text, reverse, false)
+    as_sweeps_with(text, reverse, false, false)
 }
 
 /// [`as_sweeps`], with `conics`: a cylinder as an ellipse in a plane tilted by 40° about its x
 /// (semi-axes R / cos 40° and R, so that its projection is the circle) extruded along its axis,
 /// a torus as a meridian ellipse of equal semi-axes revolved: B-spline sweeps of this crate
-/// (rational quadratic conics), the same points.
-fn as_sweeps_with(text: &str, reverse: bool, conics: bool) -> (String, usize) {
+/// (rational quadratic conics), the same points. With `trimmed`, each swept curve is a
+/// TRIMMED_CURVE of it from parameter 1.5 to −1.5 against its sense (the file's normals flip:
+/// so do the faces).
+fn as_sweeps_with(text: &str, reverse: bool, conics: bool, trimmed: bool) -> (String, usize) {
     use surfaces::step::Value;
     let x = parse(text).unwrap();
     let params = |n: u64| -> &[Value] { &x.instances[&n].parts[0].params };
@@ -560,12 +562,22 @@ fn as_sweeps_with(text: &str, reverse: bool, conics: bool) -> (String, usize) {
                 revolve(&mut add, c)
             }
         };
+        let sweep = if trimmed {
+            let (head, rest) = sweep.split_once("('',").unwrap();
+            let (curve, tail) = rest.split_once(',').unwrap();
+            let t = add(format!(
+                "TRIMMED_CURVE('',{curve},(PARAMETER_VALUE(1.5)),(PARAMETER_VALUE(-1.5)),.F.,.PARAMETER.)"
+            ));
+            format!("{head}('',{t},{tail}")
+        } else {
+            sweep
+        };
         let old = format!("#{n} = {kind}(");
         let start = out.find(&old).unwrap();
         let end = start + out[start..].find(";\n").unwrap();
         out.replace_range(start..end, &format!("#{n} = {sweep}"));
         count += 1;
-        if reverse {
+        if reverse != trimmed {
             flipped.push(n);
         }
     }
@@ -618,9 +630,15 @@ fn as_sweeps_with(text: &str, reverse: bool, conics: bool) -> (String, usize) {
 /// The checks of [`check_text`] on the part `name` with its analytic surfaces written as sweeps
 /// ([`as_sweeps_with`]), `want` of them, and the same signed distances (outward normals) as the
 /// file that gives them as such; the surface types of this crate, face by face.
-fn check_sweeps(name: &str, want: usize, reverse: bool, conics: bool) -> Vec<&'static str> {
+fn check_sweeps(
+    name: &str,
+    want: usize,
+    reverse: bool,
+    conics: bool,
+    trimmed: bool,
+) -> Vec<&'static str> {
     let (original, r) = corpus(name);
-    let (text, n) = as_sweeps_with(&step_text(name), reverse, conics);
+    let (text, n) = as_sweeps_with(&step_text(name), reverse, conics, trimmed);
     assert_eq!(n, want, "{name}: surfaces rewritten");
     let (imp, _) = corpus_text(name, &text, &ImportOptions::default());
     assert!(
@@ -655,7 +673,7 @@ fn check_sweeps(name: &str, want: usize, reverse: bool, conics: bool) -> Vec<&'s
             );
             assert!(
                 (d0 - d1).abs() <= 1e-9,
-                "{name} (reversed {reverse}, conics {conics}) face {} ({}) at {q}: {d0} vs {d1}",
+                "{name} (reversed {reverse}, conics {conics}, trimmed {trimmed}) face {} ({}) at {q}: {d0} vs {d1}",
                 original.model.faces()[k].id(),
                 original.model.faces()[k].surface().type_name()
             );
@@ -665,7 +683,7 @@ fn check_sweeps(name: &str, want: usize, reverse: bool, conics: bool) -> Vec<&'s
 }
 
 /// Analytic surfaces written as sweeps (SURFACE_OF_LINEAR_EXTRUSION of a line or a circle,
-/// SURFACE_OF_REVOLUTION of a line or a circle), both ways round: each face becomes the same
+/// SURFACE_OF_REVOLUTION of a line or a circle, bare or as TRIMMED_CURVEs), both ways round: each face becomes the same
 /// analytic surface (a cylinder stays a cylinder), with the same outward normal, areas and
 /// distances as the file that gives them as such (checked against OCCT's as there).
 #[test]
@@ -678,9 +696,9 @@ fn sweeps_of_lines_and_circles_stay_analytic() {
         ("inclined-hole", 7),
         ("offsets", 5),
     ] {
-        for reverse in [false, true] {
+        for (reverse, trimmed) in [(false, false), (true, false), (false, true), (true, true)] {
             assert_eq!(
-                check_sweeps(name, want, reverse, false),
+                check_sweeps(name, want, reverse, false, trimmed),
                 kinds(name),
                 "{name}"
             );
@@ -699,7 +717,7 @@ fn sweeps_of_ellipses_are_b_spline_sweeps() {
         ("inclined-hole", 7),
     ] {
         for reverse in [false, true] {
-            let got = check_sweeps(name, want, reverse, true);
+            let got = check_sweeps(name, want, reverse, true, reverse);
             let expected: Vec<&str> = kinds(name)
                 .iter()
                 .map(|k| match *k {
@@ -772,5 +790,56 @@ fn sweeps_this_reader_cannot_take_are_named() {
         let e = import(&parse(&bad).unwrap(), "part", &ImportOptions::default()).unwrap_err();
         assert!(e.to_string().contains(reason), "{e}");
         assert!(e.face.is_some(), "{e}");
+    }
+}
+
+/// The file with every edge's curve given as a TRIMMED_CURVE of it against its sense, the
+/// edge's same_sense flipped to match: the same edges. The number of edges rewritten.
+fn with_trimmed_edges(text: &str) -> (String, usize) {
+    let mut out = String::new();
+    let mut extra = String::new();
+    let mut count = 0;
+    for l in text.lines() {
+        let parts = l
+            .strip_suffix(");")
+            .and_then(|x| x.split_once(" = EDGE_CURVE('',"));
+        if let Some((id, rest)) = parts {
+            let p: Vec<&str> = rest.split(',').collect();
+            let t = format!("#{}", 7_000_000 + count);
+            extra.push_str(&format!(
+                "{t} = TRIMMED_CURVE('',{},(PARAMETER_VALUE(0.)),(PARAMETER_VALUE(1.)),.F.,.PARAMETER.);\n",
+                p[2]
+            ));
+            let flag = if p[3] == ".T." { ".F." } else { ".T." };
+            out.push_str(&format!(
+                "{id} = EDGE_CURVE('',{},{},{t},{flag});\n",
+                p[0], p[1]
+            ));
+            count += 1;
+        } else {
+            out.push_str(l);
+            out.push('\n');
+        }
+    }
+    let data = out.find("DATA;").unwrap();
+    let end = data + out[data..].find("ENDSEC;").unwrap();
+    out.insert_str(end, &extra);
+    (out, count)
+}
+
+/// Edges whose curves are TRIMMED_CURVEs running against their basis (lines, circles,
+/// ellipses, B-spline intersection curves): the same faces, areas and distances as OCCT's.
+#[test]
+fn trimmed_edge_curves_are_their_basis_curves() {
+    for name in [
+        "block-blends",
+        "flange",
+        "inclined-hole",
+        "knob",
+        "freeform-holed",
+    ] {
+        let (text, n) = with_trimmed_edges(&step_text(name));
+        assert!(n >= 8, "{name}: {n} edges");
+        check_text(name, &text, &ImportOptions::default(), false);
     }
 }

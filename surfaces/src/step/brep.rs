@@ -23,7 +23,8 @@
 //! cone, a circle revolved in a plane through the axis a sphere or torus; the others sweeps of
 //! exact B-splines, ellipses as rational quadratics), OFFSET_SURFACE of an
 //! analytic surface (itself analytic: a plane, a cylinder or sphere of another radius, …);
-//! LINE, CIRCLE, ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), SURFACE_CURVE and
+//! LINE, CIRCLE, ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), TRIMMED_CURVE (its basis,
+//! run backwards when its sense does not agree; the vertices bound the edge), SURFACE_CURVE and
 //! SEAM_CURVE (their 3-D curve; the boundary in (u, v) is the 3-D edges' projection, PCURVEs are
 //! not read); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot),
 //! angles in radians or degrees. Periodic faces may come with seam edges or without them (a
@@ -848,6 +849,21 @@ fn angle_end(a: f64, b: f64, closed: bool, forward: bool) -> f64 {
     }
 }
 
+/// The basis of a TRIMMED_CURVE (nested ones too) and `forward` flipped when its sense does
+/// not agree with the basis; any other curve as it is.
+pub(super) fn trimmed_basis(r: &Reader<'_>, mut curve: u64, mut forward: bool) -> R<(u64, bool)> {
+    for _ in 0..8 {
+        let Ok((_, t)) = r.params(curve, &["TRIMMED_CURVE"]) else {
+            return Ok((curve, forward));
+        };
+        if !r.boolean(curve, t, 4)? {
+            forward = !forward;
+        }
+        curve = r.reference(curve, t, 1)?;
+    }
+    Err(r.err(Some(curve), "trimmed curves nested more than 8 deep"))
+}
+
 /// An ORIENTED_EDGE as the curve traversed from its start to its end.
 fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
     let (_, p) = r.params(oe, &["ORIENTED_EDGE"])?;
@@ -863,10 +879,14 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
     let mut curve = r.reference(ec, e, 3)?;
     let same_sense = r.boolean(ec, e, 4)?;
     let (start, end) = if orientation { (v1, v2) } else { (v2, v1) };
-    let forward = same_sense == orientation;
-    // SURFACE_CURVE / SEAM_CURVE: the 3-D curve.
-    if let Ok((_, sc)) = r.params(curve, &["SURFACE_CURVE", "SEAM_CURVE"]) {
-        curve = r.reference(curve, sc, 1)?;
+    let mut forward = same_sense == orientation;
+    // SURFACE_CURVE / SEAM_CURVE: the 3-D curve; a TRIMMED_CURVE: its basis curve (the
+    // vertices bound the edge), run the other way when its sense does not agree.
+    for _ in 0..2 {
+        if let Ok((_, sc)) = r.params(curve, &["SURFACE_CURVE", "SEAM_CURVE"]) {
+            curve = r.reference(curve, sc, 1)?;
+        }
+        (curve, forward) = trimmed_basis(r, curve, forward)?;
     }
     let inst = r.get(curve)?;
     if inst.part("LINE").is_some() {

@@ -12,7 +12,9 @@
 //! [`crate::swept::Extrusion`] or a [`crate::swept::Revolution`]. A surface found here may have
 //! its natural normal opposite to the file's ψ_u × ψ_v (a cylinder's normal points away from
 //! its axis, whatever way the circle runs): [`Placed::reversed`] says so, found by comparing the
-//! two normals at a point of the swept curve (its first point, or the next one off the axis).
+//! two normals at a point of the swept curve (the middle of a TRIMMED_CURVE's range, else its
+//! first point, or the next one off the axis). A TRIMMED_CURVE sweeps its basis curve (the
+//! face's loops bound the surface), run backwards when its sense does not agree.
 
 use super::geometry::{bspline_curve, parameters, Placed};
 use super::part21::Value;
@@ -94,7 +96,88 @@ fn conic(g: &SE3<f64>, a: f64, b: f64) -> NurbsCurve {
         .expect("the rational quadratic ellipse is a valid curve")
 }
 
-/// The curve swept by a swept surface (`what`: "an extrusion", …).
+/// The curve swept by a swept surface, as the file runs it: the generatrix, whether it runs
+/// along it (a TRIMMED_CURVE whose sense does not agree runs against its basis), and the point
+/// and tangent (in the file's direction) in the middle of a TRIMMED_CURVE's range when its
+/// trims are parameter values.
+struct Swept {
+    generatrix: Generatrix,
+    sense: bool,
+    middle: Option<(Vector3<f64>, Vector3<f64>)>,
+}
+
+impl Swept {
+    /// Points of the curve and tangents in the file's direction: the middle of its trimmed
+    /// range first, then [`FRACTIONS`] of the basis.
+    fn samples(&self) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+        let sign = if self.sense { 1.0 } else { -1.0 };
+        self.middle
+            .into_iter()
+            .chain(FRACTIONS.iter().map(|&t| {
+                let (q, tangent) = self.generatrix.at(t);
+                (q, tangent * sign)
+            }))
+            .collect()
+    }
+}
+
+/// The curve swept by a swept surface (`what`: "an extrusion", …), TRIMMED_CURVEs taken to
+/// their basis.
+fn swept(r: &Reader<'_>, curve: u64, what: &str) -> R<Swept> {
+    let (basis, sense) = super::brep::trimmed_basis(r, curve, true)?;
+    let generatrix = generatrix(r, basis, what)?;
+    let trims = r.params(curve, &["TRIMMED_CURVE"]).ok().map(|(_, t)| {
+        let value = |k: usize| {
+            t.get(k)?.as_list()?.iter().find_map(|v| match v {
+                Value::Typed(name, x) if name == "PARAMETER_VALUE" => x.as_f64(),
+                _ => None,
+            })
+        };
+        (value(2), value(3))
+    });
+    let middle = match (trims, &generatrix) {
+        (Some((Some(a), Some(b))), g) if a.is_finite() && b.is_finite() => {
+            let sign = if sense { 1.0 } else { -1.0 };
+            match g {
+                Generatrix::Line(p, d) => {
+                    let length = line_length(r, basis)?;
+                    Some((p + d * (0.5 * (a + b) * length), d * sign))
+                }
+                Generatrix::Circle(..) => {
+                    // Angles: the range from a to b in the file's direction, round the circle.
+                    let (a, mut b) = (a * r.angle, b * r.angle);
+                    if sense {
+                        b = a + (b - a).rem_euclid(TAU);
+                    } else {
+                        b = a - (a - b).rem_euclid(TAU);
+                    }
+                    let (q, tangent) = g.at(0.5 * (a + b) / TAU);
+                    Some((q, tangent * sign))
+                }
+                Generatrix::Curve(c) => c.domain().contains(0.5 * (a + b), 0.0).then(|| {
+                    let e = c.eval(0.5 * (a + b));
+                    (e.point, e.d1 * sign)
+                }),
+            }
+        }
+        _ => None,
+    };
+    Ok(Swept {
+        generatrix,
+        sense,
+        middle,
+    })
+}
+
+/// The length of a LINE's VECTOR (the parameter's unit along it), in millimetres.
+fn line_length(r: &Reader<'_>, line: u64) -> R<f64> {
+    let (_, l) = r.params(line, &["LINE"])?;
+    let v = r.reference(line, l, 2)?;
+    let (_, vp) = r.params(v, &["VECTOR"])?;
+    r.length(v, vp, 2)
+}
+
+/// A swept curve other than a TRIMMED_CURVE.
 fn generatrix(r: &Reader<'_>, curve: u64, what: &str) -> R<Generatrix> {
     let inst = r.get(curve)?;
     if let Some(l) = inst.part("LINE") {
@@ -200,15 +283,13 @@ pub(super) fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     let vector = r.reference(s, p, 2)?;
     let (_, vp) = r.params(vector, &["VECTOR"])?;
     let d = r.direction(r.reference(vector, vp, 1)?)?;
-    let c = generatrix(r, curve, "an extrusion")?;
-    let samples: Vec<_> = FRACTIONS
-        .iter()
-        .map(|&t| {
-            let (q, tangent) = c.at(t);
-            (q, tangent.cross(&d))
-        })
+    let c = swept(r, curve, "an extrusion")?;
+    let samples: Vec<_> = c
+        .samples()
+        .into_iter()
+        .map(|(q, tangent)| (q, tangent.cross(&d)))
         .collect();
-    let (surface, g) = match c {
+    let (surface, g) = match c.generatrix {
         Generatrix::Line(o, l) => {
             let n = l.cross(&d);
             if n.norm() < 1e-9 {
@@ -278,18 +359,17 @@ pub(super) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
         Value::Unset => Vector3::z(),
         _ => r.direction(r.reference(axis, ap, 2)?)?,
     };
-    let c = generatrix(r, curve, "a surface of revolution")?;
-    let samples: Vec<_> = FRACTIONS
-        .iter()
-        .map(|&t| {
-            let (q, tangent) = c.at(t);
-            (q, a.cross(&(q - o)).cross(&tangent))
-        })
+    let c = swept(r, curve, "a surface of revolution")?;
+    let middle = c.middle.map(|m| m.0);
+    let samples: Vec<_> = c
+        .samples()
+        .into_iter()
+        .map(|(q, tangent)| (q, a.cross(&(q - o)).cross(&tangent)))
         .collect();
     // The part of a vector normal to the axis.
     let radial = |w: Vector3<f64>| w - a * w.dot(&a);
     let bad = |e: crate::Error| r.err(Some(s), e.to_string());
-    let (surface, g) = match c {
+    let (surface, g) = match c.generatrix {
         Generatrix::Line(q, l) => {
             let w = q - o;
             let size = 1.0 + w.norm();
@@ -309,11 +389,16 @@ pub(super) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
             } else if la.abs() < 1e-12 {
                 (AnySurface::Plane(Plane), frame(o + a * w.dot(&a), a, lr))
             } else {
-                // The apex: where the line meets the axis; the nappe of the line's point (or
-                // of the point a unit further when that is the apex).
+                // The apex: where the line meets the axis; the nappe of the middle of a trimmed
+                // line, else of the line's point (or of the point a unit further when that is
+                // the apex).
                 let t = -radial(w).dot(&lr) / lr.norm_squared();
                 let apex = q + l * t;
-                let inside = if t.abs() < 1e-9 { q + l } else { q };
+                let inside = match middle {
+                    Some(m) if (m - apex).norm() > 1e-9 * size => m,
+                    _ if t.abs() < 1e-9 => q + l,
+                    _ => q,
+                };
                 let z = a * (inside - apex).dot(&a).signum();
                 let half = (lr.norm() / la.abs()).atan();
                 (
