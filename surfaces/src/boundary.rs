@@ -103,6 +103,14 @@ impl EdgeCurve {
     /// 8 per knot span of a B-spline (at least 32); `refine` times as many pieces on curved
     /// edges.
     pub fn samples(&self, refine: usize) -> Vec<Vector3<f64>> {
+        self.sample_fractions(refine)
+            .into_iter()
+            .map(|s| self.point(s))
+            .collect()
+    }
+
+    /// The fractions s ∈ [0, 1] of [`EdgeCurve::samples`], from 0 to 1.
+    pub fn sample_fractions(&self, refine: usize) -> Vec<f64> {
         let n = match self {
             Self::Segment(..) => 1,
             Self::Arc { t0, t1, .. } => {
@@ -113,7 +121,7 @@ impl EdgeCurve {
             }
             Self::Nurbs { curve, .. } => (8 * curve.knots().len()).max(32) * refine.max(1),
         };
-        (0..=n).map(|k| self.point(k as f64 / n as f64)).collect()
+        (0..=n).map(|k| k as f64 / n as f64).collect()
     }
 
     /// A box that holds the edge, (min, max): exact for a segment; the whole circle's or

@@ -25,8 +25,10 @@
 //! analytic surface (itself analytic: a plane, a cylinder or sphere of another radius, …);
 //! LINE, CIRCLE, ELLIPSE, B_SPLINE_CURVE_WITH_KNOTS (rational too), TRIMMED_CURVE (its basis,
 //! run backwards when its sense does not agree; the vertices bound the edge), SURFACE_CURVE and
-//! SEAM_CURVE (their 3-D curve; the boundary in (u, v) is the 3-D edges' projection, PCURVEs are
-//! not read); lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot),
+//! SEAM_CURVE (their 3-D curve, and their PCURVEs: a loop's polygon in (u, v) is taken from
+//! the pcurve on the face's surface where it agrees with the 3-D edge at the same parameters,
+//! otherwise the 3-D edge is projected onto the surface; see [`Imported::edges_from_pcurves`]);
+//! lengths in metres with an SI prefix or a CONVERSION_BASED_UNIT (inch, foot),
 //! angles in radians or degrees. Periodic faces may come with seam edges or without them (a
 //! cylinder between two circles, a spherical cap inside one: see the face reader). The rest
 //! (offsets of B-spline and swept surfaces, sweeps of other curves or off a plane through the
@@ -38,6 +40,7 @@
 
 use super::geometry::{bspline_curve, invert_curve, parameters, surface};
 use super::part21::{Exchange, Value};
+use super::pcurve::{self, UvMap};
 use super::reader::{Reader, R};
 use crate::boundary::{first_gap, periods, unwrap, BoundaryLoop, EdgeCurve, FaceBoundary};
 use crate::nurbs::NurbsSurface;
@@ -94,6 +97,12 @@ pub struct Imported {
     pub skipped: Vec<String>,
     /// The file's length unit and its size in millimetres.
     pub unit: (String, f64),
+    /// How many of the faces' edge uses took their (u, v) polygon from a PCURVE on the face's
+    /// surface (one that agrees with the 3-D edge within 1e-6 of the surface's size).
+    pub edges_from_pcurves: usize,
+    /// How many edge uses the faces' loops have (the others are the 3-D edges projected onto
+    /// the surface).
+    pub edge_uses: usize,
 }
 
 /// The size of the file's length unit in millimetres and its name; the size of its plane-angle
@@ -272,6 +281,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
     let mut types = Vec::new();
     let mut areas = Vec::new();
     let mut skipped = Vec::new();
+    let (mut edges_from_pcurves, mut edge_uses) = (0, 0);
     for &f in &faces {
         r.face = Some(f);
         let (_, p) = r.params(f, &["ADVANCED_FACE", "FACE_SURFACE"])?;
@@ -287,7 +297,9 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
             format!("f{f}")
         };
         match face(&r, f, p, &id) {
-            Ok((face, ty, area)) => {
+            Ok((face, ty, area, (given, all))) => {
+                edges_from_pcurves += given;
+                edge_uses += all;
                 out.push(face);
                 instances.push(f);
                 types.push(ty);
@@ -311,6 +323,8 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         areas,
         skipped,
         unit,
+        edges_from_pcurves,
+        edge_uses,
     })
 }
 
@@ -349,6 +363,7 @@ fn placements_are_identities(r: &Reader<'_>) -> R<()> {
 struct RawLoop {
     n: u64,
     edges: Vec<EdgeCurve>,
+    uses: Vec<EdgeUse>,
     outer: bool,
     sense: bool,
 }
@@ -365,12 +380,14 @@ fn read_loop(r: &Reader<'_>, f: u64, b: &Value) -> R<Option<RawLoop>> {
         return Ok(None);
     }
     let (_, lpp) = r.params(lp, &["EDGE_LOOP"])?;
-    let mut edges = Vec::new();
+    let (mut edges, mut uses) = (Vec::new(), Vec::new());
     for oe in r.list(lp, lpp, 1)? {
         let oe = oe
             .as_ref_id()
             .ok_or_else(|| r.err(Some(lp), "a loop's edges must be references"))?;
-        edges.push(oriented_edge(r, oe)?);
+        let (e, u) = oriented_edge(r, oe)?;
+        edges.push(e);
+        uses.push(u);
     }
     if edges.is_empty() {
         return Err(r.err(Some(lp), "an edge loop without edges"));
@@ -389,6 +406,7 @@ fn read_loop(r: &Reader<'_>, f: u64, b: &Value) -> R<Option<RawLoop>> {
     Ok(Some(RawLoop {
         n: lp,
         edges,
+        uses,
         outer: kind == "FACE_OUTER_BOUND",
         sense,
     }))
@@ -405,11 +423,11 @@ fn read_loop(r: &Reader<'_>, f: u64, b: &Value) -> R<Option<RawLoop>> {
 /// loops seen from its outward normal: above a loop that runs towards +u when the face agrees
 /// with ψ_u × ψ_v). Its area is the sum of the closed polygons' signed areas (the levels
 /// cancel), less the holes'.
-fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)> {
+fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64, (usize, usize))> {
     let bounds = r.list(f, p, 1)?;
     let surface_ref = r.reference(f, p, 2)?;
     let (ty, placed) = surface(r, surface_ref)?;
-    let (surface, placement) = (placed.surface, placed.placement);
+    let (surface, placement, uv_map) = (placed.surface, placed.placement, placed.uv);
     // The face's normal against the natural normal of this crate's surface.
     let same_sense = r.boolean(f, p, 3)? != placed.reversed;
     let local = placement.inverse();
@@ -421,18 +439,29 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
     if raws.is_empty() {
         return Err(r.err(Some(f), "the face has no edge loop"));
     }
+    let on = OnSurface {
+        f,
+        surface: &surface,
+        local: &local,
+        id: surface_ref,
+        map: uv_map,
+    };
     let polygon = |l: &RawLoop, refine: usize| {
-        loop_uv(r, f, &surface, &local, &l.edges, refine, period_u, period_v)
+        loop_uv(r, &on, l, refine, period_u, period_v).map(|(uv, _)| uv)
     };
     // The polygons of the point-in-face test: 2° pieces, 4× finer where an ellipse or a
     // B-spline edge lies on a curved surface (its image in (u, v) bends there).
     let mut base = Vec::new();
+    let mut edges = (0, 0);
     for l in &raws {
         let bends = !matches!(surface, AnySurface::Plane(_))
             && l.edges
                 .iter()
                 .any(|e| matches!(e, EdgeCurve::Ellipse { .. } | EdgeCurve::Nurbs { .. }));
-        base.push(polygon(l, if bends { 4 } else { 1 })?);
+        let (uv, given) = loop_uv(r, &on, l, if bends { 4 } else { 1 }, period_u, period_v)?;
+        edges.0 += given;
+        edges.1 += l.edges.len();
+        base.push(uv);
     }
     // How many times each loop goes round u (and v).
     let mut turns = Vec::new();
@@ -560,7 +589,7 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64)>
         .reversed(!same_sense)
         .bounded(boundary)
         .map_err(|e| r.err(Some(f), e.to_string()))?;
-    Ok((face, ty, area))
+    Ok((face, ty, area, edges))
 }
 
 /// The level V at which the loops that go round u are closed (none without such loops), and
@@ -630,28 +659,110 @@ fn closing_level(
     Ok((Some(v), shift))
 }
 
+/// A face's surface as the loops' polygons need it: the face, the surface (local frame), model
+/// → local, the surface's instance (which pcurves lie on it) and the map of the file's (u, v)
+/// to this crate's.
+struct OnSurface<'s> {
+    f: u64,
+    surface: &'s AnySurface,
+    local: &'s SE3<f64>,
+    id: u64,
+    map: Option<UvMap>,
+}
+
+/// The (u, v) of an edge's samples at the fractions `fractions` from a pcurve on the face's
+/// surface, when one is read here and every sample it gives lies on the 3-D edge's sample
+/// (within 1e-6 of the surface's size: the writer's tolerance); `None` otherwise. Angles are
+/// brought to the turn of this crate's parameters at the middle sample (one point projected).
+fn pcurve_uv(
+    r: &Reader<'_>,
+    on: &OnSurface<'_>,
+    edge: &EdgeCurve,
+    using: &EdgeUse,
+    fractions: &[f64],
+    prev: Option<[f64; 2]>,
+) -> R<Option<Vec<[f64; 2]>>> {
+    let (Some(map), Some((f0, f1))) = (on.map, using.file) else {
+        return Ok(None);
+    };
+    let tol = 1e-6 * (1.0 + on.surface.size());
+    // Checked at every fourth sample and the last (a smooth curve between them).
+    let last = fractions.len().saturating_sub(1);
+    let Some(mut uv) = using.pcurves.iter().find_map(|&pc| {
+        let c = pcurve::on_surface(r, pc, on.id)?;
+        fractions
+            .iter()
+            .enumerate()
+            .map(|(k, &s)| {
+                let uv = c.uv(f0 + (f1 - f0) * s, &map);
+                let ok = uv.iter().all(|x| x.is_finite())
+                    && (k % 4 != 0 && k != last || {
+                        let q = on.local.act_point(&edge.point(s));
+                        (on.surface.point(uv[0], uv[1]) - q).norm() <= tol
+                    });
+                ok.then_some(uv)
+            })
+            .collect::<Option<Vec<[f64; 2]>>>()
+    }) else {
+        return Ok(None);
+    };
+    if map.turns.iter().any(|&t| t) && !uv.is_empty() {
+        let k = uv.len() / 2;
+        let q = on.local.act_point(&edge.point(fractions[k]));
+        let here = parameters(r, on.f, on.surface, &q, prev)?;
+        for i in 0..2 {
+            if map.turns[i] {
+                let shift = TAU * ((here[i] - uv[k][i]) / TAU).round();
+                for p in &mut uv {
+                    p[i] += shift;
+                }
+            }
+        }
+    }
+    // In the surface's domain (a B-spline surface is evaluated at its box's edge beyond it),
+    // except along periodic directions.
+    let d = on.surface.domain();
+    let inside = |x: f64, i: &crate::Interval, periodic: bool| {
+        periodic || !i.is_bounded() || i.contains(x, 1e-9 * (1.0 + i.length()))
+    };
+    if !uv
+        .iter()
+        .all(|p| inside(p[0], &d.u, d.periodic_u) && inside(p[1], &d.v, d.periodic_v))
+    {
+        return Ok(None);
+    }
+    Ok(Some(uv))
+}
+
 /// The closed polygon in (u, v) of a loop's edges, `refine` times finer than the edges'
-/// samples on curved edges, unwrapped along periodic directions.
-#[allow(clippy::too_many_arguments)]
+/// samples on curved edges, unwrapped along periodic directions; and how many edges it took
+/// from their pcurves (the others are projected onto the surface).
 fn loop_uv(
     r: &Reader<'_>,
-    f: u64,
-    surface: &AnySurface,
-    local: &SE3<f64>,
-    edges: &[EdgeCurve],
+    on: &OnSurface<'_>,
+    l: &RawLoop,
     refine: usize,
     period_u: Option<f64>,
     period_v: Option<f64>,
-) -> R<Vec<[f64; 2]>> {
+) -> R<(Vec<[f64; 2]>, usize)> {
     let mut uv: Vec<[f64; 2]> = Vec::new();
     let mut singular: Vec<bool> = Vec::new();
-    for e in edges {
-        let s = e.samples(refine);
-        for q in &s[..s.len() - 1] {
-            let ql = local.act_point(q);
-            let prev = uv.last().copied();
-            uv.push(parameters(r, f, surface, &ql, prev)?);
-            singular.push(on_axis(surface, &ql));
+    let mut from_pcurves = 0;
+    for (e, using) in l.edges.iter().zip(&l.uses) {
+        let fractions = e.sample_fractions(refine);
+        let fractions = &fractions[..fractions.len() - 1];
+        let given = pcurve_uv(r, on, e, using, fractions, uv.last().copied())?;
+        from_pcurves += usize::from(given.is_some());
+        for (k, &s) in fractions.iter().enumerate() {
+            let ql = on.local.act_point(&e.point(s));
+            match &given {
+                Some(g) => uv.push(g[k]),
+                None => {
+                    let prev = uv.last().copied();
+                    uv.push(parameters(r, on.f, on.surface, &ql, prev)?);
+                }
+            }
+            singular.push(on_axis(on.surface, &ql));
         }
     }
     // At a pole or apex u is arbitrary: continue from the previous sample.
@@ -687,7 +798,7 @@ fn loop_uv(
             }
         }
     }
-    Ok(uv)
+    Ok((uv, from_pcurves))
 }
 
 /// Whether a point (local frame) is at a singular point of the surface's parameters: a pole of
@@ -865,7 +976,7 @@ pub(super) fn trimmed_basis(r: &Reader<'_>, mut curve: u64, mut forward: bool) -
 }
 
 /// An ORIENTED_EDGE as the curve traversed from its start to its end.
-fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
+fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<(EdgeCurve, EdgeUse)> {
     let (_, p) = r.params(oe, &["ORIENTED_EDGE"])?;
     let ec = r.reference(oe, p, 3)?;
     let orientation = r.boolean(oe, p, 4)?;
@@ -882,12 +993,65 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<EdgeCurve> {
     let mut forward = same_sense == orientation;
     // SURFACE_CURVE / SEAM_CURVE: the 3-D curve; a TRIMMED_CURVE: its basis curve (the
     // vertices bound the edge), run the other way when its sense does not agree.
+    let mut pcurves = Vec::new();
+    let mut trimmed = false;
     for _ in 0..2 {
         if let Ok((_, sc)) = r.params(curve, &["SURFACE_CURVE", "SEAM_CURVE"]) {
+            if let Some(Value::List(g)) = sc.get(2) {
+                pcurves.extend(g.iter().filter_map(Value::as_ref_id));
+            }
             curve = r.reference(curve, sc, 1)?;
         }
-        (curve, forward) = trimmed_basis(r, curve, forward)?;
+        let basis = trimmed_basis(r, curve, forward)?;
+        trimmed |= basis.0 != curve;
+        (curve, forward) = basis;
     }
+    // (A trimmed curve's pcurves are not read: their parameters need not be the basis's.)
+    if trimmed {
+        pcurves.clear();
+    }
+    let edge = edge_curve(r, curve, start, end, forward)?;
+    let file = file_parameters(r, curve, &edge);
+    Ok((edge, EdgeUse { pcurves, file }))
+}
+
+/// How a loop uses an edge besides its 3-D curve: the edge's pcurves, and the file's
+/// parameters of its curve at the edge's start and end (as the loop runs it).
+struct EdgeUse {
+    pcurves: Vec<u64>,
+    file: Option<(f64, f64)>,
+}
+
+/// The file's parameters of the curve `curve` at the start and the end of `edge` (read from it):
+/// a LINE's t of p + t v, a circle's or an ellipse's angle in the file's unit, a B-spline's
+/// knot value.
+fn file_parameters(r: &Reader<'_>, curve: u64, edge: &EdgeCurve) -> Option<(f64, f64)> {
+    match edge {
+        EdgeCurve::Segment(a, b) => {
+            let (_, l) = r.params(curve, &["LINE"]).ok()?;
+            let p = r.point(r.reference(curve, l, 1).ok()?).ok()?;
+            let v = r.reference(curve, l, 2).ok()?;
+            let (_, vp) = r.params(v, &["VECTOR"]).ok()?;
+            let d = r.direction(r.reference(v, vp, 1).ok()?).ok()?;
+            let m = r.length(v, vp, 2).ok()?;
+            let t = |q: &Vector3<f64>| (q - p).dot(&d) / m;
+            (m.is_finite() && m != 0.0).then(|| (t(a), t(b)))
+        }
+        EdgeCurve::Arc { t0, t1, .. } | EdgeCurve::Ellipse { t0, t1, .. } => {
+            Some((t0 / r.angle, t1 / r.angle))
+        }
+        EdgeCurve::Nurbs { t0, t1, .. } => Some((*t0, *t1)),
+    }
+}
+
+/// The edge from `start` to `end` on the 3-D curve `curve`, along it when `forward`.
+fn edge_curve(
+    r: &Reader<'_>,
+    curve: u64,
+    start: Vector3<f64>,
+    end: Vector3<f64>,
+    forward: bool,
+) -> R<EdgeCurve> {
     let inst = r.get(curve)?;
     if inst.part("LINE").is_some() {
         return Ok(EdgeCurve::Segment(start, end));

@@ -3,6 +3,7 @@
 //! surfaces, and the parameters (u, v) of a point of a surface.
 
 use super::part21::Value;
+use super::pcurve::UvMap;
 use super::reader::{Reader, R};
 use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
@@ -21,15 +22,19 @@ pub(super) struct Placed {
     pub placement: SE3<f64>,
     /// The surface's normal is −(ψ_u × ψ_v) of the file's surface.
     pub reversed: bool,
+    /// The map from the file's parameters of the surface to this crate's, when it has one
+    /// here (the pcurves of its edges are read then).
+    pub uv: Option<UvMap>,
 }
 
 impl Placed {
-    /// A surface whose normal is the file's.
-    fn same(surface: AnySurface, placement: SE3<f64>) -> Self {
+    /// A surface whose normal is the file's, with the file's parameters mapped by `uv`.
+    fn same(surface: AnySurface, placement: SE3<f64>, uv: UvMap) -> Self {
         Self {
             surface,
             placement,
             reversed: false,
+            uv: Some(uv),
         }
     }
 }
@@ -42,7 +47,11 @@ pub(super) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
     {
         return Ok((
             "B_SPLINE_SURFACE_WITH_KNOTS".into(),
-            Placed::same(AnySurface::Nurbs(bspline_surface(r, s)?), SE3::identity()),
+            Placed::same(
+                AnySurface::Nurbs(bspline_surface(r, s)?),
+                SE3::identity(),
+                UvMap::IDENTITY,
+            ),
         ));
     }
     if let Some(e) = inst.part("SURFACE_OF_LINEAR_EXTRUSION") {
@@ -78,19 +87,25 @@ pub(super) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
             )
         })?;
     let g = r.placement(r.reference(s, p, 1)?)?;
+    // The file's angles and lengths of (u, v) in this crate's radians and millimetres.
+    let (a, l) = (r.angle, r.scale);
+    let map = |su: f64, sv: f64, ov: f64, turns: [bool; 2]| UvMap { su, sv, ov, turns };
     let out = match name {
-        "PLANE" => (AnySurface::Plane(Plane), g),
+        "PLANE" => (AnySurface::Plane(Plane), g, map(l, l, 0.0, [false, false])),
         "CYLINDRICAL_SURFACE" => (
             AnySurface::Cylinder(Cylinder::new(r.length(s, p, 2)?).map_err(bad)?),
             g,
+            map(a, l, 0.0, [true, false]),
         ),
         "SPHERICAL_SURFACE" => (
             AnySurface::Sphere(Sphere::new(r.length(s, p, 2)?).map_err(bad)?),
             g,
+            map(a, a, 0.0, [true, true]),
         ),
         "TOROIDAL_SURFACE" => (
             AnySurface::Torus(Torus::new(r.length(s, p, 2)?, r.length(s, p, 3)?).map_err(bad)?),
             g,
+            map(a, a, 0.0, [true, true]),
         ),
         _ => {
             // CONICAL_SURFACE: radius R at the placement, semi-angle α; the apex R / tan α
@@ -100,10 +115,17 @@ pub(super) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
             let cone = Cone::new(alpha).map_err(bad)?;
             let back = radius / alpha.tan();
             let apex = g.act_point(&Vector3::new(0.0, 0.0, -back));
-            (AnySurface::Cone(cone), SE3::from_parts(*g.rotation(), apex))
+            // The file's v is the height above the placement; this crate's the distance
+            // from the apex along a generator.
+            let c = alpha.cos();
+            (
+                AnySurface::Cone(cone),
+                SE3::from_parts(*g.rotation(), apex),
+                map(a, l / c, back / c, [true, false]),
+            )
         }
     };
-    Ok((name.to_string(), Placed::same(out.0, out.1)))
+    Ok((name.to_string(), Placed::same(out.0, out.1, out.2)))
 }
 
 /// An OFFSET_SURFACE(name, basis, distance, self_intersect): every point of the basis moved by
@@ -157,6 +179,7 @@ fn offset(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
         surface,
         placement,
         reversed,
+        uv: None,
     })
 }
 

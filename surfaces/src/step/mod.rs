@@ -27,6 +27,7 @@ pub mod brep;
 mod geometry;
 pub mod lexer;
 pub mod part21;
+mod pcurve;
 mod reader;
 mod sweeps;
 

@@ -18,6 +18,7 @@
 
 use super::geometry::{bspline_curve, parameters, Placed};
 use super::part21::Value;
+use super::pcurve::UvMap;
 use super::reader::{Reader, R};
 use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
 use crate::nurbs::NurbsCurve;
@@ -305,11 +306,14 @@ pub(super) fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
         ),
         other => flat_extrusion(r, s, curve, other.into_curve(), d)?,
     };
+    // (This crate's v of an extrusion is measured from its curve's first control point.)
+    let uv = None;
     let reversed = reversed(r, s, &surface, &g, &samples)?;
     Ok(Placed {
         surface,
         placement: g,
         reversed,
+        uv,
     })
 }
 
@@ -360,6 +364,10 @@ pub(super) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
         _ => r.direction(r.reference(axis, ap, 2)?)?,
     };
     let c = swept(r, curve, "a surface of revolution")?;
+    let bspline = super::brep::trimmed_basis(r, curve, true)
+        .ok()
+        .and_then(|(b, _)| r.get(b).ok())
+        .is_some_and(|i| i.part("B_SPLINE_CURVE_WITH_KNOTS").is_some());
     let middle = c.middle.map(|m| m.0);
     let samples: Vec<_> = c
         .samples()
@@ -425,11 +433,23 @@ pub(super) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
         }
         other => meridian_revolution(r, s, curve, other.into_curve(), o, a)?,
     };
+    // A B-spline meridian's revolution has the file's u (the angle from the curve) and v (the
+    // curve's parameter); other revolutions here are parametrized otherwise.
+    let uv = match &surface {
+        AnySurface::Revolution(_) if bspline => Some(UvMap {
+            su: r.angle,
+            sv: 1.0,
+            ov: 0.0,
+            turns: [true, false],
+        }),
+        _ => None,
+    };
     let reversed = reversed(r, s, &surface, &g, &samples)?;
     Ok(Placed {
         surface,
         placement: g,
         reversed,
+        uv,
     })
 }
 
