@@ -414,6 +414,17 @@ fn periodic_faces_without_seam_edges() {
     }
 }
 
+/// The three numbers of the CARTESIAN_POINT or DIRECTION #n.
+fn coordinates(x: &surfaces::step::Exchange, n: u64) -> Vector3<f64> {
+    let c: Vec<f64> = x.instances[&n].parts[0].params[1]
+        .as_list()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    Vector3::new(c[0], c[1], c[2])
+}
+
 /// The file with each analytic surface written as a swept surface of the same points: a plane
 /// as a line extruded, a cylinder as a circle extruded along its axis or a line revolved, a
 /// cone as a line revolved, a sphere and a torus as a circle revolved. With `reverse` every
@@ -435,15 +446,7 @@ fn as_sweeps_with(text: &str, reverse: bool, conics: bool, trimmed: bool) -> (St
     let x = parse(text).unwrap();
     let params = |n: u64| -> &[Value] { &x.instances[&n].parts[0].params };
     let reference = |v: &Value| v.as_ref_id().unwrap();
-    let triple = |n: u64| -> Vector3<f64> {
-        let c: Vec<f64> = params(n)[1]
-            .as_list()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .collect();
-        Vector3::new(c[0], c[1], c[2])
-    };
+    let triple = |n: u64| coordinates(&x, n);
     let placement = |n: u64| {
         let p = params(n);
         let (z, x) = (triple(reference(&p[2])), triple(reference(&p[3])));
@@ -741,15 +744,7 @@ fn sweeps_this_reader_cannot_take_are_named() {
     let x = parse(&text).unwrap();
     let p = |n: u64| -> &[Value] { &x.instances[&n].parts[0].params };
     let r = |v: &Value| v.as_ref_id().unwrap();
-    let coords = |n: u64| -> Vector3<f64> {
-        let c: Vec<f64> = p(n)[1]
-            .as_list()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .collect();
-        Vector3::new(c[0], c[1], c[2])
-    };
+    let coords = |n: u64| coordinates(&x, n);
     let (&rev, _) = x
         .instances
         .iter()

@@ -76,6 +76,22 @@ fn pose_file(g: &SE3<f64>) -> std::path::PathBuf {
     )
 }
 
+/// A random pose: up to 300 mm and 3 rad from the identity.
+fn random_pose(rng: &mut Rng) -> SE3<f64> {
+    SE3::exp(&Twist::new(
+        rng.unit_vector() * rng.range(0.0, 300.0),
+        rng.unit_vector() * rng.range(0.0, 3.0),
+    ))
+}
+
+/// A start's offset from the truth: 50 mm and 30°.
+fn start_offset(rng: &mut Rng) -> SE3<f64> {
+    SE3::exp(&Twist::new(
+        rng.unit_vector() * 50.0,
+        rng.unit_vector() * 30f64.to_radians(),
+    ))
+}
+
 /// `cas localize --confidence 0.99 --json` of the points in `csv` on the model `model`.
 fn localized_with_zones(model: &str, csv: &std::path::Path) -> Value {
     cas_json(&[
@@ -186,20 +202,14 @@ fn localize_and_deviations_on_step_parts() {
         let path = corpus(name);
         let m = model(&path);
         for trial in 0..3 {
-            let truth = SE3::exp(&Twist::new(
-                rng.unit_vector() * rng.range(0.0, 300.0),
-                rng.unit_vector() * rng.range(0.0, 3.0),
-            ));
+            let truth = random_pose(&mut rng);
             let pts = on_faces(&m, 8, &mut rng);
             let ms: Vec<Measurement> = pts
                 .iter()
                 .map(|(p, _, f)| Measurement::new(truth.act_point(p), f.clone()))
                 .collect();
             // A start 30° and 50 mm from the truth.
-            let off = SE3::exp(&Twist::new(
-                rng.unit_vector() * 50.0,
-                rng.unit_vector() * 30f64.to_radians(),
-            ));
+            let off = start_offset(&mut rng);
             let j = localized_at_truth(&path, &ms, &truth, &off, &format!("{name} trial {trial}"));
             assert_eq!(j["status"], "converged");
             // Deviations: offsets along the outward normals, at the truth.
@@ -249,18 +259,12 @@ fn the_shaft_is_localized_up_to_a_rotation_about_its_axis() {
     let path = corpus("shaft");
     let m = model(&path);
     for trial in 0..3 {
-        let truth = SE3::exp(&Twist::new(
-            rng.unit_vector() * rng.range(0.0, 300.0),
-            rng.unit_vector() * rng.range(0.0, 3.0),
-        ));
+        let truth = random_pose(&mut rng);
         let ms: Vec<Measurement> = on_faces(&m, 8, &mut rng)
             .iter()
             .map(|(p, _, f)| Measurement::new(truth.act_point(p), f.clone()))
             .collect();
-        let off = SE3::exp(&Twist::new(
-            rng.unit_vector() * 50.0,
-            rng.unit_vector() * 30f64.to_radians(),
-        ));
+        let off = start_offset(&mut rng);
         let j = localized_from(&path, &ms, &(truth * off));
         // The free direction: one twist, the rotation about the model's z (v = 0, ω ∥ z).
         assert_eq!(j["status"], "degenerate", "trial {trial}");

@@ -336,15 +336,26 @@ fn flat_extrusion(
             Vector3::new(w.x, w.y, 0.0)
         })
         .collect();
-    let flat = NurbsCurve::new(
-        c.degree(),
-        c.knots().to_vec(),
-        local,
-        Some(c.weights().to_vec()),
-    )
-    .map_err(|e| r.err(Some(curve), format!("inconsistent B-spline curve: {e}")))?;
+    let flat = with_points(r, curve, &c, local)?;
     let e = crate::swept::Extrusion::new(flat).map_err(|e| r.err(Some(s), e.to_string()))?;
     Ok((AnySurface::Extrusion(e), g))
+}
+
+/// The curve `c` (of the instance `curve`) with other control points: its degree, knots and
+/// weights.
+fn with_points(
+    r: &Reader<'_>,
+    curve: u64,
+    c: &NurbsCurve,
+    points: Vec<Vector3<f64>>,
+) -> R<NurbsCurve> {
+    NurbsCurve::new(
+        c.degree(),
+        c.knots().to_vec(),
+        points,
+        Some(c.weights().to_vec()),
+    )
+    .map_err(|e| r.err(Some(curve), format!("inconsistent B-spline curve: {e}")))
 }
 
 /// A SURFACE_OF_REVOLUTION(name, swept curve, AXIS1_PLACEMENT): the curve rotated by the angle
@@ -502,13 +513,7 @@ fn meridian_revolution(
         }
         profile.push(Vector3::new(w.x.max(0.0), 0.0, w.z));
     }
-    let profile = NurbsCurve::new(
-        c.degree(),
-        c.knots().to_vec(),
-        profile,
-        Some(c.weights().to_vec()),
-    )
-    .map_err(|e| r.err(Some(curve), format!("inconsistent B-spline curve: {e}")))?;
+    let profile = with_points(r, curve, &c, profile)?;
     let rev = crate::swept::Revolution::new(profile).map_err(|e| r.err(Some(s), e.to_string()))?;
     Ok((AnySurface::Revolution(rev), g))
 }
