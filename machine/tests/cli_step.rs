@@ -457,7 +457,10 @@ fn broken_step_files_exit_2_naming_the_instance() {
         (moved, "does not close"),
         (no_solid, "no solid or shell"),
         (dangling, "#999999 is referenced but not defined"),
-        (syntax, "expected an entity name"),
+        (
+            syntax,
+            "bad.step:10: column 6: instance #1: expected an entity name",
+        ),
     ] {
         let f = temp("bad.step", &bad);
         let out = cas(&["model", "info", f.to_str().unwrap()]);

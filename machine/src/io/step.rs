@@ -48,7 +48,11 @@ pub fn read_step(
         let at = e
             .instance
             .map_or(String::new(), |n| format!("instance #{n}: "));
-        InputError::new(path, e.line, format!("{at}{}", e.message))
+        InputError::new(
+            path,
+            e.line,
+            format!("column {}: {at}{}", e.column, e.message),
+        )
     })?;
     let name = std::path::Path::new(path)
         .file_stem()

@@ -1,12 +1,14 @@
 //! The tokens of an ISO 10303-21 exchange file.
 
-/// One token with the 1-based line it starts on.
+/// One token with the 1-based line and column it starts on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Token {
     /// What it is.
     pub kind: Kind,
     /// Its line in the file.
     pub line: usize,
+    /// Its column in the line (1-based, in bytes).
+    pub column: usize,
 }
 
 /// The kinds of tokens.
@@ -45,12 +47,14 @@ pub enum Kind {
     Equals,
 }
 
-/// A lexical error: the line and what is wrong.
+/// A lexical error: the line and column of the token at fault, and what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("line {line}: {message}")]
+#[error("line {line}, column {column}: {message}")]
 pub struct LexError {
     /// The 1-based line.
     pub line: usize,
+    /// The 1-based column (in bytes).
+    pub column: usize,
     /// What is wrong, and what to do.
     pub message: String,
 }
@@ -61,20 +65,29 @@ pub fn tokens(text: &str) -> Result<Vec<Token>, LexError> {
     let mut out = Vec::with_capacity(b.len() / 6);
     let mut i = 0;
     let mut line = 1;
-    let err = |line: usize, message: String| LexError { line, message };
+    // Where the current line starts.
+    let mut line_start = 0;
     while i < b.len() {
         let c = b[i];
-        let start_line = line;
+        let (start_line, start_column) = (line, i - line_start + 1);
+        // Errors name where the token at fault starts.
+        let err = |_: usize, message: String| LexError {
+            line: start_line,
+            column: start_column,
+            message,
+        };
         let push = |out: &mut Vec<Token>, kind: Kind| {
             out.push(Token {
                 kind,
                 line: start_line,
+                column: start_column,
             })
         };
         match c {
             b'\n' => {
                 line += 1;
                 i += 1;
+                line_start = i;
             }
             b' ' | b'\t' | b'\r' | 0x0c => i += 1,
             b'/' if b.get(i + 1) == Some(&b'*') => {
@@ -82,6 +95,9 @@ pub fn tokens(text: &str) -> Result<Vec<Token>, LexError> {
                     return Err(err(line, "a comment '/*' is never closed by '*/'".into()));
                 };
                 line += count_lines(&b[i..end]);
+                if let Some(k) = b[i..end].iter().rposition(|&x| x == b'\n') {
+                    line_start = i + k + 1;
+                }
                 i = end + 2;
             }
             b'(' | b')' | b',' | b';' | b'=' | b'$' | b'*' => {
@@ -119,6 +135,7 @@ pub fn tokens(text: &str) -> Result<Vec<Token>, LexError> {
                         Some(&x) => {
                             if x == b'\n' {
                                 line += 1;
+                                line_start = j + 1;
                             }
                             s.push(x);
                             j += 1;
@@ -328,6 +345,31 @@ mod tests {
             kinds("ISO-10303-21; END-ISO-10303-21;")[0],
             Kind::Keyword("ISO-10303-21".into())
         );
+    }
+
+    #[test]
+    fn columns_count_from_the_start_of_each_line() {
+        let t = tokens("#1 = F(1.,\n  'a\nb', /* x\n y */ .T.);").unwrap();
+        let at: Vec<(usize, usize)> = t.iter().map(|t| (t.line, t.column)).collect();
+        // #1 = F ( 1. , / 'a…' (from line 2) , / .T. ) ; (line 4 is " y */ .T.);")
+        assert_eq!(
+            at,
+            vec![
+                (1, 1),
+                (1, 4),
+                (1, 6),
+                (1, 7),
+                (1, 8),
+                (1, 10),
+                (2, 3),
+                (3, 3),
+                (4, 7),
+                (4, 10),
+                (4, 11)
+            ]
+        );
+        let e = tokens("#1 = F(\n   @);").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 4), "{e}");
     }
 
     #[test]

@@ -122,10 +122,12 @@ impl Exchange {
 
 /// A syntax error: the line, the instance when inside one, and what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("line {line}{}: {message}", instance.map_or(String::new(), |n| format!(", instance #{n}")))]
+#[error("line {line}, column {column}{}: {message}", instance.map_or(String::new(), |n| format!(", instance #{n}")))]
 pub struct SyntaxError {
     /// The 1-based line.
     pub line: usize,
+    /// The 1-based column (in bytes) of the token at fault.
+    pub column: usize,
     /// The instance being read.
     pub instance: Option<u64>,
     /// What is wrong, and what to do.
@@ -143,14 +145,19 @@ struct Parser<'t> {
 
 impl Parser<'_> {
     fn line(&self) -> usize {
+        self.position().0
+    }
+    /// The line and column of the current token (the last at the end).
+    fn position(&self) -> (usize, usize) {
         self.t
             .get(self.i)
             .or_else(|| self.t.last())
-            .map_or(1, |t| t.line)
+            .map_or((1, 1), |t| (t.line, t.column))
     }
     fn err(&self, message: impl Into<String>) -> SyntaxError {
         SyntaxError {
             line: self.line(),
+            column: self.position().1,
             instance: self.instance,
             message: message.into(),
         }
@@ -178,7 +185,7 @@ impl Parser<'_> {
     fn expect_after(&mut self, want: &Kind, what: &str) -> Result<(), SyntaxError> {
         self.expect(want, what).map_err(|mut e| {
             if let Some(prev) = self.i.checked_sub(1).and_then(|k| self.t.get(k)) {
-                e.line = prev.line;
+                (e.line, e.column) = (prev.line, prev.column);
             }
             e
         })
@@ -287,6 +294,7 @@ fn describe(k: &Kind) -> String {
 pub fn parse(text: &str) -> Result<Exchange, SyntaxError> {
     let toks = tokens(text).map_err(|e| SyntaxError {
         line: e.line,
+        column: e.column,
         instance: None,
         message: e.message,
     })?;
@@ -355,7 +363,7 @@ pub fn parse(text: &str) -> Result<Exchange, SyntaxError> {
 fn data(p: &mut Parser<'_>, out: &mut Exchange) -> Result<(), SyntaxError> {
     loop {
         p.instance = None;
-        let line = p.line();
+        let (line, column) = p.position();
         match p.next().cloned() {
             Some(Kind::Keyword(k)) if k == "ENDSEC" => {
                 return p.expect(&Kind::Semicolon, "';' after ENDSEC");
@@ -384,6 +392,7 @@ fn data(p: &mut Parser<'_>, out: &mut Exchange) -> Result<(), SyntaxError> {
                 if let Some(first) = out.instances.get(&n) {
                     return Err(SyntaxError {
                         line,
+                        column,
                         instance: Some(n),
                         message: format!(
                             "instance #{n} is defined twice (first on line {})",
@@ -534,6 +543,19 @@ END-ISO-10303-21;
             assert_eq!((e.line, e.instance), (line, instance), "{to}: {e}");
             assert!(e.to_string().contains(what), "{to}: {e}");
         }
+        // The column of the token at fault: the second number of "(0. 0.,1.)", column 26.
+        let text = FILE.replacen(
+            "#11=DIRECTION('axis',(0.,0.,1.));",
+            "#11=DIRECTION('axis',(0. 0.,1.));",
+            1,
+        );
+        let e = parse(&text).unwrap_err();
+        assert_eq!((e.line, e.column), (10, 26), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("line 10, column 26, instance #11: "),
+            "{e}"
+        );
         let deep = FILE.replacen(
             "(0.,0.,1.5E1)",
             &format!("{}0.{}", "(".repeat(100), ")".repeat(100)),
