@@ -39,6 +39,17 @@ fn corpus_text(
     (imported, r)
 }
 
+/// The point of a reference row, `{"point": [x, y, z], …}`.
+fn point_of(row: &serde_json::Value) -> Vector3<f64> {
+    let p: Vec<f64> = row["point"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    Vector3::new(p[0], p[1], p[2])
+}
+
 fn check(name: &str) {
     check_with(name, &ImportOptions::default());
 }
@@ -101,13 +112,7 @@ fn check_text(name: &str, text: &str, options: &ImportOptions, swept: bool) {
     let (mut worst_face, mut worst_shape, mut nearer) = (0.0f64, 0.0f64, 0usize);
     let mut farther: Vec<f64> = Vec::new();
     for row in r["points"].as_array().unwrap() {
-        let p: Vec<f64> = row["point"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect();
-        let q = Vector3::new(p[0], p[1], p[2]);
+        let q = point_of(row);
         let mut best = f64::INFINITY;
         for (i, s) in solvers.iter().enumerate() {
             let ours = s.foot_point(&q, None).unwrap().signed_distance.abs();
@@ -137,7 +142,7 @@ fn check_text(name: &str, text: &str, options: &ImportOptions, swept: bool) {
                     "face {} ({}) at {:?}, ours {ours:.9} OCCT {occt:.9}",
                     faces[i].id(),
                     want[i],
-                    p
+                    q.as_slice()
                 );
             }
         }
@@ -662,13 +667,7 @@ fn check_sweeps(
         imp.model.faces().iter().map(HomeSurface::new).collect(),
     );
     for row in r["points"].as_array().unwrap() {
-        let p: Vec<f64> = row["point"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect();
-        let q = Vector3::new(p[0], p[1], p[2]);
+        let q = point_of(row);
         for (k, (s, t)) in a.iter().zip(&b).enumerate() {
             let (d0, d1) = (
                 s.foot_point(&q, None).unwrap().signed_distance,

@@ -368,8 +368,9 @@ struct RawLoop {
     sense: bool,
 }
 
-/// The loop of a face bound `b` (none for a VERTEX_LOOP, which has no extent).
-fn read_loop(r: &Reader<'_>, f: u64, b: &Value) -> R<Option<RawLoop>> {
+/// The loop of a face bound `b` (none for a VERTEX_LOOP, which has no extent), with the
+/// pcurves of its edges that lie on the face's surface `surface`.
+fn read_loop(r: &Reader<'_>, f: u64, b: &Value, surface: u64) -> R<Option<RawLoop>> {
     let b = b
         .as_ref_id()
         .ok_or_else(|| r.err(Some(f), "a face's bounds must be references"))?;
@@ -385,7 +386,7 @@ fn read_loop(r: &Reader<'_>, f: u64, b: &Value) -> R<Option<RawLoop>> {
         let oe = oe
             .as_ref_id()
             .ok_or_else(|| r.err(Some(lp), "a loop's edges must be references"))?;
-        let (e, u) = oriented_edge(r, oe)?;
+        let (e, u) = oriented_edge(r, oe, surface)?;
         edges.push(e);
         uses.push(u);
     }
@@ -434,7 +435,7 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64, 
     let (period_u, period_v) = periods(&surface.domain());
     let mut raws = Vec::new();
     for b in bounds {
-        raws.extend(read_loop(r, f, b)?);
+        raws.extend(read_loop(r, f, b, surface_ref)?);
     }
     if raws.is_empty() {
         return Err(r.err(Some(f), "the face has no edge loop"));
@@ -443,12 +444,9 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64, 
         f,
         surface: &surface,
         local: &local,
-        id: surface_ref,
         map: uv_map,
     };
-    let polygon = |l: &RawLoop, refine: usize| {
-        loop_uv(r, &on, l, refine, period_u, period_v).map(|(uv, _)| uv)
-    };
+    let polygon = |l: &RawLoop, refine: usize| loop_uv(r, &on, l, refine, period_u, period_v);
     // The polygons of the point-in-face test: 2° pieces, 4× finer where an ellipse or a
     // B-spline edge lies on a curved surface (its image in (u, v) bends there).
     let mut base = Vec::new();
@@ -458,7 +456,7 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64, 
             && l.edges
                 .iter()
                 .any(|e| matches!(e, EdgeCurve::Ellipse { .. } | EdgeCurve::Nurbs { .. }));
-        let (uv, given) = loop_uv(r, &on, l, if bends { 4 } else { 1 }, period_u, period_v)?;
+        let (uv, given) = polygon(l, if bends { 4 } else { 1 })?;
         edges.0 += given;
         edges.1 += l.edges.len();
         base.push(uv);
@@ -511,10 +509,10 @@ fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<(Face, String, f64, 
     };
     let mut signed = Vec::new();
     for (i, l) in raws.iter().enumerate() {
-        let a4 = signed_green(&surface, &close(polygon(l, coarse)?, i, coarse * 64));
+        let a4 = signed_green(&surface, &close(polygon(l, coarse)?.0, i, coarse * 64));
         let a8 = signed_green(
             &surface,
-            &close(polygon(l, 2 * coarse)?, i, 2 * coarse * 64),
+            &close(polygon(l, 2 * coarse)?.0, i, 2 * coarse * 64),
         );
         signed.push((4.0 * a8 - a4) / 3.0);
     }
@@ -660,13 +658,11 @@ fn closing_level(
 }
 
 /// A face's surface as the loops' polygons need it: the face, the surface (local frame), model
-/// → local, the surface's instance (which pcurves lie on it) and the map of the file's (u, v)
-/// to this crate's.
+/// → local, and the map of the file's (u, v) to this crate's.
 struct OnSurface<'s> {
     f: u64,
     surface: &'s AnySurface,
     local: &'s SE3<f64>,
-    id: u64,
     map: Option<UvMap>,
 }
 
@@ -688,8 +684,7 @@ fn pcurve_uv(
     let tol = 1e-6 * (1.0 + on.surface.size());
     // Checked at every fourth sample and the last (a smooth curve between them).
     let last = fractions.len().saturating_sub(1);
-    let Some(mut uv) = using.pcurves.iter().find_map(|&pc| {
-        let c = pcurve::on_surface(r, pc, on.id)?;
+    let Some(mut uv) = using.pcurves.iter().find_map(|c| {
         fractions
             .iter()
             .enumerate()
@@ -976,7 +971,7 @@ pub(super) fn trimmed_basis(r: &Reader<'_>, mut curve: u64, mut forward: bool) -
 }
 
 /// An ORIENTED_EDGE as the curve traversed from its start to its end.
-fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<(EdgeCurve, EdgeUse)> {
+fn oriented_edge(r: &Reader<'_>, oe: u64, surface: u64) -> R<(EdgeCurve, EdgeUse)> {
     let (_, p) = r.params(oe, &["ORIENTED_EDGE"])?;
     let ec = r.reference(oe, p, 3)?;
     let orientation = r.boolean(oe, p, 4)?;
@@ -1012,13 +1007,17 @@ fn oriented_edge(r: &Reader<'_>, oe: u64) -> R<(EdgeCurve, EdgeUse)> {
     }
     let edge = edge_curve(r, curve, start, end, forward)?;
     let file = file_parameters(r, curve, &edge);
+    let pcurves = pcurves
+        .into_iter()
+        .filter_map(|pc| pcurve::on_surface(r, pc, surface))
+        .collect();
     Ok((edge, EdgeUse { pcurves, file }))
 }
 
-/// How a loop uses an edge besides its 3-D curve: the edge's pcurves, and the file's
-/// parameters of its curve at the edge's start and end (as the loop runs it).
+/// How a loop uses an edge besides its 3-D curve: the edge's pcurves on the face's surface,
+/// and the file's parameters of its curve at the edge's start and end (as the loop runs it).
 struct EdgeUse {
-    pcurves: Vec<u64>,
+    pcurves: Vec<pcurve::Curve2>,
     file: Option<(f64, f64)>,
 }
 

@@ -269,6 +269,25 @@ fn reversed(
     Err(r.err(Some(s), "the swept surface has no normal: no surface"))
 }
 
+/// The sweep `s` as the surface placed by `g`, its normal's sense found at `samples` (see
+/// [`reversed`]), its parameters mapped by `uv`.
+fn placed(
+    r: &Reader<'_>,
+    s: u64,
+    surface: AnySurface,
+    g: SE3<f64>,
+    samples: &[(Vector3<f64>, Vector3<f64>)],
+    uv: Option<UvMap>,
+) -> R<Placed> {
+    let reversed = reversed(r, s, &surface, &g, samples)?;
+    Ok(Placed {
+        surface,
+        placement: g,
+        reversed,
+        uv,
+    })
+}
+
 /// Fractions of the swept curve at which the normals are compared: its start first. (A full
 /// circle centred on the axis sweeps its sphere twice, with opposite normals ψ_u × ψ_v on its
 /// two halves: the half that holds the circle's first point, or follows it when that is a
@@ -308,13 +327,7 @@ pub(super) fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     };
     // (This crate's v of an extrusion is measured from its curve's first control point.)
     let uv = None;
-    let reversed = reversed(r, s, &surface, &g, &samples)?;
-    Ok(Placed {
-        surface,
-        placement: g,
-        reversed,
-        uv,
-    })
+    placed(r, s, surface, g, &samples, uv)
 }
 
 /// The extrusion along `d` of a B-spline curve, as the extrusion of its projection on the plane
@@ -455,13 +468,7 @@ pub(super) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
         }),
         _ => None,
     };
-    let reversed = reversed(r, s, &surface, &g, &samples)?;
-    Ok(Placed {
-        surface,
-        placement: g,
-        reversed,
-        uv,
-    })
+    placed(r, s, surface, g, &samples, uv)
 }
 
 /// Whether the circle placed by `g` lies in a plane through the axis (o, a).
