@@ -210,6 +210,8 @@ pub fn face_reports(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceReport
                 let a = face.allowance().unwrap_or(0.0);
                 (None, Some(a), Some(min >= a - 1e-9))
             }
+            // A role this crate does not know yet carries no zone and no limit.
+            _ => (None, None, None),
         };
         out.push(FaceReport {
             id: face.id().to_string(),

@@ -324,31 +324,33 @@ fn holed_against_brute_force(
         NurbsCurve::new(q, s.knots_v().to_vec(), cps, None).unwrap()
     };
     // A rectangle in (u, v), counterclockwise.
-    let rect = |u0: f64, u1: f64, v0: f64, v1: f64, outer: bool| BoundaryLoop {
-        edges: vec![
-            EdgeCurve::Nurbs {
-                curve: iso_v(v0),
-                t0: u0,
-                t1: u1,
-            },
-            EdgeCurve::Nurbs {
-                curve: iso_u(u1),
-                t0: v0,
-                t1: v1,
-            },
-            EdgeCurve::Nurbs {
-                curve: iso_v(v1),
-                t0: u1,
-                t1: u0,
-            },
-            EdgeCurve::Nurbs {
-                curve: iso_u(u0),
-                t0: v1,
-                t1: v0,
-            },
-        ],
-        uv: vec![[u0, v0], [u1, v0], [u1, v1], [u0, v1]],
-        outer,
+    let rect = |u0: f64, u1: f64, v0: f64, v1: f64, outer: bool| {
+        BoundaryLoop::new(
+            vec![
+                EdgeCurve::Nurbs {
+                    curve: iso_v(v0),
+                    t0: u0,
+                    t1: u1,
+                },
+                EdgeCurve::Nurbs {
+                    curve: iso_u(u1),
+                    t0: v0,
+                    t1: v1,
+                },
+                EdgeCurve::Nurbs {
+                    curve: iso_v(v1),
+                    t0: u1,
+                    t1: u0,
+                },
+                EdgeCurve::Nurbs {
+                    curve: iso_u(u0),
+                    t0: v1,
+                    t1: v0,
+                },
+            ],
+            vec![[u0, v0], [u1, v0], [u1, v1], [u0, v1]],
+            outer,
+        )
     };
     let boundary = FaceBoundary::new(
         vec![

@@ -16,8 +16,10 @@
 
 use crate::error::{to_f64, Error, Result};
 use crate::jacobian::{se3_right, se3_right_inverse};
+use crate::scalar::{lit, Real};
+use crate::se3::SE3;
+use crate::subalgebra::Subalgebra;
 use crate::twist::Twist;
-use crate::{lit, Real, Subalgebra, SE3};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 /// The coset space SE(3)/G0 with a chosen complement 𝓜0.
@@ -31,6 +33,7 @@ pub struct CosetSpace<T: Real> {
 
 /// The result of [`CosetSpace::distance`]: the relative motion between the closest
 /// representatives.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CosetDistance<T: Real> {
     /// Rotation angle of the relative motion, radians.
@@ -107,7 +110,7 @@ impl<T: Real> CosetSpace<T> {
             false,
             false,
             T::default_epsilon() * nalgebra::convert(5.0),
-            crate::MAX_SWEEPS,
+            crate::scalar::MAX_SWEEPS,
         ) else {
             return Err(err);
         };
@@ -322,7 +325,7 @@ fn gauss_newton<T: Real>(
             true,
             true,
             T::default_epsilon() * nalgebra::convert(5.0),
-            crate::MAX_SWEEPS,
+            crate::scalar::MAX_SWEEPS,
         ) else {
             break;
         };

@@ -74,7 +74,7 @@ pub enum Error {
 pub type Result<T> = core::result::Result<T, Error>;
 
 /// Checks that every value is finite.
-pub(crate) fn check_finite<T: crate::Real>(what: &'static str, values: &[T]) -> Result<()> {
+pub(crate) fn check_finite<T: crate::scalar::Real>(what: &'static str, values: &[T]) -> Result<()> {
     if values.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
@@ -83,12 +83,12 @@ pub(crate) fn check_finite<T: crate::Real>(what: &'static str, values: &[T]) -> 
 }
 
 /// Converts a scalar for an error message.
-pub(crate) fn to_f64<T: crate::Real>(x: T) -> f64 {
+pub(crate) fn to_f64<T: crate::scalar::Real>(x: T) -> f64 {
     nalgebra::try_convert::<T, f64>(x).unwrap_or(f64::NAN)
 }
 
 /// The unit vector of `d`, or an error naming `what` when it is zero or not finite.
-pub(crate) fn unit_vector<T: crate::Real>(
+pub(crate) fn unit_vector<T: crate::scalar::Real>(
     what: &'static str,
     d: &nalgebra::Vector3<T>,
 ) -> Result<nalgebra::Vector3<T>> {

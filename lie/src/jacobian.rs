@@ -16,12 +16,12 @@
 //! (the series of ad_ξ summed in closed form; tests check it against finite differences and a
 //! 256-bit evaluation).
 
+use crate::scalar::{lit, Real};
 use crate::se3::construction::v_matrix;
 use crate::se3::ops::v_inverse;
 use crate::series::{coupling_b, coupling_c, theta_minus_sin_over_cube};
 use crate::so3::hat;
 use crate::twist::Twist;
-use crate::{lit, Real};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// Left Jacobian of SO(3).

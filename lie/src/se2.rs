@@ -1,10 +1,11 @@
 //! SE(2): planar rigid motions, used by 2.5D localization (thesis Chapter 5, Algorithm 13).
 //! Twist order (v_x, v_y, ω), right perturbations g·exp(ξ̂), as for SE(3).
 
+use crate::scalar::{lit, Real};
+use crate::se3::SE3;
 use crate::series::{half_cot, one_minus_cos_over_sq, sinc};
 use crate::so2::SO2;
 use crate::so3::SO3;
-use crate::{lit, Real, SE3};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 /// A planar twist (v, ω) ∈ se(2).

@@ -3,7 +3,12 @@
 //! numbers (v, ω). Deserialization validates: a pose whose rotation block is not orthonormal
 //! within 10⁻⁶ or whose last row is not (0, 0, 0, 1) is an error naming what is wrong.
 
-use crate::{PoseError, Real, Subalgebra, Twist, SE3, SO3};
+use crate::scalar::Real;
+use crate::se3::PoseError;
+use crate::se3::SE3;
+use crate::so3::SO3;
+use crate::subalgebra::Subalgebra;
+use crate::twist::Twist;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};

@@ -19,7 +19,7 @@
 //! Near π the inverse-Jacobian coefficient is evaluated with the half-angle cotangent
 //! cos(θ/2)/sin(θ/2), which is exact at θ = π, instead of (1 + cos θ)/(2θ sin θ), which is 0/0 there.
 
-use crate::Real;
+use crate::scalar::Real;
 
 /// Evaluates Σ c_k x^k by Horner's rule (x is θ² in every caller).
 fn horner<T: Real>(x: T, coefficients: &[f64]) -> T {

@@ -1,7 +1,7 @@
 //! SO(2): planar rotations, stored as (cos θ, sin θ) (thesis Chapter 5).
 
 use crate::error::{check_finite, Error, Result};
-use crate::Real;
+use crate::scalar::Real;
 use nalgebra::{Matrix2, Vector2};
 
 /// A planar rotation by θ, stored as the unit complex number (cos θ, sin θ).

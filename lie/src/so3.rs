@@ -1,8 +1,8 @@
 //! SO(3): rotations of R³ (thesis §2.2, Theorem 2.2.1, eq. 2.1-2.2).
 
 use crate::error::{check_finite, to_f64, Error, Result};
+use crate::scalar::{lit, Real};
 use crate::series::{one_minus_cos_over_sq, sinc};
-use crate::{lit, Real};
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 
 /// The hat map R³ → so(3): ω̂ x = ω × x (thesis eq. 2.1).
@@ -84,7 +84,7 @@ impl<T: Real> SO3<T> {
                 true,
                 true,
                 T::default_epsilon() * nalgebra::convert(5.0),
-                crate::MAX_SWEEPS,
+                crate::scalar::MAX_SWEEPS,
             )
             .ok_or(failed.clone())?;
         let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {

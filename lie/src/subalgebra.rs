@@ -7,8 +7,9 @@
 //! tolerance (default [`Subalgebra::DEFAULT_TOLERANCE`]), so they do not depend on the units.
 
 use crate::error::{check_finite, to_f64, unit_vector, Error, Result};
+use crate::scalar::{lit, Real};
+use crate::se3::SE3;
 use crate::twist::Twist;
-use crate::{lit, Real, SE3};
 use nalgebra::{DVector, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// A linear subspace of se(3) with a metric-orthonormal basis.
@@ -58,7 +59,7 @@ fn orthonormalize<T: Real>(vectors: &[Vector6<T>], tol: T) -> Vec<Vector6<T>> {
         true,
         false,
         T::default_epsilon() * nalgebra::convert(5.0),
-        crate::MAX_SWEEPS,
+        crate::scalar::MAX_SWEEPS,
     ) else {
         return Vec::new();
     };
@@ -291,7 +292,7 @@ impl<T: Real> Subalgebra<T> {
                 false,
                 true,
                 T::default_epsilon() * nalgebra::convert(5.0),
-                crate::MAX_SWEEPS,
+                crate::scalar::MAX_SWEEPS,
             )
             .ok_or_else(failed)?;
         let Some(vt) = svd.v_t else {
@@ -415,7 +416,7 @@ impl<T: Real> Subalgebra<T> {
                     true,
                     true,
                     T::default_epsilon() * nalgebra::convert(5.0),
-                    crate::MAX_SWEEPS,
+                    crate::scalar::MAX_SWEEPS,
                 )?
                 .solve(&r, self.tolerance)
                 .ok()?;

@@ -15,7 +15,8 @@
 //! ([`crate::Subalgebra::conjugate`]).
 
 use crate::error::Result;
-use crate::{Real, Subalgebra};
+use crate::scalar::Real;
+use crate::subalgebra::Subalgebra;
 use nalgebra::Vector3;
 
 /// The rows of thesis Fig. 4.1.

@@ -2,11 +2,14 @@
 //! crate tests against — at the identity, at exp(1e-8·random), at random poses, and at
 //! adversarial ones (θ = π exactly, conjugated π rotations, quaternions with w ≈ 1e-13 and w < 0).
 
-use crate::{Twist, SE3, SO3};
+use crate::se3::SE3;
+use crate::so3::SO3;
+use crate::twist::Twist;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
 /// The four regimes of rotations.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Regime {
     /// Exactly the identity.

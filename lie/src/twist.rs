@@ -1,7 +1,7 @@
 //! Twists ξ = (v, ω) ∈ se(3) ≅ R⁶, translation first (thesis eq. 2.3).
 
+use crate::scalar::Real;
 use crate::so3::hat;
-use crate::Real;
 use nalgebra::{Matrix4, Matrix6, Vector3, Vector6};
 
 /// A twist ξ = (v, ω): `v` the linear (translation) part, `omega` the angular part.

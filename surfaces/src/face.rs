@@ -45,6 +45,7 @@ pub fn frame_from_axes(
 }
 
 /// Whether a face is already machined to size or still carries stock (thesis Chapter 4).
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Role {

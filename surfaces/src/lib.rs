@@ -19,8 +19,10 @@
 //!   parameter-box trim, a [`Role`] (finished/unfinished), a machining allowance δ (thesis
 //!   eq. 4.13) and a profile tolerance t. [`Model`]: named faces, read and written in the JSON
 //!   format of [`json`].
-//! - [`step`]: the ISO 10303-21 exchange-file syntax (tokens, simple and complex instances),
-//!   the first layer of STEP import.
+//! - Bounded faces ([`boundary`]): the edge loops of a trimmed face, the point-in-face test,
+//!   the nearest boundary point, and face areas by Green's theorem ([`boundary::area`]).
+//! - `step` (the default-on `step` feature): the STEP (ISO 10303-21) reader, from the
+//!   exchange-file syntax through geometry and topology to a [`Model`] of bounded faces.
 //! - [`catalog`]: the sample workpieces of the papers (the paraboloid patch of the paper's
 //!   Table 1, a bracket, workpiece A, a turbine blade, and the partially machined parts of thesis
 //!   Examples 4.3.1-4.3.2), embedded in the library.
@@ -51,7 +53,9 @@ pub mod catalog;
 pub mod error;
 pub mod face;
 pub mod json;
+pub mod limits;
 pub mod nurbs;
+#[cfg(feature = "step")]
 pub mod step;
 pub mod surface;
 pub mod swept;

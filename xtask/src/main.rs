@@ -7,6 +7,7 @@
 
 mod element_sets;
 mod envelope_study;
+mod house;
 mod localize_study;
 mod reliability_study;
 mod scan_bench;
@@ -39,6 +40,20 @@ fn main() -> ExitCode {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::FAILURE
+            }
+        }
+        Some("house") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            match house::run(&root) {
+                Ok(true) => {
+                    eprintln!("xtask: no import cycle, every open public type non-exhaustive");
+                    ExitCode::SUCCESS
+                }
+                Ok(false) => ExitCode::FAILURE,
+                Err(e) => {
+                    eprintln!("xtask: could not read the sources: {e}");
+                    ExitCode::FAILURE
+                }
             }
         }
         Some("reproduce") if args.get(1).map(String::as_str) == Some("localize") => {
@@ -155,7 +170,7 @@ fn main() -> ExitCode {
             }
         }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/\n  generate scan [--points N,M] [--out DIR]  the data of docs/scan-benchmark/run.py (default 100000,1000000 into target/scan-benchmark)");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  house               import cycles between modules, public types without #[non_exhaustive]\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/\n  generate scan [--points N,M] [--out DIR]  the data of docs/scan-benchmark/run.py (default 100000,1000000 into target/scan-benchmark)");
             ExitCode::from(2)
         }
     }

@@ -2,10 +2,10 @@
 
 use super::SE3;
 use crate::error::{check_finite, Result};
+use crate::scalar::Real;
 use crate::series::{one_minus_cos_over_sq, theta_minus_sin_over_cube};
 use crate::so3::{hat, SO3};
 use crate::twist::Twist;
-use crate::Real;
 use nalgebra::{Matrix3, Vector3};
 
 /// V(ω) = I + ((1 − cos θ)/θ²) ω̂ + ((θ − sin θ)/θ³) ω̂²: maps v to the translation of exp(ξ̂).

@@ -2,8 +2,8 @@
 
 use super::SE3;
 use crate::error::{check_finite, to_f64, Error, Result};
+use crate::scalar::Real;
 use crate::so3::SO3;
-use crate::Real;
 use nalgebra::{Isometry3, Matrix3, Matrix4, Translation3, UnitQuaternion, Vector3};
 
 impl<T: Real> SE3<T> {

@@ -6,8 +6,8 @@ pub mod construction;
 pub mod conversion;
 pub mod ops;
 
+use crate::scalar::Real;
 use crate::so3::SO3;
-use crate::Real;
 use nalgebra::Vector3;
 
 /// A rigid motion g = (R, p): a model point x appears at y = R x + p.
@@ -19,6 +19,7 @@ pub struct SE3<T: Real> {
 
 /// The rotational and translational errors of thesis §2.8 between an actual pose g_a and an
 /// estimated pose g_e: E_R = |θ| with exp(ω̂θ) = R_eᵀR_a, and E_p = ‖p_e − p_a‖.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseError<T: Real> {
     /// E_R, radians.

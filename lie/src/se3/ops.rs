@@ -1,10 +1,10 @@
 //! Group operations of [`SE3`]: composition, inverse, action on points, log, adjoint, errors.
 
 use super::{PoseError, SE3};
+use crate::scalar::{lit, Real};
 use crate::series::inverse_jacobian_coefficient;
 use crate::so3::{hat, SO3};
 use crate::twist::Twist;
-use crate::{lit, Real};
 use nalgebra::{Matrix3, Matrix6, Point3, Vector3};
 
 /// V(ω)⁻¹ = I − ½ ω̂ + ((1 − (θ/2)cot(θ/2))/θ²) ω̂² (inverse of the SE(3) exp's V, and the

@@ -1,5 +1,5 @@
-use super::positive;
 use crate::error::Result;
+use crate::limits::positive;
 use crate::surface::{Derivatives, Domain, Interval, Surface};
 use core::f64::consts::TAU;
 use lie::Subalgebra;

@@ -28,17 +28,3 @@ pub use paraboloid::Paraboloid;
 pub use plane::Plane;
 pub use sphere::Sphere;
 pub use torus::Torus;
-
-use crate::error::{Error, Result};
-
-/// Checks that a dimension is finite and positive.
-pub(crate) fn positive(what: &'static str, x: f64) -> Result<f64> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(Error::Invalid {
-            what,
-            message: format!("must be a positive finite number, got {x}"),
-        })
-    }
-}

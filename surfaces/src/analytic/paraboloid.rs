@@ -1,5 +1,5 @@
-use super::positive;
 use crate::error::Result;
+use crate::limits::positive;
 use crate::surface::{Derivatives, Domain, Surface};
 use lie::Subalgebra;
 use nalgebra::Vector3;

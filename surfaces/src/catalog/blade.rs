@@ -5,7 +5,7 @@
 //! five span bands, each a bicubic B-spline interpolating a 9 × 4 grid of section points at
 //! common parameters, so neighbouring patches meet exactly.
 
-use super::{finished, plane_patch};
+use super::parts::{finished, plane_patch};
 use crate::any::AnySurface;
 use crate::error::Result;
 use crate::face::{Face, Model};

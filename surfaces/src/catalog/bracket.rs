@@ -1,7 +1,7 @@
 //! The bracket (thesis Fig. 6.10): an L-shaped part, base plate 100 × 60 × 12 with an upright
 //! 15 × 60 × 58 at x ∈ [0, 15], and a bore of radius 8 through the base at (65, 30).
 
-use super::{finished, plane_patch};
+use super::parts::{finished, plane_patch};
 use crate::analytic::Cylinder;
 use crate::any::AnySurface;
 use crate::error::Result;

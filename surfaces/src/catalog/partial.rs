@@ -1,6 +1,6 @@
 //! The partially machined workpieces of thesis Examples 4.3.1 and 4.3.2.
 
-use super::{finished, plane_patch, unfinished};
+use super::parts::{finished, plane_patch, unfinished};
 use crate::any::AnySurface;
 use crate::error::Result;
 use crate::face::{Face, Model};

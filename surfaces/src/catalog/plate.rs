@@ -4,7 +4,7 @@
 //! rational quadratic Bézier segments (weights 0.6, 1 and 1.5 at their middle control points:
 //! exactly an ellipse, a parabola and a hyperbola) extruded along z.
 
-use super::{finished, plane_patch};
+use super::parts::{finished, plane_patch};
 use crate::any::AnySurface;
 use crate::error::Result;
 use crate::face::{Face, Model};

@@ -24,66 +24,14 @@
 //! faces it was written with. Exactly the loops with `outer: true` are outer loops (at least
 //! one); the others are holes.
 
-use super::Check;
-use crate::boundary::{first_gap, periods, BoundaryLoop, EdgeCurve, FaceBoundary};
+use super::check::Check;
+use super::document::{BoundaryDoc, EdgeDoc, LoopDoc, V3};
+use crate::boundary::periodic::{first_gap, periods};
+use crate::boundary::{BoundaryLoop, EdgeCurve, FaceBoundary};
 use crate::error::Result;
 use crate::nurbs::NurbsCurve;
 use crate::surface::Domain;
 use nalgebra::Vector3;
-use serde::Deserialize;
-use serde_json::{json, Value};
-
-/// The `boundary` object.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct BoundaryDoc {
-    loops: Vec<LoopDoc>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LoopDoc {
-    outer: bool,
-    edges: Vec<EdgeDoc>,
-    uv: Vec<[f64; 2]>,
-}
-
-type V3 = [f64; 3];
-
-#[derive(Deserialize)]
-#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
-enum EdgeDoc {
-    Segment {
-        from: V3,
-        to: V3,
-    },
-    Arc {
-        center: V3,
-        x_axis: V3,
-        y_axis: V3,
-        radius: f64,
-        t0: f64,
-        t1: f64,
-    },
-    Ellipse {
-        center: V3,
-        x_axis: V3,
-        y_axis: V3,
-        a: f64,
-        b: f64,
-        t0: f64,
-        t1: f64,
-    },
-    Nurbs {
-        degree: usize,
-        knots: Vec<f64>,
-        control_points: Vec<V3>,
-        #[serde(default)]
-        weights: Option<Vec<f64>>,
-        t0: f64,
-        t1: f64,
-    },
-}
 
 /// A point or vector of an edge, finite.
 fn vector(c: &Check<'_>, field: &str, x: &V3) -> Result<Vector3<f64>> {
@@ -256,51 +204,67 @@ pub(super) fn read(c: &Check<'_>, doc: &BoundaryDoc, domain: &Domain) -> Result<
 }
 
 /// The `boundary` object of a face.
-pub(super) fn write(b: &FaceBoundary) -> Value {
-    let v3 = |p: &Vector3<f64>| json!([p.x, p.y, p.z]);
-    let loops: Vec<Value> = b
-        .loops
-        .iter()
-        .map(|l| {
-            let edges: Vec<Value> = l
-                .edges
+pub(super) fn write(b: &FaceBoundary) -> BoundaryDoc {
+    let v3 = |p: &Vector3<f64>| [p.x, p.y, p.z];
+    let edge = |e: &EdgeCurve| match e {
+        EdgeCurve::Segment(a, b) => EdgeDoc::Segment {
+            from: v3(a),
+            to: v3(b),
+        },
+        EdgeCurve::Arc {
+            centre,
+            x,
+            y,
+            radius,
+            t0,
+            t1,
+        } => EdgeDoc::Arc {
+            center: v3(centre),
+            x_axis: v3(x),
+            y_axis: v3(y),
+            radius: *radius,
+            t0: *t0,
+            t1: *t1,
+        },
+        EdgeCurve::Ellipse {
+            centre,
+            x,
+            y,
+            a,
+            b,
+            t0,
+            t1,
+        } => EdgeDoc::Ellipse {
+            center: v3(centre),
+            x_axis: v3(x),
+            y_axis: v3(y),
+            a: *a,
+            b: *b,
+            t0: *t0,
+            t1: *t1,
+        },
+        EdgeCurve::Nurbs { curve, t0, t1 } => EdgeDoc::Nurbs {
+            degree: curve.degree(),
+            knots: curve.knots().to_vec(),
+            control_points: curve.control_points().iter().map(v3).collect(),
+            weights: curve
+                .weights()
                 .iter()
-                .map(|e| match e {
-                    EdgeCurve::Segment(a, b) => {
-                        json!({"type": "segment", "from": v3(a), "to": v3(b)})
-                    }
-                    EdgeCurve::Arc {
-                        centre,
-                        x,
-                        y,
-                        radius,
-                        t0,
-                        t1,
-                    } => {
-                        json!({"type": "arc", "center": v3(centre), "x_axis": v3(x), "y_axis": v3(y), "radius": radius, "t0": t0, "t1": t1})
-                    }
-                    EdgeCurve::Ellipse {
-                        centre,
-                        x,
-                        y,
-                        a,
-                        b,
-                        t0,
-                        t1,
-                    } => {
-                        json!({"type": "ellipse", "center": v3(centre), "x_axis": v3(x), "y_axis": v3(y), "a": a, "b": b, "t0": t0, "t1": t1})
-                    }
-                    EdgeCurve::Nurbs { curve, t0, t1 } => {
-                        let mut o = json!({"type": "nurbs", "degree": curve.degree(), "knots": curve.knots(), "control_points": curve.control_points().iter().map(v3).collect::<Vec<_>>(), "t0": t0, "t1": t1});
-                        if curve.weights().iter().any(|w| *w != 1.0) {
-                            o["weights"] = json!(curve.weights());
-                        }
-                        o
-                    }
-                })
-                .collect();
-            json!({"outer": l.outer, "edges": edges, "uv": l.uv})
-        })
-        .collect();
-    json!({ "loops": loops })
+                .any(|w| *w != 1.0)
+                .then(|| curve.weights().to_vec()),
+            t0: *t0,
+            t1: *t1,
+        },
+    };
+    BoundaryDoc {
+        loops: b
+            .loops
+            .iter()
+            .map(|l| LoopDoc {
+                outer: l.outer,
+                edges: l.edges.iter().map(edge).collect(),
+                uv: l.uv.clone(),
+            })
+            .collect(),
+    }
 }

@@ -7,6 +7,7 @@ use crate::surface::Interval;
 use nalgebra::{Vector3, Vector4};
 
 /// A point of a curve with its first two derivatives.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurvePoint {
     /// C(t).

@@ -7,12 +7,14 @@ mod basis;
 mod curve;
 mod interpolate;
 mod knots;
+mod nearest;
 mod surface;
 
 pub use basis::{basis_functions_with_derivatives, find_span, BasisRow, MAX_DEGREE};
 pub use curve::{CurvePoint, NurbsCurve};
 pub use interpolate::{interpolate_curve, interpolate_grid, interpolate_grid_at};
-pub use knots::validate_knots;
+pub use knots::{validate_knots, KNOT_MAX_RANGE, KNOT_MIN_RANGE, KNOT_MIN_SPAN};
+pub(crate) use nearest::box_distance2;
 pub use surface::NurbsSurface;
 
 /// The diagonal of the bounding box of a curve's control polygon.

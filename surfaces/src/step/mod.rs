@@ -1,4 +1,19 @@
-//! STEP exchange files (ISO 10303-21, "Part 21"): the first layer of STEP import.
+//! STEP exchange files (ISO 10303-21, "Part 21") as the faces of a [`crate::Model`].
+//!
+//! The reader flows one way, each layer using only those below it:
+//!
+//! 1. syntax: [`part21`] parses the text (its lexer turns it into tokens) into an
+//!    [`Exchange`] of instances;
+//! 2. instances: a reader gives typed access to their parameters (references, numbers,
+//!    points in millimetres, unit directions, placements), the file's units are read;
+//! 3. geometry: the curves of edges, the surfaces of faces (sweeps and offsets too), the
+//!    pcurves, the parameters of a point of a surface;
+//! 4. topology: edges, loops (closed, as polygons in the surface's parameters) and faces
+//!    (bounded, with their areas);
+//! 5. model: the faces of every solid and shell as a [`crate::Model`] ([`import`]), with their
+//!    ids, types and areas ([`Imported`]).
+//!
+//! Every layer returns the one error type, [`ImportError`], defined at the bottom.
 //!
 //! A Part 21 file is a header section and one or more data sections of *instances*:
 //!
@@ -13,23 +28,25 @@
 //! END-ISO-10303-21;
 //! ```
 //!
-//! This module reads that syntax exactly: [`lexer`] turns the text into tokens (strings with
+//! This module reads that syntax exactly: a lexer turns the text into tokens (strings with
 //! `''` escapes, enumerations `.T.`, entity references `#12`, integers, reals such as `1.` and
 //! `-2.5E-3`, binaries, `$` for an unset and `*` for a derived value, comments), and [`part21`]
 //! parses the instances, simple (`#n = NAME(params);`) and complex (`#n = (A(..) B(..));`), into
 //! an [`part21::Exchange`]: instance number → entity, with the line of each for messages. Every
 //! error names the line and the instance; no input makes it panic (fuzzed in the tests).
 //!
-//! [`brep`] reads the boundary representation on top of it into the faces of a
+//! [`import`] reads the boundary representation on top of it into the faces of a
 //! [`crate::Model`], bounded by their loops.
 
-pub mod brep;
+mod error;
 mod geometry;
-pub mod lexer;
+mod lexer;
+mod model;
 pub mod part21;
-mod pcurve;
 mod reader;
-mod sweeps;
+mod topology;
+mod units;
 
-pub use brep::{import, ImportError, ImportOptions, Imported};
+pub use error::ImportError;
+pub use model::{import, ImportOptions, Imported};
 pub use part21::{parse, Entity, Exchange, Instance, Value};

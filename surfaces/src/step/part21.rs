@@ -4,6 +4,7 @@ use super::lexer::{tokens, Kind, Token};
 use std::collections::BTreeMap;
 
 /// A parameter value.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
     /// An integer.
@@ -61,6 +62,7 @@ impl Value {
 }
 
 /// One entity: its name and parameters.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Entity {
     /// The entity name, upper-cased.
@@ -70,6 +72,7 @@ pub struct Entity {
 }
 
 /// An instance of the data section.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Instance {
     /// Its line in the file.
@@ -99,6 +102,7 @@ impl Instance {
 }
 
 /// A parsed exchange file.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Exchange {
     /// The header entities (FILE_DESCRIPTION, FILE_NAME, FILE_SCHEMA, ...).
@@ -121,6 +125,7 @@ impl Exchange {
 }
 
 /// A syntax error: the line, the instance when inside one, and what is wrong.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("line {line}, column {column}{}: {message}", instance.map_or(String::new(), |n| format!(", instance #{n}")))]
 pub struct SyntaxError {

@@ -1,36 +1,36 @@
 //! The reader of a B-rep's instances: typed access to their parameters (references, numbers,
 //! points in millimetres, unit directions, placements) with errors that name the instance.
 
-use super::brep::ImportError;
+use super::error::ImportError;
 use super::part21::{Exchange, Instance, Value};
 use lie::{SE3, SO3};
 use nalgebra::{Matrix3, Vector3};
 
-pub(super) struct Reader<'x> {
-    pub(super) x: &'x Exchange,
-    pub(super) scale: f64,
-    pub(super) angle: f64,
-    pub(super) face: Option<u64>,
+pub(crate) struct Reader<'x> {
+    pub(crate) x: &'x Exchange,
+    pub(crate) scale: f64,
+    pub(crate) angle: f64,
+    pub(crate) face: Option<u64>,
 }
 
-pub(super) type R<T> = Result<T, ImportError>;
+pub(crate) type R<T> = Result<T, ImportError>;
 
 impl<'x> Reader<'x> {
-    pub(super) fn err(&self, n: Option<u64>, message: impl Into<String>) -> ImportError {
+    pub(crate) fn err(&self, n: Option<u64>, message: impl Into<String>) -> ImportError {
         ImportError {
             instance: n.and_then(|n| self.x.instances.get(&n).map(|i| (n, i.type_name(), i.line))),
             face: self.face,
             message: message.into(),
         }
     }
-    pub(super) fn get(&self, n: u64) -> R<&'x Instance> {
+    pub(crate) fn get(&self, n: u64) -> R<&'x Instance> {
         self.x
             .instances
             .get(&n)
             .ok_or_else(|| self.err(None, format!("#{n} is referenced but not defined")))
     }
     /// The parameters of instance `n`, which must be one of `names`.
-    pub(super) fn params(&self, n: u64, names: &[&str]) -> R<(&'x str, &'x [Value])> {
+    pub(crate) fn params(&self, n: u64, names: &[&str]) -> R<(&'x str, &'x [Value])> {
         let i = self.get(n)?;
         for e in &i.parts {
             if names.contains(&e.name.as_str()) {
@@ -39,11 +39,11 @@ impl<'x> Reader<'x> {
         }
         Err(self.err(Some(n), format!("expected {}", names.join(" or "))))
     }
-    pub(super) fn param<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p Value> {
+    pub(crate) fn param<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p Value> {
         p.get(k)
             .ok_or_else(|| self.err(Some(n), format!("parameter {} is missing", k + 1)))
     }
-    pub(super) fn reference(&self, n: u64, p: &[Value], k: usize) -> R<u64> {
+    pub(crate) fn reference(&self, n: u64, p: &[Value], k: usize) -> R<u64> {
         self.param(n, p, k)?.as_ref_id().ok_or_else(|| {
             self.err(
                 Some(n),
@@ -51,7 +51,7 @@ impl<'x> Reader<'x> {
             )
         })
     }
-    pub(super) fn number(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
+    pub(crate) fn number(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
         let v = match self.param(n, p, k)? {
             Value::Typed(_, v) => v.as_ref(),
             v => v,
@@ -60,20 +60,20 @@ impl<'x> Reader<'x> {
             .filter(|x| x.is_finite())
             .ok_or_else(|| self.err(Some(n), format!("parameter {} must be a number", k + 1)))
     }
-    pub(super) fn boolean(&self, n: u64, p: &[Value], k: usize) -> R<bool> {
+    pub(crate) fn boolean(&self, n: u64, p: &[Value], k: usize) -> R<bool> {
         match self.param(n, p, k)? {
             Value::Enum(e) if e == "T" => Ok(true),
             Value::Enum(e) if e == "F" => Ok(false),
             _ => Err(self.err(Some(n), format!("parameter {} must be .T. or .F.", k + 1))),
         }
     }
-    pub(super) fn list<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p [Value]> {
+    pub(crate) fn list<'p>(&self, n: u64, p: &'p [Value], k: usize) -> R<&'p [Value]> {
         self.param(n, p, k)?
             .as_list()
             .ok_or_else(|| self.err(Some(n), format!("parameter {} must be a list (…)", k + 1)))
     }
     /// A CARTESIAN_POINT in millimetres.
-    pub(super) fn point(&self, n: u64) -> R<Vector3<f64>> {
+    pub(crate) fn point(&self, n: u64) -> R<Vector3<f64>> {
         let (_, p) = self.params(n, &["CARTESIAN_POINT"])?;
         let c = self.list(n, p, 1)?;
         let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
@@ -84,7 +84,7 @@ impl<'x> Reader<'x> {
         Ok(Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0)) * self.scale)
     }
     /// A DIRECTION, normalized.
-    pub(super) fn direction(&self, n: u64) -> R<Vector3<f64>> {
+    pub(crate) fn direction(&self, n: u64) -> R<Vector3<f64>> {
         let (_, p) = self.params(n, &["DIRECTION"])?;
         let c = self.list(n, p, 1)?;
         let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
@@ -100,7 +100,7 @@ impl<'x> Reader<'x> {
     }
     /// An AXIS2_PLACEMENT_3D as a rigid motion local → model (x = ref_direction made
     /// orthogonal to the axis z).
-    pub(super) fn placement(&self, n: u64) -> R<SE3<f64>> {
+    pub(crate) fn placement(&self, n: u64) -> R<SE3<f64>> {
         let (_, p) = self.params(n, &["AXIS2_PLACEMENT_3D"])?;
         let o = self.point(self.reference(n, p, 1)?)?;
         let z = match self.param(n, p, 2)? {
@@ -126,7 +126,7 @@ impl<'x> Reader<'x> {
         let m = Matrix3::from_columns(&[x, y, z]);
         Ok(SE3::from_parts(SO3::from_matrix_unchecked(m), o))
     }
-    pub(super) fn length(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
+    pub(crate) fn length(&self, n: u64, p: &[Value], k: usize) -> R<f64> {
         Ok(self.number(n, p, k)? * self.scale)
     }
 }

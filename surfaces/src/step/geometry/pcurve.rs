@@ -4,46 +4,19 @@
 //! A PCURVE(name, surface, DEFINITIONAL_REPRESENTATION(name, (curve), context)) holds a 2-D
 //! LINE, CIRCLE, ELLIPSE or B-spline curve in the file's parameters of that surface: angles in
 //! the file's angle unit, lengths in its length unit, a B-spline surface's knot values. A
-//! [`UvMap`] takes them to the parameters of this crate's surface (the same parametrization up
+//! [`UvMap`](super::placed::UvMap) takes them to the parameters of this crate's surface (the same parametrization up
 //! to an affine map in each coordinate). The loops' polygons are taken from the pcurves where
 //! they agree with the 3-D edges (see the face reader); anything else here is not an error:
 //! the 3-D edge is the geometry, and its projection the fallback.
 
-use super::brep::trimmed_basis;
-use super::geometry::bspline_curve;
-use super::reader::{Reader, R};
+use super::curves::{bspline_curve, trimmed_basis};
+use super::placed::UvMap;
 use crate::nurbs::NurbsCurve;
+use crate::step::reader::{Reader, R};
 use nalgebra::Vector2;
 
-/// This crate's (u, v) from the file's: (s_u u, s_v v + o_v), each up to a whole turn where it
-/// is an angle (a file may give a seam at u = 2π, or a sphere's latitude 2π below ours).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct UvMap {
-    /// Scale of u.
-    pub su: f64,
-    /// Scale of v.
-    pub sv: f64,
-    /// Offset of v.
-    pub ov: f64,
-    /// Which of u and v are angles (the surface repeats itself every 2π in them).
-    pub turns: [bool; 2],
-}
-
-impl UvMap {
-    /// The map of a surface parametrized as the file's, without angles.
-    pub(super) const IDENTITY: Self = Self {
-        su: 1.0,
-        sv: 1.0,
-        ov: 0.0,
-        turns: [false, false],
-    };
-    fn apply(&self, p: Vector2<f64>) -> [f64; 2] {
-        [self.su * p.x, self.sv * p.y + self.ov]
-    }
-}
-
 /// A 2-D curve of a pcurve, in the file's parameters of its surface.
-pub(super) enum Curve2 {
+pub(crate) enum Curve2 {
     /// p + t v.
     Line(Vector2<f64>, Vector2<f64>),
     /// c + a cos(k t) x + b sin(k t) y (a circle: a = b), k the angle unit in radians.
@@ -60,7 +33,7 @@ pub(super) enum Curve2 {
 
 impl Curve2 {
     /// The point at the curve's parameter `t`, mapped by `map`.
-    pub(super) fn uv(&self, t: f64, map: &UvMap) -> [f64; 2] {
+    pub(crate) fn uv(&self, t: f64, map: &UvMap) -> [f64; 2] {
         let p = match self {
             Self::Line(p, v) => p + v * t,
             Self::Conic { c, x, a, b, k } => {
@@ -79,7 +52,7 @@ impl Curve2 {
 
 /// The 2-D curve of the pcurve `pc` when it lies on the surface `surface` and is of a type read
 /// here; `None` otherwise (and for anything malformed: the 3-D edge is then projected).
-pub(super) fn on_surface(r: &Reader<'_>, pc: u64, surface: u64) -> Option<Curve2> {
+pub(crate) fn on_surface(r: &Reader<'_>, pc: u64, surface: u64) -> Option<Curve2> {
     read(r, pc, surface).ok().flatten()
 }
 
@@ -111,7 +84,7 @@ fn read(r: &Reader<'_>, pc: u64, surface: u64) -> R<Option<Curve2>> {
         let m = r.number(v, vp, 2)?;
         return Ok(Some(Curve2::Line(o, Vector2::new(d.x, d.y) * m)));
     }
-    let conic = |params: &[super::part21::Value], a: f64, b: f64| -> R<Option<Curve2>> {
+    let conic = |params: &[crate::step::part21::Value], a: f64, b: f64| -> R<Option<Curve2>> {
         let g = r.reference(c, params, 1)?;
         let (_, gp) = r.params(g, &["AXIS2_PLACEMENT_2D"])?;
         let o = raw(r.reference(g, gp, 1)?)?;

@@ -16,13 +16,15 @@
 //! first point, or the next one off the axis). A TRIMMED_CURVE sweeps its basis curve (the
 //! face's loops bound the surface), run backwards when its sense does not agree.
 
-use super::geometry::{bspline_curve, parameters, Placed};
-use super::part21::Value;
-use super::pcurve::UvMap;
-use super::reader::{Reader, R};
+use super::curves::bspline_curve;
+use super::parameters::parameters;
+use super::placed::{Placed, UvMap};
 use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
+use crate::any::AnySurface;
 use crate::nurbs::NurbsCurve;
-use crate::{AnySurface, Surface};
+use crate::step::part21::Value;
+use crate::step::reader::{Reader, R};
+use crate::surface::Surface;
 use core::f64::consts::{FRAC_1_SQRT_2, TAU};
 use lie::{SE3, SO3};
 use nalgebra::{Matrix3, Vector3};
@@ -125,7 +127,7 @@ impl Swept {
 /// The curve swept by a swept surface (`what`: "an extrusion", …), TRIMMED_CURVEs taken to
 /// their basis.
 fn swept(r: &Reader<'_>, curve: u64, what: &str) -> R<Swept> {
-    let (basis, sense) = super::brep::trimmed_basis(r, curve, true)?;
+    let (basis, sense) = super::curves::trimmed_basis(r, curve, true)?;
     let generatrix = generatrix(r, basis, what)?;
     let trims = r.params(curve, &["TRIMMED_CURVE"]).ok().map(|(_, t)| {
         let value = |k: usize| {
@@ -298,7 +300,7 @@ const FRACTIONS: [f64; 5] = [0.0, 0.125, 0.875, 0.0625, 0.5];
 /// c′ × d. A line becomes a plane, a circle along its normal a cylinder; other curves the
 /// extrusion of the curve's projection on the plane normal to d (every point moves along d
 /// only), placed with its local z on d.
-pub(super) fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
+pub(crate) fn extrusion(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     let curve = r.reference(s, p, 1)?;
     let vector = r.reference(s, p, 2)?;
     let (_, vp) = r.params(vector, &["VECTOR"])?;
@@ -378,7 +380,7 @@ fn with_points(
 /// profile of a [`crate::swept::Revolution`] placed with its local z on the axis and its local
 /// x towards the curve (so that u and v are the file's). Curves off such a plane (a line skew
 /// to the axis sweeps a hyperboloid) are not supported yet.
-pub(super) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
+pub(crate) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     let curve = r.reference(s, p, 1)?;
     let axis = r.reference(s, p, 2)?;
     let (_, ap) = r.params(axis, &["AXIS1_PLACEMENT"])?;
@@ -388,7 +390,7 @@ pub(super) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
         _ => r.direction(r.reference(axis, ap, 2)?)?,
     };
     let c = swept(r, curve, "a surface of revolution")?;
-    let bspline = super::brep::trimmed_basis(r, curve, true)
+    let bspline = super::curves::trimmed_basis(r, curve, true)
         .ok()
         .and_then(|(b, _)| r.get(b).ok())
         .is_some_and(|i| i.part("B_SPLINE_CURVE_WITH_KNOTS").is_some());

@@ -10,318 +10,17 @@
 //! surfaces. The nearest point of the boundary is exact for segments and circular arcs (the
 //! squared distance to an arc depends only on the angle to the query's projection) and by
 //! sampling and golden-section refinement for B-spline edges.
+//!
+//! The area of a bounded face (Green's theorem over its loops, B-spline strips by
+//! Gauss–Legendre) is in [`area`].
 
-use crate::nurbs::NurbsCurve;
+pub mod area;
+mod edge;
+pub(crate) mod periodic;
+
+pub use edge::{Aabb, EdgeCurve};
+
 use nalgebra::Vector3;
-
-/// An axis-aligned box in space: (min, max).
-pub type Aabb = (Vector3<f64>, Vector3<f64>);
-
-/// One edge of a loop, traversed in the loop's direction.
-#[derive(Debug, Clone, PartialEq)]
-pub enum EdgeCurve {
-    /// The straight segment from the first point to the second.
-    Segment(Vector3<f64>, Vector3<f64>),
-    /// A circular arc: points c + r (cos t · x + sin t · y) for t from `t0` to `t1` (t1 < t0
-    /// runs backwards); x and y orthonormal.
-    Arc {
-        /// Centre.
-        centre: Vector3<f64>,
-        /// Unit vector of t = 0.
-        x: Vector3<f64>,
-        /// Unit vector of t = π/2.
-        y: Vector3<f64>,
-        /// Radius.
-        radius: f64,
-        /// Start angle.
-        t0: f64,
-        /// End angle.
-        t1: f64,
-    },
-    /// An elliptic arc: points c + a cos t · x + b sin t · y for t from `t0` to `t1`; x and y
-    /// orthonormal (x along the major axis).
-    Ellipse {
-        /// Centre.
-        centre: Vector3<f64>,
-        /// Unit vector of the first semi-axis.
-        x: Vector3<f64>,
-        /// Unit vector of the second semi-axis.
-        y: Vector3<f64>,
-        /// First semi-axis.
-        a: f64,
-        /// Second semi-axis.
-        b: f64,
-        /// Start angle.
-        t0: f64,
-        /// End angle.
-        t1: f64,
-    },
-    /// A span of a B-spline curve from parameter `t0` to `t1` (t1 < t0 runs backwards).
-    Nurbs {
-        /// The curve.
-        curve: NurbsCurve,
-        /// Start parameter.
-        t0: f64,
-        /// End parameter.
-        t1: f64,
-    },
-}
-
-impl EdgeCurve {
-    /// The point at s ∈ [0, 1] along the edge.
-    pub fn point(&self, s: f64) -> Vector3<f64> {
-        match self {
-            Self::Segment(a, b) => a + (b - a) * s,
-            Self::Arc {
-                centre,
-                x,
-                y,
-                radius,
-                t0,
-                t1,
-            } => {
-                let t = t0 + (t1 - t0) * s;
-                centre + (x * t.cos() + y * t.sin()) * *radius
-            }
-            Self::Ellipse {
-                centre,
-                x,
-                y,
-                a,
-                b,
-                t0,
-                t1,
-            } => {
-                let t = t0 + (t1 - t0) * s;
-                centre + x * (a * t.cos()) + y * (b * t.sin())
-            }
-            Self::Nurbs { curve, t0, t1 } => curve.eval(t0 + (t1 - t0) * s).point,
-        }
-    }
-
-    /// Points along the edge from its start to its end: 2 for a segment, one per 2° of an arc,
-    /// 8 per knot span of a B-spline (at least 32); `refine` times as many pieces on curved
-    /// edges.
-    pub fn samples(&self, refine: usize) -> Vec<Vector3<f64>> {
-        self.sample_fractions(refine)
-            .into_iter()
-            .map(|s| self.point(s))
-            .collect()
-    }
-
-    /// The fractions s ∈ [0, 1] of [`EdgeCurve::samples`], from 0 to 1.
-    pub fn sample_fractions(&self, refine: usize) -> Vec<f64> {
-        let n = match self {
-            Self::Segment(..) => 1,
-            Self::Arc { t0, t1, .. } => {
-                ((t1 - t0).abs() / 2f64.to_radians()).ceil().max(4.0) as usize * refine.max(1)
-            }
-            Self::Ellipse { t0, t1, .. } => {
-                ((t1 - t0).abs() / 2f64.to_radians()).ceil().max(4.0) as usize * refine.max(1)
-            }
-            Self::Nurbs { curve, .. } => (8 * curve.knots().len()).max(32) * refine.max(1),
-        };
-        (0..=n).map(|k| k as f64 / n as f64).collect()
-    }
-
-    /// A box that holds the edge, (min, max): exact for a segment; the whole circle's or
-    /// ellipse's box for an arc; the control points' box for a B-spline span (a NURBS curve with
-    /// positive weights lies in the convex hull of its control points).
-    pub fn bounding_box(&self) -> Aabb {
-        let around = |c: &Vector3<f64>, x: &Vector3<f64>, y: &Vector3<f64>, a: f64, b: f64| {
-            let e = Vector3::from_fn(|i, _| (a * x[i]).hypot(b * y[i]));
-            (c - e, c + e)
-        };
-        match self {
-            Self::Segment(a, b) => (a.inf(b), a.sup(b)),
-            Self::Arc {
-                centre,
-                x,
-                y,
-                radius,
-                ..
-            } => around(centre, x, y, *radius, *radius),
-            Self::Ellipse {
-                centre, x, y, a, b, ..
-            } => around(centre, x, y, *a, *b),
-            Self::Nurbs { curve, .. } => curve.control_points().iter().fold(
-                (
-                    Vector3::repeat(f64::INFINITY),
-                    Vector3::repeat(f64::NEG_INFINITY),
-                ),
-                |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-            ),
-        }
-    }
-
-    /// The nearest point of the edge to `q`.
-    pub fn nearest(&self, q: &Vector3<f64>) -> Vector3<f64> {
-        match self {
-            Self::Segment(a, b) => {
-                let d = b - a;
-                let l2 = d.norm_squared();
-                let s = if l2 > 0.0 {
-                    ((q - a).dot(&d) / l2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                a + d * s
-            }
-            Self::Arc {
-                centre,
-                x,
-                y,
-                t0,
-                t1,
-                ..
-            } => {
-                let w = q - centre;
-                let (px, py) = (w.dot(x), w.dot(y));
-                let (lo, hi) = if t0 <= t1 { (*t0, *t1) } else { (*t1, *t0) };
-                let s = |t: f64| (t - t0) / (t1 - t0);
-                if px == 0.0 && py == 0.0 {
-                    // On the axis: every point of the arc is as near.
-                    return self.point(0.0);
-                }
-                let phi = py.atan2(px);
-                let tau = core::f64::consts::TAU;
-                let w = lo + (phi - lo).rem_euclid(tau);
-                let t = if w <= hi {
-                    w
-                } else if w - hi <= lo + tau - w {
-                    hi
-                } else {
-                    lo
-                };
-                self.point(s(t))
-            }
-            Self::Nurbs { curve, t0, t1 } => nurbs_nearest(curve, *t0, *t1, q),
-            Self::Ellipse { .. } => {
-                // Dense samples, then golden section about the best (the distance along an
-                // ellipse has no closed-form minimum).
-                let n = 200;
-                let d = |s: f64| (self.point(s) - q).norm_squared();
-                let mut best = (0, f64::INFINITY);
-                for k in 0..=n {
-                    let v = d(k as f64 / n as f64);
-                    if v < best.1 {
-                        best = (k, v);
-                    }
-                }
-                // About the best sample, and for a closed edge (start = end) about the other
-                // end as well: a minimum just before the end ties with the start's sample.
-                let closed = (self.point(0.0) - self.point(1.0)).norm_squared()
-                    <= 1e-24 * (1.0 + self.point(0.0).norm_squared());
-                let mut starts = vec![best.0];
-                if closed && (best.0 == 0 || best.0 == n) {
-                    starts.push(n - best.0);
-                }
-                let g = (5f64.sqrt() - 1.0) / 2.0;
-                let mut pick = (best.0 as f64 / n as f64, best.1);
-                for k in starts {
-                    let (mut a, mut b) = (
-                        (k as f64 - 1.0).max(0.0) / n as f64,
-                        (k as f64 + 1.0).min(n as f64) / n as f64,
-                    );
-                    for _ in 0..80 {
-                        let (c, e) = (b - g * (b - a), a + g * (b - a));
-                        if d(c) < d(e) {
-                            b = e
-                        } else {
-                            a = c
-                        }
-                    }
-                    let s = 0.5 * (a + b);
-                    if d(s) < pick.1 {
-                        pick = (s, d(s));
-                    }
-                }
-                let s = pick.0;
-                self.point(s)
-            }
-        }
-    }
-}
-
-/// The nearest point to `q` of a B-spline curve between parameters t0 and t1. Each knot span
-/// lies in the box of the p + 1 control points that act on it (the convex hull property,
-/// positive weights); the spans are visited nearest box first, skipped once their box is no
-/// nearer than the best point so far, and searched by 16 samples and Newton's method about the
-/// best (kept between its neighbours); the edge's ends compete too.
-fn nurbs_nearest(curve: &NurbsCurve, t0: f64, t1: f64, q: &Vector3<f64>) -> Vector3<f64> {
-    let (lo, hi) = (t0.min(t1), t0.max(t1));
-    let (k, p, cps) = (curve.knots(), curve.degree(), curve.control_points());
-    let d2 = |t: f64| (curve.eval(t).point - q).norm_squared();
-    let mut spans: Vec<(f64, f64, f64)> = Vec::new();
-    for i in p..cps.len() {
-        let (a, b) = (k[i].max(lo), k[i + 1].min(hi));
-        if b > a {
-            let b0 = cps[i - p..=i].iter().fold(
-                (
-                    Vector3::repeat(f64::INFINITY),
-                    Vector3::repeat(f64::NEG_INFINITY),
-                ),
-                |(l, h), c| (l.inf(c), h.sup(c)),
-            );
-            spans.push((box_distance2(q, &b0), a, b));
-        }
-    }
-    spans.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mut best = [lo, hi]
-        .map(|t| (t, d2(t)))
-        .into_iter()
-        .min_by(|x, y| x.1.total_cmp(&y.1))
-        .unwrap_or((lo, f64::INFINITY));
-    for (lower, a, b) in spans {
-        if lower >= best.1 {
-            break;
-        }
-        let m = 16;
-        let at = |j: usize| a + (b - a) * j as f64 / m as f64;
-        let (j, _) = (0..=m)
-            .map(|j| (j, d2(at(j))))
-            .min_by(|x, y| x.1.total_cmp(&y.1))
-            .unwrap_or((0, f64::INFINITY));
-        let t = newton_in_bracket(curve, q, at(j), at(j.saturating_sub(1)), at((j + 1).min(m)));
-        for t in [t, at(j)] {
-            let d = d2(t);
-            if d < best.1 {
-                best = (t, d);
-            }
-        }
-    }
-    curve.eval(best.0).point
-}
-
-/// Newton's method for the foot of `q` on a curve from parameter t, kept in [a, b].
-fn newton_in_bracket(curve: &NurbsCurve, q: &Vector3<f64>, mut t: f64, a: f64, b: f64) -> f64 {
-    for _ in 0..30 {
-        let e = curve.eval(t);
-        let r = e.point - q;
-        let f1 = r.dot(&e.d1);
-        let f2 = e.d1.dot(&e.d1) + r.dot(&e.d2);
-        if f2.is_nan() || f2 <= 0.0 {
-            break;
-        }
-        let next = (t - f1 / f2).clamp(a, b);
-        let done = (next - t).abs() <= 1e-15 * (1.0 + t.abs());
-        t = next;
-        if done {
-            break;
-        }
-    }
-    t
-}
-
-/// The squared distance from `q` to a box (0 inside).
-fn box_distance2(q: &Vector3<f64>, (lo, hi): &Aabb) -> f64 {
-    (0..3)
-        .map(|i| {
-            let d = (lo[i] - q[i]).max(q[i] - hi[i]).max(0.0);
-            d * d
-        })
-        .sum()
-}
 
 /// Whether `test(shift)` holds for a shift of x by whole periods (0 when not periodic) that
 /// puts x into [lo, hi]; the shifts −2p … 2p are tried.
@@ -360,32 +59,8 @@ fn in_polygon(uv: &[[f64; 2]], u: f64, v: f64) -> bool {
     inside
 }
 
-/// The first place where a loop of edges does not close: (k, gap) when edge k (from 0) ends
-/// more than 1e-6 (relative to the loop's size, and at least 1e-6 mm) from where edge k + 1
-/// (cyclically) starts.
-pub fn first_gap(edges: &[EdgeCurve]) -> Option<(usize, f64)> {
-    let size = edges
-        .iter()
-        .map(|e| e.point(0.0).norm())
-        .fold(0.0, f64::max);
-    let tol = (1e-6 * (1.0 + size)).max(1e-6);
-    (0..edges.len()).find_map(|k| {
-        let gap = (edges[k].point(1.0) - edges[(k + 1) % edges.len()].point(0.0)).norm();
-        // (A NaN gap does not close either.)
-        (gap.is_nan() || gap > tol).then_some((k, gap))
-    })
-}
-
-/// The periods (u, v) of a surface's closed parameter directions: the domain's length in a
-/// periodic direction (2π for cylinders, cones, spheres and tori), none in an open one.
-pub fn periods(d: &crate::surface::Domain) -> (Option<f64>, Option<f64>) {
-    (
-        d.periodic_u.then(|| d.u.length()).filter(|p| p.is_finite()),
-        d.periodic_v.then(|| d.v.length()).filter(|p| p.is_finite()),
-    )
-}
-
 /// One closed loop of edges, with its polygon in the parameter plane.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoundaryLoop {
     /// The edges in order, each from where the previous ended.
@@ -396,7 +71,16 @@ pub struct BoundaryLoop {
     pub outer: bool,
 }
 
+impl BoundaryLoop {
+    /// A loop of `edges` (each from where the previous ended) with its closed polygon `uv` in
+    /// the surface's parameters; `outer` for the outer loop, false for a hole.
+    pub fn new(edges: Vec<EdgeCurve>, uv: Vec<[f64; 2]>, outer: bool) -> Self {
+        Self { edges, uv, outer }
+    }
+}
+
 /// The loops that bound a face.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceBoundary {
     /// The loops (one outer, any number of holes).
@@ -519,21 +203,16 @@ impl FaceBoundary {
     }
 }
 
-/// Unwraps a sequence of parameter values of period `p` so that consecutive values differ by
-/// less than p/2 (continuing from `from` when given).
-pub fn unwrap(values: &mut [f64], p: f64, from: Option<f64>) {
-    let mut prev = from;
-    for x in values.iter_mut() {
-        if let Some(q) = prev {
-            *x += ((q - *x) / p).round() * p;
-        }
-        prev = Some(*x);
-    }
+/// The squared distance from `q` to a box (0 inside).
+fn box_distance2(q: &Vector3<f64>, (lo, hi): &Aabb) -> f64 {
+    crate::nurbs::box_distance2(q, lo, hi)
 }
 
 #[cfg(test)]
 mod tests {
+    use super::periodic::unwrap;
     use super::*;
+    use crate::nurbs::NurbsCurve;
 
     fn square(lo: f64, hi: f64, outer: bool) -> BoundaryLoop {
         BoundaryLoop {

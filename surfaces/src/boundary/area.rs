@@ -1,0 +1,151 @@
+//! The area of a bounded face: Green's theorem over its loops' polygons in the parameter
+//! plane.
+//!
+//! On a surface whose area element g = ‖ψ_u × ψ_v‖ depends on v only (plane, cylinder, cone,
+//! sphere, torus), ∬ g du dv = −∮ G(v) du with G' = g, in closed form; on an extrusion g
+//! depends on u only and on a surface of revolution on v only, integrated the same way with
+//! the curve's speed; on a B-spline surface g depends on both, and ∬ g du dv = ∮ M(u, v) dv
+//! with M the strip integral from the box's u_min to u, by Gauss–Legendre on the knot spans.
+//! The polygon sides take the trapezoidal rule: callers refine the polygons and extrapolate
+//! (the error is c h² on curved edges).
+
+use crate::any::AnySurface;
+use crate::nurbs::NurbsSurface;
+use crate::surface::{Interval, Surface};
+
+/// The signed area of the surface inside a closed (u, v) polygon, positive when the polygon
+/// runs counterclockwise: ∬ g(v) du dv = −∮ G(v) du (Green's theorem) with g = ‖ψ_u × ψ_v‖ (1
+/// for a plane, R for a cylinder, v sin α for a cone, R² cos v for a sphere, r (R + r cos v) for
+/// a torus) and G' = g; the trapezoidal rule on each polygon side.
+pub fn signed_area(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
+    let big_g = |v: f64| match s {
+        AnySurface::Cylinder(c) => c.radius() * v,
+        AnySurface::Cone(c) => 0.5 * v * v * c.half_angle().sin(),
+        AnySurface::Sphere(sp) => sp.radius() * sp.radius() * v.sin(),
+        AnySurface::Torus(t) => {
+            t.minor_radius() * (t.major_radius() * v + t.minor_radius() * v.sin())
+        }
+        _ => v,
+    };
+    let n = uv.len();
+    let mut sum = 0.0;
+    if let AnySurface::Extrusion(e) = s {
+        // g = ‖c'(u)‖ depends on u: ∬ g du dv = −∮ v g(u) du (u unwrapped round a closed
+        // curve: evaluated in its domain).
+        let d = e.curve().domain();
+        let h = |u: f64, v: f64| v * e.curve().eval(wrap(u, d)).d1.norm();
+        for i in 0..n {
+            let [ua, va] = uv[i];
+            let [ub, vb] = uv[(i + 1) % n];
+            sum += 0.5 * (h(ua, va) + h(ub, vb)) * (ub - ua);
+        }
+        return -sum;
+    }
+    if let AnySurface::Nurbs(n) = s {
+        // g = ‖ψ_u × ψ_v‖ depends on both: ∬ g du dv = ∮ M(u, v) dv with
+        // M(u, v) = ∫ g(s, v) ds from the box's u_min to u (Gauss–Legendre on the knot spans).
+        let m: Vec<f64> = uv.iter().map(|&[u, v]| nurbs_strip(n, u, v)).collect();
+        let k = uv.len();
+        for i in 0..k {
+            let j = (i + 1) % k;
+            sum += 0.5 * (m[i] + m[j]) * (uv[j][1] - uv[i][1]);
+        }
+        return sum;
+    }
+    if let AnySurface::Revolution(rev) = s {
+        // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = ∮ u g(v) dv.
+        let d = rev.profile().domain();
+        let h = |u: f64, v: f64| {
+            let c = rev.profile().eval(wrap(v, d));
+            u * c.point.x * c.d1.norm()
+        };
+        for i in 0..n {
+            let [ua, va] = uv[i];
+            let [ub, vb] = uv[(i + 1) % n];
+            sum += 0.5 * (h(ua, va) + h(ub, vb)) * (vb - va);
+        }
+        return sum;
+    }
+    for i in 0..n {
+        let [ua, va] = uv[i];
+        let [ub, vb] = uv[(i + 1) % n];
+        sum += 0.5 * (big_g(va) + big_g(vb)) * (ub - ua);
+    }
+    -sum
+}
+
+/// A parameter unwrapped round a closed curve, brought back into the curve's domain `d`.
+fn wrap(t: f64, d: Interval) -> f64 {
+    if d.contains(t, 0.0) || !(d.length() > 0.0) {
+        t
+    } else {
+        d.min + (t - d.min).rem_euclid(d.length())
+    }
+}
+
+/// ∫ ‖ψ_u × ψ_v‖(s, v) ds from the domain's u_min to u: 4-point Gauss–Legendre on each knot
+/// span, each span split in 2.
+fn nurbs_strip(n: &NurbsSurface, u: f64, v: f64) -> f64 {
+    let d = n.domain();
+    let u = d.u.clamp(u);
+    let mut cuts: Vec<f64> = n
+        .knots_u()
+        .iter()
+        .copied()
+        .filter(|k| *k > d.u.min && *k < u)
+        .collect();
+    cuts.dedup();
+    cuts.insert(0, d.u.min);
+    cuts.push(u);
+    let mut total = 0.0;
+    for w in cuts.windows(2) {
+        for k in 0..2 {
+            let (a, b) = (
+                w[0] + (w[1] - w[0]) * k as f64 / 2.0,
+                w[0] + (w[1] - w[0]) * (k + 1) as f64 / 2.0,
+            );
+            for (x, wt) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
+                let s = 0.5 * (a + b) + 0.5 * (b - a) * x;
+                let der = n.derivatives(s, v);
+                total += wt * 0.5 * (b - a) * der.du.cross(&der.dv).norm();
+            }
+        }
+    }
+    total
+}
+
+/// The 4-point Gauss–Legendre nodes on [-1, 1] and their weights.
+const GAUSS4: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
+];
+/// The weights of [`GAUSS4`].
+const GAUSS4_WEIGHTS: [f64; 4] = [
+    0.347_854_845_137_453_9,
+    0.652_145_154_862_546_1,
+    0.652_145_154_862_546_1,
+    0.347_854_845_137_453_9,
+];
+
+/// The area of a whole B-spline patch: Gauss–Legendre, 4 × 4 points in each of 64 × 64 cells.
+pub fn patch_area(n: &NurbsSurface) -> f64 {
+    let d = n.domain();
+    let k = 64;
+    let (hu, hv) = (d.u.length() / k as f64, d.v.length() / k as f64);
+    let mut a = 0.0;
+    for i in 0..k {
+        for j in 0..k {
+            for (xa, wa) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
+                for (xb, wb) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
+                    let u = d.u.min + hu * (i as f64 + 0.5 + 0.5 * xa);
+                    let v = d.v.min + hv * (j as f64 + 0.5 + 0.5 * xb);
+                    let der = n.derivatives(u, v);
+                    a += wa * wb * 0.25 * hu * hv * der.du.cross(&der.dv).norm();
+                }
+            }
+        }
+    }
+    a
+}
