@@ -149,17 +149,24 @@ impl SlpOptions {
     }
     /// Rejects zero iterations and non-positive or non-finite radii.
     pub fn validate(&self) -> Result<()> {
-        let bad = |what: &str, v: f64| {
-            Err(Error::Setup(format!(
-                "SlpOptions::{what} = {v}: must be a positive number"
-            )))
+        let bad = |name: &'static str, v: f64| {
+            Err(Error::BadOption {
+                name,
+                value: surfaces::limits::short(v),
+                reason: "must be a positive number",
+            })
         };
         if self.max_iterations == 0 {
-            return Err(Error::Setup(
-                "SlpOptions::max_iterations = 0: at least one iteration is needed".into(),
-            ));
+            return Err(Error::BadOption {
+                name: "SlpOptions::max_iterations",
+                value: "0".into(),
+                reason: "at least one iteration is needed",
+            });
         }
-        for (what, v) in [("trust", self.trust), ("min_trust", self.min_trust)] {
+        for (what, v) in [
+            ("SlpOptions::trust", self.trust),
+            ("SlpOptions::min_trust", self.min_trust),
+        ] {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
                     return bad(what, v);
@@ -167,7 +174,11 @@ impl SlpOptions {
             }
         }
         if !(self.relative_decrease.is_finite() && self.relative_decrease >= 0.0) {
-            return bad("relative_decrease", self.relative_decrease);
+            return Err(Error::BadOption {
+                name: "SlpOptions::relative_decrease",
+                value: surfaces::limits::short(self.relative_decrease),
+                reason: "must be zero or a positive number",
+            });
         }
         Ok(())
     }
@@ -290,8 +301,8 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
     fn propose(&mut self, c: &Correspondences<'_>) -> localize::Result<Proposal> {
         self.iteration += 1;
         let Some(state) = self.state.as_ref() else {
-            return Err(localize::Error::Setup(
-                "the engine was not initialized (run it through localize::localize)".into(),
+            return Err(localize::Error::Internal(
+                "the engine was not initialized (run it through localize::localize)",
             ));
         };
         let (basis, trust) = (state.basis.clone(), state.trust);

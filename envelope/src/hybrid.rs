@@ -53,11 +53,10 @@ impl Method {
 impl core::str::FromStr for Method {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        Self::from_name(s).ok_or_else(|| {
-            Error::Setup(format!(
-                "unknown method '{s}'; expected one of {}",
-                Self::NAMES.join(", ")
-            ))
+        Self::from_name(s).ok_or_else(|| Error::UnknownName {
+            what: "method",
+            name: s.to_string(),
+            expected: Self::NAMES.join(", "),
         })
     }
 }
@@ -282,10 +281,10 @@ pub fn hybrid_with(
             (r.representative, r.run)
         };
         if run.status == Status::Diverged {
-            return Err(Error::Setup(format!(
-                "the fit of the finished faces diverged after {} iterations; give a better initial pose (--init)",
-                run.iterations
-            )));
+            return Err(Error::Diverged {
+                stage: "finished faces",
+                iterations: run.iterations,
+            });
         }
         stages.push(StageRun {
             stage: "fit",
@@ -383,7 +382,7 @@ pub fn hybrid_with(
     // envelopment from that feasible pose.
     let u = problem
         .with_measurements(&unfinished)
-        .map_err(|e| Error::Setup(format!("the unfinished points cannot be enveloped: {e}")))?;
+        .map_err(Error::Unfinished)?;
     let near = representative.inverse_act_point(&u.centroid());
     let along = CosetSpace::reductive(g0_alg.clone(), &near).g0().basis();
     let mach = Machinability {

@@ -187,10 +187,11 @@ impl core::str::FromStr for EnvelopmentObjective {
             "balanced" => Ok(Self::Balanced),
             "surface" => Ok(Self::Surface),
             "stock" => Ok(Self::Stock),
-            other => Err(crate::Error::Setup(format!(
-                "unknown envelopment objective '{other}'; expected one of {}",
-                Self::NAMES.join(", ")
-            ))),
+            other => Err(crate::Error::UnknownName {
+                what: "envelopment objective",
+                name: other.to_string(),
+                expected: Self::NAMES.join(", "),
+            }),
         }
     }
 }

@@ -11,13 +11,13 @@ use surfaces::{Model, Role};
 /// pressure-side patches (the second unfinished blade surface) must merely stay outside the
 /// model (allowance 0).
 pub fn blade_example_4_3_3(t: f64) -> Result<Model> {
-    let blade = Model::catalog("turbine-blade").map_err(|e| Error::Setup(e.to_string()))?;
+    let blade = Model::catalog("turbine-blade").map_err(Error::Model)?;
     let faces = blade
         .faces()
         .iter()
         .map(|f| {
             let f = f.clone();
-            let bad = |e: surfaces::Error| Error::Setup(e.to_string());
+            let bad = Error::Model;
             if f.id().starts_with("root-") {
                 f.with_role(Role::Finished)
                     .with_tolerance(2.0 * t)
@@ -33,7 +33,7 @@ pub fn blade_example_4_3_3(t: f64) -> Result<Model> {
             }
         })
         .collect::<Result<Vec<_>>>()?;
-    Model::new("turbine-blade-4.3.3", "mm", faces).map_err(|e| Error::Setup(e.to_string()))
+    Model::new("turbine-blade-4.3.3", "mm", faces).map_err(Error::Model)
 }
 
 /// The exact transformation of Examples 4.3.1-4.4.2: 30° about z, p = (20, 10, 20).

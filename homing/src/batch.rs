@@ -9,6 +9,7 @@ use surfaces::Model;
 
 /// The foot-point solvers of every face of a model. Cloning shares the solvers (their sampled
 /// grids and search trees are built once).
+#[non_exhaustive]
 #[derive(Debug, Clone)]
 pub struct ModelHoming {
     faces: std::sync::Arc<[HomeSurface]>,

@@ -14,6 +14,7 @@ use crate::home_surface::HomeSurface;
 use nalgebra::Vector3;
 
 /// An axis-aligned box.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aabb {
     /// The lower corner.

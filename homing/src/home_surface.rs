@@ -1,9 +1,9 @@
 //! [`HomeSurface`]: the foot-point solver of one face (thesis §2.5, Fig. 2.3-2.5).
 //!
-//! 1. Analytic surfaces: the closed form of [`crate::closed_form`] on the untrimmed surface; if
+//! 1. Analytic surfaces: the closed form on the untrimmed surface; if
 //!    it lands inside the trim box it is the answer.
 //! 2. Otherwise (NURBS, swept surfaces, helicoids, aspheres, or a closed form outside the trim):
-//!    [`crate::refine::refine`] from several seeds — the nearest reference points of a sampled
+//!    Newton's method with an active set for the bounds from several seeds — the nearest reference points of a sampled
 //!    grid found with a k-d tree (Fig. 2.5), plus the projected closed form — and the nearest
 //!    result wins. The active set of the refinement handles edges and corners, so a query
 //!    beyond an edge gets the true nearest boundary point, not a perpendicular foot.
@@ -20,18 +20,6 @@ use crate::refine::{refine, ParamBox, Refined};
 use lie::SE3;
 use nalgebra::Vector3;
 use surfaces::{AnySurface, Face, Surface};
-
-/// A foot-point solver: the nearest point of a face to a query point (model frame).
-pub trait FootPointSolver {
-    /// The foot point of `q`, optionally warm-started from previous parameters (u, v).
-    fn foot_point(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint>;
-}
-
-impl FootPointSolver for HomeSurface {
-    fn foot_point(&self, q: &Vector3<f64>, warm: Option<(f64, f64)>) -> Result<FootPoint> {
-        HomeSurface::foot_point(self, q, warm)
-    }
-}
 
 /// Reference points of a face: parameters and local-frame points of a grid, in a k-d tree.
 #[derive(Debug, Clone)]
@@ -56,7 +44,9 @@ pub struct HomeSurface {
     face: Face,
     to_local: SE3<f64>,
     bounds: ParamBox,
-    samples: Option<Samples>,
+    /// The reference grid, sampled on first use: most queries on analytic faces never need it
+    /// (the closed form lands in the box), so a model of many planes costs no grids.
+    samples: std::sync::OnceLock<Option<Samples>>,
     scale: f64,
     /// Number of reference points used as seeds in a cold search.
     seeds: usize,
@@ -87,19 +77,29 @@ impl HomeSurface {
         };
         let surface = face.surface();
         let scale = face.size().max(surface.size()).max(1e-9);
-        let (nu, nv) = grid_counts(surface);
-        let mut samples = sample(surface, &bounds, nu, nv);
-        if let (Some(s), Some(b)) = (&mut samples, face.boundary()) {
-            s.inside = Some(s.params.iter().map(|&(u, v)| b.contains(u, v)).collect());
-        }
         Self {
             face: face.clone(),
             to_local: face.placement().inverse(),
             bounds,
-            samples,
+            samples: std::sync::OnceLock::new(),
             scale,
             seeds: 4,
         }
+    }
+
+    /// The reference grid (sampled the first time it is asked for).
+    fn samples(&self) -> Option<&Samples> {
+        self.samples
+            .get_or_init(|| {
+                let surface = self.face.surface();
+                let (nu, nv) = grid_counts(surface);
+                let mut samples = sample(surface, &self.bounds, nu, nv);
+                if let (Some(s), Some(b)) = (&mut samples, self.face.boundary()) {
+                    s.inside = Some(s.params.iter().map(|&(u, v)| b.contains(u, v)).collect());
+                }
+                samples
+            })
+            .as_ref()
     }
 
     /// The estimated cost of one query in units of a closed-form query (1), for batching: 25 for
@@ -127,7 +127,7 @@ impl HomeSurface {
     }
 
     fn samples_near(&self, ql: &Vector3<f64>, k: usize) -> Option<Vec<(f64, usize)>> {
-        self.samples.as_ref().map(|s| {
+        self.samples().map(|s| {
             let mut out = Vec::with_capacity(k);
             s.tree.nearest(ql, k, &mut out);
             out
@@ -205,7 +205,7 @@ impl HomeSurface {
         let mut seeds = self.custom_seeds(&ql);
         if let (true, Some(s)) = (
             matches!(surface, AnySurface::Nurbs(_) | AnySurface::Custom(_)),
-            &self.samples,
+            self.samples(),
         ) {
             seeds.extend(
                 grid_minima(s, &ql, 8, reach)
@@ -257,8 +257,7 @@ impl HomeSurface {
             // interior one (seen on the blade's patches and workpiece A's extrusion when the
             // points move by degrees per iteration), so it competes with the cold search.
             let bound = self
-                .samples
-                .as_ref()
+                .samples()
                 .and_then(|s| s.tree.nearest_one(&ql))
                 .map_or(f64::INFINITY, |x| x.0);
             let interior = r.at_u.is_none() && r.at_v.is_none();
@@ -278,7 +277,7 @@ impl HomeSurface {
             }
         }
         let mut seeds: Vec<(f64, f64)> = Vec::with_capacity(self.seeds + 8);
-        if let (Some(n), Some(s)) = (self.samples_near(&ql, 2 * self.seeds), &self.samples) {
+        if let (Some(n), Some(s)) = (self.samples_near(&ql, 2 * self.seeds), self.samples()) {
             // Distinct basins only: a reference point next to (within one grid cell of) a
             // nearer one would lead Newton to the same minimum.
             let mut chosen: Vec<(i32, i32)> = Vec::with_capacity(self.seeds);
@@ -390,7 +389,7 @@ impl HomeSurface {
                 }
             }
             AnySurface::Extrusion(_) => {
-                if let Some(s) = &self.samples {
+                if let Some(s) = self.samples() {
                     let mut near = Vec::new();
                     s.tree
                         .nearest(&Vector3::new(ql.x, ql.y, 0.0), self.seeds, &mut near);
@@ -401,7 +400,7 @@ impl HomeSurface {
                 }
             }
             AnySurface::Revolution(_) => {
-                if let Some(s) = &self.samples {
+                if let Some(s) = self.samples() {
                     let mut near = Vec::new();
                     let rho = ql.xy().norm();
                     s.tree

@@ -8,7 +8,7 @@
 //! parameter box; at an interior minimum (ψ − q)·ψ_u = (ψ − q)·ψ_v = 0 (eq. 2.20).
 //!
 //! - Closed forms for plane, sphere, cylinder, cone, torus and paraboloid (a cubic in the
-//!   meridian plane), [`closed_form`]; queries on an axis or at a center, where every direction
+//!   meridian plane); queries on an axis or at a center, where every direction
 //!   is a foot, get a valid foot and [`Status::NonUnique`], never NaN.
 //! - Box-trimmed planes and cylinder patches beyond their edges: the squared distance
 //!   separates into a term of u and one of v, so the nearest point of the box is the clamped
@@ -17,7 +17,7 @@
 //!   the other closed forms that land outside a trim): Newton's method with step control, an active set
 //!   for the domain bounds (edges and corners), wrap-around on closed and periodic surfaces,
 //!   seeded from the nearest reference points of a sampled grid found with a k-d tree
-//!   ([`refine`], [`HomeSurface`]). Convergence is measured as the tangential residual
+//!   ([`HomeSurface`]). Convergence is measured as the tangential residual
 //!   |(ψ − q)·ψ_u| / ‖ψ_u‖ in length units.
 //! - Warm starts from the previous parameters (localization calls this every iteration with
 //!   nearly the same points), and a batch API over a model, parallel above a size threshold
@@ -41,14 +41,14 @@
 
 mod batch;
 pub mod bvh;
-pub mod closed_form;
+mod closed_form;
 pub mod error;
 pub mod foot;
 mod home_surface;
-pub mod kdtree;
-pub mod refine;
+mod kdtree;
+mod refine;
 
 pub use batch::ModelHoming;
 pub use error::{Error, Result};
 pub use foot::{FootPoint, Location, Side, Status};
-pub use home_surface::{FootPointSolver, HomeSurface};
+pub use home_surface::HomeSurface;

@@ -28,11 +28,6 @@ impl ParamBox {
             fit(v, &self.v, self.periodic_v),
         )
     }
-
-    /// True when (u, v) lies in the box (a periodic coordinate always does).
-    pub fn contains(&self, u: f64, v: f64, eps: f64) -> bool {
-        (self.periodic_u || self.u.contains(u, eps)) && (self.periodic_v || self.v.contains(v, eps))
-    }
 }
 
 fn fit(t: f64, i: &Interval, periodic: bool) -> f64 {

@@ -140,11 +140,11 @@ pub fn localize_warm(
 ) -> Result<LocalizeResult> {
     options.validate()?;
     if !warm.is_empty() && warm.len() != problem.len() {
-        return Err(crate::Error::Setup(format!(
-            "{} warm starts for {} points",
-            warm.len(),
-            problem.len()
-        )));
+        return Err(crate::Error::Mismatch {
+            what: "warm starts",
+            got: warm.len(),
+            expected: format!("{} points", problem.len()),
+        });
     }
     let start = Instant::now();
     let l = problem.length_scale();

@@ -56,9 +56,70 @@ pub enum Error {
         /// The names known.
         expected: String,
     },
-    /// An invalid setup (2.5D contact face, faces that 2.5D localization cannot use).
+    /// Arguments whose lengths do not fit together (warm starts per point, the foot-point
+    /// solvers of another model, a re-assignment of the faces).
+    #[error("{got} {what} for {expected}")]
+    Mismatch {
+        /// What was given ("warm starts", …).
+        what: &'static str,
+        /// How many were given.
+        got: usize,
+        /// What they are for ("12 points", …).
+        expected: String,
+    },
+    /// The model's size gives the motions no metric (a zero or non-finite length scale).
+    #[error("the model's size gives no metric: {0}")]
+    Metric(#[source] lie::Error),
+    /// The model itself: a face it does not have, a symmetry it cannot give.
+    #[error("the model: {0}")]
+    Model(#[from] surfaces::Error),
+    /// The contact face of 2.5D localization is not a plane of the model on a table at a
+    /// finite height.
+    #[error("contact face '{face}': {reason}")]
+    ContactFace {
+        /// The face id given.
+        face: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A measured face that 2.5D localization cannot use: not perpendicular to the table.
+    #[error("face '{face}' is not perpendicular to the contact face '{contact}': 2.5D localization needs vertical faces (planes normal to the table, cylinders and extrusions along its normal); use 3-D localization for this data")]
+    NotVertical {
+        /// The measured face.
+        face: String,
+        /// The contact face.
+        contact: String,
+    },
+    /// Too few points are left after robust weighting, trimming or gating to determine the
+    /// motions.
+    #[error("{kept} of {of} points kept ({cause}); widen the distance gate, the trim fraction or the scale, or start nearer")]
+    TooFewKept {
+        /// Points kept.
+        kept: usize,
+        /// Points given.
+        of: usize,
+        /// Why they cannot determine the pose.
+        #[source]
+        cause: Box<Error>,
+    },
+    /// The nearest-face assignment of unlabelled points did not settle.
+    #[error("the nearest-face assignment of the unlabelled points did not settle in {rounds} rounds of the fit; give a closer start (--init) or label more points")]
+    AssignmentUnsettled {
+        /// Rounds run.
+        rounds: usize,
+    },
+    /// No start of a global search (or none given) converged.
     #[error("{0}")]
-    Setup(String),
+    NoStart(&'static str),
+    /// An invariant of the library that did not hold: a bug, reported rather than a panic.
+    #[error("internal error: {0} (please report this with the input)")]
+    Internal(&'static str),
+    /// A robust kernel name that is not known.
+    #[error("unknown robust kernel {name:?}: use huber, cauchy, tukey or geman-mcclure")]
+    UnknownKernel {
+        /// The name given.
+        name: String,
+    },
     /// A strategy could not propose a step (e.g. its convex subproblem has no solution); the
     /// strategy keeps the typed cause (e.g. `envelope::Error::Solver` with clarabel's status).
     #[error("strategy {strategy}: {message}")]

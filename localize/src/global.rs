@@ -233,8 +233,8 @@ pub fn global_localize(
             tried,
             accepted: false,
         }),
-        None => Err(crate::error::Error::Setup(
-            "global localization had no start to run".into(),
+        None => Err(crate::error::Error::NoStart(
+            "global localization had no start to run",
         )),
     }
 }

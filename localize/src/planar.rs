@@ -64,7 +64,10 @@ impl PlanarFrame {
     /// not vertical.
     pub fn new(problem: &Problem, contact_face: &str, table_height: f64) -> Result<Self> {
         let model = problem.model();
-        let bad = |reason: String| Error::Setup(format!("contact face '{contact_face}': {reason}"));
+        let bad = |reason: String| Error::ContactFace {
+            face: contact_face.to_string(),
+            reason,
+        };
         let face = model.face(contact_face).map_err(|e| bad(e.to_string()))?;
         if face.surface().type_name() != "plane" || !table_height.is_finite() {
             return Err(bad(
@@ -92,10 +95,10 @@ impl PlanarFrame {
             let fc = &model.faces()[f];
             let s = fc.symmetry(l).map_err(|e| bad(e.to_string()))?;
             if !s.contains(&up) {
-                return Err(Error::Setup(format!(
-                    "face '{}' is not perpendicular to the contact face '{contact_face}': 2.5D localization needs vertical faces (planes normal to the table, cylinders and extrusions along its normal); use 3-D localization for this data",
-                    fc.id()
-                )));
+                return Err(Error::NotVertical {
+                    face: fc.id().to_string(),
+                    contact: contact_face.to_string(),
+                });
             }
         }
         Ok(Self {

@@ -78,11 +78,11 @@ impl Problem {
         measurements: &[Measurement],
     ) -> Result<Self> {
         if homing.len() != model.faces().len() {
-            return Err(Error::Setup(format!(
-                "the foot-point solvers are of a model with {} faces, not of this one with {}",
-                homing.len(),
-                model.faces().len()
-            )));
+            return Err(Error::Mismatch {
+                what: "foot-point solvers (of another model)",
+                got: homing.len(),
+                expected: format!("a model of {} faces", model.faces().len()),
+            });
         }
         Self::build(model, measurements, Some(homing), None)
     }
@@ -136,8 +136,7 @@ impl Problem {
         let length_scale = length_scale.unwrap_or_else(|| model.size()).max(1e-9);
         // Each point fixes at most one motion (its normal distance): at least as many points as
         // the motions the measured faces can determine, 6 − dim G0, and at least three.
-        let symmetry = measured_symmetry(&model, &faces, length_scale)
-            .map_err(|e| Error::Setup(format!("the model's size gives no metric: {e}")))?;
+        let symmetry = measured_symmetry(&model, &faces, length_scale).map_err(Error::Metric)?;
         let needed = (6 - symmetry.dim()).max(3);
         if measurements.len() < needed {
             return Err(Error::TooFewPoints {
@@ -164,10 +163,11 @@ impl Problem {
     pub(crate) fn reassigned(&self, faces: &[usize], factors: Option<&[f64]>) -> Result<Self> {
         let n = self.points.len();
         if faces.len() != n || factors.is_some_and(|w| w.len() != n) {
-            return Err(Error::Setup(format!(
-                "a re-assignment of {} faces for {n} points",
-                faces.len()
-            )));
+            return Err(Error::Mismatch {
+                what: "faces of a re-assignment",
+                got: faces.len(),
+                expected: format!("{n} points"),
+            });
         }
         let keep = |i: usize| factors.is_none_or(|w| w[i] > 1e-12);
         let kept = (0..n).filter(|&i| keep(i)).count();
@@ -184,7 +184,7 @@ impl Problem {
             offsets.push(self.offsets[i]);
         }
         let symmetry = measured_symmetry(&self.model, &kept_faces, self.length_scale)
-            .map_err(|e| Error::Setup(format!("the model's size gives no metric: {e}")))?;
+            .map_err(Error::Metric)?;
         let needed = (6 - symmetry.dim()).max(3);
         if kept < needed {
             return Err(Error::TooFewPoints { got: kept, needed });

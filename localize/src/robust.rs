@@ -97,10 +97,8 @@ impl std::str::FromStr for Kernel {
         Self::ALL
             .into_iter()
             .find(|k| k.as_str() == s)
-            .ok_or_else(|| {
-                Error::Setup(format!(
-                    "unknown robust kernel {s:?}: use huber, cauchy, tukey or geman-mcclure"
-                ))
+            .ok_or_else(|| Error::UnknownKernel {
+                name: s.to_string(),
             })
     }
 }
@@ -174,34 +172,35 @@ impl RobustOptions {
     }
 
     pub(crate) fn validate(&self) -> Result<()> {
-        let bad = |what: &str, v: f64| {
-            Error::Setup(format!(
-                "robust {what} {v}: {}",
-                match what {
-                    "trim" => "the fraction kept must lie in (0, 1]",
-                    _ => "must be a positive number",
-                }
-            ))
+        let bad = |name: &'static str, v: f64| Error::BadOption {
+            name,
+            value: surfaces::limits::short(v),
+            reason: match name {
+                "robust trim" => "the fraction kept must lie in (0, 1]",
+                _ => "must be a positive number",
+            },
         };
         if let Some(c) = self.constant.filter(|c| !(c.is_finite() && *c > 0.0)) {
-            return Err(bad("constant", c));
+            return Err(bad("robust constant", c));
         }
         if let Some(s) = self.scale.filter(|s| !(s.is_finite() && *s > 0.0)) {
-            return Err(bad("scale", s));
+            return Err(bad("robust scale", s));
         }
         if let Some(g) = self.gate.filter(|g| !(g.is_finite() && *g > 0.0)) {
-            return Err(bad("gate", g));
+            return Err(bad("robust gate", g));
         }
         if let Some(f) = self
             .trim
             .filter(|f| !(f.is_finite() && *f > 0.0 && *f <= 1.0))
         {
-            return Err(bad("trim", f));
+            return Err(bad("robust trim", f));
         }
         if self.kernel.is_none() && self.trim.is_none() && self.gate.is_none() {
-            return Err(Error::Setup(
-                "robust localization needs a kernel, a trim fraction or a gate".into(),
-            ));
+            return Err(Error::BadOption {
+                name: "robust",
+                value: "none".into(),
+                reason: "robust localization needs a kernel, a trim fraction or a gate",
+            });
         }
         Ok(())
     }
@@ -316,13 +315,13 @@ pub fn robust_localize(
                 m.clone().with_weight(weight)
             })
             .collect();
-        let sub = problem.with_measurements(&kept).map_err(|e| {
-            Error::Setup(format!(
-                "robust round {rounds}: {} of {} points kept ({e}); widen the distance gate, the trim fraction or the scale, or start nearer",
-                kept.len(),
-                all.len()
-            ))
-        })?;
+        let sub = problem
+            .with_measurements(&kept)
+            .map_err(|e| Error::TooFewKept {
+                kept: kept.len(),
+                of: all.len(),
+                cause: Box::new(e),
+            })?;
         let fit = localize(&sub, strategy, &pose, &options.local, None)?;
         let step = pose.error_to(&fit.pose);
         pose = fit.pose;

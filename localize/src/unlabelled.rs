@@ -100,7 +100,7 @@ pub fn robust_localize_unlabelled(
     )?;
     let (residuals, weights, scale) = s
         .robust
-        .ok_or_else(|| Error::Setup("the robust fit ended without its weights".into()))?;
+        .ok_or(Error::Internal("the robust fit ended without its weights"))?;
     let outliers = crate::robust::outliers_of(&weights);
     let pose = s.result.fit.pose;
     Ok(RobustScanResult {
@@ -171,9 +171,7 @@ fn unlabelled_with(
             .map(|&i| pose.inverse_act_point(&measurements[i].point))
             .collect();
         let hints: Option<Vec<usize>> = previous.map(|a| unl.iter().map(|&i| a[i]).collect());
-        let near = homing
-            .nearest_faces_hinted(&q, hints.as_deref())
-            .map_err(|e| Error::Setup(format!("nearest faces: {e}")))?;
+        let near = homing.nearest_faces_hinted(&q, hints.as_deref())?;
         let mut a: Vec<usize> = labelled.iter().map(|l| l.unwrap_or(0)).collect();
         let mut r = vec![0.0; measurements.len()];
         for (k, &i) in unl.iter().enumerate() {
@@ -213,11 +211,11 @@ fn unlabelled_with(
     };
     let problem_of = |a: &[usize], w: Option<&[f64]>| -> Result<Problem> {
         base.reassigned(a, w).map_err(|e| match w {
-            Some(w) => Error::Setup(format!(
-                "{} of {} points kept ({e}); widen the distance gate, the trim fraction or the scale, or start nearer",
-                w.iter().filter(|&&x| x > 1e-12).count(),
-                measurements.len()
-            )),
+            Some(w) => Error::TooFewKept {
+                kept: w.iter().filter(|&&x| x > 1e-12).count(),
+                of: measurements.len(),
+                cause: Box::new(e),
+            },
             None => e,
         })
     };
@@ -282,9 +280,7 @@ fn unlabelled_with(
         r = rb;
         w = weigh(&r);
     }
-    Err(Error::Setup(
-        "the nearest-face assignment of the unlabelled points did not settle in 5 rounds of the fit; give a closer start (--init) or label more points".into(),
-    ))
+    Err(Error::AssignmentUnsettled { rounds: 5 })
 }
 
 /// The result of [`localize_scan_global`].
@@ -404,15 +400,12 @@ pub fn localize_scan_global(
         }
     }
     if results.is_empty() {
-        return Err(Error::Setup(
-            "no start of the global search converged".into(),
-        ));
+        return Err(Error::NoStart("no start of the global search converged"));
     }
     results.sort_by(|a, b| a.1.total_cmp(&b.1));
     let scale = model.size().max(1e-9);
     let all: Vec<usize> = (0..model.faces().len()).collect();
-    let g0 = crate::measured_symmetry(model, &all, scale)
-        .map_err(|e| Error::Setup(format!("the model's symmetry: {e}")))?;
+    let g0 = crate::measured_symmetry(model, &all, scale).map_err(Error::Metric)?;
     // Distinct solutions: the relative motion has a part outside G0.
     let distinct = |a: &SE3<f64>, b: &SE3<f64>| {
         let xi = (a.inverse() * *b).log();

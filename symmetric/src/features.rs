@@ -29,7 +29,7 @@ fn placed(origin: [f64; 3], axis: [f64; 3]) -> Result<SE3<f64>> {
 }
 
 fn setup(e: surfaces::Error) -> crate::Error {
-    crate::Error::Localize(localize::Error::Setup(e.to_string()))
+    crate::Error::Localize(localize::Error::Model(e))
 }
 
 fn face(id: &str, s: AnySurface, g: SE3<f64>) -> Face {

@@ -36,9 +36,8 @@ pub fn section4_measurements() -> Vec<Measurement> {
 
 /// The Section 4 problem on the catalog `paraboloid`.
 pub fn section4_problem() -> Result<Problem> {
-    let model = Model::catalog("paraboloid").map_err(|e| {
-        crate::Error::Localize(localize::Error::Setup(format!("catalog paraboloid: {e}")))
-    })?;
+    let model = Model::catalog("paraboloid")
+        .map_err(|e| crate::Error::Localize(localize::Error::Model(e)))?;
     Ok(Problem::new(model, &section4_measurements())?)
 }
 

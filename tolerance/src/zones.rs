@@ -112,7 +112,6 @@ pub fn tolerance_weighted(problem: &Problem) -> Result<Problem> {
 /// (the minimax fit minimizes their sum).
 pub fn minimum_zones(problem: &Problem, start: &SE3<f64>) -> Result<(SE3<f64>, Vec<FaceZone>)> {
     let problem = &*problem.for_coset_poses()?;
-    let fit = envelope::zones::minimum_zone(problem, start, problem.symmetry())
-        .map_err(|e| crate::Error::Envelope(e.to_string()))?;
+    let fit = envelope::zones::minimum_zone(problem, start, problem.symmetry())?;
     Ok((fit.pose, tolerance_zones(problem, &fit.pose)?))
 }

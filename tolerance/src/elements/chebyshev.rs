@@ -12,6 +12,7 @@
 //! - Minimum circumscribed: min δ_r with d_i + J_i δ ≤ 0, merit max_i (d_i + r).
 
 use super::geometry::Element;
+use crate::error::ElementError;
 use crate::error::{Error, Result};
 use envelope::lp::Subproblem;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -140,9 +141,10 @@ pub(crate) fn zone_fit(
         if inside(&r.element) {
             Ok(r)
         } else {
-            Err(Error::Element(
+            Err(ElementError::Degenerate(
                 "the maximum inscribed fit left the data (the points do not surround it)".into(),
-            ))
+            )
+            .into())
         }
     });
     let shifts: Vec<Vector3<f64>> = match ls {
@@ -240,9 +242,10 @@ pub(crate) fn sequential_lp(
     let unsigned = matches!(start, Element::Line3 { .. });
     let ri = radius_index(&start);
     if zone != Zone::Chebyshev && ri.is_none() {
-        return Err(Error::Element(
+        return Err(ElementError::Degenerate(
             "inscribed and circumscribed fits exist for circles, spheres and cylinders only".into(),
-        ));
+        )
+        .into());
     }
     let mut e = tight(&start, pts, zone);
     let mut f = merit(&e, pts, zone, unsigned);
@@ -265,9 +268,10 @@ pub(crate) fn sequential_lp(
                 trust *= 2.0;
             }
             if zone == Zone::Inscribed && size(&e) > 1e3 {
-                return Err(Error::Element(
+                return Err(ElementError::Degenerate(
                     "the maximum inscribed element is unbounded: the points do not surround a hole (they lie on a partial feature or on one side)".into(),
-                ));
+                )
+                .into());
             }
         } else {
             trust = 0.5 * step.min(trust);
@@ -365,7 +369,7 @@ fn lp_step(
         }
         let x = sub
             .solve()
-            .map_err(|s| Error::Element(format!("the LP of a zone fit failed: {s}")))?
+            .map_err(|s| Error::Element(ElementError::Solver(s)))?
             .x;
         // The violators at x (beyond the LP solver's own tolerance).
         let tol = 1e-8 * (scale + x.get(k).map_or(0.0, |t| t.abs()));

@@ -107,10 +107,11 @@ impl core::str::FromStr for ElementKind {
             .into_iter()
             .find(|k| k.as_str() == s)
             .ok_or_else(|| {
-                crate::Error::Element(format!(
-                    "unknown element '{s}'; expected one of {}",
-                    Self::ALL.map(|k| k.as_str()).join(", ")
-                ))
+                crate::Error::Element(crate::error::ElementError::UnknownName {
+                    what: "element",
+                    name: s.to_string(),
+                    expected: Self::ALL.map(|k| k.as_str()).join(", "),
+                })
             })
     }
 }

@@ -44,6 +44,7 @@ mod start;
 
 pub use geometry::{Element, ElementKind};
 
+use crate::error::ElementError;
 use crate::error::{Error, Result};
 use chebyshev::{zone_fit, Zone};
 use gauss::{covariance, gauss_newton};
@@ -93,9 +94,12 @@ impl core::str::FromStr for FitMethod {
             .into_iter()
             .find(|m| m.as_str() == s)
             .ok_or_else(|| {
-                Error::Element(format!(
-                    "unknown fit method '{s}'; expected one of ls, minimax, inscribed, circumscribed"
-                ))
+                ElementError::UnknownName {
+                    what: "fit method",
+                    name: s.to_string(),
+                    expected: "ls, minimax, inscribed, circumscribed".into(),
+                }
+                .into()
             })
     }
 }
@@ -149,10 +153,11 @@ fn check_geometry(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<()> {
     // Principal variances of the normalized points (they sum to 1).
     let ax = start::principal_axes(pts);
     let flat = |what: &str, why: &str| {
-        Err(Error::Element(format!(
+        Err(ElementError::Degenerate(format!(
             "the points are {what}: {} (principal variances {:.1e}, {:.1e}, {:.1e} of the normalized data)",
             why, ax[0].0, ax[1].0, ax[2].0
-        )))
+        ))
+        .into())
     };
     // Variances below 1e-14 of the total: a width under 1e-7 of the extent, rounding only.
     let collinear = ax[1].0 < 1e-14;
@@ -190,16 +195,15 @@ fn check_geometry(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<()> {
 /// data from which no start converges.
 pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Result<ElementFit> {
     if points.len() < kind.min_points() {
-        return Err(Error::Element(format!(
-            "{} points cannot determine a {kind}: it needs at least {}",
-            points.len(),
-            kind.min_points()
-        )));
+        return Err(ElementError::TooFewPoints {
+            kind: kind.to_string(),
+            got: points.len(),
+            needed: kind.min_points(),
+        }
+        .into());
     }
     if let Some(i) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-        return Err(Error::Element(format!(
-            "point {i} has a NaN or infinite coordinate"
-        )));
+        return Err(ElementError::NonFinite { index: i }.into());
     }
     if method != FitMethod::LeastSquares
         && method != FitMethod::Minimax
@@ -211,10 +215,11 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
                 | ElementKind::Cylinder
         )
     {
-        return Err(Error::Element(format!(
-            "a {} fit exists for circles, spheres and cylinders, not a {kind}",
-            method.as_str()
-        )));
+        return Err(ElementError::MethodNotApplicable {
+            method: method.as_str(),
+            kind: kind.to_string(),
+        }
+        .into());
     }
     let planar = matches!(kind, ElementKind::Line2 | ElementKind::Circle2);
     let pts: Vec<Vector3<f64>> = if planar {
@@ -224,9 +229,10 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
     };
     let (c, s) = normalization(&pts);
     if !(s > 1e-300) || !s.is_finite() {
-        return Err(Error::Element(
+        return Err(ElementError::Degenerate(
             "all points are at one place: no element can be fitted".into(),
-        ));
+        )
+        .into());
     }
     let normalized: Vec<Vector3<f64>> = pts.iter().map(|p| (p - c) / s).collect();
     check_geometry(kind, &normalized)?;
@@ -250,9 +256,10 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
     };
     let element = canonical(element.denormalized(&c, s), &c);
     if !element.is_finite() {
-        return Err(Error::Element(
+        return Err(ElementError::NotConverged(
             "the fit did not converge to finite parameters".into(),
-        ));
+        )
+        .into());
     }
     let residuals: Vec<f64> = pts.iter().map(|x| element.residual(x)).collect();
     let m = residuals.len() as f64;
@@ -372,12 +379,14 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
                 best = Some(full);
             }
         }
-        let best =
-            best.ok_or_else(|| Error::Element(format!("no start of the {kind} fit converged")))?;
+        let best = best.ok_or_else(|| {
+            ElementError::NotConverged(format!("no start of the {kind} fit converged"))
+        })?;
         if !best.converged {
-            return Err(Error::Element(format!(
+            return Err(ElementError::NotConverged(format!(
                 "the {kind} fit did not converge in {MAX_ITERATIONS} iterations"
-            )));
+            ))
+            .into());
         }
         Ok((best.element, total))
     };
@@ -410,7 +419,9 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
         ElementKind::Circle2 => {
             let flat: Vec<Vector2<f64>> = pts.iter().map(|p| p.xy()).collect();
             let (c, r) = start::kasa_circle(&flat).ok_or_else(|| {
-                Error::Element("the points are collinear: a circle needs three that are not".into())
+                ElementError::Degenerate(
+                    "the points are collinear: a circle needs three that are not".into(),
+                )
             })?;
             best_of(
                 vec![Element::Circle {
@@ -423,7 +434,9 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
         }
         ElementKind::Sphere => {
             let (c, r) = start::kasa_sphere(pts).ok_or_else(|| {
-                Error::Element("the points are coplanar: a sphere needs four that are not".into())
+                ElementError::Degenerate(
+                    "the points are coplanar: a sphere needs four that are not".into(),
+                )
             })?;
             best_of(
                 vec![Element::Sphere {
@@ -436,9 +449,9 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
         ElementKind::Cylinder => best_of(start::cylinder_starts(pts), Vec::new()),
         ElementKind::Cone => best_of(start::cone_starts(pts), Vec::new()),
         ElementKind::Torus => best_of(start::torus_starts(pts), Vec::new()),
-        ElementKind::Circle3 => Err(Error::Element(
-            "internal: a circle in space is fitted in its plane".into(),
-        )),
+        ElementKind::Circle3 => {
+            Err(ElementError::Internal("a circle in space is fitted in its plane").into())
+        }
     }
 }
 
@@ -466,9 +479,7 @@ fn circle_in_space(pts: &[Vector3<f64>], method: FitMethod) -> Result<(Element, 
         }
     };
     let Element::Circle { center, radius, .. } = e else {
-        return Err(Error::Element(
-            "internal: the in-plane fit is a circle".into(),
-        ));
+        return Err(ElementError::Internal("the in-plane fit is a circle").into());
     };
     Ok((
         Element::Circle {

@@ -44,12 +44,19 @@ fn worst_of(indices: &[usize], d: &[f64]) -> Worst {
     }
 }
 
+/// A control whose feature fit failed: the fit's error as the cause.
+fn failed_fit(c: &ControlSpec, e: Error) -> Error {
+    Error::gdt_because(
+        format!("control {} ({})", c.id, c.characteristic.as_str()),
+        e,
+    )
+}
+
 fn fail(c: &ControlSpec, what: &str) -> Error {
-    Error::Gdt(format!(
-        "control {} ({}): {what}",
-        c.id,
-        c.characteristic.as_str()
-    ))
+    Error::gdt(
+        format!("control {} ({})", c.id, c.characteristic.as_str()),
+        what,
+    )
 }
 
 fn zone_fit(
@@ -57,7 +64,7 @@ fn zone_fit(
     q: &[Vector3<f64>],
     c: &ControlSpec,
 ) -> Result<crate::elements::ElementFit> {
-    fit(kind, q, FitMethod::Minimax).map_err(|e| fail(c, &e.to_string()))
+    fit(kind, q, FitMethod::Minimax).map_err(|e| failed_fit(c, e))
 }
 
 /// Groups the points into cross-sections along `axis` (through `point`): sorted by the axial
@@ -99,7 +106,7 @@ pub(super) fn mating_axis(
     } else {
         FitMethod::Circumscribed
     };
-    let f = fit(ElementKind::Cylinder, q, m).map_err(|e| fail(c, &e.to_string()))?;
+    let f = fit(ElementKind::Cylinder, q, m).map_err(|e| failed_fit(c, e))?;
     let Element::Cylinder {
         point,
         direction,

@@ -18,6 +18,7 @@
 use super::nominal::Nominal;
 use super::spec::DatumMethod;
 use crate::elements::{fit, Element, ElementKind, FitMethod};
+use crate::error::ElementError;
 use crate::error::{Error, Result};
 use envelope::lp::Subproblem;
 use lie::{Twist, SE3, SO3};
@@ -57,7 +58,7 @@ fn tangents(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
 }
 
 fn element_error(what: &str, e: Error) -> Error {
-    Error::Gdt(format!("{what}: {e}"))
+    Error::gdt_because(what, e)
 }
 
 /// The least-absolute-deviation offset and direction correction of a line (2-D) or plane (3-D)
@@ -108,7 +109,9 @@ fn l1_fit(
         }
         let sol = lp
             .solve()
-            .map_err(|e| Error::Gdt(format!("L1 datum fit: {e}")))?
+            .map_err(|e| {
+                Error::gdt_because("L1 datum fit", Error::Element(ElementError::Solver(e)))
+            })?
             .x;
         let mut step = Vector3::zeros();
         for (j, b) in basis.iter().enumerate() {
@@ -245,13 +248,11 @@ pub(super) fn simulate(
                 1 => {
                     let (an, a) = planes[0];
                     if an.cross(&nn).norm() < 1e-6 {
-                        return Err(Error::Gdt(format!(
-                            "{what} is parallel to the primary datum: it cannot fix another motion; choose a face at an angle to it"
+                        return Err(Error::gdt(&what, format!("it is parallel to the primary datum and cannot fix another motion; choose a face at an angle to it"
                         )));
                     }
                     if an.dot(&nn).abs() > 1e-9 {
-                        return Err(Error::Gdt(format!(
-                            "{what}: a plane at {:.3}° to the datum before it; only perpendicular datum planes are supported",
+                        return Err(Error::gdt(&what, format!("a plane at {:.3}° to the datum before it; only perpendicular datum planes are supported",
                             an.dot(&nn).clamp(-1.0, 1.0).acos().to_degrees()
                         )));
                     }
@@ -292,8 +293,7 @@ pub(super) fn simulate(
                     let (bn, b) = planes[1];
                     let want = an.cross(&bn);
                     if want.cross(&nn).norm() > 1e-9 {
-                        return Err(Error::Gdt(format!(
-                            "{what}: a tertiary plane must be perpendicular to both datum planes before it"
+                        return Err(Error::gdt(&what, format!("a tertiary plane must be perpendicular to both datum planes before it"
                         )));
                     }
                     let n = a.cross(&b).normalize();
@@ -329,9 +329,12 @@ pub(super) fn simulate(
                 (_, false) => FitMethod::Circumscribed,
             };
             if method == DatumMethod::L1 {
-                return Err(Error::Gdt(format!(
-                    "{what}: the l1 method applies to planar datums; use ls or minmax for a cylinder"
-                )));
+                return Err(Error::gdt(
+                    &what,
+                    format!(
+                        "the l1 method applies to planar datums; use ls or minmax for a cylinder"
+                    ),
+                ));
             }
             match primary_plane {
                 Some((_, a))
@@ -341,8 +344,7 @@ pub(super) fn simulate(
                 {
                     let an = planes[0].0;
                     if an.cross(&na).norm() > 1e-9 {
-                        return Err(Error::Gdt(format!(
-                            "{what}: a cylinder datum after a plane must be perpendicular to it (its axis along the plane's normal)"
+                        return Err(Error::gdt(&what, format!("a cylinder datum after a plane must be perpendicular to it (its axis along the plane's normal)"
                         )));
                     }
                     let frame = Plane2::new(Vector3::zeros(), a);
@@ -396,9 +398,10 @@ pub(super) fn simulate(
                 size: 2.0 * radius,
             })
         }
-        Nominal::Other => Err(Error::Gdt(format!(
-            "{what}: a datum feature must be a plane, a cylinder or a sphere"
-        ))),
+        Nominal::Other => Err(Error::gdt(
+            &what,
+            format!("a datum feature must be a plane, a cylinder or a sphere"),
+        )),
     }
 }
 

@@ -291,10 +291,6 @@ pub struct GdtResult {
     pub controls: Vec<ControlResult>,
 }
 
-fn gdt(msg: String) -> Error {
-    Error::Gdt(msg)
-}
-
 /// The indices of the measurements on `faces`.
 fn indices(measurements: &[Measurement], faces: &[String]) -> Vec<usize> {
     measurements
@@ -411,7 +407,7 @@ pub fn evaluate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Res
         let refs: Vec<DatumRef> = c
             .datums
             .iter()
-            .map(|d| DatumRef::parse(d).map_err(gdt))
+            .map(|d| DatumRef::parse(d).map_err(|m| Error::gdt(format!("control {}", c.id), m)))
             .collect::<Result<_>>()?;
         let labels: Vec<String> = refs.iter().map(|r| r.label.clone()).collect();
         build(&labels)?;
@@ -452,17 +448,26 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
     let ids: Vec<&str> = model.faces().iter().map(|f| f.id()).collect();
     let check_faces = |faces: &[String], what: &str| -> Result<()> {
         if faces.is_empty() {
-            return Err(gdt(format!("{what}: no faces given (\"faces\": [\"…\"])")));
+            return Err(Error::gdt(
+                &what,
+                format!("no faces given (\"faces\": [\"…\"])"),
+            ));
         }
         for f in faces {
             if !ids.contains(&f.as_str()) {
-                return Err(gdt(format!(
-                    "{what}: face {f:?} is not in the model (its faces: {})",
-                    ids.join(", ")
-                )));
+                return Err(Error::gdt(
+                    &what,
+                    format!(
+                        "face {f:?} is not in the model (its faces: {})",
+                        ids.join(", ")
+                    ),
+                ));
             }
             if !measurements.iter().any(|m| &m.face == f) {
-                return Err(gdt(format!("{what}: no measured points on face {f:?}")));
+                return Err(Error::gdt(
+                    &what,
+                    format!("no measured points on face {f:?}"),
+                ));
             }
         }
         Ok(())
@@ -474,16 +479,15 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
         let what = format!("control {} ({})", c.id, c.characteristic.as_str());
         check_faces(&c.faces, &what)?;
         if !(c.tolerance.is_finite() && c.tolerance >= 0.0) {
-            return Err(gdt(format!(
-                "{what}: the tolerance {} must be a number ≥ 0",
-                c.tolerance
-            )));
+            return Err(Error::gdt(
+                &what,
+                format!("the tolerance {} must be a number ≥ 0", c.tolerance),
+            ));
         }
         let face = model.face(&c.faces[0])?;
         let n = Nominal::of(face);
         if matches!(c.modifier, Some(Modifier::Mmc | Modifier::Lmc)) && !n.has_size() {
-            return Err(gdt(format!(
-                "{what}: a material condition modifier applies to a feature of size (a hole, pin or sphere); face {:?} is a {}",
+            return Err(Error::gdt(&what, format!("a material condition modifier applies to a feature of size (a hole, pin or sphere); face {:?} is a {}",
                 c.faces[0],
                 n.kind()
             )));
@@ -492,9 +496,12 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
             if c.characteristic != Characteristic::Profile
                 || !(z.outside >= 0.0 && z.outside <= c.tolerance)
             {
-                return Err(gdt(format!(
-                    "{what}: a zone disposition applies to profile, with 0 ≤ outside ≤ the tolerance"
-                )));
+                return Err(Error::gdt(
+                    &what,
+                    format!(
+                        "a zone disposition applies to profile, with 0 ≤ outside ≤ the tolerance"
+                    ),
+                ));
             }
         }
         let form = matches!(
@@ -505,7 +512,10 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
                 | Characteristic::Cylindricity
         );
         if form && !c.datums.is_empty() {
-            return Err(gdt(format!("{what}: a form tolerance takes no datums")));
+            return Err(Error::gdt(
+                &what,
+                format!("a form tolerance takes no datums"),
+            ));
         }
         let needs = matches!(
             c.characteristic,
@@ -517,41 +527,46 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
                 | Characteristic::TotalRunout
         );
         if needs && c.datums.is_empty() {
-            return Err(gdt(format!(
-                "{what}: needs datums (\"datums\": [\"A\", …])"
-            )));
+            return Err(Error::gdt(
+                &what,
+                format!("needs datums (\"datums\": [\"A\", …])"),
+            ));
         }
         let mut seen = Vec::new();
         for d in &c.datums {
-            let r = DatumRef::parse(d).map_err(|e| gdt(format!("{what}: {e}")))?;
+            let r = DatumRef::parse(d).map_err(|e| Error::gdt(&what, e))?;
             let Some(ds) = spec.datums.get(&r.label) else {
-                return Err(gdt(format!(
-                    "{what}: datum {:?} is not defined in \"datums\" (defined: {})",
-                    r.label,
-                    spec.datums.keys().cloned().collect::<Vec<_>>().join(", ")
-                )));
+                return Err(Error::gdt(
+                    &what,
+                    format!(
+                        "datum {:?} is not defined in \"datums\" (defined: {})",
+                        r.label,
+                        spec.datums.keys().cloned().collect::<Vec<_>>().join(", ")
+                    ),
+                ));
             };
             if seen.contains(&r.label) {
-                return Err(gdt(format!("{what}: datum {:?} referenced twice", r.label)));
+                return Err(Error::gdt(
+                    &what,
+                    format!("datum {:?} referenced twice", r.label),
+                ));
             }
             seen.push(r.label.clone());
             if r.boundary.is_some() {
                 let n = Nominal::of(model.face(&ds.faces[0])?);
                 if !n.has_size() {
-                    return Err(gdt(format!(
-                        "{what}: {d:?}: a material boundary applies to a datum feature of size (a hole, pin or sphere); datum {} is a {}",
+                    return Err(Error::gdt(&what, format!("{d:?}: a material boundary applies to a datum feature of size (a hole, pin or sphere); datum {} is a {}",
                         r.label,
                         n.kind()
                     )));
                 }
                 if ds.size.is_none() {
-                    return Err(gdt(format!(
-                        "{what}: {d:?} needs the size limits of datum {} (\"size\": {{\"nominal\": …, \"plus\": …, \"minus\": …}} in its definition)",
+                    return Err(Error::gdt(&what, format!("{d:?} needs the size limits of datum {} (\"size\": {{\"nominal\": …, \"plus\": …, \"minus\": …}} in its definition)",
                         r.label
                     )));
                 }
                 if r.boundary == Some(Boundary::Lmb) {
-                    return Err(gdt(format!("{what}: {d:?}: datum shift at LMB is not supported yet; use mmb or no modifier")));
+                    return Err(Error::gdt(&what, format!("{d:?}: datum shift at LMB is not supported yet; use mmb or no modifier")));
                 }
             }
         }
@@ -603,8 +618,7 @@ fn control(
                 continue;
             }
             if moves(face, xi, scale, orientation, &nominal)? {
-                return Err(gdt(format!(
-                    "{what}: the datums [{}] leave free {}, which moves the controlled feature; add a datum that fixes it",
+                return Err(Error::gdt(&what, format!("the datums [{}] leave free {}, which moves the controlled feature; add a datum that fixes it",
                     c.datums.join(", "),
                     describe(xi)
                 )));

@@ -105,20 +105,21 @@ impl Nominal {
 /// The one nominal geometry of a group of faces (a datum or a controlled feature): they must be
 /// of one kind; the first face's geometry stands for them.
 pub fn of_faces(faces: &[&Face], what: &str) -> Result<Nominal> {
-    let first = faces
-        .first()
-        .ok_or_else(|| Error::Gdt(format!("{what}: no faces")))?;
+    let first = faces.first().ok_or_else(|| Error::gdt(what, "no faces"))?;
     let n = Nominal::of(first);
     for f in &faces[1..] {
         let m = Nominal::of(f);
         if std::mem::discriminant(&m) != std::mem::discriminant(&n) {
-            return Err(Error::Gdt(format!(
-                "{what}: faces {} ({}) and {} ({}) are not of one kind",
-                first.id(),
-                n.kind(),
-                f.id(),
-                m.kind()
-            )));
+            return Err(Error::gdt(
+                what,
+                format!(
+                    "faces {} ({}) and {} ({}) are not of one kind",
+                    first.id(),
+                    n.kind(),
+                    f.id(),
+                    m.kind()
+                ),
+            ));
         }
     }
     Ok(n)
