@@ -6,7 +6,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use lie::test_utils::Rng;
 use lie::{Twist, SE3};
 use localize::simulate::sample;
-use localize::{localize, strategies, LocalizeOptions, Problem};
+use localize::{localize, LocalizeOptions, Problem};
 use nalgebra::Vector3;
 use std::hint::black_box;
 use surfaces::Model;
@@ -33,8 +33,8 @@ fn bench_blade(c: &mut Criterion) {
             Vector3::new(1.0, 2.0, -1.0).normalize() * 20f64.to_radians(),
         ));
     let mut g = c.benchmark_group("turbine_blade_70_points_from_20deg");
-    for name in strategies::NAMES {
-        let mut s = strategies::by_name(name).unwrap();
+    for name in localize::Regular::ALL.map(|r| r.as_str()) {
+        let mut s = name.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap();
         let opts = LocalizeOptions::new().with_max_iterations(2000);
         g.bench_function(name, |b| {
             b.iter(|| {
@@ -73,7 +73,7 @@ fn bench_iteration(c: &mut Criterion) {
     g.throughput(Throughput::Elements(n as u64));
     g.sample_size(10);
     for name in ["hong-tan", "variational"] {
-        let mut s = strategies::by_name(name).unwrap();
+        let mut s = name.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap();
         g.bench_function(name, |b| {
             b.iter(|| {
                 localize(black_box(&problem), s.as_mut(), &start, &opts, None)

@@ -57,8 +57,8 @@ pub fn undetermined_twists(
 pub fn point_to_plane_step(c: &Correspondences<'_>, subspace: Option<&[Twist<f64>]>) -> Step {
     let ne = crate::linear::point_to_plane_equations(c);
     match subspace {
-        Some(b) => ne.solve_in(b, crate::DEFAULT_RANK_TOLERANCE),
-        None => ne.solve(crate::DEFAULT_RANK_TOLERANCE),
+        Some(b) => ne.solve_in(b, crate::linear::DEFAULT_RANK_TOLERANCE),
+        None => ne.solve(crate::linear::DEFAULT_RANK_TOLERANCE),
     }
 }
 

@@ -148,12 +148,7 @@ pub fn localize_warm(
     }
     let start = Instant::now();
     let l = problem.length_scale();
-    let total_weight: f64 = problem.weights().iter().sum();
-    let floor = options
-        .objective_floor
-        .unwrap_or(total_weight * (1e-12 * l.min(problem.spread())).powi(2));
-    let step_tol = options.step_tolerance.unwrap_or(1e-13 * l);
-    let far = options.divergence_distance.unwrap_or(10.0 * l);
+    let limits = Limits::of(problem, options);
     let mut ws = Workspace {
         problem,
         foot_time: Duration::ZERO,
@@ -180,7 +175,7 @@ pub fn localize_warm(
     let mut rejected = 0;
     if !(merit.is_finite() && cur.objective.is_finite()) {
         status = Status::Diverged;
-    } else if squares && merit <= floor {
+    } else if squares && merit <= limits.floor {
         status = Status::Converged {
             by: ConvergedBy::ObjectiveFloor,
         };
@@ -192,105 +187,42 @@ pub fn localize_warm(
         }
         iterations += 1;
         let t = Instant::now();
-        let c = cur.correspondences(problem);
-        let (target, predicted) = if degeneracy.overrides(strategy) {
-            (Degeneracy::fallback(&c, strategy), None)
-        } else {
-            match strategy.propose(&c)? {
-                Proposal::Pose(g) => (g, None),
-                Proposal::Step {
-                    pose,
-                    predicted_decrease,
-                } => (pose, Some(predicted_decrease)),
-                Proposal::Singular => (Degeneracy::fallback(&c, strategy), None),
-            }
-        };
+        let (target, predicted) = propose(strategy, &degeneracy, &cur.correspondences(problem))?;
         update_time += t.elapsed();
         if !target.to_homogeneous().iter().all(|x| x.is_finite()) {
             status = Status::Diverged;
             break;
         }
-        let mut trial = {
-            let frame = ws.frame(target, Some(&cur))?;
-            let m = strategy.merit(&frame.correspondences(problem));
-            Trial {
-                frame,
-                merit: m,
-                factor: 1.0,
-            }
-        };
         let rounding = ROUNDING * (1.0 + merit.abs());
-        let accepted = match options.acceptance {
-            Acceptance::None => true,
-            Acceptance::Backtracking => {
-                if trial.merit <= merit {
-                    true
-                } else {
-                    let dir = (cur.pose.inverse() * target).log();
-                    let mut found = false;
-                    let mut factor = 1.0;
-                    for _ in 0..MAX_HALVINGS {
-                        factor *= 0.5;
-                        let frame =
-                            ws.frame(cur.pose * SE3::exp(&dir.scale(factor)), Some(&cur))?;
-                        let m = strategy.merit(&frame.correspondences(problem));
-                        if m <= merit {
-                            trial = Trial {
-                                frame,
-                                merit: m,
-                                factor,
-                            };
-                            found = true;
-                            break;
-                        }
-                    }
-                    if !found {
-                        // No descent along the update: the current pose stays, unproven.
-                        strategy.feedback(Feedback::Rejected);
-                        status = Status::NoDescent;
-                        break;
-                    }
-                    true
-                }
+        let trial = match accept(&mut ws, strategy, options.acceptance, &cur, merit, target)? {
+            Verdict::Accept(trial) => trial,
+            Verdict::NoDescent => {
+                // No descent along the update: the current pose stays, unproven.
+                strategy.feedback(Feedback::Rejected);
+                status = Status::NoDescent;
+                break;
             }
-            Acceptance::TrustRegion => {
-                if trial.merit > merit {
-                    if let Some(g) = strategy.correct(&trial.frame.correspondences(problem))? {
-                        let frame = ws.frame(g, Some(&cur))?;
-                        let m = strategy.merit(&frame.correspondences(problem));
-                        if m < trial.merit {
-                            trial = Trial {
-                                frame,
-                                merit: m,
-                                factor: 1.0,
-                            };
-                        }
-                    }
+            Verdict::Reject => {
+                rejected += 1;
+                strategy.feedback(Feedback::Rejected);
+                if let Some(o) = observer.as_deref_mut() {
+                    o.observe(&Iteration {
+                        k: iterations,
+                        pose: cur.pose,
+                        objective: merit,
+                        step: 0.0,
+                        step_factor: 0.0,
+                        accepted: false,
+                    });
                 }
-                let unmoved = trial.frame.pose == cur.pose;
-                trial.merit <= merit - rounding || (unmoved && trial.merit <= merit)
+                if predicted.is_some_and(|p| p.abs() <= rounding) {
+                    status = Status::Converged {
+                        by: ConvergedBy::Stationary,
+                    };
+                }
+                continue;
             }
         };
-        if !accepted {
-            rejected += 1;
-            strategy.feedback(Feedback::Rejected);
-            if let Some(o) = observer.as_deref_mut() {
-                o.observe(&Iteration {
-                    k: iterations,
-                    pose: cur.pose,
-                    objective: merit,
-                    step: 0.0,
-                    step_factor: 0.0,
-                    accepted: false,
-                });
-            }
-            if predicted.is_some_and(|p| p.abs() <= rounding) {
-                status = Status::Converged {
-                    by: ConvergedBy::Stationary,
-                };
-            }
-            continue;
-        }
         strategy.feedback(Feedback::Accepted {
             factor: trial.factor,
         });
@@ -309,23 +241,16 @@ pub fn localize_warm(
                 accepted: true,
             });
         }
-        if !(merit.is_finite() && cur.objective.is_finite())
-            || (squares && merit > options.divergence_factor * e0.max(floor))
-            || cur.pose.translation().norm() > 1e6 * l
-        {
-            status = Status::Diverged;
-        } else if squares && merit <= floor {
-            status = Status::Converged {
-                by: ConvergedBy::ObjectiveFloor,
-            };
-        } else if step <= step_tol {
-            status = Status::Converged {
-                by: ConvergedBy::StepSize,
-            };
-        } else if relative_test(options, kind, previous, merit) {
-            status = Status::Converged {
-                by: ConvergedBy::RelativeDecrease,
-            };
+        let run = Run {
+            merit,
+            previous,
+            e0,
+            step,
+            objective: cur.objective,
+            pose: &cur.pose,
+        };
+        if let Some(s) = limits.stop(options, kind, &run, l) {
+            status = s;
         }
         degeneracy.retest(iterations, &cur.foot_points, problem.weights(), strategy);
     }
@@ -335,7 +260,7 @@ pub fn localize_warm(
     }
     // A run that ends with the points carried far away has run off (along an unbounded surface),
     // whatever stopped it; one that wandered and came back has not.
-    if (cur.pose.inverse_act_point(&centroid) - start_centroid).norm() > far {
+    if (cur.pose.inverse_act_point(&centroid) - start_centroid).norm() > limits.far {
         status = Status::Diverged;
     }
     Ok(LocalizeResult {
@@ -355,6 +280,165 @@ pub fn localize_warm(
             total: start.elapsed(),
         },
     })
+}
+
+/// The stopping thresholds of a run, from the options or the problem's scale.
+struct Limits {
+    /// The objective floor δ2 (least-squares merits).
+    floor: f64,
+    /// The step below which the run has converged.
+    step: f64,
+    /// How far the points' centroid may be carried before the run counts as diverged.
+    far: f64,
+}
+
+/// What one accepted iteration did, for the stopping tests.
+struct Run<'a> {
+    merit: f64,
+    previous: f64,
+    e0: f64,
+    step: f64,
+    objective: f64,
+    pose: &'a SE3<f64>,
+}
+
+impl Limits {
+    fn of(problem: &Problem, options: &LocalizeOptions) -> Self {
+        let l = problem.length_scale();
+        let total_weight: f64 = problem.weights().iter().sum();
+        Self {
+            floor: options
+                .objective_floor
+                .unwrap_or(total_weight * (1e-12 * l.min(problem.spread())).powi(2)),
+            step: options.step_tolerance.unwrap_or(1e-13 * l),
+            far: options.divergence_distance.unwrap_or(10.0 * l),
+        }
+    }
+
+    /// The tests of thesis Algorithm 1 after an accepted step: divergence, objective floor δ2,
+    /// step size, relative decrease δ1; `None` to go on.
+    fn stop(&self, options: &LocalizeOptions, kind: MeritKind, r: &Run<'_>, l: f64) -> Option<Status> {
+        let squares = kind == MeritKind::SumOfSquares;
+        if !(r.merit.is_finite() && r.objective.is_finite())
+            || (squares && r.merit > options.divergence_factor * r.e0.max(self.floor))
+            || r.pose.translation().norm() > 1e6 * l
+        {
+            Some(Status::Diverged)
+        } else if squares && r.merit <= self.floor {
+            Some(Status::Converged {
+                by: ConvergedBy::ObjectiveFloor,
+            })
+        } else if r.step <= self.step {
+            Some(Status::Converged {
+                by: ConvergedBy::StepSize,
+            })
+        } else if relative_test(options, kind, r.previous, r.merit) {
+            Some(Status::Converged {
+                by: ConvergedBy::RelativeDecrease,
+            })
+        } else {
+            None
+        }
+    }
+}
+
+/// The strategy's proposal at the current frame (the degenerate-data fallback where the data
+/// or the strategy call for it): the target pose and the predicted decrease, if it gives one.
+fn propose(
+    strategy: &mut dyn UpdateStrategy,
+    degeneracy: &Degeneracy,
+    c: &Correspondences<'_>,
+) -> Result<(SE3<f64>, Option<f64>)> {
+    if degeneracy.overrides(strategy) {
+        return Ok((Degeneracy::fallback(c, strategy), None));
+    }
+    Ok(match strategy.propose(c)? {
+        Proposal::Pose(g) => (g, None),
+        Proposal::Step {
+            pose,
+            predicted_decrease,
+        } => (pose, Some(predicted_decrease)),
+        Proposal::Singular => (Degeneracy::fallback(c, strategy), None),
+    })
+}
+
+/// What the acceptance made of a proposal.
+enum Verdict {
+    /// The next pose: the trial (after backtracking or a correction).
+    Accept(Trial),
+    /// The trial is not taken; the current pose stays (trust region).
+    Reject,
+    /// Backtracking found no descent along the update.
+    NoDescent,
+}
+
+/// The acceptance of [`LocalizeOptions::acceptance`] on the proposal `target` from the current
+/// frame `cur` of merit `merit`: none (every proposal), backtracking (halving the step along
+/// the update until the merit does not increase), or a trust region (a strategy's correction
+/// of a trial that increased the merit, then a strict decrease beyond rounding).
+fn accept(
+    ws: &mut Workspace<'_>,
+    strategy: &mut dyn UpdateStrategy,
+    acceptance: Acceptance,
+    cur: &Frame,
+    merit: f64,
+    target: SE3<f64>,
+) -> Result<Verdict> {
+    let problem = ws.problem;
+    let mut trial = {
+        let frame = ws.frame(target, Some(cur))?;
+        let m = strategy.merit(&frame.correspondences(problem));
+        Trial {
+            frame,
+            merit: m,
+            factor: 1.0,
+        }
+    };
+    match acceptance {
+        Acceptance::None => Ok(Verdict::Accept(trial)),
+        Acceptance::Backtracking => {
+            if trial.merit <= merit {
+                return Ok(Verdict::Accept(trial));
+            }
+            let dir = (cur.pose.inverse() * target).log();
+            let mut factor = 1.0;
+            for _ in 0..MAX_HALVINGS {
+                factor *= 0.5;
+                let frame = ws.frame(cur.pose * SE3::exp(&dir.scale(factor)), Some(cur))?;
+                let m = strategy.merit(&frame.correspondences(problem));
+                if m <= merit {
+                    return Ok(Verdict::Accept(Trial {
+                        frame,
+                        merit: m,
+                        factor,
+                    }));
+                }
+            }
+            Ok(Verdict::NoDescent)
+        }
+        Acceptance::TrustRegion => {
+            if trial.merit > merit {
+                if let Some(g) = strategy.correct(&trial.frame.correspondences(problem))? {
+                    let frame = ws.frame(g, Some(cur))?;
+                    let m = strategy.merit(&frame.correspondences(problem));
+                    if m < trial.merit {
+                        trial = Trial {
+                            frame,
+                            merit: m,
+                            factor: 1.0,
+                        };
+                    }
+                }
+            }
+            let rounding = ROUNDING * (1.0 + merit.abs());
+            let unmoved = trial.frame.pose == cur.pose;
+            if trial.merit <= merit - rounding || (unmoved && trial.merit <= merit) {
+                Ok(Verdict::Accept(trial))
+            } else {
+                Ok(Verdict::Reject)
+            }
+        }
+    }
 }
 
 /// The relative test with δ1 on the merit's change from `previous` to `current`.

@@ -78,6 +78,7 @@ pub mod strategy;
 pub mod unlabelled;
 
 pub use degeneracy::undetermined_twists;
+pub use linear::DEFAULT_RANK_TOLERANCE;
 pub use driver::{localize, localize_warm};
 pub use error::{Error, Result};
 pub use options::{Acceptance, LocalizeOptions, RelativeTest};
@@ -91,5 +92,3 @@ pub use unlabelled::{
     RobustScanResult, UnlabelledResult,
 };
 
-/// Default relative singular-value threshold below which a motion counts as undetermined.
-pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-6;

@@ -88,7 +88,7 @@ impl Default for LocalizeOptions {
             objective_floor: None,
             step_tolerance: None,
             acceptance: Acceptance::None,
-            rank_tolerance: crate::DEFAULT_RANK_TOLERANCE,
+            rank_tolerance: crate::linear::DEFAULT_RANK_TOLERANCE,
             divergence_factor: 1e8,
             divergence_distance: None,
         }

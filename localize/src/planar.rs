@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::linear::{point_to_plane_equations, point_to_point_equations};
 use crate::problem::Problem;
 use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
-use lie::{Twist, SE3, SO3};
+use lie::{Twist, SE2, SE3, SO2, SO3};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 /// The contact frame of a 2.5D setup.
@@ -50,12 +50,20 @@ pub enum PlanarKind {
 }
 
 /// A 2.5D strategy: one of [`PlanarKind`] in a [`PlanarFrame`].
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Planar {
     /// The update.
     pub kind: PlanarKind,
     /// The setup.
     pub frame: PlanarFrame,
+}
+
+impl Planar {
+    /// The 2.5D update `kind` in the setup `frame`.
+    pub fn new(kind: PlanarKind, frame: PlanarFrame) -> Self {
+        Self { kind, frame }
+    }
 }
 
 impl PlanarFrame {
@@ -113,32 +121,31 @@ impl PlanarFrame {
         &self.contact
     }
 
-    /// The machine pose g = T · lift(g₂) · C of a planar pose g₂ = (θ, p).
-    pub fn pose(&self, theta: f64, p: Vector2<f64>) -> SE3<f64> {
-        let lift = SE3::from_parts(
-            SO3::exp(&(Vector3::z() * theta)),
-            Vector3::new(p.x, p.y, self.table_height),
-        );
-        lift * self.contact
+    /// The machine pose g = T · lift(g₂) · C of a planar pose g₂ ∈ SE(2) of the table plane.
+    pub fn pose(&self, g2: &SE2<f64>) -> SE3<f64> {
+        let table = SE3::from_translation(Vector3::new(0.0, 0.0, self.table_height));
+        table * g2.to_se3() * self.contact
     }
 
-    /// The planar pose (θ, p) of a machine pose of this setup.
-    pub fn planar(&self, g: &SE3<f64>) -> (f64, Vector2<f64>) {
+    /// The planar pose g₂ of a machine pose of this setup (its rotation about the table
+    /// normal and its translation in the table plane; a pose off the setup is projected).
+    pub fn planar(&self, g: &SE3<f64>) -> SE2<f64> {
         let lift = *g * self.contact.inverse();
         let r = lift.rotation().matrix();
-        (r[(1, 0)].atan2(r[(0, 0)]), lift.translation().xy())
+        let rotation = SO2::from_cos_sin(r[(0, 0)], r[(1, 0)]).unwrap_or_else(|_| SO2::identity());
+        SE2::from_parts(rotation, lift.translation().xy())
     }
 
     /// The default initial pose (thesis Remark 2(i) in the plane): the rotation nearest to R0 = I
     /// (θ undoing the yaw of the contact frame), and the centroid of the points matched in the
     /// table plane to the centroid of the centers of their home faces.
     pub fn initial_pose(&self, problem: &Problem) -> SE3<f64> {
-        let c = self.contact.rotation().matrix();
-        let theta = -c[(1, 0)].atan2(c[(0, 0)]);
+        // The yaw of the contact frame, undone.
+        let yaw = self.planar(&self.pose(&SE2::identity())).rotation().inverse();
         let xbar = problem.centroid() - problem.initial_pose().translation();
-        let g = self.pose(theta, Vector2::zeros());
+        let g = self.pose(&SE2::from_parts(yaw, Vector2::zeros()));
         let p = problem.centroid().xy() - g.act_point(&xbar).xy();
-        self.pose(theta, p)
+        self.pose(&SE2::from_parts(yaw, p))
     }
 }
 
@@ -192,17 +199,21 @@ impl UpdateStrategy for Planar {
                     d[(1, 1)] = -1.0;
                 }
                 let r = u * d * vt;
-                let theta = r[(1, 0)].atan2(r[(0, 0)]);
-                Ok(Proposal::Pose(self.frame.pose(theta, yb - r * xb)))
+                let Ok(rotation) = SO2::from_cos_sin(r[(0, 0)], r[(1, 0)]) else {
+                    return Ok(Proposal::Singular);
+                };
+                Ok(Proposal::Pose(
+                    self.frame.pose(&SE2::from_parts(rotation, yb - r * xb)),
+                ))
             }
             PlanarKind::Tangent => {
                 let step = point_to_point_equations(c)
-                    .solve_in(&self.frame.basis, crate::DEFAULT_RANK_TOLERANCE);
+                    .solve_in(&self.frame.basis, crate::linear::DEFAULT_RANK_TOLERANCE);
                 Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
             }
             PlanarKind::HongTan => {
                 let step = point_to_plane_equations(c)
-                    .solve_in(&self.frame.basis, crate::DEFAULT_RANK_TOLERANCE);
+                    .solve_in(&self.frame.basis, crate::linear::DEFAULT_RANK_TOLERANCE);
                 Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
             }
         }

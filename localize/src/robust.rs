@@ -29,6 +29,7 @@ use crate::{localize, LocalizeOptions, LocalizeResult, Measurement, Problem, Upd
 use lie::SE3;
 
 /// An M-estimator kernel.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
@@ -228,10 +229,14 @@ pub struct RobustResult {
     pub problem: Problem,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
+/// The median of `values` (the mean of the two middle values for an even count; 0 for none):
+/// the one median of the workspace (robust scales, outlier rejection of probing, the
+/// studies).
+pub fn median(values: &[f64]) -> f64 {
+    if values.is_empty() {
         return 0.0;
     }
+    let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n % 2 == 1 {
@@ -245,7 +250,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 pub(crate) fn scale_of(r: &[f64], options: &RobustOptions, floor: f64) -> f64 {
     options
         .scale
-        .unwrap_or_else(|| 1.4826 * median(r.iter().map(|x| x.abs()).collect()))
+        .unwrap_or_else(|| 1.4826 * median(&r.iter().map(|x| x.abs()).collect::<Vec<_>>()))
         .max(floor)
 }
 

@@ -87,10 +87,10 @@ fn every_strategy_reports_degeneracy() {
         })
         .collect();
     let p = Problem::new(bracket.clone(), &m).unwrap();
-    for s in strategies::NAMES {
+    for s in localize::Regular::ALL.map(|r| r.as_str()) {
         let r = localize(
             &p,
-            strategies::by_name(s).unwrap().as_mut(),
+            s.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap().as_mut(),
             &perturbed(&truth, &mut rng, 0.2, 3.0),
             &LocalizeOptions::default(),
             None,

@@ -51,19 +51,19 @@ fn each_planar_update_recovers_random_planar_poses() {
             let p0 = Problem::new(model.clone(), &m0).unwrap();
             let frame = PlanarFrame::new(&p0, "bottom", 40.0).unwrap();
             let theta = rng.range(-3.1, 3.1);
-            let truth = frame.pose(
+            let truth = frame.pose(&lie::SE2::new(
                 theta,
                 Vector2::new(rng.range(-200.0, 200.0), rng.range(-200.0, 200.0)),
-            );
+            ));
             let m = probe(&model, &truth, 10.0, 8, &mut rng);
             let p = Problem::new(model.clone(), &m).unwrap();
             let frame = PlanarFrame::new(&p, "bottom", 40.0).unwrap();
-            let (_, pt) = frame.planar(&truth);
-            let start = frame.pose(theta + 30f64.to_radians(), pt + Vector2::new(3.0, -4.0));
-            let mut strategy = Planar {
-                kind,
-                frame: frame.clone(),
-            };
+            let pt = *frame.planar(&truth).translation();
+            let start = frame.pose(&lie::SE2::new(
+                theta + 30f64.to_radians(),
+                pt + Vector2::new(3.0, -4.0),
+            ));
+            let mut strategy = Planar::new(kind, frame.clone());
             let r = localize(
                 &p,
                 &mut strategy,
@@ -121,10 +121,7 @@ fn non_vertical_faces_are_rejected_and_a_line_of_points_is_degenerate() {
     let start = frame.initial_pose(&p);
     let r = localize(
         &p,
-        &mut Planar {
-            kind: PlanarKind::HongTan,
-            frame,
-        },
+        &mut Planar::new(PlanarKind::HongTan, frame),
         &start,
         &LocalizeOptions::default(),
         None,

@@ -8,7 +8,7 @@
 use lie::test_utils::Rng;
 use lie::SE3;
 use localize::global::{global_localize, GlobalOptions};
-use localize::{localize, strategies, LocalizeOptions, Measurement, Problem};
+use localize::{localize, LocalizeOptions, Measurement, Problem};
 use std::time::Instant;
 use surfaces::Model;
 
@@ -62,8 +62,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         e.translation
     );
     println!("from the global result, each update (thesis §2.6):");
-    for name in strategies::NAMES {
-        let mut s = strategies::by_name(name).ok_or("strategy")?;
+    for name in localize::Regular::ALL.map(|r| r.as_str()) {
+        let mut s = name.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("strategy")?;
         let t = Instant::now();
         let r = localize(
             &problem,

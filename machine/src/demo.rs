@@ -1,6 +1,8 @@
 //! `cas demo`: the whole computer-aided setup on a simulated machine, with its report and plots.
 
-use crate::pipeline::{run_setup, SetupError, SetupOptions, SetupResult, Stage, StageObserver};
+use crate::pipeline::{
+    run_setup, Requirement, SetupError, SetupOptions, SetupResult, Stage, StageObserver,
+};
 use crate::simulated::SimulatedMachine;
 use crate::svg::{line_plot, scatter_plot, Series};
 use crate::toolpath::gcode::transform_gcode;
@@ -26,9 +28,8 @@ pub struct DemoOptions {
     pub noise: f64,
     /// Stylus radius (default 1.0).
     pub stylus_radius: f64,
-    /// The required accuracy: translation bound and rotation bound in degrees (default 0.005 and
-    /// 0.005°).
-    pub requirement: (f64, f64),
+    /// The required accuracy (default 0.005 and 0.005°).
+    pub requirement: Requirement,
     /// Stylus-radius compensation (default on).
     pub compensate: bool,
 }
@@ -40,7 +41,7 @@ impl Default for DemoOptions {
             seed: 2026,
             noise: 0.002,
             stylus_radius: 1.0,
-            requirement: (0.005, 0.005),
+            requirement: Requirement::new(0.005, 0.005f64.to_radians()),
             compensate: true,
         }
     }
@@ -233,8 +234,8 @@ pub fn report_json<'a>(run: &'a DemoRun, options: &'a DemoOptions) -> DemoReport
             covariance: &rel.covariance.bounds,
         },
         requirement: RequirementReport {
-            translation: options.requirement.0,
-            rotation_deg: options.requirement.1,
+            translation: options.requirement.translation,
+            rotation_deg: options.requirement.rotation.to_degrees(),
             met: run.setup.requirement_met,
         },
         stages: run.setup.stages.iter().map(StageReport::from).collect(),
@@ -373,7 +374,7 @@ pub fn report_page(run: &DemoRun, options: &DemoOptions) -> std::io::Result<Stri
         .with_option("stylus radius", &options.stylus_radius.to_string())
         .with_option(
             "requirement (translation, rotation °)",
-            &format!("{}, {}", options.requirement.0, options.requirement.1),
+            &format!("{}, {}", options.requirement.translation, options.requirement.rotation.to_degrees()),
         )
         .with_option(
             "simulation: true error (translation, rotation °)",
@@ -412,11 +413,11 @@ pub fn report_text(run: &DemoRun, options: &DemoOptions) -> String {
         "  bounds ({:.0}%)     F-test {:.6} mm, {:.6}°; covariance {:.6} mm, {:.6}° (required {} mm, {}°: {})\n",
         100.0 * rel.confidence,
         rel.f_test.translation_bound,
-        rel.f_test.rotation_bound_deg,
+        rel.f_test.rotation_bound.to_degrees(),
         rel.covariance.bounds.translation_bound,
-        rel.covariance.bounds.rotation_bound_deg,
-        options.requirement.0,
-        options.requirement.1,
+        rel.covariance.bounds.rotation_bound.to_degrees(),
+        options.requirement.translation,
+        options.requirement.rotation.to_degrees(),
         match run.setup.requirement_met {
             Some(true) => "met",
             Some(false) => "NOT met",

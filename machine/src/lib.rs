@@ -8,7 +8,7 @@
 //! - [`plan`]: probing plans; [`pipeline::run_setup`]: the setup pipeline of thesis Fig. 6.6
 //!   with stylus-radius compensation ([`pipeline::compensate`]) and adaptive probing;
 //! - [`toolpath`]: G-code and CL data in the machine frame;
-//! - [`demo`]: `cas demo`; [`io`]: the file formats of `cas`; [`svg`]: plots;
+//! - `demo` (feature `fixtures`): `cas demo`; [`io`]: the file formats of `cas`;
 //! - [`report`]: the inspection report, one self-contained HTML page with a 3-D deviation map;
 //! - [`cli`]: the `cas` command line, one module per subcommand, runnable in-process.
 //!
@@ -35,7 +35,9 @@
 //! ```
 #![deny(missing_docs)]
 
+#[cfg(feature = "cli")]
 pub mod cli;
+#[cfg(feature = "fixtures")]
 pub mod demo;
 pub mod io;
 pub mod pipeline;
@@ -43,6 +45,11 @@ pub mod plan;
 pub mod probe;
 pub mod replay;
 pub mod report;
+#[cfg(feature = "fixtures")]
 pub mod simulated;
+// The plots of the report; public with `fixtures` for the studies of `cargo xtask`.
+#[cfg(feature = "fixtures")]
 pub mod svg;
+#[cfg(not(feature = "fixtures"))]
+mod svg;
 pub mod toolpath;

@@ -3,6 +3,9 @@
 //! numbers and are ticked at round numbers (1, 2 or 5 × 10ⁿ apart); every text (titles, labels,
 //! legend entries such as face ids, which come from user files) is escaped.
 
+// The scatter plot is drawn by `cas demo` only (feature `fixtures`).
+#![cfg_attr(not(feature = "fixtures"), allow(dead_code))]
+
 /// One series of a plot.
 pub struct Series {
     /// Legend label.

@@ -325,7 +325,7 @@ fn planar_localization_from_the_command_line() {
         let p0 = localize::Problem::new(model.clone(), &pts).unwrap();
         localize::planar::PlanarFrame::new(&p0, "bottom", 25.0)
             .unwrap()
-            .pose(1.0, nalgebra::Vector2::new(120.0, -60.0))
+            .pose(&lie::SE2::new(1.0, nalgebra::Vector2::new(120.0, -60.0)))
     };
     let mut s = String::from("x,y,z,face\n");
     for f in ["front", "ellipse", "parabola", "hyperbola", "left"] {

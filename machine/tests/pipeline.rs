@@ -70,13 +70,13 @@ fn adaptive_probing_meets_a_requirement_with_fewer_points_than_the_fixed_plan() 
         let (_, _, fixed) = setup(&model, 7, 1.0, &SetupOptions::default());
         let rel = &fixed.reliability;
         // The accuracy the fixed plan reaches (both methods), as the requirement.
-        let req = (
+        let req = machine::pipeline::Requirement::new(
             rel.f_test
                 .translation_bound
                 .max(rel.covariance.bounds.translation_bound),
             rel.f_test
-                .rotation_bound_deg
-                .max(rel.covariance.bounds.rotation_bound_deg),
+                .rotation_bound
+                .max(rel.covariance.bounds.rotation_bound),
         );
         let adaptive = {
             let mut o = SetupOptions::default();
@@ -90,8 +90,8 @@ fn adaptive_probing_meets_a_requirement_with_fewer_points_than_the_fixed_plan() 
         eprintln!(
             "{name}: fixed plan {} points reach {:.2e} mm / {:.2e}°; adaptive probing meets that with {} points (error {:.2e} mm, {:.2e}°)",
             fixed.centers.len(),
-            req.0,
-            req.1,
+            req.translation,
+            req.rotation.to_degrees(),
             a.centers.len(),
             e.translation,
             e.rotation.to_degrees()

@@ -158,27 +158,12 @@ pub(crate) fn step_length(
                 best.0 = 0.5 / n as f64;
             }
             let h = 1.0 / n as f64;
-            let (mut a, mut b) = ((best.0 - h).max(0.0), (best.0 + h).min(1.0));
-            let r = 0.5 * (5f64.sqrt() - 1.0);
-            let mut x1 = b - r * (b - a);
-            let mut x2 = a + r * (b - a);
-            let (mut f1, mut f2) = (f(x1), f(x2));
-            while b - a > 1e-10 {
-                if f1 <= f2 {
-                    b = x2;
-                    x2 = x1;
-                    f2 = f1;
-                    x1 = b - r * (b - a);
-                    f1 = f(x1);
-                } else {
-                    a = x1;
-                    x1 = x2;
-                    f1 = f2;
-                    x2 = a + r * (b - a);
-                    f2 = f(x2);
-                }
-            }
-            let t = 0.5 * (a + b);
+            let t = lie::scalar::golden_section(
+                f,
+                (best.0 - h).max(0.0),
+                (best.0 + h).min(1.0),
+                1e-10,
+            );
             if f(t) < f(0.0) {
                 t
             } else {

@@ -96,6 +96,8 @@ pub mod error;
 pub mod gdt;
 pub mod quantiles;
 pub mod reliability;
+#[cfg(feature = "serde")]
+mod serde_degrees;
 pub mod zones;
 
 pub use error::{Error, Result};

@@ -16,8 +16,13 @@ pub struct Bounds {
     /// Bound of the translation error (mm or model units); infinite when some determined
     /// translation is not constrained at all.
     pub translation_bound: f64,
-    /// Bound of the rotation error, degrees; infinite likewise.
-    pub rotation_bound_deg: f64,
+    /// Bound of the rotation error, radians; infinite likewise. (Serialized in degrees as
+    /// `rotation_bound_deg`, the key `cas` prints.)
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "rotation_bound_deg", with = "crate::serde_degrees")
+    )]
+    pub rotation_bound: f64,
     /// The direction of the largest possible translation error (machine frame, unit).
     pub worst_translation_direction: Vector3<f64>,
     /// The axis of the largest possible rotation error (machine frame, unit).
@@ -199,7 +204,7 @@ pub fn reliability(
     let (theta, t_dir) = bound(smallest_in(&jr, &complement3(&g0_axes)));
     let f_test = Bounds {
         translation_bound: d,
-        rotation_bound_deg: theta.to_degrees(),
+        rotation_bound: theta,
         worst_translation_direction: d_dir,
         worst_rotation_axis: t_dir,
     };
@@ -313,7 +318,7 @@ pub fn reliability(
         covariance: CovarianceRegion {
             bounds: Bounds {
                 translation_bound: t_bound,
-                rotation_bound_deg: r_bound.to_degrees(),
+                rotation_bound: r_bound,
                 worst_translation_direction: t_dir,
                 worst_rotation_axis: r_dir,
             },

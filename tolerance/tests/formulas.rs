@@ -48,7 +48,7 @@ fn single_plane_matches_the_closed_forms() {
     let d = ((f - 1.0) * e_star / 8.0).sqrt();
     let theta = ((f - 1.0) * e_star / (20.0 * b * b)).sqrt();
     assert!((r.f_test.translation_bound - d).abs() < 1e-12 * d);
-    assert!((r.f_test.rotation_bound_deg - theta.to_degrees()).abs() < 1e-10 * theta.to_degrees());
+    assert!((r.f_test.rotation_bound - theta).abs() < 1e-10 * theta);
     assert!((r.f_test.worst_translation_direction.z.abs() - 1.0).abs() < 1e-12);
     // b < a: the weakest rotation is about x (the short side's lever arm is b).
     assert!((r.f_test.worst_rotation_axis.x.abs() - 1.0).abs() < 1e-12);
@@ -59,7 +59,7 @@ fn single_plane_matches_the_closed_forms() {
     let c = &r.covariance;
     assert!((c.sigma - s2.sqrt()).abs() < 1e-15);
     assert!((c.bounds.translation_bound - t_bound).abs() < 1e-12 * t_bound);
-    assert!((c.bounds.rotation_bound_deg - r_bound.to_degrees()).abs() < 1e-10);
+    assert!((c.bounds.rotation_bound - r_bound).abs() < 1e-10);
     assert!((c.matrix[(2, 2)] - s2 / 8.0).abs() < 1e-15);
     assert!((c.matrix[(3, 3)] - s2 / (20.0 * b * b)).abs() < 1e-15);
     assert!((c.matrix[(4, 4)] - s2 / (20.0 * a * a)).abs() < 1e-15);
@@ -144,7 +144,7 @@ fn corner_of_a_cube_matches_closed_forms_and_an_independent_jacobian() {
     }
     let lam_r = jr.symmetric_eigen().eigenvalues.min();
     let theta = ((f - 1.0) * rel.residual / lam_r).sqrt();
-    assert!((rel.f_test.rotation_bound_deg.to_radians() - theta).abs() < 1e-9 * theta);
+    assert!((rel.f_test.rotation_bound - theta).abs() < 1e-9 * theta);
     // Covariance against a finite-difference Jacobian of the signed distances with respect to
     // the pose error (δp, δθ) in the machine frame: g(ε) = (exp(δθ) R, p + δp).
     let dist = |g: &SE3<f64>| -> Vec<f64> {

@@ -8,7 +8,7 @@ use lie::test_utils::Rng;
 use lie::{SE3, SO3};
 use localize::global::{global_localize, GlobalOptions};
 use localize::simulate::sample;
-use localize::{localize, strategies, Iteration, LocalizeOptions, Problem};
+use localize::{localize, Iteration, LocalizeOptions, Problem};
 use machine::svg::{line_plot, Series};
 use nalgebra::Vector3;
 use std::error::Error;
@@ -58,8 +58,8 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         let mut series = Vec::new();
         let mut row = format!("| {title} |");
         let mut counts: Vec<(&str, Option<usize>)> = Vec::new();
-        for s in strategies::NAMES {
-            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
+        for s in localize::Regular::ALL.map(|r| r.as_str()) {
+            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
             let mut hist = Vec::new();
             let mut obs = |it: &Iteration| {
                 let e = truth.error_to(&it.pose);
@@ -140,8 +140,8 @@ fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
     for (name, title) in MODELS {
         let model = Model::catalog(name)?;
         let mut row = format!("| {title} |");
-        for s in strategies::NAMES {
-            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
+        for s in localize::Regular::ALL.map(|r| r.as_str()) {
+            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
             let mut rng = Rng::new(211);
             let mut best = Vec::new();
             for _ in 0..5 {
@@ -214,7 +214,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         writeln!(
             md,
             "### {title}, σ = 0.01\n\n| points | {} |\n|---|{}",
-            strategies::NAMES
+            localize::Regular::ALL.map(|r| r.as_str())
                 .map(|s| format!("{s} E_R / E_p"))
                 .join(" | "),
             "---|".repeat(5)
@@ -222,8 +222,8 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         .ok();
         let mut series = Vec::new();
         let mut table: Vec<Vec<(f64, f64)>> = vec![Vec::new(); counts.len()];
-        for s in strategies::NAMES {
-            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
+        for s in localize::Regular::ALL.map(|r| r.as_str()) {
+            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
             let mut pts = Vec::new();
             for (ci, &n) in counts.iter().enumerate() {
                 let (mut er, mut ep) = (0.0, 0.0);
@@ -385,7 +385,7 @@ fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
         )?;
         let mut row = format!("| {a} | {b} | {g} |");
         for (k, s) in ["hong-tan", "variational", "tangent"].iter().enumerate() {
-            let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
+            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
             let go = {
                 let mut o = GlobalOptions::default();
                 o.acceptance_rms = Some(0.03);
@@ -478,7 +478,7 @@ fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
             let mut cells = Vec::new();
             for (k, s) in order.iter().enumerate() {
-                let mut strat = strategies::by_name(s).ok_or("unknown strategy")?;
+                let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
                 let mut times: Vec<f64> = (0..5)
                     .map(|_| {
                         let t = Instant::now();

@@ -41,9 +41,9 @@ fn trial(model: &Model, n: usize, mu: f64, sigma: f64, fraction: f64, rng: &mut 
         err_t: (r.pose.translation() - truth.translation()).norm(),
         err_r_deg: e.rotation.to_degrees(),
         f_t: rel.f_test.translation_bound,
-        f_r: rel.f_test.rotation_bound_deg,
+        f_r: rel.f_test.rotation_bound.to_degrees(),
         c_t: rel.covariance.bounds.translation_bound,
-        c_r: rel.covariance.bounds.rotation_bound_deg,
+        c_r: rel.covariance.bounds.rotation_bound.to_degrees(),
     })
 }
 
@@ -54,8 +54,7 @@ fn percentile(v: &mut [f64], p: f64) -> f64 {
 }
 
 fn median(v: &[f64]) -> f64 {
-    let mut w = v.to_vec();
-    percentile(&mut w, 0.5)
+    localize::robust::median(v)
 }
 
 fn calibration(md: &mut String, trials: usize) -> Res<()> {

@@ -43,7 +43,12 @@ impl Menq {
 
 impl UpdateStrategy for Menq {
     fn name(&self) -> &'static str {
-        "menq"
+        match (self.linearized, self.orthogonalized) {
+            (false, false) => "menq",
+            (true, false) => "menq-linearized",
+            (false, true) => "menq-orthogonalized",
+            (true, true) => "menq-linearized-orthogonalized",
+        }
     }
     fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
         let ys = if self.linearized {

@@ -16,7 +16,7 @@ impl UpdateStrategy for Tangent {
         "tangent"
     }
     fn propose(&mut self, c: &Correspondences<'_>) -> Result<Proposal> {
-        let step = point_to_point_equations(c).solve(crate::DEFAULT_RANK_TOLERANCE);
+        let step = point_to_point_equations(c).solve(crate::linear::DEFAULT_RANK_TOLERANCE);
         Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
     }
 }

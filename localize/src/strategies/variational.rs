@@ -1,4 +1,4 @@
-use super::cross_covariance;
+use super::covariance::cross_covariance;
 use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
 use lie::{SE3, SO3};
 use nalgebra::Matrix3;

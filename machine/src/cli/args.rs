@@ -84,33 +84,4 @@ pub enum SymmetryArg {
     None,
 }
 
-/// `--format` of a points file: `csv` (`x,y,z[,face][,weight]`), `xyz` (plain text, 3 or 6
-/// numbers per line), `ply` (ASCII or binary); by default from the extension (.ply; .xyz, .asc,
-/// .txt, .pts, .ds; anything else CSV).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum FormatArg {
-    /// CSV with a header.
-    Csv,
-    /// Plain XYZ / ASC text.
-    Xyz,
-    /// PLY.
-    Ply,
-}
-
-impl FormatArg {
-    /// The format of `path`: `given`, else from its extension.
-    pub fn of(path: &str, given: Option<FormatArg>) -> FormatArg {
-        given.unwrap_or_else(|| {
-            let ext = std::path::Path::new(path)
-                .extension()
-                .and_then(|e| e.to_str())
-                .map(|e| e.to_ascii_lowercase())
-                .unwrap_or_default();
-            match ext.as_str() {
-                "ply" => FormatArg::Ply,
-                "xyz" | "asc" | "txt" | "pts" | "ds" => FormatArg::Xyz,
-                _ => FormatArg::Csv,
-            }
-        })
-    }
-}
+pub use crate::io::PointFormat as FormatArg;

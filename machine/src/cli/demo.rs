@@ -1,7 +1,7 @@
 //! `cas demo [--workpiece NAME] [--seed S] [--noise SIGMA] [--stylus-radius R] [--out DIR]
 //! [--json]`: the computer-aided setup on a simulated machine, with its report and plots.
 
-use super::{print, print_json, Failure, Streams};
+use super::streams::{print, print_json, Failure, Streams};
 use crate::demo::{report_json, report_text, run_demo, write_outputs, DemoOptions};
 use crate::pipeline::{Stage, StageObserver};
 use std::fmt::Write as _;

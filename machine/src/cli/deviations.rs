@@ -12,7 +12,8 @@
 //! count; also as `count`), `min`, `max`, `mean`, `rms`}], `outliers` (indices).
 
 use super::args::FormatArg;
-use super::{load_model, load_pose, load_scan_points, print, Failure, Streams};
+use super::streams::{print, Failure, Streams};
+use crate::io::files::{load_model, load_pose, load_scan_points};
 use lie::SE3;
 use std::fmt::Write as _;
 

@@ -15,7 +15,8 @@
 //! parameter keys, or null for fits other than least squares), `iterations`.
 
 use super::args::{ElementArg, FitMethodArg};
-use super::{print, print_json, read_file, Failure, Streams};
+use super::streams::{print, print_json, Failure, Streams};
+use crate::io::files::{read_file};
 use crate::io::parse_cloud;
 use serde_json::{Map, Value};
 use std::fmt::Write as _;

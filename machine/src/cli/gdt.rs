@@ -3,7 +3,8 @@
 //! `SPEC.json` or the `gdt` section of the model file. Exit status 3 when a control fails (after
 //! printing), 2 for a bad specification (the message names the datum or control and what to do).
 
-use super::{load_model, load_points, print, print_json, read_file, Failure, Streams};
+use super::streams::{print, print_json, Failure, Streams};
+use crate::io::files::{load_model, load_points, read_file};
 use lie::{Twist, SE3};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -41,11 +42,6 @@ struct GdtJson<'a> {
     controls: &'a [ControlResult],
 }
 
-/// Reads a specification file.
-pub(crate) fn read_spec(path: &str) -> Result<Spec, Failure> {
-    parse_spec(&read_file(path)?, path, false)
-}
-
 /// Reads the specification: a file, or the model file's `gdt` section.
 fn load_spec(a: &Args) -> Result<Spec, Failure> {
     let (text, path, section) = match &a.spec {
@@ -60,31 +56,9 @@ fn load_spec(a: &Args) -> Result<Spec, Failure> {
             (read_file(&a.input.model)?, a.input.model.clone(), true)
         }
     };
-    parse_spec(&text, &path, section)
+    Ok(crate::io::parse_spec(&text, &path, section)?)
 }
 
-/// Parses a specification (`section`: the `gdt` field of a model file).
-fn parse_spec(text: &str, path: &str, section: bool) -> Result<Spec, Failure> {
-    let value: serde_json::Value = serde_json::from_str(text)
-        .map_err(|e| Failure::input(format!("{path}:{}: invalid JSON: {e}", e.line())))?;
-    let spec = if section {
-        value.get("gdt").cloned().ok_or_else(|| {
-            Failure::input(format!(
-                "{path}: no \"gdt\" section; give --spec SPEC.json or add {{\"gdt\": {{\"datums\": …, \"controls\": […]}}}}"
-            ))
-        })?
-    } else {
-        value
-    };
-    serde_path_to_error::deserialize(spec).map_err(|e| {
-        Failure::input(format!(
-            "{path}: {}{}: {}",
-            if section { "gdt." } else { "" },
-            e.path(),
-            e.inner()
-        ))
-    })
-}
 
 /// Runs `cas gdt`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {

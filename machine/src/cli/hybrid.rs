@@ -3,7 +3,8 @@
 //! out_of_tolerance, insufficient_allowance or infeasible; exit 0 for each: they are results).
 
 use super::args::{EnvelopmentArg, MethodArg};
-use super::{load_model, load_points, load_pose, print, print_json, Failure, Streams};
+use super::streams::{print, print_json, Failure, Streams};
+use crate::io::files::{load_model, load_points, load_pose};
 use envelope::hybrid::{hybrid_with, FaceReport, HybridResult, StageRun};
 use envelope::strategies::EnvelopmentObjective;
 use lie::{Twist, SE3};

@@ -2,7 +2,8 @@
 //! the finished faces after the matching localization (least squares, or minimum zone).
 
 use super::args::MethodArg;
-use super::{load_model, load_points, print, print_json, Failure, Streams};
+use super::streams::{print, print_json, Failure, Streams};
+use crate::io::files::{load_model, load_points};
 use envelope::hybrid::Method;
 use lie::SE3;
 use localize::Problem;

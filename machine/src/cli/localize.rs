@@ -12,7 +12,8 @@
 
 use super::args::{AlgorithmArg, SymmetryArg};
 use super::output::{LocalizeJson, ReliabilityJson, RobustJson};
-use super::{load_model, load_pose, load_scan_points, print, print_json, Failure, Streams};
+use super::streams::{print, print_json, Failure, Streams};
+use crate::io::files::{load_model, load_pose, load_scan_points};
 use localize::global::{global_localize, GlobalOptions};
 use localize::planar::{Planar, PlanarFrame, PlanarKind};
 use localize::{
@@ -175,8 +176,9 @@ impl Check {
                     .max(rel.covariance.bounds.translation_bound);
                 let worst_r = rel
                     .f_test
-                    .rotation_bound_deg
-                    .max(rel.covariance.bounds.rotation_bound_deg);
+                    .rotation_bound
+                    .max(rel.covariance.bounds.rotation_bound)
+                    .to_degrees();
                 self.translation.is_none_or(|d| worst_t <= d)
                     && self.rotation_deg.is_none_or(|a| worst_r <= a)
             }
@@ -240,7 +242,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             };
             let frame = PlanarFrame::new(&problem, face, a.table_height)
                 .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
-            Some(Planar { kind, frame })
+            Some(Planar::new(kind, frame))
         }
     };
     let options = local_options(&a)?;
@@ -524,7 +526,8 @@ fn report(
                     let _ = writeln!(
                         s,
                         "  {name:<10} translation ≤ {:.6}  rotation ≤ {:.6}°",
-                        b.translation_bound, b.rotation_bound_deg
+                        b.translation_bound,
+                        b.rotation_bound.to_degrees()
                     );
                 }
             }

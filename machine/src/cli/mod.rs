@@ -25,17 +25,16 @@ pub mod inspect;
 pub mod localize;
 pub mod model;
 pub mod output;
+mod streams;
 pub mod probe_plan;
 pub mod report;
 pub mod toolpath;
 
-use crate::io::{parse_points, parse_pose, parse_scan_points, InputError};
-use ::localize::Measurement;
 use clap::{Parser, Subcommand};
-use lie::SE3;
 use std::ffi::OsString;
 use std::io::Write;
-use surfaces::{catalog, Model};
+
+pub use streams::{Failure, Streams};
 
 /// The command line.
 #[derive(Parser)]
@@ -86,31 +85,6 @@ enum Command {
     /// The deviation of every point from its face (foot point, outward normal, signed
     /// distance) at a pose, and a summary per face.
     Deviations(deviations::Args),
-}
-
-/// A failure to report: exit status and one-line message.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Failure(pub u8, pub String);
-
-impl Failure {
-    /// Bad input: exit status 2.
-    pub fn input(message: impl Into<String>) -> Self {
-        Failure(2, message.into())
-    }
-}
-
-impl From<InputError> for Failure {
-    fn from(e: InputError) -> Self {
-        Failure::input(e.to_string())
-    }
-}
-
-/// The streams a subcommand writes to.
-pub struct Streams<'a> {
-    /// Results.
-    pub out: &'a mut dyn Write,
-    /// Progress and messages.
-    pub err: &'a mut dyn Write,
 }
 
 /// Runs `cas` with these arguments (the first is the program name); returns the exit status.
@@ -168,86 +142,3 @@ where
     }
 }
 
-/// The text of a file, or a failure naming it.
-pub(crate) fn read_file(path: &str) -> Result<String, Failure> {
-    std::fs::read_to_string(path).map_err(|e| Failure::input(format!("{path}: cannot read: {e}")))
-}
-
-/// A model file (model JSON, or STEP by its extension `.step`/`.stp` with the sidecar
-/// `PART.step.json` when present), or the name of a catalog model when no such file exists.
-pub(crate) fn load_model(arg: &str) -> Result<Model, Failure> {
-    if !std::path::Path::new(arg).exists() && catalog::NAMES.contains(&arg) {
-        return Model::catalog(arg).map_err(|e| Failure::input(format!("{arg}: {e}")));
-    }
-    if crate::io::step::is_step(arg) {
-        return Ok(load_step(arg, &surfaces::step::ImportOptions::default())?.model);
-    }
-    Model::from_json_str(&read_file(arg)?).map_err(|e| Failure::input(format!("{arg}: {e}")))
-}
-
-/// A STEP file and its sidecar `PART.step.json` when present.
-pub(crate) fn load_step(
-    path: &str,
-    options: &surfaces::step::ImportOptions,
-) -> Result<surfaces::step::Imported, Failure> {
-    let bytes =
-        std::fs::read(path).map_err(|e| Failure::input(format!("{path}: cannot read: {e}")))?;
-    let side_path = format!("{path}.json");
-    let side = std::path::Path::new(&side_path)
-        .exists()
-        .then(|| read_file(&side_path))
-        .transpose()?;
-    Ok(crate::io::step::read_step(
-        &bytes,
-        path,
-        side.as_deref().map(|t| (side_path.as_str(), t)),
-        options,
-    )?)
-}
-
-/// A points CSV.
-pub(crate) fn load_points(path: &str) -> Result<Vec<Measurement>, Failure> {
-    Ok(parse_points(&read_file(path)?, path)?)
-}
-
-/// Points that may omit their face (`cas localize`): a CSV (faces optional), or a scan in XYZ or
-/// PLY (no faces).
-pub(crate) fn load_scan_points(
-    path: &str,
-    format: Option<args::FormatArg>,
-) -> Result<Vec<Measurement>, Failure> {
-    let unlabelled = |pts: Vec<nalgebra::Vector3<f64>>| {
-        pts.into_iter()
-            .map(|p| Measurement::new(p, String::new()))
-            .collect()
-    };
-    Ok(match args::FormatArg::of(path, format) {
-        args::FormatArg::Csv => parse_scan_points(&read_file(path)?, path)?,
-        args::FormatArg::Xyz => unlabelled(crate::io::parse_cloud(&read_file(path)?, path, None)?),
-        args::FormatArg::Ply => {
-            let bytes = std::fs::read(path)
-                .map_err(|e| Failure::input(format!("{path}: cannot read: {e}")))?;
-            unlabelled(crate::io::parse_ply(&bytes, path)?)
-        }
-    })
-}
-
-/// A pose JSON (a `transform` field).
-pub(crate) fn load_pose(path: &str) -> Result<SE3<f64>, Failure> {
-    Ok(parse_pose(&read_file(path)?, path)?)
-}
-
-/// Writes a value as one line of JSON.
-pub(crate) fn print_json<T: serde::Serialize>(
-    io: &mut Streams<'_>,
-    value: &T,
-) -> Result<(), Failure> {
-    let text = serde_json::to_string(value)
-        .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
-    writeln!(io.out, "{text}").map_err(|e| Failure(1, format!("cannot write: {e}")))
-}
-
-/// Writes text.
-pub(crate) fn print(io: &mut Streams<'_>, text: &str) -> Result<(), Failure> {
-    write!(io.out, "{text}").map_err(|e| Failure(1, format!("cannot write: {e}")))
-}

@@ -6,7 +6,8 @@
 //! roles and tolerances; with `--sidecar` it writes a sidecar `PART.step.json` listing the faces
 //! instead (the STEP file then stays the model: `--model PART.step` reads both).
 
-use super::{load_step, print, Failure, Streams};
+use super::streams::{print, Failure, Streams};
+use crate::io::files::{load_step};
 use std::fmt::Write as _;
 use surfaces::catalog;
 use surfaces::step::ImportOptions;

@@ -2,7 +2,8 @@
 //! probe points as CSV (points, outward normals, approach starts and the face), in the machine
 //! frame of the pose estimate, or the model frame without one.
 
-use super::{load_model, load_pose, print, Failure, Streams};
+use super::streams::{print, Failure, Streams};
+use crate::io::files::{load_model, load_pose};
 use crate::plan::{face_plan, Sampling};
 use std::fmt::Write as _;
 

@@ -4,7 +4,8 @@
 //! machine), such as the output of `cas localize --json`; its `algorithm`, `iterations` and
 //! `status`, when present, go into the page's summary.
 
-use super::{load_model, load_points, read_file, Failure, Streams};
+use super::streams::{Failure, Streams};
+use crate::io::files::{load_model, load_points, read_file};
 use crate::io::parse_pose;
 use crate::report::Report;
 use localize::Problem;
@@ -76,7 +77,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     ];
     let gdt = match &a.spec {
         Some(path) => {
-            let spec = super::gdt::read_spec(path)?;
+            let spec = crate::io::files::read_spec(path)?;
             tolerance::gdt::evaluate(problem.model(), &points, &spec)
                 .map_err(|e| Failure::input(e.to_string()))?
                 .controls

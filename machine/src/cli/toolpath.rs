@@ -2,7 +2,8 @@
 //! [--decimals D]`: a part program (G-code, or CL data as `.csv`) rewritten in the machine
 //! frame of a result.
 
-use super::{load_pose, read_file, Failure, Streams};
+use super::streams::{Failure, Streams};
+use crate::io::files::{load_pose, read_file};
 use crate::toolpath::cl::transform_cl;
 use crate::toolpath::gcode::transform_gcode;
 use crate::toolpath::ToolpathOptions;

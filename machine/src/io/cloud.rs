@@ -14,7 +14,7 @@
 
 use super::points::coordinates;
 use super::table::{show, strip_bom, Table};
-use super::{check_coordinate, InputError};
+use super::error::{check_coordinate, InputError};
 use nalgebra::Vector3;
 
 /// Whether `line` is a CSV header: one of its fields is not a number (`nan` and `inf` are

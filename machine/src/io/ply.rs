@@ -4,7 +4,7 @@
 //! (colours, intensities) are read past. Every coordinate must be finite and within the machine
 //! range; an error names the file, the vertex and the property.
 
-use super::{check_coordinate, InputError};
+use super::error::{check_coordinate, InputError};
 use nalgebra::Vector3;
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Property, PropertyAccess};

@@ -7,7 +7,7 @@
 //! ([`parse_scan_points`]) the `face` column may be absent or empty: those points are unlabelled.
 
 use super::table::{show, Table};
-use super::{check_coordinate, InputError};
+use super::error::{check_coordinate, InputError};
 use localize::Measurement;
 use nalgebra::Vector3;
 

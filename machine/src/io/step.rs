@@ -8,7 +8,7 @@
 //!
 //! Unknown fields and unknown face ids are errors (naming them and the file), never ignored.
 
-use super::InputError;
+use super::error::InputError;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use surfaces::step::{import, parse, ImportOptions, Imported};

@@ -3,7 +3,7 @@
 //! around fields. A row with another number of fields than the header is an error naming its
 //! line.
 
-use super::InputError;
+use super::error::InputError;
 
 /// A header and its rows, each with its 1-based line number in the file.
 #[derive(Debug, Clone, PartialEq)]

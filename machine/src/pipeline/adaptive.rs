@@ -4,8 +4,9 @@
 
 use super::fit::{localize_robust, Fit, FitReport, Touches};
 use super::probing::probe_one;
-use super::{requirement_met, Context, SetupError};
-use crate::plan::{face_plan, PlannedPoint, Sampling};
+use super::context::{requirement_met, Context};
+use super::options::SetupError;
+use crate::plan::{face_plan, PlannedPoint};
 use crate::probe::Machine;
 use nalgebra::{Matrix6, Vector3, Vector6};
 use tolerance::{reliability, Reliability};
@@ -28,14 +29,14 @@ pub(super) fn probe_adaptively(
     rel: &mut Reliability,
     g0: &lie::Subalgebra<f64>,
 ) -> Result<(FitReport, usize, usize), SetupError> {
-    let (cu, cv) = ctx.options.candidates;
+    let candidates_of_face = ctx.options.candidates;
     let mut candidates: Vec<PlannedPoint> = (0..ctx.model.faces().len())
         .flat_map(|f| {
             face_plan(
                 ctx.model,
                 ctx.solvers,
                 f,
-                Sampling::Grid(cu, cv),
+                candidates_of_face,
                 ctx.options.margin,
                 ctx.options.clearance,
             )

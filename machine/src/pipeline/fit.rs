@@ -1,8 +1,7 @@
 //! The localization of the touches: stylus compensation inside the one loop, gross-outlier
 //! rejection, and the compensated surface points for reports.
 
-use super::SetupError;
-use super::SetupOptions;
+use super::options::{SetupError, SetupOptions};
 use homing::ModelHoming;
 use lie::SE3;
 use localize::{localize_warm, HongTan, LocalizeOptions, Measurement, Problem, Status};
@@ -60,7 +59,7 @@ pub(super) struct Fit {
 }
 
 /// What a stage reports of its localization.
-pub(super) struct FitReport {
+pub(crate) struct FitReport {
     pub(super) pose: SE3<f64>,
     pub(super) iterations: usize,
     pub(super) rounds: usize,
@@ -109,9 +108,8 @@ fn warm_starts(fit: Option<&Fit>, n: usize) -> Vec<Option<(f64, f64)>> {
 /// another face than planned, e.g. near an edge): |d| > 5 max(1.4826·median |d|, 1e-6·L). Returns
 /// how many were dropped (none when too few would be left).
 fn reject_outliers(centers: &mut Touches, residuals: &[f64], l: f64) -> usize {
-    let mut a: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
-    a.sort_by(f64::total_cmp);
-    let sigma = (1.4826 * a[a.len() / 2]).max(1e-6 * l);
+    let a: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
+    let sigma = (1.4826 * localize::robust::median(&a)).max(1e-6 * l);
     let keep: Vec<bool> = residuals
         .iter()
         .map(|r| r.abs() <= OUTLIER_FACTOR * sigma)

@@ -1,7 +1,7 @@
 //! Probing: the preliminary plan and the probe moves of a plan.
 
 use super::fit::Touches;
-use super::{SetupError, SetupOptions};
+use super::options::{SetupError, SetupOptions};
 use crate::plan::{face_plan, PlannedPoint, Sampling};
 use crate::probe::{Machine, MachineError, ProbeOutcome};
 use homing::HomeSurface;

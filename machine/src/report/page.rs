@@ -1,6 +1,7 @@
 //! The HTML of the report page.
 
-use super::{convergence, data_json, histogram, num, row, verdict, Report};
+use super::content::{verdict, Report};
+use super::figures::{convergence, data_json, histogram, num, row};
 use crate::svg::escape;
 use std::fmt::Write as _;
 
@@ -137,7 +138,7 @@ fn reliability(s: &mut String, r: &Report) {
                     s,
                     "<tr><td>{name}</td><td>{}</td><td>{}</td></tr>",
                     num(b.translation_bound),
-                    num(b.rotation_bound_deg)
+                    num(b.rotation_bound.to_degrees())
                 );
             }
             let _ = writeln!(
@@ -242,4 +243,11 @@ fn gdt(s: &mut String, r: &Report) {
         );
     }
     s.push_str("</table></section>\n");
+}
+
+impl Report {
+    /// The page.
+    pub fn to_html(&self) -> String {
+        render(self)
+    }
 }

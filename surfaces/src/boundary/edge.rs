@@ -207,22 +207,14 @@ impl EdgeCurve {
                 if closed && (best.0 == 0 || best.0 == n) {
                     starts.push(n - best.0);
                 }
-                let g = (5f64.sqrt() - 1.0) / 2.0;
                 let mut pick = (best.0 as f64 / n as f64, best.1);
                 for k in starts {
-                    let (mut a, mut b) = (
+                    let s = lie::scalar::golden_section(
+                        d,
                         (k as f64 - 1.0).max(0.0) / n as f64,
                         (k as f64 + 1.0).min(n as f64) / n as f64,
+                        1e-16,
                     );
-                    for _ in 0..80 {
-                        let (c, e) = (b - g * (b - a), a + g * (b - a));
-                        if d(c) < d(e) {
-                            b = e
-                        } else {
-                            a = c
-                        }
-                    }
-                    let s = 0.5 * (a + b);
                     if d(s) < pick.1 {
                         pick = (s, d(s));
                     }

@@ -195,16 +195,7 @@ pub enum Element {
     },
 }
 
-/// An orthonormal basis (t₁, t₂) of a⊥, continuous in a away from a = ±x.
-pub(crate) fn tangents(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let helper = if a.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let t1 = (helper - a * a.dot(&helper)).normalize();
-    (t1, a.cross(&t1))
-}
+pub(crate) use lie::subalgebra::tangents;
 
 /// The component of x̃ orthogonal to a, its length and its direction (any unit vector ⊥ a at
 /// the axis).

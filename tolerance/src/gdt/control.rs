@@ -425,20 +425,7 @@ fn best_turn(
             (best, fb) = (t, v);
         }
     }
-    let (mut a, mut b) = (best - 1.0 / n as f64, best + 1.0 / n as f64);
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..100 {
-        let (x1, x2) = (b - r * (b - a), a + r * (b - a));
-        if g(x1) < g(x2) {
-            b = x2;
-        } else {
-            a = x1;
-        }
-        if b - a < 1e-15 {
-            break;
-        }
-    }
-    let t = 0.5 * (a + b);
+    let t = lie::scalar::golden_section(g, best - 1.0 / n as f64, best + 1.0 / n as f64, 1e-15);
     if g(t) < fb {
         turn(t)
     } else {

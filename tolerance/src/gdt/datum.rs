@@ -53,9 +53,7 @@ pub enum Simulated {
 }
 
 /// An orthonormal basis (t₁, t₂) of n⊥.
-fn tangents(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    lie::subalgebra::tangents(n)
-}
+use lie::subalgebra::tangents;
 
 fn element_error(what: &str, e: Error) -> Error {
     Error::gdt_because(what, e)

@@ -100,17 +100,8 @@ pub(super) fn best_shift(
             continue;
         }
         let h = std::f64::consts::TAU / n as f64;
-        let (mut lo, mut hi) = (bt - h, bt + h);
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..80 {
-            let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-            if value(&on(x1)) < value(&on(x2)) {
-                hi = x2;
-            } else {
-                lo = x1;
-            }
-        }
-        offer(on(0.5 * (lo + hi)), &mut best);
+        let t = lie::scalar::golden_section(|t| value(&on(t)), bt - h, bt + h, 1e-15);
+        offer(on(t), &mut best);
     }
     // Intersections of two circles.
     for i in 0..centres.len() {

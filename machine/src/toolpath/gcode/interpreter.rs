@@ -2,8 +2,9 @@
 //! moves it makes, arcs included.
 
 use super::lexer::{parse_line, Block, Word};
-use super::ToolpathError;
-use super::{err, Move, MoveKind, Plane};
+use crate::toolpath::ToolpathError;
+use super::lexer::err;
+use super::moves::{Move, MoveKind, Plane};
 use nalgebra::Vector3;
 use std::f64::consts::{PI, TAU};
 

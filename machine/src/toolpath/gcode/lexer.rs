@@ -1,7 +1,13 @@
 //! The lexer: a line of G-code as a block of address words, with comments and line numbers.
 
-use super::err;
-use super::ToolpathError;
+use crate::toolpath::ToolpathError;
+
+pub(crate) fn err(line: usize, message: impl Into<String>) -> ToolpathError {
+    ToolpathError {
+        line,
+        message: message.into(),
+    }
+}
 
 /// One word: a letter and its value as written.
 #[derive(Debug, Clone, PartialEq)]
