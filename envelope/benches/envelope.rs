@@ -32,13 +32,7 @@ fn pla8() -> Problem {
 
 fn bench(c: &mut Criterion) {
     let model = Model::catalog("one-finished-plane").unwrap();
-    let s = Sampling {
-        finished: 30,
-        unfinished: 70,
-        extra_stock: 0.0,
-        mu: 0.02,
-        sigma: 0.01,
-    };
+    let s = Sampling::new(30, 70, 0.0, 0.02, 0.01);
     let problem =
         Problem::new(model.clone(), &measurements(&model, &exact_pose(), &s, 431)).unwrap();
     let start = initial_pose().unwrap();

@@ -51,7 +51,7 @@
 //! // Thesis Example 4.3.1: a block whose bottom is finished (G0 = SE(2)), three unfinished
 //! // faces with allowances 1.8, 1.9, 1.6 carrying 0.05 more stock than that.
 //! let model = Model::catalog("one-finished-plane")?;
-//! let s = Sampling { finished: 30, unfinished: 70, extra_stock: 0.05, mu: 0.0, sigma: 0.002 };
+//! let s = Sampling::new(30, 70, 0.05, 0.0, 0.002);
 //! let points = measurements(&model, &exact_pose(), &s, 1);
 //! let problem = Problem::new(model, &points)?;
 //! let r = hybrid(&problem, Method::LeastSquares, &initial_pose()?)?;

@@ -32,13 +32,13 @@ pub enum SubproblemError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Subproblem {
     /// The quadratic term P (n × n, symmetric positive semidefinite), or `None` for an LP.
-    pub p: Option<DMatrix<f64>>,
+    p: Option<DMatrix<f64>>,
     /// The linear term c.
-    pub c: DVector<f64>,
+    c: DVector<f64>,
     /// Rows of G.
-    pub g: Vec<DVector<f64>>,
+    g: Vec<DVector<f64>>,
     /// Right-hand sides h.
-    pub h: Vec<f64>,
+    h: Vec<f64>,
 }
 
 impl Subproblem {
@@ -50,6 +50,36 @@ impl Subproblem {
             g: Vec::new(),
             h: Vec::new(),
         }
+    }
+
+    /// The number of variables.
+    pub fn variables(&self) -> usize {
+        self.c.len()
+    }
+
+    /// Sets the cost of variable `i` (the linear term c_i); an index beyond the variables is
+    /// ignored.
+    pub fn set_cost(&mut self, i: usize, value: f64) {
+        if let Some(x) = self.c.get_mut(i) {
+            *x = value;
+        }
+    }
+
+    /// Sets the whole linear term c (its length is the number of variables).
+    pub fn set_costs(&mut self, c: DVector<f64>) {
+        self.c = c;
+    }
+
+    /// Adds α a to the linear term: c ← c + α a (a of the variables' length).
+    pub fn add_costs(&mut self, alpha: f64, a: &DVector<f64>) {
+        if a.len() == self.c.len() {
+            self.c.axpy(alpha, a, 1.0);
+        }
+    }
+
+    /// Sets the quadratic term P (n × n, symmetric positive semidefinite): a QP.
+    pub fn set_quadratic(&mut self, p: DMatrix<f64>) {
+        self.p = Some(p);
     }
 
     /// Adds the constraint aᵀx ≤ b.

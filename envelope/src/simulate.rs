@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 use surfaces::{Model, Role};
 
 /// How many points, how much stock and noise.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sampling {
     /// Points spread round robin over the finished faces.
@@ -21,6 +22,20 @@ pub struct Sampling {
     pub mu: f64,
     /// Noise σ.
     pub sigma: f64,
+}
+
+impl Sampling {
+    /// `finished` and `unfinished` points, `extra_stock` beyond the allowances, noise N(μ, σ²)
+    /// along the normals.
+    pub fn new(finished: usize, unfinished: usize, extra_stock: f64, mu: f64, sigma: f64) -> Self {
+        Self {
+            finished,
+            unfinished,
+            extra_stock,
+            mu,
+            sigma,
+        }
+    }
 }
 
 /// The measurements of `model` placed by `truth` (parameters within the middle 90% of each
@@ -120,12 +135,6 @@ pub fn uniform_stock() -> surfaces::Result<(Model, SE3<f64>, Sampling)> {
     Ok((
         stock_block()?,
         SE3::from_yaw_pitch_roll(0.5, 0.02, -0.03, Vector3::new(300.0, 200.0, 80.0)),
-        Sampling {
-            finished: 20,
-            unfinished: 60,
-            extra_stock: 0.5,
-            mu: 0.0,
-            sigma: 0.0,
-        },
+        Sampling::new(20, 60, 0.5, 0.0, 0.0),
     ))
 }

@@ -71,7 +71,7 @@ impl SlpProblem for MinimumZone {
         let q = self.weights.len();
         let mut s = Subproblem::new(r + q);
         for (j, w) in self.weights.iter().enumerate() {
-            s.c[r + j] = *w;
+            s.set_cost(r + j, *w);
             s.leq(row(r, q, None, 0.0, &[(j, -1.0)]), 0.0);
         }
         for ((d, jr), f) in lin.d.iter().zip(&lin.j).zip(&lin.faces) {
@@ -128,7 +128,7 @@ impl SlpProblem for Machinability {
     }
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem {
         let mut s = Subproblem::new(r + 1);
-        s.c[r] = -1.0;
+        s.set_cost(r, -1.0);
         for ((d, jr), f) in lin.d.iter().zip(&lin.j).zip(&lin.faces) {
             if let Some(a) = self.allowance_of_face[*f] {
                 // δ ≤ d + J m − a.
@@ -205,6 +205,7 @@ impl core::str::FromStr for EnvelopmentObjective {
 /// QP, the Gauss-Newton form of eq. 4.21, which converges in a few iterations where the
 /// gradient LP of eq. 4.21 creeps). Start it from a pose that keeps every allowance
 /// ([`Machinability`] finds one).
+#[non_exhaustive]
 #[derive(Debug, Clone)]
 pub struct Envelopment {
     /// δ_i per face (`None`: the face takes no part).
@@ -293,8 +294,8 @@ impl SlpProblem for Envelopment {
                 a[r + k_all] = -1.0;
             }
             p.ger(2.0 * w, &a, &a, 1.0);
-            s.c.axpy(2.0 * w * e, &a, 1.0);
-            s.c[r + k] = PENALTY;
+            s.add_costs(2.0 * w * e, &a);
+            s.set_cost(r + k, PENALTY);
             let allowance = self.allowance_of_face[lin.faces[i]].unwrap_or(0.0);
             // a − d − J m − s ≤ 0 and −s ≤ 0.
             s.leq(
@@ -303,7 +304,7 @@ impl SlpProblem for Envelopment {
             );
             s.leq(row(r, q, None, 0.0, &[(k, -1.0)]), 0.0);
         }
-        s.p = Some(p);
+        s.set_quadratic(p);
         s
     }
     /// The least-norm step back onto the linearized allowances, min ½‖m‖² with
@@ -311,7 +312,7 @@ impl SlpProblem for Envelopment {
     /// curvature).
     fn correction(&self, lin: &Linearization, r: usize) -> Option<Subproblem> {
         let mut s = Subproblem::new(r);
-        s.p = Some(DMatrix::identity(r, r));
+        s.set_quadratic(DMatrix::identity(r, r));
         for ((d, jr), f) in lin.d.iter().zip(&lin.j).zip(&lin.faces) {
             if let Some(a) = self.allowance_of_face[*f] {
                 s.leq(-jr.clone(), d - a);
@@ -383,7 +384,7 @@ impl SlpProblem for Satisfactory {
     }
     fn subproblem(&self, lin: &Linearization, r: usize) -> Subproblem {
         let mut s = Subproblem::new(r + 1);
-        s.c[r] = -1.0;
+        s.set_cost(r, -1.0);
         for ((d, jr), f) in lin.d.iter().zip(&lin.j).zip(&lin.faces) {
             if let Some(h) = self.half_tolerance_of_face[*f] {
                 // d + J m + s ≤ h and −d − J m + s ≤ h.

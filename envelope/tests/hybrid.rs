@@ -14,13 +14,7 @@ use proptest::prelude::*;
 use surfaces::{Model, Role};
 
 fn sampling(fin: usize, unf: usize, extra: f64) -> Sampling {
-    Sampling {
-        finished: fin,
-        unfinished: unf,
-        extra_stock: extra,
-        mu: 0.02,
-        sigma: 0.01,
-    }
+    Sampling::new(fin, unf, extra, 0.02, 0.01)
 }
 
 #[test]
@@ -136,7 +130,7 @@ proptest! {
         let m = m.with_symmetric_faces_untrimmed(m.size());
         let base = Model::catalog("one-finished-plane").unwrap();
         let truth = SE3::from_yaw_pitch_roll(rng.range(-3.0, 3.0), 0.0, 0.0, Vector3::new(rng.range(-50.0, 50.0), rng.range(-50.0, 50.0), 5.0));
-        let s = Sampling { finished: 0, unfinished: 40, extra_stock: rng.range(0.1, 1.0), mu: 0.0, sigma: 0.01 };
+        let s = Sampling::new(0, 40, rng.range(0.1, 1.0), 0.0, 0.01);
         let pts = measurements(&base, &truth, &s, seed ^ 1);
         let u = Problem::new(m.clone(), &pts).unwrap();
         let g0 = lie::Subalgebra::plane(&Vector3::zeros(), &Vector3::z(), 100.0).unwrap().basis();

@@ -34,7 +34,11 @@ fn bench_blade(c: &mut Criterion) {
         ));
     let mut g = c.benchmark_group("turbine_blade_70_points_from_20deg");
     for name in localize::Regular::ALL.map(|r| r.as_str()) {
-        let mut s = name.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap();
+        let mut s = name
+            .parse::<localize::Regular>()
+            .ok()
+            .map(|r| r.strategy())
+            .unwrap();
         let opts = LocalizeOptions::new().with_max_iterations(2000);
         g.bench_function(name, |b| {
             b.iter(|| {
@@ -73,7 +77,11 @@ fn bench_iteration(c: &mut Criterion) {
     g.throughput(Throughput::Elements(n as u64));
     g.sample_size(10);
     for name in ["hong-tan", "variational"] {
-        let mut s = name.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap();
+        let mut s = name
+            .parse::<localize::Regular>()
+            .ok()
+            .map(|r| r.strategy())
+            .unwrap();
         g.bench_function(name, |b| {
             b.iter(|| {
                 localize(black_box(&problem), s.as_mut(), &start, &opts, None)

@@ -317,7 +317,13 @@ impl Limits {
 
     /// The tests of thesis Algorithm 1 after an accepted step: divergence, objective floor δ2,
     /// step size, relative decrease δ1; `None` to go on.
-    fn stop(&self, options: &LocalizeOptions, kind: MeritKind, r: &Run<'_>, l: f64) -> Option<Status> {
+    fn stop(
+        &self,
+        options: &LocalizeOptions,
+        kind: MeritKind,
+        r: &Run<'_>,
+        l: f64,
+    ) -> Option<Status> {
         let squares = kind == MeritKind::SumOfSquares;
         if !(r.merit.is_finite() && r.objective.is_finite())
             || (squares && r.merit > options.divergence_factor * r.e0.max(self.floor))
@@ -362,7 +368,8 @@ fn propose(
     })
 }
 
-/// What the acceptance made of a proposal.
+/// What the acceptance made of a proposal (one per iteration: its size costs nothing).
+#[allow(clippy::large_enum_variant)]
 enum Verdict {
     /// The next pose: the trial (after backtracking or a correction).
     Accept(Trial),

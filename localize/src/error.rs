@@ -72,7 +72,7 @@ pub enum Error {
     Metric(#[source] lie::Error),
     /// The model itself: a face it does not have, a symmetry it cannot give.
     #[error("the model: {0}")]
-    Model(#[from] surfaces::Error),
+    Model(#[source] Box<surfaces::Error>),
     /// The contact face of 2.5D localization is not a plane of the model on a table at a
     /// finite height.
     #[error("contact face '{face}': {reason}")]
@@ -132,6 +132,12 @@ pub enum Error {
     /// An error from the foot-point layer.
     #[error(transparent)]
     Homing(#[from] homing::Error),
+}
+
+impl From<surfaces::Error> for Error {
+    fn from(e: surfaces::Error) -> Self {
+        Self::Model(Box::new(e))
+    }
 }
 
 /// Result alias of this crate.

@@ -78,9 +78,9 @@ pub mod strategy;
 pub mod unlabelled;
 
 pub use degeneracy::undetermined_twists;
-pub use linear::DEFAULT_RANK_TOLERANCE;
 pub use driver::{localize, localize_warm};
 pub use error::{Error, Result};
+pub use linear::DEFAULT_RANK_TOLERANCE;
 pub use options::{Acceptance, LocalizeOptions, RelativeTest};
 pub use problem::{measured_symmetry, Measurement, Problem};
 pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
@@ -91,4 +91,3 @@ pub use unlabelled::{
     localize_scan_global, localize_unlabelled, robust_localize_unlabelled, GlobalScanResult,
     RobustScanResult, UnlabelledResult,
 };
-

@@ -141,7 +141,10 @@ impl PlanarFrame {
     /// table plane to the centroid of the centers of their home faces.
     pub fn initial_pose(&self, problem: &Problem) -> SE3<f64> {
         // The yaw of the contact frame, undone.
-        let yaw = self.planar(&self.pose(&SE2::identity())).rotation().inverse();
+        let c = self.contact.rotation().matrix();
+        let yaw = SO2::from_cos_sin(c[(0, 0)], c[(1, 0)])
+            .unwrap_or_else(|_| SO2::identity())
+            .inverse();
         let xbar = problem.centroid() - problem.initial_pose().translation();
         let g = self.pose(&SE2::from_parts(yaw, Vector2::zeros()));
         let p = problem.centroid().xy() - g.act_point(&xbar).xy();

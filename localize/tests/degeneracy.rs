@@ -90,7 +90,11 @@ fn every_strategy_reports_degeneracy() {
     for s in localize::Regular::ALL.map(|r| r.as_str()) {
         let r = localize(
             &p,
-            s.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap().as_mut(),
+            s.parse::<localize::Regular>()
+                .ok()
+                .map(|r| r.strategy())
+                .unwrap()
+                .as_mut(),
             &perturbed(&truth, &mut rng, 0.2, 3.0),
             &LocalizeOptions::default(),
             None,

@@ -263,8 +263,16 @@ fn a_weight_of_two_equals_a_point_given_twice() {
         Problem::new(model.clone(), &repeated).unwrap(),
     );
     let opts = LocalizeOptions::new().with_max_iterations(3000);
-    for s in localize::Regular::ALL.map(|r| r.as_str()).iter().filter(|s| **s != "menq") {
-        let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap();
+    for s in localize::Regular::ALL
+        .map(|r| r.as_str())
+        .iter()
+        .filter(|s| **s != "menq")
+    {
+        let mut strat = s
+            .parse::<localize::Regular>()
+            .ok()
+            .map(|r| r.strategy())
+            .unwrap();
         let a = localize(&pw, strat.as_mut(), &start, &opts, None).unwrap();
         let b = localize(&pr, strat.as_mut(), &start, &opts, None).unwrap();
         let e = a.pose.error_to(&b.pose);

@@ -56,7 +56,11 @@ fn check_all(poses: usize) {
             ("icp", 30.0),
             ("hong-tan", 45.0),
         ] {
-            let mut strategy = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).unwrap();
+            let mut strategy = s
+                .parse::<localize::Regular>()
+                .ok()
+                .map(|r| r.strategy())
+                .unwrap();
             let (ok, r, p, it) = recover(model, strategy.as_mut(), angle, poses, false, 11);
             eprintln!("{model} {s} from {angle}°: {ok}/{poses} within 1e-9; worst {r:.1e} rad, {p:.1e} mm, {it} iterations");
             assert_eq!(ok, poses, "{model} {s}: worst {r:e} rad {p:e} mm");

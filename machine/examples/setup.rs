@@ -63,7 +63,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("from the global result, each update (thesis §2.6):");
     for name in localize::Regular::ALL.map(|r| r.as_str()) {
-        let mut s = name.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("strategy")?;
+        let mut s = name
+            .parse::<localize::Regular>()
+            .ok()
+            .map(|r| r.strategy())
+            .ok_or("strategy")?;
         let t = Instant::now();
         let r = localize(
             &problem,

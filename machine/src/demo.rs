@@ -305,10 +305,7 @@ pub fn write_outputs(
                 .map(|(k, e)| (offset + k as f64, e.max(1e-30)))
                 .collect();
             offset += s.objective_history.len() as f64;
-            Series {
-                label: s.name.to_string(),
-                points: pts,
-            }
+            Series::new(s.name.to_string(), pts)
         })
         .collect();
     let cv = dir.join("convergence.svg");
@@ -374,7 +371,11 @@ pub fn report_page(run: &DemoRun, options: &DemoOptions) -> std::io::Result<Stri
         .with_option("stylus radius", &options.stylus_radius.to_string())
         .with_option(
             "requirement (translation, rotation °)",
-            &format!("{}, {}", options.requirement.translation, options.requirement.rotation.to_degrees()),
+            &format!(
+                "{}, {}",
+                options.requirement.translation,
+                options.requirement.rotation.to_degrees()
+            ),
         )
         .with_option(
             "simulation: true error (translation, rotation °)",

@@ -7,11 +7,22 @@
 #![cfg_attr(not(feature = "fixtures"), allow(dead_code))]
 
 /// One series of a plot.
+#[non_exhaustive]
 pub struct Series {
     /// Legend label.
     pub label: String,
     /// (x, y) points.
     pub points: Vec<(f64, f64)>,
+}
+
+impl Series {
+    /// A series labelled `label` through `points`.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: label.into(),
+            points,
+        }
+    }
 }
 
 const COLORS: [&str; 14] = [

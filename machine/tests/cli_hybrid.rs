@@ -20,13 +20,7 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
     );
     let model = Model::catalog("one-finished-plane").unwrap();
     for (extra, status) in [(0.3, None), (-0.5, Some("insufficient_allowance"))] {
-        let s = Sampling {
-            finished: 30,
-            unfinished: 70,
-            extra_stock: extra,
-            mu: 0.0,
-            sigma: 0.002,
-        };
+        let s = Sampling::new(30, 70, extra, 0.0, 0.002);
         let pts = temp(
             &format!("p{extra}.csv"),
             &points_csv(&measurements(&model, &exact_pose(), &s, 3)),
@@ -74,13 +68,7 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
     let blade = blade_example_4_3_3(0.02).unwrap();
     let mpath = temp("blade.json", &blade.to_json_string());
     let truth = SE3::from_yaw_pitch_roll(0.4, -0.1, 0.2, Vector3::new(150.0, -80.0, 40.0));
-    let s = Sampling {
-        finished: 150,
-        unfinished: 100,
-        extra_stock: 0.2,
-        mu: 0.02,
-        sigma: 0.01,
-    };
+    let s = Sampling::new(150, 100, 0.2, 0.02, 0.01);
     let pts = temp(
         "blade.csv",
         &points_csv(&measurements(&blade, &truth, &s, 433)),
@@ -106,13 +94,7 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
 #[test]
 fn inspect_gives_zones_by_either_method() {
     let model = Model::catalog("two-finished-planes").unwrap();
-    let s = Sampling {
-        finished: 40,
-        unfinished: 10,
-        extra_stock: 0.0,
-        mu: 0.0,
-        sigma: 0.01,
-    };
+    let s = Sampling::new(40, 10, 0.0, 0.0, 0.01);
     let pts = temp(
         "two.csv",
         &points_csv(&measurements(&model, &exact_pose(), &s, 5)),

@@ -75,13 +75,7 @@ fn localize_writes_the_report_of_its_result() {
 #[test]
 fn hybrid_writes_the_report_of_its_result() {
     let model = Model::catalog("one-finished-plane").unwrap();
-    let s = envelope::simulate::Sampling {
-        finished: 30,
-        unfinished: 70,
-        extra_stock: 0.3,
-        mu: 0.0,
-        sigma: 0.002,
-    };
+    let s = envelope::simulate::Sampling::new(30, 70, 0.3, 0.0, 0.002);
     let init = temp(
         "init.json",
         &serde_json::json!({"transform": machine::io::pose_json(&envelope::thesis::initial_pose().unwrap())})

@@ -13,6 +13,7 @@ use surfaces::swept::{Extrusion, Revolution};
 use surfaces::{AnySurface, Face, Interval, Model};
 
 /// A feature: a model whose faces all carry points, and dim 𝒢0 from Fig. 4.1 / §4.2.
+#[non_exhaustive]
 #[derive(Debug, Clone)]
 pub struct Feature {
     /// A short name ("cylinder", "two intersecting planes", …).
@@ -29,7 +30,7 @@ fn placed(origin: [f64; 3], axis: [f64; 3]) -> Result<SE3<f64>> {
 }
 
 fn setup(e: surfaces::Error) -> crate::Error {
-    crate::Error::Localize(localize::Error::Model(e))
+    crate::Error::Localize(e.into())
 }
 
 fn face(id: &str, s: AnySurface, g: SE3<f64>) -> Face {

@@ -83,7 +83,7 @@ pub mod error;
 #[cfg(feature = "fixtures")]
 pub mod features;
 pub mod line_search;
-pub mod lsp;
+pub(crate) mod lsp;
 #[cfg(feature = "fixtures")]
 pub mod nist;
 #[cfg(feature = "fixtures")]

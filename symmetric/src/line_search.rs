@@ -158,12 +158,8 @@ pub(crate) fn step_length(
                 best.0 = 0.5 / n as f64;
             }
             let h = 1.0 / n as f64;
-            let t = lie::scalar::golden_section(
-                f,
-                (best.0 - h).max(0.0),
-                (best.0 + h).min(1.0),
-                1e-10,
-            );
+            let t =
+                lie::scalar::golden_section(f, (best.0 - h).max(0.0), (best.0 + h).min(1.0), 1e-10);
             if f(t) < f(0.0) {
                 t
             } else {

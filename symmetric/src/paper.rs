@@ -36,8 +36,7 @@ pub fn section4_measurements() -> Vec<Measurement> {
 
 /// The Section 4 problem on the catalog `paraboloid`.
 pub fn section4_problem() -> Result<Problem> {
-    let model = Model::catalog("paraboloid")
-        .map_err(|e| crate::Error::Localize(localize::Error::Model(e)))?;
+    let model = Model::catalog("paraboloid").map_err(|e| crate::Error::Localize(e.into()))?;
     Ok(Problem::new(model, &section4_measurements())?)
 }
 
@@ -46,6 +45,7 @@ pub const SECTION4_DELTA: f64 = 1e-6;
 
 /// One row of the paper's Table 1: the resulting configuration [R | p] and the iteration count,
 /// `None` where the paper reports divergence.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy)]
 pub struct Table1Row {
     /// The algorithm as the paper names it.

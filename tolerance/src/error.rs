@@ -44,10 +44,16 @@ pub enum Error {
     Lie(#[from] lie::Error),
     /// An error of the minimum-zone engine.
     #[error("minimum-zone fit: {0}")]
-    Envelope(#[from] envelope::Error),
+    Envelope(#[source] Box<envelope::Error>),
     /// An error of the problem or of the foot points.
     #[error(transparent)]
     Localize(#[from] localize::Error),
+}
+
+impl From<envelope::Error> for Error {
+    fn from(e: envelope::Error) -> Self {
+        Self::Envelope(Box::new(e))
+    }
 }
 
 impl Error {

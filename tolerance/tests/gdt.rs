@@ -99,15 +99,15 @@ fn flatness_of_a_plate_with_a_known_warp() {
             ));
         }
     }
-    let spec = Spec {
-        controls: vec![ControlSpec::new(
+    let spec = Spec::new(
+        Default::default(),
+        vec![ControlSpec::new(
             "flat",
             Characteristic::Flatness,
             &["top"],
             0.01,
         )],
-        ..Spec::default()
-    };
+    );
     let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
     let f = &r.controls[0];
     assert!((f.value - 0.012).abs() < 1e-9, "{}", f.value);
@@ -122,17 +122,10 @@ fn position_of_an_offset_hole_with_and_without_the_mmc_bonus() {
     m.extend(hole_points("H1", 30.03, 19.96, 4.03));
     let rfs = ControlSpec::new("pos", Characteristic::Position, &["H1"], 0.08)
         .with_datums(&["A", "B", "C"]);
-    let size = Size {
-        nominal: 8.0,
-        plus: 0.1,
-        minus: 0.0,
-    };
+    let size = Size::new(8.0, 0.1, 0.0);
     let mmc = rfs.clone().with_modifier(Modifier::Mmc, size);
     let lmc = rfs.clone().with_modifier(Modifier::Lmc, size);
-    let spec = Spec {
-        datums: abc(),
-        controls: vec![rfs, mmc, lmc],
-    };
+    let spec = Spec::new(abc(), vec![rfs, mmc, lmc]);
     let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
     for c in &r.controls {
         assert!((c.value - 0.1).abs() < 1e-9, "{}: {}", c.id, c.value);
@@ -169,13 +162,13 @@ fn perpendicularity_of_a_tilted_face() {
     }
     let mut datums = abc();
     datums.retain(|l, _| l == "A");
-    let spec = Spec {
+    let spec = Spec::new(
         datums,
-        controls: vec![
+        vec![
             ControlSpec::new("perp", Characteristic::Perpendicularity, &["B"], 0.02)
                 .with_datums(&["A"]),
         ],
-    };
+    );
     let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
     let want = 6.0 * alpha.tan();
     assert!(
@@ -202,14 +195,11 @@ fn profile_with_a_known_bump() {
     }
     let bilateral = ControlSpec::new("prof", Characteristic::Profile, &["top"], 0.01)
         .with_datums(&["A", "B", "C"]);
-    let disposed = bilateral.clone().with_zone(Zone { outside: 0.008 });
+    let disposed = bilateral.clone().with_zone(Zone::new(0.008));
     let r = evaluate(
         &plate(),
         &placed(&m),
-        &Spec {
-            datums: abc(),
-            controls: vec![bilateral, disposed],
-        },
+        &Spec::new(abc(), vec![bilateral, disposed]),
     )
     .unwrap();
     assert!(
@@ -258,15 +248,15 @@ fn axial_runout_of_a_tilted_face_about_a_datum_bore() {
     let total = spread(&z_of.concat());
     let mut datums = std::collections::BTreeMap::new();
     datums.insert("D".to_string(), DatumSpec::new(&["H2"], DatumMethod::Ls));
-    let spec = Spec {
+    let spec = Spec::new(
         datums,
-        controls: vec![
+        vec![
             ControlSpec::new("circ", Characteristic::CircularRunout, &["top"], 0.01)
                 .with_datums(&["D"]),
             ControlSpec::new("total", Characteristic::TotalRunout, &["top"], 0.01)
                 .with_datums(&["D"]),
         ],
-    };
+    );
     let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
     assert!(
         (r.controls[0].value - circular).abs() < 1e-9,
@@ -342,12 +332,10 @@ fn minmax_datum_plane_equals_the_brute_force_support_plane() {
         // Flatness of A by the datum's own method needs the frame only through A.
         let mut datums = std::collections::BTreeMap::new();
         datums.insert("A".to_string(), DatumSpec::new(&["A"], DatumMethod::Minmax));
-        let spec = Spec {
+        let spec = Spec::new(
             datums,
-            controls: vec![
-                ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])
-            ],
-        };
+            vec![ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])],
+        );
         let r = evaluate(&model, &m, &spec).unwrap();
         // In the datum frame the simulated plane is A's nominal: z = 0, outward −z, every
         // point at or above it (inside the material), the largest gap the brute-force width.
@@ -397,12 +385,10 @@ fn least_squares_datums_equal_a_direct_solve() {
     let mut datums = std::collections::BTreeMap::new();
     datums.insert("A".to_string(), DatumSpec::new(&["A"], DatumMethod::Ls));
     datums.insert("B".to_string(), DatumSpec::new(&["B"], DatumMethod::Ls));
-    let spec = Spec {
+    let spec = Spec::new(
         datums,
-        controls: vec![
-            ControlSpec::new("pB", Characteristic::Profile, &["B"], 1.0).with_datums(&["A", "B"])
-        ],
-    };
+        vec![ControlSpec::new("pB", Characteristic::Profile, &["B"], 1.0).with_datums(&["A", "B"])],
+    );
     let r = evaluate(&model, &m, &spec).unwrap();
     let pa: Vec<Vector3<f64>> = m
         .iter()
@@ -471,21 +457,17 @@ fn datum_shift_rescues_one_part_and_not_another() {
         let mut datums = abc();
         datums.insert(
             "B".to_string(),
-            DatumSpec::new(&["H2"], DatumMethod::Minmax).with_size(Size {
-                nominal: 10.0,
-                plus: 0.2,
-                minus: 0.0,
-            }),
+            DatumSpec::new(&["H2"], DatumMethod::Minmax).with_size(Size::new(10.0, 0.2, 0.0)),
         );
-        let spec = Spec {
+        let spec = Spec::new(
             datums,
-            controls: vec![
+            vec![
                 ControlSpec::new("pos", Characteristic::Position, &["H1"], 0.05)
                     .with_datums(&["A", "B|mmb", "C"]),
                 ControlSpec::new("rmb", Characteristic::Position, &["H1"], 0.05)
                     .with_datums(&["A", "B", "C"]),
             ],
-        };
+        );
         let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
         let (c, plain) = (&r.controls[0], &r.controls[1]);
         assert!((plain.value - 2.0 * offset).abs() < 1e-9, "{}", plain.value);
@@ -538,18 +520,12 @@ fn bad_specifications_say_what_is_wrong() {
     let run = |spec: Spec| evaluate(&model, &m, &spec).unwrap_err().to_string();
     let mut unknown = abc();
     unknown.insert("D".into(), DatumSpec::new(&["f999"], DatumMethod::Ls));
-    assert!(run(Spec {
-        datums: unknown,
-        controls: vec![]
-    })
-    .contains("face \"f999\" is not in the model"));
+    assert!(run(Spec::new(unknown, vec![])).contains("face \"f999\" is not in the model"));
     // Position to A alone: the translations along A are free.
-    let e = run(Spec {
-        datums: abc(),
-        controls: vec![
-            ControlSpec::new("p", Characteristic::Position, &["H1"], 0.1).with_datums(&["A"]),
-        ],
-    });
+    let e = run(Spec::new(
+        abc(),
+        vec![ControlSpec::new("p", Characteristic::Position, &["H1"], 0.1).with_datums(&["A"])],
+    ));
     assert!(e.contains("leave free the translation along"), "{e}");
     // B parallel to A: the top face as a secondary datum.
     let mut par = abc();
@@ -561,13 +537,13 @@ fn bad_specifications_say_what_is_wrong() {
     let e = evaluate(
         &model,
         &m,
-        &Spec {
-            datums: par,
-            controls: vec![
+        &Spec::new(
+            par,
+            vec![
                 ControlSpec::new("p", Characteristic::Profile, &["top"], 0.1)
                     .with_datums(&["T", "U"]),
             ],
-        },
+        ),
     )
     .unwrap_err()
     .to_string();
@@ -576,21 +552,14 @@ fn bad_specifications_say_what_is_wrong() {
     let e = evaluate(
         &model,
         &m,
-        &Spec {
-            datums: abc(),
-            controls: vec![
+        &Spec::new(
+            abc(),
+            vec![
                 ControlSpec::new("f", Characteristic::Profile, &["top"], 0.1)
                     .with_datums(&["A", "B", "C"])
-                    .with_modifier(
-                        Modifier::Mmc,
-                        Size {
-                            nominal: 10.0,
-                            plus: 0.1,
-                            minus: 0.1,
-                        },
-                    ),
+                    .with_modifier(Modifier::Mmc, Size::new(10.0, 0.1, 0.1)),
             ],
-        },
+        ),
     )
     .unwrap_err()
     .to_string();
@@ -632,12 +601,10 @@ fn l1_datum_plane_equals_the_best_plane_through_three_points() {
         }
         let mut datums = std::collections::BTreeMap::new();
         datums.insert("A".to_string(), DatumSpec::new(&["A"], DatumMethod::L1));
-        let spec = Spec {
+        let spec = Spec::new(
             datums,
-            controls: vec![
-                ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])
-            ],
-        };
+            vec![ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])],
+        );
         let r = evaluate(&model, &m, &spec).unwrap();
         let g = r.transform;
         let normal = g.rotation().matrix() * Vector3::new(0.0, 0.0, -1.0);
@@ -670,13 +637,13 @@ fn circularity_and_cylindricity_of_an_elliptic_bore() {
             ));
         }
     }
-    let spec = Spec {
-        controls: vec![
+    let spec = Spec::new(
+        Default::default(),
+        vec![
             ControlSpec::new("circ", Characteristic::Circularity, &["H1"], 0.004),
             ControlSpec::new("cyl", Characteristic::Cylindricity, &["H1"], 0.006),
         ],
-        ..Spec::default()
-    };
+    );
     let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
     for c in &r.controls {
         assert!((c.value - (a - b)).abs() < 1e-9, "{}: {}", c.id, c.value);
@@ -705,13 +672,13 @@ fn parallelism_of_the_top_to_a() {
     }
     let mut datums = abc();
     datums.retain(|l, _| l == "A");
-    let spec = Spec {
+    let spec = Spec::new(
         datums,
-        controls: vec![
+        vec![
             ControlSpec::new("par", Characteristic::Parallelism, &["top"], 0.01)
                 .with_datums(&["A"]),
         ],
-    };
+    );
     let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
     let zs: Vec<f64> = m
         .iter()

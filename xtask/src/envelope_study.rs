@@ -56,13 +56,7 @@ fn run_case(
     thesis: &str,
 ) -> Res<HybridResult> {
     let model = Model::catalog(model)?;
-    let sampling = Sampling {
-        finished: fin,
-        unfinished: unf,
-        extra_stock: 0.0,
-        mu: 0.02,
-        sigma: 0.01,
-    };
+    let sampling = Sampling::new(fin, unf, 0.0, 0.02, 0.01);
     let m = measurements(&model, &exact(), &sampling, 431);
     let problem = Problem::new(model, &m)?;
     let r = hybrid(&problem, method, &initial()?)?;
@@ -138,13 +132,7 @@ fn satisfactory(md: &mut String) -> Res<()> {
             .iter()
             .filter(|f| f.id().starts_with("root-"))
             .count();
-        let sampling = Sampling {
-            finished: 50 * fin,
-            unfinished: 100,
-            extra_stock: 0.2,
-            mu: 0.02,
-            sigma: 0.01,
-        };
+        let sampling = Sampling::new(50 * fin, 100, 0.2, 0.02, 0.01);
         let truth = SE3::from_yaw_pitch_roll(0.4, -0.1, 0.2, Vector3::new(150.0, -80.0, 40.0));
         let m = measurements(&model, &truth, &sampling, 433);
         let problem = Problem::new(model, &m)?;
@@ -184,13 +172,7 @@ fn comparison(md: &mut String) -> Res<()> {
         let model = Model::catalog(name)?;
         for sigma in [0.01, 0.03] {
             for set in 0..4u64 {
-                let s = Sampling {
-                    finished: 40,
-                    unfinished: 0,
-                    extra_stock: 0.0,
-                    mu: 0.0,
-                    sigma,
-                };
+                let s = Sampling::new(40, 0, 0.0, 0.0, sigma);
                 let m = measurements(&model, &exact(), &s, 100 + set);
                 let problem = Problem::new(model.clone(), &m)?;
                 let ls = symmetric::symmetric_localize(
@@ -223,13 +205,7 @@ fn comparison(md: &mut String) -> Res<()> {
 /// The printed envelopment objective Σ d² against the excess Σ (d − δ)² on Example 4.3.1.
 fn printed_objective(md: &mut String) -> Res<()> {
     let model = Model::catalog("one-finished-plane")?;
-    let sampling = Sampling {
-        finished: 30,
-        unfinished: 70,
-        extra_stock: 0.0,
-        mu: 0.02,
-        sigma: 0.01,
-    };
+    let sampling = Sampling::new(30, 70, 0.0, 0.02, 0.01);
     let problem = Problem::new(
         model,
         &measurements(

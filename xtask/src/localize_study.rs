@@ -59,7 +59,11 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         let mut row = format!("| {title} |");
         let mut counts: Vec<(&str, Option<usize>)> = Vec::new();
         for s in localize::Regular::ALL.map(|r| r.as_str()) {
-            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
+            let mut strat = s
+                .parse::<localize::Regular>()
+                .ok()
+                .map(|r| r.strategy())
+                .ok_or("unknown strategy")?;
             let mut hist = Vec::new();
             let mut obs = |it: &Iteration| {
                 let e = truth.error_to(&it.pose);
@@ -71,10 +75,7 @@ fn convergence(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             let conv = reached.map_or(format!("> {}", r.iterations), |k| k.to_string());
             write!(row, " {conv} |").ok();
             hist.truncate(120);
-            series.push(Series {
-                label: s.to_string(),
-                points: hist,
-            });
+            series.push(Series::new(s.to_string(), hist));
         }
         writeln!(md, "{row}").ok();
         orderings.push((title, counts));
@@ -141,7 +142,11 @@ fn regions(md: &mut String) -> Result<(), Box<dyn Error>> {
         let model = Model::catalog(name)?;
         let mut row = format!("| {title} |");
         for s in localize::Regular::ALL.map(|r| r.as_str()) {
-            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
+            let mut strat = s
+                .parse::<localize::Regular>()
+                .ok()
+                .map(|r| r.strategy())
+                .ok_or("unknown strategy")?;
             let mut rng = Rng::new(211);
             let mut best = Vec::new();
             for _ in 0..5 {
@@ -214,7 +219,8 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         writeln!(
             md,
             "### {title}, σ = 0.01\n\n| points | {} |\n|---|{}",
-            localize::Regular::ALL.map(|r| r.as_str())
+            localize::Regular::ALL
+                .map(|r| r.as_str())
                 .map(|s| format!("{s} E_R / E_p"))
                 .join(" | "),
             "---|".repeat(5)
@@ -223,7 +229,11 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         let mut series = Vec::new();
         let mut table: Vec<Vec<(f64, f64)>> = vec![Vec::new(); counts.len()];
         for s in localize::Regular::ALL.map(|r| r.as_str()) {
-            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
+            let mut strat = s
+                .parse::<localize::Regular>()
+                .ok()
+                .map(|r| r.strategy())
+                .ok_or("unknown strategy")?;
             let mut pts = Vec::new();
             for (ci, &n) in counts.iter().enumerate() {
                 let (mut er, mut ep) = (0.0, 0.0);
@@ -247,10 +257,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                 table[ci].push((er, ep));
                 pts.push((n as f64, er));
             }
-            series.push(Series {
-                label: s.to_string(),
-                points: pts,
-            });
+            series.push(Series::new(s.to_string(), pts));
         }
         for (ci, n) in counts.iter().enumerate() {
             writeln!(
@@ -293,10 +300,7 @@ fn accuracy(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
                 }
                 pts.push((n as f64, ep));
             }
-            series.push(Series {
-                label: format!("σ = {sigma}"),
-                points: pts,
-            });
+            series.push(Series::new(format!("σ = {sigma}"), pts));
         }
         std::fs::write(
             out.join(format!("noise-{name}.svg")),
@@ -385,7 +389,11 @@ fn table_2_2(md: &mut String) -> Result<(), Box<dyn Error>> {
         )?;
         let mut row = format!("| {a} | {b} | {g} |");
         for (k, s) in ["hong-tan", "variational", "tangent"].iter().enumerate() {
-            let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
+            let mut strat = s
+                .parse::<localize::Regular>()
+                .ok()
+                .map(|r| r.strategy())
+                .ok_or("unknown strategy")?;
             let go = {
                 let mut o = GlobalOptions::default();
                 o.acceptance_rms = Some(0.03);
@@ -458,10 +466,7 @@ fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
         let mut ratios: Vec<f64> = Vec::new();
         let mut series: Vec<Series> = order
             .iter()
-            .map(|s| Series {
-                label: s.to_string(),
-                points: Vec::new(),
-            })
+            .map(|s| Series::new(s.to_string(), Vec::new()))
             .collect();
         for (ci, &n) in counts.iter().enumerate() {
             let mut rng = Rng::new(230 + n as u64);
@@ -478,7 +483,11 @@ fn timing(out: &Path, md: &mut String) -> Result<(), Box<dyn Error>> {
             let start = SE3::from_parts(r0, p.centroid() - r0.act(&crate_center(&p)));
             let mut cells = Vec::new();
             for (k, s) in order.iter().enumerate() {
-                let mut strat = s.parse::<localize::Regular>().ok().map(|r| r.strategy()).ok_or("unknown strategy")?;
+                let mut strat = s
+                    .parse::<localize::Regular>()
+                    .ok()
+                    .map(|r| r.strategy())
+                    .ok_or("unknown strategy")?;
                 let mut times: Vec<f64> = (0..5)
                     .map(|_| {
                         let t = Instant::now();

@@ -145,11 +145,8 @@ fn curves(out: &Path, md: &mut String, trials: usize) -> Res<()> {
                     pr.push((n as f64, mr));
                 }
                 let label = format!("{method}, {placement}, σ={sigma}");
-                series_t.push(Series {
-                    label: label.clone(),
-                    points: pt,
-                });
-                series_r.push(Series { label, points: pr });
+                series_t.push(Series::new(label.clone(), pt));
+                series_r.push(Series::new(label, pr));
             }
         }
     }

@@ -140,21 +140,20 @@ fn table1(out: &Path, md: &mut String) -> Res<()> {
             r.run.iterations
         )
         .ok();
-        series.push(Series {
-            label: label.split(" (").next().unwrap_or(label).to_string()
+        series.push(Series::new(
+            label.split(" (").next().unwrap_or(label).to_string()
                 + if search == Some(LineSearch::Exact) {
                     " exact"
                 } else {
                     ""
                 },
-            points: r
-                .run
+            r.run
                 .objective_history
                 .iter()
                 .enumerate()
                 .map(|(k, e)| (k as f64, *e))
                 .collect(),
-        });
+        ));
     }
     std::fs::write(
         out.join("table1-objective.svg"),

@@ -1,7 +1,7 @@
 //! The five regular updates of thesis §2.6.
 
-pub(crate) mod hong_tan;
 pub(crate) mod covariance;
+pub(crate) mod hong_tan;
 mod icp;
 mod menq;
 mod registry;

@@ -74,4 +74,3 @@ impl core::str::FromStr for Regular {
             })
     }
 }
-

@@ -16,7 +16,7 @@
 
 use super::args::{ElementArg, FitMethodArg};
 use super::streams::{print, print_json, Failure, Streams};
-use crate::io::files::{read_file};
+use crate::io::files::read_file;
 use crate::io::parse_cloud;
 use serde_json::{Map, Value};
 use std::fmt::Write as _;

@@ -59,7 +59,6 @@ fn load_spec(a: &Args) -> Result<Spec, Failure> {
     Ok(crate::io::parse_spec(&text, &path, section)?)
 }
 
-
 /// Runs `cas gdt`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let model = load_model(&a.input.model)?;

@@ -2,39 +2,39 @@
 //! `Serialize` types, and [`run`] writing to any pair of streams (the binary passes stdout and
 //! stderr; tests and the fuzz targets run it in-process and read what it wrote).
 //!
-//! - `cas demo`: the computer-aided setup on a simulated machine ([`demo`]);
-//! - `cas localize`: localization of measured points ([`localize`]);
-//! - `cas hybrid` and `cas inspect`: partially machined parts and zones ([`hybrid`],
-//!   [`inspect`]);
-//! - `cas fit`: geometric elements with free size fitted to points ([`fit`]);
-//! - `cas gdt`: datum reference frames and GD&T controls ([`gdt`]);
-//! - `cas report`: the inspection report of a result as a self-contained HTML page ([`report`]);
-//! - `cas model`, `cas probe-plan`, `cas toolpath` ([`model`], [`probe_plan`], [`toolpath`]).
+//! - `cas demo`: the computer-aided setup on a simulated machine (module `demo`);
+//! - `cas localize`: localization of measured points (module `localize`);
+//! - `cas hybrid` and `cas inspect`: partially machined parts and zones (modules `hybrid`,
+//!   `inspect`);
+//! - `cas fit`: geometric elements with free size fitted to points (module `fit`);
+//! - `cas gdt`: datum reference frames and GD&T controls (module `gdt`);
+//! - `cas report`: the inspection report of a result as a self-contained HTML page (module `report`);
+//! - `cas model`, `cas probe-plan`, `cas toolpath` (module `model`, `probe_plan`, `toolpath`).
 //!
 //! Exit status: 0 for a result (a diverged or degenerate run is a result and says so), 2 for bad
 //! input (a one-line message on stderr naming the file, line and problem), 3 when a requirement
 //! was not met (after printing the result).
 
-pub mod args;
-pub mod demo;
-pub mod deviations;
-pub mod fit;
-pub mod gdt;
-pub mod hybrid;
-pub mod inspect;
-pub mod localize;
-pub mod model;
-pub mod output;
+mod args;
+mod demo;
+mod deviations;
+mod fit;
+mod gdt;
+mod hybrid;
+mod inspect;
+mod localize;
+mod model;
+mod output;
+mod probe_plan;
+mod report;
 mod streams;
-pub mod probe_plan;
-pub mod report;
-pub mod toolpath;
+mod toolpath;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;
 
-pub use streams::{Failure, Streams};
+pub(crate) use streams::{Failure, Streams};
 
 /// The command line.
 #[derive(Parser)]
@@ -43,7 +43,7 @@ pub use streams::{Failure, Streams};
     version,
     about = "Computer-aided setup: workpiece localization against exact CAD surfaces"
 )]
-pub struct Cli {
+struct Cli {
     #[command(subcommand)]
     command: Command,
 }
@@ -141,4 +141,3 @@ where
         }
     }
 }
-

@@ -7,7 +7,7 @@
 //! instead (the STEP file then stays the model: `--model PART.step` reads both).
 
 use super::streams::{print, Failure, Streams};
-use crate::io::files::{load_step};
+use crate::io::files::load_step;
 use std::fmt::Write as _;
 use surfaces::catalog;
 use surfaces::step::ImportOptions;

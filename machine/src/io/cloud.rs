@@ -12,9 +12,9 @@
 //! A file is CSV when its first line that is not blank or a comment has a field that is not a
 //! number (a header).
 
+use super::error::{check_coordinate, InputError};
 use super::points::coordinates;
 use super::table::{show, strip_bom, Table};
-use super::error::{check_coordinate, InputError};
 use nalgebra::Vector3;
 
 /// Whether `line` is a CSV header: one of its fields is not a number (`nan` and `inf` are

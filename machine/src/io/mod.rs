@@ -2,7 +2,7 @@
 //!
 //! - Points CSV ([`parse_points`]): a header with the columns `x,y,z,face` and optionally
 //!   `weight` (any order, case-insensitive); coordinates in the machine frame. Read by the `csv`
-//!   crate ([`table::Table`]): a byte-order mark, CRLF, quoted fields, `#` comment lines, blank
+//!   crate: a byte-order mark, CRLF, quoted fields, `#` comment lines, blank
 //!   lines and spaces around fields are accepted; anything else is an error naming the line and
 //!   the column.
 //! - Points without faces ([`parse_cloud`], for `cas fit`): the same CSV with `face`

@@ -6,8 +6,8 @@
 //! name is an error, so that a misspelled `weight` is not silently dropped. For `cas localize`
 //! ([`parse_scan_points`]) the `face` column may be absent or empty: those points are unlabelled.
 
-use super::table::{show, Table};
 use super::error::{check_coordinate, InputError};
+use super::table::{show, Table};
 use localize::Measurement;
 use nalgebra::Vector3;
 

@@ -2,10 +2,10 @@
 //! that raises the smallest eigenvalue of the information matrix JᵀJ most, and localize again
 //! (warm-started: the touches so far keep their foot-point parameters).
 
-use super::fit::{localize_robust, Fit, FitReport, Touches};
-use super::probing::probe_one;
 use super::context::{requirement_met, Context};
+use super::fit::{localize_robust, Fit, FitReport, Touches};
 use super::options::SetupError;
+use super::probing::probe_one;
 use crate::plan::{face_plan, PlannedPoint};
 use crate::probe::Machine;
 use nalgebra::{Matrix6, Vector3, Vector6};

@@ -9,6 +9,7 @@ use tolerance::{FaceZone, Reliability};
 pub const DISPLAY_POINTS: usize = 30_000;
 
 /// One measured point as the report shows it.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReportPoint {
     /// The point in the model frame, g⁻¹y.
@@ -183,7 +184,6 @@ impl Report {
             .filter_map(|z| z.tolerance)
             .min_by(f64::total_cmp)
     }
-
 }
 
 /// The verdict: Some(true) when every toleranced face is within its tolerance and every GD&T

@@ -115,10 +115,7 @@ pub(crate) fn convergence(r: &Report) -> Option<String> {
                 .map(|(k, e)| (offset + k as f64, e.max(1e-30)))
                 .collect();
             offset += h.len() as f64;
-            Series {
-                label: label.clone(),
-                points: pts,
-            }
+            Series::new(label.clone(), pts)
         })
         .collect();
     Some(line_plot(

@@ -7,6 +7,7 @@
 use surfaces::Face;
 
 /// A face's mesh in the model frame.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceMesh {
     /// Vertex coordinates, x y z per vertex.

@@ -340,7 +340,7 @@ fn lp_step(
         };
         match zone {
             Zone::Chebyshev => {
-                sub.c[k] = 1.0;
+                sub.set_cost(k, 1.0);
                 for &i in &set {
                     sub.leq(row(i, 1.0, true), -d[i]);
                     if !unsigned {
@@ -349,13 +349,13 @@ fn lp_step(
                 }
             }
             Zone::Inscribed => {
-                sub.c[ri.unwrap_or(0)] = -1.0;
+                sub.set_cost(ri.unwrap_or(0), -1.0);
                 for &i in &set {
                     sub.leq(row(i, -1.0, false), d[i]);
                 }
             }
             Zone::Circumscribed => {
-                sub.c[ri.unwrap_or(0)] = 1.0;
+                sub.set_cost(ri.unwrap_or(0), 1.0);
                 for &i in &set {
                     sub.leq(row(i, 1.0, false), -d[i]);
                 }

@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use nalgebra::Vector3;
 
 /// The worst point of a control.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Worst {

@@ -79,7 +79,7 @@ fn l1_fit(
         for i in 0..m {
             cost[k + 1 + i] = 1.0;
         }
-        lp.c = cost;
+        lp.set_costs(cost);
         let basis: Vec<Vector3<f64>> = free
             .iter()
             .map(|t| (t - n * n.dot(t)).normalize())
@@ -246,8 +246,7 @@ pub(super) fn simulate(
                 1 => {
                     let (an, a) = planes[0];
                     if an.cross(&nn).norm() < 1e-6 {
-                        return Err(Error::gdt(&what, format!("it is parallel to the primary datum and cannot fix another motion; choose a face at an angle to it"
-                        )));
+                        return Err(Error::gdt(&what, "it is parallel to the primary datum and cannot fix another motion; choose a face at an angle to it"));
                     }
                     if an.dot(&nn).abs() > 1e-9 {
                         return Err(Error::gdt(&what, format!("a plane at {:.3}° to the datum before it; only perpendicular datum planes are supported",
@@ -291,8 +290,10 @@ pub(super) fn simulate(
                     let (bn, b) = planes[1];
                     let want = an.cross(&bn);
                     if want.cross(&nn).norm() > 1e-9 {
-                        return Err(Error::gdt(&what, format!("a tertiary plane must be perpendicular to both datum planes before it"
-                        )));
+                        return Err(Error::gdt(
+                            &what,
+                            "a tertiary plane must be perpendicular to both datum planes before it",
+                        ));
                     }
                     let n = a.cross(&b).normalize();
                     if n.dot(&nn) < 0.0 {
@@ -329,9 +330,7 @@ pub(super) fn simulate(
             if method == DatumMethod::L1 {
                 return Err(Error::gdt(
                     &what,
-                    format!(
-                        "the l1 method applies to planar datums; use ls or minmax for a cylinder"
-                    ),
+                    "the l1 method applies to planar datums; use ls or minmax for a cylinder",
                 ));
             }
             match primary_plane {
@@ -342,8 +341,7 @@ pub(super) fn simulate(
                 {
                     let an = planes[0].0;
                     if an.cross(&na).norm() > 1e-9 {
-                        return Err(Error::gdt(&what, format!("a cylinder datum after a plane must be perpendicular to it (its axis along the plane's normal)"
-                        )));
+                        return Err(Error::gdt(&what, "a cylinder datum after a plane must be perpendicular to it (its axis along the plane's normal)"));
                     }
                     let frame = Plane2::new(Vector3::zeros(), a);
                     let flat: Vec<Vector3<f64>> = points.iter().map(|p| frame.flat(p)).collect();
@@ -398,7 +396,7 @@ pub(super) fn simulate(
         }
         Nominal::Other => Err(Error::gdt(
             &what,
-            format!("a datum feature must be a plane, a cylinder or a sphere"),
+            "a datum feature must be a plane, a cylinder or a sphere",
         )),
     }
 }

@@ -60,10 +60,10 @@
 //!         Measurement::new(face.point(u, v) + face.outward_normal(u, v).unwrap() * bump, "base-bottom")
 //!     })
 //!     .collect();
-//! let spec = Spec {
-//!     controls: vec![ControlSpec::new("flat-1", Characteristic::Flatness, &["base-bottom"], 0.01)],
-//!     ..Spec::default()
-//! };
+//! let spec = Spec::new(
+//!     Default::default(),
+//!     vec![ControlSpec::new("flat-1", Characteristic::Flatness, &["base-bottom"], 0.01)],
+//! );
 //! let r = evaluate(&model, &m, &spec)?;
 //! assert!((r.controls[0].value - 0.003).abs() < 1e-9 && r.controls[0].pass);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -130,16 +130,16 @@
 //!         m.push(p(30.03 + 0.0001 * z + 4.03 * t.cos(), 19.96 + 4.03 * t.sin(), z, "H"));
 //!     }
 //! }
-//! let size = Size { nominal: 8.0, plus: 0.1, minus: 0.0 };
+//! let size = Size::new(8.0, 0.1, 0.0);
 //! let mut datums = std::collections::BTreeMap::new();
 //! for l in ["A", "B", "C"] {
 //!     datums.insert(l.to_string(), DatumSpec::new(&[l], DatumMethod::Minmax));
 //! }
 //! datums.insert("D".to_string(), DatumSpec::new(&["H"], DatumMethod::Ls));
 //! let abc = ["A", "B", "C"];
-//! let spec = Spec {
+//! let spec = Spec::new(
 //!     datums,
-//!     controls: vec![
+//!     vec![
 //!         ControlSpec::new("flat", Characteristic::Flatness, &["top"], 0.01),
 //!         ControlSpec::new("par", Characteristic::Parallelism, &["top"], 0.01).with_datums(&["A"]),
 //!         ControlSpec::new("perp-B", Characteristic::Perpendicularity, &["B"], 0.01).with_datums(&["A"]),
@@ -149,7 +149,7 @@
 //!         ControlSpec::new("cyl", Characteristic::Cylindricity, &["H"], 0.01),
 //!         ControlSpec::new("run", Characteristic::TotalRunout, &["top"], 0.01).with_datums(&["D"]),
 //!     ],
-//! };
+//! );
 //! let r = evaluate(&model, &m, &spec)?;
 //! let v: Vec<f64> = r.controls.iter().map(|c| c.value).collect();
 //! let end = |z: f64| ((0.03 - 0.0004 + 0.0001 * z).powi(2) + 0.04f64.powi(2)).sqrt();
@@ -448,15 +448,12 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
     let ids: Vec<&str> = model.faces().iter().map(|f| f.id()).collect();
     let check_faces = |faces: &[String], what: &str| -> Result<()> {
         if faces.is_empty() {
-            return Err(Error::gdt(
-                &what,
-                format!("no faces given (\"faces\": [\"…\"])"),
-            ));
+            return Err(Error::gdt(what, "no faces given (\"faces\": [\"…\"])"));
         }
         for f in faces {
             if !ids.contains(&f.as_str()) {
                 return Err(Error::gdt(
-                    &what,
+                    what,
                     format!(
                         "face {f:?} is not in the model (its faces: {})",
                         ids.join(", ")
@@ -465,7 +462,7 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
             }
             if !measurements.iter().any(|m| &m.face == f) {
                 return Err(Error::gdt(
-                    &what,
+                    what,
                     format!("no measured points on face {f:?}"),
                 ));
             }
@@ -498,9 +495,7 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
             {
                 return Err(Error::gdt(
                     &what,
-                    format!(
-                        "a zone disposition applies to profile, with 0 ≤ outside ≤ the tolerance"
-                    ),
+                    "a zone disposition applies to profile, with 0 ≤ outside ≤ the tolerance",
                 ));
             }
         }
@@ -512,10 +507,7 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
                 | Characteristic::Cylindricity
         );
         if form && !c.datums.is_empty() {
-            return Err(Error::gdt(
-                &what,
-                format!("a form tolerance takes no datums"),
-            ));
+            return Err(Error::gdt(&what, "a form tolerance takes no datums"));
         }
         let needs = matches!(
             c.characteristic,
@@ -527,10 +519,7 @@ fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<
                 | Characteristic::TotalRunout
         );
         if needs && c.datums.is_empty() {
-            return Err(Error::gdt(
-                &what,
-                format!("needs datums (\"datums\": [\"A\", …])"),
-            ));
+            return Err(Error::gdt(&what, "needs datums (\"datums\": [\"A\", …])"));
         }
         let mut seen = Vec::new();
         for d in &c.datums {

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use surfaces::{AnySurface, Face};
 
 /// A face's nominal geometry as GD&T sees it.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Nominal {
     /// A plane: a point and the outward unit normal.

@@ -5,6 +5,7 @@
 use std::collections::BTreeMap;
 
 /// How a datum feature is simulated.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -35,6 +36,7 @@ impl DatumMethod {
 
 /// Size limits of a feature of size: nominal, + and − deviations (the limits are nominal + plus
 /// and nominal − minus).
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -49,7 +51,19 @@ pub struct Size {
     pub minus: f64,
 }
 
+impl Size {
+    /// The limits nominal + plus and nominal − minus.
+    pub fn new(nominal: f64, plus: f64, minus: f64) -> Self {
+        Self {
+            nominal,
+            plus,
+            minus,
+        }
+    }
+}
+
 /// A datum: its faces and method; a datum feature of size may give its size (for MMB/LMB).
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -65,6 +79,7 @@ pub struct DatumSpec {
 }
 
 /// The material condition modifier of a tolerance.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -78,6 +93,7 @@ pub enum Modifier {
 }
 
 /// The characteristics evaluated.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -127,6 +143,7 @@ impl Characteristic {
 
 /// A profile zone's disposition: `outside` of the tolerance lies outside the material (the
 /// rest inside). Default: equal-bilateral (`outside` = half the tolerance).
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -136,7 +153,15 @@ pub struct Zone {
     pub outside: f64,
 }
 
+impl Zone {
+    /// A zone with `outside` of the tolerance outside the material.
+    pub fn new(outside: f64) -> Self {
+        Self { outside }
+    }
+}
+
 /// One feature control.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -165,6 +190,7 @@ pub struct ControlSpec {
 }
 
 /// A datum reference of a control, parsed from `"B"` / `"B|mmb"`.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DatumRef {
     /// The datum label.
@@ -174,6 +200,7 @@ pub struct DatumRef {
 }
 
 /// A material boundary modifier of a datum reference.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Boundary {
     /// Maximum material boundary: the datum feature may shift within a simulator of MMB size.
@@ -206,6 +233,7 @@ impl DatumRef {
 }
 
 /// A GD&T specification.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -216,4 +244,11 @@ pub struct Spec {
     /// The controls, evaluated in order.
     #[cfg_attr(feature = "serde", serde(default))]
     pub controls: Vec<ControlSpec>,
+}
+
+impl Spec {
+    /// The datums by label and the controls in order.
+    pub fn new(datums: BTreeMap<String, DatumSpec>, controls: Vec<ControlSpec>) -> Self {
+        Self { datums, controls }
+    }
 }

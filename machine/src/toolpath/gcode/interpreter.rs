@@ -1,10 +1,10 @@
 //! The interpreter: the modal state of a program (units, distance mode, plane, motion) and the
 //! moves it makes, arcs included.
 
-use super::lexer::{parse_line, Block, Word};
-use crate::toolpath::ToolpathError;
 use super::lexer::err;
+use super::lexer::{parse_line, Block, Word};
 use super::moves::{Move, MoveKind, Plane};
+use crate::toolpath::ToolpathError;
 use nalgebra::Vector3;
 use std::f64::consts::{PI, TAU};
 

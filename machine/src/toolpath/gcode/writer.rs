@@ -3,8 +3,8 @@
 
 use super::super::{ToolpathError, ToolpathOptions};
 use super::interpreter::{linearize, step, State};
-use super::lexer::parse_line;
 use super::lexer::err;
+use super::lexer::parse_line;
 use super::moves::{MoveKind, Plane};
 use lie::SE3;
 use nalgebra::Vector3;

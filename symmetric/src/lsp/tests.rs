@@ -1,13 +1,13 @@
-//! The ball-constrained least-squares problem (paper eq. 15) solved by the SVD and the secular
-//! equation, against clarabel's second-order cone program and against the optimality conditions.
+// The ball-constrained least-squares problem (paper eq. 15) solved by the SVD and the secular
+// equation, against clarabel's second-order cone program and against the optimality conditions.
 
+use super::{Linearization, ReducedSystem};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SupportedConeT};
 use lie::random::Rng;
 use lie::{Twist, SE3};
 use localize::Correspondences;
 use nalgebra::{DMatrix, DVector, Vector3};
-use symmetric::lsp::{Linearization, ReducedSystem};
 
 /// Random correspondences: points around a centroid with feet and normals nearby.
 fn random_system(

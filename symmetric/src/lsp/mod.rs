@@ -120,11 +120,13 @@ impl ReducedSystem {
     }
 
     /// ‖b‖²: the linearized objective at m = 0.
+    #[cfg(test)]
     pub fn residual_norm_squared(&self) -> f64 {
         self.b.norm_squared()
     }
 
     /// ‖A m − b‖² for coordinates m.
+    #[cfg(test)]
     pub fn linearized_objective(&self, m: &DVector<f64>) -> f64 {
         (&self.a * m - &self.b).norm_squared()
     }
@@ -262,3 +264,6 @@ fn secular_root(alpha: f64, kept: &[usize], sigma: &[f64], z: &[f64]) -> f64 {
     }
     mu
 }
+
+#[cfg(test)]
+mod tests;
