@@ -66,7 +66,7 @@ impl core::str::FromStr for Method {
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[non_exhaustive]
 pub struct StageRun {
-    /// fit, minimum zone, satisfactory transformation, machinability, envelopment, restoration.
+    /// fit, minimum zone, satisfactory transformation, machinability, envelopment.
     pub stage: &'static str,
     /// How it ended ([`Status::reason`] names the termination reason).
     pub status: Status,
@@ -255,113 +255,23 @@ pub fn hybrid_with(
     let l = problem.length_scale();
     let extended = problem.with_symmetric_faces_untrimmed()?;
     let problem = &extended;
-    let model = problem.model();
     let finished = subset(problem, Role::Finished);
     let unfinished = subset(problem, Role::Unfinished);
-    let allowance = allowances(model);
-    let opts = SlpOptions::default();
     let mut stages = Vec::new();
     // The fit of the finished faces, and their symmetry.
     let (g0_alg, representative) = if finished.is_empty() {
         (Subalgebra::full(l)?, *initial)
     } else {
-        let f = problem.with_measurements(&finished)?;
-        let g0 = f.symmetry().clone();
-        let (fit, run) = if g0.dim() == 0 {
-            let r = localize(&f, &mut HongTan, initial, &LocalizeOptions::default(), None)?;
-            (r.pose, r)
-        } else {
-            let r = symmetric_localize(
-                &f,
-                Algorithm::Sfsl,
-                initial,
-                &SymmetricOptions::default(),
-                None,
-            )?;
-            (r.representative, r.run)
-        };
-        if run.status == Status::Diverged {
-            return Err(Error::Diverged {
-                stage: "finished faces",
-                iterations: run.iterations,
-            });
-        }
-        stages.push(StageRun {
-            stage: "fit",
-            status: run.status,
-            iterations: run.iterations,
-            almost_solved: 0,
-        });
-        let fit = match method {
-            Method::LeastSquares => fit,
-            Method::Minimax => {
-                let z = minimum_zone(&f, &fit, &g0)?;
-                stages.push(StageRun {
-                    stage: "minimum zone",
-                    status: z.status,
-                    iterations: z.iterations,
-                    almost_solved: z.almost_solved,
-                });
-                z.pose
-            }
-        };
-        (g0, fit)
+        fit_finished(problem, &finished, method, initial, &mut stages)?
     };
-    let free_twists = g0_alg.basis();
-    // The result at a pose; the smallest clearance is read off the face reports.
-    let done =
-        |pose: SE3<f64>, status: HybridStatus, stages: Vec<StageRun>| -> Result<HybridResult> {
-            let faces = face_reports(problem, &pose)?;
-            let min_clearance = faces
-                .iter()
-                .filter(|f| f.role == Role::Unfinished)
-                .map(|f| f.min - f.limit.unwrap_or(0.0))
-                .reduce(f64::min);
-            let violated = faces
-                .iter()
-                .filter(|f| f.met == Some(false))
-                .map(|f| f.id.clone())
-                .collect();
-            Ok(HybridResult {
-                representative,
-                pose,
-                status,
-                free_twists: free_twists.clone(),
-                faces,
-                min_clearance,
-                violated,
-                stages,
-            })
-        };
+    let at = Outcome {
+        problem,
+        representative,
+        free_twists: g0_alg.basis(),
+    };
     // G0 = {I}: the satisfactory transformation over all of se(3) (Problem 4.4.2).
     if g0_alg.dim() == 0 {
-        let reports = face_reports(problem, &representative)?;
-        if reports.iter().all(|f| f.met != Some(false)) {
-            return done(representative, HybridStatus::Satisfactory, stages);
-        }
-        let half: Vec<Option<f64>> = model
-            .faces()
-            .iter()
-            .map(|f| {
-                (f.role() == Role::Finished)
-                    .then(|| f.tolerance().map(|t| 0.5 * t))
-                    .flatten()
-            })
-            .collect();
-        let strategy = Satisfactory {
-            half_tolerance_of_face: half,
-            allowance_of_face: allowance.clone(),
-        };
-        let full = Subalgebra::full(l)?.basis();
-        let r = slp(problem, &full, &strategy, &representative, &opts)?;
-        stages.push(StageRun::of("satisfactory transformation", &r));
-        let slack = strategy.slack(&r.residuals, problem.faces());
-        let status = if slack >= -1e-9 {
-            HybridStatus::Satisfactory
-        } else {
-            HybridStatus::Infeasible
-        };
-        return done(r.pose, status, stages);
+        return satisfactory(&at, stages);
     }
     // The tolerance check of the finished faces at their fit (motions along G0 do not change it).
     let at_fit = face_reports(problem, &representative)?;
@@ -376,28 +286,183 @@ pub fn hybrid_with(
         }
     };
     if unfinished.is_empty() {
-        return done(representative, ok(HybridStatus::Satisfactory), stages);
+        return at.result(representative, ok(HybridStatus::Satisfactory), stages);
     }
-    // Along G0: machinability (the largest smallest clearance), then for least squares the
-    // envelopment from that feasible pose.
+    let (pose, status) = envelop(
+        problem,
+        &unfinished,
+        &g0_alg,
+        &representative,
+        method,
+        objective,
+        &mut stages,
+    )?;
+    at.result(pose, ok(status), stages)
+}
+
+/// The fit of the finished faces (least squares, symmetric where they have a symmetry; then the
+/// minimum zone for the minimax method): their symmetry algebra and the fitted pose.
+fn fit_finished(
+    problem: &Problem,
+    finished: &[Measurement],
+    method: Method,
+    initial: &SE3<f64>,
+    stages: &mut Vec<StageRun>,
+) -> Result<(Subalgebra<f64>, SE3<f64>)> {
+    let f = problem.with_measurements(finished)?;
+    let g0 = f.symmetry().clone();
+    let (fit, run) = if g0.dim() == 0 {
+        let r = localize(&f, &mut HongTan, initial, &LocalizeOptions::default(), None)?;
+        (r.pose, r)
+    } else {
+        let r = symmetric_localize(
+            &f,
+            Algorithm::Sfsl,
+            initial,
+            &SymmetricOptions::default(),
+            None,
+        )?;
+        (r.representative, r.run)
+    };
+    if run.status == Status::Diverged {
+        return Err(Error::Diverged {
+            stage: "finished faces",
+            iterations: run.iterations,
+        });
+    }
+    stages.push(StageRun {
+        stage: "fit",
+        status: run.status,
+        iterations: run.iterations,
+        almost_solved: 0,
+    });
+    let fit = match method {
+        Method::LeastSquares => fit,
+        Method::Minimax => {
+            let z = minimum_zone(&f, &fit, &g0)?;
+            stages.push(StageRun {
+                stage: "minimum zone",
+                status: z.status,
+                iterations: z.iterations,
+                almost_solved: z.almost_solved,
+            });
+            z.pose
+        }
+    };
+    Ok((g0, fit))
+}
+
+/// What every outcome of a hybrid run shares: the problem, the fit's representative, and the
+/// motions the finished faces leave free.
+struct Outcome<'a> {
+    problem: &'a Problem,
+    representative: SE3<f64>,
+    free_twists: Vec<Twist<f64>>,
+}
+
+impl Outcome<'_> {
+    /// The result at `pose`; the smallest clearance is read off the face reports.
+    fn result(
+        &self,
+        pose: SE3<f64>,
+        status: HybridStatus,
+        stages: Vec<StageRun>,
+    ) -> Result<HybridResult> {
+        let faces = face_reports(self.problem, &pose)?;
+        let min_clearance = faces
+            .iter()
+            .filter(|f| f.role == Role::Unfinished)
+            .map(|f| f.min - f.limit.unwrap_or(0.0))
+            .reduce(f64::min);
+        let violated = faces
+            .iter()
+            .filter(|f| f.met == Some(false))
+            .map(|f| f.id.clone())
+            .collect();
+        Ok(HybridResult {
+            representative: self.representative,
+            pose,
+            status,
+            free_twists: self.free_twists.clone(),
+            faces,
+            min_clearance,
+            violated,
+            stages,
+        })
+    }
+}
+
+/// The satisfactory transformation over all of se(3) (Problem 4.4.2), when the finished faces
+/// leave no motion free: the fit itself when it meets every tolerance and allowance.
+fn satisfactory(at: &Outcome<'_>, mut stages: Vec<StageRun>) -> Result<HybridResult> {
+    let problem = at.problem;
+    let model = problem.model();
+    let reports = face_reports(problem, &at.representative)?;
+    if reports.iter().all(|f| f.met != Some(false)) {
+        return at.result(at.representative, HybridStatus::Satisfactory, stages);
+    }
+    let half: Vec<Option<f64>> = model
+        .faces()
+        .iter()
+        .map(|f| {
+            (f.role() == Role::Finished)
+                .then(|| f.tolerance().map(|t| 0.5 * t))
+                .flatten()
+        })
+        .collect();
+    let strategy = Satisfactory {
+        half_tolerance_of_face: half,
+        allowance_of_face: allowances(model),
+    };
+    let full = Subalgebra::full(problem.length_scale())?.basis();
+    let r = slp(
+        problem,
+        &full,
+        &strategy,
+        &at.representative,
+        &SlpOptions::default(),
+    )?;
+    stages.push(StageRun::of("satisfactory transformation", &r));
+    let slack = strategy.slack(&r.residuals, problem.faces());
+    let status = if slack >= -1e-9 {
+        HybridStatus::Satisfactory
+    } else {
+        HybridStatus::Infeasible
+    };
+    at.result(r.pose, status, stages)
+}
+
+/// Along G0: machinability (the largest smallest clearance), then for least squares the
+/// envelopment from that feasible pose. Minimax: the largest smallest clearance δ* is often set
+/// by a face that G0 cannot move (the top of a part resting on its finished bottom), which leaves
+/// a whole set of optimal poses; among them, the one with the least squared stock beyond the
+/// allowances raised by δ* (an envelopment that keeps δ*).
+#[allow(clippy::too_many_arguments)]
+fn envelop(
+    problem: &Problem,
+    unfinished: &[Measurement],
+    g0_alg: &Subalgebra<f64>,
+    representative: &SE3<f64>,
+    method: Method,
+    objective: EnvelopmentObjective,
+    stages: &mut Vec<StageRun>,
+) -> Result<(SE3<f64>, HybridStatus)> {
+    let allowance = allowances(problem.model());
+    let opts = SlpOptions::default();
     let u = problem
-        .with_measurements(&unfinished)
+        .with_measurements(unfinished)
         .map_err(Error::Unfinished)?;
     let near = representative.inverse_act_point(&u.centroid());
     let along = CosetSpace::reductive(g0_alg.clone(), &near).g0().basis();
     let mach = Machinability {
         allowance_of_face: allowance.clone(),
     };
-    let best = slp(&u, &along, &mach, &representative, &opts)?;
+    let best = slp(&u, &along, &mach, representative, &opts)?;
     stages.push(StageRun::of("machinability", &best));
     let margin = min_margin(&allowance, &best.residuals, u.faces());
     if margin < -1e-9 {
-        return done(best.pose, HybridStatus::InsufficientAllowance, stages);
+        return Ok((best.pose, HybridStatus::InsufficientAllowance));
     }
-    // Least squares: envelopment from that feasible pose. Minimax: the largest smallest
-    // clearance δ* is often set by a face that G0 cannot move (the top of a part resting on its
-    // finished bottom), which leaves a whole set of optimal poses; among them, the one with the
-    // least squared stock beyond the allowances raised by δ* (an envelopment that keeps δ*).
     let raise = match method {
         Method::LeastSquares => 0.0,
         Method::Minimax => margin.max(0.0),
@@ -412,5 +477,5 @@ pub fn hybrid_with(
     let r = slp(&u, &along, &env, &best.pose, &opts)?;
     stages.push(StageRun::of("envelopment", &r));
     let pose = restore(&u, &along, &env, &r.pose)?;
-    done(pose, ok(HybridStatus::Satisfactory), stages)
+    Ok((pose, HybridStatus::Satisfactory))
 }

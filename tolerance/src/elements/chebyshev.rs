@@ -11,7 +11,7 @@
 //!   or outside the element), merit −min_i (d_i + r), the largest empty radius about the center.
 //! - Minimum circumscribed: min δ_r with d_i + J_i δ ≤ 0, merit max_i (d_i + r).
 
-use super::geometry::Element;
+use super::element::Element;
 use crate::error::ElementError;
 use crate::error::{Error, Result};
 use envelope::lp::Subproblem;
@@ -173,7 +173,7 @@ pub(crate) fn zone_fit(
             v
         }
         Element::Cylinder { direction, .. } => {
-            let (t1, t2) = super::geometry::tangents(&direction);
+            let (t1, t2) = super::element::tangents(&direction);
             (0..8)
                 .map(|i| {
                     let a = i as f64 * core::f64::consts::FRAC_PI_4;

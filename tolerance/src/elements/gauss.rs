@@ -7,7 +7,7 @@
 //! way the iteration converges to the same stationary point (the solve's error scales with the
 //! step, which vanishes); only its contraction needs κ(JᵀJ)·ε ≪ 1, which the switch keeps.
 
-use super::geometry::Element;
+use super::element::Element;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// How a Gauss–Newton run ended.

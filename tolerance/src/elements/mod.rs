@@ -36,19 +36,23 @@
 //! diagonal. As in [`crate::reliability()`], this accounts for random error of zero mean only.
 
 pub mod chebyshev;
+pub mod convention;
+mod element;
 mod gauss;
-pub mod geometry;
+mod kind;
+mod local;
 #[cfg(feature = "fixtures")]
 pub mod reference;
 mod start;
 
-pub use geometry::{Element, ElementKind};
+pub use element::Element;
+pub use kind::ElementKind;
 
 use crate::error::ElementError;
 use crate::error::{Error, Result};
 use chebyshev::{zone_fit, Zone};
+use element::tangents;
 use gauss::{covariance, gauss_newton};
-use geometry::tangents;
 use nalgebra::{DMatrix, Vector2, Vector3};
 
 /// How an element is fitted.

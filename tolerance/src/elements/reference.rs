@@ -19,8 +19,9 @@
 //! Elements are placed up to 10³ from the origin, and Gaussian and Chebyshev sets include
 //! partial features (arcs of 10°-90°, cylinder patches of 30°, spherical caps, short cones).
 
+use super::element::{tangents, Element};
 use super::gauss::solve_least_squares;
-use super::geometry::{tangents, Element, ElementKind};
+use super::kind::ElementKind;
 use super::FitMethod;
 use lie::random::Rng;
 use nalgebra::{DMatrix, DVector, Vector3};

@@ -2,8 +2,8 @@
 //! sphere fits, and for cylinders, cones and tori a few candidate axes, each screened by a short
 //! Gauss–Newton run.
 
+use super::element::{tangents, Element};
 use super::gauss::solve_least_squares;
-use super::geometry::{tangents, Element};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector2, Vector3};
 
 /// At most `n` of the points, evenly strided (all of them when there are fewer).

@@ -252,3 +252,55 @@ impl Spec {
         Self { datums, controls }
     }
 }
+
+impl ControlSpec {
+    /// A control of `characteristic` on `faces` with `tolerance`, without datums or modifiers.
+    pub fn new(id: &str, characteristic: Characteristic, faces: &[&str], tolerance: f64) -> Self {
+        Self {
+            id: id.into(),
+            characteristic,
+            faces: faces.iter().map(|f| f.to_string()).collect(),
+            tolerance,
+            modifier: None,
+            datums: Vec::new(),
+            size: None,
+            zone: None,
+        }
+    }
+
+    /// With these datum references (`"A"`, `"B|mmb"`).
+    pub fn with_datums(mut self, datums: &[&str]) -> Self {
+        self.datums = datums.iter().map(|d| d.to_string()).collect();
+        self
+    }
+
+    /// With a material condition modifier and the feature's size limits.
+    pub fn with_modifier(mut self, modifier: Modifier, size: Size) -> Self {
+        self.modifier = Some(modifier);
+        self.size = Some(size);
+        self
+    }
+
+    /// With a disposed profile zone.
+    pub fn with_zone(mut self, zone: Zone) -> Self {
+        self.zone = Some(zone);
+        self
+    }
+}
+
+impl DatumSpec {
+    /// A datum on `faces` by `method`.
+    pub fn new(faces: &[&str], method: DatumMethod) -> Self {
+        Self {
+            faces: faces.iter().map(|f| f.to_string()).collect(),
+            method,
+            size: None,
+        }
+    }
+
+    /// With the size limits of a datum feature of size (for MMB/LMB).
+    pub fn with_size(mut self, size: Size) -> Self {
+        self.size = Some(size);
+        self
+    }
+}

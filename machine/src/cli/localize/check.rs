@@ -1,0 +1,158 @@
+//! The reliability request of a run (`--confidence`, `--require-…`), its evaluation and exit
+//! status, and the options of the local and robust fits.
+
+use super::Args;
+use crate::cli::streams::Failure;
+use localize::{Kernel, LocalizeOptions, LocalizeResult, Problem, RobustOptions, Status};
+use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
+
+/// The reliability request.
+pub(super) struct Check {
+    confidence: Option<f64>,
+    translation: Option<f64>,
+    rotation_deg: Option<f64>,
+}
+
+/// The reliability and the zones of a result (`None` inside: no bound could be formed).
+pub(super) struct Extra {
+    pub(super) reliability: Option<Reliability>,
+    pub(super) zones: Vec<FaceZone>,
+    pub(super) met: bool,
+}
+
+impl Check {
+    pub(super) fn from_args(a: &Args) -> Result<Self, Failure> {
+        for (name, v) in [
+            ("--require-translation", a.require_translation),
+            ("--require-rotation-deg", a.require_rotation_deg),
+        ] {
+            if let Some(x) = v {
+                if !(x.is_finite() && x > 0.0) {
+                    return Err(Failure::input(format!(
+                        "{name} {x}: the requirement must be a positive number"
+                    )));
+                }
+            }
+        }
+        let confidence = match a.confidence {
+            Some(c) if !(c > 0.0 && c < 1.0) => {
+                return Err(Failure::input(format!(
+                    "--confidence {c}: it must lie strictly between 0 and 1 (e.g. 0.99)"
+                )));
+            }
+            Some(c) => Some(c),
+            None if a.require_translation.is_some() || a.require_rotation_deg.is_some() => {
+                Some(0.99)
+            }
+            None => None,
+        };
+        Ok(Self {
+            confidence,
+            translation: a.require_translation,
+            rotation_deg: a.require_rotation_deg,
+        })
+    }
+
+    pub(super) fn evaluate(
+        &self,
+        problem: &Problem,
+        r: &LocalizeResult,
+        g0: &lie::Subalgebra<f64>,
+    ) -> Result<Option<Extra>, Failure> {
+        let Some(c) = self.confidence else {
+            return Ok(None);
+        };
+        // A diverged run has no error bounds: its pose is not a localization.
+        let rel = if r.status == Status::Diverged {
+            None
+        } else {
+            Some(
+                reliability(problem, &r.pose, g0, c)
+                    .map_err(|e| Failure::input(format!("cannot bound the errors: {e}")))?,
+            )
+        };
+        let zones = tolerance_zones(problem, &r.pose).map_err(|e| Failure::input(e.to_string()))?;
+        let met = match &rel {
+            Some(rel) => {
+                let worst_t = rel
+                    .f_test
+                    .translation_bound
+                    .max(rel.covariance.bounds.translation_bound);
+                let worst_r = rel
+                    .f_test
+                    .rotation_bound
+                    .max(rel.covariance.bounds.rotation_bound)
+                    .to_degrees();
+                self.translation.is_none_or(|d| worst_t <= d)
+                    && self.rotation_deg.is_none_or(|a| worst_r <= a)
+            }
+            None => self.translation.is_none() && self.rotation_deg.is_none(),
+        };
+        Ok(Some(Extra {
+            reliability: rel,
+            zones,
+            met,
+        }))
+    }
+
+    pub(super) fn exit_code(&self, extra: Option<&Extra>) -> u8 {
+        match extra {
+            Some(e) if !e.met => 3,
+            _ => 0,
+        }
+    }
+}
+
+/// The local options of the arguments (--max-iterations, --tolerance), validated.
+pub(super) fn local_options(a: &Args) -> Result<LocalizeOptions, Failure> {
+    let mut options = LocalizeOptions::default();
+    if let Some(n) = a.max_iterations {
+        options.max_iterations = n;
+    }
+    if let Some(t) = a.tolerance {
+        options.relative_decrease = t;
+    }
+    options
+        .validate()
+        .map_err(|e| Failure::input(e.to_string()))?;
+    Ok(options)
+}
+
+/// The robust options of the arguments, if any was asked for.
+pub(super) fn robust_options(
+    a: &Args,
+    local: &LocalizeOptions,
+) -> Result<Option<RobustOptions>, Failure> {
+    if a.robust.is_none() && a.trim.is_none() && a.max_distance.is_none() {
+        if a.robust_constant.is_some() {
+            return Err(Failure::input("--robust-constant needs --robust KERNEL"));
+        }
+        return Ok(None);
+    }
+    let (kernel, scale) = match a.robust.as_deref() {
+        None => (None, None),
+        Some(text) => {
+            let (name, scale) = match text.split_once(':') {
+                None => (text, None),
+                Some((n, s)) => (
+                    n,
+                    Some(s.parse::<f64>().map_err(|_| {
+                        Failure::input(format!(
+                            "--robust {text}: the scale after ':' is not a number (e.g. tukey:0.01)"
+                        ))
+                    })?),
+                ),
+            };
+            let k = name
+                .parse::<Kernel>()
+                .map_err(|e| Failure::input(format!("--robust: {e}")))?;
+            (Some(k), scale)
+        }
+    };
+    let mut o = RobustOptions::new(kernel).with_local(local.clone());
+    o.constant = a.robust_constant;
+    o.scale = scale;
+    o.trim = a.trim;
+    o.gate = a.max_distance;
+    Ok(Some(o))
+}
