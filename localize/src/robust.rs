@@ -335,7 +335,9 @@ pub fn robust_localize(
             break;
         }
     }
-    let (fit, sub, _, _) = last.expect("at least one round");
+    let Some((fit, sub, _, _)) = last else {
+        return Err(Error::Internal("the robust fit ran no round"));
+    };
     // The weights and residuals at the final pose.
     let (_, feet) = problem.feet_at(&pose)?;
     let residuals: Vec<f64> = feet.iter().map(|f| f.signed_distance).collect();

@@ -37,6 +37,11 @@ fn face(id: &str, s: AnySurface, g: SE3<f64>) -> Face {
     Face::new(id, s, g)
 }
 
+/// A face of `s` placed with its local origin at `origin` and its z along `axis`.
+fn at(id: &str, s: AnySurface, origin: [f64; 3], axis: [f64; 3]) -> Result<Face> {
+    Ok(face(id, s, placed(origin, axis)?))
+}
+
 fn model(name: &'static str, faces: Vec<Face>, g0_dim: usize) -> Result<Feature> {
     Ok(Feature {
         name,
@@ -150,96 +155,58 @@ pub fn catalog() -> Result<Vec<Feature>> {
         model(
             "two intersecting planes",
             vec![
-                face(
-                    "bottom",
-                    S::Plane(Plane),
-                    placed([0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
-                ),
-                face(
-                    "side",
-                    S::Plane(Plane),
-                    placed([0.0, 0.0, 0.0], [-0.6, 0.0, 0.8])?,
-                ),
+                at("bottom", S::Plane(Plane), [0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
+                at("side", S::Plane(Plane), [0.0, 0.0, 0.0], [-0.6, 0.0, 0.8])?,
             ],
             1,
         )?,
         model(
             "two parallel planes",
             vec![
-                face(
-                    "bottom",
-                    S::Plane(Plane),
-                    placed([0.0, 0.0, 0.0], [0.0, 0.0, -1.0])?,
-                ),
-                face(
-                    "top",
-                    S::Plane(Plane),
-                    placed([0.0, 0.0, 50.0], [0.0, 0.0, 1.0])?,
-                ),
+                at("bottom", S::Plane(Plane), [0.0, 0.0, 0.0], [0.0, 0.0, -1.0])?,
+                at("top", S::Plane(Plane), [0.0, 0.0, 50.0], [0.0, 0.0, 1.0])?,
             ],
             3,
         )?,
         model(
             "plane and perpendicular cylinder",
             vec![
-                face(
-                    "base",
-                    S::Plane(Plane),
-                    placed([0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
-                ),
-                face(
-                    "bore",
-                    cyl(15.0)?,
-                    placed([40.0, 30.0, 0.0], [0.0, 0.0, 1.0])?,
-                ),
+                at("base", S::Plane(Plane), [0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
+                at("bore", cyl(15.0)?, [40.0, 30.0, 0.0], [0.0, 0.0, 1.0])?,
             ],
             1,
         )?,
         model(
             "plane and parallel cylinder",
             vec![
-                face(
-                    "base",
-                    S::Plane(Plane),
-                    placed([0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
-                ),
-                face(
-                    "rod",
-                    cyl(15.0)?,
-                    placed([0.0, 0.0, 40.0], [1.0, 0.0, 0.0])?,
-                ),
+                at("base", S::Plane(Plane), [0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
+                at("rod", cyl(15.0)?, [0.0, 0.0, 40.0], [1.0, 0.0, 0.0])?,
             ],
             1,
         )?,
         model(
             "sphere and plane",
             vec![
-                face(
+                at(
                     "ball",
                     S::Sphere(Sphere::new(25.0).map_err(e)?),
-                    placed([0.0, 0.0, 60.0], [0.0, 0.0, 1.0])?,
-                ),
-                face(
-                    "base",
-                    S::Plane(Plane),
-                    placed([0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
-                ),
+                    [0.0, 0.0, 60.0],
+                    [0.0, 0.0, 1.0],
+                )?,
+                at("base", S::Plane(Plane), [0.0, 0.0, 0.0], [0.0, 0.0, 1.0])?,
             ],
             1,
         )?,
         model(
             "cylinder and coaxial cone",
             vec![
-                face(
-                    "shaft",
-                    cyl(15.0)?,
-                    placed([10.0, 5.0, 0.0], [0.0, 1.0, 1.0])?,
-                ),
-                face(
+                at("shaft", cyl(15.0)?, [10.0, 5.0, 0.0], [0.0, 1.0, 1.0])?,
+                at(
                     "taper",
                     S::Cone(Cone::new(0.5).map_err(e)?),
-                    placed([10.0, 5.0, 0.0], [0.0, 1.0, 1.0])?,
-                ),
+                    [10.0, 5.0, 0.0],
+                    [0.0, 1.0, 1.0],
+                )?,
             ],
             1,
         )?,

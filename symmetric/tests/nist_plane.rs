@@ -1,6 +1,6 @@
 //! NIST ATS least-squares plane conformance (ISO 10360-6 style): symmetric localization of one
 //! plane face (G0 = SE(2), 𝓜0 = {v_n, ω_t1, ω_t2}) is the least-squares plane fit. Every data set
-//! in `data/nist-plane` (embedded as `symmetric::nist`) must give the reference normal within
+//! in `symmetric/data/nist-ats/Plane` (embedded as `symmetric::nist`) must give the reference normal within
 //! 1e-9 rad and the reference offset within 1e-9 mm.
 
 use lie::SE3;

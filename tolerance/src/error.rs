@@ -57,6 +57,13 @@ impl From<envelope::Error> for Error {
 }
 
 impl Error {
+    /// An element fit that returned another kind of element than asked for (a bug).
+    pub(crate) fn wrong_element() -> Self {
+        Self::Element(ElementError::Internal(
+            "the fit returned another kind of element than it was asked for",
+        ))
+    }
+
     /// A GD&T error of `what` (a datum, a control): `reason`.
     pub(crate) fn gdt(what: impl std::fmt::Display, reason: impl Into<String>) -> Self {
         Self::Gdt {

@@ -75,25 +75,7 @@ fn csv_cloud(text: &str, file: &str, face: Option<&str>) -> Result<Vec<Vector3<f
             ),
         ));
     }
-    let known = [
-        "x", "y", "z", "face", "nx", "ny", "nz", "start_x", "start_y", "start_z",
-    ];
-    if let Some((k, h)) = table
-        .header
-        .iter()
-        .enumerate()
-        .find(|(_, h)| !known.iter().any(|n| h.eq_ignore_ascii_case(n)))
-    {
-        return Err(InputError::new(
-            file,
-            table.header_line,
-            format!(
-                "column {} '{}' is not one of x, y, z, face (or the probe-plan columns nx, ny, nz, start_x, start_y, start_z); a misspelled column would be lost",
-                k + 1,
-                show(h)
-            ),
-        ));
-    }
+    table.check_columns(file, &["x", "y", "z", "face"])?;
     let iface = find("face");
     if face.is_some() && iface.is_none() {
         return Err(InputError::new(

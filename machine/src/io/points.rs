@@ -42,25 +42,7 @@ fn read_points(text: &str, file: &str, unlabelled: bool) -> Result<Vec<Measureme
         ));
     };
     let iw = find("weight");
-    let known = [
-        "x", "y", "z", "face", "weight", "nx", "ny", "nz", "start_x", "start_y", "start_z",
-    ];
-    if let Some((k, h)) = table
-        .header
-        .iter()
-        .enumerate()
-        .find(|(_, h)| !known.iter().any(|n| h.eq_ignore_ascii_case(n)))
-    {
-        return Err(InputError::new(
-            file,
-            table.header_line,
-            format!(
-                "column {} '{}' is not one of x, y, z, face, weight (or the probe-plan columns nx, ny, nz, start_x, start_y, start_z); a misspelled column would be lost",
-                k + 1,
-                show(h)
-            ),
-        ));
-    }
+    table.check_columns(file, &["x", "y", "z", "face", "weight"])?;
     let mut out = Vec::with_capacity(table.rows.len());
     for (line, cells) in &table.rows {
         let line = *line;

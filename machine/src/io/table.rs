@@ -33,7 +33,34 @@ pub fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
+/// The probe-plan columns a points file may carry besides its own (ignored by the readers).
+pub(crate) const PLAN_COLUMNS: [&str; 6] = ["nx", "ny", "nz", "start_x", "start_y", "start_z"];
+
 impl Table {
+    /// Every header field is one of `known` (case-insensitive) or a probe-plan column; otherwise
+    /// an error naming the column, `known` listed, so that a misspelled column is never lost.
+    pub(crate) fn check_columns(&self, file: &str, known: &[&str]) -> Result<(), InputError> {
+        let Some((k, h)) = self.header.iter().enumerate().find(|(_, h)| {
+            !known
+                .iter()
+                .chain(PLAN_COLUMNS.iter())
+                .any(|n| h.eq_ignore_ascii_case(n))
+        }) else {
+            return Ok(());
+        };
+        Err(InputError::new(
+            file,
+            self.header_line,
+            format!(
+                "column {} '{}' is not one of {} (or the probe-plan columns {}); a misspelled column would be lost",
+                k + 1,
+                show(h),
+                known.join(", "),
+                PLAN_COLUMNS.join(", ")
+            ),
+        ))
+    }
+
     /// Reads comma-separated text; `file` names it in errors. An empty file (or one of comments
     /// only) has no header: an error.
     pub fn read(text: &str, file: &str) -> Result<Self, InputError> {

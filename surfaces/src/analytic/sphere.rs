@@ -40,9 +40,7 @@ impl Surface for Sphere {
         }
     }
     fn normal(&self, u: f64, v: f64) -> Option<Vector3<f64>> {
-        let (su, cu) = u.sin_cos();
-        let (sv, cv) = v.sin_cos();
-        Some(Vector3::new(cv * cu, cv * su, sv))
+        Some(direction(u, v))
     }
     fn domain(&self) -> Domain {
         Domain {
@@ -58,4 +56,12 @@ impl Surface for Sphere {
     fn size(&self) -> f64 {
         self.radius
     }
+}
+
+/// The unit vector of longitude u and latitude v: (cos v cos u, cos v sin u, sin v) (a sphere's
+/// normal, a torus's about its tube's center circle).
+pub(crate) fn direction(u: f64, v: f64) -> Vector3<f64> {
+    let (su, cu) = u.sin_cos();
+    let (sv, cv) = v.sin_cos();
+    Vector3::new(cv * cu, cv * su, sv)
 }

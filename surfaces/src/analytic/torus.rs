@@ -52,9 +52,7 @@ impl Surface for Torus {
         }
     }
     fn normal(&self, u: f64, v: f64) -> Option<Vector3<f64>> {
-        let (su, cu) = u.sin_cos();
-        let (sv, cv) = v.sin_cos();
-        Some(Vector3::new(cv * cu, cv * su, sv))
+        Some(super::sphere::direction(u, v))
     }
     fn domain(&self) -> Domain {
         Domain {

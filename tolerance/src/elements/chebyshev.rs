@@ -187,28 +187,9 @@ pub(crate) fn zone_fit(
     let mut total = best.as_ref().map(|r| r.iterations).unwrap_or(0);
     for u in shifts {
         let start = match ls {
-            Element::Circle {
-                center,
-                normal,
-                radius,
-            } => Element::Circle {
-                center: center + u * w,
-                normal,
-                radius,
-            },
-            Element::Sphere { center, radius } => Element::Sphere {
-                center: center + u * w,
-                radius,
-            },
-            Element::Cylinder {
-                point,
-                direction,
-                radius,
-            } => Element::Cylinder {
-                point: point + u * w,
-                direction,
-                radius,
-            },
+            Element::Circle { .. } | Element::Sphere { .. } | Element::Cylinder { .. } => {
+                ls.mapped(|c| c + u * w, |l| l)
+            }
             other => other,
         };
         let Ok(run) = sequential_lp(start, pts, zone, max_iterations) else {

@@ -78,67 +78,48 @@ impl Element {
         }
     }
 
-    /// The element in other coordinates: x ↦ x̄ + s·x (positions scaled and moved, sizes scaled,
-    /// angles kept).
-    pub(crate) fn denormalized(&self, origin: &Vector3<f64>, s: f64) -> Self {
-        let p = |x: &Vector3<f64>| origin + x * s;
-        match *self {
-            Element::Line2 { point, direction } => Element::Line2 {
-                point: p(&point),
-                direction,
-            },
-            Element::Line3 { point, direction } => Element::Line3 {
-                point: p(&point),
-                direction,
-            },
-            Element::Plane { point, normal } => Element::Plane {
-                point: p(&point),
-                normal,
-            },
-            Element::Circle {
-                center,
-                normal,
-                radius,
-            } => Element::Circle {
-                center: p(&center),
-                normal,
-                radius: radius * s,
-            },
-            Element::Sphere { center, radius } => Element::Sphere {
-                center: p(&center),
-                radius: radius * s,
-            },
-            Element::Cylinder {
-                point,
-                direction,
-                radius,
-            } => Element::Cylinder {
-                point: p(&point),
-                direction,
-                radius: radius * s,
-            },
+    /// The element with its location (point or centre) mapped by `at` and its lengths
+    /// (radii, a cone's distance) by `length`; directions, normals and angles kept.
+    pub(crate) fn mapped(
+        &self,
+        at: impl Fn(&Vector3<f64>) -> Vector3<f64>,
+        length: impl Fn(f64) -> f64,
+    ) -> Self {
+        let mut e = *self;
+        match &mut e {
+            Element::Line2 { point, .. }
+            | Element::Line3 { point, .. }
+            | Element::Plane { point, .. } => *point = at(point),
+            Element::Circle { center, radius, .. } | Element::Sphere { center, radius } => {
+                *center = at(center);
+                *radius = length(*radius);
+            }
+            Element::Cylinder { point, radius, .. } => {
+                *point = at(point);
+                *radius = length(*radius);
+            }
             Element::Cone {
-                point,
-                direction,
-                half_angle,
-                distance,
-            } => Element::Cone {
-                point: p(&point),
-                direction,
-                half_angle,
-                distance: distance * s,
-            },
+                point, distance, ..
+            } => {
+                *point = at(point);
+                *distance = length(*distance);
+            }
             Element::Torus {
                 center,
-                normal,
                 major_radius,
                 minor_radius,
-            } => Element::Torus {
-                center: p(&center),
-                normal,
-                major_radius: major_radius * s,
-                minor_radius: minor_radius * s,
-            },
+                ..
+            } => {
+                *center = at(center);
+                *major_radius = length(*major_radius);
+                *minor_radius = length(*minor_radius);
+            }
         }
+        e
+    }
+
+    /// The element of the data's frame from one fitted to the normalized data (x − origin)/s.
+    pub(crate) fn denormalized(&self, origin: &Vector3<f64>, s: f64) -> Self {
+        self.mapped(|x| origin + x * s, |l| l * s)
     }
 }

@@ -98,6 +98,54 @@ pub(crate) fn radial(x: &Vector3<f64>, a: &Vector3<f64>) -> (f64, Vector3<f64>) 
 }
 
 impl Element {
+    /// A plane's (point, outward normal).
+    pub fn as_plane(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        match *self {
+            Element::Plane { point, normal } => Some((point, normal)),
+            _ => None,
+        }
+    }
+    /// A line's (point, unit direction), 2-D or 3-D.
+    pub fn as_line(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        match *self {
+            Element::Line2 { point, direction } | Element::Line3 { point, direction } => {
+                Some((point, direction))
+            }
+            _ => None,
+        }
+    }
+    /// A circle's (center, normal, radius).
+    pub fn as_circle(&self) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
+        match *self {
+            Element::Circle {
+                center,
+                normal,
+                radius,
+            } => Some((center, normal, radius)),
+            _ => None,
+        }
+    }
+    /// A sphere's (center, radius).
+    pub fn as_sphere(&self) -> Option<(Vector3<f64>, f64)> {
+        match *self {
+            Element::Sphere { center, radius } => Some((center, radius)),
+            _ => None,
+        }
+    }
+    /// A cylinder's (point of the axis, unit direction, radius).
+    pub fn as_cylinder(&self) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
+        match *self {
+            Element::Cylinder {
+                point,
+                direction,
+                radius,
+            } => Some((point, direction, radius)),
+            _ => None,
+        }
+    }
+}
+
+impl Element {
     /// Its kind (a circle is [`ElementKind::Circle3`]; a 2-D line [`ElementKind::Line2`]).
     pub fn kind(&self) -> ElementKind {
         match self {

@@ -166,26 +166,21 @@ fn check_geometry(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<()> {
     // Variances below 1e-14 of the total: a width under 1e-7 of the extent, rounding only.
     let collinear = ax[1].0 < 1e-14;
     let coplanar = ax[2].0 < 1e-14;
-    match kind {
-        ElementKind::Plane if collinear => flat(
-            "collinear",
-            "a plane needs points that are not all on one line",
-        ),
-        ElementKind::Circle3 if collinear => flat(
-            "collinear",
-            "a circle needs points that are not all on one line",
-        ),
-        ElementKind::Cylinder if collinear => flat(
-            "collinear",
-            "a cylinder needs points that are not all on one line",
-        ),
-        ElementKind::Sphere if coplanar => flat(
-            "coplanar",
-            "a sphere needs points that are not all in one plane",
-        ),
-        ElementKind::Cone | ElementKind::Torus if coplanar => flat(
-            "coplanar",
-            "a cone or torus needs points that are not all in one plane",
+    // The kinds that need points off one line, and those that need points off one plane.
+    let needs = match kind {
+        ElementKind::Plane => Some((collinear, "collinear", "a plane", "on one line")),
+        ElementKind::Circle3 => Some((collinear, "collinear", "a circle", "on one line")),
+        ElementKind::Cylinder => Some((collinear, "collinear", "a cylinder", "on one line")),
+        ElementKind::Sphere => Some((coplanar, "coplanar", "a sphere", "in one plane")),
+        ElementKind::Cone | ElementKind::Torus => {
+            Some((coplanar, "coplanar", "a cone or torus", "in one plane"))
+        }
+        _ => None,
+    };
+    match needs {
+        Some((true, what, element, place)) => flat(
+            what,
+            &format!("{element} needs points that are not all {place}"),
         ),
         _ => Ok(()),
     }
@@ -299,50 +294,17 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
 /// The canonical form of a result: the point convention, a cone toward its wider end, other
 /// directions with their largest component positive.
 pub(crate) fn canonical(e: Element, centroid: &Vector3<f64>) -> Element {
-    match e.canonical(centroid) {
-        Element::Line2 { point, direction } => Element::Line2 {
-            point,
-            direction: canonical_sign(direction),
-        },
-        Element::Line3 { point, direction } => Element::Line3 {
-            point,
-            direction: canonical_sign(direction),
-        },
-        Element::Plane { point, normal } => Element::Plane {
-            point,
-            normal: canonical_sign(normal),
-        },
-        Element::Cylinder {
-            point,
-            direction,
-            radius,
-        } => Element::Cylinder {
-            point,
-            direction: canonical_sign(direction),
-            radius,
-        },
-        Element::Circle {
-            center,
-            normal,
-            radius,
-        } => Element::Circle {
-            center,
-            normal: canonical_sign(normal),
-            radius,
-        },
-        Element::Torus {
-            center,
-            normal,
-            major_radius,
-            minor_radius,
-        } => Element::Torus {
-            center,
-            normal: canonical_sign(normal),
-            major_radius,
-            minor_radius,
-        },
-        other => other,
+    let mut e = e.canonical(centroid);
+    match &mut e {
+        Element::Line2 { direction, .. }
+        | Element::Line3 { direction, .. }
+        | Element::Cylinder { direction, .. } => *direction = canonical_sign(*direction),
+        Element::Plane { normal, .. }
+        | Element::Circle { normal, .. }
+        | Element::Torus { normal, .. } => *normal = canonical_sign(*normal),
+        Element::Sphere { .. } | Element::Cone { .. } => {}
     }
+    e
 }
 
 /// The Gaussian fit in normalized coordinates.

@@ -511,11 +511,10 @@ fn null_vector(jc: &DMatrix<f64>) -> Option<DVector<f64>> {
     Some(u.column(i).into_owned())
 }
 
-/// A Chebyshev reference set.
-fn chebyshev(kind: ElementKind, e: &Element, partial: bool, rng: &mut Rng) -> Option<ReferenceSet> {
-    let m = 40;
-    // A circle in space: the plane is the least-squares one, the zone is the in-plane circle's.
-    let (work, plane): (Element, Option<Element>) = match (kind, e) {
+/// The element a reference set is built on: a circle in space is worked in its plane (the
+/// in-plane circle about the origin, and the plane's point and normal); any other as it is.
+fn in_plane(kind: ElementKind, e: &Element) -> (Element, Option<(Vector3<f64>, Vector3<f64>)>) {
+    match (kind, e) {
         (
             ElementKind::Circle3,
             Element::Circle {
@@ -529,13 +528,18 @@ fn chebyshev(kind: ElementKind, e: &Element, partial: bool, rng: &mut Rng) -> Op
                 normal: Vector3::z(),
                 radius: *radius,
             },
-            Some(Element::Plane {
-                point: *center,
-                normal: *normal,
-            }),
+            Some((*center, *normal)),
         ),
         _ => (*e, None),
-    };
+    }
+}
+
+/// A Chebyshev reference set.
+fn chebyshev(kind: ElementKind, e: &Element, partial: bool, rng: &mut Rng) -> Option<ReferenceSet> {
+    let m = 40;
+    // A circle in space: the plane is the least-squares one, the zone is the in-plane circle's.
+    let (work, plane) = in_plane(kind, e);
+    let plane = plane.map(|(point, normal)| Element::Plane { point, normal });
     let s = samples(&work, m, partial, false, rng);
     let size = spread(&s.iter().map(|p| p.0).collect::<Vec<_>>()).1;
     let h = 1e-3 * size;
@@ -643,24 +647,7 @@ fn one_sided(
         ElementKind::Sphere => 60,
         _ => 30,
     };
-    let (work, plane) = match (kind, e) {
-        (
-            ElementKind::Circle3,
-            Element::Circle {
-                center,
-                normal,
-                radius,
-            },
-        ) => (
-            Element::Circle {
-                center: Vector3::zeros(),
-                normal: Vector3::z(),
-                radius: *radius,
-            },
-            Some((*center, *normal)),
-        ),
-        _ => (*e, None),
-    };
+    let (work, plane) = in_plane(kind, e);
     let k = work.local_dof();
     let ri = k - 1;
     let s = samples(&work, m, false, false, rng);

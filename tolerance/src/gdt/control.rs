@@ -3,7 +3,7 @@
 
 use super::nominal::Nominal;
 use super::spec::{Characteristic, ControlSpec, Modifier, Size};
-use crate::elements::{fit, Element, ElementKind, FitMethod};
+use crate::elements::{fit, ElementKind, FitMethod};
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
 
@@ -30,6 +30,19 @@ pub(super) struct Measured {
     pub within: Option<bool>,
     /// A reason the control fails whatever its value.
     pub note_failure: Option<String>,
+}
+
+impl Measured {
+    /// A value and the point that sets it, nothing else to say.
+    fn of(value: f64, worst: Worst) -> Self {
+        Self {
+            value,
+            worst,
+            size: None,
+            within: None,
+            note_failure: None,
+        }
+    }
 }
 
 fn worst_of(indices: &[usize], d: &[f64]) -> Worst {
@@ -108,14 +121,7 @@ pub(super) fn mating_axis(
         FitMethod::Circumscribed
     };
     let f = fit(ElementKind::Cylinder, q, m).map_err(|e| failed_fit(c, e))?;
-    let Element::Cylinder {
-        point,
-        direction,
-        radius,
-    } = f.element
-    else {
-        unreachable!()
-    };
+    let (point, direction, radius) = f.element.as_cylinder().ok_or_else(Error::wrong_element)?;
     let ts = q.iter().map(|p| (p - point).dot(&direction));
     let (lo, hi) = ts.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
         (a.min(t), b.max(t))
@@ -167,13 +173,7 @@ pub(super) fn measure(
     deviations: Option<&[f64]>,
     free_rotation: Option<Vector3<f64>>,
 ) -> Result<Measured> {
-    let plain = |value: f64, d: &[f64]| Measured {
-        value,
-        worst: worst_of(idx, d),
-        size: None,
-        within: None,
-        note_failure: None,
-    };
+    let plain = |value: f64, d: &[f64]| Measured::of(value, worst_of(idx, d));
     match c.characteristic {
         Characteristic::Flatness => {
             if !matches!(nominal, Nominal::Plane { .. }) {
@@ -231,13 +231,7 @@ pub(super) fn measure(
                     best = (f.form_error, worst_of(&sub, &f.residuals));
                 }
             }
-            Ok(Measured {
-                value: best.0,
-                worst: best.1,
-                size: None,
-                within: None,
-                note_failure: None,
-            })
+            Ok(Measured::of(best.0, best.1))
         }
         Characteristic::Parallelism
         | Characteristic::Perpendicularity
@@ -393,13 +387,7 @@ pub(super) fn measure(
                     best = (hi - lo, worst_of(&sub, &d));
                 }
             }
-            Ok(Measured {
-                value: best.0,
-                worst: best.1,
-                size: None,
-                within: None,
-                note_failure: None,
-            })
+            Ok(Measured::of(best.0, best.1))
         }
     }
 }

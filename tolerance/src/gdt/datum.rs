@@ -17,7 +17,7 @@
 
 use super::nominal::Nominal;
 use super::spec::DatumMethod;
-use crate::elements::{fit, Element, ElementKind, FitMethod};
+use crate::elements::{fit, ElementKind, FitMethod};
 use crate::error::ElementError;
 use crate::error::{Error, Result};
 use envelope::lp::Subproblem;
@@ -162,9 +162,7 @@ fn minmax_plane(
 ) -> Result<Vector3<f64>> {
     let f =
         fit(ElementKind::Plane, points, FitMethod::Minimax).map_err(|e| element_error(what, e))?;
-    let Element::Plane { normal, .. } = f.element else {
-        unreachable!()
-    };
+    let (_, normal) = f.element.as_plane().ok_or_else(Error::wrong_element)?;
     Ok(if normal.dot(nominal) < 0.0 {
         -normal
     } else {
@@ -227,9 +225,7 @@ pub(super) fn simulate(
                     DatumMethod::Ls => {
                         let f = fit(ElementKind::Plane, points, FitMethod::LeastSquares)
                             .map_err(|e| element_error(&what, e))?;
-                        let Element::Plane { normal, .. } = f.element else {
-                            unreachable!()
-                        };
+                        let (_, normal) = f.element.as_plane().ok_or_else(Error::wrong_element)?;
                         if normal.dot(&nn) < 0.0 {
                             -normal
                         } else {
@@ -265,9 +261,8 @@ pub(super) fn simulate(
                             };
                             let f = fit(ElementKind::Line2, &flat, m)
                                 .map_err(|e| element_error(&what, e))?;
-                            let Element::Line2 { direction, .. } = f.element else {
-                                unreachable!()
-                            };
+                            let (_, direction) =
+                                f.element.as_line().ok_or_else(Error::wrong_element)?;
                             let n2 = Vector2::new(-direction.y, direction.x);
                             if n2.dot(&nn2) < 0.0 {
                                 -n2
@@ -346,9 +341,8 @@ pub(super) fn simulate(
                     let flat: Vec<Vector3<f64>> = points.iter().map(|p| frame.flat(p)).collect();
                     let f =
                         fit(ElementKind::Circle2, &flat, m).map_err(|e| element_error(&what, e))?;
-                    let Element::Circle { center, radius, .. } = f.element else {
-                        unreachable!()
-                    };
+                    let (center, _, radius) =
+                        f.element.as_circle().ok_or_else(Error::wrong_element)?;
                     Ok(Simulated::Axis {
                         point: frame.lift(&center.xy()),
                         direction: if a.dot(&na) < 0.0 { -a } else { a },
@@ -358,14 +352,8 @@ pub(super) fn simulate(
                 _ => {
                     let f = fit(ElementKind::Cylinder, points, m)
                         .map_err(|e| element_error(&what, e))?;
-                    let Element::Cylinder {
-                        point,
-                        direction,
-                        radius,
-                    } = f.element
-                    else {
-                        unreachable!()
-                    };
+                    let (point, direction, radius) =
+                        f.element.as_cylinder().ok_or_else(Error::wrong_element)?;
                     Ok(Simulated::Axis {
                         point,
                         direction: if direction.dot(&na) < 0.0 {
@@ -385,9 +373,7 @@ pub(super) fn simulate(
                 (_, false) => FitMethod::Circumscribed,
             };
             let f = fit(ElementKind::Sphere, points, m).map_err(|e| element_error(&what, e))?;
-            let Element::Sphere { center, radius } = f.element else {
-                unreachable!()
-            };
+            let (center, radius) = f.element.as_sphere().ok_or_else(Error::wrong_element)?;
             Ok(Simulated::Point {
                 center,
                 size: 2.0 * radius,

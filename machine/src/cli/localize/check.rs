@@ -2,6 +2,7 @@
 //! status, and the options of the local and robust fits.
 
 use super::Args;
+use crate::cli::output::ReliabilityJson;
 use crate::cli::streams::Failure;
 use localize::{Kernel, LocalizeOptions, LocalizeResult, Problem, RobustOptions, Status};
 use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
@@ -155,4 +156,14 @@ pub(super) fn robust_options(
     o.trim = a.trim;
     o.gate = a.max_distance;
     Ok(Some(o))
+}
+
+/// The `reliability` of the JSON document, when bounds were formed.
+pub(super) fn reliability_json(extra: Option<&Extra>) -> Option<ReliabilityJson<'_>> {
+    extra.and_then(|e| {
+        e.reliability.as_ref().map(|rel| ReliabilityJson {
+            reliability: rel,
+            requirements_met: e.met,
+        })
+    })
 }

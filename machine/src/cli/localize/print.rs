@@ -1,8 +1,8 @@
 //! The result of a run on the streams: the JSON document or the text, and the report page.
 
-use super::check::Extra;
+use super::check::{reliability_json, Extra};
 use super::Args;
-use crate::cli::output::{LocalizeJson, ReliabilityJson, RobustJson};
+use crate::cli::output::{LocalizeJson, RobustJson};
 use crate::cli::streams::{print, print_json, Failure, Streams};
 use localize::{LocalizeResult, Problem, Status};
 use std::fmt::Write as _;
@@ -102,12 +102,7 @@ pub(super) fn report(
             residuals: &r.residuals,
             g0_dim: symmetric.map(|s| s.g0().dim()),
             last_iterate: symmetric.map(|s| s.run.pose),
-            reliability: extra.and_then(|e| {
-                e.reliability.as_ref().map(|rel| ReliabilityJson {
-                    reliability: rel,
-                    requirements_met: e.met,
-                })
-            }),
+            reliability: reliability_json(extra),
             faces: extra.map(|e| e.zones.as_slice()),
             outliers: robust.as_ref().map(|r| r.outliers),
             robust,

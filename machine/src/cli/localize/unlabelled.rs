@@ -1,10 +1,10 @@
 //! Points that do not name their faces: each is assigned to its nearest face at the current
 //! pose, re-decided every iteration ([`localize::unlabelled`]).
 
-use super::check::{local_options, robust_options, Check, Extra};
+use super::check::{local_options, reliability_json, robust_options, Check, Extra};
 use super::print::report_robust;
 use super::Args;
-use crate::cli::output::{LocalizeJson, ReliabilityJson, RobustJson};
+use crate::cli::output::{LocalizeJson, RobustJson};
 use crate::cli::streams::{print, print_json, Failure, Streams};
 use crate::io::files::load_pose;
 use localize::{LocalizeResult, Problem};
@@ -209,12 +209,7 @@ fn print_result(
             residuals: &result.residuals,
             g0_dim: None,
             last_iterate: None,
-            reliability: extra.and_then(|e| {
-                e.reliability.as_ref().map(|rel| ReliabilityJson {
-                    reliability: rel,
-                    requirements_met: e.met,
-                })
-            }),
+            reliability: reliability_json(extra),
             faces: extra.map(|e| e.zones.as_slice()),
             outliers: robust_json.as_ref().map(|r| r.outliers),
             robust: robust_json,
