@@ -511,9 +511,12 @@ fn null_vector(jc: &DMatrix<f64>) -> Option<DVector<f64>> {
     Some(u.column(i).into_owned())
 }
 
+/// A plane's point and normal.
+type PointAndNormal = (Vector3<f64>, Vector3<f64>);
+
 /// The element a reference set is built on: a circle in space is worked in its plane (the
 /// in-plane circle about the origin, and the plane's point and normal); any other as it is.
-fn in_plane(kind: ElementKind, e: &Element) -> (Element, Option<(Vector3<f64>, Vector3<f64>)>) {
+fn in_plane(kind: ElementKind, e: &Element) -> (Element, Option<PointAndNormal>) {
     match (kind, e) {
         (
             ElementKind::Circle3,
