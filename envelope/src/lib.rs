@@ -1,4 +1,6 @@
-//! # `envelope`: partially machined parts — envelopment, machinability, minimum zone
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! Castings, forgings and re-clamped parts have *finished* faces that fix only part of the pose
 //! and *unfinished* faces that must keep enough stock to be cut (thesis Chapter 4, §4.3-4.5).
@@ -40,27 +42,6 @@
 //! smallest clearance belongs to a face that G0 cannot move), so ties are broken by the least
 //! stock beyond the allowances raised by the best clearance (docs/envelope).
 //!
-//! ## Example
-//! ```
-//! use envelope::hybrid::{hybrid, HybridStatus, Method};
-//! use envelope::simulate::{measurements, Sampling};
-//! use envelope::thesis::{exact_pose, initial_pose};
-//! use localize::Problem;
-//! use surfaces::Model;
-//!
-//! // Thesis Example 4.3.1: a block whose bottom is finished (G0 = SE(2)), three unfinished
-//! // faces with allowances 1.8, 1.9, 1.6 carrying 0.05 more stock than that.
-//! let model = Model::catalog("one-finished-plane")?;
-//! let s = Sampling::new(30, 70, 0.05, 0.0, 0.002);
-//! let points = measurements(&model, &exact_pose(), &s, 1);
-//! let problem = Problem::new(model, &points)?;
-//! let r = hybrid(&problem, Method::LeastSquares, &initial_pose()?)?;
-//! assert_eq!(r.status, HybridStatus::Satisfactory);
-//! assert!(r.min_clearance.unwrap() >= -1e-9);
-//! let e = exact_pose().error_to(&r.pose);
-//! assert!(e.translation < 0.1 && e.rotation.to_degrees() < 0.05);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 #![deny(missing_docs)]
 
 pub mod engine;

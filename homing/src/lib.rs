@@ -1,4 +1,6 @@
-//! # `homing`: foot points on CAD surfaces
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! Localization alternates between a rigid update and the computation of the *home surface
 //! points* x_i: the nearest points of the CAD faces to the transformed measurements (thesis
@@ -23,20 +25,6 @@
 //!   nearly the same points), and a batch API over a model, parallel above a size threshold
 //!   ([`ModelHoming`]).
 //!
-//! ## Example
-//! ```
-//! use homing::{HomeSurface, Location};
-//! use surfaces::Model;
-//! use nalgebra::Vector3;
-//! let model = Model::catalog("bracket")?;
-//! let top = HomeSurface::new(model.face("base-top")?);
-//! // A point 2 mm above the top face, beyond its edge x = 100 by 5 mm.
-//! let foot = top.foot_point(&Vector3::new(105.0, 30.0, 14.0), None)?;
-//! assert_eq!(foot.location, homing::Location::Edge(homing::Side::UMax));
-//! assert!((foot.point - Vector3::new(100.0, 30.0, 12.0)).norm() < 1e-12);
-//! assert!(foot.signed_distance > 0.0);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 #![deny(missing_docs)]
 
 mod batch;

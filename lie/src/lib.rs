@@ -1,4 +1,6 @@
-//! # `lie`: the Lie group layer of workpiece localization
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! Every algorithm of the localization papers is written on the Euclidean group SE(3) and its
 //! homogeneous spaces SE(3)/G0 (thesis §2.2, §4.2). This crate provides them, generic over the
@@ -37,28 +39,6 @@
 //! [`CosetSpace`] gives the coordinates of thesis eq. (4.8)-(4.9), g = exp(m̂)·exp(λ̂), an
 //! equivalence test g1 ~ g2 ⇔ g1⁻¹g2 ∈ G0 and a distance between cosets.
 //!
-//! ## Example
-//! ```
-//! use lie::{SE3, Twist, Subalgebra, symmetry::SymmetryKind};
-//! use nalgebra::Vector3;
-//!
-//! // A pose: rotate 30° about z, then translate.
-//! let g = SE3::from_axis_angle(&Vector3::z(), 30f64.to_radians(), Vector3::new(20.0, 10.0, 20.0))?;
-//! // Right perturbation g·exp(ξ̂) and back through the log.
-//! let xi = Twist::new(Vector3::new(0.1, 0.0, 0.0), Vector3::new(0.0, 0.0, 0.01));
-//! let h = g * SE3::exp(&xi);
-//! let back = (g.inverse() * h).log();
-//! assert!((back.to_vector() - xi.to_vector()).norm() < 1e-14);
-//!
-//! // Two planes at 90° (normals z and y through the origin) leave only the x translation free.
-//! let top = Subalgebra::plane(&Vector3::zeros(), &Vector3::z(), 100.0)?;
-//! let side = Subalgebra::plane(&Vector3::zeros(), &Vector3::y(), 100.0)?;
-//! let both = top.intersection(&side)?;
-//! assert_eq!(both.dim(), 1);
-//! assert!(both.contains(&Twist::new(Vector3::x(), Vector3::zeros())));
-//! assert_eq!(SymmetryKind::IntersectingPlanes.configuration_space_dim(), 5);
-//! # Ok::<(), lie::Error>(())
-//! ```
 #![deny(missing_docs)]
 
 pub mod coset;

@@ -1,4 +1,6 @@
-//! # `localize`: workpiece localization on SE(3)
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! Given points y_i measured in the machine frame, each on a known home face S_i of the CAD
 //! model, find the pose g = (R, p) ∈ SE(3) of the model in the machine frame minimizing
@@ -35,30 +37,6 @@
 //! derivation and says so in the strategy's docs (the reflection guard of eq. 2.10, the
 //! transposed rotation matrix printed in Algorithm 4).
 //!
-//! ## Example
-//! ```
-//! use localize::{localize, LocalizeOptions, Measurement, Problem, HongTan};
-//! use lie::SE3;
-//! use nalgebra::Vector3;
-//! use surfaces::Model;
-//!
-//! let model = Model::catalog("bracket")?;
-//! // A hidden true pose, and points of three faces moved by it.
-//! let truth = SE3::from_yaw_pitch_roll(0.3, -0.1, 0.2, Vector3::new(250.0, 100.0, 20.0));
-//! let mut m = Vec::new();
-//! for (face, u, v) in [("base-bottom", 10.0, 20.0), ("base-bottom", 50.0, 80.0), ("base-bottom", 30.0, 50.0),
-//!                      ("upright-back", 20.0, 10.0), ("upright-back", 60.0, 50.0), ("left-base", 40.0, 5.0),
-//!                      ("left-base", 90.0, 8.0), ("base-top", 30.0, 30.0), ("upright-front", 20.0, 40.0)] {
-//!     let x = model.face(face)?.point(u, v);
-//!     m.push(Measurement::new(truth.act_point(&x), face));
-//! }
-//! let problem = Problem::new(model, &m)?;
-//! let start = truth * SE3::from_axis_angle(&Vector3::new(1.0, 2.0, 0.5), 0.3, Vector3::new(2.0, -3.0, 1.0))?;
-//! let result = localize(&problem, &mut HongTan, &start, &LocalizeOptions::default(), None)?;
-//! let e = truth.error_to(&result.pose);
-//! assert!(e.rotation < 1e-9 && e.translation < 1e-9);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 #![deny(missing_docs)]
 
 pub mod degeneracy;

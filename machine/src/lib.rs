@@ -1,4 +1,6 @@
-//! # `machine`: the computer-aided setup system
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! The system the algorithms exist for (thesis Chapter 6, §7.2): a workpiece clamped anywhere on
 //! the table, a touch probe measures it, the pose is computed with its reliability, and the
@@ -25,14 +27,6 @@
 //! of rounds of runs. Where the stylus touches a face's edge, the offset surface is the tube of
 //! radius r around the edge and the contact normal the direction from the edge to the center.
 //!
-//! ## Example
-//! ```
-//! let text = "# probed on the bracket\nx,y,z,face\n1,2,3,base-top\n4,5,6,bore\n";
-//! let points = machine::io::parse_points(text, "points.csv")?;
-//! assert_eq!(points.len(), 2);
-//! assert_eq!(points[1].face, "bore");
-//! # Ok::<(), machine::io::InputError>(())
-//! ```
 #![deny(missing_docs)]
 
 #[cfg(feature = "cli")]

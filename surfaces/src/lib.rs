@@ -1,4 +1,6 @@
-//! # `surfaces`: the CAD geometry of workpiece localization
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! The localization problem is only as good as its home surface points (thesis §2.5): this
 //! crate holds the exact surfaces they are computed on, and the model format that carries them.
@@ -30,20 +32,6 @@
 //! Geometry is f64: CAD data is double precision, and the foot-point tolerances (1e-10 mm) need
 //! it. (The Lie group layer is generic and also runs in f32.)
 //!
-//! ## Example
-//! ```
-//! use surfaces::{Model, Surface};
-//! let model = Model::catalog("bracket")?;
-//! let bore = model.face("bore")?;
-//! let x = bore.point(0.3, 5.0);                      // a point of the bore, model frame
-//! let n = bore.outward_normal(0.3, 5.0).unwrap();    // out of the material: into the hole
-//! let axis = nalgebra::Vector3::new(65.0, 30.0, x.z);
-//! assert!((n.dot(&(axis - x).normalize()) - 1.0).abs() < 1e-12);
-//! // Round trip through the model JSON format.
-//! let again = Model::from_json_str(&model.to_json_string())?;
-//! assert_eq!(again.faces().len(), model.faces().len());
-//! # Ok::<(), surfaces::Error>(())
-//! ```
 #![deny(missing_docs)]
 
 pub mod analytic;

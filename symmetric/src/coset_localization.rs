@@ -35,7 +35,7 @@ pub struct SymmetricOptions {
     /// Where 𝒢0 comes from.
     pub symmetry: Symmetry,
     /// The ball radius α of eq. 15, a length: a step may move the points by at most α (RMS, to
-    /// first order; [`crate::lsp`]). With FSL it gives "FSL with bound constraints"; SFSL
+    /// first order). With FSL it gives "FSL with bound constraints"; SFSL
     /// defaults to ρ/2 ([`crate::DEFAULT_BALL_FRACTION`]); TSL and STSL ignore it.
     pub ball_radius: Option<f64>,
     /// Overrides the algorithm's line search.

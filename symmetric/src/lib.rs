@@ -1,4 +1,6 @@
-//! # `symmetric`: workpiece localization on SE(3)/G0
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! When the probed faces are symmetric (a plane, a cylinder, a paraboloid, two intersecting
 //! planes) the motions of their symmetry subgroup G0 leave every face on itself, so no set of
@@ -16,7 +18,7 @@
 //! - **STSL**: TSL with λ from the line search of eq. 12, min over λ ∈ (0, 1] of
 //!   Σ w_i ‖g⁻¹y_i − e^{λm̂} x_i‖² (a sufficient-decrease search, [`LineSearch`]);
 //! - **SFSL**: the ball-constrained FSL of eq. 15 (‖m‖ ≤ α, through the SVD and the secular
-//!   equation, [`lsp`]) with a line search; FSL with a ball radius and no line search is the
+//!   equation) with a line search; FSL with a ball radius and no line search is the
 //!   paper's "FSL with bound constraints".
 //!
 //! SFSL's line search: eq. 13 as printed (the tangent-plane objective along e^{−λm̂} with the
@@ -46,36 +48,6 @@
 //! here by QR and SVD instead. Eq. 10 prints two levers for S, x_i and g⁻¹y_i; the linearization
 //! of eq. 8 has g⁻¹y_i, which is used.
 //!
-//! ## Example
-//! A cylinder (G0 = rotation about and translation along the axis): four motions are determined.
-//! ```
-//! use lie::{Twist, SE3};
-//! use localize::{Measurement, Problem};
-//! use nalgebra::Vector3;
-//! use surfaces::analytic::Cylinder;
-//! use surfaces::{AnySurface, Face, Model};
-//! use symmetric::{symmetric_localize, Algorithm, SymmetricOptions};
-//!
-//! let face = Face::new("bore", AnySurface::Cylinder(Cylinder::new(10.0)?), SE3::identity());
-//! let model = Model::new("bore", "mm", vec![face])?;
-//! let truth = SE3::from_yaw_pitch_roll(0.2, 0.1, -0.1, Vector3::new(5.0, -3.0, 2.0));
-//! let mut points = Vec::new();
-//! for i in 0..12 {
-//!     let (u, v) = (i as f64 * 0.5, -20.0 + 4.0 * i as f64);
-//!     let x = model.face("bore")?.point(u, v);
-//!     points.push(Measurement::new(truth.act_point(&x), "bore"));
-//! }
-//! let problem = Problem::new(model, &points)?;
-//! // A start 1.3° and 0.5 mm away (from R = I with the centroids matched this example has a
-//! // local minimum with an rms residual of 2 mm: global search is the caller's choice).
-//! let start = truth * SE3::exp(&Twist::new(Vector3::new(0.5, 0.2, 0.1), Vector3::new(0.02, 0.01, 0.0)));
-//! let r = symmetric_localize(&problem, Algorithm::Sfsl, &start, &SymmetricOptions::default(), None)?;
-//! assert_eq!(r.free_twists.len(), 2);
-//! assert!(r.run.iterations <= 5);
-//! let d = r.distance_to(&truth);
-//! assert!(d.rotation < 1e-9 && d.translation < 1e-9);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 #![deny(missing_docs)]
 
 mod coset_localization;

@@ -84,7 +84,7 @@ pub struct SymmetricUpdate {
 
 impl SymmetricUpdate {
     /// The update of `algorithm` over the span of `m0` (twists about the model origin, model
-    /// frame), with the ball ‖m‖ ≤ `ball_radius` (a length, see [`crate::lsp`]); SFSL without a
+    /// frame), with the ball ‖m‖ ≤ `ball_radius` (a length); SFSL without a
     /// radius uses [`DEFAULT_BALL_FRACTION`]·ρ. The radius must be positive and finite (checked
     /// by [`crate::SymmetricOptions::validate`]).
     pub fn new(algorithm: Algorithm, m0: Vec<Twist<f64>>, ball_radius: Option<f64>) -> Self {

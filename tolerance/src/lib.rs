@@ -1,4 +1,6 @@
-//! # `tolerance`: how far a localization can be trusted, and how far the faces are from nominal
+#![doc = include_str!("../README.md")]
+//!
+//! # The mathematics
 //!
 //! A pose from `localize` or `symmetric` is only usable on a shop floor with a statement of its
 //! accuracy (thesis Chapter 3, §6.4.3). [`reliability()`] gives two upper bounds of the
@@ -49,46 +51,8 @@
 //! [`elements`] fits geometric elements with free size (line, plane, circle, sphere, cylinder,
 //! cone, torus; Gaussian, Chebyshev, maximum inscribed and minimum circumscribed), in the
 //! conventions of NIST ATS, with standard uncertainties; its module docs give the maths and the
-//! solver policy. A bore of diameter 20 mm probed on 8 points at two heights:
-//! ```
-//! use nalgebra::Vector3;
-//! use tolerance::elements::{fit, Element, ElementKind, FitMethod};
+//! solver policy (the README shows a bore fitted).
 //!
-//! let points: Vec<Vector3<f64>> = (0..8)
-//!     .map(|i| {
-//!         let t = i as f64 * std::f64::consts::TAU / 8.0;
-//!         Vector3::new(100.0 + 10.0 * t.cos(), 50.0 + 10.0 * t.sin(), (i % 2) as f64 * 15.0)
-//!     })
-//!     .collect();
-//! let bore = fit(ElementKind::Cylinder, &points, FitMethod::LeastSquares)?;
-//! let Element::Cylinder { point, direction, radius } = bore.element else { unreachable!() };
-//! assert!((2.0 * radius - 20.0).abs() < 1e-9);
-//! assert!(direction.z.abs() > 1.0 - 1e-12);
-//! assert!((point.xy() - nalgebra::Vector2::new(100.0, 50.0)).norm() < 1e-9);
-//! # Ok::<(), tolerance::Error>(())
-//! ```
-//!
-//! ## Example
-//! ```
-//! use lie::{random::Rng, SE3};
-//! use localize::{localize, simulate::sample, HongTan, LocalizeOptions, Problem};
-//! use nalgebra::Vector3;
-//! use surfaces::Model;
-//!
-//! let model = Model::catalog("bracket")?;
-//! let truth = SE3::from_yaw_pitch_roll(0.3, 0.1, -0.2, Vector3::new(100.0, 50.0, 20.0));
-//! let points = sample(&model, &truth, 70, &mut Rng::new(1), 0.0, 0.01);
-//! let problem = Problem::new(model, &points)?;
-//! let fit = localize(&problem, &mut HongTan, &truth, &LocalizeOptions::default(), None)?;
-//! let rel = tolerance::reliability(&problem, &fit.pose, problem.symmetry(), 0.99)?;
-//! assert_eq!(rel.dof, 64);
-//! let error = (fit.pose.translation() - truth.translation()).norm();
-//! assert!(error < rel.covariance.bounds.translation_bound);
-//! for zone in tolerance::tolerance_zones(&problem, &fit.pose)? {
-//!     assert!(zone.form_zone <= zone.profile_zone + 1e-12);
-//! }
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 #![deny(missing_docs)]
 
 pub mod elements;

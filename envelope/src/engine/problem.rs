@@ -67,7 +67,7 @@ impl StepBasis {
 }
 
 /// One problem of the engine: its convex subproblem at a linearization, its true merit, and an
-/// optional second-order correction. [`Slp`] runs it on the executor.
+/// optional second-order correction. [`Slp`](super::Slp) runs it on the executor.
 pub trait SlpProblem: Send + Sync + core::fmt::Debug {
     /// Its name.
     fn name(&self) -> &'static str;
