@@ -21,7 +21,7 @@ pub enum Error {
         what: &'static str,
     },
     /// A negative or zero total weight.
-    #[error("measurement {index} has weight {weight}; weights must be positive")]
+    #[error("measurement {index} has weight {}; weights must be positive and at most {:e}", surfaces::limits::short(*weight), crate::problem::MAX_WEIGHT)]
     BadWeight {
         /// Index of the measurement.
         index: usize,

@@ -60,7 +60,7 @@ pub use driver::{localize, localize_warm};
 pub use error::{Error, Result};
 pub use linear::DEFAULT_RANK_TOLERANCE;
 pub use options::{Acceptance, LocalizeOptions, RelativeTest};
-pub use problem::{measured_symmetry, Measurement, Problem};
+pub use problem::{measured_symmetry, Measurement, Problem, MAX_WEIGHT};
 pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
 pub use robust::{robust_localize, Kernel, RobustOptions, RobustResult};
 pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};

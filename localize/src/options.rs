@@ -165,7 +165,7 @@ impl LocalizeOptions {
         if !(self.relative_decrease.is_finite() && self.relative_decrease >= 0.0) {
             return bad(
                 "relative_decrease",
-                self.relative_decrease.to_string(),
+                surfaces::limits::short(self.relative_decrease),
                 "must be a non-negative number",
             );
         }
@@ -176,7 +176,11 @@ impl LocalizeOptions {
         ] {
             if let Some(v) = v {
                 if !(v.is_finite() && v >= 0.0) {
-                    return bad(name, v.to_string(), "must be a non-negative number");
+                    return bad(
+                        name,
+                        surfaces::limits::short(v),
+                        "must be a non-negative number",
+                    );
                 }
             }
         }
@@ -186,14 +190,14 @@ impl LocalizeOptions {
         {
             return bad(
                 "rank_tolerance",
-                self.rank_tolerance.to_string(),
+                surfaces::limits::short(self.rank_tolerance),
                 "must lie in (0, 1)",
             );
         }
         if !(self.divergence_factor.is_finite() && self.divergence_factor > 1.0) {
             return bad(
                 "divergence_factor",
-                self.divergence_factor.to_string(),
+                surfaces::limits::short(self.divergence_factor),
                 "must be greater than 1",
             );
         }

@@ -7,6 +7,10 @@ use lie::{Subalgebra, SE3};
 use nalgebra::Vector3;
 use surfaces::Model;
 
+/// The largest weight of a measurement (weights are relative: beyond this their squares
+/// overflow the objective's digits).
+pub const MAX_WEIGHT: f64 = 1e12;
+
 /// One measured point.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -125,7 +129,7 @@ impl Problem {
                     what: "offset",
                 });
             }
-            if m.weight <= 0.0 {
+            if !(m.weight > 0.0 && m.weight <= MAX_WEIGHT) {
                 return Err(Error::BadWeight {
                     index: i,
                     weight: m.weight,

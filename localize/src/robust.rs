@@ -172,7 +172,9 @@ impl RobustOptions {
         self
     }
 
-    pub(crate) fn validate(&self) -> Result<()> {
+    /// Rejects a non-positive constant, scale or gate, a trim fraction outside (0, 1], and
+    /// options without a kernel, a trim or a gate.
+    pub fn validate(&self) -> Result<()> {
         let bad = |name: &'static str, v: f64| Error::BadOption {
             name,
             value: surfaces::limits::short(v),

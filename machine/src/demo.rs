@@ -16,6 +16,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use surfaces::Model;
 
+/// The largest probe noise σ of the demonstration (mm).
+pub const MAX_NOISE: f64 = 1.0;
+/// The largest stylus radius of the demonstration (mm).
+pub const MAX_STYLUS_RADIUS: f64 = 50.0;
+
 /// Options of the demonstration.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -105,16 +110,16 @@ pub fn run_demo(
     let model = Model::catalog(&options.workpiece).map_err(|_| {
         SetupError::BadOption("workpiece", "not a catalog model (see cas model --list)")
     })?;
-    if !(options.noise >= 0.0 && options.noise.is_finite()) {
+    if !(0.0..=MAX_NOISE).contains(&options.noise) {
         return Err(SetupError::BadOption(
             "noise",
-            "must be a non-negative number",
+            "must lie between 0 and 1 mm (the probe's σ along its direction)",
         ));
     }
-    if !(options.stylus_radius >= 0.0 && options.stylus_radius.is_finite()) {
+    if !(0.0..=MAX_STYLUS_RADIUS).contains(&options.stylus_radius) {
         return Err(SetupError::BadOption(
             "stylus radius",
-            "must be a non-negative number",
+            "must lie between 0 and 50 mm",
         ));
     }
     let (truth, guess) = hidden_pose_and_guess(options.seed);

@@ -471,6 +471,70 @@ fn ply_and_xyz_scan_readers() {
     }
 }
 
+/// Binary PLY: the header's numbers changed, bytes of the data flipped, the data truncated or
+/// extended, through `cas localize`: never a panic or a hang, exit 2 with one line.
+#[test]
+fn binary_ply_reader() {
+    let d = dir("binary-ply");
+    let p = d.join("scan.ply");
+    let pts: Vec<nalgebra::Vector3<f64>> = (0..30)
+        .map(|k| {
+            let w = k as f64 * 0.7;
+            nalgebra::Vector3::new(40.0 + 8.0 * w.cos(), 20.0 + 8.0 * w.sin(), (k % 4) as f64)
+        })
+        .collect();
+    let good = machine::io::write_ply(&pts);
+    let header_end = good.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+    let args = s(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        p.to_str().unwrap(),
+        "--max-iterations",
+        "5",
+    ]);
+    let mut rng = Rng::new(seed() + 29);
+    let mut findings = Vec::new();
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    for k in 0..budget() {
+        let mut bytes = good.clone();
+        match k % 4 {
+            // The header as text, mutated (counts, types, names, versions).
+            0 => {
+                let head = String::from_utf8_lossy(&good[..header_end]).into_owned();
+                let mut b = mutate(&head, &mut rng).into_bytes();
+                b.extend_from_slice(&good[header_end..]);
+                bytes = b;
+            }
+            // Bytes of the data flipped (NaN, infinities, huge coordinates).
+            1 => {
+                for _ in 0..1 + (rng.range(0.0, 4.0) as usize) {
+                    let i = header_end + rng.range(0.0, (good.len() - header_end) as f64) as usize;
+                    bytes[i.min(good.len() - 1)] ^= 1 << (rng.range(0.0, 8.0) as u32);
+                }
+            }
+            // Truncated.
+            2 => bytes
+                .truncate(header_end + rng.range(0.0, (good.len() - header_end) as f64) as usize),
+            // Extended.
+            _ => bytes.extend(std::iter::repeat_n(0x7f, 1 + rng.range(0.0, 40.0) as usize)),
+        }
+        std::fs::write(&p, &bytes).unwrap();
+        if let Err(f) = run_cas(&args) {
+            let keep = p.with_extension(format!("finding-{k}"));
+            let _ = std::fs::write(&keep, &bytes);
+            findings.push(format!(
+                "binary ply #{k}: {f} (input kept in {})",
+                keep.display()
+            ));
+        }
+    }
+    std::panic::set_hook(hook);
+    assert!(findings.is_empty(), "{}", findings.join("\n"));
+}
+
 #[test]
 fn step_reader() {
     // OCCT corpus parts, mutated, through cas model info and cas deviations (import, loops,

@@ -170,8 +170,8 @@ fn bad_scans_exit_2_with_the_reason() {
     bad[1].x = f64::NAN;
     let nan = ply(&bad, "binary_little_endian", true);
     let cases: Vec<(Vec<u8>, &str, &str)> = vec![
-        (good[..good.len() - 100].to_vec(), "scan.ply", "PLY"),
-        (b"not a ply\n1 2 3\n".to_vec(), "scan.ply", "PLY header"),
+        (good[..good.len() - 100].to_vec(), "scan.ply", "truncated"),
+        (b"not a ply\n1 2 3\n".to_vec(), "scan.ply", ":1: not a PLY file"),
         (
             b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n".to_vec(),
             "scan.ply",
@@ -194,7 +194,45 @@ fn bad_scans_exit_2_with_the_reason() {
         (
             b"ply\nformat binary_little_endian 1.0\nelement vertex 99999999999999\nproperty float x\nproperty float y\nproperty float z\nend_header\nabcdefghijkl".to_vec(),
             "scan.ply",
-            "expected 99999999999999, got 1",
+            ":3: element 'vertex' declares 99999999999999 items, more than",
+        ),
+        (
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 999999\nproperty float x\nproperty float y\nproperty float z\nend_header\nabcdefghijkl".to_vec(),
+            "scan.ply",
+            "but the file holds 12",
+        ),
+        // An element of items without properties (each item is 0 bytes: reading 10^15 of them
+        // would never end).
+        (
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nelement empty 1000000000\nend_header\nabcdefghijkl".to_vec(),
+            "scan.ply",
+            ":7: element 'empty' declares 1000000000 items but no properties",
+        ),
+        (
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nelement empty 1000000000000000\nend_header\nabcdefghijkl".to_vec(),
+            "scan.ply",
+            ":7: element 'empty' declares 1000000000000000 items, more than",
+        ),
+        // Extra numbers on an ASCII line, named by the file's own line.
+        (
+            b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5 6 7\n".to_vec(),
+            "scan.ply",
+            ":9: vertex 1: '7' follows its 3 properties",
+        ),
+        (
+            b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nproperty float z\nend_header\n1 2 3\n".to_vec(),
+            "scan.ply",
+            ":5: element 'vertex' has the property 'x' twice",
+        ),
+        (
+            b"ply\nformat ascii 2.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n".to_vec(),
+            "scan.ply",
+            ":2: PLY format version 2.0 is not supported",
+        ),
+        (
+            b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 two 3\n".to_vec(),
+            "scan.ply",
+            ":8: vertex 0: property 'y' is 'two', not a number",
         ),
         (b"1 2 3\n4 5 nan\n".to_vec(), "scan.xyz", "must be finite"),
         (b"1 2 nan\n4 5 6\n".to_vec(), "scan.xyz", "must be finite"),
@@ -218,6 +256,8 @@ fn bad_scans_exit_2_with_the_reason() {
             assert_eq!(out.status.code(), Some(2), "{cmd:?} {reason}: {err}");
             assert!(err.contains(reason), "{cmd:?}: {err}");
             assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+            // Messages are for people: no Rust debug structures.
+            assert!(!err.contains("Some(") && !err.contains("{ "), "{err}");
         }
     }
 }

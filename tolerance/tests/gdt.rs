@@ -521,6 +521,25 @@ fn bad_specifications_say_what_is_wrong() {
     let mut unknown = abc();
     unknown.insert("D".into(), DatumSpec::new(&["f999"], DatumMethod::Ls));
     assert!(run(Spec::new(unknown, vec![])).contains("face \"f999\" is not in the model"));
+    // A specification without controls evaluates nothing: an error, not an empty pass.
+    let e = run(Spec::new(abc(), vec![]));
+    assert!(e.contains("has no controls"), "{e}");
+    // Inverted or negative size limits are not limits of a diameter.
+    for size in [
+        Size::new(8.0, -0.1, 0.0),
+        Size::new(-8.0, 0.1, 0.0),
+        Size::new(8.0, 0.0, 9.0),
+    ] {
+        let e = run(Spec::new(
+            abc(),
+            vec![
+                ControlSpec::new("p", Characteristic::Position, &["H1"], 0.1)
+                    .with_datums(&["A", "B", "C"])
+                    .with_modifier(Modifier::Mmc, size),
+            ],
+        ));
+        assert!(e.contains("are not limits of a diameter"), "{e}");
+    }
     // Position to A alone: the translations along A are free.
     let e = run(Spec::new(
         abc(),

@@ -55,8 +55,18 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         stylus_radius: a.stylus_radius,
         ..DemoOptions::default()
     };
-    let run =
-        run_demo(&options, Some(&mut Progress(io))).map_err(|e| Failure::input(e.to_string()))?;
+    let run = run_demo(&options, Some(&mut Progress(io))).map_err(|e| match e {
+        crate::pipeline::SetupError::BadOption(option, reason) => Failure::input(format!(
+            "--{} {}: {reason}",
+            option.replace(' ', "-"),
+            match option {
+                "noise" => surfaces::limits::short(options.noise),
+                "stylus radius" => surfaces::limits::short(options.stylus_radius),
+                _ => options.workpiece.clone(),
+            }
+        )),
+        other => Failure::input(other.to_string()),
+    })?;
     let files = write_outputs(&run, &options, std::path::Path::new(&a.out))
         .map_err(|e| Failure::input(format!("{}: cannot write: {e}", a.out)))?;
     if a.json {

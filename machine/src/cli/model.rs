@@ -258,5 +258,5 @@ fn write_json(path: &str, value: &serde_json::Value) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value)
         .map_err(|e| Failure(1, format!("cannot write JSON: {e}")))?;
     std::fs::write(path, format!("{text}\n"))
-        .map_err(|e| Failure(1, format!("{path}: cannot write: {e}")))
+        .map_err(|e| Failure::input(format!("{path}: cannot write: {e}")))
 }

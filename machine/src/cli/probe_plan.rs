@@ -29,10 +29,6 @@ pub struct Args {
 
 /// Runs `cas probe-plan`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let m = load_model(&a.model)?;
-    let index = m
-        .face_index(&a.face)
-        .ok_or_else(|| Failure::input(format!("{}: no face '{}'", a.model, a.face)))?;
     let (nu, nv) = a
         .grid
         .split_once(['x', 'X'])
@@ -49,12 +45,26 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 a.grid
             ))
         })?;
-    if !(a.clearance > 0.0 && a.clearance.is_finite()) {
+    if !(a.clearance > 0.0 && a.clearance <= crate::io::MAX_COORDINATE) {
         return Err(Failure::input(format!(
-            "--clearance {}: must be a positive number",
-            a.clearance
+            "--clearance {}: must be a positive distance of at most {:e} model units",
+            surfaces::limits::short(a.clearance),
+            crate::io::MAX_COORDINATE
         )));
     }
+    let m = load_model(&a.model)?;
+    let index = m.face_index(&a.face).ok_or_else(|| {
+        Failure::input(format!(
+            "{}: no face '{}'; its faces are {}",
+            a.model,
+            a.face,
+            m.faces()
+                .iter()
+                .map(|f| f.id())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })?;
     let pose = match &a.init {
         Some(path) => load_pose(path)?,
         None => lie::SE3::identity(),
@@ -69,6 +79,12 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         0.1,
         a.clearance,
     );
+    if plan.is_empty() {
+        return Err(Failure::input(format!(
+            "{}: no probe point can be planned on face '{}' (its parameter box is unbounded or has no extent): plan the points by hand",
+            a.model, a.face
+        )));
+    }
     let mut s = String::from("x,y,z,nx,ny,nz,start_x,start_y,start_z,face\n");
     for (k, p) in plan.iter().enumerate() {
         let x = pose.act_point(&p.point);

@@ -30,9 +30,17 @@ pub struct Args {
 
 /// Runs `cas toolpath`.
 pub fn run(a: Args, _io: &mut Streams<'_>) -> Result<u8, Failure> {
+    let options = ToolpathOptions::new(a.chord_tol, a.decimals);
+    options.validate().map_err(|e| {
+        Failure::input(format!(
+            "--{} {}: {}",
+            e.option.replace('_', "-").replace("tolerance", "tol"),
+            e.value,
+            e.reason
+        ))
+    })?;
     let pose = load_pose(&a.transform)?;
     let text = read_file(&a.input)?;
-    let options = ToolpathOptions::new(a.chord_tol, a.decimals);
     let result = if a.input.to_ascii_lowercase().ends_with(".csv") {
         transform_cl(&text, &pose, &options)
     } else {

@@ -61,11 +61,16 @@ fn read_points(text: &str, file: &str, unlabelled: bool) -> Result<Vec<Measureme
         let weight = match iw {
             Some(k) => {
                 let w = number(cells, k, "weight", file, line)?;
-                if w <= 0.0 {
+                if !(w > 0.0 && w <= localize::MAX_WEIGHT) {
                     return Err(InputError::new(
                         file,
                         line,
-                        format!("column {} (weight): {w} must be positive", k + 1),
+                        format!(
+                            "column {} (weight): {} must be positive and at most {:e} (weights are relative)",
+                            k + 1,
+                            surfaces::limits::short(w),
+                            localize::MAX_WEIGHT
+                        ),
                     ));
                 }
                 w

@@ -11,6 +11,10 @@ pub fn transform_cl(
     pose: &SE3<f64>,
     options: &ToolpathOptions,
 ) -> Result<String, ToolpathError> {
+    options.validate().map_err(|e| ToolpathError {
+        line: 0,
+        message: e.to_string(),
+    })?;
     let mut out = String::new();
     let mut header: Option<Vec<String>> = None;
     let d = options.decimals;
@@ -61,9 +65,14 @@ pub fn transform_cl(
             format!("{:.d$}", p.z),
         ];
         if vals.len() == 6 {
-            let a = pose
-                .rotation()
-                .act(&Vector3::new(vals[3], vals[4], vals[5]));
+            let axis = Vector3::new(vals[3], vals[4], vals[5]);
+            if !(axis.norm() > 1e-9) {
+                return Err(ToolpathError {
+                    line,
+                    message: "the tool axis (i, j, k) is zero: give its direction".into(),
+                });
+            }
+            let a = pose.rotation().act(&axis);
             fields.extend([
                 format!("{:.6}", a.x),
                 format!("{:.6}", a.y),

@@ -43,6 +43,22 @@ impl Default for ToolpathOptions {
     }
 }
 
+/// The most decimals a coordinate is written with (f64 holds about 16 significant digits).
+pub const MAX_DECIMALS: usize = 12;
+
+/// An option of the transformation out of its range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{option} {value}: {reason}")]
+#[non_exhaustive]
+pub struct OptionError {
+    /// The option (`chord_tolerance`, `decimals`).
+    pub option: &'static str,
+    /// Its value as given.
+    pub value: String,
+    /// What it must be.
+    pub reason: String,
+}
+
 impl ToolpathOptions {
     /// Options with this chordal tolerance and number of decimals.
     pub fn new(chord_tolerance: f64, decimals: usize) -> Self {
@@ -50,5 +66,27 @@ impl ToolpathOptions {
             chord_tolerance,
             decimals,
         }
+    }
+
+    /// Rejects a chordal tolerance that is not a positive finite number and more than
+    /// [`MAX_DECIMALS`] decimals.
+    pub fn validate(&self) -> Result<(), OptionError> {
+        if !(self.chord_tolerance.is_finite() && self.chord_tolerance > 0.0) {
+            return Err(OptionError {
+                option: "chord_tolerance",
+                value: surfaces::limits::short(self.chord_tolerance),
+                reason: "must be a positive number (program units, e.g. 0.001)".into(),
+            });
+        }
+        if self.decimals > MAX_DECIMALS {
+            return Err(OptionError {
+                option: "decimals",
+                value: self.decimals.to_string(),
+                reason: format!(
+                    "at most {MAX_DECIMALS} decimals are written (a double holds about 16 digits)"
+                ),
+            });
+        }
+        Ok(())
     }
 }

@@ -8,7 +8,6 @@ use serde_json::Value;
 pub(super) struct Source<'t> {
     pub(super) text: &'t str,
     pub(super) positions: bool,
-    pub(super) ids: Value,
 }
 
 impl Source<'_> {
@@ -51,7 +50,7 @@ pub(super) fn part<T: serde::de::DeserializeOwned>(
             format!("faces[{i}].surface.{inner_path}")
         };
         let position = src.absolute(t, inner.line(), inner.column());
-        structural(path, inner.to_string(), &src.ids, position)
+        structural(path, inner.to_string(), src.text, position)
     })
 }
 
@@ -67,9 +66,11 @@ fn split_face_path(path: &str) -> Option<(usize, &str)> {
 pub(super) fn structural(
     path: String,
     message: String,
-    ids: &Value,
+    text: &str,
     position: Option<(usize, usize)>,
 ) -> Error {
+    // Only on an error: the document as a value, for the id of the face the path names.
+    let ids: Value = serde_json::from_str(text).unwrap_or(Value::Null);
     let face = split_face_path(&path).map(|(i, field)| {
         let id = ids
             .get("faces")

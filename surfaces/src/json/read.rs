@@ -15,7 +15,6 @@ use crate::swept::{Extrusion, Revolution};
 use lie::SE3;
 use nalgebra::Vector3;
 use serde_json::value::RawValue;
-use serde_json::Value;
 
 /// A surface document as a surface of this crate in its local frame, and its placement.
 trait Build {
@@ -294,7 +293,7 @@ fn read_surface(
         structural(
             format!("faces[{i}].surface{field}"),
             message,
-            &src.ids,
+            src.text,
             src.absolute(t, 1, 1),
         )
     };
@@ -371,33 +370,43 @@ fn face(src: &Source<'_>, i: usize, doc: &FaceDoc<&RawValue>) -> Result<Face> {
     Ok(face)
 }
 
+/// A syntax error of the JSON text.
+fn invalid_json(e: &serde_json::Error) -> Error {
+    Error::Model(format!(
+        "invalid JSON at line {}, column {}: {}",
+        e.line(),
+        e.column(),
+        strip_position(&e.to_string())
+    ))
+}
+
 pub(super) fn parse(text: &str, positions: bool) -> Result<Model> {
-    // The document as a value first: a syntax error, and the face ids for the messages.
-    let ids: Value = serde_json::from_str(text).map_err(|e| {
-        Error::Model(format!(
-            "invalid JSON at line {}, column {}: {}",
-            e.line(),
-            e.column(),
-            strip_position(&e.to_string())
-        ))
-    })?;
-    if !ids.is_object() {
+    // The document is read once, without a value tree of it (memory in proportion to the
+    // text): the face ids that messages name are looked up only when there is an error.
+    if !text.trim_start().starts_with('{') {
+        if let Err(e) = serde_json::from_str::<serde::de::IgnoredAny>(text) {
+            return Err(invalid_json(&e));
+        }
         return Err(Error::Model(
             "the model must be a JSON object with 'faces'".into(),
         ));
     }
-    let src = Source {
-        text,
-        positions,
-        ids,
-    };
+    let src = Source { text, positions };
     let mut de = serde_json::Deserializer::from_str(text);
     let doc: ModelDoc<&RawValue> = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
+        if matches!(
+            inner.classify(),
+            serde_json::error::Category::Syntax | serde_json::error::Category::Eof
+        ) {
+            return invalid_json(&inner);
+        }
         let position = positions.then(|| (inner.line(), inner.column()));
-        structural(path, inner.to_string(), &src.ids, position)
+        structural(path, inner.to_string(), text, position)
     })?;
+    // Trailing characters after the object are a syntax error too.
+    de.end().map_err(|e| invalid_json(&e))?;
     let faces = doc
         .faces
         .iter()

@@ -81,7 +81,18 @@ impl<'x> Reader<'x> {
         {
             return Err(self.err(Some(n), "the coordinates must be 2 or 3 finite numbers"));
         }
-        Ok(Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0)) * self.scale)
+        let p = Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0)) * self.scale;
+        if let Some(x) = p.iter().find(|x| x.abs() > crate::limits::MAX_SIZE) {
+            return Err(self.err(
+                Some(n),
+                format!(
+                    "the coordinate {} mm is beyond the supported ±{:e} mm: the file is corrupt or in other units",
+                    crate::limits::short(*x),
+                    crate::limits::MAX_SIZE
+                ),
+            ));
+        }
+        Ok(p)
     }
     /// A DIRECTION, normalized.
     pub(crate) fn direction(&self, n: u64) -> R<Vector3<f64>> {

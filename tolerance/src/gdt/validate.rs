@@ -3,10 +3,34 @@
 //! datums that are defined and referenced once.
 
 use super::nominal::Nominal;
-use super::spec::{Boundary, Characteristic, DatumRef, Modifier, Spec};
+use super::spec::{Boundary, Characteristic, DatumRef, Modifier, Size, Spec};
 use crate::error::{Error, Result};
 use localize::Measurement;
 use surfaces::Model;
+
+/// A feature of size's limits: a positive nominal diameter, deviations ≥ 0 (the limits are
+/// nominal + plus and nominal − minus), a lower limit above zero, all finite.
+fn check_size(s: &Size, what: &str) -> Result<()> {
+    let ok = s.nominal.is_finite()
+        && s.plus.is_finite()
+        && s.minus.is_finite()
+        && s.nominal > 0.0
+        && s.plus >= 0.0
+        && s.minus >= 0.0
+        && s.nominal - s.minus > 0.0;
+    if ok {
+        return Ok(());
+    }
+    Err(Error::gdt(
+        what,
+        format!(
+            "the size limits (nominal {}, plus {}, minus {}) are not limits of a diameter: the nominal must be positive, plus and minus ≥ 0 (the limits are nominal + plus and nominal − minus), and the lower limit above 0",
+            surfaces::limits::short(s.nominal),
+            surfaces::limits::short(s.plus),
+            surfaces::limits::short(s.minus)
+        ),
+    ))
+}
 
 pub(crate) fn validate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<()> {
     let ids: Vec<&str> = model.faces().iter().map(|f| f.id()).collect();
@@ -35,15 +59,31 @@ pub(crate) fn validate(model: &Model, measurements: &[Measurement], spec: &Spec)
     };
     for (l, d) in &spec.datums {
         check_faces(&d.faces, &format!("datum {l}"))?;
+        if let Some(s) = &d.size {
+            check_size(s, &format!("datum {l}"))?;
+        }
     }
+    if spec.controls.is_empty() {
+        return Err(Error::gdt(
+            "the specification",
+            "has no controls: give at least one in \"controls\": [{\"id\": …, \"characteristic\": …, \"faces\": […], \"tolerance\": …}]",
+        ));
+    }
+
     for c in &spec.controls {
         let what = format!("control {} ({})", c.id, c.characteristic.as_str());
         check_faces(&c.faces, &what)?;
         if !(c.tolerance.is_finite() && c.tolerance >= 0.0) {
             return Err(Error::gdt(
                 &what,
-                format!("the tolerance {} must be a number ≥ 0", c.tolerance),
+                format!(
+                    "the tolerance {} must be a number ≥ 0",
+                    surfaces::limits::short(c.tolerance)
+                ),
             ));
+        }
+        if let Some(s) = &c.size {
+            check_size(s, &what)?;
         }
         let face = model.face(&c.faces[0])?;
         let n = Nominal::of(face);

@@ -113,10 +113,36 @@ pub(super) fn local_options(a: &Args) -> Result<LocalizeOptions, Failure> {
     if let Some(t) = a.tolerance {
         options.relative_decrease = t;
     }
-    options
-        .validate()
-        .map_err(|e| Failure::input(e.to_string()))?;
+    options.validate().map_err(option_failure)?;
     Ok(options)
+}
+
+/// The command-line flag of a library option.
+const FLAGS: [(&str, &str); 6] = [
+    ("max_iterations", "--max-iterations"),
+    ("relative_decrease", "--tolerance"),
+    ("robust trim", "--trim"),
+    ("robust gate", "--max-distance"),
+    ("robust scale", "--robust KERNEL:SCALE"),
+    ("robust constant", "--robust-constant"),
+];
+
+/// An invalid option, named by its flag (never blamed on a file).
+fn option_failure(e: localize::Error) -> Failure {
+    match e {
+        localize::Error::BadOption {
+            name,
+            value,
+            reason,
+        } => {
+            let flag = FLAGS
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map_or(name, |(_, f)| *f);
+            Failure::input(format!("{flag} {value}: {reason}"))
+        }
+        other => Failure::input(other.to_string()),
+    }
 }
 
 /// The robust options of the arguments, if any was asked for.
@@ -155,6 +181,7 @@ pub(super) fn robust_options(
     o.scale = scale;
     o.trim = a.trim;
     o.gate = a.max_distance;
+    o.validate().map_err(option_failure)?;
     Ok(Some(o))
 }
 

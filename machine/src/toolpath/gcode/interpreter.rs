@@ -266,16 +266,16 @@ pub fn moves(text: &str) -> Result<Vec<Move>, ToolpathError> {
 pub const MAX_CHORDS: usize = 1_000_000;
 
 /// Points along an arc move at most `tolerance` from the arc (chordal deviation), end included,
-/// start excluded (program coordinates), at most [`MAX_CHORDS`] of them (beyond that the
-/// tolerance is below the rounding of the radius: the chords are as close as f64 allows).
-pub fn linearize(m: &Move, tolerance: f64) -> Vec<Vector3<f64>> {
+/// start excluded (program coordinates). An arc that needs more than [`MAX_CHORDS`] chords for
+/// the tolerance is refused: `Err` holds the smallest tolerance that [`MAX_CHORDS`] chords meet.
+pub fn linearize(m: &Move, tolerance: f64) -> Result<Vec<Vector3<f64>>, f64> {
     let MoveKind::Arc {
         clockwise,
         center,
         normal,
     } = m.kind
     else {
-        return vec![m.end];
+        return Ok(vec![m.end]);
     };
     let (e1, e2) = match normal {
         n if n == Vector3::z() => (Vector3::x(), Vector3::y()),
@@ -291,11 +291,12 @@ pub fn linearize(m: &Move, tolerance: f64) -> Vec<Vector3<f64>> {
         2.0 * (1.0 - tolerance / rs).acos()
     };
     let n = (sweep.abs() / max_step).ceil();
-    let n = if n.is_finite() {
-        (n as usize).clamp(1, MAX_CHORDS)
-    } else {
-        MAX_CHORDS
-    };
+    if !(n <= MAX_CHORDS as f64) {
+        // The tolerance at which MAX_CHORDS chords suffice: each spans sweep / MAX_CHORDS.
+        let step = sweep.abs() / MAX_CHORDS as f64;
+        return Err(rs * (1.0 - (0.5 * step).cos()) * (1.0 + 1e-9));
+    }
+    let n = (n as usize).max(1);
     let a0 = (m.start - center)
         .dot(&e2)
         .atan2((m.start - center).dot(&e1));
@@ -303,7 +304,7 @@ pub fn linearize(m: &Move, tolerance: f64) -> Vec<Vector3<f64>> {
         normal.dot(&(m.start - center)),
         normal.dot(&(m.end - center)),
     );
-    (1..=n)
+    Ok((1..=n)
         .map(|i| {
             let t = i as f64 / n as f64;
             if i == n {
@@ -312,5 +313,5 @@ pub fn linearize(m: &Move, tolerance: f64) -> Vec<Vector3<f64>> {
             let a = a0 + sweep * t;
             center + (e1 * a.cos() + e2 * a.sin()) * rs + normal * (h0 + (h1 - h0) * t)
         })
-        .collect()
+        .collect())
 }

@@ -25,6 +25,51 @@ pub(crate) struct Block {
     pub(crate) passthrough: bool,
 }
 
+/// The modal groups of G-codes (RS-274/NGC): one word of each per block.
+const MODAL_GROUPS: [(&str, &[f64]); 4] = [
+    ("motion", &[0.0, 1.0, 2.0, 3.0]),
+    ("plane", &[17.0, 18.0, 19.0]),
+    ("units", &[20.0, 21.0]),
+    ("distance mode", &[90.0, 91.0]),
+];
+
+/// Two words that contradict each other in one block: the same axis, feed, speed, tool or
+/// line-number word twice, or two G-codes of one modal group. (A controller would act on one of
+/// them; which one differs between controllers, so the program is refused.)
+fn check_conflicts(words: &[Word], line: usize) -> Result<(), ToolpathError> {
+    for (i, a) in words.iter().enumerate() {
+        for b in &words[i + 1..] {
+            if a.letter != b.letter {
+                continue;
+            }
+            let same_group = |g: &[f64]| g.contains(&a.value) && g.contains(&b.value);
+            let conflict = match a.letter {
+                'G' => MODAL_GROUPS
+                    .iter()
+                    .find(|(_, g)| same_group(g))
+                    .map(|(n, _)| *n),
+                'M' => None,
+                _ => Some("value"),
+            };
+            if let Some(group) = conflict {
+                let what = if a.letter == 'G' {
+                    format!("two {group} codes")
+                } else {
+                    format!("the word {} twice", a.letter)
+                };
+                return Err(err(
+                    line,
+                    format!(
+                        "{what} in one block ({}{} and {}{}): keep one of them",
+                        a.letter, a.text, b.letter, b.text
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 pub(crate) fn parse_line(raw: &str, line: usize) -> Result<Block, ToolpathError> {
     let t = raw.trim();
     if t.is_empty() || t == "%" || t.starts_with('%') {
@@ -119,6 +164,7 @@ pub(crate) fn parse_line(raw: &str, line: usize) -> Result<Block, ToolpathError>
             text,
         });
     }
+    check_conflicts(&words, line)?;
     Ok(Block {
         words,
         comment,

@@ -2,7 +2,7 @@
 //! plane onto itself and linearized within the chordal tolerance elsewhere.
 
 use super::super::{ToolpathError, ToolpathOptions};
-use super::interpreter::{linearize, step, State};
+use super::interpreter::{linearize, step, State, MAX_CHORDS};
 use super::lexer::err;
 use super::lexer::parse_line;
 use super::moves::{MoveKind, Plane};
@@ -25,10 +25,8 @@ pub fn transform_gcode(
     pose: &SE3<f64>,
     options: &ToolpathOptions,
 ) -> Result<String, ToolpathError> {
-    if !(options.chord_tolerance > 0.0 && options.chord_tolerance.is_finite()) {
-        return Err(err(0, "the chordal tolerance must be a positive number"));
-    }
-    let d = options.decimals.min(12);
+    options.validate().map_err(|e| err(0, e.to_string()))?;
+    let d = options.decimals;
     let rot = *pose.rotation();
     let mut state = State::new();
     let mut out = String::new();
@@ -117,7 +115,14 @@ pub fn transform_gcode(
                     let off = rot.act(&(center - m.start));
                     let (i, j, kk) = (off.x, off.y, off.z);
                     let mut w = head.clone();
-                    w.push(state.plane.code().into());
+                    // The arc's plane, unless the block names it already.
+                    if !st
+                        .modal
+                        .iter()
+                        .any(|w| [17.0, 18.0, 19.0].contains(&w.value))
+                    {
+                        w.push(state.plane.code().into());
+                    }
                     w.push(if cw { "G2".into() } else { "G3".into() });
                     w.push(xyz(target(m.start, m.end)));
                     let ijk = match state.plane {
@@ -131,7 +136,16 @@ pub fn transform_gcode(
                     out.push_str(&comment);
                     out.push('\n');
                 } else {
-                    let pts = linearize(&m, options.chord_tolerance);
+                    let pts = linearize(&m, options.chord_tolerance).map_err(|least| {
+                        err(
+                            line,
+                            format!(
+                                "the arc needs more than {MAX_CHORDS} chords within the chordal tolerance {}: use a tolerance of at least {} (--chord-tol)",
+                                surfaces::limits::short(options.chord_tolerance),
+                                surfaces::limits::short(least)
+                            ),
+                        )
+                    })?;
                     let mut prev = m.start;
                     for (idx, p) in pts.iter().enumerate() {
                         let mut w = if idx == 0 { head.clone() } else { Vec::new() };

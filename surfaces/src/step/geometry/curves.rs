@@ -225,8 +225,23 @@ pub(crate) fn edge_curve(
         };
         return Ok(EdgeCurve::Nurbs { curve: c, t0, t1 });
     }
+    let ty = inst.type_name();
+    let is_curve = ty.split('+').any(|part| {
+        part.ends_with("CURVE")
+            || part.ends_with("_CURVE_WITH_KNOTS")
+            || matches!(
+                part,
+                "LINE" | "CIRCLE" | "ELLIPSE" | "PARABOLA" | "HYPERBOLA" | "POLYLINE"
+            )
+    });
+    if !is_curve {
+        return Err(r.err(
+            Some(curve),
+            format!("an edge's curve must be a curve entity, not a {ty}: the file is corrupt"),
+        ));
+    }
     Err(r.err(
         Some(curve),
-        format!("the edge curve {} is not supported yet", inst.type_name()),
+        format!("the edge curve {ty} is not supported yet"),
     ))
 }

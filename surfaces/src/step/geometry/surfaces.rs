@@ -52,10 +52,15 @@ pub(crate) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
             ],
         )
         .map_err(|_| {
-            r.err(
-                Some(s),
-                format!("the surface {} is not supported yet", inst.type_name()),
-            )
+            let ty = inst.type_name();
+            if is_surface_entity(&ty) {
+                r.err(Some(s), format!("the surface {ty} is not supported yet"))
+            } else {
+                r.err(
+                    Some(s),
+                    format!("a face's surface must be a surface entity, not a {ty}: the file is corrupt"),
+                )
+            }
         })?;
     let g = r.placement(r.reference(s, p, 1)?)?;
     // The file's angles and lengths of (u, v) in this crate's radians and millimetres.
@@ -109,6 +114,20 @@ pub(crate) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
 fn offset(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     let basis = r.reference(s, p, 1)?;
     let d = r.length(s, p, 2)?;
+    // An offset of an offset is offset again: a chain that comes back to `s` never ends.
+    let mut b = basis;
+    for _ in 0..=r.x.instances.len().min(64) {
+        if b == s {
+            return Err(r.err(
+                Some(s),
+                "the offset surface is its own basis (through a cycle of OFFSET_SURFACEs): the file is corrupt",
+            ));
+        }
+        match r.params(b, &["OFFSET_SURFACE"]) {
+            Ok((_, bp)) => b = r.reference(b, bp, 1)?,
+            Err(_) => break,
+        }
+    }
     let (_, placed) = surface(r, basis)?;
     let (surface, g, reversed) = (placed.surface, placed.placement, placed.reversed);
     // The basis normal where it is simplest: at u = 0 (on the local xz-plane), v = 1; the
@@ -237,4 +256,12 @@ fn bspline_surface(r: &Reader<'_>, s: u64) -> R<NurbsSurface> {
     };
     NurbsSurface::new(du, dv, ku, kv, points, weights)
         .map_err(|e| r.err(Some(s), format!("inconsistent B-spline surface: {e}")))
+}
+
+/// Whether an entity name is one of a surface (supported or not): what ISO 10303-42 calls
+/// surfaces end in `_SURFACE` (or are PLANE), their complex forms hold one.
+fn is_surface_entity(ty: &str) -> bool {
+    ty.split('+').any(|part| {
+        part == "PLANE" || part.ends_with("_SURFACE") || part.ends_with("_SURFACE_WITH_KNOTS")
+    })
 }
