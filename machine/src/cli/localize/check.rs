@@ -123,7 +123,7 @@ const FLAGS: [(&str, &str); 6] = [
     ("relative_decrease", "--tolerance"),
     ("robust trim", "--trim"),
     ("robust gate", "--max-distance"),
-    ("robust scale", "--robust KERNEL:SCALE"),
+    ("robust scale", "--robust KERNEL:SCALE, the scale"),
     ("robust constant", "--robust-constant"),
 ];
 
