@@ -1,7 +1,7 @@
 //! The reliability request of a run (`--confidence`, `--require-…`), its evaluation and exit
 //! status, and the options of the local and robust fits.
 
-use super::Args;
+use super::args::Args;
 use crate::cli::output::ReliabilityJson;
 use crate::cli::streams::Failure;
 use localize::{Kernel, LocalizeOptions, LocalizeResult, Problem, RobustOptions, Status};

@@ -1,8 +1,8 @@
 //! Points that name their faces.
 
+use super::args::Args;
 use super::check::{local_options, robust_options, Check};
 use super::print::{page, report, report_robust};
-use super::Args;
 use crate::cli::args::SymmetryArg;
 use crate::cli::output::RobustJson;
 use crate::cli::streams::{Failure, Streams};

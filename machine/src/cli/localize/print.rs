@@ -1,7 +1,7 @@
 //! The result of a run on the streams: the JSON document or the text, and the report page.
 
+use super::args::Args;
 use super::check::{reliability_json, Extra};
-use super::Args;
 use crate::cli::output::{LocalizeJson, RobustJson};
 use crate::cli::streams::{print, print_json, Failure, Streams};
 use localize::{LocalizeResult, Problem, Status};

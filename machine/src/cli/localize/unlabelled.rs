@@ -1,9 +1,9 @@
 //! Points that do not name their faces: each is assigned to its nearest face at the current
 //! pose, re-decided every iteration ([`localize::unlabelled`]).
 
+use super::args::Args;
 use super::check::{local_options, reliability_json, robust_options, Check, Extra};
 use super::print::report_robust;
-use super::Args;
 use crate::cli::output::{LocalizeJson, RobustJson};
 use crate::cli::streams::{print, print_json, Failure, Streams};
 use crate::io::files::load_pose;
