@@ -39,6 +39,9 @@ pub struct Subproblem {
     g: Vec<DVector<f64>>,
     /// Right-hand sides h.
     h: Vec<f64>,
+    /// A constant added to the objective (it does not change the solution, only the model
+    /// value [`Subproblem::objective`] reports).
+    constant: f64,
 }
 
 impl Subproblem {
@@ -49,6 +52,7 @@ impl Subproblem {
             c: DVector::zeros(n),
             g: Vec::new(),
             h: Vec::new(),
+            constant: 0.0,
         }
     }
 
@@ -77,6 +81,12 @@ impl Subproblem {
         }
     }
 
+    /// Adds a constant to the objective (the model's value at x = 0), so that
+    /// [`Subproblem::objective`] is the model value and not only its variable part.
+    pub fn add_constant(&mut self, value: f64) {
+        self.constant += value;
+    }
+
     /// Sets the quadratic term P (n × n, symmetric positive semidefinite): a QP.
     pub fn set_quadratic(&mut self, p: DMatrix<f64>) {
         self.p = Some(p);
@@ -88,10 +98,10 @@ impl Subproblem {
         self.h.push(b);
     }
 
-    /// The objective at x.
+    /// The objective at x: ½ xᵀPx + cᵀx plus the constant.
     pub fn objective(&self, x: &DVector<f64>) -> f64 {
         let q = self.p.as_ref().map_or(0.0, |p| 0.5 * x.dot(&(p * x)));
-        q + self.c.dot(x)
+        q + self.c.dot(x) + self.constant
     }
 
     /// Solves it; `Err` carries clarabel's status when it is neither solved nor almost solved.

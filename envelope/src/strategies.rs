@@ -295,6 +295,7 @@ impl SlpProblem for Envelopment {
             }
             p.ger(2.0 * w, &a, &a, 1.0);
             s.add_costs(2.0 * w * e, &a);
+            s.add_constant(w * e * e);
             s.set_cost(r + k, PENALTY);
             let allowance = self.allowance_of_face[lin.faces[i]].unwrap_or(0.0);
             // a − d − J m − s ≤ 0 and −s ≤ 0.

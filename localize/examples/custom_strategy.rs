@@ -6,7 +6,9 @@
 //! `localize::linear::point_to_plane_equations` (thesis eq. 2.29 in centered, scaled
 //! coordinates), proposes g·exp(ξ̂) with the decrease its linear model predicts, and adapts λ
 //! from the executor's verdict: ÷3 after an accepted step, ×10 after a rejected one. From 60° it
-//! recovers the pose of the bracket; `localize/tests/custom_strategy.rs` checks that it ends
+//! recovers the pose of the bracket. The strategy declares the acceptance it needs
+//! ([`UpdateStrategy::acceptance`]) and shows λ to observers ([`UpdateStrategy::state`]);
+//! `localize/tests/custom_strategy.rs` checks that it ends
 //! where the built-in Hong-Tan update ends.
 //!
 //! `cargo run --release -p localize --example custom_strategy`
@@ -15,7 +17,7 @@ use lie::SE3;
 use localize::linear::point_to_plane_equations;
 use localize::simulate::sample;
 use localize::{
-    localize, Acceptance, Correspondences, Feedback, LocalizeOptions, Problem, Proposal,
+    localize, Acceptance, Correspondences, Feedback, IterState, LocalizeOptions, Problem, Proposal,
     UpdateStrategy,
 };
 use nalgebra::{Matrix6, Vector3};
@@ -49,7 +51,11 @@ impl UpdateStrategy for LevenbergMarquardt {
         Ok(())
     }
 
-    fn propose(&mut self, c: &Correspondences<'_>) -> localize::Result<Proposal> {
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        _state: &IterState<'_>,
+    ) -> localize::Result<Proposal> {
         let ne = point_to_plane_equations(c);
         let d = Matrix6::from_diagonal(&ne.matrix().diagonal()) * self.lambda;
         let step = ne.solve_system(&d, localize::DEFAULT_RANK_TOLERANCE);
@@ -68,10 +74,19 @@ impl UpdateStrategy for LevenbergMarquardt {
     }
 
     fn feedback(&mut self, outcome: Feedback) {
-        self.lambda = match outcome {
-            Feedback::Accepted { .. } => (self.lambda / 3.0).max(1e-12),
-            _ => (self.lambda * 10.0).min(1e12),
+        self.lambda = if outcome.accepted {
+            (self.lambda / 3.0).max(1e-12)
+        } else {
+            (self.lambda * 10.0).min(1e12)
         };
+    }
+
+    fn acceptance(&self) -> Option<Acceptance> {
+        Some(Acceptance::TrustRegion)
+    }
+
+    fn state(&self) -> Vec<(&'static str, f64)> {
+        vec![("lambda", self.lambda)]
     }
 }
 
@@ -95,11 +110,10 @@ pub fn setup(seed: u64, sigma: f64) -> Result<Setup, Box<dyn std::error::Error>>
     Ok((problem, truth, start))
 }
 
-/// Runs the strategy on the executor with trust-region acceptance (relative decrease 10⁻¹⁵:
-/// damped steps shrink the decrease before the pose has settled).
+/// Runs the strategy on the executor (with the trust-region acceptance the strategy declares;
+/// relative decrease 10⁻¹⁵: damped steps shrink the decrease before the pose has settled).
 pub fn run(problem: &Problem, start: &SE3<f64>) -> localize::Result<localize::LocalizeResult> {
     let options = LocalizeOptions::new()
-        .with_acceptance(Acceptance::TrustRegion)
         .with_relative_decrease(1e-15)
         .with_max_iterations(300);
     localize(

@@ -18,13 +18,10 @@
 //! measured faces can determine.
 
 use crate::linear::{NormalEquations, Step};
-use crate::strategy::{Correspondences, UpdateStrategy};
+use crate::strategy::Correspondences;
 use homing::FootPoint;
 use lie::Twist;
 use nalgebra::Vector3;
-
-/// Re-test the rank every this many iterations while the data are regular.
-const RETEST_EVERY: usize = 8;
 
 /// The twists that points with these feet cannot determine: the null space of the rows
 /// (n_i, x_i × n_i) of the point-to-plane Jacobian, in centered and scaled coordinates, inside
@@ -59,79 +56,5 @@ pub fn point_to_plane_step(c: &Correspondences<'_>, subspace: Option<&[Twist<f64
     match subspace {
         Some(b) => ne.solve_in(b, crate::linear::DEFAULT_RANK_TOLERANCE),
         None => ne.solve(crate::linear::DEFAULT_RANK_TOLERANCE),
-    }
-}
-
-/// The executor's record of degeneracy during a run.
-#[derive(Debug)]
-pub(crate) struct Degeneracy {
-    rank_tolerance: f64,
-    length_scale: f64,
-    free: Vec<Twist<f64>>,
-}
-
-impl Degeneracy {
-    /// The state at the initial foot points.
-    pub(crate) fn new(
-        feet: &[FootPoint],
-        weights: &[f64],
-        length_scale: f64,
-        rank_tolerance: f64,
-        strategy: &dyn UpdateStrategy,
-    ) -> Self {
-        let mut d = Self {
-            rank_tolerance,
-            length_scale,
-            free: Vec::new(),
-        };
-        d.test(feet, weights, strategy);
-        d
-    }
-
-    fn test(&mut self, feet: &[FootPoint], weights: &[f64], strategy: &dyn UpdateStrategy) {
-        self.free = undetermined_twists(
-            feet,
-            weights,
-            self.length_scale,
-            self.rank_tolerance,
-            strategy.subspace(),
-        );
-    }
-
-    /// Step 2 of the policy, after iteration `k`.
-    pub(crate) fn retest(
-        &mut self,
-        k: usize,
-        feet: &[FootPoint],
-        weights: &[f64],
-        strategy: &dyn UpdateStrategy,
-    ) {
-        if !self.free.is_empty() || k % RETEST_EVERY == 0 {
-            self.test(feet, weights, strategy);
-        }
-    }
-
-    /// Step 3: whether the strategy's own update is replaced by the fallback now.
-    pub(crate) fn overrides(&self, strategy: &dyn UpdateStrategy) -> bool {
-        !self.free.is_empty() && !strategy.handles_degeneracy()
-    }
-
-    /// The fallback pose: the minimum-norm point-to-plane step in the strategy's subspace.
-    pub(crate) fn fallback(
-        c: &Correspondences<'_>,
-        strategy: &dyn UpdateStrategy,
-    ) -> lie::SE3<f64> {
-        *c.pose * lie::SE3::exp(&point_to_plane_step(c, strategy.subspace()).twist)
-    }
-
-    /// Step 4: the undetermined twists at the final foot points.
-    pub(crate) fn finish(
-        mut self,
-        feet: &[FootPoint],
-        weights: &[f64],
-        strategy: &dyn UpdateStrategy,
-    ) -> Vec<Twist<f64>> {
-        self.test(feet, weights, strategy);
-        self.free
     }
 }

@@ -54,18 +54,21 @@ pub mod simulate;
 pub mod strategies;
 pub mod strategy;
 pub mod unlabelled;
+pub mod weighting;
 
 pub use degeneracy::undetermined_twists;
 pub use driver::{localize, localize_warm};
 pub use error::{Error, Result};
-pub use linear::DEFAULT_RANK_TOLERANCE;
-pub use options::{Acceptance, LocalizeOptions, RelativeTest};
+pub use options::{
+    Acceptance, LocalizeOptions, Lock, LockFrame, Motion, RelativeTest, DEFAULT_RANK_TOLERANCE,
+};
 pub use problem::{measured_symmetry, Measurement, Problem, MAX_WEIGHT};
-pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, Timings};
-pub use robust::{robust_localize, Kernel, RobustOptions, RobustResult};
+pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, StopWhen, Timings};
+pub use robust::{robust_localize, RobustOptions, RobustResult};
 pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};
-pub use strategy::{Correspondences, Feedback, MeritKind, Proposal, UpdateStrategy};
+pub use strategy::{Correspondences, Feedback, IterState, MeritKind, Proposal, UpdateStrategy};
 pub use unlabelled::{
     localize_scan_global, localize_unlabelled, robust_localize_unlabelled, GlobalScanResult,
     RobustScanResult, UnlabelledResult,
 };
+pub use weighting::{Kernel, Weighting};

@@ -17,8 +17,7 @@ use crate::strategy::Correspondences;
 use lie::Twist;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-/// Default relative singular-value threshold below which a motion counts as undetermined.
-pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-6;
+pub use crate::options::DEFAULT_RANK_TOLERANCE;
 
 /// The rows ⟨d_i − v − ω × y_i, n_i⟩ of the linearized point-to-plane residuals (thesis
 /// eq. 2.29, d_i = y_i^{k−1} − x_i), centered at the weighted centroid of y_i^{k−1} and scaled

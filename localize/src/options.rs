@@ -1,6 +1,134 @@
 //! [`LocalizeOptions`]: documented defaults chosen from the problem's scale, and validation.
 
 use crate::error::{Error, Result};
+use crate::weighting::Weighting;
+use lie::Twist;
+use std::time::Duration;
+
+/// Default relative singular-value threshold below which a motion counts as undetermined.
+pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-6;
+
+/// The frame a [`Lock`]'s motions are given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum LockFrame {
+    /// The model frame: the pose moves as g·exp(ξ̂) with ξ in the free motions (default).
+    #[default]
+    Model,
+    /// The machine frame: the pose moves as exp(η̂)·g with η in the free motions (at every
+    /// iterate the body twists Ad_{g⁻¹}η).
+    Machine,
+}
+
+/// One of the six coordinate motions of a frame: translations along and rotations about its
+/// axes (through its origin).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum Motion {
+    /// Translation along x.
+    X,
+    /// Translation along y.
+    Y,
+    /// Translation along z.
+    Z,
+    /// Rotation about x.
+    Rx,
+    /// Rotation about y.
+    Ry,
+    /// Rotation about z.
+    Rz,
+}
+
+impl Motion {
+    /// All six, translations first.
+    pub const ALL: [Motion; 6] = [Self::X, Self::Y, Self::Z, Self::Rx, Self::Ry, Self::Rz];
+
+    /// The name on the command line: x, y, z, rx, ry, rz.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Self::X => "x",
+            Self::Y => "y",
+            Self::Z => "z",
+            Self::Rx => "rx",
+            Self::Ry => "ry",
+            Self::Rz => "rz",
+        }
+    }
+
+    /// The unit twist of the motion.
+    pub fn twist(&self) -> Twist<f64> {
+        use nalgebra::Vector3;
+        let (v, w) = match self {
+            Self::X => (Vector3::x(), Vector3::zeros()),
+            Self::Y => (Vector3::y(), Vector3::zeros()),
+            Self::Z => (Vector3::z(), Vector3::zeros()),
+            Self::Rx => (Vector3::zeros(), Vector3::x()),
+            Self::Ry => (Vector3::zeros(), Vector3::y()),
+            Self::Rz => (Vector3::zeros(), Vector3::z()),
+        };
+        Twist::new(v, w)
+    }
+}
+
+impl std::str::FromStr for Motion {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.as_str().eq_ignore_ascii_case(s.trim()))
+            .ok_or(Error::BadOption {
+                name: "lock",
+                value: s.to_string(),
+                reason: "a motion is one of x, y, z, rx, ry, rz",
+            })
+    }
+}
+
+/// A constrained fit (a DOF lock): the pose moves only along the motions left free. The
+/// locked motions are reported as fixed and the bounds are formed in the free ones.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub struct Lock {
+    /// A basis of the free motions, in `frame`.
+    pub free: Vec<Twist<f64>>,
+    /// The frame of `free`.
+    pub frame: LockFrame,
+}
+
+impl Lock {
+    /// The lock of the coordinate motions `locked` of `frame` (the others stay free).
+    pub fn motions(locked: &[Motion], frame: LockFrame) -> Self {
+        Self {
+            free: Motion::ALL
+                .iter()
+                .filter(|m| !locked.contains(m))
+                .map(Motion::twist)
+                .collect(),
+            frame,
+        }
+    }
+
+    /// The lock that leaves the motions `free` (twists in `frame`) free.
+    pub fn free(free: Vec<Twist<f64>>, frame: LockFrame) -> Self {
+        Self { free, frame }
+    }
+
+    /// The free motions as body twists (model frame) at the pose `g`.
+    pub fn free_at(&self, g: &lie::SE3<f64>) -> Vec<Twist<f64>> {
+        match self.frame {
+            LockFrame::Model => self.free.clone(),
+            LockFrame::Machine => {
+                let back = g.inverse();
+                self.free.iter().map(|t| back.adjoint_act(t)).collect()
+            }
+        }
+    }
+}
 
 /// The relative termination test with δ1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -36,7 +164,7 @@ pub enum Acceptance {
     /// E_new ≤ E − 10⁻¹⁵(1 + |E|) (or leaves the pose unchanged without raising it); a rejected
     /// trial first gets the strategy's second-order correction
     /// ([`crate::UpdateStrategy::correct`]); otherwise the pose stays and the strategy is told
-    /// ([`crate::Feedback::Rejected`]) so that it shrinks its region. A rejected step whose
+    /// ([`crate::Feedback`] with `accepted` false) so that it shrinks its region. A rejected step whose
     /// predicted decrease is at the level of rounding ends the run as converged
     /// ([`crate::ConvergedBy::Stationary`]).
     TrustRegion,
@@ -77,6 +205,14 @@ pub struct LocalizeOptions {
     /// `symmetric-localization-convergence.txt`). Runs that wander off and come back are not
     /// affected.
     pub divergence_distance: Option<f64>,
+    /// The weighting stage (robust kernels, trim, gate; [`crate::weighting`]); none by
+    /// default.
+    pub weighting: Option<Weighting>,
+    /// A DOF lock: the motions the pose may take ([`Lock`]); all by default.
+    pub lock: Option<Lock>,
+    /// Stop with [`crate::Status::TimeLimit`] when the run has taken this long (checked
+    /// between iterations); none by default.
+    pub time_limit: Option<Duration>,
 }
 
 impl Default for LocalizeOptions {
@@ -88,9 +224,12 @@ impl Default for LocalizeOptions {
             objective_floor: None,
             step_tolerance: None,
             acceptance: Acceptance::None,
-            rank_tolerance: crate::linear::DEFAULT_RANK_TOLERANCE,
+            rank_tolerance: DEFAULT_RANK_TOLERANCE,
             divergence_factor: 1e8,
             divergence_distance: None,
+            weighting: None,
+            lock: None,
+            time_limit: None,
         }
     }
 }
@@ -143,6 +282,21 @@ impl LocalizeOptions {
     /// With this divergence distance.
     pub fn with_divergence_distance(mut self, distance: f64) -> Self {
         self.divergence_distance = Some(distance);
+        self
+    }
+    /// With this weighting stage (robust kernels, trim, gate).
+    pub fn with_weighting(mut self, weighting: Weighting) -> Self {
+        self.weighting = Some(weighting);
+        self
+    }
+    /// With this DOF lock.
+    pub fn with_lock(mut self, lock: Lock) -> Self {
+        self.lock = Some(lock);
+        self
+    }
+    /// With this time limit.
+    pub fn with_time_limit(mut self, limit: Duration) -> Self {
+        self.time_limit = Some(limit);
         self
     }
 
@@ -200,6 +354,24 @@ impl LocalizeOptions {
                 surfaces::limits::short(self.divergence_factor),
                 "must be greater than 1",
             );
+        }
+        if let Some(w) = &self.weighting {
+            w.validate()?;
+        }
+        if let Some(l) = &self.lock {
+            if l.free.is_empty() {
+                return bad(
+                    "lock",
+                    "every motion".into(),
+                    "a lock must leave at least one motion free",
+                );
+            }
+            if l.free
+                .iter()
+                .any(|t| !t.to_vector().iter().all(|x| x.is_finite()))
+            {
+                return bad("lock", "a free motion".into(), "must be finite");
+            }
         }
         Ok(())
     }

@@ -23,7 +23,7 @@
 use crate::error::{Error, Result};
 use crate::linear::{point_to_plane_equations, point_to_point_equations};
 use crate::problem::Problem;
-use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
+use crate::strategy::{Correspondences, IterState, Proposal, UpdateStrategy};
 use lie::{Twist, SE2, SE3, SO2, SO3};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
@@ -163,7 +163,14 @@ impl UpdateStrategy for Planar {
     fn subspace(&self) -> Option<&[Twist<f64>]> {
         Some(&self.frame.basis)
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
+    fn honours_subspace(&self) -> bool {
+        self.kind != PlanarKind::Variational
+    }
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        state: &IterState<'_>,
+    ) -> crate::error::Result<Proposal> {
         match self.kind {
             PlanarKind::Variational => {
                 // Table coordinates: measured points relative to the table height; home points in
@@ -210,13 +217,17 @@ impl UpdateStrategy for Planar {
                 ))
             }
             PlanarKind::Tangent => {
-                let step = point_to_point_equations(c)
-                    .solve_in(&self.frame.basis, crate::linear::DEFAULT_RANK_TOLERANCE);
+                let step = point_to_point_equations(c).solve_in(
+                    state.subspace.unwrap_or(&self.frame.basis),
+                    crate::linear::DEFAULT_RANK_TOLERANCE,
+                );
                 Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
             }
             PlanarKind::HongTan => {
-                let step = point_to_plane_equations(c)
-                    .solve_in(&self.frame.basis, crate::linear::DEFAULT_RANK_TOLERANCE);
+                let step = point_to_plane_equations(c).solve_in(
+                    state.subspace.unwrap_or(&self.frame.basis),
+                    crate::linear::DEFAULT_RANK_TOLERANCE,
+                );
                 Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
             }
         }

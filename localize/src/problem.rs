@@ -63,12 +63,17 @@ pub struct Problem {
     offsets: Vec<f64>,
     length_scale: f64,
     symmetry: Subalgebra<f64>,
+    /// The points that name no face (a scan): the executor's correspondence stage assigns
+    /// each its nearest face at every pose; `faces` holds their last assignment.
+    unlabelled: Vec<usize>,
 }
 
 impl Problem {
     /// Validates the measurements against the model (finite coordinates, positive weights, known
     /// faces, at least as many points as the motions the measured faces can determine, and at
-    /// least three) and prepares the foot-point solvers.
+    /// least three) and prepares the foot-point solvers. A measurement with an empty `face` is
+    /// unlabelled (a scanned point): the executor assigns it the nearest face of the model at
+    /// every iteration, and the motions it must determine are those of the whole model.
     pub fn new(model: Model, measurements: &[Measurement]) -> Result<Self> {
         Self::build(model, measurements, None, None)
     }
@@ -110,6 +115,7 @@ impl Problem {
         length_scale: Option<f64>,
     ) -> Result<Self> {
         let mut faces = Vec::with_capacity(measurements.len());
+        let mut unlabelled = Vec::new();
         for (i, m) in measurements.iter().enumerate() {
             if !m.point.iter().all(|x| x.is_finite()) {
                 return Err(Error::NonFinite {
@@ -135,12 +141,30 @@ impl Problem {
                     weight: m.weight,
                 });
             }
-            faces.push(face_of(&model, i, &m.face)?);
+            if m.face.is_empty() {
+                unlabelled.push(i);
+                faces.push(0);
+            } else {
+                faces.push(face_of(&model, i, &m.face)?);
+            }
+        }
+        if model.faces().is_empty() {
+            return Err(Error::Model(Box::new(surfaces::Error::Model(
+                "the model has no faces".into(),
+            ))));
         }
         let length_scale = length_scale.unwrap_or_else(|| model.size()).max(1e-9);
         // Each point fixes at most one motion (its normal distance): at least as many points as
-        // the motions the measured faces can determine, 6 − dim G0, and at least three.
-        let symmetry = measured_symmetry(&model, &faces, length_scale).map_err(Error::Metric)?;
+        // the motions the measured faces can determine, 6 − dim G0, and at least three. The
+        // faces unlabelled points may land on: all of them.
+        let measured: Vec<usize> = if unlabelled.is_empty() {
+            faces.clone()
+        } else {
+            let mut f: Vec<usize> = (0..model.faces().len()).collect();
+            f.extend(&faces);
+            f
+        };
+        let symmetry = measured_symmetry(&model, &measured, length_scale).map_err(Error::Metric)?;
         let needed = (6 - symmetry.dim()).max(3);
         if measurements.len() < needed {
             return Err(Error::TooFewPoints {
@@ -158,6 +182,7 @@ impl Problem {
             model,
             length_scale,
             symmetry,
+            unlabelled,
         })
     }
 
@@ -202,6 +227,7 @@ impl Problem {
             offsets,
             length_scale: self.length_scale,
             symmetry,
+            unlabelled: Vec::new(),
         })
     }
 
@@ -217,9 +243,20 @@ impl Problem {
     pub fn points(&self) -> &[Vector3<f64>] {
         &self.points
     }
-    /// The face index of each point.
+    /// The face index of each point (for an unlabelled point, a placeholder until the
+    /// executor assigns it).
     pub fn faces(&self) -> &[usize] {
         &self.faces
+    }
+    /// The indices of the points that name no face (the executor assigns them their nearest).
+    pub fn unlabelled(&self) -> &[usize] {
+        &self.unlabelled
+    }
+    /// The same points labelled with the faces `faces` (one per point, e.g. the assignment
+    /// of a finished run), and with `factors` only the points of factor > 1e-12, their weights
+    /// multiplied by it: the problem a result's bounds and zones are formed on.
+    pub fn labelled_as(&self, faces: &[usize], factors: Option<&[f64]>) -> Result<Self> {
+        self.reassigned(faces, factors)
     }
     /// The weights.
     pub fn weights(&self) -> &[f64] {
@@ -240,16 +277,26 @@ impl Problem {
     pub fn symmetry(&self) -> &Subalgebra<f64> {
         &self.symmetry
     }
-    /// The measurements back (point, face id, weight), in input order.
+    /// The measurements back (point, face id, weight), in input order (an unlabelled point
+    /// with an empty face).
     pub fn measurements(&self) -> Vec<Measurement> {
+        let mut unlabelled = vec![false; self.points.len()];
+        for &i in &self.unlabelled {
+            unlabelled[i] = true;
+        }
         self.points
             .iter()
             .zip(&self.faces)
             .zip(&self.weights)
             .zip(&self.offsets)
-            .map(|(((p, f), w), o)| Measurement {
+            .enumerate()
+            .map(|(i, (((p, f), w), o))| Measurement {
                 point: *p,
-                face: self.model.faces()[*f].id().to_string(),
+                face: if unlabelled[i] {
+                    String::new()
+                } else {
+                    self.model.faces()[*f].id().to_string()
+                },
                 weight: *w,
                 offset: *o,
             })
@@ -271,6 +318,13 @@ impl Problem {
         warm: &[Option<(f64, f64)>],
     ) -> Result<Vec<homing::FootPoint>> {
         let mut feet = self.homing.foot_points(q, &self.faces, warm)?;
+        self.as_localized(&mut feet, q);
+        Ok(feet)
+    }
+
+    /// Foot points as the localization uses them (see [`Problem::foot_points`]): normals the
+    /// gradients of the signed distances, the offsets applied.
+    pub(crate) fn as_localized(&self, feet: &mut [homing::FootPoint], q: &[Vector3<f64>]) {
         for ((f, o), qi) in feet.iter_mut().zip(&self.offsets).zip(q) {
             f.normal = distance_gradient(f, qi, self.length_scale);
             if *o != 0.0 {
@@ -278,18 +332,81 @@ impl Problem {
                 f.signed_distance -= *o;
             }
         }
-        Ok(feet)
     }
 
-    /// The points in the model frame, g⁻¹y_i, and their foot points on their faces at `pose`.
+    /// The points in the model frame, g⁻¹y_i, and their foot points on their faces at `pose`
+    /// (an unlabelled point's on its nearest face).
     pub fn feet_at(&self, pose: &SE3<f64>) -> Result<(Vec<Vector3<f64>>, Vec<homing::FootPoint>)> {
         let q: Vec<Vector3<f64>> = self
             .points
             .iter()
             .map(|y| pose.inverse_act_point(y))
             .collect();
-        let feet = self.foot_points(&q, &[])?;
+        let (_, feet) = self.assigned_feet(&q, None, &[])?;
         Ok((q, feet))
+    }
+
+    /// The face of every point (an unlabelled point's nearest, tried first on its face in
+    /// `previous`) and its foot point, for the model-frame points `q`, warm-started from
+    /// `warm` (may be empty; labelled points only): one pass over the points.
+    pub fn assigned_feet(
+        &self,
+        q: &[Vector3<f64>],
+        previous: Option<&[usize]>,
+        warm: &[Option<(f64, f64)>],
+    ) -> Result<(Vec<usize>, Vec<homing::FootPoint>)> {
+        if self.unlabelled.is_empty() {
+            return Ok((self.faces.clone(), self.foot_points(q, warm)?));
+        }
+        if q.len() != self.points.len() {
+            return Err(Error::Mismatch {
+                what: "model-frame points",
+                got: q.len(),
+                expected: format!("{} points", self.points.len()),
+            });
+        }
+        let mut faces = self.faces.clone();
+        let unl = &self.unlabelled;
+        let lab: Vec<usize> = {
+            let mut is_unl = vec![false; q.len()];
+            for &i in unl {
+                is_unl[i] = true;
+            }
+            (0..q.len()).filter(|&i| !is_unl[i]).collect()
+        };
+        let qu: Vec<Vector3<f64>> = unl.iter().map(|&i| q[i]).collect();
+        let hints: Option<Vec<usize>> = previous.map(|p| unl.iter().map(|&i| p[i]).collect());
+        let near = self.homing.nearest_faces_hinted(&qu, hints.as_deref())?;
+        let mut feet: Vec<Option<homing::FootPoint>> = vec![None; q.len()];
+        for (k, &i) in unl.iter().enumerate() {
+            faces[i] = near[k].0;
+            feet[i] = Some(near[k].1);
+        }
+        if !lab.is_empty() {
+            let ql: Vec<Vector3<f64>> = lab.iter().map(|&i| q[i]).collect();
+            let fl: Vec<usize> = lab.iter().map(|&i| self.faces[i]).collect();
+            let wl: Vec<Option<(f64, f64)>> = if warm.is_empty() {
+                Vec::new()
+            } else {
+                lab.iter()
+                    .map(|&i| warm.get(i).copied().flatten())
+                    .collect()
+            };
+            for (f, &i) in self
+                .homing
+                .foot_points(&ql, &fl, &wl)?
+                .into_iter()
+                .zip(&lab)
+            {
+                feet[i] = Some(f);
+            }
+        }
+        let mut feet: Vec<homing::FootPoint> = feet
+            .into_iter()
+            .collect::<Option<_>>()
+            .ok_or(Error::Internal("a point without a foot point"))?;
+        self.as_localized(&mut feet, q);
+        Ok((faces, feet))
     }
 
     /// The same problem with the trims removed from its symmetric faces

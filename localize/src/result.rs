@@ -1,6 +1,7 @@
 //! The result of a localization run.
 
 use lie::{Twist, SE3};
+use std::ops::ControlFlow;
 use std::time::Duration;
 
 /// Why a converged run stopped.
@@ -58,11 +59,16 @@ pub enum Status {
     /// the merit, or a trust region collapsed below its smallest radius. The pose is the last
     /// accepted one; it is not certified as converged.
     NoDescent,
+    /// The run's time limit ([`crate::LocalizeOptions::time_limit`]) was reached: the pose is
+    /// the last accepted one.
+    TimeLimit,
+    /// An observer stopped the run: the pose is the last accepted one.
+    Stopped,
 }
 
 impl Status {
     /// The name used in JSON output: converged, max_iterations, diverged, degenerate,
-    /// no_descent.
+    /// no_descent, time_limit, stopped.
     pub fn as_str(&self) -> &'static str {
         match self {
             Status::Converged { .. } => "converged",
@@ -70,6 +76,8 @@ impl Status {
             Status::Diverged => "diverged",
             Status::Degenerate => "degenerate",
             Status::NoDescent => "no_descent",
+            Status::TimeLimit => "time_limit",
+            Status::Stopped => "stopped",
         }
     }
 
@@ -89,7 +97,7 @@ impl Status {
 }
 
 /// What one iteration did (for observers: traces, plots, progress).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct Iteration {
     /// k (1-based).
@@ -104,17 +112,57 @@ pub struct Iteration {
     pub step_factor: f64,
     /// Whether the proposal was accepted (always under [`crate::Acceptance::None`]).
     pub accepted: bool,
+    /// The foot-point passes of the run so far (one per trial pose; the correspondence stage
+    /// of unlabelled points reuses them for the next proposal).
+    pub foot_point_passes: usize,
+    /// The weighting stage's level (1-based; 1 without weighting) and its scale.
+    pub level: usize,
+    /// The weighting stage's scale at this level (none without weighting).
+    pub scale: Option<f64>,
+    /// The points whose nearest face changed at this iteration (unlabelled points).
+    pub reassigned: usize,
+    /// The strategy's own state ([`crate::UpdateStrategy::state`]: a trust radius, a
+    /// damping), by name.
+    pub strategy_state: Vec<(&'static str, f64)>,
+    /// Time since the start of the run.
+    pub elapsed: Duration,
 }
 
-/// Receives every iteration.
+/// Receives every iteration, and may stop the run ([`ControlFlow::Break`]: the run ends with
+/// [`Status::Stopped`]).
 pub trait Observer {
     /// Called after each iteration.
-    fn observe(&mut self, it: &Iteration);
+    fn observe(&mut self, it: &Iteration) -> ControlFlow<()>;
 }
 
+/// Any closure of an iteration is an observer that never stops a run.
 impl<F: FnMut(&Iteration)> Observer for F {
-    fn observe(&mut self, it: &Iteration) {
-        self(it)
+    fn observe(&mut self, it: &Iteration) -> ControlFlow<()> {
+        self(it);
+        ControlFlow::Continue(())
+    }
+}
+
+/// An observer that stops the run when its closure says so (returns true): the run then ends
+/// with [`Status::Stopped`] at its last accepted pose.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct StopWhen<F>(pub F);
+
+impl<F: FnMut(&Iteration) -> bool> StopWhen<F> {
+    /// An observer that stops the run at the first iteration `stop` returns true for.
+    pub fn new(stop: F) -> Self {
+        Self(stop)
+    }
+}
+
+impl<F: FnMut(&Iteration) -> bool> Observer for StopWhen<F> {
+    fn observe(&mut self, it: &Iteration) -> ControlFlow<()> {
+        if (self.0)(it) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
     }
 }
 
@@ -160,9 +208,26 @@ pub struct LocalizeResult {
     pub foot_points: Vec<homing::FootPoint>,
     /// Timings.
     pub timings: Timings,
+    /// The face index of every point at the end (unlabelled points: their nearest face).
+    pub faces: Vec<usize>,
+    /// Every point's relative weight at the end (1 without weighting; the kernel's, the
+    /// trim's and the gate's factor otherwise).
+    pub weights: Vec<f64>,
+    /// The points whose final relative weight is below a tenth (empty without weighting).
+    pub outliers: Vec<usize>,
+    /// The weighting stage's scale at every level, first to last (empty without weighting):
+    /// the annealing path of a given scale.
+    pub scale_path: Vec<f64>,
+    /// Foot-point passes over all the points (one per trial pose).
+    pub foot_point_passes: usize,
 }
 
 impl LocalizeResult {
+    /// The weighting stage's final scale (none without weighting).
+    pub fn scale(&self) -> Option<f64> {
+        self.scale_path.last().copied()
+    }
+
     /// The final merit (for least-squares strategies E = Σ w d²); NaN only for a result built
     /// by hand with an empty history.
     pub fn objective(&self) -> f64 {

@@ -170,18 +170,94 @@ impl Proposal {
     }
 }
 
-/// What became of a proposal, told to the strategy before the next iteration.
+/// What became of a proposal, told to the strategy before the next iteration (after Ceres'
+/// `TrustRegionStrategy::StepAccepted`/`StepRejected`: the model's quality ρ comes with it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
-pub enum Feedback {
-    /// The proposal (or a part of it, `factor` < 1, when the executor backtracked; or its
-    /// second-order correction) became the new pose.
-    Accepted {
-        /// The backtracking factor t ∈ (0, 1] applied to the proposed step.
+pub struct Feedback {
+    /// Whether the proposal (or a part of it when the executor backtracked, or its
+    /// second-order correction) became the new pose; otherwise the pose stays.
+    pub accepted: bool,
+    /// The backtracking factor t ∈ (0, 1] of the accepted step (0 when rejected).
+    pub factor: f64,
+    /// The merit at the trial pose.
+    pub trial_merit: f64,
+    /// The merit's actual decrease, current − trial (negative when the trial raised it).
+    pub actual_decrease: f64,
+    /// The decrease the strategy's model predicted ([`Proposal::Step`]), if it gave one.
+    pub predicted_decrease: Option<f64>,
+    /// ρ = actual / predicted decrease, when a positive prediction was given.
+    pub ratio: Option<f64>,
+}
+
+impl Feedback {
+    /// An accepted proposal, with the backtracking factor, the merits and the prediction.
+    pub(crate) fn new(
+        accepted: bool,
         factor: f64,
-    },
-    /// The proposal did not lower the merit and the pose stays.
-    Rejected,
+        merit: f64,
+        trial_merit: f64,
+        predicted_decrease: Option<f64>,
+    ) -> Self {
+        let actual = merit - trial_merit;
+        Self {
+            accepted,
+            factor: if accepted { factor } else { 0.0 },
+            trial_merit,
+            actual_decrease: actual,
+            predicted_decrease,
+            ratio: predicted_decrease
+                .filter(|p| *p > 0.0 && p.is_finite())
+                .map(|p| actual / p),
+        }
+    }
+}
+
+/// What the executor knows when it asks for a proposal (after argmin's `IterState`).
+#[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
+pub struct IterState<'a> {
+    /// The iteration k (1-based).
+    pub k: usize,
+    /// The merit at the current pose.
+    pub merit: f64,
+    /// The merit at the previous accepted pose (none at the first iteration).
+    pub previous_merit: Option<f64>,
+    /// The relative singular-value threshold of undetermined motions.
+    pub rank_tolerance: f64,
+    /// The characteristic length L.
+    pub length_scale: f64,
+    /// Time since the start of the run.
+    pub elapsed: std::time::Duration,
+    /// The motions the pose may take now (body twists, model frame): the strategy's own
+    /// subspace and a DOF lock together ([`crate::LocalizeOptions::lock`]); `None` for all of
+    /// se(3). A strategy that honours it ([`UpdateStrategy::honours_subspace`]) solves in it;
+    /// for the others the executor takes its point-to-plane step in it.
+    pub subspace: Option<&'a [lie::Twist<f64>]>,
+}
+
+impl<'a> IterState<'a> {
+    /// The state of a first iteration at the correspondences `c` (merit E = Σ w d², no previous
+    /// merit, the default rank tolerance, all of se(3)): for strategies tested on their own.
+    pub fn first(c: &Correspondences<'_>) -> Self {
+        Self {
+            k: 1,
+            merit: c.objective(),
+            previous_merit: None,
+            rank_tolerance: crate::options::DEFAULT_RANK_TOLERANCE,
+            length_scale: c.length_scale,
+            elapsed: std::time::Duration::ZERO,
+            subspace: None,
+        }
+    }
+
+    /// The same state with the motions restricted to the span of `subspace`.
+    pub fn with_subspace(self, subspace: &'a [lie::Twist<f64>]) -> Self {
+        Self {
+            subspace: Some(subspace),
+            ..self
+        }
+    }
 }
 
 /// What the executor may assume of a strategy's merit.
@@ -212,8 +288,29 @@ pub trait UpdateStrategy: Send + Sync + core::fmt::Debug {
         Ok(())
     }
 
-    /// The next pose from the correspondences of the current one.
-    fn propose(&mut self, c: &Correspondences<'_>) -> Result<Proposal>;
+    /// The next pose from the correspondences of the current one, and what the executor knows
+    /// of the run so far.
+    fn propose(&mut self, c: &Correspondences<'_>, state: &IterState<'_>) -> Result<Proposal>;
+
+    /// The acceptance rule the strategy needs (a trust-region method's own, a line search's
+    /// backtracking), overriding [`crate::LocalizeOptions::acceptance`]; `None` (the default)
+    /// takes the options'.
+    fn acceptance(&self) -> Option<crate::Acceptance> {
+        None
+    }
+
+    /// The strategy's own state for observers (a trust radius, a damping λ), by name. Default:
+    /// none.
+    fn state(&self) -> Vec<(&'static str, f64)> {
+        Vec::new()
+    }
+
+    /// True when the strategy solves inside [`IterState::subspace`] itself (a DOF lock, or its
+    /// own subspace); otherwise the executor replaces its proposal under a lock by the
+    /// minimum-norm point-to-plane step in the subspace. Default false.
+    fn honours_subspace(&self) -> bool {
+        false
+    }
 
     /// The merit the executor compares for acceptance and records in the history. Default: the
     /// least-squares objective E = Σ w d² ([`Correspondences::objective`]).

@@ -1,16 +1,11 @@
-//! Points that do not name their face (a scan): each is assigned to the nearest face of the
-//! whole model at the current pose, and the assignment is re-decided at every iteration, as ICP
-//! re-decides its correspondences. Labelled and unlabelled points mix in one problem (a
-//! measurement with an empty `face` is unlabelled).
-//!
-//! The loop: assign (the nearest face of g⁻¹y by the faces' bounding-volume hierarchy,
-//! [`homing::bvh`]), take one iteration of the strategy on that assignment through the executor
-//! (its acceptance rule keeps the step a descent for the assignment it was made for), and repeat
-//! until the assignment stops changing and the step is below the executor's tolerance; then the
-//! fixed assignment is run to convergence and checked once more (a change starts the loop
-//! again). Each re-assignment can only lower Σ w d² (every point moves to a face at least as
-//! near), and each accepted step lowers it for the assignment: the objective decreases
-//! monotonically and the assignment, a finite choice, settles.
+//! Points that do not name their face (a scan): the executor's correspondence stage assigns
+//! each the nearest face of the whole model at every trial pose, as ICP re-decides its
+//! correspondences ([`crate::localize`]). Labelled and unlabelled points mix in one problem (a
+//! measurement with an empty `face` is unlabelled). Each re-assignment can only lower
+//! Σ w d² (every point moves to a face at least as near), and each accepted step lowers it:
+//! the objective decreases monotonically and the assignment, a finite choice, settles. These
+//! functions run the executor once and gather the assignment; robust weights are its
+//! weighting stage.
 
 use crate::error::{Error, Result};
 use crate::{
@@ -30,14 +25,46 @@ pub struct UnlabelledResult {
     pub assignment: Vec<usize>,
     /// (face id, number of points) of every face that received points, in model order.
     pub counts: Vec<(String, usize)>,
-    /// Assignment rounds (iterations with a re-assignment).
+    /// Iterations of the run (each re-decides the assignment of the unlabelled points).
     pub rounds: usize,
     /// The labelled problem of the final assignment (for bounds and zones).
     pub problem: Problem,
 }
 
+impl UnlabelledResult {
+    /// The result of a run of the executor on a problem with unlabelled points.
+    pub(crate) fn of(problem: &Problem, fit: LocalizeResult) -> Result<Self> {
+        let counts = counts(problem.model(), &fit.faces);
+        let labelled = problem.labelled_as(&fit.faces, None)?;
+        Ok(Self {
+            assignment: fit.faces.clone(),
+            counts,
+            rounds: fit.iterations,
+            problem: labelled,
+            fit,
+        })
+    }
+}
+
+/// (face id, number of points) of every face that received points, in model order.
+fn counts(model: &Model, faces: &[usize]) -> Vec<(String, usize)> {
+    let mut n = vec![0usize; model.faces().len()];
+    for &f in faces {
+        if let Some(c) = n.get_mut(f) {
+            *c += 1;
+        }
+    }
+    model
+        .faces()
+        .iter()
+        .zip(n)
+        .filter(|(_, c)| *c > 0)
+        .map(|(f, c)| (f.id().to_string(), c))
+        .collect()
+}
+
 /// Localizes `measurements` (an empty `face` marks an unlabelled point) on `model` from
-/// `initial` with `strategy`.
+/// `initial` with `strategy`: one run of the executor.
 pub fn localize_unlabelled(
     model: &Model,
     measurements: &[Measurement],
@@ -45,18 +72,9 @@ pub fn localize_unlabelled(
     initial: &SE3<f64>,
     options: &LocalizeOptions,
 ) -> Result<UnlabelledResult> {
-    let homing = homing::ModelHoming::new(model);
-    unlabelled_with(
-        model,
-        &homing,
-        measurements,
-        strategy,
-        initial,
-        options,
-        5,
-        None,
-    )
-    .map(|s| s.result)
+    let problem = Problem::new(model.clone(), measurements)?;
+    let fit = localize(&problem, strategy, initial, options, None)?;
+    UnlabelledResult::of(&problem, fit)
 }
 
 /// The result of [`robust_localize_unlabelled`].
@@ -73,12 +91,10 @@ pub struct RobustScanResult {
     pub counts: Vec<(String, usize)>,
 }
 
-/// Robust localization of points that may omit their face: at every iteration the points are
-/// re-assigned to their nearest faces, their residuals r_i give the scale and the weights of
-/// `options` (kernel, trim, gate: [`crate::robust`]), and one step of `strategy` is taken on
-/// the kept points with those weights, as robust ICP re-decides correspondences and weights
-/// together; when assignment and pose settle, the weights are frozen and the fit run to
-/// convergence, then checked once more.
+/// Robust localization of points that may omit their face: one run of the executor with its
+/// correspondence stage (the nearest faces, re-decided at every trial pose) and the weighting
+/// stage of `options` (kernel, trim, gate, the scale annealed to a given one:
+/// [`crate::weighting`]), as robust ICP re-decides correspondences and weights together.
 pub fn robust_localize_unlabelled(
     model: &Model,
     measurements: &[Measurement],
@@ -87,200 +103,15 @@ pub fn robust_localize_unlabelled(
     options: &RobustOptions,
 ) -> Result<RobustScanResult> {
     options.validate()?;
-    let homing = homing::ModelHoming::new(model);
-    let s = unlabelled_with(
-        model,
-        &homing,
-        measurements,
-        strategy,
-        initial,
-        &options.local,
-        5,
-        Some(options),
-    )?;
-    let (residuals, weights, scale) = s
-        .robust
-        .ok_or(Error::Internal("the robust fit ended without its weights"))?;
-    let outliers = crate::robust::outliers_of(&weights);
-    let pose = s.result.fit.pose;
+    let problem = Problem::new(model.clone(), measurements)?;
+    let fit = localize(&problem, strategy, initial, &options.executor(), None)?;
+    let assignment = fit.faces.clone();
+    let counts = counts(model, &assignment);
     Ok(RobustScanResult {
-        robust: RobustResult {
-            fit: s.result.fit,
-            pose,
-            residuals,
-            weights,
-            outliers,
-            scale,
-            rounds: s.result.rounds,
-            problem: s.result.problem,
-        },
-        assignment: s.result.assignment,
-        counts: s.result.counts,
+        robust: RobustResult::of(&problem, fit)?,
+        assignment,
+        counts,
     })
-}
-
-/// What [`unlabelled_with`] ends with: the result, and for a robust run every point's residual
-/// and relative weight at the final pose, and the scale.
-struct Settled {
-    result: UnlabelledResult,
-    robust: Option<(Vec<f64>, Vec<f64>, f64)>,
-}
-
-/// [`localize_unlabelled`] with the model's foot-point solvers already built; with `robust`,
-/// the points are re-weighted at every iteration as well.
-#[allow(clippy::too_many_arguments)]
-fn unlabelled_with(
-    model: &Model,
-    homing: &homing::ModelHoming,
-    measurements: &[Measurement],
-    strategy: &mut dyn UpdateStrategy,
-    initial: &SE3<f64>,
-    options: &LocalizeOptions,
-    settle_rounds: usize,
-    robust: Option<&RobustOptions>,
-) -> Result<Settled> {
-    let labelled: Vec<Option<usize>> = measurements
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            if m.face.is_empty() {
-                Ok(None)
-            } else {
-                crate::problem::face_of(model, i, &m.face).map(Some)
-            }
-        })
-        .collect::<Result<_>>()?;
-    let unl: Vec<usize> = (0..measurements.len())
-        .filter(|&i| labelled[i].is_none())
-        .collect();
-    let lab: Vec<usize> = (0..measurements.len())
-        .filter(|&i| labelled[i].is_some())
-        .collect();
-    // The labelled points alone (their residuals, for the robust weights).
-    let lab_problem = if robust.is_some() && !lab.is_empty() {
-        let ms: Vec<Measurement> = lab.iter().map(|&i| measurements[i].clone()).collect();
-        Some(Problem::with_homing(model.clone(), homing.clone(), &ms)?)
-    } else {
-        None
-    };
-    // The face of every point at `pose`, and every point's signed distance (to that face).
-    // `previous`: the assignment at the last pose, tried first for each point.
-    let assign = |pose: &SE3<f64>, previous: Option<&[usize]>| -> Result<(Vec<usize>, Vec<f64>)> {
-        let q: Vec<_> = unl
-            .iter()
-            .map(|&i| pose.inverse_act_point(&measurements[i].point))
-            .collect();
-        let hints: Option<Vec<usize>> = previous.map(|a| unl.iter().map(|&i| a[i]).collect());
-        let near = homing.nearest_faces_hinted(&q, hints.as_deref())?;
-        let mut a: Vec<usize> = labelled.iter().map(|l| l.unwrap_or(0)).collect();
-        let mut r = vec![0.0; measurements.len()];
-        for (k, &i) in unl.iter().enumerate() {
-            a[i] = near[k].0;
-            r[i] = near[k].1.signed_distance;
-        }
-        if let Some(p) = &lab_problem {
-            let (_, feet) = p.feet_at(pose)?;
-            for (k, &i) in lab.iter().enumerate() {
-                r[i] = feet[k].signed_distance;
-            }
-        }
-        Ok((a, r))
-    };
-    let scale_floor = 1e-12 * model.size().max(1e-300);
-    let weigh = |r: &[f64]| -> Option<(Vec<f64>, f64)> {
-        robust.map(|o| {
-            let s = crate::robust::scale_of(r, o, scale_floor);
-            (crate::robust::weights_of(r, o, s), s)
-        })
-    };
-    let mut pose = *initial;
-    let (mut a, mut r) = assign(&pose, None)?;
-    // Every point on its first face, validated once; the problems of later assignments and
-    // weights are made from it.
-    let base = {
-        let ms: Vec<Measurement> = measurements
-            .iter()
-            .zip(&a)
-            .map(|(m, &f)| {
-                let mut m = m.clone();
-                m.face = model.faces()[f].id().to_string();
-                m
-            })
-            .collect();
-        Problem::with_homing(model.clone(), homing.clone(), &ms)?
-    };
-    let problem_of = |a: &[usize], w: Option<&[f64]>| -> Result<Problem> {
-        base.reassigned(a, w).map_err(|e| match w {
-            Some(w) => Error::TooFewKept {
-                kept: w.iter().filter(|&&x| x > 1e-12).count(),
-                of: measurements.len(),
-                cause: Box::new(e),
-            },
-            None => e,
-        })
-    };
-    let mut w = weigh(&r);
-    let mut rounds = 0;
-    let step_options = {
-        let mut o = options.clone();
-        o.max_iterations = 1;
-        o
-    };
-    for round in 0..settle_rounds {
-        // Iterations with a re-assignment (and a re-weighting) each.
-        let mut stable = 0;
-        for _ in 0..options.max_iterations {
-            let p = problem_of(&a, w.as_ref().map(|(w, _)| w.as_slice()))?;
-            let step = localize(&p, strategy, &pose, &step_options, None)?;
-            let moved = pose.error_to(&step.pose);
-            pose = step.pose;
-            rounds += 1;
-            let (b, rb) = assign(&pose, Some(&a))?;
-            let same = b == a;
-            a = b;
-            r = rb;
-            w = weigh(&r);
-            stable = if same { stable + 1 } else { 0 };
-            let small = moved.rotation < 1e-9 && moved.translation < 1e-9 * p.length_scale();
-            if stable >= 2 && small {
-                break;
-            }
-            if same && small {
-                break;
-            }
-        }
-        // The fixed assignment (and weights) to convergence, then one more check.
-        let p = problem_of(&a, w.as_ref().map(|(w, _)| w.as_slice()))?;
-        let fit = localize(&p, strategy, &pose, options, None)?;
-        pose = fit.pose;
-        let (b, rb) = assign(&pose, Some(&a))?;
-        // The last round of a bounded search (the coarse pass) reports where it got to.
-        let last = round + 1 == settle_rounds && settle_rounds < 5;
-        if b == a || last {
-            let mut counts: Vec<(String, usize)> = Vec::new();
-            for (f, face) in model.faces().iter().enumerate() {
-                let n = a.iter().filter(|&&x| x == f).count();
-                if n > 0 {
-                    counts.push((face.id().to_string(), n));
-                }
-            }
-            let robust = weigh(&rb).map(|(w, s)| (rb, w, s));
-            return Ok(Settled {
-                result: UnlabelledResult {
-                    fit,
-                    assignment: a,
-                    counts,
-                    rounds,
-                    problem: p,
-                },
-                robust,
-            });
-        }
-        a = b;
-        r = rb;
-        w = weigh(&r);
-    }
-    Err(Error::AssignmentUnsettled { rounds: 5 })
 }
 
 /// The result of [`localize_scan_global`].
@@ -384,19 +215,11 @@ pub fn localize_scan_global(
         o
     };
     let homing = homing::ModelHoming::new(model);
+    let sub_problem = Problem::with_homing(model.clone(), homing.clone(), &sub)?;
     let mut results: Vec<(SE3<f64>, f64)> = Vec::new();
     for r in &rotations {
-        if let Ok(u) = unlabelled_with(
-            model,
-            &homing,
-            &sub,
-            strategy,
-            &with_centroids(*r),
-            &coarse,
-            1,
-            None,
-        ) {
-            results.push((u.result.fit.pose, u.result.fit.rms()));
+        if let Ok(fit) = localize(&sub_problem, strategy, &with_centroids(*r), &coarse, None) {
+            results.push((fit.pose, fit.rms()));
         }
     }
     if results.is_empty() {
@@ -423,17 +246,9 @@ pub fn localize_scan_global(
         .iter()
         .skip(1)
         .any(|(_, rms)| *rms <= 1.05 * best_rms + 1e-12 * scale);
-    let best = unlabelled_with(
-        model,
-        &homing,
-        measurements,
-        strategy,
-        &candidates[0].0,
-        options,
-        5,
-        None,
-    )?
-    .result;
+    let problem = Problem::with_homing(model.clone(), homing, measurements)?;
+    let fit = localize(&problem, strategy, &candidates[0].0, options, None)?;
+    let best = UnlabelledResult::of(&problem, fit)?;
     Ok(GlobalScanResult {
         best,
         candidates,

@@ -213,9 +213,10 @@ fn icp_and_variational_solve_the_same_problem() {
             })
             .collect();
         let c = Correspondences::new(&g, &y, &t, &x, &n, &fp, &faces, &w, 100.0);
-        let (Proposal::Pose(a), Proposal::Pose(b)) =
-            (Variational.propose(&c).unwrap(), Icp.propose(&c).unwrap())
-        else {
+        let (Proposal::Pose(a), Proposal::Pose(b)) = (
+            Variational.propose(&c, &IterState::first(&c)).unwrap(),
+            Icp.propose(&c, &IterState::first(&c)).unwrap(),
+        ) else {
             panic!("singular")
         };
         let e = a.error_to(&b);
@@ -230,7 +231,7 @@ fn icp_and_variational_solve_the_same_problem() {
             &mut Menq::default(),
             &mut Menq::new(true, false),
         ] {
-            let Proposal::Pose(r) = s.propose(&c).unwrap() else {
+            let Proposal::Pose(r) = s.propose(&c, &IterState::first(&c)).unwrap() else {
                 panic!("{} singular", s.name())
             };
             let e = g.error_to(&r);

@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::line_search::LineSearch;
 use crate::update::{Algorithm, SymmetricUpdate};
 use lie::{CosetDistance, CosetSpace, Subalgebra, Twist, SE3};
-use localize::{Acceptance, LocalizeOptions, LocalizeResult, Observer, Problem, RelativeTest};
+use localize::{LocalizeOptions, LocalizeResult, Observer, Problem, RelativeTest};
 
 /// Where 𝒢0 comes from.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -181,11 +181,7 @@ pub fn symmetric_localize(
     if let Some(ls) = options.line_search {
         update = update.with_line_search(ls);
     }
-    let mut local = options.local.clone();
-    if update.line_search() == LineSearch::Safeguard {
-        local.acceptance = Acceptance::Backtracking;
-    }
-    let run = localize::localize(problem, &mut update, initial, &local, observer)?;
+    let run = localize::localize(problem, &mut update, initial, &options.local, observer)?;
     let representative = match coset.split(&(initial.inverse() * run.pose)) {
         Ok((m, _)) => *initial * SE3::exp(&m),
         Err(_) => run.pose,

@@ -125,9 +125,15 @@ impl UpdateStrategy for SymmetricUpdate {
     fn name(&self) -> &'static str {
         self.algorithm.as_str()
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> localize::Result<Proposal> {
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        state: &localize::IterState<'_>,
+    ) -> localize::Result<Proposal> {
         let linearization = self.algorithm.linearization();
-        let system = ReducedSystem::new(c, &self.m0, linearization);
+        // 𝓜0, or its part a DOF lock leaves free (the executor's subspace).
+        let basis = state.subspace.unwrap_or(&self.m0);
+        let system = ReducedSystem::new(c, basis, linearization);
         let radius = match (self.algorithm, self.ball_radius) {
             (_, Some(a)) => Some(a),
             (Algorithm::Sfsl, None) => Some(DEFAULT_BALL_FRACTION * system.scale()),
@@ -148,5 +154,12 @@ impl UpdateStrategy for SymmetricUpdate {
     }
     fn handles_degeneracy(&self) -> bool {
         true
+    }
+    fn honours_subspace(&self) -> bool {
+        true
+    }
+    /// STSL and SFSL (the safeguarded line search) need the executor's backtracking.
+    fn acceptance(&self) -> Option<localize::Acceptance> {
+        (self.line_search() == LineSearch::Safeguard).then_some(localize::Acceptance::Backtracking)
     }
 }

@@ -1,7 +1,7 @@
 //! The options of the engine, validated before a run.
 
 use crate::error::{Error, Result};
-use localize::{Acceptance, LocalizeOptions};
+use localize::LocalizeOptions;
 
 /// Options of the engine.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,6 +93,5 @@ impl SlpOptions {
             .with_max_iterations(self.max_iterations)
             .with_relative_decrease(self.relative_decrease)
             .with_step_tolerance(0.0)
-            .with_acceptance(Acceptance::TrustRegion)
     }
 }

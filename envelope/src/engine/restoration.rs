@@ -6,7 +6,8 @@ use super::slp::{run, Engine, Slp};
 use crate::error::{Error, Result};
 use lie::{Twist, SE3};
 use localize::{
-    ConvergedBy, Correspondences, Feedback, MeritKind, Problem, Proposal, Status, UpdateStrategy,
+    ConvergedBy, Correspondences, Feedback, IterState, MeritKind, Problem, Proposal, Status,
+    UpdateStrategy,
 };
 
 /// Moves a pose back onto a problem's constraints by its correction, repeated while that lowers
@@ -42,7 +43,11 @@ impl<P: SlpProblem> UpdateStrategy for Restoration<P> {
     fn merit_kind(&self) -> MeritKind {
         MeritKind::General
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> localize::Result<Proposal> {
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        _state: &IterState<'_>,
+    ) -> localize::Result<Proposal> {
         Ok(match self.inner.correct(c)? {
             Some(g) => Proposal::Pose(g),
             None => {
@@ -52,7 +57,7 @@ impl<P: SlpProblem> UpdateStrategy for Restoration<P> {
         })
     }
     fn feedback(&mut self, outcome: Feedback) {
-        if !matches!(outcome, Feedback::Accepted { .. }) {
+        if !outcome.accepted {
             self.done = true;
         }
     }

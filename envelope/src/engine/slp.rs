@@ -8,8 +8,8 @@ use crate::lp::{Solution, Subproblem};
 use clarabel::solver::SolverStatus;
 use lie::{Twist, SE3};
 use localize::{
-    ConvergedBy, Correspondences, Feedback, LocalizeOptions, LocalizeResult, MeritKind, Problem,
-    Proposal, Status, UpdateStrategy,
+    Acceptance, ConvergedBy, Correspondences, Feedback, IterState, LocalizeOptions, LocalizeResult,
+    MeritKind, Problem, Proposal, Status, UpdateStrategy,
 };
 use nalgebra::DVector;
 
@@ -119,7 +119,11 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
     fn merit_kind(&self) -> MeritKind {
         MeritKind::General
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> localize::Result<Proposal> {
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        iter: &IterState<'_>,
+    ) -> localize::Result<Proposal> {
         self.iteration += 1;
         let Some(state) = self.state.as_ref() else {
             return Err(localize::Error::Internal(
@@ -141,7 +145,10 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
         let m: Vec<f64> = x.iter().take(r).copied().collect();
         let step = m.iter().map(|v| v * v).sum::<f64>().sqrt();
         let on_box = m.iter().any(|v| v.abs() >= 0.99 * trust);
-        let predicted = sub.objective(&DVector::zeros(r + q_extra)) - sub.objective(&x);
+        // The model at m = 0 with its best extra variables is the merit at the current pose
+        // (every problem's subproblem is exact there), so the predicted decrease is the merit
+        // less the model's optimum; it is ≥ 0 up to the solver's tolerance.
+        let predicted = (iter.merit - sub.objective(&x)).max(0.0);
         let pose = *c.pose * SE3::exp(&basis.twist(&m));
         if let Some(s) = self.state.as_mut() {
             s.pending = Some((x, step, on_box));
@@ -173,19 +180,16 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
         let Some((x, step, on_box)) = s.pending.take() else {
             return;
         };
-        match outcome {
-            Feedback::Accepted { .. } => {
-                let r = s.basis.dim();
-                s.extra = x.iter().skip(r).copied().collect();
-                if on_box {
-                    s.trust *= 2.0;
-                }
-                s.last_step = Some(step);
+        if outcome.accepted {
+            let r = s.basis.dim();
+            s.extra = x.iter().skip(r).copied().collect();
+            if on_box {
+                s.trust *= 2.0;
             }
-            _ => {
-                s.trust = 0.5 * step.min(s.trust);
-                s.last_step = None;
-            }
+            s.last_step = Some(step);
+        } else {
+            s.trust = 0.5 * step.min(s.trust);
+            s.last_step = None;
         }
     }
     fn terminate(&self) -> Option<Status> {
@@ -205,6 +209,14 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
     }
     fn handles_degeneracy(&self) -> bool {
         true
+    }
+    fn acceptance(&self) -> Option<Acceptance> {
+        Some(Acceptance::TrustRegion)
+    }
+    fn state(&self) -> Vec<(&'static str, f64)> {
+        self.state
+            .as_ref()
+            .map_or_else(Vec::new, |s| vec![("trust", s.trust)])
     }
 }
 

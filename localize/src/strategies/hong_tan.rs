@@ -1,6 +1,6 @@
 use crate::degeneracy::point_to_plane_step;
 use crate::error::Result;
-use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
+use crate::strategy::{Correspondences, IterState, Proposal, UpdateStrategy};
 use lie::SE3;
 
 /// The Hong-Tan update (thesis Algorithm 6, eq. 2.27-2.29): g^k = g^{k−1} exp(ξ̂) with ξ
@@ -14,9 +14,12 @@ impl UpdateStrategy for HongTan {
     fn name(&self) -> &'static str {
         "hong-tan"
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> Result<Proposal> {
+    fn propose(&mut self, c: &Correspondences<'_>, state: &IterState<'_>) -> Result<Proposal> {
         Ok(Proposal::Pose(
-            *c.pose * SE3::exp(&point_to_plane_step(c, None).twist),
+            *c.pose * SE3::exp(&point_to_plane_step(c, state.subspace).twist),
         ))
+    }
+    fn honours_subspace(&self) -> bool {
+        true
     }
 }

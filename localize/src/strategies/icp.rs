@@ -1,5 +1,5 @@
 use super::covariance::cross_covariance;
-use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
+use crate::strategy::{Correspondences, IterState, Proposal, UpdateStrategy};
 use lie::{SE3, SO3};
 use nalgebra::Matrix4;
 
@@ -16,7 +16,11 @@ impl UpdateStrategy for Icp {
     fn name(&self) -> &'static str {
         "icp"
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        _state: &IterState<'_>,
+    ) -> crate::error::Result<Proposal> {
         let (ybar, xbar, w) = cross_covariance(c);
         let tr = w.trace();
         let b = [

@@ -1,4 +1,4 @@
-use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
+use crate::strategy::{Correspondences, IterState, Proposal, UpdateStrategy};
 use lie::{SE3, SO3};
 use nalgebra::Matrix3;
 
@@ -50,7 +50,11 @@ impl UpdateStrategy for Menq {
             (true, true) => "menq-linearized-orthogonalized",
         }
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        _state: &IterState<'_>,
+    ) -> crate::error::Result<Proposal> {
         let ys = if self.linearized {
             c.transformed
         } else {

@@ -1,6 +1,6 @@
 use crate::error::Result;
 use crate::linear::point_to_point_equations;
-use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
+use crate::strategy::{Correspondences, IterState, Proposal, UpdateStrategy};
 use lie::SE3;
 
 /// The Tangent update (thesis Algorithm 3, eq. 2.24-2.25): g^k = g^{k−1} exp(ξ̂) with ξ the
@@ -15,8 +15,15 @@ impl UpdateStrategy for Tangent {
     fn name(&self) -> &'static str {
         "tangent"
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> Result<Proposal> {
-        let step = point_to_point_equations(c).solve(crate::linear::DEFAULT_RANK_TOLERANCE);
+    fn propose(&mut self, c: &Correspondences<'_>, state: &IterState<'_>) -> Result<Proposal> {
+        let ne = point_to_point_equations(c);
+        let step = match state.subspace {
+            Some(b) => ne.solve_in(b, crate::linear::DEFAULT_RANK_TOLERANCE),
+            None => ne.solve(crate::linear::DEFAULT_RANK_TOLERANCE),
+        };
         Ok(Proposal::Pose(*c.pose * SE3::exp(&step.twist)))
+    }
+    fn honours_subspace(&self) -> bool {
+        true
     }
 }

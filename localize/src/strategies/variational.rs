@@ -1,5 +1,5 @@
 use super::covariance::cross_covariance;
-use crate::strategy::{Correspondences, Proposal, UpdateStrategy};
+use crate::strategy::{Correspondences, IterState, Proposal, UpdateStrategy};
 use lie::{SE3, SO3};
 use nalgebra::Matrix3;
 
@@ -14,7 +14,11 @@ impl UpdateStrategy for Variational {
     fn name(&self) -> &'static str {
         "variational"
     }
-    fn propose(&mut self, c: &Correspondences<'_>) -> crate::error::Result<Proposal> {
+    fn propose(
+        &mut self,
+        c: &Correspondences<'_>,
+        _state: &IterState<'_>,
+    ) -> crate::error::Result<Proposal> {
         let (ybar, xbar, w) = cross_covariance(c);
         let Some(svd) = w.try_svd(true, true, 5.0 * f64::EPSILON, crate::linear::MAX_SWEEPS) else {
             return Ok(Proposal::Singular);
