@@ -89,6 +89,7 @@ impl RobustOptions {
             trim: self.trim,
             gate: self.gate,
             max_levels: self.max_rounds,
+            ..Weighting::default()
         }
     }
 

@@ -11,7 +11,7 @@
 //! | Tukey (biweight) | (1 − u²)² for \|u\| < 1, 0 beyond | 4.6851 |
 //! | Geman–McClure | 1/(1 + u²)² | 2.0 (no standard value; chosen so that ½ the weight falls at \|r\| ≈ 1.3 c s) |
 //!
-//! and the gate's and the trim's zeros (|r_i| > gate; all but the fraction `trim` of the
+//! and the gate's and the trim's zeros (|r_i| > gate, or beyond `reject` scales, |r_i| > k·s; all but the fraction `trim` of the
 //! smallest |r_i|). Within a level the weights are fixed: the strategy's step minimizes the
 //! weighted least-squares surrogate and the acceptance compares it, which lowers the robust
 //! objective (IRLS is a majorize–minimize method for these kernels; the trimmed and gated
@@ -122,6 +122,12 @@ pub struct Weighting {
     pub trim: Option<f64>,
     /// Give weight 0 to points farther than this from their faces.
     pub gate: Option<f64>,
+    /// Give weight 0 to points farther than this many scales from their faces, |r_i| > k·s (a
+    /// gross-outlier rejection: k = 5 rejects normal noise with probability 6·10⁻⁷).
+    pub reject: Option<f64>,
+    /// The smallest scale (model units; default 10⁻¹² L): a floor under the MAD for data
+    /// whose residuals are at rounding level.
+    pub min_scale: Option<f64>,
     /// The most levels (re-weightings) of a run (default 50).
     pub max_levels: usize,
 }
@@ -134,6 +140,8 @@ impl Default for Weighting {
             scale: None,
             trim: None,
             gate: None,
+            reject: None,
+            min_scale: None,
             max_levels: 50,
         }
     }
@@ -145,6 +153,54 @@ impl Weighting {
         Self {
             kernel,
             ..Self::default()
+        }
+    }
+
+    /// The same weighting at the given scale s* (reached by annealing).
+    pub fn with_scale(self, scale: f64) -> Self {
+        Self {
+            scale: Some(scale),
+            ..self
+        }
+    }
+
+    /// The same weighting with the kernel's tuning constant c.
+    pub fn with_constant(self, constant: f64) -> Self {
+        Self {
+            constant: Some(constant),
+            ..self
+        }
+    }
+
+    /// The same weighting keeping the fraction `trim` of the points at each level.
+    pub fn with_trim(self, trim: f64) -> Self {
+        Self {
+            trim: Some(trim),
+            ..self
+        }
+    }
+
+    /// The same weighting with a distance gate (model units).
+    pub fn with_gate(self, gate: f64) -> Self {
+        Self {
+            gate: Some(gate),
+            ..self
+        }
+    }
+
+    /// The same weighting rejecting points beyond `k` scales.
+    pub fn with_reject(self, k: f64) -> Self {
+        Self {
+            reject: Some(k),
+            ..self
+        }
+    }
+
+    /// The same weighting with a floor under the scale (model units).
+    pub fn with_min_scale(self, min_scale: f64) -> Self {
+        Self {
+            min_scale: Some(min_scale),
+            ..self
         }
     }
 
@@ -168,17 +224,28 @@ impl Weighting {
         if let Some(g) = self.gate.filter(|g| !(g.is_finite() && *g > 0.0)) {
             return Err(bad("robust gate", g));
         }
+        if let Some(k) = self.reject.filter(|k| !(k.is_finite() && *k > 0.0)) {
+            return Err(bad("robust reject", k));
+        }
+        if let Some(m) = self.min_scale.filter(|m| !(m.is_finite() && *m > 0.0)) {
+            return Err(bad("robust min_scale", m));
+        }
         if let Some(f) = self
             .trim
             .filter(|f| !(f.is_finite() && *f > 0.0 && *f <= 1.0))
         {
             return Err(bad("robust trim", f));
         }
-        if self.kernel.is_none() && self.trim.is_none() && self.gate.is_none() {
+        if self.kernel.is_none()
+            && self.trim.is_none()
+            && self.gate.is_none()
+            && self.reject.is_none()
+        {
             return Err(Error::BadOption {
                 name: "robust",
                 value: "none".into(),
-                reason: "robust localization needs a kernel, a trim fraction or a gate",
+                reason:
+                    "robust localization needs a kernel, a trim fraction, a gate or a rejection",
             });
         }
         if self.max_levels == 0 {
@@ -197,7 +264,7 @@ impl Weighting {
     }
 
     /// The relative weights of residuals `r` at scale `s`: the kernel's, then the gate's and
-    /// the trim's zeros.
+    /// the trim's zeros (the rejection's gate is k·s).
     pub fn weights(&self, r: &[f64], s: f64) -> Vec<f64> {
         let mut w: Vec<f64> = match self.kernel {
             Some(k) => {
@@ -206,11 +273,15 @@ impl Weighting {
             }
             None => vec![1.0; r.len()],
         };
-        if let Some(g) = self.gate {
-            for (wi, x) in w.iter_mut().zip(r) {
-                if x.abs() > g {
-                    *wi = 0.0;
-                }
+        let gate = self
+            .reject
+            .map(|k| k * s)
+            .into_iter()
+            .chain(self.gate)
+            .fold(f64::INFINITY, f64::min);
+        for (wi, x) in w.iter_mut().zip(r) {
+            if x.abs() > gate {
+                *wi = 0.0;
             }
         }
         if let Some(f) = self.trim {
@@ -251,7 +322,7 @@ pub(crate) struct Stage {
 impl Stage {
     /// The first level at the residuals `r` of the initial pose.
     pub(crate) fn new(options: &Weighting, r: &[f64], length_scale: f64) -> Self {
-        let floor = 1e-12 * length_scale;
+        let floor = options.min_scale.unwrap_or(1e-12 * length_scale);
         let spread = Weighting::spread(r, floor);
         let scale = options.scale.map_or(spread, |s| s.max(spread));
         let factors = options.weights(r, scale);
@@ -269,29 +340,36 @@ impl Stage {
         self.options.weights(r, self.scale)
     }
 
-    /// The next level at residuals `r` (the current level has converged): `false` when it
-    /// changes neither the scale nor the weights (to 1e-9), or the level budget is spent. (The
+    /// The next level at residuals `r` (the current level has converged): `false` when the
+    /// weights would not change (to 1e-9) — the next level's weighted problem would be the one
+    /// just solved — or the level budget is spent. An annealed scale that does not change the
+    /// weights keeps falling within the call until it does or reaches its target. (The
     /// executor also ends the weighting when a whole level no longer moves the pose.)
     pub(crate) fn next_level(&mut self, r: &[f64]) -> bool {
         if self.path.len() >= self.options.max_levels {
             return false;
         }
         let spread = Weighting::spread(r, self.floor);
-        let scale = match self.options.scale {
-            // Annealing: halve towards the given scale, never below it, never above the
-            // residuals' spread.
-            Some(target) => (0.5 * self.scale).min(spread).max(target),
-            None => spread,
+        let mut scale = self.scale;
+        let factors = loop {
+            scale = match self.options.scale {
+                // Annealing: halve towards the given scale, never below it, never above the
+                // residuals' spread.
+                Some(target) => (0.5 * scale).min(spread).max(target),
+                None => spread,
+            };
+            let factors = self.options.weights(r, scale);
+            let same = factors
+                .iter()
+                .zip(&self.factors)
+                .all(|(a, b)| (a - b).abs() <= 1e-9);
+            let annealing = self.options.scale.is_some_and(|t| scale > t);
+            match (same, annealing) {
+                (false, _) => break factors,
+                (true, true) => continue,
+                (true, false) => return false,
+            }
         };
-        let factors = self.options.weights(r, scale);
-        let same_scale = (scale - self.scale).abs() <= 1e-9 * self.scale;
-        let same_weights = factors
-            .iter()
-            .zip(&self.factors)
-            .all(|(a, b)| (a - b).abs() <= 1e-9);
-        if same_scale && same_weights {
-            return false;
-        }
         self.scale = scale;
         self.factors = factors;
         self.path.push(scale);

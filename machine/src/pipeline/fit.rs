@@ -54,6 +54,8 @@ pub(super) struct Fit {
     pub(super) rounds: usize,
     pub(super) history: Vec<f64>,
     pub(super) rejected: usize,
+    /// The touches the weighting stage rejected (ascending indices), before they are dropped.
+    outliers: Vec<usize>,
     /// The foot points at `pose` (offsets applied), one per touch.
     pub(super) feet: Vec<homing::FootPoint>,
 }
@@ -85,6 +87,9 @@ impl Fit {
 /// σ = 0.002 biased the pose by 0.008 mm).
 const OUTLIER_FACTOR: f64 = 5.0;
 
+/// The fewest touches a rejection may leave (fewer: no touch is rejected).
+const MIN_KEPT: usize = 7;
+
 /// Touches with their planned faces (machine frame stylus centers).
 pub(super) type Touches = Vec<(Vector3<f64>, usize)>;
 
@@ -104,29 +109,20 @@ fn warm_starts(fit: Option<&Fit>, n: usize) -> Vec<Option<(f64, f64)>> {
     w
 }
 
-/// Drops the touches whose residual at the fitted pose is a gross outlier (a probe that touched
-/// another face than planned, e.g. near an edge): |d| > 5 max(1.4826·median |d|, 1e-6·L). Returns
-/// how many were dropped (none when too few would be left).
-fn reject_outliers(centers: &mut Touches, residuals: &[f64], l: f64) -> usize {
-    let a: Vec<f64> = residuals.iter().map(|r| r.abs()).collect();
-    let sigma = (1.4826 * localize::robust::median(&a)).max(1e-6 * l);
-    let keep: Vec<bool> = residuals
-        .iter()
-        .map(|r| r.abs() <= OUTLIER_FACTOR * sigma)
-        .collect();
-    let dropped = keep.iter().filter(|k| !**k).count();
-    if dropped == 0 || centers.len() - dropped < 7 {
-        return 0;
-    }
-    let mut i = 0;
-    centers.retain(|_| {
-        i += 1;
-        keep[i - 1]
-    });
-    dropped
+/// The gross-outlier rejection of the touches, as the executor's weighting stage: a touch whose
+/// residual is beyond 5 max(1.4826·median |d|, 10⁻⁶ L) at a level's converged pose gets weight
+/// 0 for the next level (a probe that touched another face than planned, e.g. near an edge),
+/// and comes back when a later level finds it within the bound.
+fn rejection(l: f64) -> localize::Weighting {
+    localize::Weighting::new(None)
+        .with_reject(OUTLIER_FACTOR)
+        .with_min_scale(1e-6 * l)
 }
 
-/// Localization with the compensation iteration and gross-outlier rejection (up to three times).
+/// Localization with the compensation inside the loop and gross-outlier rejection, in one run
+/// of the executor; the rejected touches are then dropped from `centers` (and from the fit's
+/// problem, on which the reliability bounds are formed). When the rejection would leave fewer
+/// than 7 touches, none is rejected.
 pub(super) fn localize_robust(
     model: &Model,
     homing: &ModelHoming,
@@ -137,25 +133,57 @@ pub(super) fn localize_robust(
     options: &SetupOptions,
 ) -> Result<Fit, SetupError> {
     let warm = warm_starts(previous, centers.len());
-    let mut fit = localize_compensated(model, homing, centers, radius, start, &warm, options)?;
-    for _ in 0..3 {
-        let res = fit_residuals(&fit);
-        let dropped = reject_outliers(centers, &res, model.size());
-        if dropped == 0 {
-            break;
+    let weighting = (centers.len() > MIN_KEPT).then(|| rejection(model.size()));
+    let fit = localize_compensated(
+        model, homing, centers, radius, start, &warm, weighting, options,
+    );
+    let fit = match fit {
+        Err(SetupError::Localize(localize::Error::TooFewKept { .. })) => {
+            localize_compensated(model, homing, centers, radius, start, &warm, None, options)?
         }
-        let next = localize_compensated(model, homing, centers, radius, &fit.pose, &[], options)?;
-        let mut history = std::mem::take(&mut fit.history);
-        history.extend(next.history.iter().copied());
-        fit = Fit {
-            iterations: fit.iterations + next.iterations,
-            rounds: fit.rounds + next.rounds,
-            rejected: fit.rejected + dropped,
-            history,
-            ..next
-        };
+        other => other?,
+    };
+    if fit.outliers.is_empty() {
+        return Ok(fit);
     }
-    Ok(fit)
+    if centers.len() - fit.outliers.len() < MIN_KEPT {
+        return localize_compensated(model, homing, centers, radius, start, &warm, None, options);
+    }
+    let mut i = 0;
+    let outliers = &fit.outliers;
+    centers.retain(|_| {
+        i += 1;
+        outliers.binary_search(&(i - 1)).is_err()
+    });
+    let r = if options.compensate { radius } else { 0.0 };
+    let problem = Problem::with_homing(
+        model.clone(),
+        homing.clone(),
+        &measurements(model, centers, r),
+    )?;
+    let feet = fit
+        .feet
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| outliers.binary_search(k).is_err())
+        .map(|(_, f)| f.clone())
+        .collect();
+    Ok(Fit {
+        problem,
+        feet,
+        rejected: outliers.len(),
+        outliers: Vec::new(),
+        ..fit
+    })
+}
+
+/// The measurements of stylus centers at offset r from their planned faces.
+fn measurements(model: &Model, centers: &[(Vector3<f64>, usize)], r: f64) -> Vec<Measurement> {
+    let ids: Vec<&str> = model.faces().iter().map(|f| f.id()).collect();
+    centers
+        .iter()
+        .map(|(c, f)| Measurement::new(*c, ids[*f]).with_offset(r))
+        .collect()
 }
 
 /// Localization of the stylus centers with the stylus-radius compensation inside the one loop:
@@ -164,6 +192,7 @@ pub(super) fn localize_robust(
 /// localize, repeat): at every pose the compensated point c − rRn lies on the normal line of
 /// the same foot point, so both objectives and their gradients agree there. A run that diverges
 /// is an error, never a pose.
+#[allow(clippy::too_many_arguments)]
 fn localize_compensated(
     model: &Model,
     homing: &ModelHoming,
@@ -171,16 +200,19 @@ fn localize_compensated(
     radius: f64,
     start: &SE3<f64>,
     warm: &[Option<(f64, f64)>],
+    weighting: Option<localize::Weighting>,
     options: &SetupOptions,
 ) -> Result<Fit, SetupError> {
     let r = if options.compensate { radius } else { 0.0 };
-    let ids: Vec<&str> = model.faces().iter().map(|f| f.id()).collect();
-    let m: Vec<Measurement> = centers
-        .iter()
-        .map(|(c, f)| Measurement::new(*c, ids[*f]).with_offset(r))
-        .collect();
-    let problem = Problem::with_homing(model.clone(), homing.clone(), &m)?;
-    let local = LocalizeOptions::new().with_max_iterations(200);
+    let problem = Problem::with_homing(
+        model.clone(),
+        homing.clone(),
+        &measurements(model, centers, r),
+    )?;
+    let mut local = LocalizeOptions::new().with_max_iterations(200);
+    if let Some(w) = weighting {
+        local = local.with_weighting(w);
+    }
     let res = localize_warm(&problem, &mut HongTan, start, warm, &local, None)?;
     if res.status == Status::Diverged {
         return Err(SetupError::Diverged {
@@ -192,9 +224,10 @@ fn localize_compensated(
         pose: res.pose,
         problem,
         iterations: res.iterations,
-        rounds: 1,
+        rounds: res.scale_path.len().max(1),
         history: res.objective_history,
         rejected: 0,
+        outliers: res.outliers,
         feet: res.foot_points,
     })
 }
