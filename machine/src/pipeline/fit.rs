@@ -166,7 +166,7 @@ pub(super) fn localize_robust(
         .iter()
         .enumerate()
         .filter(|(k, _)| outliers.binary_search(k).is_err())
-        .map(|(_, f)| f.clone())
+        .map(|(_, f)| *f)
         .collect();
     Ok(Fit {
         problem,
