@@ -132,7 +132,7 @@ pub use crate::weighting::median;
 
 impl RobustResult {
     /// The robust result of a run of the executor with a weighting stage on `problem`.
-    pub(crate) fn of(problem: &Problem, fit: LocalizeResult) -> Result<Self> {
+    pub fn of(problem: &Problem, fit: LocalizeResult) -> Result<Self> {
         let kept = problem
             .labelled_as(&fit.faces, Some(&fit.weights))
             .map_err(|e| Error::TooFewKept {

@@ -33,8 +33,8 @@ pub struct UnlabelledResult {
 
 impl UnlabelledResult {
     /// The result of a run of the executor on a problem with unlabelled points.
-    pub(crate) fn of(problem: &Problem, fit: LocalizeResult) -> Result<Self> {
-        let counts = counts(problem.model(), &fit.faces);
+    pub fn of(problem: &Problem, fit: LocalizeResult) -> Result<Self> {
+        let counts = Self::counts_of(problem.model(), &fit.faces);
         let labelled = problem.labelled_as(&fit.faces, None)?;
         Ok(Self {
             assignment: fit.faces.clone(),
@@ -46,21 +46,24 @@ impl UnlabelledResult {
     }
 }
 
-/// (face id, number of points) of every face that received points, in model order.
-fn counts(model: &Model, faces: &[usize]) -> Vec<(String, usize)> {
-    let mut n = vec![0usize; model.faces().len()];
-    for &f in faces {
-        if let Some(c) = n.get_mut(f) {
-            *c += 1;
+impl UnlabelledResult {
+    /// (face id, number of points) of every face of `model` that received points of the
+    /// assignment `faces`, in model order.
+    pub fn counts_of(model: &Model, faces: &[usize]) -> Vec<(String, usize)> {
+        let mut n = vec![0usize; model.faces().len()];
+        for &f in faces {
+            if let Some(c) = n.get_mut(f) {
+                *c += 1;
+            }
         }
+        model
+            .faces()
+            .iter()
+            .zip(n)
+            .filter(|(_, c)| *c > 0)
+            .map(|(f, c)| (f.id().to_string(), c))
+            .collect()
     }
-    model
-        .faces()
-        .iter()
-        .zip(n)
-        .filter(|(_, c)| *c > 0)
-        .map(|(f, c)| (f.id().to_string(), c))
-        .collect()
 }
 
 /// Localizes `measurements` (an empty `face` marks an unlabelled point) on `model` from
@@ -106,7 +109,7 @@ pub fn robust_localize_unlabelled(
     let problem = Problem::new(model.clone(), measurements)?;
     let fit = localize(&problem, strategy, initial, &options.executor(), None)?;
     let assignment = fit.faces.clone();
-    let counts = counts(model, &assignment);
+    let counts = UnlabelledResult::counts_of(model, &assignment);
     Ok(RobustScanResult {
         robust: RobustResult::of(&problem, fit)?,
         assignment,

@@ -110,10 +110,9 @@ fn bad_robust_options_exit_2() {
         (vec!["--robust", "huber:-1"], "scale"),
         (vec!["--robust", "huber:x"], "not a number"),
         (vec!["--robust-constant", "2"], "needs --robust"),
-        (
-            vec!["--robust", "tukey", "--algorithm", "sfsl"],
-            "regular algorithms",
-        ),
+        (vec!["--lock", "z,q"], "--lock q: a motion is one of x, y, z, rx, ry, rz"),
+        (vec!["--time-limit", "-1"], "--time-limit -1"),
+        (vec!["--time-limit", "nan"], "--time-limit NaN"),
     ] {
         let mut args = vec!["localize", "--model", "bracket", "--points", p];
         args.extend(&extra);

@@ -1,7 +1,7 @@
 //! `cas localize` with points that do not name their face: a CSV without a `face` column and
 //! one with some faces empty, localized from a start a degree off, against the same points with
 //! their faces; the assignment reported per face and per point; the commands that need labels
-//! say so.
+//! say so (localization takes them with every algorithm).
 
 mod common;
 use common::{cas, cas_json, points_csv, temp};
@@ -99,18 +99,6 @@ fn commands_that_need_labels_say_so() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains("x,y,z,face"), "{args:?}: {err}");
     }
-    let out = cas(&[
-        "localize",
-        "--model",
-        "bracket",
-        "--points",
-        p,
-        "--algorithm",
-        "sfsl",
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("regular algorithms"), "{err}");
 }
 
 #[test]

@@ -65,7 +65,10 @@ pub struct RobustJson<'a> {
     pub kernel: Option<&'static str>,
     /// The final scale s (model units).
     pub scale: f64,
-    /// Reweighting rounds.
+    /// The scale of every level (a given scale is reached by annealing from the residuals'
+    /// spread).
+    pub scale_path: &'a [f64],
+    /// Levels (re-weightings) run.
     pub rounds: usize,
     /// The points kept (weight > 0).
     pub kept: usize,

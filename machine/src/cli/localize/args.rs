@@ -2,6 +2,15 @@
 
 use crate::cli::args::{AlgorithmArg, SymmetryArg};
 
+/// The frame of a DOF lock.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(super) enum LockFrameArg {
+    /// The model frame.
+    Model,
+    /// The machine frame.
+    Machine,
+}
+
 /// The arguments of `cas localize`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -60,7 +69,8 @@ pub struct Args {
     pub(super) report: Option<String>,
     /// Robust estimation by iteratively reweighted least squares with this M-estimator,
     /// `KERNEL[:SCALE]`: huber, cauchy, tukey or geman-mcclure, with the scale s in model units
-    /// (default: the MAD of the residuals each round), e.g. `tukey:0.01` (regular algorithms).
+    /// (default: the MAD of the residuals at each level; a given scale is reached by annealing from
+    /// the residuals' spread), e.g. `tukey:0.01`. Every algorithm takes it.
     #[arg(long)]
     pub(super) robust: Option<String>,
     /// The kernel's tuning constant c (default: 1.345, 2.3849, 4.6851, 2.0).
@@ -73,6 +83,20 @@ pub struct Args {
     /// Exclude the points farther than this from their faces (a distance gate).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) max_distance: Option<f64>,
+    /// Constrained best fit (a DOF lock): keep these motions fixed, a comma-separated list of
+    /// x, y, z (translations) and rx, ry, rz (rotations about the axes) of --lock-frame, e.g.
+    /// `--lock z,rx,ry` for a part resting on a table. The locked motions are reported as
+    /// fixed (`lock`), and the bounds are formed in the free ones.
+    #[arg(long, value_delimiter = ',')]
+    pub(super) lock: Vec<String>,
+    /// The frame of --lock: `model` (the motions of the part about its own axes and origin) or
+    /// `machine` (along and about the machine axes through the machine origin).
+    #[arg(long, value_enum, default_value = "model")]
+    pub(super) lock_frame: LockFrameArg,
+    /// Stop the fit after this many seconds with status `time_limit` (the last accepted pose is
+    /// reported).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) time_limit: Option<f64>,
     /// The points file's format (default: from its extension; .ply and .xyz/.asc scans have no
     /// faces, and each point is assigned to its nearest face).
     #[arg(long, value_enum)]

@@ -2,9 +2,12 @@
 //! status, and the options of the local and robust fits.
 
 use super::args::Args;
+use super::args::LockFrameArg;
 use crate::cli::output::ReliabilityJson;
 use crate::cli::streams::Failure;
-use localize::{Kernel, LocalizeOptions, LocalizeResult, Problem, RobustOptions, Status};
+use localize::{
+    Kernel, LocalizeOptions, LocalizeResult, Lock, LockFrame, Motion, Problem, Status, Weighting,
+};
 use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
 
 /// The reliability request.
@@ -104,8 +107,9 @@ impl Check {
     }
 }
 
-/// The local options of the arguments (--max-iterations, --tolerance), validated.
-pub(super) fn local_options(a: &Args) -> Result<LocalizeOptions, Failure> {
+/// The options of the run: --max-iterations, --tolerance, the weighting stage (--robust,
+/// --trim, --max-distance), the lock (--lock, --lock-frame) and --time-limit, validated.
+pub(super) fn run_options(a: &Args) -> Result<LocalizeOptions, Failure> {
     let mut options = LocalizeOptions::default();
     if let Some(n) = a.max_iterations {
         options.max_iterations = n;
@@ -113,18 +117,33 @@ pub(super) fn local_options(a: &Args) -> Result<LocalizeOptions, Failure> {
     if let Some(t) = a.tolerance {
         options.relative_decrease = t;
     }
+    if let Some(w) = weighting(a)? {
+        options = options.with_weighting(w);
+    }
+    if let Some(lock) = lock(a)? {
+        options = options.with_lock(lock);
+    }
+    if let Some(t) = a.time_limit {
+        if !(t.is_finite() && t > 0.0 && t < 1e9) {
+            return Err(Failure::input(format!(
+                "--time-limit {t}: give the seconds the fit may take, a positive number"
+            )));
+        }
+        options = options.with_time_limit(std::time::Duration::from_secs_f64(t));
+    }
     options.validate().map_err(option_failure)?;
     Ok(options)
 }
 
 /// The command-line flag of a library option.
-const FLAGS: [(&str, &str); 6] = [
+const FLAGS: [(&str, &str); 7] = [
     ("max_iterations", "--max-iterations"),
     ("relative_decrease", "--tolerance"),
     ("robust trim", "--trim"),
     ("robust gate", "--max-distance"),
     ("robust scale", "--robust KERNEL:SCALE, the scale"),
     ("robust constant", "--robust-constant"),
+    ("lock", "--lock"),
 ];
 
 /// An invalid option, named by its flag (never blamed on a file).
@@ -145,11 +164,26 @@ fn option_failure(e: localize::Error) -> Failure {
     }
 }
 
-/// The robust options of the arguments, if any was asked for.
-pub(super) fn robust_options(
-    a: &Args,
-    local: &LocalizeOptions,
-) -> Result<Option<RobustOptions>, Failure> {
+/// The lock of --lock and --lock-frame, if any motion is locked.
+fn lock(a: &Args) -> Result<Option<Lock>, Failure> {
+    if a.lock.is_empty() {
+        return Ok(None);
+    }
+    let locked = a
+        .lock
+        .iter()
+        .map(|m| m.parse::<Motion>())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(option_failure)?;
+    let frame = match a.lock_frame {
+        LockFrameArg::Model => LockFrame::Model,
+        LockFrameArg::Machine => LockFrame::Machine,
+    };
+    Ok(Some(Lock::motions(&locked, frame)))
+}
+
+/// The weighting stage of the arguments (--robust, --trim, --max-distance), if any was asked for.
+pub(super) fn weighting(a: &Args) -> Result<Option<Weighting>, Failure> {
     if a.robust.is_none() && a.trim.is_none() && a.max_distance.is_none() {
         if a.robust_constant.is_some() {
             return Err(Failure::input("--robust-constant needs --robust KERNEL"));
@@ -176,13 +210,13 @@ pub(super) fn robust_options(
             (Some(k), scale)
         }
     };
-    let mut o = RobustOptions::new(kernel).with_local(local.clone());
-    o.constant = a.robust_constant;
-    o.scale = scale;
-    o.trim = a.trim;
-    o.gate = a.max_distance;
-    o.validate().map_err(option_failure)?;
-    Ok(Some(o))
+    let mut w = Weighting::new(kernel);
+    w.constant = a.robust_constant;
+    w.scale = scale;
+    w.trim = a.trim;
+    w.gate = a.max_distance;
+    w.validate().map_err(option_failure)?;
+    Ok(Some(w))
 }
 
 /// The `reliability` of the JSON document, when bounds were formed.

@@ -2,55 +2,89 @@
 //! [--max-iterations N] [--tolerance δ] [--json] [--contact-face F [--table-height Z]]
 //! [--ball-radius α] [--symmetry auto|none] [--confidence C] [--require-translation D]
 //! [--require-rotation-deg A] [--robust KERNEL[:SCALE] [--robust-constant C]] [--trim F]
-//! [--max-distance D] [--format csv|xyz|ply] [--report R.html]`: localizes measured points (in 2.5D with a contact face; on
+//! [--max-distance D] [--lock MOTIONS [--lock-frame F]] [--time-limit S] [--format csv|xyz|ply]
+//! [--report R.html]`: localizes measured points (in 2.5D with a contact face; on
 //! SE(3)/G0 with tsl, fsl, stsl, sfsl). With `--confidence` the result gains the error bounds
 //! (`reliability`) and the tolerance zones of the finished faces (`faces`); a requirement that
 //! a bound exceeds makes the exit status 3. With `--robust`, `--trim` or `--max-distance` the fit is
-//! robust ([`localize::robust`]): the result gains `robust` (kernel, scale, rounds, kept,
-//! outliers, weights), `outliers` (indices), and the bounds are those of the kept points with
-//! their robust weights. Points without a face add `assignment` (the face of every point).
+//! robust (the executor's weighting stage, [`localize::weighting`]): the result gains `robust`
+//! (kernel, scale, scale_path, rounds, kept, outliers, weights), `outliers` (indices), and the
+//! bounds are those of the kept points with their robust weights. Points without a face add
+//! `assignment` (the face of every point). `--lock z,rx,ry [--lock-frame model|machine]` keeps
+//! motions fixed (`lock`); `--time-limit S` stops the fit with status `time_limit`. Every
+//! algorithm takes every option: one run of the executor, one status.
 
 mod args;
 mod check;
-mod labelled;
+mod fit;
 mod print;
-mod unlabelled;
 
 use super::streams::{Failure, Streams};
+use crate::cli::output::RobustJson;
 use crate::io::files::{load_model, load_scan_points};
 pub use args::Args;
 use check::Check;
+use localize::{LockFrame, Problem};
+use print::{page, report_all, Extras};
 use symmetric::Localizer;
 
 /// Runs `cas localize`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let check = Check::from_args(&a)?;
     let algorithm = a.algorithm.0;
-    let symmetric_algorithm = match algorithm {
-        Localizer::Symmetric(s) => Some(s),
-        _ => None,
-    };
-    if symmetric_algorithm.is_none() && a.ball_radius.is_some() {
+    if !matches!(algorithm, Localizer::Symmetric(_)) && a.ball_radius.is_some() {
         return Err(Failure::input(format!(
             "--ball-radius applies to the symmetric algorithms fsl and sfsl, not '{algorithm}'"
         )));
     }
-    if symmetric_algorithm.is_some()
-        && (a.robust.is_some() || a.trim.is_some() || a.max_distance.is_some())
-    {
-        return Err(Failure::input(format!(
-            "--algorithm {algorithm}: robust estimation (--robust, --trim, --max-distance) runs with the regular algorithms (variational, tangent, icp, menq, hong-tan)"
-        )));
-    }
-    if symmetric_algorithm.is_some() && (a.global || a.contact_face.is_some()) {
-        return Err(Failure::input(format!(
-            "--algorithm {algorithm}: symmetric localization does not take --global or --contact-face; use a regular algorithm (variational, tangent, icp, menq, hong-tan) for those"
-        )));
-    }
+    let options = check::run_options(&a)?;
     let model = load_model(&a.input.model)?;
     let measurements = load_scan_points(&a.input.points, a.format)?;
-    if measurements.iter().any(|m| m.face.is_empty()) {
-        return unlabelled::run(&a, &model, &measurements, &check, io);
-    }
-    labelled::run(&a, model, &measurements, &check, io)
+    let problem = Problem::new(model, &measurements)
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
+    let fitted = fit::fit(&a, &problem, &options)?;
+    let result = &fitted.result;
+    let weighted = options.weighting.is_some();
+    // The bounds are formed on the points as the fit ended: each at its face (the assignment
+    // of points without one) with its final weight (the kept points of a robust fit).
+    let bounds_problem = problem
+        .labelled_as(&result.faces, weighted.then_some(&result.weights[..]))
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
+    let g0 = match (&fitted.symmetric, a.symmetry) {
+        (Some(_), crate::cli::args::SymmetryArg::None) => {
+            lie::Subalgebra::trivial(problem.length_scale())
+                .map_err(|e| Failure::input(e.to_string()))?
+        }
+        _ => bounds_problem.symmetry().clone(),
+    };
+    let extra = check.evaluate(&bounds_problem, result, &g0)?;
+    let kept = result.weights.iter().filter(|w| **w > 0.0).count();
+    let robust = options.weighting.as_ref().map(|w| RobustJson {
+        kernel: w.kernel.map(|k| k.as_str()),
+        scale: result.scale().unwrap_or(0.0),
+        scale_path: &result.scale_path,
+        rounds: result.scale_path.len(),
+        kept,
+        outliers: &result.outliers,
+        weights: &result.weights,
+        bounds_from: "the kept points with their robust weights (treated as known)",
+    });
+    let lock = options.lock.as_ref().map(|l| {
+        let frame = match l.frame {
+            LockFrame::Machine => "machine",
+            _ => "model",
+        };
+        (a.lock.as_slice(), frame)
+    });
+    let unlabelled = !problem.unlabelled().is_empty();
+    let extras = Extras {
+        check: extra.as_ref(),
+        robust,
+        assignment: unlabelled.then(|| problem.model()),
+        search: fitted.search.as_ref(),
+        lock,
+    };
+    report_all(io, result, a.json, fitted.symmetric.as_ref(), extras)?;
+    page(&a, &bounds_problem, result, extra.as_ref(), io)?;
+    Ok(check.exit_code(extra.as_ref()))
 }

@@ -2,6 +2,7 @@
 
 use super::args::Args;
 use super::check::{reliability_json, Extra};
+use super::fit::Search;
 use crate::cli::output::{LocalizeJson, RobustJson};
 use crate::cli::streams::{print, print_json, Failure, Streams};
 use localize::{LocalizeResult, Problem, Status};
@@ -52,36 +53,130 @@ pub(super) fn page(
     )
 }
 
-/// [`report`] with the robust estimation's fields.
-pub(super) fn report_robust(
+/// What a run prints besides the result itself.
+pub(super) struct Extras<'a> {
+    /// The bounds and zones (`--confidence`).
+    pub(super) check: Option<&'a Extra>,
+    /// The weighting stage's fields (`--robust`, `--trim`, `--max-distance`).
+    pub(super) robust: Option<RobustJson<'a>>,
+    /// Points without faces: the model, for the face ids of the assignment.
+    pub(super) assignment: Option<&'a surfaces::Model>,
+    /// `--global`: the search.
+    pub(super) search: Option<&'a Search>,
+    /// `--lock`: the locked motions and their frame.
+    pub(super) lock: Option<(&'a [String], &'static str)>,
+}
+
+/// Prints a result with its extras: one JSON object, or the text.
+pub(super) fn report_all(
     io: &mut Streams<'_>,
     r: &LocalizeResult,
     as_json: bool,
-    extra: Option<&Extra>,
-    robust: Option<RobustJson<'_>>,
+    symmetric: Option<&SymmetricResult>,
+    x: Extras<'_>,
 ) -> Result<(), Failure> {
-    if let (false, Some(rj)) = (as_json, &robust) {
-        report(io, r, false, None, extra, None)?;
-        let s = format!(
-            "robust      {} kernel, scale {:.6}, {} rounds, {} points kept, {} outliers{}\n",
+    if as_json {
+        let mut doc = serde_json::to_value(document(r, symmetric, x.check, x.robust))
+            .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
+        if let Some(model) = x.assignment {
+            let faces: Vec<&str> = r.faces.iter().map(|&f| model.faces()[f].id()).collect();
+            let counts: std::collections::BTreeMap<String, usize> =
+                localize::UnlabelledResult::counts_of(model, &r.faces)
+                    .into_iter()
+                    .collect();
+            doc["assignment"] = serde_json::json!(faces);
+            doc["assignment_counts"] = serde_json::json!(counts);
+            doc["assignment_rounds"] = r.iterations.into();
+        }
+        if let Some(g) = x.search {
+            let candidates: Vec<serde_json::Value> = g
+                .candidates
+                .iter()
+                .take(8)
+                .map(|(p, rms)| serde_json::json!({"transform": p, "rms": rms}))
+                .collect();
+            doc["global"] = serde_json::json!({
+                "ambiguous": g.ambiguous,
+                "g0_dim": g.g0_dim,
+                "starts": g.starts,
+                "candidates": candidates,
+            });
+        }
+        if let Some((locked, frame)) = x.lock {
+            doc["lock"] = serde_json::json!({"locked": locked, "frame": frame});
+        }
+        return print_json(io, &doc);
+    }
+    report(io, r, false, symmetric, x.check, None)?;
+    let mut s = String::new();
+    if let Some(rj) = &x.robust {
+        let _ = writeln!(
+            s,
+            "robust      {} kernel, scale {:.6}, {} levels, {} points kept, {} outliers{}",
             rj.kernel.unwrap_or("no"),
             rj.scale,
             rj.rounds,
             rj.kept,
             rj.outliers.len(),
-            if extra.is_some() {
+            if x.check.is_some() {
                 "; the bounds are those of the kept points with their robust weights"
             } else {
                 ""
             }
         );
-        return print(io, &s);
     }
-    report(io, r, as_json, None, extra, robust)
+    if let Some(model) = x.assignment {
+        s += "assignment  ";
+        for (k, n) in localize::UnlabelledResult::counts_of(model, &r.faces) {
+            let _ = write!(s, "{k}: {n}  ");
+        }
+        let _ = writeln!(s, "({} rounds)", r.iterations);
+    }
+    if let Some((locked, frame)) = x.lock {
+        let _ = writeln!(
+            s,
+            "lock        {} fixed in the {frame} frame",
+            locked.join(", ")
+        );
+    }
+    if let Some(g) = x.search.filter(|g| g.ambiguous) {
+        let _ = writeln!(
+            s,
+            "AMBIGUOUS   other poses fit the scan as well (the part's symmetry): this pose is one of {} candidates; see --json global.candidates",
+            g.candidates.len()
+        );
+    }
+    print(io, &s)
+}
+
+/// The JSON document of a result.
+fn document<'a>(
+    r: &'a LocalizeResult,
+    symmetric: Option<&SymmetricResult>,
+    extra: Option<&'a Extra>,
+    robust: Option<RobustJson<'a>>,
+) -> LocalizeJson<'a> {
+    LocalizeJson {
+        transform: r.pose,
+        algorithm: &r.algorithm,
+        status: r.status.as_str(),
+        reason: r.status.reason(),
+        iterations: r.iterations,
+        objective: r.objective(),
+        rms: r.rms(),
+        free_twists: &r.free_twists,
+        residuals: &r.residuals,
+        g0_dim: symmetric.map(|s| s.g0().dim()),
+        last_iterate: symmetric.map(|s| s.run.pose),
+        reliability: reliability_json(extra),
+        faces: extra.map(|e| e.zones.as_slice()),
+        outliers: robust.as_ref().map(|r| r.outliers),
+        robust,
+    }
 }
 
 /// Prints a result; `symmetric` adds the coset fields (the last iterate, dim G0).
-pub(super) fn report(
+fn report(
     io: &mut Streams<'_>,
     r: &LocalizeResult,
     as_json: bool,
@@ -90,24 +185,7 @@ pub(super) fn report(
     robust: Option<RobustJson<'_>>,
 ) -> Result<(), Failure> {
     if as_json {
-        let doc = LocalizeJson {
-            transform: r.pose,
-            algorithm: &r.algorithm,
-            status: r.status.as_str(),
-            reason: r.status.reason(),
-            iterations: r.iterations,
-            objective: r.objective(),
-            rms: r.rms(),
-            free_twists: &r.free_twists,
-            residuals: &r.residuals,
-            g0_dim: symmetric.map(|s| s.g0().dim()),
-            last_iterate: symmetric.map(|s| s.run.pose),
-            reliability: reliability_json(extra),
-            faces: extra.map(|e| e.zones.as_slice()),
-            outliers: robust.as_ref().map(|r| r.outliers),
-            robust,
-        };
-        return print_json(io, &doc);
+        return print_json(io, &document(r, symmetric, extra, robust));
     }
     let mut s = String::new();
     let (yaw, pitch, roll) = r.pose.rotation().yaw_pitch_roll();
