@@ -3,18 +3,11 @@
 //! bounds formed on the kept points, and bad robust options as exit 2.
 
 mod common;
-use common::{cas, cas_json, points_csv, temp};
+use common::{cas, cas_json, points_csv, pose_of as pose, temp};
 use lie::random::Rng;
 use lie::SE3;
 use nalgebra::Vector3;
-use serde_json::Value;
 use surfaces::Model;
-
-fn pose(j: &Value) -> SE3<f64> {
-    let t = &j["transform"];
-    let m = nalgebra::Matrix4::from_fn(|r, c| t[r][c].as_f64().unwrap());
-    SE3::try_from_homogeneous(&m, 1e-6).unwrap()
-}
 
 #[test]
 fn robust_localization_through_the_command_line() {
@@ -110,7 +103,10 @@ fn bad_robust_options_exit_2() {
         (vec!["--robust", "huber:-1"], "scale"),
         (vec!["--robust", "huber:x"], "not a number"),
         (vec!["--robust-constant", "2"], "needs --robust"),
-        (vec!["--lock", "z,q"], "--lock q: a motion is one of x, y, z, rx, ry, rz"),
+        (
+            vec!["--lock", "z,q"],
+            "--lock q: a motion is one of x, y, z, rx, ry, rz",
+        ),
         (vec!["--time-limit", "-1"], "--time-limit -1"),
         (vec!["--time-limit", "nan"], "--time-limit NaN"),
     ] {

@@ -5,7 +5,7 @@
 //! refused; broken files are exit-2 errors naming the instance; mutated files never panic.
 
 mod common;
-use common::{cas, cas_json, points_csv, temp};
+use common::{cas, cas_json, corpus, model, on_faces, points_csv, pose_file, pose_of, temp};
 use lie::random::Rng;
 use lie::{Twist, SE3};
 use localize::Measurement;
@@ -13,67 +13,10 @@ use nalgebra::Vector3;
 use serde_json::Value;
 use surfaces::Model;
 
-fn corpus(name: &str) -> String {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../surfaces/tests/step/{name}.step"))
-        .to_str()
-        .unwrap()
-        .to_string()
-}
-
 /// A copy of a corpus file in its own directory (so that a sidecar can be put beside it).
 fn copy(name: &str) -> std::path::PathBuf {
     let text = std::fs::read_to_string(corpus(name)).unwrap();
     temp(&format!("{name}.step"), &text)
-}
-
-fn model(path: &str) -> Model {
-    let text = std::fs::read_to_string(path).unwrap();
-    let x = surfaces::step::parse(&text).unwrap();
-    surfaces::step::import(&x, "part", &surfaces::step::ImportOptions::default())
-        .unwrap()
-        .model
-}
-
-/// `n` points on each face (inside its loops), model frame, with their faces and normals.
-fn on_faces(m: &Model, n: usize, rng: &mut Rng) -> Vec<(Vector3<f64>, Vector3<f64>, String)> {
-    let mut out = Vec::new();
-    for f in m.faces() {
-        let d = f.domain();
-        let b = f.boundary().expect("STEP faces are bounded");
-        let mut k = 0;
-        let mut tries = 0;
-        while k < n && tries < 100_000 {
-            tries += 1;
-            let (u, v) = (
-                d.u.min + rng.uniform() * d.u.length(),
-                d.v.min + rng.uniform() * d.v.length(),
-            );
-            if b.contains(u, v) {
-                out.push((
-                    f.point(u, v),
-                    f.outward_normal(u, v).unwrap(),
-                    f.id().to_string(),
-                ));
-                k += 1;
-            }
-        }
-        assert_eq!(k, n, "points on {}", f.id());
-    }
-    out
-}
-
-fn pose_of(j: &Value) -> SE3<f64> {
-    let t = &j["transform"];
-    let m = nalgebra::Matrix4::from_fn(|r, c| t[r][c].as_f64().unwrap());
-    SE3::try_from_homogeneous(&m, 1e-6).unwrap()
-}
-
-fn pose_file(g: &SE3<f64>) -> std::path::PathBuf {
-    temp(
-        "pose.json",
-        &serde_json::json!({"transform": machine::io::pose_json(g)}).to_string(),
-    )
 }
 
 /// A random pose: up to 300 mm and 3 rad from the identity.

@@ -4,21 +4,12 @@
 //! say so (localization takes them with every algorithm).
 
 mod common;
-use common::{cas, cas_json, points_csv, temp};
+use common::{cas, cas_json, points_csv, pose_of as pose, temp};
 use lie::random::Rng;
 use lie::SE3;
 use nalgebra::Vector3;
-use serde_json::{json, Value};
+use serde_json::json;
 use surfaces::Model;
-
-fn pose(j: &Value) -> SE3<f64> {
-    let t = &j["transform"];
-    SE3::try_from_homogeneous(
-        &nalgebra::Matrix4::from_fn(|r, c| t[r][c].as_f64().unwrap()),
-        1e-6,
-    )
-    .unwrap()
-}
 
 #[test]
 fn unlabelled_points_through_the_command_line() {

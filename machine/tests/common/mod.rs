@@ -64,3 +64,68 @@ pub fn points_csv(m: &[Measurement]) -> String {
     }
     s
 }
+
+/// A file of the STEP corpus of `surfaces/tests/step`.
+pub fn corpus(name: &str) -> String {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../surfaces/tests/step/{name}.step"))
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+/// The model of a STEP file.
+pub fn model(path: &str) -> surfaces::Model {
+    let text = std::fs::read_to_string(path).unwrap();
+    let x = surfaces::step::parse(&text).unwrap();
+    surfaces::step::import(&x, "part", &surfaces::step::ImportOptions::default())
+        .unwrap()
+        .model
+}
+
+/// `n` points on each face (inside its loops), model frame, with their faces and normals.
+pub fn on_faces(
+    m: &surfaces::Model,
+    n: usize,
+    rng: &mut lie::random::Rng,
+) -> Vec<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>, String)> {
+    let mut out = Vec::new();
+    for f in m.faces() {
+        let d = f.domain();
+        let b = f.boundary().expect("STEP faces are bounded");
+        let mut k = 0;
+        let mut tries = 0;
+        while k < n && tries < 100_000 {
+            tries += 1;
+            let (u, v) = (
+                d.u.min + rng.uniform() * d.u.length(),
+                d.v.min + rng.uniform() * d.v.length(),
+            );
+            if b.contains(u, v) {
+                out.push((
+                    f.point(u, v),
+                    f.outward_normal(u, v).unwrap(),
+                    f.id().to_string(),
+                ));
+                k += 1;
+            }
+        }
+        assert_eq!(k, n, "points on {}", f.id());
+    }
+    out
+}
+
+/// The `transform` of a `cas` JSON result.
+pub fn pose_of(j: &serde_json::Value) -> lie::SE3<f64> {
+    let t = &j["transform"];
+    let m = nalgebra::Matrix4::from_fn(|r, c| t[r][c].as_f64().unwrap());
+    lie::SE3::try_from_homogeneous(&m, 1e-6).unwrap()
+}
+
+/// A pose file (`--init`) of `g`.
+pub fn pose_file(g: &lie::SE3<f64>) -> std::path::PathBuf {
+    temp(
+        "pose.json",
+        &serde_json::json!({"transform": machine::io::pose_json(g)}).to_string(),
+    )
+}
