@@ -115,7 +115,12 @@ fn symmetric_and_global_localization_of_robust_scans() {
             j["free_twists"].as_array().unwrap().len()
         );
         assert!(t < 2e-3 && a < 2e-3, "{name}: {t} mm, {a}°: {j}");
-        assert_eq!(axis_twists(&j), 1, "{name}: the axis is free: {}", j["free_twists"]);
+        assert_eq!(
+            axis_twists(&j),
+            1,
+            "{name}: the axis is free: {}",
+            j["free_twists"]
+        );
         assert!(
             outliers.len() >= (pts.len() - inliers) * 9 / 10 && true_flagged <= inliers / 100,
             "{name}: {} outliers, {true_flagged} of them inliers",

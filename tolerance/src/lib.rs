@@ -65,5 +65,5 @@ mod serde_degrees;
 pub mod zones;
 
 pub use error::{Error, Result};
-pub use reliability::{reliability, Bounds, CovarianceRegion, Reliability};
+pub use reliability::{reliability, reliability_in, Bounds, CovarianceRegion, Reliability};
 pub use zones::{minimum_zones, tolerance_weighted, tolerance_zones, FaceZone};

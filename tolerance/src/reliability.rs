@@ -58,8 +58,8 @@ pub struct Reliability {
     pub determined: usize,
     /// E*: the weighted sum of squared signed distances at the pose.
     pub residual: f64,
-    /// True when G0 ≠ {I}: the bounds cover the determined directions only (motions along G0
-    /// are not errors).
+    /// True when G0 ≠ {I} or the fit was constrained ([`reliability_in`]): the bounds cover the
+    /// determined free directions only (motions along G0 and locked motions are not errors).
     pub determined_only: bool,
     /// The thesis's F-test bounds (Prop. 3.3.1-3.3.2).
     pub f_test: Bounds,
@@ -137,6 +137,56 @@ pub fn reliability(
     g0: &Subalgebra<f64>,
     confidence: f64,
 ) -> Result<Reliability> {
+    reliability_of(problem, pose, g0, None, confidence)
+}
+
+/// [`reliability()`] of a constrained fit (a DOF lock, [`localize::Lock`]; a 2.5D fit): the
+/// pose moved only along the twists `free` (body twists in the model frame at `pose`, e.g.
+/// [`localize::Lock::free_at`]), so the locked motions carry no error and the bounds are formed
+/// in the free motions modulo 𝒢0. The F-test takes its translations from the pure translations
+/// in the span of `free` and its rotation axes from the rotation parts of `free` (each less what
+/// 𝒢0 contains); the covariance region takes the Jacobian over the free motions modulo 𝒢0, and
+/// n − r with r their dimension. With all six motions free it is [`reliability()`].
+pub fn reliability_in(
+    problem: &Problem,
+    pose: &SE3<f64>,
+    g0: &Subalgebra<f64>,
+    free: &[lie::Twist<f64>],
+    confidence: f64,
+) -> Result<Reliability> {
+    reliability_of(problem, pose, g0, Some(free), confidence)
+}
+
+/// The orthonormal basis of span(`within`) less its projection on span(`minus`) (R³).
+fn within_less(within: &[Vector3<f64>], minus: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
+    let gram = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
+        let mut q: Vec<Vector3<f64>> = Vec::new();
+        for s in v {
+            let mut x = *s;
+            for e in &q {
+                x -= e * e.dot(&x);
+            }
+            if x.norm() > 1e-9 * s.norm().max(1.0) {
+                q.push(x.normalize());
+            }
+        }
+        q
+    };
+    let m = gram(minus);
+    let rest: Vec<Vector3<f64>> = gram(within)
+        .into_iter()
+        .map(|x| m.iter().fold(x, |a, e| a - e * e.dot(&a)))
+        .collect();
+    gram(&rest)
+}
+
+fn reliability_of(
+    problem: &Problem,
+    pose: &SE3<f64>,
+    g0: &Subalgebra<f64>,
+    free: Option<&[lie::Twist<f64>]>,
+    confidence: f64,
+) -> Result<Reliability> {
     if !(confidence > 0.0 && confidence < 1.0) {
         return Err(Error::BadConfidence(confidence));
     }
@@ -146,7 +196,27 @@ pub fn reliability(
     let (q, feet) = problem.feet_at(pose)?;
     let w = problem.weights();
     let n = q.len();
-    let r = 6 - g0.dim();
+    // The motions to bound: the free ones (all of se(3) without a lock) modulo 𝒢0.
+    let l = g0.length_scale();
+    let estimated: Option<Vec<lie::Twist<f64>>> = match free {
+        None => None,
+        Some(f) => {
+            let span = Subalgebra::span(f, l)?;
+            let shared = span.intersection(g0)?;
+            let rest: Vec<lie::Twist<f64>> = span
+                .basis()
+                .iter()
+                .map(|b| *b - shared.project(b))
+                .collect();
+            Some(Subalgebra::span(&rest, l)?.basis())
+        }
+    };
+    let r = estimated.as_ref().map_or(6 - g0.dim(), Vec::len);
+    if r == 0 {
+        return Err(Error::Numerical(
+            "every motion is locked or free by symmetry: there is nothing to bound",
+        ));
+    }
     if n <= r {
         return Err(Error::TooFewDegreesOfFreedom {
             d1: r as i64,
@@ -200,8 +270,25 @@ pub fn reliability(
             None => (0.0, Vector3::zeros()),
         }
     };
-    let (d, d_dir) = bound(smallest_in(&jp, &complement3(&t0)));
-    let (theta, t_dir) = bound(smallest_in(&jr, &complement3(&g0_axes)));
+    let (t_dirs, r_axes) = match free {
+        None => (complement3(&t0), complement3(&g0_axes)),
+        Some(f) => {
+            let fs = Subalgebra::span(f, l)?;
+            let translations: Vec<Vector3<f64>> = fs
+                .intersection(&t_alg)?
+                .basis()
+                .iter()
+                .map(|b| b.v)
+                .collect();
+            let axes: Vec<Vector3<f64>> = f.iter().map(|b| b.omega).collect();
+            (
+                within_less(&translations, &t0),
+                within_less(&axes, &g0_axes),
+            )
+        }
+    };
+    let (d, d_dir) = bound(smallest_in(&jp, &t_dirs));
+    let (theta, t_dir) = bound(smallest_in(&jr, &r_axes));
     let f_test = Bounds {
         translation_bound: d,
         rotation_bound: theta,
@@ -224,7 +311,10 @@ pub fn reliability(
         / wsum)
         .sqrt()
         .max(1e-9 * problem.length_scale());
-    let m0 = CosetSpace::reductive(g0.clone(), &c).m0().basis();
+    let m0 = match &estimated {
+        Some(e) => e.clone(),
+        None => CosetSpace::reductive(g0.clone(), &c).m0().basis(),
+    };
     let basis = CenteredBasis::new(&m0, c, rho);
     let rr = basis.dim();
     if rr == 0 || rr != r {
@@ -313,7 +403,7 @@ pub fn reliability(
         dof,
         determined: r,
         residual,
-        determined_only: g0.dim() > 0,
+        determined_only: g0.dim() > 0 || estimated.is_some(),
         f_test,
         covariance: CovarianceRegion {
             bounds: Bounds {

@@ -8,7 +8,7 @@ use crate::cli::streams::Failure;
 use localize::{
     Kernel, LocalizeOptions, LocalizeResult, Lock, LockFrame, Motion, Problem, Status, Weighting,
 };
-use tolerance::{reliability, tolerance_zones, FaceZone, Reliability};
+use tolerance::{reliability, reliability_in, tolerance_zones, FaceZone, Reliability};
 
 /// The reliability request.
 pub(super) struct Check {
@@ -62,6 +62,7 @@ impl Check {
         problem: &Problem,
         r: &LocalizeResult,
         g0: &lie::Subalgebra<f64>,
+        lock: Option<&Lock>,
     ) -> Result<Option<Extra>, Failure> {
         let Some(c) = self.confidence else {
             return Ok(None);
@@ -70,10 +71,12 @@ impl Check {
         let rel = if r.status == Status::Diverged {
             None
         } else {
-            Some(
-                reliability(problem, &r.pose, g0, c)
-                    .map_err(|e| Failure::input(format!("cannot bound the errors: {e}")))?,
-            )
+            // A locked fit is bounded in its free motions.
+            let bounds = match lock {
+                Some(l) => reliability_in(problem, &r.pose, g0, &l.free_at(&r.pose), c),
+                None => reliability(problem, &r.pose, g0, c),
+            };
+            Some(bounds.map_err(|e| Failure::input(format!("cannot bound the errors: {e}")))?)
         };
         let zones = tolerance_zones(problem, &r.pose).map_err(|e| Failure::input(e.to_string()))?;
         let met = match &rel {

@@ -57,7 +57,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         }
         _ => bounds_problem.symmetry().clone(),
     };
-    let extra = check.evaluate(&bounds_problem, result, &g0)?;
+    let extra = check.evaluate(&bounds_problem, result, &g0, options.lock.as_ref())?;
     let kept = result.weights.iter().filter(|w| **w > 0.0).count();
     let robust = options.weighting.as_ref().map(|w| RobustJson {
         kernel: w.kernel.map(|k| k.as_str()),
