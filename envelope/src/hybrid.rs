@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::strategies::{
     min_margin, Envelopment, EnvelopmentObjective, Machinability, Satisfactory,
 };
-use crate::zones::minimum_zone;
+use crate::zones::minimum_zone_with;
 use lie::{CosetSpace, Subalgebra, Twist, SE3};
 use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem, Status};
 use surfaces::{Model, Role};
@@ -77,6 +77,16 @@ pub struct StageRun {
 }
 
 impl StageRun {
+    /// A stage named `stage` that ended with `status` after `iterations` (a run of another
+    /// crate's loop: a localization before a minimum zone).
+    pub fn new(stage: &'static str, status: Status, iterations: usize) -> Self {
+        Self {
+            stage,
+            status,
+            iterations,
+            almost_solved: 0,
+        }
+    }
     fn of(stage: &'static str, r: &SlpResult) -> Self {
         Self {
             stage,
@@ -159,6 +169,15 @@ pub struct HybridResult {
     pub violated: Vec<String>,
     /// How each iterative stage ended, in order.
     pub stages: Vec<StageRun>,
+}
+
+impl HybridResult {
+    /// Whether every stage converged. The outcome ([`HybridResult::status`]) is checked at the
+    /// final pose whatever the stages did, but a stage that did not converge leaves its
+    /// optimum (the best clearance, the least stock) uncertified.
+    pub fn converged(&self) -> bool {
+        self.stages.iter().all(|s| s.status.is_converged())
+    }
 }
 
 fn subset(problem: &Problem, role: Role) -> Vec<Measurement> {
@@ -252,6 +271,54 @@ pub fn hybrid_with(
     initial: &SE3<f64>,
     objective: EnvelopmentObjective,
 ) -> Result<HybridResult> {
+    hybrid_with_options(
+        problem,
+        method,
+        initial,
+        &HybridOptions::default().with_objective(objective),
+    )
+}
+
+/// The options of [`hybrid_with_options`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
+pub struct HybridOptions {
+    /// The least-squares envelopment objective.
+    pub objective: EnvelopmentObjective,
+    /// The most iterations of every stage (none: each stage's default, 100 for the SLP
+    /// stages and the executor's for the fit). A stage that reaches it ends
+    /// `max_iterations`, which [`HybridResult::stages`] shows.
+    pub max_iterations: Option<usize>,
+}
+
+impl HybridOptions {
+    /// With this envelopment objective.
+    pub fn with_objective(mut self, objective: EnvelopmentObjective) -> Self {
+        self.objective = objective;
+        self
+    }
+    /// With this iteration limit for every stage.
+    pub fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = Some(n);
+        self
+    }
+    fn slp(&self) -> SlpOptions {
+        let o = SlpOptions::default();
+        match self.max_iterations {
+            Some(n) => o.with_max_iterations(n),
+            None => o,
+        }
+    }
+}
+
+/// [`hybrid`] with its options (the envelopment objective, an iteration limit per stage).
+pub fn hybrid_with_options(
+    problem: &Problem,
+    method: Method,
+    initial: &SE3<f64>,
+    options: &HybridOptions,
+) -> Result<HybridResult> {
+    let objective = options.objective;
     let l = problem.length_scale();
     let extended = problem.with_symmetric_faces_untrimmed()?;
     let problem = &extended;
@@ -262,7 +329,7 @@ pub fn hybrid_with(
     let (g0_alg, representative) = if finished.is_empty() {
         (Subalgebra::full(l)?, *initial)
     } else {
-        fit_finished(problem, &finished, method, initial, &mut stages)?
+        fit_finished(problem, &finished, method, initial, options, &mut stages)?
     };
     let at = Outcome {
         problem,
@@ -271,7 +338,7 @@ pub fn hybrid_with(
     };
     // G0 = {I}: the satisfactory transformation over all of se(3) (Problem 4.4.2).
     if g0_alg.dim() == 0 {
-        return satisfactory(&at, stages);
+        return satisfactory(&at, stages, options);
     }
     // The tolerance check of the finished faces at their fit (motions along G0 do not change it).
     let at_fit = face_reports(problem, &representative)?;
@@ -295,6 +362,7 @@ pub fn hybrid_with(
         &representative,
         method,
         objective,
+        options,
         &mut stages,
     )?;
     at.result(pose, ok(status), stages)
@@ -307,21 +375,28 @@ fn fit_finished(
     finished: &[Measurement],
     method: Method,
     initial: &SE3<f64>,
+    options: &HybridOptions,
     stages: &mut Vec<StageRun>,
 ) -> Result<(Subalgebra<f64>, SE3<f64>)> {
     let f = problem.with_measurements(finished)?;
     let g0 = f.symmetry().clone();
+    let limit = |o: LocalizeOptions| match options.max_iterations {
+        Some(n) => o.with_max_iterations(n),
+        None => o,
+    };
     let (fit, run) = if g0.dim() == 0 {
-        let r = localize(&f, &mut HongTan, initial, &LocalizeOptions::default(), None)?;
-        (r.pose, r)
-    } else {
-        let r = symmetric_localize(
+        let r = localize(
             &f,
-            Algorithm::Sfsl,
+            &mut HongTan,
             initial,
-            &SymmetricOptions::default(),
+            &limit(LocalizeOptions::default()),
             None,
         )?;
+        (r.pose, r)
+    } else {
+        let mut so = SymmetricOptions::default();
+        so.local = limit(so.local);
+        let r = symmetric_localize(&f, Algorithm::Sfsl, initial, &so, None)?;
         (r.representative, r.run)
     };
     if run.status == Status::Diverged {
@@ -339,7 +414,7 @@ fn fit_finished(
     let fit = match method {
         Method::LeastSquares => fit,
         Method::Minimax => {
-            let z = minimum_zone(&f, &fit, &g0)?;
+            let z = minimum_zone_with(&f, &fit, &g0, &options.slp())?;
             stages.push(StageRun {
                 stage: "minimum zone",
                 status: z.status,
@@ -394,7 +469,11 @@ impl Outcome<'_> {
 
 /// The satisfactory transformation over all of se(3) (Problem 4.4.2), when the finished faces
 /// leave no motion free: the fit itself when it meets every tolerance and allowance.
-fn satisfactory(at: &Outcome<'_>, mut stages: Vec<StageRun>) -> Result<HybridResult> {
+fn satisfactory(
+    at: &Outcome<'_>,
+    mut stages: Vec<StageRun>,
+    options: &HybridOptions,
+) -> Result<HybridResult> {
     let problem = at.problem;
     let model = problem.model();
     let reports = face_reports(problem, &at.representative)?;
@@ -420,7 +499,7 @@ fn satisfactory(at: &Outcome<'_>, mut stages: Vec<StageRun>) -> Result<HybridRes
         &full,
         &strategy,
         &at.representative,
-        &SlpOptions::default(),
+        &options.slp(),
     )?;
     stages.push(StageRun::of("satisfactory transformation", &r));
     let slack = strategy.slack(&r.residuals, problem.faces());
@@ -445,10 +524,11 @@ fn envelop(
     representative: &SE3<f64>,
     method: Method,
     objective: EnvelopmentObjective,
+    options: &HybridOptions,
     stages: &mut Vec<StageRun>,
 ) -> Result<(SE3<f64>, HybridStatus)> {
     let allowance = allowances(problem.model());
-    let opts = SlpOptions::default();
+    let opts = options.slp();
     let u = problem
         .with_measurements(unfinished)
         .map_err(Error::Unfinished)?;

@@ -53,6 +53,7 @@ pub mod simulate;
 pub mod strategies;
 #[cfg(feature = "fixtures")]
 pub mod thesis;
+pub mod trust;
 pub mod zones;
 
 pub use error::{Error, Result};

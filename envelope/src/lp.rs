@@ -16,6 +16,25 @@ pub struct Solution {
     pub status: SolverStatus,
 }
 
+/// clarabel's duality-gap tolerance (absolute and relative) for a solved subproblem.
+pub(crate) const GAP_TOLERANCE: f64 = 1e-12;
+
+impl Solution {
+    /// How far the optimal objective `objective` may be from the reported one: the duality-gap
+    /// tolerance the solution met (clarabel's reduced tolerance when only almost solved), scaled
+    /// by 1 + |objective|, times 10 for the tolerance's own rounding. A decrease the model
+    /// predicts below this is not resolved by the solve.
+    pub fn resolution(&self, objective: f64) -> f64 {
+        let tolerance = if self.status == SolverStatus::AlmostSolved {
+            let d = DefaultSettings::<f64>::default();
+            d.reduced_tol_gap_abs.max(d.reduced_tol_gap_rel)
+        } else {
+            GAP_TOLERANCE
+        };
+        10.0 * tolerance * (1.0 + objective.abs())
+    }
+}
+
 /// Why a subproblem has no solution.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -125,8 +144,8 @@ impl Subproblem {
         let cones = [SupportedConeT::NonnegativeConeT(self.h.len())];
         let settings = DefaultSettings {
             verbose: false,
-            tol_gap_abs: 1e-12,
-            tol_gap_rel: 1e-12,
+            tol_gap_abs: GAP_TOLERANCE,
+            tol_gap_rel: GAP_TOLERANCE,
             tol_feas: 1e-12,
             max_iter: 400,
             ..DefaultSettings::default()

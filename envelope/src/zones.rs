@@ -1,4 +1,4 @@
-//! Minimum-zone (minimax) fits by the engine: [`minimum_zone`].
+//! Minimum-zone (minimax) fits by the engine: [`minimum_zone`], [`minimum_zone_with`].
 
 use crate::engine::{slp, SlpOptions};
 use crate::error::Result;
@@ -36,6 +36,16 @@ pub fn minimum_zone(
     start: &SE3<f64>,
     g0: &Subalgebra<f64>,
 ) -> Result<MinimumZoneFit> {
+    minimum_zone_with(problem, start, g0, &SlpOptions::default())
+}
+
+/// [`minimum_zone`] with the engine's options (an iteration limit, trust radii).
+pub fn minimum_zone_with(
+    problem: &Problem,
+    start: &SE3<f64>,
+    g0: &Subalgebra<f64>,
+    options: &SlpOptions,
+) -> Result<MinimumZoneFit> {
     let faces = problem.model().faces();
     let mut group_of_face = vec![None; faces.len()];
     let mut groups = 0;
@@ -51,7 +61,7 @@ pub fn minimum_zone(
     };
     let near = start.inverse_act_point(&problem.centroid());
     let m0 = CosetSpace::reductive(g0.clone(), &near).m0().basis();
-    let r = slp(problem, &m0, &strategy, start, &SlpOptions::default())?;
+    let r = slp(problem, &m0, &strategy, start, options)?;
     let mut out = Vec::new();
     for (i, g) in group_of_face.iter().enumerate() {
         if g.is_none() {

@@ -29,6 +29,22 @@ fn thesis_examples_envelop_within_the_allowances_near_the_exact_pose() {
         let points = measurements(&m, &exact_pose(), &sampling(fin, unf, 0.0), 431);
         let problem = Problem::new(m, &points).unwrap();
         let r = hybrid(&problem, method, &initial_pose().unwrap()).unwrap();
+        // Every SLP stage reaches its optimum and says so (issue 24: two of these ended
+        // `no_descent` when the solver's rounding was taken for a predicted decrease).
+        for s in &r.stages {
+            eprintln!(
+                "{model} {method:?}: {} {} after {}",
+                s.stage,
+                s.status.reason(),
+                s.iterations
+            );
+            assert!(
+                s.status.is_converged(),
+                "{model} {method:?}: stage {} ended {}",
+                s.stage,
+                s.status.reason()
+            );
+        }
         // The fit of the finished faces leaves the G0 component of the start.
         let rep = exact_pose().error_to(&r.representative);
         assert!(

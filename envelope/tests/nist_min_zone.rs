@@ -121,10 +121,19 @@ fn minimum_zone_flatness_matches_an_independent_lp_and_is_never_wider_than_least
         let flatness = max - min;
         let reference = independent_flatness(&points);
         eprintln!(
-            "{}: {} points, minimum zone {flatness:.12} (independent {reference:.12}), least squares {ls_zone:.12}, {} iterations",
+            "{}: {} points, minimum zone {flatness:.12} (independent {reference:.12}), least squares {ls_zone:.12}, {} iterations, {}",
             set.name,
             points.len(),
-            fit.iterations
+            fit.iterations,
+            fit.status.reason()
+        );
+        // At the independent optimum the run says it converged (pla26 ended `no_descent`
+        // before the solve's resolution bounded the predicted decrease).
+        assert!(
+            fit.status.is_converged(),
+            "{}: {}",
+            set.name,
+            fit.status.reason()
         );
         assert!(
             (flatness - reference).abs() < 1e-9,

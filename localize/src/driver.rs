@@ -332,7 +332,15 @@ pub fn localize_warm(
                     status = Status::Stopped;
                     break;
                 }
-                if predicted.is_some_and(|p| p.abs() <= rounding) {
+                // Stationary: the model predicts less decrease than the relative test would
+                // accept as progress (δ1·E, or δ1(1 + |E|) for a general merit), or rounding.
+                let scale = if squares {
+                    merit.abs()
+                } else {
+                    1.0 + merit.abs()
+                };
+                let small = rounding.max(options.relative_decrease * scale);
+                if predicted.is_some_and(|p| p.abs() <= small) {
                     status = Status::Converged {
                         by: ConvergedBy::Stationary,
                     };

@@ -28,6 +28,19 @@ pub enum Error {
         /// The weight.
         weight: f64,
     },
+    /// Weights whose largest and smallest differ by more than [`crate::problem::MAX_WEIGHT`]:
+    /// the lighter points fall below the rounding of the normal equations.
+    #[error("the weights span a ratio of {} (measurement {heavy} has {}, measurement {light} has {}); beyond {:e} the lighter points are lost in rounding and the pose is not determined by them: rescale the weights or drop the lighter points", surfaces::limits::short(heavy_weight / light_weight), surfaces::limits::short(*heavy_weight), surfaces::limits::short(*light_weight), crate::problem::MAX_WEIGHT)]
+    WeightRatio {
+        /// The measurement of the largest weight.
+        heavy: usize,
+        /// Its weight.
+        heavy_weight: f64,
+        /// The measurement of the smallest weight.
+        light: usize,
+        /// Its weight.
+        light_weight: f64,
+    },
     /// A face id that the model does not have.
     #[error("measurement {index} names face '{face}', which the model does not have (faces: {available})")]
     UnknownFace {

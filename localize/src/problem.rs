@@ -7,8 +7,9 @@ use lie::{Subalgebra, SE3};
 use nalgebra::Vector3;
 use surfaces::Model;
 
-/// The largest weight of a measurement (weights are relative: beyond this their squares
-/// overflow the objective's digits).
+/// The largest weight of a measurement, and the largest ratio of two weights of one problem
+/// (weights are relative: beyond this the lighter points fall below the rounding of the
+/// normal equations, whose condition grows with the ratio).
 pub const MAX_WEIGHT: f64 = 1e12;
 
 /// One measured point.
@@ -146,6 +147,22 @@ impl Problem {
                 faces.push(0);
             } else {
                 faces.push(face_of(&model, i, &m.face)?);
+            }
+        }
+        let by_weight =
+            |a: &usize, b: &usize| measurements[*a].weight.total_cmp(&measurements[*b].weight);
+        if let (Some(heavy), Some(light)) = (
+            (0..measurements.len()).max_by(by_weight),
+            (0..measurements.len()).min_by(by_weight),
+        ) {
+            let (hw, lw) = (measurements[heavy].weight, measurements[light].weight);
+            if hw > MAX_WEIGHT * lw {
+                return Err(Error::WeightRatio {
+                    heavy,
+                    heavy_weight: hw,
+                    light,
+                    light_weight: lw,
+                });
             }
         }
         if model.faces().is_empty() {

@@ -363,6 +363,26 @@ fn a_point_weight_beyond_the_range_names_the_file_and_line() {
     );
 }
 
+/// Issue 24: weights spanning more than 1e12 used to give a wrong pose marked degenerate on
+/// noise-free data; they are refused with the two lines named.
+#[test]
+fn weights_beyond_the_conditioning_limit_are_refused_with_both_lines() {
+    let points = temp(
+        "wr.csv",
+        "x,y,z,face,weight\n1,2,3,base-top,1e3\n4,5,6,base-top,1e-13\n7,8,9,base-top,1\n",
+    );
+    refused(
+        &[
+            "localize",
+            "--model",
+            "bracket",
+            "--points",
+            points.to_str().unwrap(),
+        ],
+        &["wr.csv:3", "line 2", "lighter", "rescale"],
+    );
+}
+
 #[test]
 fn a_model_json_with_a_byte_order_mark_is_read_and_write_failures_exit_2() {
     let json = String::from_utf8(cas(&["model", "bracket"]).stdout).unwrap();

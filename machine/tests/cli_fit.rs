@@ -461,3 +461,95 @@ fn committed_reference_sets_through_cas_fit() {
     // inscribed and circumscribed circle (2-D, 3-D), sphere and cylinder.
     assert_eq!(seen.len(), 9 * 2 + 4 * 2, "{seen:?}");
 }
+
+/// Issue 24 (fuzz cases): a 3-D line fitted to points in one plane reports `degenerate` with
+/// the parameters its distances cannot bound to first order, never uncertainties of 1e9
+/// (the same points rotated out of the axes give the same answer); a cylinder from coplanar
+/// points (a single ring, with or without an outlier) is refused with exit 2.
+#[test]
+fn degenerate_element_data_are_refused_or_reported_degenerate() {
+    let (a, b) = (0.7f64, 0.4f64);
+    let rot = |p: [f64; 3]| {
+        let (x, y, z) = (p[0], p[1], p[2]);
+        let (y, z) = (y * a.cos() - z * a.sin(), y * a.sin() + z * a.cos());
+        let (x, z) = (x * b.cos() + z * b.sin(), -x * b.sin() + z * b.cos());
+        [x + 10.0, y - 3.0, z + 7.0]
+    };
+    let flat: Vec<[f64; 3]> = (0..20)
+        .map(|i| {
+            [
+                0.5 * i as f64,
+                0.01 * ((i * 7919) % 13) as f64 / 13.0 - 0.005,
+                0.0,
+            ]
+        })
+        .collect();
+    for (name, pts) in [
+        ("line_flat.csv", flat.clone()),
+        ("line_rot.csv", flat.iter().map(|p| rot(*p)).collect()),
+    ] {
+        let csv: String = std::iter::once("x,y,z\n".to_string())
+            .chain(
+                pts.iter()
+                    .map(|p| format!("{:?},{:?},{:?}\n", p[0], p[1], p[2])),
+            )
+            .collect();
+        let f = temp(name, &csv);
+        let v = cas_json(&[
+            "fit",
+            "--element",
+            "line",
+            "--points",
+            f.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(v["status"], "degenerate", "{name}: {v}");
+        assert!(v["uncertainty"].is_null(), "{name}: {v}");
+        let free: Vec<&str> = v["free"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_str().unwrap())
+            .collect();
+        assert!(free.contains(&"direction"), "{name}: {free:?}");
+    }
+    // Off the plane the same line is determined: uncertainties, converged.
+    let solid: String = std::iter::once("x,y,z\n".to_string())
+        .chain((0..20).map(|i| {
+            let t = 0.5 * i as f64;
+            let (u, w) = (((i * 31) % 7) as f64 - 3.0, ((i * 17) % 5) as f64 - 2.0);
+            format!("{t},{},{}\n", 0.002 * u, 0.002 * w)
+        }))
+        .collect();
+    let f = temp("line_solid.csv", &solid);
+    let v = cas_json(&[
+        "fit",
+        "--element",
+        "line",
+        "--points",
+        f.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["status"], "converged", "{v}");
+    assert!(v["uncertainty"].is_object(), "{v}");
+    assert_eq!(v["free"].as_array().unwrap().len(), 0);
+    let ring: Vec<String> = (0..24)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / 24.0;
+            format!("{},{},0\n", 5.0 * t.cos(), 5.0 * t.sin())
+        })
+        .collect();
+    for (name, extra) in [("ring.csv", ""), ("ring_outlier.csv", "1,2,0\n")] {
+        let f = temp(name, &format!("x,y,z\n{}{extra}", ring.concat()));
+        let out = cas(&[
+            "fit",
+            "--element",
+            "cylinder",
+            "--points",
+            f.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("coplanar") && err.contains(name), "{err}");
+    }
+}

@@ -185,3 +185,89 @@ fn the_hybrid_default_gives_the_balanced_pose_whatever_the_probe_layout() {
         "the printed objective should show the layout dependence"
     );
 }
+
+/// Issue 24: a stage that did not converge is visible in `cas hybrid --json` and
+/// `cas inspect --json`. On a thesis example every stage converges (the library's test checks
+/// the pose against the exact one); with one iteration per stage the same stages end
+/// `max_iterations` and `converged` is false.
+#[test]
+fn stages_that_did_not_converge_are_visible_in_hybrid_and_inspect() {
+    let init = temp(
+        "sinit.json",
+        &json!({"transform": pose_json(&initial_pose().unwrap())}).to_string(),
+    );
+    let model = Model::catalog("two-finished-planes").unwrap();
+    let s = Sampling::new(30, 70, 0.3, 0.0, 0.002);
+    let pts = temp(
+        "stages.csv",
+        &points_csv(&measurements(&model, &exact_pose(), &s, 3)),
+    );
+    for method in ["ls", "minimax"] {
+        let run = |extra: &[&str]| {
+            let mut args = vec![
+                "hybrid",
+                "--model",
+                "two-finished-planes",
+                "--points",
+                pts.to_str().unwrap(),
+                "--init",
+                init.to_str().unwrap(),
+                "--method",
+                method,
+                "--json",
+            ];
+            args.extend(extra);
+            cas_json(&args)
+        };
+        let full = run(&[]);
+        let stages = full["stages"].as_array().unwrap();
+        let names: Vec<&str> = stages
+            .iter()
+            .map(|s| s["stage"].as_str().unwrap())
+            .collect();
+        let expected: &[&str] = if method == "ls" {
+            &["fit", "machinability", "envelopment"]
+        } else {
+            &["fit", "minimum zone", "machinability", "envelopment"]
+        };
+        assert_eq!(names, expected, "{method}");
+        for st in stages {
+            assert_eq!(st["status"], "converged", "{method}: {st}");
+            assert_ne!(st["reason"], "no_descent");
+        }
+        assert_eq!(full["converged"], true);
+        let cut = run(&["--max-iterations", "1"]);
+        assert_eq!(cut["converged"], false, "{method}: {cut}");
+        assert!(
+            cut["stages"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|s| s["status"] == "max_iterations"),
+            "{method}: {}",
+            cut["stages"]
+        );
+    }
+    for method in ["ls", "minimax"] {
+        let run = |extra: &[&str]| {
+            let mut args = vec![
+                "inspect",
+                "--model",
+                "two-finished-planes",
+                "--points",
+                pts.to_str().unwrap(),
+                "--method",
+                method,
+                "--json",
+            ];
+            args.extend(extra);
+            cas_json(&args)
+        };
+        let full = run(&[]);
+        let n = if method == "ls" { 1 } else { 2 };
+        assert_eq!(full["stages"].as_array().unwrap().len(), n, "{full}");
+        let cut = run(&["--max-iterations", "1"]);
+        assert_eq!(cut["converged"], false, "{method}: {cut}");
+        eprintln!("inspect {method}: {} / {}", full["stages"], cut["stages"]);
+    }
+}

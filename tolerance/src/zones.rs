@@ -111,7 +111,19 @@ pub fn tolerance_weighted(problem: &Problem) -> Result<Problem> {
 /// profile zones are never wider in sum than the least-squares ones at the least-squares pose
 /// (the minimax fit minimizes their sum).
 pub fn minimum_zones(problem: &Problem, start: &SE3<f64>) -> Result<(SE3<f64>, Vec<FaceZone>)> {
+    let (fit, zones) = minimum_zone_fit(problem, start, &envelope::engine::SlpOptions::default())?;
+    Ok((fit.pose, zones))
+}
+
+/// [`minimum_zones`] with the engine's options, and the engine's fit itself (its status and
+/// iterations: a fit that did not converge leaves the zones an upper bound, not the minimum).
+pub fn minimum_zone_fit(
+    problem: &Problem,
+    start: &SE3<f64>,
+    options: &envelope::engine::SlpOptions,
+) -> Result<(envelope::zones::MinimumZoneFit, Vec<FaceZone>)> {
     let problem = &*problem.for_coset_poses()?;
-    let fit = envelope::zones::minimum_zone(problem, start, problem.symmetry())?;
-    Ok((fit.pose, tolerance_zones(problem, &fit.pose)?))
+    let fit = envelope::zones::minimum_zone_with(problem, start, problem.symmetry(), options)?;
+    let zones = tolerance_zones(problem, &fit.pose)?;
+    Ok((fit, zones))
 }

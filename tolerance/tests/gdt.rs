@@ -84,6 +84,20 @@ fn placed(m: &[Measurement]) -> Vec<Measurement> {
         .collect()
 }
 
+/// The result, once every control's fit is checked to have converged (these cases have known
+/// values: a fit that reached them says so).
+fn certified(r: tolerance::gdt::GdtResult) -> tolerance::gdt::GdtResult {
+    for c in &r.controls {
+        assert!(
+            c.status.is_converged(),
+            "control {}: {}",
+            c.id,
+            c.status.reason()
+        );
+    }
+    r
+}
+
 #[test]
 fn flatness_of_a_plate_with_a_known_warp() {
     // z = 10 + c (x − 50)²: a cylindrical warp whose minimum zone is the 0.012 between its
@@ -108,7 +122,7 @@ fn flatness_of_a_plate_with_a_known_warp() {
             0.01,
         )],
     );
-    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
     let f = &r.controls[0];
     assert!((f.value - 0.012).abs() < 1e-9, "{}", f.value);
     assert!(!f.pass);
@@ -126,7 +140,7 @@ fn position_of_an_offset_hole_with_and_without_the_mmc_bonus() {
     let mmc = rfs.clone().with_modifier(Modifier::Mmc, size);
     let lmc = rfs.clone().with_modifier(Modifier::Lmc, size);
     let spec = Spec::new(abc(), vec![rfs, mmc, lmc]);
-    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
     for c in &r.controls {
         assert!((c.value - 0.1).abs() < 1e-9, "{}: {}", c.id, c.value);
         assert!((c.size.unwrap() - 8.06).abs() < 1e-9);
@@ -169,7 +183,7 @@ fn perpendicularity_of_a_tilted_face() {
                 .with_datums(&["A"]),
         ],
     );
-    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
     let want = 6.0 * alpha.tan();
     assert!(
         (r.controls[0].value - want).abs() < 1e-9,
@@ -257,7 +271,7 @@ fn axial_runout_of_a_tilted_face_about_a_datum_bore() {
                 .with_datums(&["D"]),
         ],
     );
-    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
     assert!(
         (r.controls[0].value - circular).abs() < 1e-9,
         "{} vs {circular}",
@@ -336,7 +350,7 @@ fn minmax_datum_plane_equals_the_brute_force_support_plane() {
             datums,
             vec![ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])],
         );
-        let r = evaluate(&model, &m, &spec).unwrap();
+        let r = certified(evaluate(&model, &m, &spec).unwrap());
         // In the datum frame the simulated plane is A's nominal: z = 0, outward −z, every
         // point at or above it (inside the material), the largest gap the brute-force width.
         let (n, w) = brute_force_minmax(&pts, &Vector3::new(0.0, 0.0, -1.0));
@@ -389,7 +403,7 @@ fn least_squares_datums_equal_a_direct_solve() {
         datums,
         vec![ControlSpec::new("pB", Characteristic::Profile, &["B"], 1.0).with_datums(&["A", "B"])],
     );
-    let r = evaluate(&model, &m, &spec).unwrap();
+    let r = certified(evaluate(&model, &m, &spec).unwrap());
     let pa: Vec<Vector3<f64>> = m
         .iter()
         .filter(|p| p.face == "A")
@@ -468,7 +482,7 @@ fn datum_shift_rescues_one_part_and_not_another() {
                     .with_datums(&["A", "B", "C"]),
             ],
         );
-        let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+        let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
         let (c, plain) = (&r.controls[0], &r.controls[1]);
         assert!((plain.value - 2.0 * offset).abs() < 1e-9, "{}", plain.value);
         assert!(!plain.pass && plain.shift.is_none());
@@ -624,7 +638,7 @@ fn l1_datum_plane_equals_the_best_plane_through_three_points() {
             datums,
             vec![ControlSpec::new("pA", Characteristic::Profile, &["A"], 1.0).with_datums(&["A"])],
         );
-        let r = evaluate(&model, &m, &spec).unwrap();
+        let r = certified(evaluate(&model, &m, &spec).unwrap());
         let g = r.transform;
         let normal = g.rotation().matrix() * Vector3::new(0.0, 0.0, -1.0);
         assert!(
@@ -663,7 +677,7 @@ fn circularity_and_cylindricity_of_an_elliptic_bore() {
             ControlSpec::new("cyl", Characteristic::Cylindricity, &["H1"], 0.006),
         ],
     );
-    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
     for c in &r.controls {
         assert!((c.value - (a - b)).abs() < 1e-9, "{}: {}", c.id, c.value);
     }
@@ -698,7 +712,7 @@ fn parallelism_of_the_top_to_a() {
                 .with_datums(&["A"]),
         ],
     );
-    let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
     let zs: Vec<f64> = m
         .iter()
         .filter(|p| p.face == "top")

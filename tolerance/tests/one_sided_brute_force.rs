@@ -214,13 +214,16 @@ fn circles_match_brute_force() {
     for case in 0..300 {
         let (pts, r) = ring(&mut rng, 24);
         let (outer, inner) = brute_force_circles(&pts);
-        let gn = radius(
-            &fit(ElementKind::Circle2, &pts, FitMethod::Circumscribed)
-                .unwrap()
-                .element,
-        );
+        let fn_ = fit(ElementKind::Circle2, &pts, FitMethod::Circumscribed).unwrap();
+        let gn = radius(&fn_.element);
         let fx = fit(ElementKind::Circle2, &pts, FitMethod::Inscribed).unwrap();
         let gx = radius(&fx.element);
+        assert!(
+            fn_.status.is_converged() && fx.status.is_converged(),
+            "case {case}: circumscribed {}, inscribed {}",
+            fn_.status.reason(),
+            fx.status.reason()
+        );
         let (e1, e2) = ((gn - outer).abs() / r, (gx - inner).abs() / r);
         worst = worst.max(e1).max(e2);
         assert!(
@@ -238,16 +241,15 @@ fn spheres_match_brute_force() {
     for case in 0..60 {
         let (pts, r) = shell(&mut rng, 30);
         let (outer, inner) = brute_force_spheres(&pts);
-        let gn = radius(
-            &fit(ElementKind::Sphere, &pts, FitMethod::Circumscribed)
-                .unwrap()
-                .element,
+        let fn_ = fit(ElementKind::Sphere, &pts, FitMethod::Circumscribed).unwrap();
+        let fx = fit(ElementKind::Sphere, &pts, FitMethod::Inscribed).unwrap();
+        assert!(
+            fn_.status.is_converged() && fx.status.is_converged(),
+            "case {case}: circumscribed {}, inscribed {}",
+            fn_.status.reason(),
+            fx.status.reason()
         );
-        let gx = radius(
-            &fit(ElementKind::Sphere, &pts, FitMethod::Inscribed)
-                .unwrap()
-                .element,
-        );
+        let (gn, gx) = (radius(&fn_.element), radius(&fx.element));
         let (e1, e2) = ((gn - outer).abs() / r, (gx - inner).abs() / r);
         worst = worst.max(e1).max(e2);
         assert!(

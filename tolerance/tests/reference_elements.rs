@@ -163,6 +163,7 @@ fn check(kind: ElementKind, method: FitMethod) -> Vec<Failure> {
     let mut failures = Vec::new();
     let mut worst = [0.0f64; 4];
     let mut made = 0;
+    let mut reasons = std::collections::BTreeMap::new();
     for seed in 0..count() {
         let Some(set): Option<ReferenceSet> = reference_set(kind, method, seed) else {
             failures.push(Failure {
@@ -193,6 +194,18 @@ fn check(kind: ElementKind, method: FitMethod) -> Vec<Failure> {
         for (w, e) in worst.iter_mut().zip([dp, da, ds, dz]) {
             *w = w.max(e);
         }
+        // A fit that reached the constructed optimum says it converged (issue 24: the
+        // sequential LP used to end on its trust radius alone, and at 500 iterations silently).
+        if dp < 1e-9 && da < 1e-9 && ds < 1e-9 && dz < 1e-9 && !r.status.is_converged() {
+            failures.push(Failure {
+                partial: false,
+                what: format!(
+                    "{kind} {method:?} seed {seed}: at the constructed optimum but ended {}",
+                    r.status.reason()
+                ),
+            });
+        }
+        *reasons.entry(r.status.reason()).or_insert(0usize) += 1;
         if !(dp < 1e-9 && da < 1e-9 && ds < 1e-9 && dz < 1e-9) {
             failures.push(Failure {
                 partial: set.partial,
@@ -213,6 +226,7 @@ fn check(kind: ElementKind, method: FitMethod) -> Vec<Failure> {
         worst[2],
         worst[3]
     );
+    eprintln!("{kind:>9} {:>13}: ended {reasons:?}", format!("{method:?}"));
     failures
 }
 

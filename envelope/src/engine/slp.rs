@@ -5,11 +5,12 @@ use super::options::SlpOptions;
 use super::problem::{Linearization, SlpProblem, StepBasis};
 use crate::error::{Error, Result};
 use crate::lp::{Solution, Subproblem};
+use crate::trust::TrustRadius;
 use clarabel::solver::SolverStatus;
 use lie::{Twist, SE3};
 use localize::{
-    Acceptance, ConvergedBy, Correspondences, Feedback, IterState, LocalizeOptions, LocalizeResult,
-    MeritKind, Problem, Proposal, Status, UpdateStrategy,
+    Acceptance, Correspondences, Feedback, IterState, LocalizeOptions, LocalizeResult, MeritKind,
+    Problem, Proposal, Status, UpdateStrategy,
 };
 use nalgebra::DVector;
 
@@ -17,12 +18,10 @@ use nalgebra::DVector;
 #[derive(Debug, Clone)]
 struct State {
     basis: StepBasis,
-    trust: f64,
-    min_trust: f64,
+    trust: TrustRadius,
     /// The subproblem's solution of the pending proposal: (x, ‖m‖, reached the box).
     pending: Option<(DVector<f64>, f64, bool)>,
     extra: Vec<f64>,
-    last_step: Option<f64>,
 }
 
 /// A problem of the engine as a strategy of the executor, with the trust radius, the step basis
@@ -69,13 +68,13 @@ impl<P: SlpProblem> Slp<P> {
         self.failure.as_ref()
     }
 
-    fn solve(&mut self, sub: &Subproblem) -> localize::Result<DVector<f64>> {
+    fn solve(&mut self, sub: &Subproblem) -> localize::Result<Solution> {
         match sub.solve() {
-            Ok(Solution { x, status }) => {
-                if status == SolverStatus::AlmostSolved {
+            Ok(solution) => {
+                if solution.status == SolverStatus::AlmostSolved {
                     self.almost_solved += 1;
                 }
-                Ok(x)
+                Ok(solution)
             }
             Err(status) => {
                 let e = Error::Solver {
@@ -101,11 +100,12 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
         let l = c.length_scale;
         self.state = Some(State {
             basis: StepBasis::new(&self.subspace, c.transformed),
-            trust: self.options.trust.unwrap_or(0.05 * l),
-            min_trust: self.options.min_trust.unwrap_or(1e-12 * l),
+            trust: TrustRadius::new(
+                self.options.trust.unwrap_or(0.05 * l),
+                self.options.min_trust.unwrap_or(1e-12 * l),
+            ),
             pending: None,
             extra: Vec::new(),
-            last_step: None,
         });
         self.almost_solved = 0;
         self.failure = None;
@@ -130,7 +130,7 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
                 "the engine was not initialized (run it through localize::localize)",
             ));
         };
-        let (basis, trust) = (state.basis.clone(), state.trust);
+        let (basis, trust) = (state.basis.clone(), state.trust.radius());
         let r = basis.dim();
         let lin = Linearization::new(c, &basis);
         let q_extra = self.problem.extra(&lin);
@@ -141,14 +141,23 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
             sub.leq(e.clone(), trust);
             sub.leq(-e, trust);
         }
-        let x = self.solve(&sub)?;
+        let solution = self.solve(&sub)?;
+        let x = solution.x.clone();
         let m: Vec<f64> = x.iter().take(r).copied().collect();
         let step = m.iter().map(|v| v * v).sum::<f64>().sqrt();
         let on_box = m.iter().any(|v| v.abs() >= 0.99 * trust);
         // The model at m = 0 with its best extra variables is the merit at the current pose
         // (every problem's subproblem is exact there), so the predicted decrease is the merit
-        // less the model's optimum; it is ≥ 0 up to the solver's tolerance.
-        let predicted = (iter.merit - sub.objective(&x)).max(0.0);
+        // less the model's optimum; it is ≥ 0 up to the solver's tolerance, and a decrease
+        // below the solve's resolution is none (the executor then calls a rejected step
+        // stationary instead of shrinking the region until it collapses).
+        let optimum = sub.objective(&x);
+        let predicted = iter.merit - optimum;
+        let predicted = if predicted <= solution.resolution(optimum) {
+            0.0
+        } else {
+            predicted
+        };
         let pose = *c.pose * SE3::exp(&basis.twist(&m));
         if let Some(s) = self.state.as_mut() {
             s.pending = Some((x, step, on_box));
@@ -183,26 +192,13 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
         if outcome.accepted {
             let r = s.basis.dim();
             s.extra = x.iter().skip(r).copied().collect();
-            if on_box {
-                s.trust *= 2.0;
-            }
-            s.last_step = Some(step);
+            s.trust.accepted(step, on_box);
         } else {
-            s.trust = 0.5 * step.min(s.trust);
-            s.last_step = None;
+            s.trust.rejected(step);
         }
     }
     fn terminate(&self) -> Option<Status> {
-        let s = self.state.as_ref()?;
-        if s.last_step.is_some_and(|step| step <= s.min_trust) {
-            Some(Status::Converged {
-                by: ConvergedBy::StepSize,
-            })
-        } else if s.trust <= s.min_trust {
-            Some(Status::NoDescent)
-        } else {
-            None
-        }
+        self.state.as_ref()?.trust.terminate()
     }
     fn subspace(&self) -> Option<&[Twist<f64>]> {
         Some(&self.subspace)
@@ -216,7 +212,7 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
     fn state(&self) -> Vec<(&'static str, f64)> {
         self.state
             .as_ref()
-            .map_or_else(Vec::new, |s| vec![("trust", s.trust)])
+            .map_or_else(Vec::new, |s| vec![("trust", s.trust.radius())])
     }
 }
 

@@ -12,7 +12,11 @@
 //! cone's toward its wider end), `normal` (plane, circle, torus), `diameter` (circle, sphere,
 //! cylinder), `radius` (cone: at `point`), `half_angle_deg` (cone), `major_radius` and
 //! `minor_radius` (torus), `rms`, `form_error`, `uncertainty` (an object with the same
-//! parameter keys, or null for fits other than least squares), `iterations`.
+//! parameter keys, or null for fits other than least squares and for degenerate data),
+//! `iterations`, `status` (converged, max_iterations, no_descent, degenerate), `reason` (the
+//! status or the test that ended a converged fit) and `free` (the parameter keys the points do
+//! not determine to first order: a 3-D line fitted to points in one plane gives `point` and
+//! `direction`, with status `degenerate`).
 
 use super::args::{ElementArg, FitMethodArg};
 use super::streams::{print, print_json, Failure, Streams};
@@ -124,7 +128,23 @@ pub fn fit_json(kind: ElementKind, count: usize, r: &ElementFit) -> Value {
     };
     o.insert("uncertainty".into(), uncertainty);
     o.insert("iterations".into(), r.iterations.into());
+    o.insert("status".into(), r.status.as_str().into());
+    o.insert("reason".into(), r.status.reason().into());
+    o.insert("free".into(), free_groups(kind, &r.free_parameters).into());
     Value::Object(o)
+}
+
+/// The parameter groups (keys of [`layout`]) holding any of the free parameter indices.
+fn free_groups(kind: ElementKind, free: &[usize]) -> Vec<&'static str> {
+    let mut at = 0;
+    layout(kind)
+        .iter()
+        .filter_map(|(key, n, _)| {
+            let hit = free.iter().any(|i| (at..at + n).contains(i));
+            at += n;
+            hit.then_some(*key)
+        })
+        .collect()
 }
 
 /// Runs `cas fit`.
@@ -176,6 +196,20 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     }
     let _ = writeln!(s, "  {:<15}{:.9}", "form_error", r.form_error);
     let _ = writeln!(s, "  {:<15}{:.9}", "rms", r.rms);
+    let _ = writeln!(
+        s,
+        "  {:<15}{} ({})",
+        "status",
+        r.status.as_str(),
+        r.status.reason()
+    );
+    if !r.free_parameters.is_empty() {
+        let _ = writeln!(
+            s,
+            "  undetermined to first order by these points: {} (no uncertainty is given)",
+            free_groups(kind, &r.free_parameters).join(", ")
+        );
+    }
     print(io, &s)?;
     Ok(0)
 }

@@ -1,11 +1,16 @@
 //! `cas hybrid --model M --points P [--method ls|minimax] [--envelopment balanced|surface|stock]
 //! [--init POSE.json] [--json]`: hybrid localization/envelopment (status satisfactory,
 //! out_of_tolerance, insufficient_allowance or infeasible; exit 0 for each: they are results).
+//!
+//! Every iterative stage (fit, minimum zone, machinability, envelopment, satisfactory
+//! transformation) is listed with how it ended: JSON `stages` (stage, status, reason, iterations,
+//! almost_solved) and `converged` (every stage converged); the text names a stage that did
+//! not. `--max-iterations N` limits every stage.
 
 use super::args::{EnvelopmentArg, MethodArg};
 use super::streams::{print, print_json, Failure, Streams};
 use crate::io::files::{load_model, load_points, load_pose};
-use envelope::hybrid::{hybrid_with, FaceReport, HybridResult, StageRun};
+use envelope::hybrid::{hybrid_with_options, FaceReport, HybridOptions, HybridResult};
 use envelope::strategies::EnvelopmentObjective;
 use lie::{Twist, SE3};
 use localize::Problem;
@@ -34,6 +39,9 @@ pub struct Args {
     /// Also write the inspection report of the result to this HTML file (as `cas report`).
     #[arg(long)]
     report: Option<String>,
+    /// The most iterations of every stage (default: each stage's own limit).
+    #[arg(long, value_parser = clap::value_parser!(usize))]
+    max_iterations: Option<usize>,
 }
 
 /// A face of `cas hybrid --json`: the library's report with its limit named by the role
@@ -88,7 +96,8 @@ struct HybridJson<'a> {
     faces: Vec<FaceJson<'a>>,
     min_clearance: Option<f64>,
     violated: &'a [String],
-    stages: &'a [StageRun],
+    stages: Vec<super::output::StageJson>,
+    converged: bool,
 }
 
 /// Runs `cas hybrid`.
@@ -102,7 +111,16 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         None => problem.initial_pose(),
     };
     let objective: EnvelopmentObjective = a.envelopment.0;
-    let r = hybrid_with(&problem, a.method.0, &start, objective)
+    let mut options = HybridOptions::default().with_objective(objective);
+    if let Some(n) = a.max_iterations {
+        if n == 0 {
+            return Err(Failure::input(
+                "--max-iterations 0: every stage needs at least one iteration".to_string(),
+            ));
+        }
+        options = options.with_max_iterations(n);
+    }
+    let r = hybrid_with_options(&problem, a.method.0, &start, &options)
         .map_err(|e| Failure::input(e.to_string()))?;
     if let Some(out) = &a.report {
         use super::report::{write_page, Bounds, Run};
@@ -144,7 +162,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 faces: r.faces.iter().map(FaceJson::from).collect(),
                 min_clearance: r.min_clearance,
                 violated: &r.violated,
-                stages: &r.stages,
+                stages: r.stages.iter().map(Into::into).collect(),
+                converged: r.converged(),
             },
         )
         .map(|_| 0);
@@ -156,6 +175,20 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
 fn text(r: &HybridResult) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "status      {}", r.status.as_str());
+    for st in &r.stages {
+        let _ = writeln!(
+            s,
+            "stage       {:<28} {} after {} iterations{}",
+            st.stage,
+            st.status.reason(),
+            st.iterations,
+            if st.status.is_converged() {
+                ""
+            } else {
+                "  (NOT CONVERGED: its optimum is not certified)"
+            }
+        );
+    }
     let p = r.pose.translation();
     let (y, pi, ro) = r.pose.rotation().yaw_pitch_roll();
     let _ = writeln!(

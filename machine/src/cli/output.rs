@@ -88,3 +88,27 @@ pub fn tolerance_verdict(within: Option<bool>) -> &'static str {
         None => "",
     }
 }
+
+/// One iterative stage of `cas hybrid` and `cas inspect` in JSON: its name, its status and the
+/// reason in one word each (as `cas localize` prints them), iterations, and the subproblems
+/// solved only at reduced accuracy.
+#[derive(Serialize)]
+pub struct StageJson {
+    stage: &'static str,
+    status: &'static str,
+    reason: &'static str,
+    iterations: usize,
+    almost_solved: usize,
+}
+
+impl From<&envelope::hybrid::StageRun> for StageJson {
+    fn from(s: &envelope::hybrid::StageRun) -> Self {
+        Self {
+            stage: s.stage,
+            status: s.status.as_str(),
+            reason: s.status.reason(),
+            iterations: s.iterations,
+            almost_solved: s.almost_solved,
+        }
+    }
+}

@@ -44,6 +44,7 @@ fn read_points(text: &str, file: &str, unlabelled: bool) -> Result<Vec<Measureme
     let iw = find("weight");
     table.check_columns(file, &["x", "y", "z", "face", "weight"])?;
     let mut out = Vec::with_capacity(table.rows.len());
+    let mut lines = Vec::with_capacity(table.rows.len());
     for (line, cells) in &table.rows {
         let line = *line;
         let point = coordinates(cells, [ix, iy, iz], file, line)?;
@@ -78,6 +79,29 @@ fn read_points(text: &str, file: &str, unlabelled: bool) -> Result<Vec<Measureme
             None => 1.0,
         };
         out.push(Measurement::new(point, face).with_weight(weight));
+        lines.push(line);
+    }
+    // Weights are relative: a ratio beyond the conditioning limit loses the lighter points in
+    // the rounding of the normal equations (a wrong pose, not an error, if let through).
+    let by_weight = |a: &usize, b: &usize| out[*a].weight.total_cmp(&out[*b].weight);
+    if let (Some(h), Some(l)) = (
+        (0..out.len()).max_by(by_weight),
+        (0..out.len()).min_by(by_weight),
+    ) {
+        if out[h].weight > localize::MAX_WEIGHT * out[l].weight {
+            return Err(InputError::new(
+                file,
+                lines[l],
+                format!(
+                    "weight {} is {} times lighter than the weight {} on line {}; beyond {:e} the lighter points are lost in rounding: rescale the weights or drop the lighter points",
+                    surfaces::limits::short(out[l].weight),
+                    surfaces::limits::short(out[h].weight / out[l].weight),
+                    surfaces::limits::short(out[h].weight),
+                    lines[h],
+                    localize::MAX_WEIGHT
+                ),
+            ));
+        }
     }
     Ok(out)
 }

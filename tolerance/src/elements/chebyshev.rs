@@ -15,6 +15,8 @@ use super::element::Element;
 use crate::error::ElementError;
 use crate::error::{Error, Result};
 use envelope::lp::Subproblem;
+use envelope::trust::{minimize, Step, TrustModel, TrustOptions};
+use localize::Status;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Which of the three problems.
@@ -76,6 +78,8 @@ fn size(e: &Element) -> f64 {
 pub(crate) struct Slp {
     pub(crate) element: Element,
     pub(crate) iterations: usize,
+    /// How the run that gave the element ended (of the best start, for inscribed fits).
+    pub(crate) status: Status,
 }
 
 /// The zone fit from the Gaussian element `ls`: [`sequential_lp`] from it, and for the
@@ -210,10 +214,71 @@ pub(crate) fn zone_fit(
     best.map(|b| Slp {
         element: b.element,
         iterations: total,
+        status: b.status,
     })
 }
 
-/// Runs the sequential LP from `start` (normalized coordinates, data scale 1).
+/// One zone problem as a model of the trust-region core: the element's local parameters, the
+/// LP of [`lp_step`] within the box, the merit of the zone.
+struct ZoneModel<'a> {
+    pts: &'a [Vector3<f64>],
+    zone: Zone,
+    unsigned: bool,
+    ri: Option<usize>,
+    working: Vec<usize>,
+}
+
+impl TrustModel for ZoneModel<'_> {
+    type Point = Element;
+    type Error = Error;
+    fn merit(&self, e: &Element) -> f64 {
+        merit(e, self.pts, self.zone, self.unsigned)
+    }
+    fn step(&mut self, e: &Element, f: f64, radius: f64) -> Result<Step> {
+        let (d, j) = e.linearize(self.pts);
+        let (x, resolution) = lp_step(
+            &d,
+            &j,
+            self.zone,
+            self.unsigned,
+            self.ri,
+            radius,
+            &mut self.working,
+        )?;
+        let k = e.local_dof();
+        // The model's merit at δ: the zone half-width t (Chebyshev), or the radius moved by
+        // δ_r (inscribed: −(r + δ_r); circumscribed: r + δ_r), the element being tight.
+        let model = match self.zone {
+            Zone::Chebyshev => x[k],
+            Zone::Inscribed => f - self.ri.map_or(0.0, |i| x[i]),
+            Zone::Circumscribed => f + self.ri.map_or(0.0, |i| x[i]),
+        };
+        Ok(Step::new(
+            x.iter().take(k).copied().collect(),
+            f - model,
+            resolution,
+        ))
+    }
+    fn retract(&self, e: &Element, delta: &[f64]) -> Element {
+        tight(&e.updated(delta), self.pts, self.zone)
+    }
+    fn admissible(&self, e: &Element) -> bool {
+        e.is_finite()
+    }
+    fn accepted(&mut self, e: &Element) -> Result<()> {
+        if self.zone == Zone::Inscribed && size(e) > 1e3 {
+            return Err(ElementError::Degenerate(
+                "the maximum inscribed element is unbounded: the points do not surround a hole (they lie on a partial feature or on one side)".into(),
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+/// Runs the sequential LP from `start` (normalized coordinates, data scale 1) on the
+/// trust-region core ([`envelope::trust::minimize`]: first radius 0.1, floor 1e-13), then
+/// polishes the vertex it ends at.
 pub(crate) fn sequential_lp(
     start: Element,
     pts: &[Vector3<f64>],
@@ -228,40 +293,23 @@ pub(crate) fn sequential_lp(
         )
         .into());
     }
-    let mut e = tight(&start, pts, zone);
-    let mut f = merit(&e, pts, zone, unsigned);
-    let k = e.local_dof();
-    let mut trust = 0.1;
-    let mut iterations = 0;
-    let mut working: Vec<usize> = Vec::new();
-    while iterations < max_iterations && trust > 1e-13 {
-        iterations += 1;
-        let (d, j) = e.linearize(pts);
-        let x = lp_step(&d, &j, zone, unsigned, ri, trust, &mut working)?;
-        let delta: Vec<f64> = x.iter().take(k).copied().collect();
-        let step = delta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let trial = tight(&e.updated(&delta), pts, zone);
-        let ft = merit(&trial, pts, zone, unsigned);
-        if trial.is_finite() && ft < f - 1e-15 * (1.0 + f.abs()) {
-            e = trial;
-            f = ft;
-            if step >= 0.99 * trust {
-                trust *= 2.0;
-            }
-            if zone == Zone::Inscribed && size(&e) > 1e3 {
-                return Err(ElementError::Degenerate(
-                    "the maximum inscribed element is unbounded: the points do not surround a hole (they lie on a partial feature or on one side)".into(),
-                )
-                .into());
-            }
-        } else {
-            trust = 0.5 * step.min(trust);
-        }
-    }
-    let (e, extra) = polish_vertex(e, pts, zone, unsigned);
+    let mut model = ZoneModel {
+        pts,
+        zone,
+        unsigned,
+        ri,
+        working: Vec::new(),
+    };
+    let run = minimize(
+        &mut model,
+        tight(&start, pts, zone),
+        &TrustOptions::new(0.1, 1e-13, max_iterations),
+    )?;
+    let (e, extra) = polish_vertex(run.point, pts, zone, unsigned);
     Ok(Slp {
         element: e,
-        iterations: iterations + extra,
+        iterations: run.iterations + extra,
+        status: run.status,
     })
 }
 
@@ -279,7 +327,7 @@ fn lp_step(
     ri: Option<usize>,
     trust: f64,
     working: &mut Vec<usize>,
-) -> Result<DVector<f64>> {
+) -> Result<(DVector<f64>, f64)> {
     let (m, k) = j.shape();
     // Variables (δ, t) for Chebyshev, δ alone otherwise.
     let n = if zone == Zone::Chebyshev { k + 1 } else { k };
@@ -348,10 +396,10 @@ fn lp_step(
             sub.leq(a.clone(), trust);
             sub.leq(-a, trust);
         }
-        let x = sub
+        let solution = sub
             .solve()
-            .map_err(|s| Error::Element(ElementError::Solver(s)))?
-            .x;
+            .map_err(|s| Error::Element(ElementError::Solver(s)))?;
+        let x = solution.x.clone();
         // The violators at x (beyond the LP solver's own tolerance).
         let tol = 1e-8 * (scale + x.get(k).map_or(0.0, |t| t.abs()));
         let lin = j * x.rows(0, k) + d;
@@ -380,7 +428,10 @@ fn lp_step(
                 };
                 slack <= 1e-3 * scale
             }));
-            return Ok(x);
+            // The model's optimum is known to the LP's resolution and, for the points
+            // outside the working set, to the violation tolerance.
+            let resolution = solution.resolution(sub.objective(&x)).max(tol);
+            return Ok((x, resolution));
         }
         violators.sort_by(|a, b| b.0.total_cmp(&a.0));
         for (_, i) in violators.into_iter().take(4 * n) {

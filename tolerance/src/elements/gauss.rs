@@ -8,6 +8,7 @@
 //! step, which vanishes); only its contraction needs κ(JᵀJ)·ε ≪ 1, which the switch keeps.
 
 use super::element::Element;
+use localize::ConvergedBy;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// How a Gauss–Newton run ended.
@@ -16,7 +17,8 @@ pub(crate) struct Run {
     pub(crate) element: Element,
     pub(crate) sum_of_squares: f64,
     pub(crate) iterations: usize,
-    pub(crate) converged: bool,
+    /// Which test ended a converged run (none: the iteration limit or no finite step).
+    pub(crate) converged: Option<ConvergedBy>,
 }
 
 /// A linearization reduced by one QR: J = QR and c = the first k entries of Qᵀ(−d). For any
@@ -190,7 +192,7 @@ pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations:
     let mut f = local.ss;
     let mut lambda = 1e-4;
     let mut iterations = 0;
-    let mut converged = false;
+    let mut converged = None;
     'outer: while iterations < max_iterations && f.is_finite() {
         iterations += 1;
         let mut qr = None;
@@ -209,7 +211,7 @@ pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations:
             if step <= 1e-14 {
                 // A step at the rounding level of the (normalized) parameters: the sum cannot
                 // judge it; the polish takes it.
-                converged = true;
+                converged = Some(ConvergedBy::StepSize);
                 break 'outer;
             }
             let next = Local::new(&trial, pts);
@@ -220,7 +222,7 @@ pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations:
                 local = next;
                 lambda = (lambda / 10.0).max(1e-15);
                 if decrease <= 1e-30 + 1e-15 * f {
-                    converged = true;
+                    converged = Some(ConvergedBy::RelativeDecrease);
                     break 'outer;
                 }
                 break;
@@ -228,12 +230,12 @@ pub(crate) fn gauss_newton(start: Element, pts: &[Vector3<f64>], max_iterations:
             lambda *= 10.0;
             if lambda > 1e12 {
                 // No damped step lowers the sum: a minimum to rounding.
-                converged = true;
+                converged = Some(ConvergedBy::Stationary);
                 break 'outer;
             }
         }
     }
-    if converged {
+    if converged.is_some() {
         // Near the minimum the sum changes by rounding only while an ill-conditioned valley's
         // parameters may still be 1e-8 off, and a damped step is short because of λ: finish
         // with undamped steps.

@@ -53,7 +53,8 @@ use crate::error::{Error, Result};
 use chebyshev::{zone_fit, Zone};
 use element::tangents;
 use gauss::{covariance, gauss_newton};
-use nalgebra::{DMatrix, Vector2, Vector3};
+use localize::{ConvergedBy, Status, DEFAULT_RANK_TOLERANCE};
+use nalgebra::{DMatrix, DVector, Vector2, Vector3};
 
 /// How an element is fitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -130,6 +131,15 @@ pub struct ElementFit {
     pub uncertainty: Option<Vec<f64>>,
     /// Iterations of the solver (0 for the closed forms).
     pub iterations: usize,
+    /// How the fit ended: converged (a closed form counts as `stationary`), the iteration
+    /// limit or no descent of a zone fit's sequential LP, or `degenerate` when the data leave
+    /// some parameters undetermined to first order (then [`ElementFit::free_parameters`] names
+    /// them and there is no uncertainty).
+    pub status: Status,
+    /// Indices into [`Element::parameters`] of the parameters the data do not determine to
+    /// first order (a 3-D line fitted to points in one plane: its position and direction out
+    /// of that plane); empty otherwise.
+    pub free_parameters: Vec<usize>,
 }
 
 /// The most iterations of a fit (Levenberg–Marquardt runs and sequential LPs).
@@ -170,7 +180,12 @@ fn check_geometry(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<()> {
     let needs = match kind {
         ElementKind::Plane => Some((collinear, "collinear", "a plane", "on one line")),
         ElementKind::Circle3 => Some((collinear, "collinear", "a circle", "on one line")),
-        ElementKind::Cylinder => Some((collinear, "collinear", "a cylinder", "on one line")),
+        // A cylinder's axis direction is not determined by points in one plane (a ring): its
+        // tilt changes the section only to second order.
+        ElementKind::Cylinder if collinear => {
+            Some((collinear, "collinear", "a cylinder", "on one line"))
+        }
+        ElementKind::Cylinder => Some((coplanar, "coplanar", "a cylinder", "in one plane")),
         ElementKind::Sphere => Some((coplanar, "coplanar", "a sphere", "in one plane")),
         ElementKind::Cone | ElementKind::Torus => {
             Some((coplanar, "coplanar", "a cone or torus", "in one plane"))
@@ -189,9 +204,10 @@ fn check_geometry(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<()> {
 /// Fits an element of `kind` to `points` by `method`.
 ///
 /// Errors: fewer points than the element needs, non-finite coordinates, all points at one
-/// place, collinear points for a plane, circle or cylinder, coplanar points for a sphere, cone
-/// or torus, a method that does not apply to the element, an unbounded inscribed element, or
-/// data from which no start converges.
+/// place, collinear points for a plane, circle or cylinder, coplanar points for a cylinder,
+/// sphere, cone or torus, a method that does not apply to the element, an unbounded inscribed
+/// element, or data from which no start converges. Data that leave parameters undetermined to
+/// first order give [`Status::Degenerate`] and [`ElementFit::free_parameters`].
 pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Result<ElementFit> {
     if points.len() < kind.min_points() {
         return Err(ElementError::TooFewPoints {
@@ -235,12 +251,12 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
     }
     let normalized: Vec<Vector3<f64>> = pts.iter().map(|p| (p - c) / s).collect();
     check_geometry(kind, &normalized)?;
-    let (element, iterations, cov) = match kind {
+    let (element, iterations, mut status) = match kind {
         ElementKind::Circle3 => circle_in_space(&normalized, method)?,
         _ => {
-            let (ls, it) = least_squares(kind, &normalized)?;
+            let (ls, it, by) = least_squares(kind, &normalized)?;
             match method {
-                FitMethod::LeastSquares => (ls, it, true),
+                FitMethod::LeastSquares => (ls, it, Status::Converged { by }),
                 other => {
                     let zone = match other {
                         FitMethod::Minimax => Zone::Chebyshev,
@@ -248,7 +264,7 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
                         _ => Zone::Circumscribed,
                     };
                     let r = zone_fit(ls, &normalized, zone, MAX_ITERATIONS)?;
-                    (r.element, it + r.iterations, false)
+                    (r.element, it + r.iterations, r.status)
                 }
             }
         }
@@ -275,10 +291,17 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
     } else {
         hi - lo
     };
-    let uncertainty = if cov && method == FitMethod::LeastSquares {
-        standard_uncertainties(&element, &pts, &c)
+    let (uncertainty, free_parameters) = if method == FitMethod::LeastSquares {
+        match standard_uncertainties(&element, &pts, &c) {
+            Uncertainty::Determined(u) => (Some(u), Vec::new()),
+            Uncertainty::Undetermined(free) => {
+                status = Status::Degenerate;
+                (None, free)
+            }
+            Uncertainty::NoDegreesOfFreedom => (None, Vec::new()),
+        }
     } else {
-        None
+        (None, Vec::new())
     };
     Ok(ElementFit {
         element,
@@ -288,6 +311,8 @@ pub fn fit(kind: ElementKind, points: &[Vector3<f64>], method: FitMethod) -> Res
         form_error,
         uncertainty,
         iterations,
+        status,
+        free_parameters,
     })
 }
 
@@ -308,54 +333,55 @@ pub(crate) fn canonical(e: Element, centroid: &Vector3<f64>) -> Element {
 }
 
 /// The Gaussian fit in normalized coordinates.
-fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, usize)> {
+fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, usize, ConvergedBy)> {
     let axes = start::principal_axes(pts);
-    let best_of = |starts: Vec<Element>, always: Vec<Element>| -> Result<(Element, usize)> {
-        // Screen every start by a short run, converge the best two (a torus's valleys are
-        // slower: 25 iterations, the best four) and every one of `always`.
-        let (screen, keep) = if kind == ElementKind::Torus {
-            (25, 4)
-        } else {
-            (12, 2)
-        };
-        // A single start needs no screen.
-        let screen = if starts.len() + always.len() == 1 {
-            0
-        } else {
-            screen
-        };
-        // The screen ranks starts; 256 of the points do that as well as all of them.
-        let few = start::subsample(pts, 256);
-        let mut screened: Vec<gauss::Run> = starts
-            .into_iter()
-            .map(|s| gauss_newton(s, &few, screen))
-            .filter(|r| r.sum_of_squares.is_finite() && r.element.is_finite())
-            .collect();
-        screened.sort_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares));
-        let mut total = screened.iter().map(|r| r.iterations).sum::<usize>();
-        let mut best: Option<gauss::Run> = None;
-        let chosen = screened.into_iter().take(keep).map(|r| r.element);
-        for start in always.into_iter().chain(chosen) {
-            let full = gauss_newton(start, pts, MAX_ITERATIONS);
-            total += full.iterations;
-            if best
-                .as_ref()
-                .is_none_or(|b| full.sum_of_squares < b.sum_of_squares)
-            {
-                best = Some(full);
+    let best_of =
+        |starts: Vec<Element>, always: Vec<Element>| -> Result<(Element, usize, ConvergedBy)> {
+            // Screen every start by a short run, converge the best two (a torus's valleys are
+            // slower: 25 iterations, the best four) and every one of `always`.
+            let (screen, keep) = if kind == ElementKind::Torus {
+                (25, 4)
+            } else {
+                (12, 2)
+            };
+            // A single start needs no screen.
+            let screen = if starts.len() + always.len() == 1 {
+                0
+            } else {
+                screen
+            };
+            // The screen ranks starts; 256 of the points do that as well as all of them.
+            let few = start::subsample(pts, 256);
+            let mut screened: Vec<gauss::Run> = starts
+                .into_iter()
+                .map(|s| gauss_newton(s, &few, screen))
+                .filter(|r| r.sum_of_squares.is_finite() && r.element.is_finite())
+                .collect();
+            screened.sort_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares));
+            let mut total = screened.iter().map(|r| r.iterations).sum::<usize>();
+            let mut best: Option<gauss::Run> = None;
+            let chosen = screened.into_iter().take(keep).map(|r| r.element);
+            for start in always.into_iter().chain(chosen) {
+                let full = gauss_newton(start, pts, MAX_ITERATIONS);
+                total += full.iterations;
+                if best
+                    .as_ref()
+                    .is_none_or(|b| full.sum_of_squares < b.sum_of_squares)
+                {
+                    best = Some(full);
+                }
             }
-        }
-        let best = best.ok_or_else(|| {
-            ElementError::NotConverged(format!("no start of the {kind} fit converged"))
-        })?;
-        if !best.converged {
-            return Err(ElementError::NotConverged(format!(
-                "the {kind} fit did not converge in {MAX_ITERATIONS} iterations"
-            ))
-            .into());
-        }
-        Ok((best.element, total))
-    };
+            let best = best.ok_or_else(|| {
+                ElementError::NotConverged(format!("no start of the {kind} fit converged"))
+            })?;
+            let Some(by) = best.converged else {
+                return Err(ElementError::NotConverged(format!(
+                    "the {kind} fit did not converge in {MAX_ITERATIONS} iterations"
+                ))
+                .into());
+            };
+            Ok((best.element, total, by))
+        };
     match kind {
         ElementKind::Line2 => {
             let a = axes[0].1;
@@ -366,6 +392,7 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
                     direction: dir,
                 },
                 0,
+                ConvergedBy::Stationary,
             ))
         }
         ElementKind::Line3 => Ok((
@@ -374,6 +401,7 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
                 direction: axes[0].1,
             },
             0,
+            ConvergedBy::Stationary,
         )),
         ElementKind::Plane => Ok((
             Element::Plane {
@@ -381,6 +409,7 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
                 normal: axes[2].1,
             },
             0,
+            ConvergedBy::Stationary,
         )),
         ElementKind::Circle2 => {
             let flat: Vec<Vector2<f64>> = pts.iter().map(|p| p.xy()).collect();
@@ -423,16 +452,16 @@ fn least_squares(kind: ElementKind, pts: &[Vector3<f64>]) -> Result<(Element, us
 
 /// A circle in space, as NIST ATS fits it: the least-squares plane, then the circle of the
 /// points' projections in that plane by `method`.
-fn circle_in_space(pts: &[Vector3<f64>], method: FitMethod) -> Result<(Element, usize, bool)> {
+fn circle_in_space(pts: &[Vector3<f64>], method: FitMethod) -> Result<(Element, usize, Status)> {
     let n = start::principal_axes(pts)[2].1;
     let (t1, t2) = tangents(&n);
     let flat: Vec<Vector3<f64>> = pts
         .iter()
         .map(|p| Vector3::new(p.dot(&t1), p.dot(&t2), 0.0))
         .collect();
-    let (ls, mut it) = least_squares(ElementKind::Circle2, &flat)?;
-    let e = match method {
-        FitMethod::LeastSquares => ls,
+    let (ls, mut it, by) = least_squares(ElementKind::Circle2, &flat)?;
+    let (e, status) = match method {
+        FitMethod::LeastSquares => (ls, Status::Converged { by }),
         other => {
             let zone = match other {
                 FitMethod::Minimax => Zone::Chebyshev,
@@ -441,7 +470,7 @@ fn circle_in_space(pts: &[Vector3<f64>], method: FitMethod) -> Result<(Element, 
             };
             let r = zone_fit(ls, &flat, zone, MAX_ITERATIONS)?;
             it += r.iterations;
-            r.element
+            (r.element, r.status)
         }
     };
     let Element::Circle { center, radius, .. } = e else {
@@ -454,23 +483,35 @@ fn circle_in_space(pts: &[Vector3<f64>], method: FitMethod) -> Result<(Element, 
             radius,
         },
         it,
-        true,
+        status,
     ))
 }
 
+/// The standard uncertainties of a Gaussian fit, or why it has none.
+enum Uncertainty {
+    /// The standard uncertainties of [`Element::parameters`].
+    Determined(Vec<f64>),
+    /// The indices of the parameters the data do not determine to first order.
+    Undetermined(Vec<usize>),
+    /// No degrees of freedom (no more points than parameters) or no finite covariance.
+    NoDegreesOfFreedom,
+}
+
 /// The standard uncertainties of the reported parameters of a Gaussian fit (original
-/// coordinates), or `None` without degrees of freedom or with a singular Jacobian.
+/// coordinates); the parameters they cannot bound when the Jacobian is rank-deficient.
 fn standard_uncertainties(
     e: &Element,
     pts: &[Vector3<f64>],
     centroid: &Vector3<f64>,
-) -> Option<Vec<f64>> {
+) -> Uncertainty {
+    let determined =
+        |u: Option<Vec<f64>>| u.map_or(Uncertainty::NoDegreesOfFreedom, Uncertainty::Determined);
     match *e {
         Element::Circle {
             center,
             normal,
             radius,
-        } => {
+        } => determined((|| {
             // Two stages: the plane (its normal and offset), then the circle in it.
             let plane = Element::Plane {
                 point: center,
@@ -498,9 +539,69 @@ fn standard_uncertainties(
             }
             out[6] = cc[6];
             Some(out)
+        })()),
+        _ => {
+            let free = undetermined(e, pts, centroid);
+            if free.is_empty() {
+                determined(propagate(e, pts, centroid, |x| x.parameters()))
+            } else {
+                Uncertainty::Undetermined(free)
+            }
         }
-        _ => propagate(e, pts, centroid, |x| x.parameters()),
     }
+}
+
+/// The reported parameters that move along the directions the residuals' Jacobian does not
+/// see: the right singular vectors of the column-scaled J (through its R factor) whose singular
+/// value is below [`DEFAULT_RANK_TOLERANCE`] of the largest, mapped to [`Element::parameters`]
+/// by the Jacobian of that map (a parameter counts when it moves by more than 10⁻⁶ of the
+/// largest change). A 3-D line fitted to points in one plane: the distances change only to
+/// second order when the line leaves the plane.
+fn undetermined(e: &Element, pts: &[Vector3<f64>], centroid: &Vector3<f64>) -> Vec<usize> {
+    let k = e.local_dof();
+    if pts.len() <= k {
+        return Vec::new();
+    }
+    let (_, j) = e.linearize(pts);
+    let norms: Vec<f64> = (0..k).map(|c| j.column(c).norm()).collect();
+    let scale = norms.iter().copied().fold(0.0, f64::max);
+    if !(scale > 0.0) || !scale.is_finite() {
+        return Vec::new();
+    }
+    let mut scaled = j;
+    for (c, n) in norms.iter().enumerate() {
+        if *n > 1e-300 * scale {
+            scaled.column_mut(c).scale_mut(1.0 / n);
+        }
+    }
+    let svd = scaled.qr().r().svd(false, true);
+    let Some(vt) = svd.v_t else {
+        return Vec::new();
+    };
+    let largest = svd.singular_values.max();
+    let g = output_jacobian(e, pts, centroid, |x| x.parameters());
+    let mut free = vec![false; g.nrows()];
+    for (i, s) in svd.singular_values.iter().enumerate() {
+        if *s > DEFAULT_RANK_TOLERANCE * largest {
+            continue;
+        }
+        // The null direction in the local parameters (undoing the column scaling).
+        let u = DVector::from_fn(k, |c, _| {
+            let n = norms[c];
+            vt[(i, c)] / if n > 1e-300 * scale { n } else { scale }
+        });
+        let w = &g * u;
+        let top = w.amax();
+        for (p, x) in w.iter().enumerate() {
+            if top > 0.0 && x.abs() > 1e-6 * top {
+                free[p] = true;
+            }
+        }
+    }
+    free.iter()
+        .enumerate()
+        .filter_map(|(p, f)| f.then_some(p))
+        .collect()
 }
 
 /// σ of a plane's offset along its normal.
@@ -509,15 +610,14 @@ fn plane_offset_sigma(plane: &Element, pts: &[Vector3<f64>]) -> Option<f64> {
     Some(cov[(2, 2)].max(0.0).sqrt())
 }
 
-/// √diag(G C Gᵀ): C the covariance of the local parameters, G the Jacobian of `output` (of the
-/// canonical element) by central differences.
-fn propagate(
+/// The Jacobian G of `output` (of the canonical element) in the local parameters, by central
+/// differences (steps 10⁻⁶ rad for angles, 10⁻⁶ of the data's extent for lengths).
+fn output_jacobian(
     e: &Element,
     pts: &[Vector3<f64>],
     centroid: &Vector3<f64>,
     output: impl Fn(&Element) -> Vec<f64>,
-) -> Option<Vec<f64>> {
-    let cov = covariance(e, pts)?;
+) -> DMatrix<f64> {
     let k = e.local_dof();
     let base = output(&e.canonical(centroid));
     let scale = pts
@@ -538,8 +638,21 @@ fn propagate(
             g[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
         }
     }
+    g
+}
+
+/// √diag(G C Gᵀ): C the covariance of the local parameters, G the Jacobian of `output`
+/// ([`output_jacobian`]).
+fn propagate(
+    e: &Element,
+    pts: &[Vector3<f64>],
+    centroid: &Vector3<f64>,
+    output: impl Fn(&Element) -> Vec<f64>,
+) -> Option<Vec<f64>> {
+    let cov = covariance(e, pts)?;
+    let g = output_jacobian(e, pts, centroid, output);
     let c = &g * cov * g.transpose();
-    Some((0..base.len()).map(|i| c[(i, i)].max(0.0).sqrt()).collect())
+    Some((0..g.nrows()).map(|i| c[(i, i)].max(0.0).sqrt()).collect())
 }
 
 /// Whether local parameter `j` of `e` is an angle (directions, a cone's half-angle).

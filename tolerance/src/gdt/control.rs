@@ -5,6 +5,7 @@ use super::nominal::Nominal;
 use super::spec::{Characteristic, ControlSpec, Modifier, Size};
 use crate::elements::{fit, ElementKind, FitMethod};
 use crate::error::{Error, Result};
+use localize::{ConvergedBy, Status};
 use nalgebra::Vector3;
 
 /// The worst point of a control.
@@ -30,6 +31,11 @@ pub(super) struct Measured {
     pub within: Option<bool>,
     /// A reason the control fails whatever its value.
     pub note_failure: Option<String>,
+    /// How the feature's fit ended (converged for the closed forms); a control whose fit did
+    /// not converge fails closed.
+    pub status: Status,
+    /// Which fit, for the note when it did not converge.
+    pub fit: &'static str,
 }
 
 impl Measured {
@@ -41,9 +47,25 @@ impl Measured {
             size: None,
             within: None,
             note_failure: None,
+            status: CLOSED_FORM,
+            fit: "",
         }
     }
+    /// The same, measured by a fit (named `fit`) that ended with `status`: the first
+    /// non-converged status of its fits stays.
+    fn by(mut self, fit: &'static str, status: Status) -> Self {
+        if self.status.is_converged() {
+            self.status = status;
+            self.fit = fit;
+        }
+        self
+    }
 }
+
+/// The status of a value that needs no iterative fit.
+pub(super) const CLOSED_FORM: Status = Status::Converged {
+    by: ConvergedBy::Stationary,
+};
 
 fn worst_of(indices: &[usize], d: &[f64]) -> Worst {
     let (k, v) = d
@@ -72,6 +94,10 @@ fn fail(c: &ControlSpec, what: &str) -> Error {
         what,
     )
 }
+
+/// The names of the fits a control's value may come from, for its note.
+const ZONE: &str = "minimum-zone fit";
+const MATING: &str = "mating-envelope fit";
 
 fn zone_fit(
     kind: ElementKind,
@@ -109,12 +135,12 @@ fn sections(
 
 /// The derived axis of a hole or pin: the axis of its unrelated mating envelope (largest
 /// inscribed cylinder of a hole, smallest circumscribed of a pin) between the extreme stations
-/// of the points, and the envelope's diameter.
+/// of the points, the envelope's diameter, and how its fit ended.
 pub(super) fn mating_axis(
     q: &[Vector3<f64>],
     internal: bool,
     c: &ControlSpec,
-) -> Result<(Vector3<f64>, Vector3<f64>, f64)> {
+) -> Result<(Vector3<f64>, Vector3<f64>, f64, Status)> {
     let m = if internal {
         FitMethod::Inscribed
     } else {
@@ -126,7 +152,12 @@ pub(super) fn mating_axis(
     let (lo, hi) = ts.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
         (a.min(t), b.max(t))
     });
-    Ok((point + direction * lo, point + direction * hi, 2.0 * radius))
+    Ok((
+        point + direction * lo,
+        point + direction * hi,
+        2.0 * radius,
+        f.status,
+    ))
 }
 
 /// The distance of x from the line through p along the unit a.
@@ -183,11 +214,11 @@ pub(super) fn measure(
                 ));
             }
             let f = zone_fit(ElementKind::Plane, q, c)?;
-            Ok(plain(f.form_error, &f.residuals))
+            Ok(plain(f.form_error, &f.residuals).by(ZONE, f.status))
         }
         Characteristic::Straightness => {
             let f = zone_fit(ElementKind::Line3, q, c)?;
-            Ok(plain(f.form_error, &f.residuals))
+            Ok(plain(f.form_error, &f.residuals).by(ZONE, f.status))
         }
         Characteristic::Cylindricity => {
             if !matches!(nominal, Nominal::Axis { .. }) {
@@ -200,7 +231,7 @@ pub(super) fn measure(
                 ));
             }
             let f = zone_fit(ElementKind::Cylinder, q, c)?;
-            Ok(plain(f.form_error, &f.residuals))
+            Ok(plain(f.form_error, &f.residuals).by(ZONE, f.status))
         }
         Characteristic::Circularity => {
             let Nominal::Axis {
@@ -219,6 +250,7 @@ pub(super) fn measure(
                 ));
             };
             let mut best = (0.0f64, worst_of(idx, &[]));
+            let mut status = CLOSED_FORM;
             let secs = sections(q, &point, &direction, 1e-3 * radius.max(1e-3));
             if secs.iter().all(|s| s.len() < 4) {
                 return Err(fail(c, "no cross-section holds 4 points (points of one section share their axial position)"));
@@ -226,12 +258,15 @@ pub(super) fn measure(
             for s in secs.iter().filter(|s| s.len() >= 4) {
                 let pts: Vec<Vector3<f64>> = s.iter().map(|&i| q[i]).collect();
                 let f = zone_fit(ElementKind::Circle3, &pts, c)?;
+                if status.is_converged() {
+                    status = f.status;
+                }
                 if f.form_error > best.0 {
                     let sub: Vec<usize> = s.iter().map(|&i| idx[i]).collect();
                     best = (f.form_error, worst_of(&sub, &f.residuals));
                 }
             }
-            Ok(Measured::of(best.0, best.1))
+            Ok(Measured::of(best.0, best.1).by(ZONE, status))
         }
         Characteristic::Parallelism
         | Characteristic::Perpendicularity
@@ -259,17 +294,15 @@ pub(super) fn measure(
                 internal,
                 ..
             } => {
-                let (e1, e2, size) = mating_axis(q, internal, c)?;
+                let (e1, e2, size, status) = mating_axis(q, internal, c)?;
                 let w = e2 - e1;
                 let across = |a: &Vector3<f64>| (w - a * w.dot(a)).norm();
                 let a = best_turn(&direction, free_rotation, across);
                 Ok(Measured {
-                    value: across(&a),
-                    worst: worst_of(idx, &[]),
                     size: Some(size),
-                    within: None,
-                    note_failure: None,
-                })
+                    ..Measured::of(across(&a), worst_of(idx, &[]))
+                }
+                .by(MATING, status))
             }
             _ => Err(fail(
                 c,
@@ -295,18 +328,17 @@ pub(super) fn measure(
                     ),
                 ));
             };
-            let (e1, e2, size) = mating_axis(q, internal, c)?;
+            let (e1, e2, size, status) = mating_axis(q, internal, c)?;
             let value = position_value(&[e1, e2], &point, &direction);
+            let worst = Worst {
+                index: idx.first().copied().unwrap_or(0),
+                deviation: 0.5 * value,
+            };
             Ok(Measured {
-                value,
-                worst: Worst {
-                    index: idx.first().copied().unwrap_or(0),
-                    deviation: 0.5 * value,
-                },
                 size: Some(size),
-                within: None,
-                note_failure: None,
-            })
+                ..Measured::of(value, worst)
+            }
+            .by(MATING, status))
         }
         Characteristic::Profile => {
             let d = deviations.ok_or_else(|| fail(c, "no deviations"))?;
@@ -334,11 +366,8 @@ pub(super) fn measure(
                         0.0
                     };
                     Ok(Measured {
-                        value: scale_out.max(scale_in),
-                        worst: worst_of(idx, d),
-                        size: None,
                         within: Some(hi <= u && lo >= -(t - u)),
-                        note_failure: None,
+                        ..Measured::of(scale_out.max(scale_in), worst_of(idx, d))
                     })
                 }
             }

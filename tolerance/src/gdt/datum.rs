@@ -17,10 +17,12 @@
 
 use super::nominal::Nominal;
 use super::spec::DatumMethod;
-use crate::elements::{fit, ElementKind, FitMethod};
+use crate::elements::{fit, ElementFit, ElementKind, FitMethod};
 use crate::error::ElementError;
 use crate::error::{Error, Result};
 use envelope::lp::Subproblem;
+use envelope::trust::{minimize, Step, TrustModel, TrustOptions};
+use localize::Status;
 use nalgebra::{DVector, Vector2, Vector3};
 
 /// A simulated datum in the approximate frame.
@@ -58,19 +60,61 @@ fn element_error(what: &str, e: Error) -> Error {
     Error::gdt_because(what, e)
 }
 
-/// The least-absolute-deviation offset and direction correction of a line (2-D) or plane (3-D)
-/// by an LP: minimize Σ|nᵀx_i + Σ_k a_k t_kᵀx_i − d| over (a, d), re-linearized 6 times.
-fn l1_fit(
+/// The element fit of a datum feature; one that did not converge is an error (a datum frame
+/// from an uncertified fit would place every control on it).
+fn datum_fit(
+    kind: ElementKind,
     points: &[Vector3<f64>],
-    normal: Vector3<f64>,
-    free: &[Vector3<f64>],
-) -> Result<(Vector3<f64>, f64)> {
-    let mut n = normal;
-    let mut d = 0.0;
-    let m = points.len();
-    let c: Vector3<f64> = points.iter().sum::<Vector3<f64>>() / m as f64;
-    for _ in 0..6 {
-        let k = free.len();
+    method: FitMethod,
+    what: &str,
+) -> Result<ElementFit> {
+    let f = fit(kind, points, method).map_err(|e| element_error(what, e))?;
+    if f.status.is_converged() || f.status == Status::Degenerate {
+        Ok(f)
+    } else {
+        Err(Error::gdt(
+            what,
+            format!(
+                "the {} {} fit ended {} after {} iterations: the datum is not certified",
+                method.as_str(),
+                kind.as_str(),
+                f.status.reason(),
+                f.iterations
+            ),
+        ))
+    }
+}
+
+/// The least-absolute-deviation plane (3-D) or line (2-D, `free` one tangent) as a model of
+/// the trust-region core: the unit normal n, corrected by a = Σ a_k b_k over the tangents b_k
+/// (n ← (n + Σ a_k b_k)/‖·‖), the merit Σ|nᵀx_i − d| with d the median, the model the LP
+/// min Σ s_i, ±(nᵀx_i + Σ a_k b_kᵀx_i − d) ≤ s_i, within the box |a_k| ≤ Δ.
+struct L1Plane<'a> {
+    /// The points less their centroid.
+    centred: Vec<Vector3<f64>>,
+    free: &'a [Vector3<f64>],
+}
+
+impl L1Plane<'_> {
+    fn basis(&self, n: &Vector3<f64>) -> Vec<Vector3<f64>> {
+        self.free
+            .iter()
+            .map(|t| (t - n * n.dot(t)).normalize())
+            .collect()
+    }
+}
+
+impl TrustModel for L1Plane<'_> {
+    type Point = Vector3<f64>;
+    type Error = Error;
+    fn merit(&self, n: &Vector3<f64>) -> f64 {
+        let h: Vec<f64> = self.centred.iter().map(|x| n.dot(x)).collect();
+        let d = median(h.clone());
+        h.iter().map(|v| (v - d).abs()).sum()
+    }
+    fn step(&mut self, n: &Vector3<f64>, merit: f64, radius: f64) -> Result<Step> {
+        let k = self.free.len();
+        let m = self.centred.len();
         // Variables: a (k), d, s (m slacks).
         let nv = k + 1 + m;
         let mut lp = Subproblem::new(nv);
@@ -79,56 +123,89 @@ fn l1_fit(
             cost[k + 1 + i] = 1.0;
         }
         lp.set_costs(cost);
-        let basis: Vec<Vector3<f64>> = free
-            .iter()
-            .map(|t| (t - n * n.dot(t)).normalize())
-            .collect();
-        for (i, p) in points.iter().enumerate() {
-            let x = p - c;
+        let basis = self.basis(n);
+        for (i, x) in self.centred.iter().enumerate() {
             for sign in [1.0, -1.0] {
-                // ±(nᵀx + Σ a_k b_kᵀx − d) ≤ s_i
                 let mut row = DVector::zeros(nv);
                 for (j, b) in basis.iter().enumerate() {
-                    row[j] = sign * b.dot(&x);
+                    row[j] = sign * b.dot(x);
                 }
                 row[k] = -sign;
                 row[k + 1 + i] = -1.0;
-                lp.leq(row, -sign * n.dot(&x));
+                lp.leq(row, -sign * n.dot(x));
             }
         }
-        // A trust box on the direction change.
         for j in 0..k {
             for sign in [1.0, -1.0] {
                 let mut row = DVector::zeros(nv);
                 row[j] = sign;
-                lp.leq(row, 0.2);
+                lp.leq(row, radius);
             }
         }
-        let sol = lp
-            .solve()
-            .map_err(|e| {
-                Error::gdt_because("L1 datum fit", Error::Element(ElementError::Solver(e)))
-            })?
-            .x;
-        let mut step = Vector3::zeros();
-        for (j, b) in basis.iter().enumerate() {
-            step += b * sol[j];
-        }
-        n = (n + step).normalize();
-        d = sol[k];
-        if step.norm() < 1e-13 {
-            break;
-        }
+        let solution = lp.solve().map_err(|e| {
+            Error::gdt_because("L1 datum fit", Error::Element(ElementError::Solver(e)))
+        })?;
+        let optimum = lp.objective(&solution.x);
+        Ok(Step::new(
+            solution.x.iter().take(k).copied().collect(),
+            merit - optimum,
+            solution.resolution(optimum),
+        ))
     }
-    // The exact median offset for the final direction.
-    let mut h: Vec<f64> = points.iter().map(|p| n.dot(&(p - c))).collect();
+    fn retract(&self, n: &Vector3<f64>, delta: &[f64]) -> Vector3<f64> {
+        let step: Vector3<f64> = self.basis(n).iter().zip(delta).map(|(b, a)| b * *a).sum();
+        (n + step).normalize()
+    }
+    fn admissible(&self, n: &Vector3<f64>) -> bool {
+        n.iter().all(|x| x.is_finite())
+    }
+}
+
+fn median(mut h: Vec<f64>) -> f64 {
     h.sort_by(f64::total_cmp);
-    let med = if m % 2 == 1 {
+    let m = h.len();
+    if m == 0 {
+        0.0
+    } else if m % 2 == 1 {
         h[m / 2]
     } else {
         0.5 * (h[m / 2 - 1] + h[m / 2])
+    }
+}
+
+/// The least-absolute-deviation line (2-D) or plane (3-D) from the direction `normal`:
+/// minimize Σ|nᵀx_i − d| over the unit n (corrected along `free`) and d, by the trust-region
+/// core ([`envelope::trust::minimize`]: first radius 0.2, floor 1e-13, at most 100 LPs,
+/// relative test 1e-12); the offset is the exact median for the final direction. A run that
+/// does not converge is an error (the datum would not be certified).
+fn l1_fit(
+    points: &[Vector3<f64>],
+    normal: Vector3<f64>,
+    free: &[Vector3<f64>],
+) -> Result<(Vector3<f64>, f64)> {
+    let m = points.len();
+    let c: Vector3<f64> = points.iter().sum::<Vector3<f64>>() / m.max(1) as f64;
+    let mut model = L1Plane {
+        centred: points.iter().map(|p| p - c).collect(),
+        free,
     };
-    let _ = d;
+    let run = minimize(
+        &mut model,
+        normal,
+        &TrustOptions::new(0.2, 1e-13, 100).with_relative_decrease(1e-12),
+    )?;
+    if !run.status.is_converged() {
+        return Err(Error::gdt(
+            "L1 datum fit",
+            format!(
+                "the least-absolute-deviation fit ended {} after {} LPs: the datum is not certified",
+                run.status.reason(),
+                run.iterations
+            ),
+        ));
+    }
+    let n = run.point;
+    let med = median(model.centred.iter().map(|x| n.dot(x)).collect());
     Ok((n, n.dot(&c) + med))
 }
 
@@ -136,19 +213,11 @@ fn l1_fit(
 /// ls the mean, minmax the tangent plane on the material side (the largest nᵀq, every point
 /// inside), l1 the median.
 fn offset(points: &[Vector3<f64>], n: &Vector3<f64>, method: DatumMethod) -> f64 {
-    let mut h: Vec<f64> = points.iter().map(|p| n.dot(p)).collect();
+    let h: Vec<f64> = points.iter().map(|p| n.dot(p)).collect();
     match method {
         DatumMethod::Ls => h.iter().sum::<f64>() / h.len() as f64,
         DatumMethod::Minmax => h.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        DatumMethod::L1 => {
-            h.sort_by(f64::total_cmp);
-            let m = h.len();
-            if m % 2 == 1 {
-                h[m / 2]
-            } else {
-                0.5 * (h[m / 2 - 1] + h[m / 2])
-            }
-        }
+        DatumMethod::L1 => median(h),
     }
 }
 
@@ -160,8 +229,7 @@ fn minmax_plane(
     nominal: &Vector3<f64>,
     what: &str,
 ) -> Result<Vector3<f64>> {
-    let f =
-        fit(ElementKind::Plane, points, FitMethod::Minimax).map_err(|e| element_error(what, e))?;
+    let f = datum_fit(ElementKind::Plane, points, FitMethod::Minimax, what)?;
     let (_, normal) = f.element.as_plane().ok_or_else(Error::wrong_element)?;
     Ok(if normal.dot(nominal) < 0.0 {
         -normal
@@ -223,8 +291,8 @@ pub(super) fn simulate(
             let n = match planes.len() {
                 0 => match method {
                     DatumMethod::Ls => {
-                        let f = fit(ElementKind::Plane, points, FitMethod::LeastSquares)
-                            .map_err(|e| element_error(&what, e))?;
+                        let f =
+                            datum_fit(ElementKind::Plane, points, FitMethod::LeastSquares, &what)?;
                         let (_, normal) = f.element.as_plane().ok_or_else(Error::wrong_element)?;
                         if normal.dot(&nn) < 0.0 {
                             -normal
@@ -259,8 +327,7 @@ pub(super) fn simulate(
                             } else {
                                 FitMethod::Minimax
                             };
-                            let f = fit(ElementKind::Line2, &flat, m)
-                                .map_err(|e| element_error(&what, e))?;
+                            let f = datum_fit(ElementKind::Line2, &flat, m, &what)?;
                             let (_, direction) =
                                 f.element.as_line().ok_or_else(Error::wrong_element)?;
                             let n2 = Vector2::new(-direction.y, direction.x);
@@ -339,8 +406,7 @@ pub(super) fn simulate(
                     }
                     let frame = Plane2::new(Vector3::zeros(), a);
                     let flat: Vec<Vector3<f64>> = points.iter().map(|p| frame.flat(p)).collect();
-                    let f =
-                        fit(ElementKind::Circle2, &flat, m).map_err(|e| element_error(&what, e))?;
+                    let f = datum_fit(ElementKind::Circle2, &flat, m, &what)?;
                     let (center, _, radius) =
                         f.element.as_circle().ok_or_else(Error::wrong_element)?;
                     Ok(Simulated::Axis {
@@ -350,8 +416,7 @@ pub(super) fn simulate(
                     })
                 }
                 _ => {
-                    let f = fit(ElementKind::Cylinder, points, m)
-                        .map_err(|e| element_error(&what, e))?;
+                    let f = datum_fit(ElementKind::Cylinder, points, m, &what)?;
                     let (point, direction, radius) =
                         f.element.as_cylinder().ok_or_else(Error::wrong_element)?;
                     Ok(Simulated::Axis {
@@ -372,7 +437,7 @@ pub(super) fn simulate(
                 (_, true) => FitMethod::Inscribed,
                 (_, false) => FitMethod::Circumscribed,
             };
-            let f = fit(ElementKind::Sphere, points, m).map_err(|e| element_error(&what, e))?;
+            let f = datum_fit(ElementKind::Sphere, points, m, &what)?;
             let (center, radius) = f.element.as_sphere().ok_or_else(Error::wrong_element)?;
             Ok(Simulated::Point {
                 center,

@@ -11,7 +11,7 @@ use super::spec::{Boundary, Characteristic, ControlSpec, DatumRef, Modifier, Spe
 use super::validate::validate;
 use crate::error::{Error, Result};
 use lie::{Twist, SE3};
-use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem};
+use localize::{localize, HongTan, LocalizeOptions, Measurement, Problem, Status};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 use surfaces::Model;
@@ -71,21 +71,31 @@ struct Evaluated {
 pub fn evaluate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Result<GdtResult> {
     validate(model, measurements, spec)?;
     let scale = model.size();
-    // The approximate pose: a least-squares localization of every point.
-    let g0 = Problem::new(model.clone(), measurements)
-        .ok()
-        .and_then(|p| {
-            localize(
-                &p,
-                &mut HongTan,
-                &p.initial_pose(),
-                &LocalizeOptions::default(),
-                None,
-            )
-            .ok()
-            .map(|r| r.pose)
-        })
-        .unwrap_or_else(SE3::identity);
+    // The approximate pose: a least-squares localization of every point. It only brings the
+    // points near the nominal (the datums are fitted after it), but a run that failed or did
+    // not converge gives no such pose: the evaluation fails closed instead of guessing one.
+    let what = "the approximate localization of the points (least squares, every point)";
+    let problem = Problem::new(model.clone(), measurements)
+        .map_err(|e| Error::gdt_because(what, Error::Localize(e)))?;
+    let run = localize(
+        &problem,
+        &mut HongTan,
+        &problem.initial_pose(),
+        &LocalizeOptions::default(),
+        None,
+    )
+    .map_err(|e| Error::gdt_because(what, Error::Localize(e)))?;
+    if !(run.status.is_converged() || run.status == Status::Degenerate) {
+        return Err(Error::gdt(
+            what,
+            format!(
+                "it ended {} after {} iterations, so the points cannot be placed near the model: check the face labels and the units of the points",
+                run.status.reason(),
+                run.iterations
+            ),
+        ));
+    }
+    let g0 = run.pose;
     let approx: Vec<Vector3<f64>> = measurements
         .iter()
         .map(|m| g0.inverse_act_point(&m.point))
@@ -316,7 +326,7 @@ fn datum_shift(
         radius: 0.5 * mmb,
         internal: din,
     };
-    let (e1, e2, _) = control::mating_axis(q, internal, c)?;
+    let (e1, e2, _, _) = control::mating_axis(q, internal, c)?;
     let (tau, v) = shift::best_shift(&sim, &[e1, e2], &point, &direction);
     if v.is_finite() {
         let unshifted = Some(m.value);
@@ -332,6 +342,17 @@ fn datum_shift(
         ));
         Ok(none)
     }
+}
+
+/// Why a control's value is not certified: its fit (named `fit`) did not converge. A control
+/// so measured fails closed, whatever its value.
+fn uncertified(fit: &str, status: &Status) -> Option<String> {
+    (!status.is_converged()).then(|| {
+        format!(
+            "the {fit} ended {} (not converged): the value is not certified and the control fails closed",
+            status.reason()
+        )
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -420,6 +441,13 @@ fn control(
             ));
         }
     }
+    if let Some(why) = uncertified(m.fit, &m.status) {
+        pass = false;
+        note = Some(match note {
+            Some(n) => format!("{n}; {why}"),
+            None => why,
+        });
+    }
     if note.is_some()
         && shift.is_none()
         && unshifted.is_none()
@@ -440,5 +468,26 @@ fn control(
         shift,
         unshifted_value: unshifted,
         note,
+        status: m.status,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use localize::ConvergedBy;
+
+    #[test]
+    fn a_fit_that_did_not_converge_fails_its_control_closed() {
+        for s in [Status::MaxIterations, Status::NoDescent, Status::Diverged] {
+            let why = uncertified("minimum-zone fit", &s).unwrap();
+            assert!(
+                why.contains(s.reason()) && why.contains("fails closed"),
+                "{why}"
+            );
+        }
+        for by in [ConvergedBy::Stationary, ConvergedBy::StepSize] {
+            assert_eq!(uncertified("fit", &Status::Converged { by }), None);
+        }
+    }
 }

@@ -3,6 +3,7 @@
 
 use super::control::Worst;
 use lie::{Twist, SE3};
+use localize::Status;
 use nalgebra::Vector3;
 
 /// A datum of the frame and the motions it fixed.
@@ -43,8 +44,19 @@ pub struct ControlResult {
     pub shift: Option<Vector3<f64>>,
     /// The value without the shift, when a shift was used.
     pub unshifted_value: Option<f64>,
-    /// Why it failed beyond the value (a size out of its limits), if so.
+    /// Why it failed beyond the value (a size out of its limits, a fit that did not
+    /// converge), if so.
     pub note: Option<String>,
+    /// How the feature's fit ended (`converged` for values without an iterative fit); a
+    /// control whose fit did not converge does not pass. Serialized as its name
+    /// ([`Status::as_str`]).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "status_name"))]
+    pub status: Status,
+}
+
+#[cfg(feature = "serde")]
+fn status_name<S: serde::Serializer>(s: &Status, out: S) -> core::result::Result<S::Ok, S::Error> {
+    out.serialize_str(s.as_str())
 }
 
 /// The result of a specification.
