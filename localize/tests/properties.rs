@@ -293,3 +293,27 @@ fn a_weight_of_two_equals_a_point_given_twice() {
         );
     }
 }
+
+/// Issue 24: weights spanning more than `MAX_WEIGHT` (the lighter points below the rounding of
+/// the normal equations) are refused, naming both measurements; a span of exactly the limit
+/// is accepted.
+#[test]
+fn weights_beyond_the_conditioning_limit_are_refused() {
+    let model = Model::catalog("bracket").unwrap();
+    let mut rng = Rng::new(35);
+    let truth = random_pose(&mut rng);
+    let mut m = sample(&model, &truth, 40, &mut rng, 0.0, 0.0);
+    m[3].weight = 1e-4;
+    m[7].weight = 1e-4 * MAX_WEIGHT * 1.5;
+    match Problem::new(model.clone(), &m) {
+        Err(Error::WeightRatio { heavy, light, .. }) => assert_eq!((heavy, light), (7, 3)),
+        other => panic!("expected a weight-ratio error, got {other:?}"),
+    }
+    let text = Problem::new(model.clone(), &m).unwrap_err().to_string();
+    assert!(
+        text.contains("measurement 7") && text.contains("measurement 3"),
+        "{text}"
+    );
+    m[7].weight = 1e-4 * MAX_WEIGHT;
+    assert!(Problem::new(model, &m).is_ok());
+}

@@ -130,6 +130,11 @@ fn position_through_the_command_line() {
         assert_eq!(pos["pass"], pass);
         let flat = &j["controls"][1];
         assert!(flat["value"].as_f64().unwrap() < 1e-9 && flat["pass"] == true);
+        // Each control says how its fit ended (issue 24): the mating envelope and the minimum
+        // zone reached the values above, and say converged.
+        for c in j["controls"].as_array().unwrap() {
+            assert_eq!(c["status"], "converged", "{c}");
+        }
     }
     // The same specification as the model's gdt section.
     let mut m = model();
