@@ -5,9 +5,13 @@
 //! A step δ of a model (an LP or QP over a box ‖δ‖∞ ≤ Δ) is taken when it lowers the true merit
 //! beyond rounding; then Δ doubles if the step reached the box. A rejected step halves the
 //! radius below the step's own size, Δ ← ½ min(‖δ‖, Δ). The run ends
-//! - converged (`stationary`) when a rejected step's model predicted no decrease larger than
-//!   the relative test's tolerance, δ₁(1 + |E|), or the solve's own resolution (a convex
-//!   model with no decrease in the box has none anywhere: first-order stationarity);
+//! - converged (`stationary`) when a rejected step certifies first-order stationarity: its
+//!   model's predicted decrease is no larger than the tolerance τ = max(δ₁(1 + |E|), the
+//!   solve's own resolution, rounding) *extrapolated to the first radius Δ₀*. The model is
+//!   convex, so its predicted decrease pred(Δ) is concave in Δ with pred(0) = 0: a step inside
+//!   the box is the model's global optimum (pred(∞) = pred(Δ) ≤ τ), and a step on the box
+//!   bounds pred(Δ₀) ≤ pred(Δ)·Δ₀/Δ. A small prediction in a small box proves nothing (it
+//!   is small because the box is), which is why the radius enters;
 //! - converged (`relative_decrease`) when an accepted step lowered the merit by at most
 //!   δ₁(1 + |E|) (when δ₁ > 0);
 //! - converged (`step_size`) when an accepted step was no longer than the smallest radius;
@@ -47,10 +51,11 @@ use localize::{ConvergedBy, Status};
 /// The relative rounding below which a lower merit is no decrease.
 const ROUNDING: f64 = 1e-15;
 
-/// A trust radius Δ with its floor and the size of the last accepted step.
+/// A trust radius Δ with its first value, its floor and the size of the last accepted step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrustRadius {
     radius: f64,
+    initial: f64,
     min: f64,
     last_step: Option<f64>,
 }
@@ -60,9 +65,23 @@ impl TrustRadius {
     pub fn new(initial: f64, min: f64) -> Self {
         Self {
             radius: initial,
+            initial,
             min,
             last_step: None,
         }
+    }
+    /// Whether a model step of box size ‖δ‖∞ = `step` at the current radius, predicting
+    /// `predicted`, certifies stationarity to `tolerance`: inside the box (the model's own
+    /// optimum) when `predicted` ≤ `tolerance`; on it when `predicted`·Δ₀/Δ ≤ `tolerance`
+    /// (the convex model's decrease at the first radius is at most that).
+    pub fn certifies(&self, step: f64, predicted: f64, tolerance: f64) -> bool {
+        let on_box = step >= 0.99 * self.radius;
+        let reach = if on_box && self.radius < self.initial {
+            self.initial / self.radius
+        } else {
+            1.0
+        };
+        predicted * reach <= tolerance
     }
     /// The current radius Δ.
     pub fn radius(&self) -> f64 {
@@ -95,15 +114,13 @@ impl TrustRadius {
     }
 }
 
-/// Whether a rejected step whose model predicted `predicted` ends the run as stationary at a
-/// merit `merit`: the prediction is no larger than the relative test's tolerance δ₁(1 + |E|),
-/// the solve's `resolution`, or rounding.
-pub fn stationary(predicted: f64, merit: f64, relative_decrease: f64, resolution: f64) -> bool {
+/// The tolerance of the stationarity certificate at a merit `merit`: the relative test's
+/// δ₁(1 + |E|), the solve's `resolution`, or rounding, whichever is largest.
+pub fn stationarity_tolerance(merit: f64, relative_decrease: f64, resolution: f64) -> f64 {
     let scale = 1.0 + merit.abs();
-    predicted
-        <= (ROUNDING * scale)
-            .max(relative_decrease * scale)
-            .max(resolution)
+    (ROUNDING * scale)
+        .max(relative_decrease * scale)
+        .max(resolution)
 }
 
 /// One model step: the parameter change, the decrease of the merit the model predicts, and the
@@ -247,13 +264,10 @@ pub fn minimize<M: TrustModel>(
                 };
             }
         } else {
+            let tolerance = stationarity_tolerance(f, options.relative_decrease, step.resolution);
+            let certified = radius.certifies(size, step.predicted, tolerance);
             radius.rejected(size);
-            if stationary(
-                step.predicted,
-                f,
-                options.relative_decrease,
-                step.resolution,
-            ) {
+            if certified {
                 status = Status::Converged {
                     by: ConvergedBy::Stationary,
                 };

@@ -332,15 +332,7 @@ pub fn localize_warm(
                     status = Status::Stopped;
                     break;
                 }
-                // Stationary: the model predicts less decrease than the relative test would
-                // accept as progress (δ1·E, or δ1(1 + |E|) for a general merit), or rounding.
-                let scale = if squares {
-                    merit.abs()
-                } else {
-                    1.0 + merit.abs()
-                };
-                let small = rounding.max(options.relative_decrease * scale);
-                if predicted.is_some_and(|p| p.abs() <= small) {
+                if predicted.is_some_and(|p| p.abs() <= rounding) {
                     status = Status::Converged {
                         by: ConvergedBy::Stationary,
                     };

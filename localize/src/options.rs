@@ -165,8 +165,7 @@ pub enum Acceptance {
     /// trial first gets the strategy's second-order correction
     /// ([`crate::UpdateStrategy::correct`]); otherwise the pose stays and the strategy is told
     /// ([`crate::Feedback`] with `accepted` false) so that it shrinks its region. A rejected step whose
-    /// predicted decrease is below the relative test's tolerance (δ1·E, or δ1(1 + |E|) for a
-    /// general merit; at least rounding) ends the run as converged
+    /// predicted decrease is at the level of rounding ends the run as converged
     /// ([`crate::ConvergedBy::Stationary`]).
     TrustRegion,
 }

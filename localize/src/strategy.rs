@@ -147,8 +147,7 @@ pub enum Proposal {
     Pose(SE3<f64>),
     /// A step of a model-based strategy (sequential convex programming): the new pose and the
     /// decrease of the merit its model predicts. Under [`crate::Acceptance::TrustRegion`] a
-    /// rejected step whose predicted decrease is below the relative test's tolerance (δ1·E, or
-    /// δ1(1 + |E|) for a general merit; at least rounding) ends the run as
+    /// rejected step whose predicted decrease is at the level of rounding ends the run as
     /// converged ([`crate::ConvergedBy::Stationary`]).
     Step {
         /// The trial pose.

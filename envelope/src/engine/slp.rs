@@ -5,12 +5,12 @@ use super::options::SlpOptions;
 use super::problem::{Linearization, SlpProblem, StepBasis};
 use crate::error::{Error, Result};
 use crate::lp::{Solution, Subproblem};
-use crate::trust::TrustRadius;
+use crate::trust::{stationarity_tolerance, TrustRadius};
 use clarabel::solver::SolverStatus;
 use lie::{Twist, SE3};
 use localize::{
-    Acceptance, Correspondences, Feedback, IterState, LocalizeOptions, LocalizeResult, MeritKind,
-    Problem, Proposal, Status, UpdateStrategy,
+    Acceptance, ConvergedBy, Correspondences, Feedback, IterState, LocalizeOptions, LocalizeResult,
+    MeritKind, Problem, Proposal, Status, UpdateStrategy,
 };
 use nalgebra::DVector;
 
@@ -19,9 +19,12 @@ use nalgebra::DVector;
 struct State {
     basis: StepBasis,
     trust: TrustRadius,
-    /// The subproblem's solution of the pending proposal: (x, ‖m‖, reached the box).
-    pending: Option<(DVector<f64>, f64, bool)>,
+    /// The subproblem's solution of the pending proposal: (x, ‖m‖, reached the box, its
+    /// rejection would certify stationarity).
+    pending: Option<(DVector<f64>, f64, bool, bool)>,
     extra: Vec<f64>,
+    /// A rejected step certified stationarity.
+    stationary: bool,
 }
 
 /// A problem of the engine as a strategy of the executor, with the trust radius, the step basis
@@ -106,6 +109,7 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
             ),
             pending: None,
             extra: Vec::new(),
+            stationary: false,
         });
         self.almost_solved = 0;
         self.failure = None;
@@ -130,7 +134,8 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
                 "the engine was not initialized (run it through localize::localize)",
             ));
         };
-        let (basis, trust) = (state.basis.clone(), state.trust.radius());
+        let (basis, region) = (state.basis.clone(), state.trust);
+        let trust = region.radius();
         let r = basis.dim();
         let lin = Linearization::new(c, &basis);
         let q_extra = self.problem.extra(&lin);
@@ -148,19 +153,21 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
         let on_box = m.iter().any(|v| v.abs() >= 0.99 * trust);
         // The model at m = 0 with its best extra variables is the merit at the current pose
         // (every problem's subproblem is exact there), so the predicted decrease is the merit
-        // less the model's optimum; it is ≥ 0 up to the solver's tolerance, and a decrease
-        // below the solve's resolution is none (the executor then calls a rejected step
-        // stationary instead of shrinking the region until it collapses).
+        // less the model's optimum; it is ≥ 0 up to the solver's tolerance.
         let optimum = sub.objective(&x);
-        let predicted = iter.merit - optimum;
-        let predicted = if predicted <= solution.resolution(optimum) {
-            0.0
-        } else {
-            predicted
-        };
+        let predicted = (iter.merit - optimum).max(0.0);
+        // Whether a rejection of this step proves stationarity (the trust core's certificate,
+        // in the box's own norm, to the solve's resolution and the relative test).
+        let tolerance = stationarity_tolerance(
+            iter.merit,
+            self.options.relative_decrease,
+            solution.resolution(optimum),
+        );
+        let box_size = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let certifies = region.certifies(box_size, predicted, tolerance);
         let pose = *c.pose * SE3::exp(&basis.twist(&m));
         if let Some(s) = self.state.as_mut() {
-            s.pending = Some((x, step, on_box));
+            s.pending = Some((x, step, on_box, certifies));
         }
         Ok(Proposal::Step {
             pose,
@@ -186,7 +193,7 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
         let Some(s) = self.state.as_mut() else {
             return;
         };
-        let Some((x, step, on_box)) = s.pending.take() else {
+        let Some((x, step, on_box, certifies)) = s.pending.take() else {
             return;
         };
         if outcome.accepted {
@@ -195,10 +202,17 @@ impl<P: SlpProblem> UpdateStrategy for Slp<P> {
             s.trust.accepted(step, on_box);
         } else {
             s.trust.rejected(step);
+            s.stationary = certifies;
         }
     }
     fn terminate(&self) -> Option<Status> {
-        self.state.as_ref()?.trust.terminate()
+        let s = self.state.as_ref()?;
+        if s.stationary {
+            return Some(Status::Converged {
+                by: ConvergedBy::Stationary,
+            });
+        }
+        s.trust.terminate()
     }
     fn subspace(&self) -> Option<&[Twist<f64>]> {
         Some(&self.subspace)
