@@ -11,6 +11,7 @@ mod house;
 mod localize_study;
 mod reliability_study;
 mod scan_bench;
+mod step_corpus;
 mod symmetric_study;
 
 use std::process::{Command, ExitCode};
@@ -108,6 +109,19 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("step-corpus") => {
+            let Some(dir) = args.get(1) else {
+                eprintln!("xtask: step-corpus needs the corpus folder, e.g. cargo xtask step-corpus ../shared/step-corpus");
+                return ExitCode::from(2);
+            };
+            match step_corpus::run(std::path::Path::new(dir), args.get(2).map(String::as_str)) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("xtask: step-corpus: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Some("generate") if args.get(1).map(String::as_str) == Some("elements") => {
             let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
             let count = match args.get(2).map(String::as_str) {
@@ -170,7 +184,7 @@ fn main() -> ExitCode {
             }
         }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  house               import cycles between modules, public types without #[non_exhaustive]\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/\n  generate scan [--points N,M] [--out DIR]  the data of docs/scan-benchmark/run.py (default 100000,1000000 into target/scan-benchmark)");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  house               import cycles between modules, public types without #[non_exhaustive]\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/\n  generate scan [--points N,M] [--out DIR]  the data of docs/scan-benchmark/run.py (default 100000,1000000 into target/scan-benchmark)\n  step-corpus DIR [PART]  import every STEP file of DIR with an OCCT reading in DIR/reference and compare faces, areas, distances");
             ExitCode::from(2)
         }
     }

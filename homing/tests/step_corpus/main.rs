@@ -5,6 +5,7 @@
 
 mod edges;
 mod parts;
+mod real_cad;
 mod reference;
 mod seams;
 mod sweeps;

@@ -47,7 +47,10 @@ pub enum EdgeCurve {
         /// End angle.
         t1: f64,
     },
-    /// A span of a B-spline curve from parameter `t0` to `t1` (t1 < t0 runs backwards).
+    /// A span of a B-spline curve from parameter `t0` to `t1` (t1 < t0 runs backwards). On a
+    /// closed curve the span may run past an end of the curve's domain and on from the other:
+    /// a parameter outside the domain is taken modulo the domain's length (an edge across the
+    /// seam of a closed B-spline).
     Nurbs {
         /// The curve.
         curve: NurbsCurve,
@@ -86,7 +89,7 @@ impl EdgeCurve {
                 let t = t0 + (t1 - t0) * s;
                 centre + x * (a * t.cos()) + y * (b * t.sin())
             }
-            Self::Nurbs { curve, t0, t1 } => curve.eval(t0 + (t1 - t0) * s).point,
+            Self::Nurbs { curve, t0, t1 } => curve.eval(on_curve(curve, t0 + (t1 - t0) * s)).point,
         }
     }
 
@@ -186,7 +189,23 @@ impl EdgeCurve {
                 };
                 self.point(s(t))
             }
-            Self::Nurbs { curve, t0, t1 } => curve.eval(curve.nearest(q, Some((*t0, *t1)))).point,
+            Self::Nurbs { curve, t0, t1 } => {
+                // A span across a closed curve's seam is searched on both sides of it.
+                let d = curve.domain();
+                let (lo, hi) = (t0.min(*t1), t0.max(*t1));
+                let pieces = if lo < d.min && curve.is_closed() {
+                    vec![(d.min, hi), (lo + d.length(), d.max)]
+                } else if hi > d.max && curve.is_closed() {
+                    vec![(lo, d.max), (d.min, hi - d.length())]
+                } else {
+                    vec![(lo, hi)]
+                };
+                pieces
+                    .into_iter()
+                    .map(|r| curve.eval(curve.nearest(q, Some(r))).point)
+                    .min_by(|a, b| (a - q).norm_squared().total_cmp(&(b - q).norm_squared()))
+                    .unwrap_or_else(|| self.point(0.0))
+            }
             Self::Ellipse { .. } => {
                 // Dense samples, then golden section about the best (the distance along an
                 // ellipse has no closed-form minimum).
@@ -224,4 +243,14 @@ impl EdgeCurve {
             }
         }
     }
+}
+
+/// The parameter of a closed curve's span brought into the curve's domain (modulo its length);
+/// on an open curve, or inside the domain, the parameter as it is.
+fn on_curve(curve: &NurbsCurve, t: f64) -> f64 {
+    let d = curve.domain();
+    if (d.min..=d.max).contains(&t) || !(d.length() > 0.0) || !curve.is_closed() {
+        return t;
+    }
+    d.min + (t - d.min).rem_euclid(d.length())
 }

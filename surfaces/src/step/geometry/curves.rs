@@ -221,7 +221,35 @@ pub(crate) fn edge_curve(
                 (dom.max, dom.min)
             }
         } else {
-            (param_of(&start), param_of(&end))
+            let (mut t0, mut t1) = (param_of(&start), param_of(&end));
+            // On a closed curve the edge runs the way its sense says, across the seam when
+            // that is the way from one vertex to the other (a vertex at the seam is taken at
+            // the end of the domain the edge leaves or reaches it by).
+            if c.is_closed() && dom.length() > 0.0 {
+                let at = |t: f64, x: f64| (t - x).abs() <= 1e-12 * (1.0 + dom.length());
+                if forward {
+                    if at(t0, dom.max) {
+                        t0 = dom.min;
+                    }
+                    if at(t1, dom.min) {
+                        t1 = dom.max;
+                    }
+                    if t1 < t0 {
+                        t1 += dom.length();
+                    }
+                } else {
+                    if at(t0, dom.min) {
+                        t0 = dom.max;
+                    }
+                    if at(t1, dom.max) {
+                        t1 = dom.min;
+                    }
+                    if t1 > t0 {
+                        t1 -= dom.length();
+                    }
+                }
+            }
+            (t0, t1)
         };
         return Ok(EdgeCurve::Nurbs { curve: c, t0, t1 });
     }

@@ -50,6 +50,7 @@ pub(crate) fn face(
         surface: &surface,
         local: &local,
         map: uv_map,
+        same_sense,
     };
     let polygon = |l: &RawLoop, refine: usize| loop_uv(r, &on, l, refine, period_u, period_v);
     // The polygons of the point-in-face test: 2° pieces, 4× finer where an ellipse or a

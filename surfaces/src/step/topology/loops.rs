@@ -12,7 +12,7 @@ use crate::step::geometry::placed::UvMap;
 use crate::step::part21::Value;
 use crate::step::reader::{Reader, R};
 use crate::surface::{Interval, Surface};
-use core::f64::consts::TAU;
+use core::f64::consts::{PI, TAU};
 use lie::SE3;
 use nalgebra::Vector3;
 
@@ -78,6 +78,8 @@ pub(crate) struct OnSurface<'s> {
     pub(crate) surface: &'s AnySurface,
     pub(crate) local: &'s SE3<f64>,
     pub(crate) map: Option<UvMap>,
+    /// Whether the face's outward normal is the surface's natural normal ψ_u × ψ_v.
+    pub(crate) same_sense: bool,
 }
 
 /// The (u, v) of an edge's samples at the fractions `fractions` from a pcurve on the face's
@@ -174,21 +176,29 @@ pub(crate) fn loop_uv(
             singular.push(on_axis(on.surface, &ql));
         }
     }
-    // At a pole or apex u is arbitrary: continue from the previous sample.
-    for i in 0..uv.len() {
-        if singular[i] {
-            let prev = if i > 0 {
-                uv[i - 1][0]
-            } else {
-                uv[(i + 1) % uv.len()][0]
-            };
-            uv[i][0] = prev;
-        }
-    }
+    // At a pole or apex u is arbitrary; the loop's image there runs along the pole's line
+    // v = const from the u it arrived with to the u it leaves with (a hemisphere bounded by a
+    // meridian circle: up one meridian, across the pole by π, down the other). The way round
+    // is the one that keeps the face on the loop's left: towards −u at the top of the domain
+    // and +u at its bottom when the face's loops run counter-clockwise in (u, v).
+    let ccw = l.sense == on.same_sense;
+    let (uv, singular) = through_poles(on.surface, &uv, &singular);
+    let (uv, singular, jumps) = across_poles(on.surface, &uv, &singular, ccw);
+    let mut uv = uv;
     for (k, period) in [(0, period_u), (1, period_v)] {
         if let Some(p) = period {
             let mut xs: Vec<f64> = uv.iter().map(|x| x[k]).collect();
-            unwrap(&mut xs, p, None);
+            if k == 0 {
+                // Unwrapped, except across a pole, where the way round was chosen above.
+                for i in 1..xs.len() {
+                    xs[i] = match jumps[i] {
+                        Some(j) => xs[i - 1] + j,
+                        None => xs[i] + ((xs[i - 1] - xs[i]) / p).round() * p,
+                    };
+                }
+            } else {
+                unwrap(&mut xs, p, None);
+            }
             for (x, t) in uv.iter_mut().zip(xs) {
                 x[k] = t;
             }
@@ -208,6 +218,97 @@ pub(crate) fn loop_uv(
         }
     }
     Ok((uv, from_pcurves))
+}
+
+/// The loop's samples with each run of samples at a pole or apex (`singular`) given the u of
+/// the sample before it, and, when the u after it differs, a second point at the pole with
+/// that u reached the way `ccw` asks for (its jump in u, exact, in the third vector: the
+/// unwrapping takes it as it is). A run whose two sides share their u (a loop that touches
+/// the pole and returns along the same meridian, or the seam's two sides) keeps one u.
+fn across_poles(
+    surface: &AnySurface,
+    uv: &[[f64; 2]],
+    singular: &[bool],
+    ccw: bool,
+) -> (Vec<[f64; 2]>, Vec<bool>, Vec<Option<f64>>) {
+    let n = uv.len();
+    if !singular.iter().any(|&s| s) || singular.iter().all(|&s| s) {
+        return (uv.to_vec(), singular.to_vec(), vec![None; n]);
+    }
+    let d = surface.domain().v;
+    let regular = |i: usize, step: isize| {
+        let mut j = i;
+        loop {
+            j = (j as isize + step).rem_euclid(n as isize) as usize;
+            if !singular[j] {
+                return j;
+            }
+        }
+    };
+    let (mut out, mut sing, mut jumps) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..n {
+        if !singular[i] {
+            out.push(uv[i]);
+            sing.push(false);
+            jumps.push(None);
+            continue;
+        }
+        let v = uv[i][1];
+        let (before, after) = (uv[regular(i, -1)][0], uv[regular(i, 1)][0]);
+        let first = i == 0 || !singular[i - 1];
+        if !first {
+            out.push([after, v]);
+            sing.push(true);
+            jumps.push(None);
+            continue;
+        }
+        out.push([before, v]);
+        sing.push(true);
+        jumps.push(None);
+        let turn = (after - before).rem_euclid(TAU);
+        if turn < 1e-9 || TAU - turn < 1e-9 {
+            continue;
+        }
+        // The top of the domain (a sphere's north pole) or its bottom (a cone's apex at v = 0).
+        let top = (v - d.min).abs() > (d.max - v).abs();
+        let jump = if top == ccw { turn - TAU } else { turn };
+        out.push([before + jump, v]);
+        sing.push(true);
+        jumps.push(Some(jump));
+    }
+    (out, sing, jumps)
+}
+
+/// The loop's samples with a sample at the pole inserted where an edge crosses a sphere's
+/// pole between two samples (a meridian arc through the pole sampled at an odd count): there
+/// u turns by exactly π from one sample to the next, which no unwrapping can tell from −π. A
+/// curve that passes near the pole without reaching it turns by less and needs nothing.
+fn through_poles(
+    surface: &AnySurface,
+    uv: &[[f64; 2]],
+    singular: &[bool],
+) -> (Vec<[f64; 2]>, Vec<bool>) {
+    let AnySurface::Sphere(_) = surface else {
+        return (uv.to_vec(), singular.to_vec());
+    };
+    let (half_pi, n) = (std::f64::consts::FRAC_PI_2, uv.len());
+    let (mut out, mut sing) = (Vec::with_capacity(n + 2), Vec::with_capacity(n + 2));
+    for i in 0..n {
+        out.push(uv[i]);
+        sing.push(singular[i]);
+        let j = (i + 1) % n;
+        if n < 2 || singular[i] || singular[j] {
+            continue;
+        }
+        let (a, b) = (uv[i], uv[j]);
+        let turn = (b[0] - a[0]).rem_euclid(TAU);
+        let same_side = a[1].signum() == b[1].signum();
+        if same_side && (turn - PI).abs() <= 1e-7 && a[1].abs().min(b[1].abs()) > 0.0 {
+            out.push([a[0], half_pi.copysign(a[1])]);
+            sing.push(true);
+        }
+    }
+    (out, sing)
 }
 
 /// Whether a point (local frame) is at a singular point of the surface's parameters: a pole of

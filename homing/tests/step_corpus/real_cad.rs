@@ -1,0 +1,128 @@
+//! Real files written by other CAD systems (OCCT's test data, `tests/real-cad/`, copied from
+//! `../shared/step-corpus/` with OpenCASCADE's readings made there): the same industry test part
+//! written by Pro/ENGINEER, Unigraphics and CoCreate SolidDesigner. Each once imported wrong
+//! (spheres bounded by a meridian through their pole at 2–3× their area; a plane whose hole and
+//! outer loop run across the seam of closed B-spline curves at a tenth of its area). Checked
+//! here: every face imports, OCCT's face count, the areas per surface kind, and the distance of
+//! OCCT's 200 points to the whole part (its nearest face's foot point) against
+//! `BRepExtrema_DistShapeShape`.
+
+use homing::ModelHoming;
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+use surfaces::step::{import, parse, ImportOptions};
+
+/// OCCT's kind names for the STEP surface types.
+fn kind(step_type: &str) -> &'static str {
+    match step_type {
+        "PLANE" => "plane",
+        "CYLINDRICAL_SURFACE" => "cylinder",
+        "CONICAL_SURFACE" => "cone",
+        "SPHERICAL_SURFACE" => "sphere",
+        "TOROIDAL_SURFACE" => "torus",
+        "SURFACE_OF_LINEAR_EXTRUSION" => "extrusion",
+        _ => "bspline",
+    }
+}
+
+fn check(file: &str) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/real-cad");
+    let text = String::from_utf8_lossy(&std::fs::read(dir.join(file)).unwrap()).into_owned();
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{file}.json"))).unwrap())
+            .unwrap();
+    let imp = import(&parse(&text).unwrap(), file, &ImportOptions::default()).unwrap();
+    assert_eq!(
+        imp.model.faces().len() as u64,
+        r["nfaces"].as_u64().unwrap(),
+        "{file}: OCCT's face count"
+    );
+    // Per kind, the faces' areas sorted, face by face. Analytic faces within 5e-4: planes
+    // bounded by B-spline edges come out up to 2.5e-4 small (the edges' polygons); swept and
+    // B-spline faces within 2e-3 (the area integration on them, not their trim: the distances
+    // below are exact).
+    let mut areas: BTreeMap<&str, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for (t, a) in imp.surface_types.iter().zip(&imp.areas) {
+        areas.entry(kind(t)).or_default().0.push(*a);
+    }
+    for f in r["faces"].as_array().unwrap() {
+        let k = kind_of_occt(f["kind"].as_str().unwrap());
+        areas
+            .entry(k)
+            .or_default()
+            .1
+            .push(f["area"].as_f64().unwrap());
+    }
+    for (k, (mut ours, mut occt)) in areas {
+        ours.sort_by(f64::total_cmp);
+        occt.sort_by(f64::total_cmp);
+        assert_eq!(ours.len(), occt.len(), "{file}: {k} faces");
+        let tol = if matches!(k, "extrusion" | "bspline") {
+            2e-3
+        } else {
+            5e-4
+        };
+        for (a, b) in ours.iter().zip(&occt) {
+            assert!(
+                (a - b).abs() <= tol * b,
+                "{file}: a {k} face of area {a} where OCCT has {b}"
+            );
+        }
+    }
+    let diag = r["diag"].as_f64().unwrap();
+    let (q, occ): (Vec<Vector3<f64>>, Vec<f64>) = r["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let c: Vec<f64> = p["p"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            (Vector3::new(c[0], c[1], c[2]), p["occ"].as_f64().unwrap())
+        })
+        .unzip();
+    assert_eq!(q.len(), 200);
+    let feet = ModelHoming::new(&imp.model).nearest_faces(&q).unwrap();
+    let mut worst = 0.0f64;
+    for ((p, d), (_, foot)) in q.iter().zip(&occ).zip(&feet) {
+        let off = (foot.signed_distance.abs() - d).abs();
+        worst = worst.max(off);
+        assert!(
+            off <= 1e-6 * diag,
+            "{file}: at {p:?} the distance is {} where OCCT has {d}",
+            foot.signed_distance.abs()
+        );
+    }
+    eprintln!("{file}: 200 distances within {worst:.1e} mm of OCCT's");
+}
+
+/// OCCT's kind as one of the names of [`kind`].
+fn kind_of_occt(k: &str) -> &'static str {
+    match k {
+        "plane" => "plane",
+        "cylinder" => "cylinder",
+        "cone" => "cone",
+        "sphere" => "sphere",
+        "torus" => "torus",
+        "extrusion" => "extrusion",
+        _ => "bspline",
+    }
+}
+
+#[test]
+fn pro_engineer_spheres_bounded_through_their_pole() {
+    check("occt__trj7_k1-pe-203.stp");
+}
+
+#[test]
+fn unigraphics_spheres_bounded_by_a_meridian_across_the_pole() {
+    check("occt__trj7_k1-ug-214.stp");
+}
+
+#[test]
+fn soliddesigner_loops_across_the_seam_of_closed_b_splines() {
+    check("occt__trj7_k1-sd-214.stp");
+}
