@@ -380,21 +380,22 @@ fn broken_step_files_exit_2_naming_the_instance() {
         1,
     );
     assert_ne!(knots, free);
-    // A component placed 10 mm along x (an assembly): refused; placed where it is: accepted.
-    let placed = |x: f64| {
-        text.replacen(
-            "DATA;",
-            &format!("DATA;\n#900001 = ITEM_DEFINED_TRANSFORMATION('','',#900002,#900003);\n#900002 = AXIS2_PLACEMENT_3D('',#900004,$,$);\n#900003 = AXIS2_PLACEMENT_3D('',#900005,$,$);\n#900004 = CARTESIAN_POINT('',(0.,0.,0.));\n#900005 = CARTESIAN_POINT('',({x:.1},0.,0.));"),
-            1,
-        )
-    };
-    let f = temp("identity.step", &placed(0.0));
+    // A transformation no relationship uses places nothing; two representations placed into
+    // each other are a cycle.
+    let transformation = "DATA;\n#900001 = ITEM_DEFINED_TRANSFORMATION('','',#900002,#900003);\n#900002 = AXIS2_PLACEMENT_3D('',#900004,$,$);\n#900003 = AXIS2_PLACEMENT_3D('',#900005,$,$);\n#900004 = CARTESIAN_POINT('',(0.,0.,0.));\n#900005 = CARTESIAN_POINT('',(10.,0.,0.));";
+    let unused = text.replacen("DATA;", transformation, 1);
+    let f = temp("unused.step", &unused);
     assert_eq!(
         cas(&["model", "info", f.to_str().unwrap()]).status.code(),
         Some(0)
     );
+    let cycle = unused.replacen(
+        "DATA;",
+        "DATA;\n#900010 = SHAPE_REPRESENTATION('',(#900003),#519);\n#900011 = (REPRESENTATION_RELATIONSHIP('','',#10,#900010) REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#900001) SHAPE_REPRESENTATION_RELATIONSHIP());\n#900012 = ITEM_DEFINED_TRANSFORMATION('','',#900003,#900002);\n#900013 = (REPRESENTATION_RELATIONSHIP('','',#900010,#10) REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#900012) SHAPE_REPRESENTATION_RELATIONSHIP());",
+        1,
+    );
     for (bad, reason) in [
-        (placed(10.0), "an assembly placing a component 1.000e1 mm"),
+        (cycle, "a cycle of placements"),
         (knots, "inconsistent B-spline surface"),
         (zero, "zero-length"),
         (moved, "does not close"),

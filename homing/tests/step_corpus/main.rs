@@ -3,6 +3,7 @@
 //! distances (`BRepExtrema_DistShapeShape`) at 600 points per part — to each face and to the
 //! nearest face — around the part, beyond its edges and inside its holes and the material.
 
+mod assembly;
 mod edges;
 mod parts;
 mod real_cad;

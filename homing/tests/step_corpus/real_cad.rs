@@ -1,8 +1,11 @@
-//! Real files written by other CAD systems (OCCT's test data, `tests/real-cad/`, copied from
+//! Real files written by other CAD systems (`tests/real-cad/`, copied from
 //! `../shared/step-corpus/` with OpenCASCADE's readings made there): the same industry test part
 //! written by Pro/ENGINEER, Unigraphics and CoCreate SolidDesigner. Each once imported wrong
 //! (spheres bounded by a meridian through their pole at 2–3× their area; a plane whose hole and
-//! outer loop run across the seam of closed B-spline curves at a tenth of its area). Checked
+//! outer loop run across the seam of closed B-spline curves at a tenth of its area). And five
+//! files that were refused: an AutoCAD assembly, CATIA V4 mapped items, a Unigraphics solid
+//! whose void is an ORIENTED_CLOSED_SHELL, a HiCAD assembly, an ACIS part whose components
+//! are in different length units. Checked
 //! here: every face imports, OCCT's face count, the areas per surface kind, and the distance of
 //! OCCT's 200 points to the whole part (its nearest face's foot point) against
 //! `BRepExtrema_DistShapeShape`.
@@ -26,11 +29,18 @@ fn kind(step_type: &str) -> &'static str {
 }
 
 fn check(file: &str) {
+    check_corrected(file, &[]);
+}
+
+/// [`check`], with OCCT's area of some faces replaced by an independent value: `(OCCT's,
+/// the true area)`.
+fn check_corrected(file: &str, corrections: &[(f64, f64)]) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/real-cad");
     let text = String::from_utf8_lossy(&std::fs::read(dir.join(file)).unwrap()).into_owned();
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{file}.json"))).unwrap())
-            .unwrap();
+    let r: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join(format!("{file}.occt.json"))).unwrap(),
+    )
+    .unwrap();
     let imp = import(&parse(&text).unwrap(), file, &ImportOptions::default()).unwrap();
     assert_eq!(
         imp.model.faces().len() as u64,
@@ -47,11 +57,13 @@ fn check(file: &str) {
     }
     for f in r["faces"].as_array().unwrap() {
         let k = kind_of_occt(f["kind"].as_str().unwrap());
-        areas
-            .entry(k)
-            .or_default()
-            .1
-            .push(f["area"].as_f64().unwrap());
+        areas.entry(k).or_default().1.push({
+            let a = f["area"].as_f64().unwrap();
+            corrections
+                .iter()
+                .find(|c| (c.0 - a).abs() < 1e-7 * a)
+                .map_or(a, |c| c.1)
+        });
     }
     for (k, (mut ours, mut occt)) in areas {
         ours.sort_by(f64::total_cmp);
@@ -125,4 +137,40 @@ fn unigraphics_spheres_bounded_by_a_meridian_across_the_pole() {
 #[test]
 fn soliddesigner_loops_across_the_seam_of_closed_b_splines() {
     check("occt__trj7_k1-sd-214.stp");
+}
+
+#[test]
+fn autocad_assembly_placing_a_component() {
+    check("occt__trj1_io1-ac.stp");
+}
+
+#[test]
+fn catia_v4_mapped_items() {
+    check("occt__trj3_d1-db-214.stp");
+}
+
+#[test]
+fn unigraphics_oriented_closed_shell_of_a_void() {
+    check("occt__tr8_bv1_ug.stp");
+}
+
+#[test]
+fn hicad_assembly_root_without_a_shape_of_its_own() {
+    check("occt__trj6_c1-hc-214.stp");
+}
+
+/// OCCT gets three small fillets wrong: quarter cylinders of radius 0.1 mm mitred at 45° by
+/// ELLIPSE edges (f2279, f2506: 0.180642 mm², f2371: 0.204204), as if the ellipses were straight
+/// in the cylinder's (angle, axial) chart. Green's theorem on that chart over the ellipses
+/// sampled 20,000 times (`tests/real-cad/cylinder_area.py`, numpy only) gives 0.18278760 and
+/// 0.19991149; the closed form of the first, r (1.1 π/2 + 0.1) with r = 0.1 mm, 0.18278760.
+#[test]
+fn acis_components_in_inch_and_millimetre_contexts() {
+    check_corrected(
+        "vhw__2PinTactileButton.step",
+        &[
+            (0.18064157728192343, 0.1827875959423134),
+            (0.20420352248334706, 0.19991148576157622),
+        ],
+    );
 }

@@ -38,6 +38,7 @@
 //! [`import`] reads the boundary representation on top of it into the faces of a
 //! [`crate::Model`], bounded by their loops.
 
+mod assembly;
 mod error;
 mod geometry;
 mod lexer;

@@ -34,17 +34,26 @@
 //! (offsets of B-spline and swept surfaces, sweeps of other curves or off a plane through the
 //! axis, loops
 //! that go round v, or round u more than once, without a seam edge) is an error naming the
-//! face, or skipped and listed with `skip_unsupported`. Assemblies that place components (ITEM_DEFINED_TRANSFORMATION
-//! between different placements, MAPPED_ITEM) are refused: every shell is read in the file's
-//! one coordinate system.
+//! face, or skipped and listed with `skip_unsupported`.
+//!
+//! Assemblies and placed items ([`super::assembly`]): components placed by
+//! NEXT_ASSEMBLY_USAGE_OCCURRENCE with CONTEXT_DEPENDENT_SHAPE_REPRESENTATION and
+//! REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION (ITEM_DEFINED_TRANSFORMATION), and
+//! MAPPED_ITEMs (REPRESENTATION_MAP) inside a shape representation, are read at their
+//! placement in the root frame, each in the length unit of its own representation context;
+//! ORIENTED_CLOSED_SHELL, ORIENTED_OPEN_SHELL and ORIENTED_FACE reverse what they carry. A
+//! face placed once keeps its pinned id; a face placed more than once (the same component in
+//! two places) is named by its path in the product tree, `<occurrence>/…/<id>`.
 
+use super::assembly::{all_shells, placed_shells, PlacedShell};
 use super::error::ImportError;
 use super::part21::{Exchange, Value};
-use super::reader::{Reader, R};
+use super::reader::Reader;
 use super::topology::face::face;
 use super::units::units;
 use crate::face::Model;
-use std::collections::HashMap;
+use lie::SE3;
+use std::collections::{HashMap, HashSet};
 
 /// Options of [`import`].
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -88,94 +97,170 @@ pub struct Imported {
     pub edge_uses: usize,
 }
 
-/// Imports the faces of every solid and shell of `x` as a model named `name`.
+/// Imports the faces of every solid and shell of `x` as a model named `name`: the solids of
+/// every component of an assembly and every mapped item, each at its placement in the root
+/// frame (see [`super::assembly`]).
 pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Imported, ImportError> {
-    let (unit, angle) = units(x)?;
-    let mut r = Reader {
+    let probe = Reader {
         x,
-        scale: unit.1,
-        angle,
+        scale: 1.0,
+        angle: 1.0,
         face: None,
+        frame: SE3::identity(),
+        flip: false,
     };
-    placements_are_identities(&r)?;
-    // Faces of the shells, in the order of the shells and their face lists.
-    let mut shells: Vec<u64> = Vec::new();
-    for (n, i) in &x.instances {
-        for e in &i.parts {
-            match e.name.as_str() {
-                "MANIFOLD_SOLID_BREP" => shells.push(r.reference(*n, &e.params, 1)?),
-                "BREP_WITH_VOIDS" => {
-                    shells.push(r.reference(*n, &e.params, 1)?);
-                    for v in r.list(*n, &e.params, 2)? {
-                        shells.extend(v.as_ref_id());
+    let placed = placed_shells(&probe)?;
+    // The file's units: one for the whole file unless each solid's context says its own.
+    let file_units = match placed.as_ref().and_then(|p| {
+        p.iter()
+            .map(|s| s.units.clone())
+            .collect::<Option<Vec<_>>>()
+    }) {
+        Some(u) if !u.is_empty() => u[0].clone(),
+        _ => units(x)?,
+    };
+    let placed: Vec<PlacedShell> = match placed {
+        Some(p) => p,
+        None => {
+            let mut shells = all_shells(x);
+            if shells.is_empty() {
+                // Loose shells.
+                for (n, i) in &x.instances {
+                    if i.part("CLOSED_SHELL").is_some() || i.part("OPEN_SHELL").is_some() {
+                        shells.push(*n);
                     }
                 }
-                "SHELL_BASED_SURFACE_MODEL" => {
-                    for v in r.list(*n, &e.params, 1)? {
-                        shells.extend(v.as_ref_id());
-                    }
-                }
-                _ => {}
             }
+            shells
+                .into_iter()
+                .map(|shell| PlacedShell {
+                    shell,
+                    frame: SE3::identity(),
+                    path: Vec::new(),
+                    units: None,
+                })
+                .collect()
         }
+    };
+    // Faces of the shells, in the order of the shells and their face lists, each with its
+    // placement (a part used twice has its faces twice) and whether it is used reversed.
+    struct Use {
+        face: u64,
+        flip: bool,
+        shell: usize,
     }
-    if shells.is_empty() {
-        // Loose shells.
-        for (n, i) in &x.instances {
-            if i.part("CLOSED_SHELL").is_some() || i.part("OPEN_SHELL").is_some() {
-                shells.push(*n);
-            }
-        }
-    }
-    let mut faces: Vec<u64> = Vec::new();
-    for s in &shells {
-        let (_, p) = r.params(*s, &["CLOSED_SHELL", "OPEN_SHELL", "ORIENTED_CLOSED_SHELL"])?;
-        for v in r.list(*s, p, 1)? {
+    let mut uses: Vec<Use> = Vec::new();
+    let mut seen: HashSet<(u64, usize)> = HashSet::new();
+    for (k, s) in placed.iter().enumerate() {
+        let (kind, p) = probe.params(
+            s.shell,
+            &[
+                "CLOSED_SHELL",
+                "OPEN_SHELL",
+                "ORIENTED_CLOSED_SHELL",
+                "ORIENTED_OPEN_SHELL",
+            ],
+        )?;
+        let (shell, flip) = if kind.starts_with("ORIENTED_") {
+            // (name, derived faces `*`, the shell, its orientation)
+            let inner = probe.reference(s.shell, p, 2)?;
+            let orientation = probe.boolean(s.shell, p, 3)?;
+            (inner, !orientation)
+        } else {
+            (s.shell, false)
+        };
+        let (_, sp) = probe.params(shell, &["CLOSED_SHELL", "OPEN_SHELL"])?;
+        for v in probe.list(shell, sp, 1)? {
             let f = v
                 .as_ref_id()
-                .ok_or_else(|| r.err(Some(*s), "a shell's faces must be references"))?;
-            if !faces.contains(&f) {
-                faces.push(f);
+                .ok_or_else(|| probe.err(Some(shell), "a shell's faces must be references"))?;
+            let (f, face_flip) = match probe.params(f, &["ORIENTED_FACE"]) {
+                Ok((_, op)) => (probe.reference(f, op, 2)?, !probe.boolean(f, op, 3)?),
+                Err(_) => (f, false),
+            };
+            // A shell's face listed twice in one placement is one face.
+            let placement = placed[..k]
+                .iter()
+                .position(|q| q.path == s.path && q.frame == s.frame)
+                .unwrap_or(k);
+            if seen.insert((f, placement)) {
+                uses.push(Use {
+                    face: f,
+                    flip: flip != face_flip,
+                    shell: k,
+                });
             }
         }
     }
-    if faces.is_empty() {
+    if uses.is_empty() {
         return Err(ImportError {
             instance: None,
             face: None,
             message: "the file has no solid or shell with faces (MANIFOLD_SOLID_BREP, CLOSED_SHELL, SHELL_BASED_SURFACE_MODEL, …)".into(),
         });
     }
-    // Ids: the face's name when non-empty and unique, else f<instance>.
+    // Ids: the face's name when non-empty and unique, else f<instance>; a face placed more
+    // than once carries the names of its placements, `<path>/<id>`.
+    let face_set: HashSet<u64> = uses.iter().map(|u| u.face).collect();
     let mut names: HashMap<String, usize> = HashMap::new();
-    for f in &faces {
-        if let Ok((_, p)) = r.params(*f, &["ADVANCED_FACE", "FACE_SURFACE"]) {
+    let mut placements_of: HashMap<u64, usize> = HashMap::new();
+    for f in &face_set {
+        if let Ok((_, p)) = probe.params(*f, &["ADVANCED_FACE", "FACE_SURFACE"]) {
             if let Some(s) = p.first().and_then(Value::as_str).filter(|s| !s.is_empty()) {
                 *names.entry(s.to_string()).or_default() += 1;
             }
         }
+    }
+    for u in &uses {
+        *placements_of.entry(u.face).or_default() += 1;
     }
     let mut out = Vec::new();
     let mut instances = Vec::new();
     let mut types = Vec::new();
     let mut areas = Vec::new();
     let mut skipped = Vec::new();
+    let mut ids: HashSet<String> = HashSet::new();
     let (mut edges_from_pcurves, mut edge_uses) = (0, 0);
-    for &f in &faces {
-        r.face = Some(f);
+    for u in &uses {
+        let f = u.face;
+        let s = &placed[u.shell];
+        let (length, angle) = s.units.clone().unwrap_or_else(|| file_units.clone());
+        let r = Reader {
+            x,
+            scale: length.1,
+            angle,
+            face: Some(f),
+            frame: s.frame,
+            flip: u.flip,
+        };
         let (_, p) = r.params(f, &["ADVANCED_FACE", "FACE_SURFACE"])?;
         let name = p.first().and_then(Value::as_str).unwrap_or("");
         // A name that reads as another face's generated id would clash with it.
         let generated = name
             .strip_prefix('f')
             .and_then(|n| n.parse::<u64>().ok())
-            .is_some_and(|n| faces.contains(&n));
-        let id = if !name.is_empty() && names.get(name) == Some(&1) && !generated {
+            .is_some_and(|n| face_set.contains(&n));
+        let mut id = if !name.is_empty() && names.get(name) == Some(&1) && !generated {
             name.to_string()
         } else {
             format!("f{f}")
         };
-        match face(&r, f, p, &id) {
+        if placements_of.get(&f).copied().unwrap_or(0) > 1 {
+            let path = if s.path.is_empty() {
+                format!("#{}", u.shell)
+            } else {
+                s.path.join("/")
+            };
+            id = format!("{path}/{id}");
+        }
+        let mut unique = id.clone();
+        let mut k = 2;
+        while ids.contains(&unique) {
+            unique = format!("{id}~{k}");
+            k += 1;
+        }
+        ids.insert(unique.clone());
+        match face(&r, f, p, &unique) {
             Ok((face, ty, area, (given, all))) => {
                 edges_from_pcurves += given;
                 edge_uses += all;
@@ -201,38 +286,8 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         surface_types: types,
         areas,
         skipped,
-        unit,
+        unit: file_units.0,
         edges_from_pcurves,
         edge_uses,
     })
-}
-
-/// Assemblies are not read: every shell is taken in the file's one coordinate system. A file
-/// that places a component elsewhere (an ITEM_DEFINED_TRANSFORMATION between two different
-/// placements, a MAPPED_ITEM) would be imported wrong, so it is refused; identity placements,
-/// as writers give a single part, are accepted.
-fn placements_are_identities(r: &Reader<'_>) -> R<()> {
-    for (n, i) in &r.x.instances {
-        if i.part("MAPPED_ITEM").is_some() {
-            return Err(r.err(
-                Some(*n),
-                "a mapped item (a placed copy of a representation) is not supported yet: export the part as one solid",
-            ));
-        }
-        if let Some(t) = i.part("ITEM_DEFINED_TRANSFORMATION") {
-            let a = r.placement(r.reference(*n, &t.params, 2)?)?;
-            let b = r.placement(r.reference(*n, &t.params, 3)?)?;
-            let e = a.error_to(&b);
-            if e.rotation > 1e-12 || e.translation > 1e-9 {
-                return Err(r.err(
-                    Some(*n),
-                    format!(
-                        "an assembly placing a component {:.3e} mm and {:.3e} rad away is not supported yet: export the part as one solid",
-                        e.translation, e.rotation
-                    ),
-                ));
-            }
-        }
-    }
-    Ok(())
 }

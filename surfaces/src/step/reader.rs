@@ -11,6 +11,12 @@ pub(crate) struct Reader<'x> {
     pub(crate) scale: f64,
     pub(crate) angle: f64,
     pub(crate) face: Option<u64>,
+    /// Where the representation being read is placed in the file's root frame (a component
+    /// of an assembly, a mapped item); points and directions are given in the root frame.
+    pub(crate) frame: SE3<f64>,
+    /// Whether the face being read is used reversed (an ORIENTED_CLOSED_SHELL or ORIENTED_FACE
+    /// with orientation .F.): its outward normal is the other side.
+    pub(crate) flip: bool,
 }
 
 pub(crate) type R<T> = Result<T, ImportError>;
@@ -72,8 +78,8 @@ impl<'x> Reader<'x> {
             .as_list()
             .ok_or_else(|| self.err(Some(n), format!("parameter {} must be a list (…)", k + 1)))
     }
-    /// A CARTESIAN_POINT in millimetres.
-    pub(crate) fn point(&self, n: u64) -> R<Vector3<f64>> {
+    /// A CARTESIAN_POINT's coordinates as written (a 2-D point with z = 0): no unit, no frame.
+    pub(crate) fn coordinates(&self, n: u64) -> R<Vector3<f64>> {
         let (_, p) = self.params(n, &["CARTESIAN_POINT"])?;
         let c = self.list(n, p, 1)?;
         let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
@@ -81,7 +87,19 @@ impl<'x> Reader<'x> {
         {
             return Err(self.err(Some(n), "the coordinates must be 2 or 3 finite numbers"));
         }
-        let p = Vector3::new(xs[0], xs[1], xs.get(2).copied().unwrap_or(0.0)) * self.scale;
+        Ok(Vector3::new(
+            xs[0],
+            xs[1],
+            xs.get(2).copied().unwrap_or(0.0),
+        ))
+    }
+    /// A CARTESIAN_POINT in millimetres, in the root frame.
+    pub(crate) fn point(&self, n: u64) -> R<Vector3<f64>> {
+        Ok(self.frame.act_point(&self.local_point(n)?))
+    }
+    /// A CARTESIAN_POINT in millimetres, in its representation's own frame.
+    fn local_point(&self, n: u64) -> R<Vector3<f64>> {
+        let p = self.coordinates(n)? * self.scale;
         if let Some(x) = p.iter().find(|x| x.abs() > crate::limits::MAX_SIZE) {
             return Err(self.err(
                 Some(n),
@@ -94,8 +112,12 @@ impl<'x> Reader<'x> {
         }
         Ok(p)
     }
-    /// A DIRECTION, normalized.
+    /// A DIRECTION, normalized, in the root frame.
     pub(crate) fn direction(&self, n: u64) -> R<Vector3<f64>> {
+        Ok(self.frame.act_vector(&self.ratios(n)?))
+    }
+    /// A DIRECTION as written, normalized (a 2-D direction with z = 0): no frame.
+    pub(crate) fn ratios(&self, n: u64) -> R<Vector3<f64>> {
         let (_, p) = self.params(n, &["DIRECTION"])?;
         let c = self.list(n, p, 1)?;
         let xs: Vec<f64> = c.iter().filter_map(Value::as_f64).collect();
@@ -110,16 +132,20 @@ impl<'x> Reader<'x> {
         Ok(d / l)
     }
     /// An AXIS2_PLACEMENT_3D as a rigid motion local → model (x = ref_direction made
-    /// orthogonal to the axis z).
+    /// orthogonal to the axis z), in the root frame.
     pub(crate) fn placement(&self, n: u64) -> R<SE3<f64>> {
+        Ok(self.frame * self.local_placement(n)?)
+    }
+    /// An AXIS2_PLACEMENT_3D in its representation's own frame.
+    pub(crate) fn local_placement(&self, n: u64) -> R<SE3<f64>> {
         let (_, p) = self.params(n, &["AXIS2_PLACEMENT_3D"])?;
-        let o = self.point(self.reference(n, p, 1)?)?;
+        let o = self.local_point(self.reference(n, p, 1)?)?;
         let z = match self.param(n, p, 2)? {
             Value::Unset => Vector3::z(),
-            _ => self.direction(self.reference(n, p, 2)?)?,
+            _ => self.ratios(self.reference(n, p, 2)?)?,
         };
         let x0 = match p.get(3) {
-            Some(Value::Ref(r)) => self.direction(*r)?,
+            Some(Value::Ref(r)) => self.ratios(*r)?,
             _ => {
                 if z.x.abs() < 0.9 {
                     Vector3::x()

@@ -73,14 +73,14 @@ fn read(r: &Reader<'_>, pc: u64, surface: u64) -> R<Option<Curve2>> {
     }
     let inst = r.get(c)?;
     let raw = |n: u64| -> R<Vector2<f64>> {
-        let q = r.point(n)? / r.scale;
+        let q = r.coordinates(n)?;
         Ok(Vector2::new(q.x, q.y))
     };
     if let Some(l) = inst.part("LINE") {
         let o = raw(r.reference(c, &l.params, 1)?)?;
         let v = r.reference(c, &l.params, 2)?;
         let (_, vp) = r.params(v, &["VECTOR"])?;
-        let d = r.direction(r.reference(v, vp, 1)?)?;
+        let d = r.ratios(r.reference(v, vp, 1)?)?;
         let m = r.number(v, vp, 2)?;
         return Ok(Some(Curve2::Line(o, Vector2::new(d.x, d.y) * m)));
     }
@@ -90,7 +90,7 @@ fn read(r: &Reader<'_>, pc: u64, surface: u64) -> R<Option<Curve2>> {
         let o = raw(r.reference(g, gp, 1)?)?;
         let x = match gp.get(2).and_then(|v| v.as_ref_id()) {
             Some(d) => {
-                let d = r.direction(d)?;
+                let d = r.ratios(d)?;
                 Vector2::new(d.x, d.y).normalize()
             }
             None => Vector2::x(),

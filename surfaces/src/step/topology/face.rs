@@ -35,7 +35,7 @@ pub(crate) fn face(
     let (ty, placed) = surface(r, surface_ref)?;
     let (surface, placement, uv_map) = (placed.surface, placed.placement, placed.uv);
     // The face's normal against the natural normal of this crate's surface.
-    let same_sense = r.boolean(f, p, 3)? != placed.reversed;
+    let same_sense = (r.boolean(f, p, 3)? != placed.reversed) != r.flip;
     let local = placement.inverse();
     let (period_u, period_v) = periods(&surface.domain());
     let mut raws = Vec::new();
