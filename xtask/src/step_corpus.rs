@@ -6,7 +6,8 @@
 //! the points whose distance to the model (the nearest face's foot point, `homing`) differs
 //! from OCCT's by more than 1e-6 of the part's diagonal.
 //!
-//! It prints one line per file and a summary; it asserts nothing (a study, not a test).
+//! It prints one line per file and a summary; it asserts nothing (a study, not a test). With
+//! `STEP_CORPUS_POINTS=1` in the environment it also lists each point that differs.
 
 use homing::ModelHoming;
 use nalgebra::Vector3;
@@ -114,11 +115,20 @@ fn study(step: &Path, reference: &Value) -> Row {
     match homing.nearest_faces(&q) {
         Ok(feet) => {
             row.points = pts.len();
-            for ((_, occ), (_, foot)) in pts.iter().zip(&feet) {
+            let verbose = std::env::var_os("STEP_CORPUS_POINTS").is_some();
+            for ((p, occ), (face, foot)) in pts.iter().zip(&feet) {
                 let d = (foot.signed_distance.abs() - occ).abs();
                 row.worst = row.worst.max(d);
                 if d > 1e-6 * diag {
                     row.wrong_points += 1;
+                    if verbose {
+                        eprintln!(
+                            "{}: at {p:?} face {} is {:.6} mm away, OCCT's shape {occ:.6}",
+                            row.file,
+                            imp.model.faces()[*face].id(),
+                            foot.signed_distance.abs()
+                        );
+                    }
                 }
             }
         }

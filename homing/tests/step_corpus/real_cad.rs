@@ -174,3 +174,10 @@ fn acis_components_in_inch_and_millimetre_contexts() {
         ],
     );
 }
+
+/// SolidWorks 2023 (no stated tolerance): a loop whose edges end 1.0e-4 mm apart at their shared
+/// vertex, once refused.
+#[test]
+fn solidworks_loops_closed_within_the_writers_tolerance() {
+    check("vhw__V0-Umbilical_STLs_V0.2_V0.2_Toolhead_PCB_Mount.STEP");
+}

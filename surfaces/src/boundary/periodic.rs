@@ -7,12 +7,17 @@ use super::edge::EdgeCurve;
 /// more than 1e-6 (relative to the loop's size, and at least 1e-6 mm) from where edge k + 1
 /// (cyclically) starts.
 pub fn first_gap(edges: &[EdgeCurve]) -> Option<(usize, f64)> {
+    gaps(edges).next()
+}
+
+/// Every place where a loop of edges does not close, as [`first_gap`] finds the first.
+pub fn gaps(edges: &[EdgeCurve]) -> impl Iterator<Item = (usize, f64)> + '_ {
     let size = edges
         .iter()
         .map(|e| e.point(0.0).norm())
         .fold(0.0, f64::max);
     let tol = (1e-6 * (1.0 + size)).max(1e-6);
-    (0..edges.len()).find_map(|k| {
+    (0..edges.len()).filter_map(move |k| {
         let gap = (edges[k].point(1.0) - edges[(k + 1) % edges.len()].point(0.0)).norm();
         // (A NaN gap does not close either.)
         (gap.is_nan() || gap > tol).then_some((k, gap))

@@ -440,6 +440,7 @@ fn walk(
             face: None,
             frame: SE3::identity(),
             flip: false,
+            tolerance: r.tolerance,
         };
         let at_parent = with_units(&units_of[g]).local_placement(p.parent_item)?;
         let at_child = with_units(&units_of[p.child]).local_placement(p.child_item)?;

@@ -36,6 +36,11 @@
 //! that go round v, or round u more than once, without a seam edge) is an error naming the
 //! face, or skipped and listed with `skip_unsupported`.
 //!
+//! Tolerant geometry: a loop closes where consecutive edges share their VERTEX_POINT and end
+//! within the file's tolerance of each other (its UNCERTAINTY_MEASURE_WITH_UNIT, at least
+//! 1e-3 mm and at most 0.1 mm), as real NX, SolidWorks and Creo files need; edges that share no
+//! vertex must meet to 1e-6 of the part's size.
+//!
 //! Assemblies and placed items ([`super::assembly`]): components placed by
 //! NEXT_ASSEMBLY_USAGE_OCCURRENCE with CONTEXT_DEPENDENT_SHAPE_REPRESENTATION and
 //! REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION (ITEM_DEFINED_TRANSFORMATION), and
@@ -50,7 +55,7 @@ use super::error::ImportError;
 use super::part21::{Exchange, Value};
 use super::reader::Reader;
 use super::topology::face::face;
-use super::units::units;
+use super::units::{tolerance, uncertainty, units};
 use crate::face::Model;
 use lie::SE3;
 use std::collections::{HashMap, HashSet};
@@ -99,7 +104,7 @@ pub struct Imported {
 
 /// Imports the faces of every solid and shell of `x` as a model named `name`: the solids of
 /// every component of an assembly and every mapped item, each at its placement in the root
-/// frame (see [`super::assembly`]).
+/// frame.
 pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Imported, ImportError> {
     let probe = Reader {
         x,
@@ -108,6 +113,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         face: None,
         frame: SE3::identity(),
         flip: false,
+        tolerance: tolerance(0.0, 1.0),
     };
     let placed = placed_shells(&probe)?;
     // The file's units: one for the whole file unless each solid's context says its own.
@@ -221,6 +227,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
     let mut skipped = Vec::new();
     let mut ids: HashSet<String> = HashSet::new();
     let (mut edges_from_pcurves, mut edge_uses) = (0, 0);
+    let stated = uncertainty(x);
     for u in &uses {
         let f = u.face;
         let s = &placed[u.shell];
@@ -232,6 +239,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
             face: Some(f),
             frame: s.frame,
             flip: u.flip,
+            tolerance: tolerance(stated, length.1),
         };
         let (_, p) = r.params(f, &["ADVANCED_FACE", "FACE_SURFACE"])?;
         let name = p.first().and_then(Value::as_str).unwrap_or("");

@@ -17,6 +17,10 @@ pub(crate) struct Reader<'x> {
     /// Whether the face being read is used reversed (an ORIENTED_CLOSED_SHELL or ORIENTED_FACE
     /// with orientation .F.): its outward normal is the other side.
     pub(crate) flip: bool,
+    /// How far, mm, the file's geometry may stray from its topology (its stated uncertainty,
+    /// bounded: [`super::units::tolerance`]): edges that end this close at a shared vertex close
+    /// their loop, and an edge this close to the face's surface lies on it.
+    pub(crate) tolerance: f64,
 }
 
 pub(crate) type R<T> = Result<T, ImportError>;

@@ -245,3 +245,36 @@ fn angle_unit(x: &Exchange, n: u64, depth: usize) -> Result<f64, ImportError> {
     }
     Ok(1.0)
 }
+
+/// The smallest gap, mm, at a vertex two edges share that is always taken as closed: writers
+/// that state no tolerance round their vertices to a fraction of a micrometre (OCCT's ShapeFix
+/// closes up to a micrometre; Parasolid models to 1e-5 m).
+const TOPOLOGICAL_GAP: f64 = 1e-3;
+
+/// The file's largest UNCERTAINTY_MEASURE_WITH_UNIT of a length, in its own unit (0 when it
+/// states none).
+pub(crate) fn uncertainty(x: &Exchange) -> f64 {
+    x.instances
+        .values()
+        .filter_map(|i| i.part("UNCERTAINTY_MEASURE_WITH_UNIT"))
+        .filter_map(|u| match u.params.first() {
+            Some(Value::Typed(name, v)) if name == "LENGTH_MEASURE" => v.as_f64(),
+            Some(Value::Typed(_, _)) => None,
+            Some(v) => v.as_f64(),
+            None => None,
+        })
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold(0.0, f64::max)
+}
+
+/// How far, mm, the geometry may stray from the topology (edges from their shared vertex,
+/// edge curves from the face's surface): the stated uncertainty `stated` (file units) at
+/// `scale` mm per unit, but at least [`TOPOLOGICAL_GAP`] and at most a tenth of a millimetre.
+pub(crate) fn tolerance(stated: f64, scale: f64) -> f64 {
+    let t = stated * scale;
+    if t.is_finite() {
+        t.clamp(TOPOLOGICAL_GAP, 0.1)
+    } else {
+        TOPOLOGICAL_GAP
+    }
+}

@@ -24,7 +24,7 @@ pub(crate) fn parameters(
         AnySurface::Cone(c) => [ang(q.y, q.x), q.z / c.half_angle().cos()],
         AnySurface::Sphere(_) => [ang(q.y, q.x), q.z.atan2(q.xy().norm())],
         AnySurface::Torus(t) => [ang(q.y, q.x), q.z.atan2(q.xy().norm() - t.major_radius())],
-        AnySurface::Nurbs(n) => invert(n, q, prev),
+        AnySurface::Nurbs(n) => invert(n, q, prev, r.tolerance),
         AnySurface::Extrusion(e) => [
             invert_curve(e.curve(), &Vector3::new(q.x, q.y, 0.0), prev.map(|p| p[0])),
             q.z,
@@ -43,12 +43,13 @@ pub(crate) fn parameters(
 
 /// The parameters of the point of a B-spline surface nearest `q`: from `hint` (the previous
 /// sample of a loop) when Gauss–Newton steps from there converge onto the point (within 1e-6
-/// of the surface's size: intersection edges lie within their tolerance of the surface), else
-/// the best of a 33 × 33 grid, then Gauss–Newton steps kept in the box.
-fn invert(n: &NurbsSurface, q: &Vector3<f64>, hint: Option<[f64; 2]>) -> [f64; 2] {
+/// of the surface's size, or the file's tolerance `tol` mm: intersection edges lie within their
+/// tolerance of the surface), else the best of a 33 × 33 grid, then Gauss–Newton steps kept in
+/// the box.
+fn invert(n: &NurbsSurface, q: &Vector3<f64>, hint: Option<[f64; 2]>, tol: f64) -> [f64; 2] {
     if let Some([u, v]) = hint {
         let (u, v, converged) = gauss_newton(n, q, u, v);
-        if converged && (n.point(u, v) - q).norm() <= 1e-6 * (1.0 + n.size()) {
+        if converged && (n.point(u, v) - q).norm() <= (1e-6 * (1.0 + n.size())).max(tol) {
             return [u, v];
         }
     }

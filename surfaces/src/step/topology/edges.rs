@@ -20,6 +20,8 @@ pub(crate) fn oriented_edge(r: &Reader<'_>, oe: u64, surface: u64) -> R<(EdgeCur
         r.point(r.reference(v, vp, 1)?)
     };
     let (v1, v2) = (vertex(1)?, vertex(2)?);
+    let (i1, i2) = (r.reference(ec, e, 1)?, r.reference(ec, e, 2)?);
+    let vertices = if orientation { (i1, i2) } else { (i2, i1) };
     let mut curve = r.reference(ec, e, 3)?;
     let same_sense = r.boolean(ec, e, 4)?;
     let (start, end) = if orientation { (v1, v2) } else { (v2, v1) };
@@ -49,7 +51,14 @@ pub(crate) fn oriented_edge(r: &Reader<'_>, oe: u64, surface: u64) -> R<(EdgeCur
         .into_iter()
         .filter_map(|pc| pcurve::on_surface(r, pc, surface))
         .collect();
-    Ok((edge, EdgeUse { pcurves, file }))
+    Ok((
+        edge,
+        EdgeUse {
+            pcurves,
+            file,
+            vertices,
+        },
+    ))
 }
 
 /// How a loop uses an edge besides its 3-D curve: the edge's pcurves on the face's surface,
@@ -57,4 +66,6 @@ pub(crate) fn oriented_edge(r: &Reader<'_>, oe: u64, surface: u64) -> R<(EdgeCur
 pub(crate) struct EdgeUse {
     pub(crate) pcurves: Vec<pcurve::Curve2>,
     pub(crate) file: Option<(f64, f64)>,
+    /// The VERTEX_POINTs the loop runs the edge from and to.
+    pub(crate) vertices: (u64, u64),
 }

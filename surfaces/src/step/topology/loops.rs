@@ -5,7 +5,7 @@
 
 use super::edges::{oriented_edge, EdgeUse};
 use crate::any::AnySurface;
-use crate::boundary::periodic::{first_gap, unwrap};
+use crate::boundary::periodic::{gaps, unwrap};
 use crate::boundary::EdgeCurve;
 use crate::step::geometry::parameters::parameters;
 use crate::step::geometry::placed::UvMap;
@@ -51,14 +51,29 @@ pub(crate) fn read_loop(r: &Reader<'_>, f: u64, b: &Value, surface: u64) -> R<Op
     if edges.is_empty() {
         return Err(r.err(Some(lp), "an edge loop without edges"));
     }
-    // Closed: each edge starts where the previous ended.
-    if let Some((k, gap)) = first_gap(&edges) {
+    // Closed: each edge starts where the previous ended, or, within the writer's tolerance
+    // ([`Reader::tolerance`]), at the vertex they share.
+    let allowed = r.tolerance;
+    for (k, gap) in gaps(&edges) {
+        let next = (k + 1) % edges.len();
+        let shared = uses[k].vertices.1 == uses[next].vertices.0;
+        if shared && gap <= allowed {
+            continue;
+        }
+        let hint = if shared {
+            format!(
+                " (at the vertex they share, further apart than the file's tolerance {} mm): the file is corrupt",
+                crate::limits::short(allowed)
+            )
+        } else {
+            String::new()
+        };
         return Err(r.err(
             Some(lp),
             format!(
-                "the loop does not close: edge {} ends {gap:.3e} mm from where edge {} starts",
+                "the loop does not close: edge {} ends {gap:.3e} mm from where edge {} starts{hint}",
                 k + 1,
-                (k + 1) % edges.len() + 1
+                next + 1
             ),
         ));
     }

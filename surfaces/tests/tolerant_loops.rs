@@ -1,0 +1,63 @@
+//! Loops that close at a shared vertex within the writer's tolerance (real files: NX, SolidWorks
+//! and Creo parts whose edges end 5e-5 to 1.6e-4 mm apart at the vertex they share): the block
+//! with a bore written by OpenCASCADE, with the vertex of the bore's bottom circle (radius 6,
+//! at (36, 20, 0)) moved radially out by d. The circle then starts and ends at the vertex's
+//! projection onto it, d from where the seam line that shares the vertex ends: taken as closed
+//! up to the file's tolerance (1e-3 mm when it states none, else its
+//! UNCERTAINTY_MEASURE_WITH_UNIT), refused beyond it, naming the tolerance.
+
+#![cfg(feature = "step")]
+
+use surfaces::step::{import, parse, ImportOptions};
+
+fn block(d: f64, uncertainty: Option<f64>) -> String {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/step");
+    let text = std::fs::read_to_string(dir.join("block-bore.step")).unwrap();
+    let vertex = "#374 = CARTESIAN_POINT('',(36.,20.,0.));";
+    assert!(text.contains(vertex));
+    let mut text = text.replacen(
+        vertex,
+        &format!("#374 = CARTESIAN_POINT('',({:e},20.,0.));", 36.0 + d),
+        1,
+    );
+    if let Some(u) = uncertainty {
+        text = text.replacen(
+            "DATA;",
+            &format!("DATA;\n#999990 = UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE({u:e}),#23,'distance_accuracy_value','');"),
+            1,
+        );
+    }
+    text
+}
+
+fn areas(text: &str) -> Result<Vec<f64>, String> {
+    import(
+        &parse(text).map_err(|e| e.to_string())?,
+        "block",
+        &ImportOptions::default(),
+    )
+    .map(|i| i.areas)
+    .map_err(|e| e.to_string())
+}
+
+#[test]
+fn loops_close_at_a_shared_vertex_within_the_files_tolerance() {
+    let exact = areas(&block(0.0, None)).unwrap();
+    // 5e-4 mm: within the default 1e-3 mm; the areas as the exact block's (the seam line
+    // leans by 5e-4 mm over its 15 mm, the circle is unchanged).
+    let near = areas(&block(5e-4, None)).unwrap();
+    assert_eq!(near.len(), exact.len());
+    for (a, b) in near.iter().zip(&exact) {
+        assert!(
+            (a - b).abs() <= 1e-6 * b,
+            "area {a} where the exact block has {b}"
+        );
+    }
+    // 0.01 mm: refused, with the gap and the tolerance named.
+    let err = areas(&block(0.01, None)).unwrap_err();
+    assert!(err.contains("the loop does not close"), "{err}");
+    assert!(err.contains("1.000e-2 mm"), "{err}");
+    assert!(err.contains("tolerance 0.001 mm"), "{err}");
+    // The same file stating a tolerance of 0.02 mm closes them.
+    assert_eq!(areas(&block(0.01, Some(0.02))).unwrap().len(), exact.len());
+}
