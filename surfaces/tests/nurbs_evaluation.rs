@@ -334,3 +334,48 @@ fn invalid_nurbs_inputs_are_rejected_with_reasons() {
     .to_string();
     assert!(e.contains("row 1"), "{e}");
 }
+
+/// A point of the Bézier curve of `pts` at t by de Casteljau's construction.
+fn de_casteljau(pts: &[Vector3<f64>], t: f64) -> Vector3<f64> {
+    let mut q = pts.to_vec();
+    for k in (1..q.len()).rev() {
+        for i in 0..k {
+            q[i] = q[i] * (1.0 - t) + q[i + 1] * t;
+        }
+    }
+    q[0]
+}
+
+/// Degrees above 9 (CATIA writes degree-11 Bézier edges; OCCT reads up to 25): one span of
+/// degree 11, 17 and 25 against de Casteljau's construction, the first derivative against the
+/// hodograph's (p times the Bézier curve of the control polygon's differences).
+#[test]
+fn high_degree_bezier_curves_match_de_casteljau() {
+    for p in [11usize, 17, MAX_DEGREE] {
+        let pts: Vec<Vector3<f64>> = (0..=p)
+            .map(|i| {
+                let x = i as f64;
+                Vector3::new(x, (0.7 * x).sin() * 10.0, (x * x * 0.01).cos())
+            })
+            .collect();
+        let knots = [vec![0.0; p + 1], vec![1.0; p + 1]].concat();
+        let c = NurbsCurve::new(p, knots, pts.clone(), None).unwrap();
+        let diffs: Vec<Vector3<f64>> = pts.windows(2).map(|w| (w[1] - w[0]) * p as f64).collect();
+        for k in 0..=20 {
+            let t = k as f64 / 20.0;
+            let e = c.eval(t);
+            let truth = de_casteljau(&pts, t);
+            assert!(
+                (e.point - truth).norm() < 1e-11 * (1.0 + truth.norm()),
+                "p {p} t {t}"
+            );
+            let d = de_casteljau(&diffs, t);
+            assert!(
+                (e.d1 - d).norm() < 1e-9 * (1.0 + d.norm()),
+                "p {p} t {t}: {} vs {}",
+                e.d1,
+                d
+            );
+        }
+    }
+}

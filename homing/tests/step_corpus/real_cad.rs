@@ -29,12 +29,17 @@ fn kind(step_type: &str) -> &'static str {
 }
 
 fn check(file: &str) {
-    check_corrected(file, &[]);
+    check_corrected(file, &[], &[]);
 }
 
 /// [`check`], with OCCT's area of some faces replaced by an independent value: `(OCCT's,
-/// the true area)`.
-fn check_corrected(file: &str, corrections: &[(f64, f64)]) {
+/// the true area)`, and the areas of the surface kinds `unchecked` not compared with OCCT's.
+/// Returns the import.
+fn check_corrected(
+    file: &str,
+    corrections: &[(f64, f64)],
+    unchecked: &[&str],
+) -> surfaces::step::Imported {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/real-cad");
     let text = String::from_utf8_lossy(&std::fs::read(dir.join(file)).unwrap()).into_owned();
     let r: serde_json::Value = serde_json::from_str(
@@ -66,6 +71,9 @@ fn check_corrected(file: &str, corrections: &[(f64, f64)]) {
         });
     }
     for (k, (mut ours, mut occt)) in areas {
+        if unchecked.contains(&k) {
+            continue;
+        }
         ours.sort_by(f64::total_cmp);
         occt.sort_by(f64::total_cmp);
         assert_eq!(ours.len(), occt.len(), "{file}: {k} faces");
@@ -109,6 +117,7 @@ fn check_corrected(file: &str, corrections: &[(f64, f64)]) {
         );
     }
     eprintln!("{file}: 200 distances within {worst:.1e} mm of OCCT's");
+    imp
 }
 
 /// OCCT's kind as one of the names of [`kind`].
@@ -172,7 +181,25 @@ fn acis_components_in_inch_and_millimetre_contexts() {
             (0.18064157728192343, 0.1827875959423134),
             (0.20420352248334706, 0.19991148576157622),
         ],
+        &[],
     );
+}
+
+/// Inventor (QUASI_UNIFORM_CURVE and QUASI_UNIFORM_SURFACE: knots the file implies), and six
+/// rational B-spline cylinders closed in u (radius 3.5 mm between x = 0 and x = 6: their exact
+/// area 42π mm²) bounded by two circles and a seam, once of area 0. OCCT gives these
+/// 132.300974 mm², 0.27 % high, and its other B-spline areas of this file are 0.27 % above ours
+/// alike: the B-spline areas are checked against the closed form, not against OCCT.
+#[test]
+fn inventor_quasi_uniform_b_splines_and_closed_b_spline_cylinders() {
+    let imp = check_corrected("occt__trj9_io1-id-214.stp", &[], &["bspline"]);
+    let exact = 42.0 * std::f64::consts::PI;
+    let cylinders = imp
+        .areas
+        .iter()
+        .filter(|a| (*a - exact).abs() <= 1e-6 * exact)
+        .count();
+    assert_eq!(cylinders, 6, "{:?}", imp.areas);
 }
 
 /// SolidWorks 2023 (no stated tolerance): a loop whose edges end 1.0e-4 mm apart at their shared

@@ -84,9 +84,20 @@ fn wrap(t: f64, d: Interval) -> f64 {
 }
 
 /// ∫ ‖ψ_u × ψ_v‖(s, v) ds from the domain's u_min to u: 4-point Gauss–Legendre on each knot
-/// span, each span split in 2.
+/// span, each span split in 2. Along a closed direction u and v may be unwrapped beyond the
+/// domain (a loop round a closed surface): v is brought back into it, and u beyond it adds
+/// whole turns (the strip round the surface) to the strip of its remainder.
 fn nurbs_strip(n: &NurbsSurface, u: f64, v: f64) -> f64 {
     let d = n.domain();
+    let v = if d.periodic_v { wrap(v, d.v) } else { v };
+    if d.periodic_u && d.u.length() > 0.0 && !d.u.contains(u, 0.0) {
+        let p = d.u.length();
+        let turns = ((u - d.u.min) / p).floor();
+        let rest = (u - d.u.min - turns * p).clamp(0.0, p);
+        if turns.is_finite() {
+            return turns * nurbs_strip(n, d.u.max, v) + nurbs_strip(n, d.u.min + rest, v);
+        }
+    }
     let u = d.u.clamp(u);
     let mut cuts: Vec<f64> = n
         .knots_u()

@@ -1,8 +1,10 @@
 //! B-spline basis functions and their first two derivatives (The NURBS Book: the span search
 //! A2.1, the triangular scheme A2.2 and the derivative recurrence eq. 2.9).
 
-/// The highest degree supported (work arrays live on the stack).
-pub const MAX_DEGREE: usize = 9;
+/// The highest degree supported (work arrays live on the stack): OCCT's limit
+/// (`Geom_BSplineCurve::MaxDegree`), so every curve and surface an exchange file can carry
+/// reads; CATIA writes degree-11 Bézier spans.
+pub const MAX_DEGREE: usize = 25;
 
 /// One row of basis-function values (only the first p + 1 entries are used).
 pub type BasisRow = [f64; MAX_DEGREE + 1];

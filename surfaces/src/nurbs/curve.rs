@@ -1,6 +1,6 @@
 //! NURBS curves with first and second derivatives (profiles, sections, extrusion curves).
 
-use super::basis::{basis_functions_with_derivatives, find_span, BasisRow, MAX_DEGREE};
+use super::basis::{basis_with_derivatives, find_span, MAX_DEGREE};
 use super::knots::validate_knots;
 use crate::error::{Error, Result};
 use crate::surface::Interval;
@@ -118,11 +118,21 @@ impl NurbsCurve {
 
     /// C(t) and its first two derivatives (rational quotient rule, The NURBS Book eq. 4.8).
     pub fn eval(&self, t: f64) -> CurvePoint {
+        // Work arrays sized to the degree: small degrees stay cheap.
+        match self.degree {
+            0..=3 => self.eval_with::<4>(t),
+            4..=9 => self.eval_with::<10>(t),
+            _ => self.eval_with::<{ MAX_DEGREE + 1 }>(t),
+        }
+    }
+
+    /// [`Self::eval`] with work arrays of N ≥ p + 1 entries.
+    fn eval_with<const N: usize>(&self, t: f64) -> CurvePoint {
         let p = self.degree;
         let t = self.domain().clamp(t);
         let span = find_span(self.points.len(), p, t, &self.knots);
-        let mut n: [BasisRow; 3] = [[0.0; MAX_DEGREE + 1]; 3];
-        basis_functions_with_derivatives(span, t, p, &self.knots, &mut n);
+        let mut n = [[0.0; N]; 3];
+        basis_with_derivatives::<N>(span, t, p, &self.knots, &mut n);
         let mut a = [Vector4::zeros(); 3];
         for j in 0..=p {
             let pw = self.homogeneous[span - p + j];

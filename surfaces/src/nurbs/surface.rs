@@ -187,10 +187,10 @@ impl Surface for NurbsSurface {
     /// S^(k,l) from the homogeneous derivatives A^(k,l), w^(k,l) by the quotient rule
     /// (The NURBS Book eq. 4.20).
     fn derivatives(&self, u: f64, v: f64) -> Derivatives {
-        if self.degree_u <= 3 && self.degree_v <= 3 {
-            self.derivatives_with::<4>(u, v)
-        } else {
-            self.derivatives_with::<{ MAX_DEGREE + 1 }>(u, v)
+        match self.degree_u.max(self.degree_v) {
+            0..=3 => self.derivatives_with::<4>(u, v),
+            4..=9 => self.derivatives_with::<10>(u, v),
+            _ => self.derivatives_with::<{ MAX_DEGREE + 1 }>(u, v),
         }
     }
 

@@ -41,26 +41,85 @@ pub(crate) fn knots(r: &Reader<'_>, n: u64, mults: &[Value], values: &[Value]) -
     Ok(out)
 }
 
+/// The B-spline forms whose knots the file lists or implies.
+const CURVE_FORMS: [&str; 4] = [
+    "B_SPLINE_CURVE_WITH_KNOTS",
+    "QUASI_UNIFORM_CURVE",
+    "UNIFORM_CURVE",
+    "BEZIER_CURVE",
+];
+
+/// Whether an instance is a B-spline curve this reader takes (with listed or implied knots).
+pub(crate) fn is_bspline_curve(inst: &crate::step::part21::Instance) -> bool {
+    CURVE_FORMS.iter().any(|f| inst.part(f).is_some())
+}
+
+/// The knots ISO 10303-42 implies for `n` control points of degree `p`: QUASI_UNIFORM (ends of
+/// multiplicity p + 1, unit steps between), UNIFORM (unit steps from −p, multiplicity 1) or
+/// BEZIER (one span, ends of multiplicity p + 1).
+pub(crate) fn implied_knots(form: &str, n: usize, p: usize) -> Vec<f64> {
+    match form {
+        f if f.starts_with("UNIFORM") => (0..n + p + 1).map(|k| k as f64 - p as f64).collect(),
+        f if f.starts_with("BEZIER") => [vec![0.0; p + 1], vec![1.0; p + 1]].concat(),
+        _ => {
+            let spans = n.saturating_sub(p);
+            let mut k = vec![0.0; p + 1];
+            k.extend((1..spans).map(|i| i as f64));
+            k.extend(std::iter::repeat_n(spans as f64, p + 1));
+            k
+        }
+    }
+}
+
+/// The knots of a B-spline curve or surface as its form gives them: listed (`k`, the
+/// multiplicities and values) or implied by `form`.
+enum Knots<'v> {
+    Listed(&'v [Value]),
+    Implied(&'static str),
+}
+
 pub(crate) fn bspline_curve(r: &Reader<'_>, c: u64) -> R<NurbsCurve> {
     let inst = r.get(c)?;
-    let (p, k): (&[Value], &[Value]) = if let Some(e) = inst
-        .part("B_SPLINE_CURVE_WITH_KNOTS")
-        .filter(|e| e.params.len() >= 9)
-    {
-        (&e.params[1..], &e.params[6..9])
+    // Simple form: (name, degree, points, form, closed, self-intersect[, mults, knots, spec]);
+    // complex form: B_SPLINE_CURVE(name?, degree, …) with the knots' entity beside it.
+    let simple = CURVE_FORMS.iter().find_map(|f| {
+        inst.part(f)
+            .filter(|e| e.params.len() >= 6)
+            .map(|e| (*f, e))
+    });
+    let (p, k): (&[Value], Knots) = if let Some((form, e)) = simple {
+        if form == "B_SPLINE_CURVE_WITH_KNOTS" {
+            if e.params.len() < 9 {
+                return Err(r.err(Some(c), "a B_SPLINE_CURVE_WITH_KNOTS needs 9 parameters"));
+            }
+            (&e.params[1..], Knots::Listed(&e.params[6..9]))
+        } else {
+            (&e.params[1..], Knots::Implied(form))
+        }
     } else {
         let b = inst
             .part("B_SPLINE_CURVE")
-            .ok_or_else(|| r.err(Some(c), "expected B_SPLINE_CURVE_WITH_KNOTS"))?;
-        let kw = inst
-            .part("B_SPLINE_CURVE_WITH_KNOTS")
             .ok_or_else(|| r.err(Some(c), "expected B_SPLINE_CURVE_WITH_KNOTS"))?;
         let p = if matches!(b.params.first(), Some(Value::Str(_))) {
             &b.params[1..]
         } else {
             &b.params[..]
         };
-        (p, &kw.params[..])
+        let k = match inst.part("B_SPLINE_CURVE_WITH_KNOTS") {
+            Some(kw) => Knots::Listed(&kw.params[..]),
+            None => Knots::Implied(
+                CURVE_FORMS[1..]
+                    .iter()
+                    .find(|f| inst.part(f).is_some())
+                    .ok_or_else(|| {
+                        r.err(
+                            Some(c),
+                            "a B_SPLINE_CURVE needs its knots: WITH_KNOTS, QUASI_UNIFORM, UNIFORM or BEZIER",
+                        )
+                    })?,
+            ),
+        };
+        (p, k)
     };
     let degree = match r.param(c, p, 0)? {
         Value::Integer(i) if (1..=crate::nurbs::MAX_DEGREE as i64).contains(i) => *i as usize,
@@ -81,15 +140,20 @@ pub(crate) fn bspline_curve(r: &Reader<'_>, c: u64) -> R<NurbsCurve> {
             )
         })
         .collect::<R<Vec<_>>>()?;
-    let mults = k
-        .first()
-        .and_then(Value::as_list)
-        .ok_or_else(|| r.err(Some(c), "the knot multiplicities are missing"))?;
-    let values = k
-        .get(1)
-        .and_then(Value::as_list)
-        .ok_or_else(|| r.err(Some(c), "the knots are missing"))?;
-    let kn = knots(r, c, mults, values)?;
+    let kn = match k {
+        Knots::Listed(k) => {
+            let mults = k
+                .first()
+                .and_then(Value::as_list)
+                .ok_or_else(|| r.err(Some(c), "the knot multiplicities are missing"))?;
+            let values = k
+                .get(1)
+                .and_then(Value::as_list)
+                .ok_or_else(|| r.err(Some(c), "the knots are missing"))?;
+            knots(r, c, mults, values)?
+        }
+        Knots::Implied(form) => implied_knots(form, pts.len(), degree),
+    };
     let weights = inst
         .part("RATIONAL_B_SPLINE_CURVE")
         .and_then(|w| w.params.first())
@@ -209,7 +273,7 @@ pub(crate) fn edge_curve(
             t1,
         });
     }
-    if inst.part("B_SPLINE_CURVE_WITH_KNOTS").is_some() {
+    if is_bspline_curve(inst) {
         let c = bspline_curve(r, curve)?;
         let dom = c.domain();
         // The vertices' parameters: the nearest sample, refined by Newton's method.
@@ -272,4 +336,31 @@ pub(crate) fn edge_curve(
         Some(curve),
         format!("the edge curve {ty} is not supported yet"),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::implied_knots;
+
+    /// ISO 10303-42's implied knots: quasi-uniform ends of multiplicity p + 1 with unit steps
+    /// between, uniform unit steps from −p, Bézier one span.
+    #[test]
+    fn knots_the_forms_imply() {
+        assert_eq!(
+            implied_knots("QUASI_UNIFORM_CURVE", 5, 2),
+            [0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 3.0, 3.0]
+        );
+        assert_eq!(
+            implied_knots("QUASI_UNIFORM_SURFACE", 2, 1),
+            [0.0, 0.0, 1.0, 1.0]
+        );
+        assert_eq!(
+            implied_knots("UNIFORM_CURVE", 4, 2),
+            [-2.0, -1.0, 0.0, 1.0, 2.0, 3.0, 4.0]
+        );
+        assert_eq!(
+            implied_knots("BEZIER_SURFACE", 4, 3),
+            [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0]
+        );
+    }
 }

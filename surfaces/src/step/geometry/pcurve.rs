@@ -113,7 +113,7 @@ fn read(r: &Reader<'_>, pc: u64, surface: u64) -> R<Option<Curve2>> {
         let (a, b) = (r.number(c, &e.params, 2)?, r.number(c, &e.params, 3)?);
         return conic(&e.params, a, b);
     }
-    if inst.part("B_SPLINE_CURVE_WITH_KNOTS").is_some() {
+    if super::curves::is_bspline_curve(inst) {
         return Ok(Some(Curve2::Spline(bspline_curve(r, c)?, r.scale)));
     }
     Ok(None)

@@ -1,7 +1,7 @@
 //! The surface of a face: analytic STEP surfaces kept analytic (placed by their
 //! AXIS2_PLACEMENT_3D), B-spline surfaces (rational too), sweeps and offsets.
 
-use super::curves::knots;
+use super::curves::{implied_knots, knots};
 use super::placed::{Placed, UvMap};
 use super::sweeps::{extrusion, revolution};
 use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
@@ -17,7 +17,8 @@ use nalgebra::Vector3;
 pub(crate) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
     let inst = r.get(s)?;
     let bad = |e: crate::Error| r.err(Some(s), e.to_string());
-    if inst.part("B_SPLINE_SURFACE_WITH_KNOTS").is_some() || inst.part("B_SPLINE_SURFACE").is_some()
+    if inst.part("B_SPLINE_SURFACE").is_some()
+        || SURFACE_FORMS.iter().any(|f| inst.part(f).is_some())
     {
         return Ok((
             "B_SPLINE_SURFACE_WITH_KNOTS".into(),
@@ -173,32 +174,57 @@ fn offset(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     })
 }
 
+/// The B-spline surface forms whose knots the file lists or implies.
+const SURFACE_FORMS: [&str; 4] = [
+    "B_SPLINE_SURFACE_WITH_KNOTS",
+    "QUASI_UNIFORM_SURFACE",
+    "UNIFORM_SURFACE",
+    "BEZIER_SURFACE",
+];
+
 fn bspline_surface(r: &Reader<'_>, s: u64) -> R<NurbsSurface> {
     let inst = r.get(s)?;
-    let base = inst
-        .part("B_SPLINE_SURFACE_WITH_KNOTS")
-        .filter(|e| e.params.len() >= 12)
-        .map(|e| (e.params.as_slice(), None))
-        .or_else(|| {
-            inst.part("B_SPLINE_SURFACE").map(|e| {
-                (
-                    e.params.as_slice(),
-                    inst.part("B_SPLINE_SURFACE_WITH_KNOTS"),
-                )
-            })
-        })
-        .ok_or_else(|| r.err(Some(s), "expected B_SPLINE_SURFACE_WITH_KNOTS"))?;
-    // Simple form: (name, du, dv, grid, form, uc, vc, si, um, vm, uk, vk, spec); complex form:
-    // B_SPLINE_SURFACE(du, dv, grid, form, uc, vc, si) B_SPLINE_SURFACE_WITH_KNOTS(um, vm, uk, vk, spec).
-    let (p, k): (&[Value], &[Value]) = match base {
-        (p, None) => (&p[1..], &p[8..12]),
-        (p, Some(kw)) => {
-            let p = if matches!(p.first(), Some(Value::Str(_))) {
-                &p[1..]
-            } else {
-                p
-            };
-            (p, kw.params.as_slice())
+    // Simple form: (name, du, dv, grid, form, uc, vc, si[, um, vm, uk, vk, spec]); complex form:
+    // B_SPLINE_SURFACE(du, dv, grid, form, uc, vc, si) beside B_SPLINE_SURFACE_WITH_KNOTS(um,
+    // vm, uk, vk, spec) or an implied form (QUASI_UNIFORM_SURFACE(), …).
+    let simple = SURFACE_FORMS.iter().find_map(|f| {
+        inst.part(f)
+            .filter(|e| e.params.len() >= 8)
+            .map(|e| (*f, e))
+    });
+    let (p, k, form): (&[Value], Option<&[Value]>, &str) = if let Some((form, e)) = simple {
+        if form == "B_SPLINE_SURFACE_WITH_KNOTS" {
+            if e.params.len() < 12 {
+                return Err(r.err(Some(s), "a B_SPLINE_SURFACE_WITH_KNOTS needs 13 parameters"));
+            }
+            (&e.params[1..], Some(&e.params[8..12]), form)
+        } else {
+            (&e.params[1..], None, form)
+        }
+    } else {
+        let b = inst
+            .part("B_SPLINE_SURFACE")
+            .ok_or_else(|| r.err(Some(s), "expected B_SPLINE_SURFACE_WITH_KNOTS"))?;
+        let p = if matches!(b.params.first(), Some(Value::Str(_))) {
+            &b.params[1..]
+        } else {
+            &b.params[..]
+        };
+        match inst.part("B_SPLINE_SURFACE_WITH_KNOTS") {
+            Some(kw) => (p, Some(kw.params.as_slice()), SURFACE_FORMS[0]),
+            None => (
+                p,
+                None,
+                SURFACE_FORMS[1..]
+                    .iter()
+                    .find(|f| inst.part(f).is_some())
+                    .ok_or_else(|| {
+                        r.err(
+                            Some(s),
+                            "a B_SPLINE_SURFACE needs its knots: WITH_KNOTS, QUASI_UNIFORM, UNIFORM or BEZIER",
+                        )
+                    })?,
+            ),
         }
     };
     let int = |v: &Value| match v {
@@ -233,8 +259,16 @@ fn bspline_surface(r: &Reader<'_>, s: u64) -> R<NurbsSurface> {
             .map(<[Value]>::to_vec)
             .ok_or_else(|| r.err(Some(s), "the knot lists are missing"))
     };
-    let ku = knots(r, s, &lists(k, 0)?, &lists(k, 2)?)?;
-    let kv = knots(r, s, &lists(k, 1)?, &lists(k, 3)?)?;
+    let (ku, kv) = match k {
+        Some(k) => (
+            knots(r, s, &lists(k, 0)?, &lists(k, 2)?)?,
+            knots(r, s, &lists(k, 1)?, &lists(k, 3)?)?,
+        ),
+        None => (
+            implied_knots(form, points.len(), du),
+            implied_knots(form, points.first().map_or(0, Vec::len), dv),
+        ),
+    };
     let weights = match inst.part("RATIONAL_B_SPLINE_SURFACE") {
         None => None,
         Some(w) => {

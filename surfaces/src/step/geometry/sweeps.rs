@@ -208,7 +208,7 @@ fn generatrix(r: &Reader<'_>, curve: u64, what: &str) -> R<Generatrix> {
         }
         return Ok(Generatrix::Curve(conic(&g, a, b)));
     }
-    if inst.part("B_SPLINE_CURVE_WITH_KNOTS").is_some() {
+    if super::curves::is_bspline_curve(inst) {
         return Ok(Generatrix::Curve(bspline_curve(r, curve)?));
     }
     Err(r.err(
@@ -393,7 +393,7 @@ pub(crate) fn revolution(r: &Reader<'_>, s: u64, p: &[Value]) -> R<Placed> {
     let bspline = super::curves::trimmed_basis(r, curve, true)
         .ok()
         .and_then(|(b, _)| r.get(b).ok())
-        .is_some_and(|i| i.part("B_SPLINE_CURVE_WITH_KNOTS").is_some());
+        .is_some_and(super::curves::is_bspline_curve);
     let middle = c.middle.map(|m| m.0);
     let samples: Vec<_> = c
         .samples()
