@@ -485,3 +485,79 @@ fn unsupported_faces_are_named_or_skipped() {
     assert_eq!(m.faces().len(), 2);
     assert!(m.faces().iter().all(|f| f.boundary().is_some()));
 }
+
+/// Assemblies (`surfaces/tests/step/make_assembly.py`): one box placed twice. Unlabelled points
+/// on the second placement localize with `--solid 2` to the pose they give on that box exported
+/// alone (`one-box.step`), the truth; points on both placements localize the whole assembly.
+/// `cas model info` lists the two solids with their placements.
+#[test]
+fn assembly_components_picked_by_solid() {
+    let two = corpus("two-boxes");
+    let alone = corpus("one-box");
+    let info = cas_json(&["model", "info", &two, "--json"]);
+    let solids = info["solids"].as_array().unwrap();
+    assert_eq!(solids.len(), 2);
+    assert_eq!(solids[1]["path"], "2");
+    assert_eq!(solids[1]["faces"], 6);
+    // Placement 2: 90° about z, then (0, 50, 5).
+    let t = &solids[1]["transform"];
+    assert!((t[0][1].as_f64().unwrap() + 1.0).abs() < 1e-12, "{t}");
+    assert!((t[1][3].as_f64().unwrap() - 50.0).abs() < 1e-12, "{t}");
+    let m = model(&two);
+    let mut rng = Rng::new(41);
+    let truth = SE3::exp(&Twist::new(
+        Vector3::new(0.4, -0.3, 0.8),
+        Vector3::new(0.01, 0.02, -0.015),
+    ));
+    let pts = on_faces(&m, 10, &mut rng);
+    let unlabelled = |keep: &dyn Fn(&str) -> bool| -> Vec<Measurement> {
+        pts.iter()
+            .filter(|(_, _, f)| keep(f))
+            .map(|(p, _, _)| Measurement::new(truth.act_point(p), String::new()))
+            .collect()
+    };
+    let second = unlabelled(&|f| f.starts_with("2/"));
+    let both = unlabelled(&|_| true);
+    let run = |model: &str, ms: &[Measurement], solid: Option<&str>| -> SE3<f64> {
+        let csv = temp("p.csv", &points_csv(ms));
+        let mut args = vec![
+            "localize",
+            "--model",
+            model,
+            "--points",
+            csv.to_str().unwrap(),
+            "--json",
+        ];
+        if let Some(s) = solid {
+            args.extend(["--solid", s]);
+        }
+        let j = cas_json(&args);
+        assert_eq!(j["status"], "converged", "{model} {solid:?}");
+        pose_of(&j)
+    };
+    for (pose, what) in [
+        (run(&two, &second, Some("2")), "--solid 2"),
+        (run(&alone, &second, None), "the box alone"),
+        (run(&two, &both, None), "both boxes"),
+    ] {
+        let e = truth.error_to(&pose);
+        assert!(e.rotation < 1e-9 && e.translation < 1e-9, "{what}: {e:?}");
+    }
+    // A selector that picks nothing names the solids.
+    let csv = temp("p.csv", &points_csv(&second));
+    let out = cas(&[
+        "localize",
+        "--model",
+        &two,
+        "--points",
+        csv.to_str().unwrap(),
+        "--solid",
+        "3",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no solid matches --solid '3'") && err.contains("2 '2'"),
+        "{err}"
+    );
+}

@@ -73,6 +73,10 @@ pub struct Inputs {
     /// The measured points: CSV with columns x,y,z,face and optionally weight (machine frame).
     #[arg(long)]
     pub points: String,
+    /// A STEP assembly: only these solids (a number from `cas model info`'s list, a path of
+    /// placement names, or a solid's name).
+    #[arg(long, value_name = "SELECTOR")]
+    pub solid: Option<String>,
 }
 
 /// `--symmetry`: derive G0 from the measured faces, or localize on all of SE(3).

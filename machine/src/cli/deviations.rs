@@ -23,6 +23,10 @@ pub struct Args {
     /// The model: model JSON, STEP (.step/.stp) or a catalog name.
     #[arg(long)]
     model: String,
+    /// A STEP assembly: only these solids (a number from `cas model info`'s list, a path of
+    /// placement names, or a solid's name).
+    #[arg(long, value_name = "SELECTOR")]
+    solid: Option<String>,
     /// The points (machine frame): CSV with x,y,z and optionally face; PLY; XYZ.
     #[arg(long)]
     points: String,
@@ -49,7 +53,7 @@ struct Row {
 
 /// Runs `cas deviations`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let model = load_model(&a.model)?;
+    let model = load_model(&a.model, a.solid.as_deref())?;
     let ms = load_scan_points(&a.points, a.format)?;
     if ms.is_empty() {
         return Err(Failure::input(format!("{}: no points", a.points)));

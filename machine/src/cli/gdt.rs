@@ -61,7 +61,7 @@ fn load_spec(a: &Args) -> Result<Spec, Failure> {
 
 /// Runs `cas gdt`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let model = load_model(&a.input.model)?;
+    let model = load_model(&a.input.model, a.input.solid.as_deref())?;
     let spec = load_spec(&a)?;
     let points = load_points(&a.input.points)?;
     let r = evaluate(&model, &points, &spec).map_err(|e| Failure::input(e.to_string()))?;

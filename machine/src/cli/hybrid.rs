@@ -102,7 +102,7 @@ struct HybridJson<'a> {
 
 /// Runs `cas hybrid`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let m = load_model(&a.input.model)?;
+    let m = load_model(&a.input.model, a.input.solid.as_deref())?;
     let measurements = load_points(&a.input.points)?;
     let problem = Problem::new(m, &measurements)
         .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;

@@ -52,7 +52,7 @@ fn settled(s: &StageRun) -> bool {
 
 /// Runs `cas inspect`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let m = load_model(&a.input.model)?;
+    let m = load_model(&a.input.model, a.input.solid.as_deref())?;
     let finished: Vec<localize::Measurement> = load_points(&a.input.points)?
         .into_iter()
         .filter(|p| {

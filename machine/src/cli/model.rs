@@ -32,6 +32,10 @@ pub struct Args {
     /// Import the faces that are supported and list the others instead of failing.
     #[arg(long)]
     skip_unsupported: bool,
+    /// Only these solids of an assembly: a number from `cas model info`'s list of solids, a
+    /// path of placement names (a component and what is placed in it) or a solid's name.
+    #[arg(long, value_name = "SELECTOR")]
+    solid: Option<String>,
     /// `info` as JSON.
     #[arg(long)]
     json: bool,
@@ -63,6 +67,9 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             let mut options = ImportOptions::default();
             if a.skip_unsupported {
                 options = options.skipping_unsupported();
+            }
+            if let Some(sel) = &a.solid {
+                options = options.solid(sel.clone());
             }
             let imported = load_step(file, &options)?;
             if name == "info" {
@@ -149,11 +156,27 @@ fn info(
                 })
             })
             .collect();
+        let solids: Vec<serde_json::Value> = imp
+            .solids
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "index": s.index,
+                    "path": s.path,
+                    "name": s.name,
+                    "instance": s.instance,
+                    "faces": s.faces,
+                    "selected": s.selected,
+                    "transform": crate::io::pose_json(&s.placement),
+                })
+            })
+            .collect();
         let doc = serde_json::json!({
             "file": file,
             "unit": {"name": imp.unit.0, "mm": imp.unit.1},
             "faces": rows,
             "skipped": imp.skipped,
+            "solids": solids,
         });
         print(io, &format!("{doc}\n"))?;
         return Ok(0);
@@ -184,6 +207,33 @@ fn info(
             hi[1],
             hi[2]
         );
+    }
+    if imp.solids.len() > 1 {
+        let _ = writeln!(
+            s,
+            "{} solids (--solid N or a placement path picks some):\n{:>5}  {:<32} {:<20} {:>6}  placement: translation (mm), rotation (°)",
+            imp.solids.len(),
+            "solid",
+            "placement path",
+            "name",
+            "faces"
+        );
+        for o in &imp.solids {
+            let t = o.placement.translation();
+            let angle = o.placement.rotation().log().norm().to_degrees();
+            let _ = writeln!(
+                s,
+                "{:>5}{} {:<32} {:<20} {:>6}  [{:.3}, {:.3}, {:.3}], {angle:.3}",
+                o.index,
+                if o.selected { " " } else { "-" },
+                if o.path.is_empty() { "(root)" } else { &o.path },
+                if o.name.is_empty() { "-" } else { &o.name },
+                o.faces,
+                t[0],
+                t[1],
+                t[2]
+            );
+        }
     }
     for k in &imp.skipped {
         let _ = writeln!(s, "skipped: {k}");

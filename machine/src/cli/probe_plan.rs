@@ -13,6 +13,10 @@ pub struct Args {
     /// The model JSON file (or a catalog model name).
     #[arg(long)]
     model: String,
+    /// A STEP assembly: only these solids (a number from `cas model info`'s list, a path of
+    /// placement names, or a solid's name).
+    #[arg(long, value_name = "SELECTOR")]
+    solid: Option<String>,
     /// The face id.
     #[arg(long)]
     face: String,
@@ -52,7 +56,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             crate::io::MAX_COORDINATE
         )));
     }
-    let m = load_model(&a.model)?;
+    let m = load_model(&a.model, a.solid.as_deref())?;
     let index = m.face_index(&a.face).ok_or_else(|| {
         Failure::input(format!(
             "{}: no face '{}'; its faces are {}",

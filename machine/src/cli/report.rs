@@ -42,7 +42,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             a.confidence
         )));
     }
-    let model = load_model(&a.input.model)?;
+    let model = load_model(&a.input.model, a.input.solid.as_deref())?;
     let points = load_points(&a.input.points)?;
     let text = read_file(&a.transform)?;
     let pose = parse_pose(&text, &a.transform)?;

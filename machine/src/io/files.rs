@@ -51,13 +51,26 @@ pub fn read_file(path: &str) -> Result<String, InputError> {
 }
 
 /// A model file (model JSON, or STEP by its extension `.step`/`.stp` with the sidecar
-/// `PART.step.json` when present), or the name of a catalog model when no such file exists.
-pub fn load_model(arg: &str) -> Result<Model, InputError> {
+/// `PART.step.json` when present), or the name of a catalog model when no such file exists;
+/// of a STEP file, only the solids `solid` selects (`--solid`) when given.
+pub fn load_model(arg: &str, solid: Option<&str>) -> Result<Model, InputError> {
+    let step = super::step::is_step(arg);
+    if let (Some(sel), false) = (solid, step) {
+        return Err(InputError::new(
+            arg,
+            0,
+            format!("--solid {sel} picks solids of a STEP file, and this model is not one: leave --solid out"),
+        ));
+    }
     if !std::path::Path::new(arg).exists() && catalog::NAMES.contains(&arg) {
         return Model::catalog(arg).map_err(|e| InputError::new(arg, 0, e.to_string()));
     }
-    if super::step::is_step(arg) {
-        return Ok(load_step(arg, &surfaces::step::ImportOptions::default())?.model);
+    if step {
+        let mut options = surfaces::step::ImportOptions::default();
+        if let Some(sel) = solid {
+            options = options.solid(sel);
+        }
+        return Ok(load_step(arg, &options)?.model);
     }
     Model::from_json_str(&read_file(arg)?).map_err(|e| InputError::new(arg, 0, e.to_string()))
 }

@@ -29,6 +29,9 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 pub(crate) struct PlacedShell {
     /// The shell instance (CLOSED_SHELL, OPEN_SHELL, ORIENTED_CLOSED_SHELL).
     pub(crate) shell: u64,
+    /// The solid it bounds (MANIFOLD_SOLID_BREP, BREP_WITH_VOIDS, SHELL_BASED_SURFACE_MODEL;
+    /// the shell itself for a loose shell).
+    pub(crate) solid: u64,
     /// Where its representation is placed in the root frame (millimetres).
     pub(crate) frame: SE3<f64>,
     /// The names of the placements from the root to it (empty at the root).
@@ -295,7 +298,7 @@ pub(crate) fn placed_shells(r: &Reader<'_>) -> R<Option<Vec<PlacedShell>>> {
         distinct_names(group);
     }
     // Each group's solids and units.
-    let mut shells_of: Vec<Vec<u64>> = vec![Vec::new(); ids.len()];
+    let mut shells_of: Vec<Vec<(u64, u64)>> = vec![Vec::new(); ids.len()];
     let mut units_of: Vec<Option<(Length, f64)>> = vec![None; ids.len()];
     for (rep, (items, ctx, _)) in &reps {
         let Some(g) = group_of(&mut parent, *rep) else {
@@ -304,8 +307,8 @@ pub(crate) fn placed_shells(r: &Reader<'_>) -> R<Option<Vec<PlacedShell>>> {
         for item in items {
             if let Some(i) = x.instances.get(item) {
                 for s in solid_shells(i) {
-                    if !shells_of[g].contains(&s) {
-                        shells_of[g].push(s);
+                    if !shells_of[g].contains(&(s, *item)) {
+                        shells_of[g].push((s, *item));
                     }
                 }
             }
@@ -380,7 +383,7 @@ pub(crate) fn placed_shells(r: &Reader<'_>) -> R<Option<Vec<PlacedShell>>> {
     // its group finds the cycle.
     for g in 0..ids.len() {
         let done: BTreeSet<u64> = out.iter().map(|s| s.shell).collect();
-        if find(&mut parent, g) == g && shells_of[g].iter().any(|s| !done.contains(s)) {
+        if find(&mut parent, g) == g && shells_of[g].iter().any(|s| !done.contains(&s.0)) {
             out.extend(tree(g)?);
         }
     }
@@ -399,7 +402,7 @@ fn walk(
     path: &mut Vec<String>,
     stack: &mut Vec<usize>,
     placements: &[Vec<Placement>],
-    shells_of: &[Vec<u64>],
+    shells_of: &[Vec<(u64, u64)>],
     units_of: &[Option<(Length, f64)>],
     out: &mut Vec<PlacedShell>,
 ) -> R<()> {
@@ -417,7 +420,7 @@ fn walk(
             ),
         ));
     }
-    for &s in &shells_of[g] {
+    for &(s, solid) in &shells_of[g] {
         if out.len() >= MAX_PLACED {
             return Err(r.err(
                 None,
@@ -426,6 +429,7 @@ fn walk(
         }
         out.push(PlacedShell {
             shell: s,
+            solid,
             frame,
             path: path.clone(),
             units: units_of[g].clone(),
@@ -522,14 +526,14 @@ fn solid_shells(i: &Instance) -> Vec<u64> {
     out
 }
 
-/// The solids and shell-based models of the whole file, in the order of its instances (for a
-/// file without shape representations).
-pub(crate) fn all_shells(x: &Exchange) -> Vec<u64> {
-    let mut out = Vec::new();
-    for i in x.instances.values() {
+/// The shells of the solids and shell-based models of the whole file, with the solid of each
+/// (shell, solid), in the order of its instances (for a file without shape representations).
+pub(crate) fn all_shells(x: &Exchange) -> Vec<(u64, u64)> {
+    let mut out: Vec<(u64, u64)> = Vec::new();
+    for (n, i) in &x.instances {
         for s in solid_shells(i) {
-            if !out.contains(&s) {
-                out.push(s);
+            if !out.iter().any(|o| o.0 == s) {
+                out.push((s, *n));
             }
         }
     }

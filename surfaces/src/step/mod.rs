@@ -49,5 +49,5 @@ mod topology;
 mod units;
 
 pub use error::ImportError;
-pub use model::{import, ImportOptions, Imported};
+pub use model::{import, ImportOptions, Imported, Solid};
 pub use part21::{parse, Entity, Exchange, Instance, Value};

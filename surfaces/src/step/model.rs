@@ -66,6 +66,8 @@ use std::collections::{HashMap, HashSet};
 pub struct ImportOptions {
     /// Skip faces of unsupported geometry (listed in [`Imported::skipped`]) instead of failing.
     pub skip_unsupported: bool,
+    /// Read only the solids this selects (see [`ImportOptions::solid`]); all when `None`.
+    pub solid: Option<String>,
 }
 
 impl ImportOptions {
@@ -74,6 +76,35 @@ impl ImportOptions {
         self.skip_unsupported = true;
         self
     }
+
+    /// Only the solids `selector` picks among the file's [`Imported::solids`]: its number in
+    /// that list (from 1), or a path of placement names (`wheel-2`, `axle/wheel-2`: that
+    /// component and everything placed in it), or the name of the solid's own item. The faces
+    /// keep the ids they have when the whole file is read.
+    pub fn solid(mut self, selector: impl Into<String>) -> Self {
+        self.solid = Some(selector.into());
+        self
+    }
+}
+
+/// One solid of an imported file, placed ([`Imported::solids`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Solid {
+    /// Its number in the file's list, from 1.
+    pub index: usize,
+    /// The names of the placements from the root to it, joined by `/` (empty at the root).
+    pub path: String,
+    /// The name of its item (MANIFOLD_SOLID_BREP, BREP_WITH_VOIDS, SHELL_BASED_SURFACE_MODEL).
+    pub name: String,
+    /// The item's instance number.
+    pub instance: u64,
+    /// Where it is placed: root frame ← its representation's frame (millimetres).
+    pub placement: SE3<f64>,
+    /// How many faces it has in the file.
+    pub faces: usize,
+    /// Whether it was read (the options' [`ImportOptions::solid`] selects it, or there is none).
+    pub selected: bool,
 }
 
 /// The result of [`import`].
@@ -100,6 +131,9 @@ pub struct Imported {
     /// How many edge uses the faces' loops have (the others are the 3-D edges projected onto
     /// the surface).
     pub edge_uses: usize,
+    /// The file's solids, each at its placement (a component placed twice is two solids), in
+    /// the order of the product tree.
+    pub solids: Vec<Solid>,
 }
 
 /// Imports the faces of every solid and shell of `x` as a model named `name`: the solids of
@@ -133,14 +167,15 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
                 // Loose shells.
                 for (n, i) in &x.instances {
                     if i.part("CLOSED_SHELL").is_some() || i.part("OPEN_SHELL").is_some() {
-                        shells.push(*n);
+                        shells.push((*n, *n));
                     }
                 }
             }
             shells
                 .into_iter()
-                .map(|shell| PlacedShell {
+                .map(|(shell, solid)| PlacedShell {
                     shell,
+                    solid,
                     frame: SE3::identity(),
                     path: Vec::new(),
                     units: None,
@@ -198,6 +233,8 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
             }
         }
     }
+    let (mut solids, solid_of) = solids_of(&probe, &placed, uses.iter().map(|u| u.shell));
+    select(&mut solids, options.solid.as_deref())?;
     if uses.is_empty() {
         return Err(ImportError {
             instance: None,
@@ -229,6 +266,9 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
     let (mut edges_from_pcurves, mut edge_uses) = (0, 0);
     let stated = uncertainty(x);
     for u in &uses {
+        if !solids[solid_of[u.shell]].selected {
+            continue;
+        }
         let f = u.face;
         let s = &placed[u.shell];
         let (length, angle) = s.units.clone().unwrap_or_else(|| file_units.clone());
@@ -297,5 +337,98 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         unit: file_units.0,
         edges_from_pcurves,
         edge_uses,
+        solids,
+    })
+}
+
+/// The solids of the placed shells (a solid per item and placement, in order) with the face
+/// count of each from the shells of the face uses `uses`, and the solid of each placed shell.
+fn solids_of(
+    r: &Reader<'_>,
+    placed: &[PlacedShell],
+    uses: impl Iterator<Item = usize>,
+) -> (Vec<Solid>, Vec<usize>) {
+    let mut solids: Vec<Solid> = Vec::new();
+    let mut solid_of = Vec::with_capacity(placed.len());
+    for s in placed {
+        let path = s.path.join("/");
+        let k = solids
+            .iter()
+            .position(|o| o.instance == s.solid && o.path == path && o.placement == s.frame)
+            .unwrap_or_else(|| {
+                let name = r
+                    .get(s.solid)
+                    .ok()
+                    .and_then(|i| i.parts.first())
+                    .and_then(|e| e.params.first())
+                    .and_then(Value::as_str)
+                    .unwrap_or("")
+                    .to_string();
+                solids.push(Solid {
+                    index: solids.len() + 1,
+                    path,
+                    name,
+                    instance: s.solid,
+                    placement: s.frame,
+                    faces: 0,
+                    selected: true,
+                });
+                solids.len() - 1
+            });
+        solid_of.push(k);
+    }
+    for shell in uses {
+        solids[solid_of[shell]].faces += 1;
+    }
+    (solids, solid_of)
+}
+
+/// Marks the solids `selector` picks ([`ImportOptions::solid`]); an error listing the solids
+/// when it picks none.
+fn select(solids: &mut [Solid], selector: Option<&str>) -> Result<(), ImportError> {
+    let Some(sel) = selector else {
+        return Ok(());
+    };
+    let sel = sel.trim().trim_matches('/');
+    let by_index = sel.parse::<usize>().ok();
+    for s in solids.iter_mut() {
+        s.selected = by_index == Some(s.index)
+            || (by_index.is_none()
+                && !sel.is_empty()
+                && (s.path == sel
+                    || s.path.starts_with(&format!("{sel}/"))
+                    || s.path.ends_with(&format!("/{sel}"))
+                    || s.name == sel));
+    }
+    if solids.iter().any(|s| s.selected) {
+        return Ok(());
+    }
+    let listed: Vec<String> = solids
+        .iter()
+        .take(20)
+        .map(|s| {
+            let mut t = format!("{}", s.index);
+            if !s.path.is_empty() {
+                t += &format!(" '{}'", s.path);
+            }
+            if !s.name.is_empty() {
+                t += &format!(" ({})", s.name);
+            }
+            t
+        })
+        .collect();
+    let more = if solids.len() > 20 {
+        format!(", … ({} in all)", solids.len())
+    } else {
+        String::new()
+    };
+    Err(ImportError {
+        instance: None,
+        face: None,
+        message: format!(
+            "no solid matches --solid '{sel}': give a number from 1 to {}, a placement path or a solid's name; the file's solids: {}{more} (`cas model info FILE` lists them)",
+            solids.len(),
+            listed.join(", ")
+        ),
     })
 }

@@ -1,6 +1,6 @@
 """Two placements of one box, written by OpenCASCADE's XCAF STEP writer (PyPI cadquery-ocp).
 
-    python3 make_assembly.py      # writes two-boxes.step and two-boxes-reversed.step here
+    python3 make_assembly.py      # writes two-boxes.step, two-boxes-reversed.step, one-box.step
 
 The box is [0,10]x[0,20]x[0,30] mm. Occurrence 1 translates it by (100, 0, 0); occurrence 2
 turns it 90 degrees about +z, then translates it by (0, 50, 5). The tests compute the distance
@@ -12,12 +12,16 @@ is the assembly and rep_2 the component, transform_item_1 is the placement of th
 the assembly but listed among the component's items, and transform_item_2 an identity placement
 listed among the assembly's: only the items' positions in ITEM_DEFINED_TRANSFORMATION, read with
 the representations' positions, give the placement.
+
+one-box.step is occurrence 2 exported alone: the box moved to its placement, as one part.
 """
 import math
 import os
 import re
 
+from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
 from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox
+from OCP.STEPControl import STEPControl_Writer
 from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt, gp_Trsf, gp_Vec
 from OCP.STEPCAFControl import STEPCAFControl_Writer
 from OCP.STEPControl import STEPControl_AsIs
@@ -48,6 +52,10 @@ def main():
     path = os.path.join(HERE, "two-boxes.step")
     writer.Write(path)
     reverse(path, os.path.join(HERE, "two-boxes-reversed.step"))
+    alone = STEPControl_Writer()
+    moved = BRepBuilderAPI_Transform(BRepPrimAPI_MakeBox(10.0, 20.0, 30.0).Shape(), shift * turn, True)
+    alone.Transfer(moved.Shape(), STEPControl_AsIs)
+    alone.Write(os.path.join(HERE, "one-box.step"))
 
 
 def reverse(src, dst):

@@ -38,7 +38,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         )));
     }
     let options = check::run_options(&a)?;
-    let model = load_model(&a.input.model)?;
+    let model = load_model(&a.input.model, a.input.solid.as_deref())?;
     let measurements = load_scan_points(&a.input.points, a.format)?;
     let problem = Problem::new(model, &measurements)
         .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
