@@ -165,9 +165,33 @@ fn cone(c: &Cone, q: &Vector3<f64>) -> (f64, f64, Status) {
     (angle(q.y, q.x), t, Status::Unique)
 }
 
+/// The feet of `q` on a spindle torus's two tube circles in q's meridian plane (q's side, then
+/// the other side u + π): each a local minimum of the distance, the nearer the closed form's.
+/// A face on one part of the spindle may hold either (`None` when q is on the axis).
+pub fn spindle_feet(t: &Torus, q: &Vector3<f64>) -> Option<[(f64, f64); 2]> {
+    let rho = q.xy().norm();
+    if rho == 0.0 {
+        return None;
+    }
+    let own = (angle(q.y, q.x), angle(q.z, rho - t.major_radius()));
+    let other = (angle(-q.y, -q.x), angle(q.z, -(rho + t.major_radius())));
+    Some([own, other])
+}
+
 fn torus(t: &Torus, q: &Vector3<f64>) -> (f64, f64, Status) {
     let rho = q.xy().norm();
     let (dr, dz) = (rho - t.major_radius(), q.z);
+    // A spindle torus: in the meridian plane of q the surface is the tube circle of q's side
+    // and that of the other side (u + π), which crosses the axis; inside q's circle the other
+    // one can be nearer.
+    if t.is_spindle() && rho > 0.0 {
+        let (near, far) = (dr.hypot(dz), (rho + t.major_radius()).hypot(dz));
+        let r = t.minor_radius();
+        if (far - r).abs() < (near - r).abs() {
+            let u = angle(-q.y, -q.x);
+            return (u, angle(dz, -(rho + t.major_radius())), Status::Unique);
+        }
+    }
     let unique_u = rho > 0.0;
     let unique_v = dr != 0.0 || dz != 0.0;
     let u = if unique_u { angle(q.y, q.x) } else { 0.0 };
@@ -250,4 +274,67 @@ fn largest_cubic_root(a: f64, b: f64, s0: f64) -> f64 {
         }
     };
     newton(start, 4).0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::closed_form;
+    use nalgebra::Vector3;
+    use surfaces::analytic::Torus;
+    use surfaces::{AnySurface, Surface};
+
+    /// The distance from q to the torus by brute force: a 2000 × 2000 grid of (u, v), then the
+    /// best cell refined by a 200 × 200 grid around it.
+    fn brute(t: &AnySurface, q: &Vector3<f64>) -> f64 {
+        let tau = std::f64::consts::TAU;
+        let mut best = (f64::INFINITY, 0.0, 0.0);
+        let n = 2000;
+        for i in 0..n {
+            for j in 0..n {
+                let (u, v) = (tau * i as f64 / n as f64, tau * j as f64 / n as f64);
+                let d = (t.point(u, v) - q).norm();
+                if d < best.0 {
+                    best = (d, u, v);
+                }
+            }
+        }
+        let h = tau / n as f64;
+        let (_, u0, v0) = best;
+        for i in 0..=200 {
+            for j in 0..=200 {
+                let (u, v) = (
+                    u0 + h * (i as f64 / 100.0 - 1.0),
+                    v0 + h * (j as f64 / 100.0 - 1.0),
+                );
+                best.0 = best.0.min((t.point(u, v) - q).norm());
+            }
+        }
+        best.0
+    }
+
+    /// Spindle tori (minor ≥ major, as STEP files carry them): the closed-form foot is the
+    /// nearest point, inside the lemon (where the far side's tube is nearer), in the apple,
+    /// outside and near the cusps, against a brute-force search.
+    #[test]
+    fn spindle_torus_feet_are_nearest() {
+        for (major, minor) in [(0.32, 2.0), (1.0, 1.5), (1.0, 1.0)] {
+            let t = AnySurface::Torus(Torus::new(major, minor).unwrap());
+            for q in [
+                Vector3::new(0.1, 0.05, 0.3),
+                Vector3::new(0.0, 0.4, -0.2),
+                Vector3::new(0.9, -0.3, 0.5),
+                Vector3::new(2.5, 0.2, 0.1),
+                Vector3::new(0.05, 0.0, 1.9),
+                Vector3::new(-1.2, 0.7, -1.1),
+            ] {
+                let (u, v, _) = closed_form(&t, &q).unwrap();
+                let d = (t.point(u, v) - q).norm();
+                let b = brute(&t, &q);
+                assert!(
+                    d <= b + 1e-9 && d >= b - 1e-6,
+                    "R {major} r {minor} q {q:?}: closed form {d}, brute force {b}"
+                );
+            }
+        }
+    }
 }

@@ -183,8 +183,8 @@ impl HomeSurface {
     /// The nearest interior local minimum of the distance inside the loops of a bounded freeform
     /// face (B-spline, swept or custom surface) nearer than `reach` (the boundary's distance):
     /// Newton from the seeds of the reference grid (or the section or meridian samples) that lie
-    /// inside the loops; none on analytic surfaces, whose one interior minimum the closed form
-    /// finds.
+    /// inside the loops, or from both feet of a spindle torus; none on the other analytic
+    /// surfaces, whose one interior minimum the closed form finds.
     fn interior_minimum(
         &self,
         q: &Vector3<f64>,
@@ -192,17 +192,25 @@ impl HomeSurface {
         reach: f64,
     ) -> Option<Refined> {
         let surface = self.face.surface();
-        if !matches!(
-            surface,
-            AnySurface::Nurbs(_)
-                | AnySurface::Extrusion(_)
-                | AnySurface::Revolution(_)
-                | AnySurface::Custom(_)
-        ) {
+        let ql = self.to_local.act_point(q);
+        // A spindle torus has two: the feet on both tube circles of q's meridian plane.
+        let spindle = match surface {
+            AnySurface::Torus(t) if t.is_spindle() => crate::closed_form::spindle_feet(t, &ql),
+            _ => None,
+        };
+        if spindle.is_none()
+            && !matches!(
+                surface,
+                AnySurface::Nurbs(_)
+                    | AnySurface::Extrusion(_)
+                    | AnySurface::Revolution(_)
+                    | AnySurface::Custom(_)
+            )
+        {
             return None;
         }
-        let ql = self.to_local.act_point(q);
         let mut seeds = self.custom_seeds(&ql);
+        seeds.extend(spindle.into_iter().flatten());
         if let (true, Some(s)) = (
             matches!(surface, AnySurface::Nurbs(_) | AnySurface::Custom(_)),
             self.samples(),

@@ -208,3 +208,9 @@ fn inventor_quasi_uniform_b_splines_and_closed_b_spline_cylinders() {
 fn solidworks_loops_closed_within_the_writers_tolerance() {
     check("vhw__V0-Umbilical_STLs_V0.2_V0.2_Toolhead_PCB_Mount.STEP");
 }
+
+/// EUCLID Designer: spindle tori (minor radius 2.0 mm, major 0.32 and 1.13), once skipped.
+#[test]
+fn euclid_spindle_tori() {
+    check("occt__r103ec.stp");
+}

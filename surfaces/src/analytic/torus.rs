@@ -1,12 +1,16 @@
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::limits::positive;
 use crate::surface::{Derivatives, Domain, Interval, Surface};
 use core::f64::consts::TAU;
 use lie::Subalgebra;
 use nalgebra::Vector3;
 
-/// The torus about the local z-axis with major radius R and minor radius r < R:
+/// The torus about the local z-axis with major radius R and minor radius r:
 /// ψ(u, v) = ((R + r cos v) cos u, (R + r cos v) sin u, r sin v); natural normal outward.
+/// A ring torus has r < R; a horn or spindle torus (r ≥ R, as STEP's TOROIDAL_SURFACE and
+/// DEGENERATE_TOROIDAL_SURFACE allow) crosses its axis where R + r cos v = 0: its outer
+/// "apple" is R + r cos v ≥ 0, the inner "lemon" the rest (there `normal` is the direction
+/// away from the tube's centre circle, the opposite of ψ_u × ψ_v).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Torus {
     major: f64,
@@ -14,17 +18,17 @@ pub struct Torus {
 }
 
 impl Torus {
-    /// A ring torus, 0 < minor < major.
+    /// A torus of positive radii: a ring torus when minor < major, else a horn or spindle
+    /// torus.
     pub fn new(major: f64, minor: f64) -> Result<Self> {
         let major = positive("torus major radius", major)?;
         let minor = positive("torus minor radius", minor)?;
-        if minor >= major {
-            return Err(Error::Invalid {
-                what: "torus minor radius",
-                message: format!("must be smaller than the major radius {major}, got {minor} (spindle tori are not supported)"),
-            });
-        }
         Ok(Self { major, minor })
+    }
+
+    /// Whether the torus crosses its axis (minor ≥ major: a horn or spindle torus).
+    pub fn is_spindle(&self) -> bool {
+        self.minor >= self.major
     }
     /// R.
     pub fn major_radius(&self) -> f64 {

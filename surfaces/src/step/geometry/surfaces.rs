@@ -50,6 +50,7 @@ pub(crate) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
                 "CONICAL_SURFACE",
                 "SPHERICAL_SURFACE",
                 "TOROIDAL_SURFACE",
+                "DEGENERATE_TOROIDAL_SURFACE",
             ],
         )
         .map_err(|_| {
@@ -79,7 +80,9 @@ pub(crate) fn surface(r: &Reader<'_>, s: u64) -> R<(String, Placed)> {
             g,
             map(a, a, 0.0, [true, true]),
         ),
-        "TOROIDAL_SURFACE" => (
+        // DEGENERATE_TOROIDAL_SURFACE (minor ≥ major): its `select_outer` names the part of the
+        // spindle its faces lie on; the face's loops trim it to that part.
+        "TOROIDAL_SURFACE" | "DEGENERATE_TOROIDAL_SURFACE" => (
             AnySurface::Torus(Torus::new(r.length(s, p, 2)?, r.length(s, p, 3)?).map_err(bad)?),
             g,
             map(a, a, 0.0, [true, true]),
