@@ -12,6 +12,8 @@ use crate::step::geometry::surfaces::surface;
 use crate::step::part21::Value;
 use crate::step::reader::{Reader, R};
 use crate::surface::Surface;
+use lie::SE3;
+use nalgebra::Vector3;
 
 /// One face: its surface, placement, orientation and loops; its STEP surface type and area.
 ///
@@ -33,11 +35,8 @@ pub(crate) fn face(
     let bounds = r.list(f, p, 1)?;
     let surface_ref = r.reference(f, p, 2)?;
     let (ty, placed) = surface(r, surface_ref)?;
-    let (surface, placement, uv_map) = (placed.surface, placed.placement, placed.uv);
-    // The face's normal against the natural normal of this crate's surface.
-    let same_sense = (r.boolean(f, p, 3)? != placed.reversed) != r.flip;
-    let local = placement.inverse();
-    let (period_u, period_v) = periods(&surface.domain());
+    let (surface, mut placement, mut uv_map) = (placed.surface, placed.placement, placed.uv);
+    let mut reversed = placed.reversed;
     let mut raws = Vec::new();
     for b in bounds {
         raws.extend(read_loop(r, f, b, surface_ref)?);
@@ -45,6 +44,24 @@ pub(crate) fn face(
     if raws.is_empty() {
         return Err(r.err(Some(f), "the face has no edge loop"));
     }
+    // A CONICAL_SURFACE is both nappes: a face beyond the apex (EUCLID writes them) lies on
+    // the other one, this crate's cone turned half a turn about its x-axis. There the file's
+    // normal ψ_u × ψ_v points towards the axis (its radius R + v sin α is negative), against
+    // this cone's outward one, and the file's (u, v) run otherwise (its pcurves are not read).
+    if let AnySurface::Cone(_) = surface {
+        let first = placement.inverse_act_point(&raws[0].edges[0].point(0.0));
+        if first.z < -1e-9 * (1.0 + first.norm()) {
+            placement = placement
+                * SE3::from_axis_angle(&Vector3::x(), core::f64::consts::PI, Vector3::zeros())
+                    .map_err(|e| r.err(Some(f), e.to_string()))?;
+            reversed = !reversed;
+            uv_map = None;
+        }
+    }
+    // The face's normal against the natural normal of this crate's surface.
+    let same_sense = (r.boolean(f, p, 3)? != reversed) != r.flip;
+    let local = placement.inverse();
+    let (period_u, period_v) = periods(&surface.domain());
     let on = OnSurface {
         f,
         surface: &surface,
@@ -80,6 +97,24 @@ pub(crate) fn face(
             return Err(r.err(Some(l.n), "the loop runs round the surface's v direction, or more than once round u, without a seam edge: not supported yet"));
         }
         turns.push(ku);
+    }
+    // A spindle torus: faces on its outer part (the apple, R + r cos v > 0) that do not hold
+    // its cusps; the cusps and the inner part (the lemon, where the area element changes sign)
+    // are not read yet.
+    if let AnySurface::Torus(t) = &surface {
+        if t.is_spindle() {
+            let lemon = base.iter().flatten().any(|[_, v]| {
+                t.major_radius() + t.minor_radius() * v.cos() < 1e-9 * t.minor_radius()
+            });
+            // (An odd number of loops round u: the face holds a pole, here a cusp.)
+            let cusp = turns.iter().filter(|k| **k != 0.0).count() % 2 == 1;
+            if lemon || cusp {
+                return Err(r.err(
+                    Some(f),
+                    "a face of a spindle torus (minor radius above the major) that holds its cusp on the axis or lies on its inner part is not supported yet",
+                ));
+            }
+        }
     }
     let (level, shift) = closing_level(r, f, &surface, same_sense, &raws, &base, &turns, period_v)?;
     // A loop's polygon shifted and closed; the closing sides in `pieces` steps each (the
