@@ -464,6 +464,23 @@ fn unsupported_faces_are_named_or_skipped() {
         err.contains("--skip-unsupported") && err.contains("in face #"),
         "{err}"
     );
+    // Every --model command takes --skip-unsupported: the deviations of a point from the faces
+    // that are read, the skipped ones listed on stderr.
+    let pts = temp("p.csv", "x,y,z\n10,10,10\n");
+    let dev = [
+        "deviations",
+        "--model",
+        path,
+        "--points",
+        pts.to_str().unwrap(),
+    ];
+    assert_eq!(cas(&dev).status.code(), Some(2));
+    let out = cas(&[&dev[..], &["--skip-unsupported", "--json"]].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert_eq!(err.matches("skipped:").count(), 4, "{err}");
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["points"].as_array().unwrap().len(), 1, "{j}");
     let j = cas_json(&["model", "info", path, "--skip-unsupported", "--json"]);
     assert_eq!(j["faces"].as_array().unwrap().len(), 2);
     assert_eq!(j["skipped"].as_array().unwrap().len(), 4);

@@ -77,6 +77,10 @@ pub struct Inputs {
     /// placement names, or a solid's name).
     #[arg(long, value_name = "SELECTOR")]
     pub solid: Option<String>,
+    /// A STEP model: skip the faces of unsupported geometry (listed on stderr) instead of
+    /// failing.
+    #[arg(long)]
+    pub skip_unsupported: bool,
 }
 
 /// `--symmetry`: derive G0 from the measured faces, or localize on all of SE(3).

@@ -13,7 +13,7 @@
 
 use super::args::FormatArg;
 use super::streams::{print, Failure, Streams};
-use crate::io::files::{load_model, load_pose, load_scan_points};
+use crate::io::files::{import_options, load_model, load_pose, load_scan_points};
 use lie::SE3;
 use std::fmt::Write as _;
 
@@ -27,6 +27,10 @@ pub struct Args {
     /// placement names, or a solid's name).
     #[arg(long, value_name = "SELECTOR")]
     solid: Option<String>,
+    /// A STEP model: skip the faces of unsupported geometry (listed on stderr) instead of
+    /// failing.
+    #[arg(long)]
+    skip_unsupported: bool,
     /// The points (machine frame): CSV with x,y,z and optionally face; PLY; XYZ.
     #[arg(long)]
     points: String,
@@ -53,7 +57,10 @@ struct Row {
 
 /// Runs `cas deviations`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let model = load_model(&a.model, a.solid.as_deref())?;
+    let model = load_model(
+        &a.model,
+        &import_options(a.solid.as_deref(), a.skip_unsupported),
+    )?;
     let ms = load_scan_points(&a.points, a.format)?;
     if ms.is_empty() {
         return Err(Failure::input(format!("{}: no points", a.points)));

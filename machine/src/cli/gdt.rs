@@ -4,7 +4,7 @@
 //! printing), 2 for a bad specification (the message names the datum or control and what to do).
 
 use super::streams::{print, print_json, Failure, Streams};
-use crate::io::files::{load_model, load_points, read_file};
+use crate::io::files::{import_options, load_model, load_points, read_file};
 use lie::{Twist, SE3};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -61,7 +61,10 @@ fn load_spec(a: &Args) -> Result<Spec, Failure> {
 
 /// Runs `cas gdt`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let model = load_model(&a.input.model, a.input.solid.as_deref())?;
+    let model = load_model(
+        &a.input.model,
+        &import_options(a.input.solid.as_deref(), a.input.skip_unsupported),
+    )?;
     let spec = load_spec(&a)?;
     let points = load_points(&a.input.points)?;
     let r = evaluate(&model, &points, &spec).map_err(|e| Failure::input(e.to_string()))?;

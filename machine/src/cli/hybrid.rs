@@ -9,7 +9,7 @@
 
 use super::args::{EnvelopmentArg, MethodArg};
 use super::streams::{print, print_json, Failure, Streams};
-use crate::io::files::{load_model, load_points, load_pose};
+use crate::io::files::{import_options, load_model, load_points, load_pose};
 use envelope::hybrid::{hybrid_with_options, FaceReport, HybridOptions, HybridResult};
 use envelope::strategies::EnvelopmentObjective;
 use lie::{Twist, SE3};
@@ -102,7 +102,10 @@ struct HybridJson<'a> {
 
 /// Runs `cas hybrid`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let m = load_model(&a.input.model, a.input.solid.as_deref())?;
+    let m = load_model(
+        &a.input.model,
+        &import_options(a.input.solid.as_deref(), a.input.skip_unsupported),
+    )?;
     let measurements = load_points(&a.input.points)?;
     let problem = Problem::new(m, &measurements)
         .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;

@@ -9,7 +9,7 @@
 
 use super::args::MethodArg;
 use super::streams::{print, print_json, Failure, Streams};
-use crate::io::files::{load_model, load_points};
+use crate::io::files::{import_options, load_model, load_points};
 use envelope::engine::SlpOptions;
 use envelope::hybrid::{Method, StageRun};
 use lie::SE3;
@@ -52,7 +52,10 @@ fn settled(s: &StageRun) -> bool {
 
 /// Runs `cas inspect`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let m = load_model(&a.input.model, a.input.solid.as_deref())?;
+    let m = load_model(
+        &a.input.model,
+        &import_options(a.input.solid.as_deref(), a.input.skip_unsupported),
+    )?;
     let finished: Vec<localize::Measurement> = load_points(&a.input.points)?
         .into_iter()
         .filter(|p| {

@@ -3,7 +3,7 @@
 //! frame of the pose estimate, or the model frame without one.
 
 use super::streams::{print, Failure, Streams};
-use crate::io::files::{load_model, load_pose};
+use crate::io::files::{import_options, load_model, load_pose};
 use crate::plan::{face_plan, Sampling};
 use std::fmt::Write as _;
 
@@ -17,6 +17,10 @@ pub struct Args {
     /// placement names, or a solid's name).
     #[arg(long, value_name = "SELECTOR")]
     solid: Option<String>,
+    /// A STEP model: skip the faces of unsupported geometry (listed on stderr) instead of
+    /// failing.
+    #[arg(long)]
+    skip_unsupported: bool,
     /// The face id.
     #[arg(long)]
     face: String,
@@ -56,7 +60,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             crate::io::MAX_COORDINATE
         )));
     }
-    let m = load_model(&a.model, a.solid.as_deref())?;
+    let m = load_model(
+        &a.model,
+        &import_options(a.solid.as_deref(), a.skip_unsupported),
+    )?;
     let index = m.face_index(&a.face).ok_or_else(|| {
         Failure::input(format!(
             "{}: no face '{}'; its faces are {}",

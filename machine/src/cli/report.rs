@@ -5,7 +5,7 @@
 //! `status`, when present, go into the page's summary.
 
 use super::streams::{Failure, Streams};
-use crate::io::files::{load_model, load_points, read_file};
+use crate::io::files::{import_options, load_model, load_points, read_file};
 use crate::io::parse_pose;
 use crate::report::Report;
 use localize::Problem;
@@ -42,7 +42,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             a.confidence
         )));
     }
-    let model = load_model(&a.input.model, a.input.solid.as_deref())?;
+    let model = load_model(
+        &a.input.model,
+        &import_options(a.input.solid.as_deref(), a.input.skip_unsupported),
+    )?;
     let points = load_points(&a.input.points)?;
     let text = read_file(&a.transform)?;
     let pose = parse_pose(&text, &a.transform)?;

@@ -5,6 +5,7 @@ use super::error::InputError;
 use super::{parse_cloud, parse_ply, parse_points, parse_pose, parse_scan_points, parse_spec};
 use lie::SE3;
 use localize::Measurement;
+use surfaces::step::ImportOptions;
 use surfaces::{catalog, Model};
 use tolerance::gdt::Spec;
 
@@ -52,10 +53,11 @@ pub fn read_file(path: &str) -> Result<String, InputError> {
 
 /// A model file (model JSON, or STEP by its extension `.step`/`.stp` with the sidecar
 /// `PART.step.json` when present), or the name of a catalog model when no such file exists;
-/// of a STEP file, only the solids `solid` selects (`--solid`) when given.
-pub fn load_model(arg: &str, solid: Option<&str>) -> Result<Model, InputError> {
+/// a STEP file read with `options` (`--solid`, `--skip-unsupported`: the skipped faces are
+/// listed on stderr).
+pub fn load_model(arg: &str, options: &ImportOptions) -> Result<Model, InputError> {
     let step = super::step::is_step(arg);
-    if let (Some(sel), false) = (solid, step) {
+    if let (Some(sel), false) = (&options.solid, step) {
         return Err(InputError::new(
             arg,
             0,
@@ -66,19 +68,31 @@ pub fn load_model(arg: &str, solid: Option<&str>) -> Result<Model, InputError> {
         return Model::catalog(arg).map_err(|e| InputError::new(arg, 0, e.to_string()));
     }
     if step {
-        let mut options = surfaces::step::ImportOptions::default();
-        if let Some(sel) = solid {
-            options = options.solid(sel);
+        let imported = load_step(arg, options)?;
+        for k in &imported.skipped {
+            eprintln!("cas: skipped: {k}");
         }
-        return Ok(load_step(arg, &options)?.model);
+        return Ok(imported.model);
     }
     Model::from_json_str(&read_file(arg)?).map_err(|e| InputError::new(arg, 0, e.to_string()))
+}
+
+/// The import options of `--solid` and `--skip-unsupported`.
+pub fn import_options(solid: Option<&str>, skip_unsupported: bool) -> ImportOptions {
+    let mut o = ImportOptions::default();
+    if let Some(s) = solid {
+        o = o.solid(s);
+    }
+    if skip_unsupported {
+        o = o.skipping_unsupported();
+    }
+    o
 }
 
 /// A STEP file and its sidecar `PART.step.json` when present.
 pub fn load_step(
     path: &str,
-    options: &surfaces::step::ImportOptions,
+    options: &ImportOptions,
 ) -> Result<surfaces::step::Imported, InputError> {
     let bytes = std::fs::read(path).map_err(|e| cannot_read(path, e))?;
     let side_path = format!("{path}.json");

@@ -66,7 +66,7 @@ pub fn read_step(
             e2.instance = None;
         }
         let hint = if e.message.contains("not supported") && !options.skip_unsupported {
-            format!("; `cas model import {path} --skip-unsupported` lists this face and writes the model of the others")
+            format!("; --skip-unsupported reads the model without it (and `cas model import {path} --skip-unsupported` lists the skipped faces and writes the model of the others)")
         } else {
             String::new()
         };

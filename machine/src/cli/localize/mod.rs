@@ -21,7 +21,7 @@ mod print;
 
 use super::streams::{Failure, Streams};
 use crate::cli::output::RobustJson;
-use crate::io::files::{load_model, load_scan_points};
+use crate::io::files::{import_options, load_model, load_scan_points};
 pub use args::Args;
 use check::Check;
 use localize::{LockFrame, Problem};
@@ -38,7 +38,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         )));
     }
     let options = check::run_options(&a)?;
-    let model = load_model(&a.input.model, a.input.solid.as_deref())?;
+    let model = load_model(
+        &a.input.model,
+        &import_options(a.input.solid.as_deref(), a.input.skip_unsupported),
+    )?;
     let measurements = load_scan_points(&a.input.points, a.format)?;
     let problem = Problem::new(model, &measurements)
         .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
