@@ -447,3 +447,58 @@ fn a_step_surface_that_is_not_a_surface_is_called_corrupt_not_unsupported() {
         ],
     );
 }
+
+/// Labels are never dropped in silence: a labelled CSV read with `--format xyz` is refused (its
+/// points would be homed to whatever face is nearest), and `cas fit` of rows of several faces
+/// without `--face` names them.
+#[test]
+fn labels_are_not_dropped() {
+    let labelled = temp("l.csv", "x,y,z,face\n1,2,3,plane1\n4,5,6,plane1\n");
+    let out = cas(&[
+        "deviations",
+        "--model",
+        "workpiece-a",
+        "--points",
+        labelled.to_str().unwrap(),
+        "--format",
+        "xyz",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("leave out --format xyz") && err.contains("l.csv:1"),
+        "{err}"
+    );
+    let mixed = temp(
+        "m.csv",
+        "x,y,z,face\n0,0,0,a\n1,0,0,a\n0,1,0,a\n0,0,5,b\n1,0,5,b\n",
+    );
+    let out = cas(&[
+        "fit",
+        "--element",
+        "plane",
+        "--points",
+        mixed.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("names 2 faces (a, b)") && err.contains("--face"),
+        "{err}"
+    );
+    let out = cas(&[
+        "fit",
+        "--element",
+        "plane",
+        "--points",
+        mixed.to_str().unwrap(),
+        "--face",
+        "a",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -25,6 +25,19 @@ fn is_header(line: &str) -> bool {
         .any(|t| t.parse::<f64>().is_err())
 }
 
+/// Whether the text is a CSV whose header names a `face` column (labelled points).
+pub fn has_face_column(text: &str) -> bool {
+    strip_bom(text)
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .is_some_and(|l| {
+            is_header(l)
+                && l.split(|c: char| c == ',' || c.is_whitespace())
+                    .any(|t| t.trim().eq_ignore_ascii_case("face"))
+        })
+}
+
 /// Parses points without faces; `file` names it in errors; `face` keeps only that face's rows
 /// (the file must then have a face column).
 pub fn parse_cloud(
@@ -83,6 +96,29 @@ fn csv_cloud(text: &str, file: &str, face: Option<&str>) -> Result<Vec<Vector3<f
             table.header_line,
             "--face selects rows by the face column, and this file has none",
         ));
+    }
+    // Rows of several faces and no --face: one element through all of them is no answer, and a
+    // scan read as XYZ would lose its labels.
+    if let (None, Some(k)) = (face, iface) {
+        let mut names: Vec<&str> = Vec::new();
+        for (_, cells) in &table.rows {
+            if !names.contains(&cells[k].as_str()) {
+                names.push(&cells[k]);
+            }
+        }
+        if names.len() > 1 {
+            let shown: Vec<String> = names.iter().take(4).map(|n| show(n)).collect();
+            return Err(InputError::new(
+                file,
+                table.header_line,
+                format!(
+                    "the face column names {} faces ({}{}): give --face ID to take one of them (cas fit), or leave out --format xyz so the labels are read (cas localize, cas deviations)",
+                    names.len(),
+                    shown.join(", "),
+                    if names.len() > 4 { ", …" } else { "" }
+                ),
+            ));
+        }
     }
     let mut out = Vec::with_capacity(table.rows.len());
     for (line, cells) in &table.rows {
@@ -200,7 +236,17 @@ mod tests {
             Vector3::new(-70.0, 8.0, 9.0),
         ];
         assert_eq!(parse_cloud(ds, "p.ds", None).unwrap(), want);
-        assert_eq!(parse_cloud(csv, "p.csv", None).unwrap(), want);
+        // Rows of two faces without --face: refused, naming them.
+        let e = parse_cloud(csv, "p.csv", None).unwrap_err().to_string();
+        assert!(
+            e.contains("names 2 faces (a, b)") && e.contains("--face"),
+            "{e}"
+        );
+        let one = "x,y,z,face\n1.5,2,3,a\n-70,8,9,a\n";
+        assert_eq!(
+            parse_cloud(one, "p.csv", None).unwrap(),
+            vec![want[0], want[2]]
+        );
         assert_eq!(
             parse_cloud(csv, "p.csv", Some("a")).unwrap(),
             vec![want[0], want[2]]

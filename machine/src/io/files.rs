@@ -126,7 +126,17 @@ pub fn load_scan_points(
     };
     Ok(match PointFormat::of(path, format) {
         PointFormat::Csv => parse_scan_points(&read_file(path)?, path)?,
-        PointFormat::Xyz => unlabelled(parse_cloud(&read_file(path)?, path, None)?),
+        PointFormat::Xyz => {
+            let text = read_file(path)?;
+            if super::cloud::has_face_column(&text) {
+                return Err(InputError::new(
+                    path,
+                    1,
+                    "--format xyz reads coordinates only, and this CSV labels its points with a face column: leave out --format xyz so each point is homed to its own face",
+                ));
+            }
+            unlabelled(parse_cloud(&text, path, None)?)
+        }
         PointFormat::Ply => {
             let bytes = std::fs::read(path).map_err(|e| cannot_read(path, e))?;
             unlabelled(parse_ply(&bytes, path)?)
