@@ -540,13 +540,20 @@ fn step_reader() {
     // OCCT corpus parts, mutated, through cas model info and cas deviations (import, loops,
     // areas, foot points on the bounded faces): the block with fillets and a chamfered bore,
     // the knob (a surface of revolution, B-spline intersection edges), the drilled freeform
-    // part (B-spline faces trimmed inside their box) and the offset faces.
+    // part (B-spline faces trimmed inside their box), the offset faces and an assembly placing
+    // one box twice (relationships, transformations, occurrence names).
     let d = dir("step");
     let mut rng = Rng::new(seed() + 29);
     let p = d.join("part.step");
     let pts = d.join("pts.xyz");
     std::fs::write(&pts, "30 20 25\n-5 -5 10\n30 20 10\n61 41 21\n0 0 12\n").unwrap();
-    for part in ["block-blends", "knob", "freeform-holed", "offsets"] {
+    for part in [
+        "block-blends",
+        "knob",
+        "freeform-holed",
+        "offsets",
+        "two-boxes-reversed",
+    ] {
         let text = std::fs::read_to_string(
             std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join(format!("../surfaces/tests/step/{part}.step")),

@@ -471,18 +471,24 @@ fn walk(
 /// every occurrence of a part alike) gives way to the occurrence's id when those are distinct,
 /// else to the placing instance (`#123`).
 fn distinct_names(group: &mut [Placement]) {
-    let count = |names: &[&str], n: &str| names.iter().filter(|&&m| m == n).count();
-    let names: Vec<String> = group.iter().map(|p| p.name.clone()).collect();
-    let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    let aliases: Vec<String> = group.iter().map(|p| p.alias.clone()).collect();
-    let aliases: Vec<&str> = aliases.iter().map(String::as_str).collect();
-    for p in group.iter_mut() {
-        if count(&names, &p.name) > 1 || p.name.is_empty() {
-            p.name = if !p.alias.is_empty() && count(&aliases, &p.alias) == 1 {
-                p.alias.clone()
-            } else {
-                format!("#{}", p.at)
-            };
+    let shared = |pick: fn(&Placement) -> &String, value: &String| {
+        group.iter().filter(|q| pick(q) == value).count() > 1
+    };
+    let renamed: Vec<Option<String>> = group
+        .iter()
+        .map(|p| {
+            (p.name.is_empty() || shared(|q| &q.name, &p.name)).then(|| {
+                if !p.alias.is_empty() && !shared(|q| &q.alias, &p.alias) {
+                    p.alias.clone()
+                } else {
+                    format!("#{}", p.at)
+                }
+            })
+        })
+        .collect();
+    for (p, name) in group.iter_mut().zip(renamed) {
+        if let Some(name) = name {
+            p.name = name;
         }
     }
 }
