@@ -216,45 +216,11 @@ fn euclid_spindle_tori() {
 }
 
 /// EUCLID's screw: cones whose faces lie beyond the apex of their CONICAL_SURFACE's placement
-/// (the other nappe; once "the trim box does not meet the surface's domain"), and two faces on
-/// a spindle torus that hold its cusp, refused by name (and skipped when asked). The cones'
-/// areas against OCCT's.
+/// (the other nappe; once "the trim box does not meet the surface's domain"), and the slotted
+/// dome of its head, three faces on the inner part (the lemon) of a spindle torus (minor radius
+/// 54.87 mm, major 8.25), once refused: their points lie on the tube circle of the meridian
+/// opposite theirs. Every face, OCCT's areas and distances.
 #[test]
-fn euclid_cones_beyond_their_apex() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/real-cad");
-    let file = "occt__screw.step";
-    let text = String::from_utf8_lossy(&std::fs::read(dir.join(file)).unwrap()).into_owned();
-    let x = parse(&text).unwrap();
-    let err = import(&x, file, &ImportOptions::default()).unwrap_err();
-    assert!(err.to_string().contains("spindle torus"), "{err}");
-    let imp = import(&x, file, &ImportOptions::default().skipping_unsupported()).unwrap();
-    assert_eq!(imp.skipped.len(), 2, "{:?}", imp.skipped);
-    let r: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join(format!("{file}.occt.json"))).unwrap(),
-    )
-    .unwrap();
-    let mut occt: Vec<f64> = r["faces"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|f| f["kind"] == "cone")
-        .map(|f| f["area"].as_f64().unwrap())
-        .collect();
-    let mut ours: Vec<f64> = imp
-        .surface_types
-        .iter()
-        .zip(&imp.areas)
-        .filter(|(t, _)| *t == "CONICAL_SURFACE")
-        .map(|(_, a)| *a)
-        .collect();
-    occt.sort_by(f64::total_cmp);
-    ours.sort_by(f64::total_cmp);
-    assert_eq!(ours.len(), occt.len());
-    assert!(!ours.is_empty());
-    for (a, b) in ours.iter().zip(&occt) {
-        assert!(
-            (a - b).abs() <= 5e-4 * b,
-            "a cone of area {a} where OCCT has {b}"
-        );
-    }
+fn euclid_cones_beyond_their_apex_and_a_lemon_dome() {
+    check("occt__screw.step");
 }

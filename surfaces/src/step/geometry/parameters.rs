@@ -23,7 +23,21 @@ pub(crate) fn parameters(
         AnySurface::Cylinder(_) => [ang(q.y, q.x), q.z],
         AnySurface::Cone(c) => [ang(q.y, q.x), q.z / c.half_angle().cos()],
         AnySurface::Sphere(_) => [ang(q.y, q.x), q.z.atan2(q.xy().norm())],
-        AnySurface::Torus(t) => [ang(q.y, q.x), q.z.atan2(q.xy().norm() - t.major_radius())],
+        AnySurface::Torus(t) => {
+            // On a spindle torus a point near the axis may lie on the inner part (the lemon)
+            // of the opposite meridian, u + π, where R + r cos v = −ρ: the tube circle it
+            // lies on decides.
+            let (rho, big, small) = (q.xy().norm(), t.major_radius(), t.minor_radius());
+            let off = |signed: f64| ((signed - big).hypot(q.z) - small).abs();
+            if t.is_spindle() && off(-rho) < off(rho) {
+                [
+                    (ang(q.y, q.x) + core::f64::consts::PI).rem_euclid(TAU),
+                    q.z.atan2(-rho - big).rem_euclid(TAU),
+                ]
+            } else {
+                [ang(q.y, q.x), q.z.atan2(rho - big)]
+            }
+        }
         AnySurface::Nurbs(n) => invert(n, q, prev, r.tolerance),
         AnySurface::Extrusion(e) => [
             invert_curve(e.curve(), &Vector3::new(q.x, q.y, 0.0), prev.map(|p| p[0])),

@@ -98,24 +98,6 @@ pub(crate) fn face(
         }
         turns.push(ku);
     }
-    // A spindle torus: faces on its outer part (the apple, R + r cos v > 0) that do not hold
-    // its cusps; the cusps and the inner part (the lemon, where the area element changes sign)
-    // are not read yet.
-    if let AnySurface::Torus(t) = &surface {
-        if t.is_spindle() {
-            let lemon = base.iter().flatten().any(|[_, v]| {
-                t.major_radius() + t.minor_radius() * v.cos() < 1e-9 * t.minor_radius()
-            });
-            // (An odd number of loops round u: the face holds a pole, here a cusp.)
-            let cusp = turns.iter().filter(|k| **k != 0.0).count() % 2 == 1;
-            if lemon || cusp {
-                return Err(r.err(
-                    Some(f),
-                    "a face of a spindle torus (minor radius above the major) that holds its cusp on the axis or lies on its inner part is not supported yet",
-                ));
-            }
-        }
-    }
     let (level, shift) = closing_level(r, f, &surface, same_sense, &raws, &base, &turns, period_v)?;
     // A loop's polygon shifted and closed; the closing sides in `pieces` steps each (the
     // area's integrands vary along them).
@@ -266,6 +248,63 @@ fn closing_level(
             .copied()
             .max_by(|a, b| level(a).total_cmp(&level(b)))
     };
+    // A spindle torus: a face lies on its outer part (the apple, |v| ≤ v_c with
+    // R + r cos v_c = 0) or on its inner part (the lemon, v_c ≤ v ≤ 2π − v_c), where the
+    // outward normal is −ψ_u × ψ_v (the face lies on the other side of its loops). A face
+    // with an odd number of loops round u holds a cusp on the axis, at the end of its part on
+    // its side; the band of an even number lies between its lowest and highest loops.
+    if let AnySurface::Torus(t) = surface {
+        if t.is_spindle() {
+            let v_c = (-t.major_radius() / t.minor_radius())
+                .clamp(-1.0, 1.0)
+                .acos();
+            let tau = core::f64::consts::TAU;
+            let slack = 1e-9;
+            let lemon = |v: f64| t.major_radius() + t.minor_radius() * v.cos() < 0.0;
+            let inner = base.iter().flatten().any(|p| lemon(p[1]));
+            let (low_end, high_end) = if inner { (v_c, tau - v_c) } else { (-v_c, v_c) };
+            // Every loop brought into its part's period (holes too: `close` shifts them).
+            for (i, uv) in base.iter().enumerate() {
+                let v0 = uv.first().map_or(0.0, |p| p[1]);
+                shift[i] = -tau * ((v0 - (low_end + high_end) / 2.0 + tau / 2.0) / tau).floor();
+            }
+            let inside = base.iter().enumerate().all(|(i, uv)| {
+                uv.iter().all(|p| {
+                    let v = p[1] + shift[i];
+                    v >= low_end - slack && v <= high_end + slack
+                })
+            });
+            if !inside {
+                return Err(r.err(
+                    Some(f),
+                    "a face of a spindle torus that crosses its cusps (from its outer part to its inner) is not supported yet",
+                ));
+            }
+            let above = |i: usize| face_above(i) != inner;
+            let Some(highest) = extreme(&shift, true) else {
+                return Ok((None, shift));
+            };
+            if round.len() % 2 == 1 {
+                let v = if above(highest) { high_end } else { low_end };
+                return Ok((Some(v), shift));
+            }
+            // (The complement of such a band would hold both cusps.)
+            let (Some(high), Some(low)) = (extreme(&shift, true), extreme(&shift, false)) else {
+                return Ok((None, shift));
+            };
+            if above(high) || !above(low) {
+                return Err(r.err(
+                    Some(f),
+                    "a face of a spindle torus that holds both its cusps is not supported yet",
+                ));
+            }
+            let top = base[high]
+                .iter()
+                .map(|p| p[1] + shift[high])
+                .fold(f64::NEG_INFINITY, f64::max);
+            return Ok((Some(top), shift));
+        }
+    }
     let Some(mut highest) = extreme(&shift, true) else {
         return Ok((None, shift));
     };
