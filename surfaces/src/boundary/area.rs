@@ -44,7 +44,15 @@ pub fn signed_area(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
     if let AnySurface::Nurbs(n) = s {
         // g = ‖ψ_u × ψ_v‖ depends on both: ∬ g du dv = ∮ M(u, v) dv with
         // M(u, v) = ∫ g(s, v) ds from the box's u_min to u (Gauss–Legendre on the knot spans).
-        let m: Vec<f64> = uv.iter().map(|&[u, v]| nurbs_strip(n, u, v)).collect();
+        // (Any start u_a gives the same area: the strips' difference h(v) integrates to zero
+        // round a closed loop. The loop's own smallest u, clamped into the box, spares the
+        // spans of the surface to its left.)
+        let d = n.domain().u;
+        let start = d.clamp(uv.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min));
+        let m: Vec<f64> = uv
+            .iter()
+            .map(|&[u, v]| nurbs_strip(n, start, u, v))
+            .collect();
         let k = uv.len();
         for i in 0..k {
             let j = (i + 1) % k;
@@ -83,11 +91,11 @@ fn wrap(t: f64, d: Interval) -> f64 {
     }
 }
 
-/// ∫ ‖ψ_u × ψ_v‖(s, v) ds from the domain's u_min to u: 4-point Gauss–Legendre on each knot
-/// span, each span split in 2. Along a closed direction u and v may be unwrapped beyond the
-/// domain (a loop round a closed surface): v is brought back into it, and u beyond it adds
+/// ∫ ‖ψ_u × ψ_v‖(s, v) ds from `start` (in the domain) to u: 4-point Gauss–Legendre on each
+/// knot span, each span split in 2. Along a closed direction u and v may be unwrapped beyond
+/// the domain (a loop round a closed surface): v is brought back into it, and u beyond it adds
 /// whole turns (the strip round the surface) to the strip of its remainder.
-fn nurbs_strip(n: &NurbsSurface, u: f64, v: f64) -> f64 {
+fn nurbs_strip(n: &NurbsSurface, start: f64, u: f64, v: f64) -> f64 {
     let d = n.domain();
     let v = if d.periodic_v { wrap(v, d.v) } else { v };
     if d.periodic_u && d.u.length() > 0.0 && !d.u.contains(u, 0.0) {
@@ -95,32 +103,38 @@ fn nurbs_strip(n: &NurbsSurface, u: f64, v: f64) -> f64 {
         let turns = ((u - d.u.min) / p).floor();
         let rest = (u - d.u.min - turns * p).clamp(0.0, p);
         if turns.is_finite() {
-            return turns * nurbs_strip(n, d.u.max, v) + nurbs_strip(n, d.u.min + rest, v);
+            return turns * strip(n, d.u.min, d.u.max, v) + strip(n, start, d.u.min + rest, v);
         }
     }
-    let u = d.u.clamp(u);
-    let mut cuts: Vec<f64> = n
-        .knots_u()
-        .iter()
-        .copied()
-        .filter(|k| *k > d.u.min && *k < u)
-        .collect();
-    cuts.dedup();
-    cuts.insert(0, d.u.min);
-    cuts.push(u);
+    strip(n, start, d.u.clamp(u), v)
+}
+
+/// ∫ ‖ψ_u × ψ_v‖(s, v) ds from a to b (both in the domain; negative when b < a).
+fn strip(n: &NurbsSurface, a: f64, b: f64, v: f64) -> f64 {
+    if b < a {
+        return -strip(n, b, a, v);
+    }
     let mut total = 0.0;
-    for w in cuts.windows(2) {
-        for k in 0..2 {
-            let (a, b) = (
-                w[0] + (w[1] - w[0]) * k as f64 / 2.0,
-                w[0] + (w[1] - w[0]) * (k + 1) as f64 / 2.0,
+    let mut from = a;
+    let knots = n.knots_u();
+    // The knots strictly between a and b, in order (the knot vector is sorted).
+    let first = knots.partition_point(|k| *k <= a);
+    for &k in knots[first..].iter().take_while(|k| **k < b).chain([&b]) {
+        if k <= from {
+            continue;
+        }
+        for half in 0..2 {
+            let (lo, hi) = (
+                from + (k - from) * half as f64 / 2.0,
+                from + (k - from) * (half + 1) as f64 / 2.0,
             );
             for (x, wt) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
-                let s = 0.5 * (a + b) + 0.5 * (b - a) * x;
+                let s = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x;
                 let der = n.derivatives(s, v);
-                total += wt * 0.5 * (b - a) * der.du.cross(&der.dv).norm();
+                total += wt * 0.5 * (hi - lo) * der.du.cross(&der.dv).norm();
             }
         }
+        from = k;
     }
     total
 }

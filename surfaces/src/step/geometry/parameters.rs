@@ -5,17 +5,25 @@ use crate::any::AnySurface;
 use crate::nurbs::{NurbsCurve, NurbsSurface};
 use crate::step::reader::{Reader, R};
 use crate::surface::Surface;
+use core::cell::OnceCell;
 use core::f64::consts::TAU;
 use nalgebra::Vector3;
 
+/// The coarse grid of a B-spline surface's points that seeds its point inversion, made once
+/// per face when first needed (every point of a loop whose continuation fails searches it).
+#[derive(Debug, Default)]
+pub(crate) struct SeedGrid(OnceCell<Vec<([f64; 2], Vector3<f64>)>>);
+
 /// The parameters (u, v) of a point `q` of the surface (local frame); `prev`, those of the
-/// previous point of a loop, seed the inversion of swept curves.
+/// previous point of a loop, seed the inversion of swept curves; `grid`, the face's seed
+/// grid (a fresh one when the caller keeps none).
 pub(crate) fn parameters(
     r: &Reader<'_>,
     f: u64,
     s: &AnySurface,
     q: &Vector3<f64>,
     prev: Option<[f64; 2]>,
+    grid: &SeedGrid,
 ) -> R<[f64; 2]> {
     let ang = |y: f64, x: f64| y.atan2(x).rem_euclid(TAU);
     Ok(match s {
@@ -38,7 +46,7 @@ pub(crate) fn parameters(
                 [ang(q.y, q.x), q.z.atan2(rho - big)]
             }
         }
-        AnySurface::Nurbs(n) => invert(n, q, prev, r.tolerance),
+        AnySurface::Nurbs(n) => invert(n, q, prev, r.tolerance, grid),
         AnySurface::Extrusion(e) => [
             invert_curve(e.curve(), &Vector3::new(q.x, q.y, 0.0), prev.map(|p| p[0])),
             q.z,
@@ -58,28 +66,41 @@ pub(crate) fn parameters(
 /// The parameters of the point of a B-spline surface nearest `q`: from `hint` (the previous
 /// sample of a loop) when Gauss–Newton steps from there converge onto the point (within 1e-6
 /// of the surface's size, or the file's tolerance `tol` mm: intersection edges lie within their
-/// tolerance of the surface), else the best of a 33 × 33 grid, then Gauss–Newton steps kept in
-/// the box.
-fn invert(n: &NurbsSurface, q: &Vector3<f64>, hint: Option<[f64; 2]>, tol: f64) -> [f64; 2] {
+/// tolerance of the surface), else the best of a 33 × 33 grid (`grid`, made once), then
+/// Gauss–Newton steps kept in the box.
+fn invert(
+    n: &NurbsSurface,
+    q: &Vector3<f64>,
+    hint: Option<[f64; 2]>,
+    tol: f64,
+    grid: &SeedGrid,
+) -> [f64; 2] {
     if let Some([u, v]) = hint {
         let (u, v, converged) = gauss_newton(n, q, u, v);
         if converged && (n.point(u, v) - q).norm() <= (1e-6 * (1.0 + n.size())).max(tol) {
             return [u, v];
         }
     }
-    let d = n.domain();
-    let k = 32;
-    let mut best = (d.u.min, d.v.min, f64::INFINITY);
-    for i in 0..=k {
-        for j in 0..=k {
-            let (u, v) = (
-                d.u.min + d.u.length() * i as f64 / k as f64,
-                d.v.min + d.v.length() * j as f64 / k as f64,
-            );
-            let e = (n.point(u, v) - q).norm_squared();
-            if e < best.2 {
-                best = (u, v, e);
+    let points = grid.0.get_or_init(|| {
+        let d = n.domain();
+        let k = 32;
+        let mut g = Vec::with_capacity((k + 1) * (k + 1));
+        for i in 0..=k {
+            for j in 0..=k {
+                let (u, v) = (
+                    d.u.min + d.u.length() * i as f64 / k as f64,
+                    d.v.min + d.v.length() * j as f64 / k as f64,
+                );
+                g.push(([u, v], n.point(u, v)));
             }
+        }
+        g
+    });
+    let mut best = (n.domain().u.min, n.domain().v.min, f64::INFINITY);
+    for ([u, v], p) in points {
+        let e = (p - q).norm_squared();
+        if e < best.2 {
+            best = (*u, *v, e);
         }
     }
     let (u, v, _) = gauss_newton(n, q, best.0, best.1);

@@ -17,7 +17,7 @@
 //! face's loops bound the surface), run backwards when its sense does not agree.
 
 use super::curves::bspline_curve;
-use super::parameters::parameters;
+use super::parameters::{parameters, SeedGrid};
 use super::placed::{Placed, UvMap};
 use crate::analytic::{Cone, Cylinder, Plane, Sphere, Torus};
 use crate::any::AnySurface;
@@ -256,7 +256,7 @@ fn reversed(
             continue;
         }
         let ql = g.inverse().act_point(q);
-        let [u, v] = parameters(r, s, surface, &ql, None)?;
+        let [u, v] = parameters(r, s, surface, &ql, None, &SeedGrid::default())?;
         let off = (surface.point(u, v) - ql).norm();
         if !(off <= 1e-6 * (1.0 + size + ql.norm())) {
             return Err(r.err(

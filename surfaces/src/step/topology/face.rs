@@ -68,6 +68,7 @@ pub(crate) fn face(
         local: &local,
         map: uv_map,
         same_sense,
+        grid: Default::default(),
     };
     let polygon = |l: &RawLoop, refine: usize| loop_uv(r, &on, l, refine, period_u, period_v);
     // The polygons of the point-in-face test: 2° pieces, 4× finer where an ellipse or a

@@ -7,7 +7,7 @@ use super::edges::{oriented_edge, EdgeUse};
 use crate::any::AnySurface;
 use crate::boundary::periodic::{gaps, unwrap};
 use crate::boundary::EdgeCurve;
-use crate::step::geometry::parameters::parameters;
+use crate::step::geometry::parameters::{parameters, SeedGrid};
 use crate::step::geometry::placed::UvMap;
 use crate::step::part21::Value;
 use crate::step::reader::{Reader, R};
@@ -95,6 +95,8 @@ pub(crate) struct OnSurface<'s> {
     pub(crate) map: Option<UvMap>,
     /// Whether the face's outward normal is the surface's natural normal ψ_u × ψ_v.
     pub(crate) same_sense: bool,
+    /// The seed grid of the point inversion on a B-spline surface (made once per face).
+    pub(crate) grid: SeedGrid,
 }
 
 /// The (u, v) of an edge's samples at the fractions `fractions` from a pcurve on the face's
@@ -135,7 +137,7 @@ fn pcurve_uv(
     if map.turns.iter().any(|&t| t) && !uv.is_empty() {
         let k = uv.len() / 2;
         let q = on.local.act_point(&edge.point(fractions[k]));
-        let here = parameters(r, on.f, on.surface, &q, prev)?;
+        let here = parameters(r, on.f, on.surface, &q, prev, &on.grid)?;
         for i in 0..2 {
             if map.turns[i] {
                 let shift = TAU * ((here[i] - uv[k][i]) / TAU).round();
@@ -185,7 +187,7 @@ pub(crate) fn loop_uv(
                 Some(g) => uv.push(g[k]),
                 None => {
                     let prev = uv.last().copied();
-                    uv.push(parameters(r, on.f, on.surface, &ql, prev)?);
+                    uv.push(parameters(r, on.f, on.surface, &ql, prev, &on.grid)?);
                 }
             }
             singular.push(on_axis(on.surface, &ql));
