@@ -18,6 +18,16 @@ use crate::surface::{Interval, Surface};
 /// for a plane, R for a cylinder, v sin α for a cone, R² cos v for a sphere, r (R + r cos v) for
 /// a torus) and G' = g; the trapezoidal rule on each polygon side.
 pub fn signed_area(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
+    signed_area_with(s, uv, None)
+}
+
+/// The B-spline strip integrals already computed, by (start, u, v) bits: polygons refined
+/// twice share half their vertices.
+pub type Strips = core::cell::RefCell<std::collections::HashMap<(u64, u64, u64), f64>>;
+
+/// [`signed_area`], reusing (and adding to) the strip integrals of `strips` on a B-spline
+/// surface.
+pub fn signed_area_with(s: &AnySurface, uv: &[[f64; 2]], strips: Option<&Strips>) -> f64 {
     let big_g = |v: f64| match s {
         AnySurface::Cylinder(c) => c.radius() * v,
         AnySurface::Cone(c) => 0.5 * v * v * c.half_angle().sin(),
@@ -49,9 +59,15 @@ pub fn signed_area(s: &AnySurface, uv: &[[f64; 2]]) -> f64 {
         // spans of the surface to its left.)
         let d = n.domain().u;
         let start = d.clamp(uv.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min));
+        let mut known = strips.map(|s| s.borrow_mut());
         let m: Vec<f64> = uv
             .iter()
-            .map(|&[u, v]| nurbs_strip(n, start, u, v))
+            .map(|&[u, v]| match known.as_deref_mut() {
+                Some(k) => *k
+                    .entry((start.to_bits(), u.to_bits(), v.to_bits()))
+                    .or_insert_with(|| nurbs_strip(n, start, u, v)),
+                None => nurbs_strip(n, start, u, v),
+            })
             .collect();
         let k = uv.len();
         for i in 0..k {

@@ -58,6 +58,7 @@ use super::topology::face::face;
 use super::units::{tolerance, uncertainty, units};
 use crate::face::Model;
 use lie::SE3;
+use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 
 /// Options of [`import`].
@@ -265,6 +266,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
     let mut ids: HashSet<String> = HashSet::new();
     let (mut edges_from_pcurves, mut edge_uses) = (0, 0);
     let stated = uncertainty(x);
+    let mut jobs = Vec::new();
     for u in &uses {
         if !solids[solid_of[u.shell]].selected {
             continue;
@@ -308,12 +310,21 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
             k += 1;
         }
         ids.insert(unique.clone());
-        match face(&r, f, p, &unique) {
+        jobs.push((r, f, p, unique));
+    }
+    // The faces are independent: read in parallel, taken in the file's order (the first
+    // error in that order is the one returned, whatever the thread count).
+    let read: Vec<_> = jobs
+        .par_iter()
+        .map(|(r, f, p, unique)| face(r, *f, p, unique))
+        .collect();
+    for ((_, f, _, _), res) in jobs.iter().zip(read) {
+        match res {
             Ok((face, ty, area, (given, all))) => {
                 edges_from_pcurves += given;
                 edge_uses += all;
                 out.push(face);
-                instances.push(f);
+                instances.push(*f);
                 types.push(ty);
                 areas.push(area);
             }

@@ -4,7 +4,7 @@
 
 use super::loops::{loop_uv, read_loop, OnSurface, RawLoop};
 use crate::any::AnySurface;
-use crate::boundary::area::{patch_area, signed_area};
+use crate::boundary::area::{patch_area, signed_area_with, Strips};
 use crate::boundary::periodic::periods;
 use crate::boundary::{BoundaryLoop, EdgeCurve, FaceBoundary};
 use crate::face::Face;
@@ -132,11 +132,17 @@ pub(crate) fn face(
         4
     };
     let mut signed = Vec::new();
+    let strips = Strips::default();
     for (i, l) in raws.iter().enumerate() {
-        let a4 = signed_area(&surface, &close(polygon(l, coarse)?.0, i, coarse * 64));
-        let a8 = signed_area(
+        let a4 = signed_area_with(
+            &surface,
+            &close(polygon(l, coarse)?.0, i, coarse * 64),
+            Some(&strips),
+        );
+        let a8 = signed_area_with(
             &surface,
             &close(polygon(l, 2 * coarse)?.0, i, 2 * coarse * 64),
+            Some(&strips),
         );
         signed.push((4.0 * a8 - a4) / 3.0);
     }
