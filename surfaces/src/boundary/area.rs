@@ -7,7 +7,8 @@
 //! the curve's speed; on a B-spline surface g depends on both, and ∬ g du dv = ∮ M(u, v) dv
 //! with M the strip integral from the box's u_min to u, by Gauss–Legendre on the knot spans.
 //! The polygon sides take the trapezoidal rule: callers refine the polygons and extrapolate
-//! (the error is c h² on curved edges).
+//! (the error is c h² on curved edges); the long straight sides that refining leaves as they
+//! are take Gauss–Legendre.
 
 use crate::any::AnySurface;
 use crate::nurbs::NurbsSurface;
@@ -27,75 +28,100 @@ pub type Strips = core::cell::RefCell<std::collections::HashMap<(u64, u64, u64),
 
 /// [`signed_area`], reusing (and adding to) the strip integrals of `strips` on a B-spline
 /// surface.
+///
+/// Each side takes the trapezoidal rule, except a side longer than 1/16 of the polygon's box
+/// (a straight piece of the boundary in (u, v): a line edge, the jump across a degenerate edge
+/// of a B-spline patch, which the file gives no curve for): 4-point Gauss–Legendre on pieces of
+/// at most that length, where the refinement of the curved edges, which Richardson's
+/// extrapolation assumes, does not shorten it.
 pub fn signed_area_with(s: &AnySurface, uv: &[[f64; 2]], strips: Option<&Strips>) -> f64 {
-    let big_g = |v: f64| match s {
-        AnySurface::Cylinder(c) => c.radius() * v,
-        AnySurface::Cone(c) => 0.5 * v * v * c.half_angle().sin(),
-        AnySurface::Sphere(sp) => sp.radius() * sp.radius() * v.sin(),
-        AnySurface::Torus(t) => {
-            t.minor_radius() * (t.major_radius() * v + t.minor_radius() * v.sin())
-        }
-        _ => v,
-    };
     let n = uv.len();
-    let mut sum = 0.0;
-    if let AnySurface::Extrusion(e) = s {
-        // g = ‖c'(u)‖ depends on u: ∬ g du dv = −∮ v g(u) du (u unwrapped round a closed
-        // curve: evaluated in its domain).
-        let d = e.curve().domain();
-        let h = |u: f64, v: f64| v * e.curve().eval(wrap(u, d)).d1.norm();
-        for i in 0..n {
-            let [ua, va] = uv[i];
-            let [ub, vb] = uv[(i + 1) % n];
-            sum += 0.5 * (h(ua, va) + h(ub, vb)) * (ub - ua);
-        }
-        return -sum;
+    if n < 2 {
+        return 0.0;
     }
-    if let AnySurface::Nurbs(n) = s {
-        // g = ‖ψ_u × ψ_v‖ depends on both: ∬ g du dv = ∮ M(u, v) dv with
-        // M(u, v) = ∫ g(s, v) ds from the box's u_min to u (Gauss–Legendre on the knot spans).
+    // The integrand f and the differential's coordinate k: ∬ g du dv = σ ∮ f(u, v) d(uv_k).
+    let start = match s {
         // (Any start u_a gives the same area: the strips' difference h(v) integrates to zero
         // round a closed loop. The loop's own smallest u, clamped into the box, spares the
         // spans of the surface to its left.)
-        let d = n.domain().u;
-        let start = d.clamp(uv.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min));
-        let mut known = strips.map(|s| s.borrow_mut());
-        let m: Vec<f64> = uv
-            .iter()
-            .map(|&[u, v]| match known.as_deref_mut() {
-                Some(k) => *k
-                    .entry((start.to_bits(), u.to_bits(), v.to_bits()))
-                    .or_insert_with(|| nurbs_strip(n, start, u, v)),
-                None => nurbs_strip(n, start, u, v),
-            })
-            .collect();
-        let k = uv.len();
-        for i in 0..k {
-            let j = (i + 1) % k;
-            sum += 0.5 * (m[i] + m[j]) * (uv[j][1] - uv[i][1]);
+        AnySurface::Nurbs(b) => b
+            .domain()
+            .u
+            .clamp(uv.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min)),
+        _ => 0.0,
+    };
+    let (k, sigma) = match s {
+        AnySurface::Nurbs(_) | AnySurface::Revolution(_) => (1, 1.0),
+        _ => (0, -1.0),
+    };
+    let f = |u: f64, v: f64| -> f64 {
+        match s {
+            AnySurface::Cylinder(c) => c.radius() * v,
+            AnySurface::Cone(c) => 0.5 * v * v * c.half_angle().sin(),
+            AnySurface::Sphere(sp) => sp.radius() * sp.radius() * v.sin(),
+            AnySurface::Torus(t) => {
+                t.minor_radius() * (t.major_radius() * v + t.minor_radius() * v.sin())
+            }
+            // g = ‖c'(u)‖ depends on u: ∬ g du dv = −∮ v g(u) du (u unwrapped round a
+            // closed curve: evaluated in its domain).
+            AnySurface::Extrusion(e) => v * e.curve().eval(wrap(u, e.curve().domain())).d1.norm(),
+            // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = ∮ u g(v) dv.
+            AnySurface::Revolution(rev) => {
+                let c = rev.profile().eval(wrap(v, rev.profile().domain()));
+                u * c.point.x * c.d1.norm()
+            }
+            // g = ‖ψ_u × ψ_v‖ depends on both: ∬ g du dv = ∮ M(u, v) dv with M(u, v) the
+            // strip integral ∫ g(s, v) ds from u_a to u (Gauss–Legendre on the knot spans).
+            AnySurface::Nurbs(b) => nurbs_strip(b, start, u, v),
+            _ => v,
         }
-        return sum;
-    }
-    if let AnySurface::Revolution(rev) = s {
-        // g = x(v) ‖c'(v)‖ depends on v: ∬ g du dv = ∮ u g(v) dv.
-        let d = rev.profile().domain();
-        let h = |u: f64, v: f64| {
-            let c = rev.profile().eval(wrap(v, d));
-            u * c.point.x * c.d1.norm()
-        };
-        for i in 0..n {
-            let [ua, va] = uv[i];
-            let [ub, vb] = uv[(i + 1) % n];
-            sum += 0.5 * (h(ua, va) + h(ub, vb)) * (vb - va);
+    };
+    // The vertices' values (a B-spline strip once per vertex of both refinements).
+    let mut known = strips.map(|c| c.borrow_mut());
+    let values: Vec<f64> = uv
+        .iter()
+        .map(|&[u, v]| match (s, known.as_deref_mut()) {
+            (AnySurface::Nurbs(_), Some(c)) => *c
+                .entry((start.to_bits(), u.to_bits(), v.to_bits()))
+                .or_insert_with(|| f(u, v)),
+            _ => f(u, v),
+        })
+        .collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in uv {
+        for c in 0..2 {
+            lo[c] = lo[c].min(p[c]);
+            hi[c] = hi[c].max(p[c]);
         }
-        return sum;
     }
+    let long = (hi[0] - lo[0]).max(hi[1] - lo[1]) / 16.0;
+    let mut sum = 0.0;
     for i in 0..n {
-        let [ua, va] = uv[i];
-        let [ub, vb] = uv[(i + 1) % n];
-        sum += 0.5 * (big_g(va) + big_g(vb)) * (ub - ua);
+        let j = (i + 1) % n;
+        let (a, b) = (uv[i], uv[j]);
+        let d = b[k] - a[k];
+        if d == 0.0 {
+            continue;
+        }
+        let length = (b[0] - a[0]).hypot(b[1] - a[1]);
+        if length > long && long > 0.0 {
+            let pieces = ((length / long).ceil() as usize).min(1024);
+            for piece in 0..pieces {
+                let (t0, t1) = (
+                    piece as f64 / pieces as f64,
+                    (piece + 1) as f64 / pieces as f64,
+                );
+                for (x, w) in GAUSS4.iter().zip(&GAUSS4_WEIGHTS) {
+                    let t = t0 + (t1 - t0) * 0.5 * (1.0 + x);
+                    let (u, v) = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+                    sum += w * 0.5 * (t1 - t0) * f(u, v) * d;
+                }
+            }
+        } else {
+            sum += 0.5 * (values[i] + values[j]) * d;
+        }
     }
-    -sum
+    sigma * sum
 }
 
 /// A parameter unwrapped round a closed curve, brought back into the curve's domain `d`.
