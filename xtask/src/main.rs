@@ -109,6 +109,21 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("step-parse") => {
+            let Some(file) = args.get(1) else {
+                eprintln!(
+                    "xtask: step-parse needs a STEP file, e.g. cargo xtask step-parse part.step"
+                );
+                return ExitCode::from(2);
+            };
+            match step_corpus::parse_memory(std::path::Path::new(file)) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("xtask: step-parse: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Some("step-corpus") => {
             let Some(dir) = args.get(1) else {
                 eprintln!("xtask: step-corpus needs the corpus folder, e.g. cargo xtask step-corpus ../shared/step-corpus");

@@ -193,3 +193,41 @@ pub fn run(dir: &Path, only: Option<&str>) -> Result<(), String> {
     );
     Ok(())
 }
+
+/// The peak resident memory of this process so far, bytes (Linux's VmHWM; 0 elsewhere).
+fn peak_rss() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
+}
+
+/// `cargo xtask step-parse FILE`: the parse's time and its memory per instance (peak resident
+/// memory beyond the file's text, which the reader holds while it parses).
+pub fn parse_memory(file: &Path) -> Result<(), String> {
+    let before = peak_rss();
+    let bytes = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let text = String::from_utf8(bytes)
+        .unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned());
+    let with_text = before + text.len() as u64;
+    let t = std::time::Instant::now();
+    let x = surfaces::step::parse(&text).map_err(|e| e.to_string())?;
+    let secs = t.elapsed().as_secs_f64();
+    let peak = peak_rss();
+    let n = x.instances.len().max(1) as u64;
+    println!(
+        "{}: {:.1} MB, {} instances, parsed in {secs:.2} s ({:.0} MB/s); peak resident {:.0} MB, {} bytes per instance beyond the text",
+        file.display(),
+        text.len() as f64 / 1e6,
+        x.instances.len(),
+        text.len() as f64 / 1e6 / secs.max(1e-9),
+        peak as f64 / 1e6,
+        peak.saturating_sub(with_text) / n
+    );
+    Ok(())
+}

@@ -60,171 +60,223 @@ pub struct LexError {
 }
 
 /// The tokens of `text`.
+#[cfg(test)]
 pub fn tokens(text: &str) -> Result<Vec<Token>, LexError> {
-    let b = text.as_bytes();
-    let mut out = Vec::with_capacity(b.len() / 6);
-    let mut i = 0;
-    let mut line = 1;
-    // Where the current line starts.
-    let mut line_start = 0;
-    while i < b.len() {
-        let c = b[i];
-        let (start_line, start_column) = (line, i - line_start + 1);
-        // Errors name where the token at fault starts.
-        let err = |_: usize, message: String| LexError {
-            line: start_line,
-            column: start_column,
-            message,
-        };
-        let push = |out: &mut Vec<Token>, kind: Kind| {
-            out.push(Token {
-                kind,
-                line: start_line,
-                column: start_column,
-            })
-        };
-        match c {
-            b'\n' => {
-                line += 1;
-                i += 1;
-                line_start = i;
-            }
-            b' ' | b'\t' | b'\r' | 0x0c => i += 1,
-            b'/' if b.get(i + 1) == Some(&b'*') => {
-                let Some(end) = find(b, i + 2, b"*/") else {
-                    return Err(err(line, "a comment '/*' is never closed by '*/'".into()));
-                };
-                line += count_lines(&b[i..end]);
-                if let Some(k) = b[i..end].iter().rposition(|&x| x == b'\n') {
-                    line_start = i + k + 1;
-                }
-                i = end + 2;
-            }
-            b'(' | b')' | b',' | b';' | b'=' | b'$' | b'*' => {
-                push(
-                    &mut out,
-                    match c {
-                        b'(' => Kind::Open,
-                        b')' => Kind::Close,
-                        b',' => Kind::Comma,
-                        b';' => Kind::Semicolon,
-                        b'=' => Kind::Equals,
-                        b'$' => Kind::Unset,
-                        _ => Kind::Derived,
-                    },
-                );
-                i += 1;
-            }
-            b'\'' => {
-                // A string: '' is one quote; it may run over lines.
-                let mut s = Vec::new();
-                let mut j = i + 1;
-                loop {
-                    match b.get(j) {
-                        None => {
-                            return Err(err(
-                                start_line,
-                                "a string is never closed: a quote (') is missing".into(),
-                            ))
-                        }
-                        Some(b'\'') if b.get(j + 1) == Some(&b'\'') => {
-                            s.push(b'\'');
-                            j += 2;
-                        }
-                        Some(b'\'') => break,
-                        Some(&x) => {
-                            if x == b'\n' {
-                                line += 1;
-                                line_start = j + 1;
-                            }
-                            s.push(x);
-                            j += 1;
-                        }
-                    }
-                }
-                push(
-                    &mut out,
-                    Kind::Str(String::from_utf8_lossy(&s).into_owned()),
-                );
-                i = j + 1;
-            }
-            b'"' => {
-                let j = b[i + 1..]
-                    .iter()
-                    .position(|&x| x == b'"')
-                    .map(|k| i + 1 + k)
-                    .ok_or_else(|| err(line, "a binary value is never closed by '\"'".into()))?;
-                let digits = &b[i + 1..j];
-                if !digits.iter().all(u8::is_ascii_hexdigit) {
-                    return Err(err(
-                        line,
-                        "a binary value holds other than hexadecimal digits".into(),
-                    ));
-                }
-                push(
-                    &mut out,
-                    Kind::Binary(String::from_utf8_lossy(digits).into_owned()),
-                );
-                i = j + 1;
-            }
-            b'#' => {
-                let j = scan(b, i + 1, |x| x.is_ascii_digit());
-                let n = std::str::from_utf8(&b[i + 1..j])
-                    .ok()
-                    .and_then(|s| s.parse::<u64>().ok())
-                    .ok_or_else(|| {
-                        err(
-                            line,
-                            "'#' must be followed by an instance number, e.g. #12".into(),
-                        )
-                    })?;
-                push(&mut out, Kind::Instance(n));
-                i = j;
-            }
-            b'.' if b
-                .get(i + 1)
-                .is_some_and(|x| x.is_ascii_alphabetic() || *x == b'_') =>
-            {
-                let j = scan(b, i + 1, |x| x.is_ascii_alphanumeric() || x == b'_');
-                if b.get(j) != Some(&b'.') {
-                    return Err(err(
-                        line,
-                        "an enumeration '.NAME' is not closed by '.'".into(),
-                    ));
-                }
-                let name = String::from_utf8_lossy(&b[i + 1..j]).to_ascii_uppercase();
-                push(&mut out, Kind::Enum(name));
-                i = j + 1;
-            }
-            b'0'..=b'9' | b'+' | b'-' | b'.' => {
-                let (kind, j) = number(b, i).ok_or_else(|| {
-                    err(
-                        line,
-                        format!(
-                            "'{}' is not a number",
-                            show(&b[i..scan(b, i + 1, is_number_byte)])
-                        ),
-                    )
-                })?;
-                push(&mut out, kind);
-                i = j;
-            }
-            b'A'..=b'Z' | b'a'..=b'z' | b'_' | b'!' => {
-                // Section keywords contain hyphens (ISO-10303-21, END-ISO-10303-21).
-                let j = scan(b, i + 1, |x| {
-                    x.is_ascii_alphanumeric() || x == b'_' || x == b'-'
-                });
-                let word = String::from_utf8_lossy(&b[i..j]).to_ascii_uppercase();
-                push(&mut out, Kind::Keyword(word));
-                i = j;
-            }
-            _ => {
-                let ch = text[i..].chars().next().unwrap_or('?');
-                return Err(err(line, format!("unexpected character {ch:?}")));
-            }
+    Lexer::new(text).collect()
+}
+
+/// The tokens of a text one at a time (a parser holds only those of the statement it reads).
+#[derive(Debug, Clone)]
+pub struct Lexer<'a> {
+    text: &'a str,
+    i: usize,
+    line: usize,
+    /// Where the current line starts.
+    line_start: usize,
+    failed: bool,
+}
+
+impl<'a> Lexer<'a> {
+    /// A lexer at the start of `text`.
+    pub fn new(text: &'a str) -> Self {
+        Self {
+            text,
+            i: 0,
+            line: 1,
+            line_start: 0,
+            failed: false,
         }
     }
-    Ok(out)
+}
+
+impl Iterator for Lexer<'_> {
+    type Item = Result<Token, LexError>;
+
+    /// The next token, or the error at it (after which the lexer ends).
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.failed {
+            return None;
+        }
+        let r = self.token();
+        self.failed = matches!(r, Some(Err(_)));
+        r
+    }
+}
+
+impl Lexer<'_> {
+    fn token(&mut self) -> Option<Result<Token, LexError>> {
+        let text = self.text;
+        let b = text.as_bytes();
+        let (mut i, mut line, mut line_start) = (self.i, self.line, self.line_start);
+        let mut out: Option<Token> = None;
+        let r = (|| -> Result<(), LexError> {
+            while i < b.len() && out.is_none() {
+                let c = b[i];
+                let (start_line, start_column) = (line, i - line_start + 1);
+                // Errors name where the token at fault starts.
+                let err = |_: usize, message: String| LexError {
+                    line: start_line,
+                    column: start_column,
+                    message,
+                };
+                let push = |out: &mut Option<Token>, kind: Kind| {
+                    *out = Some(Token {
+                        kind,
+                        line: start_line,
+                        column: start_column,
+                    })
+                };
+                match c {
+                    b'\n' => {
+                        line += 1;
+                        i += 1;
+                        line_start = i;
+                    }
+                    b' ' | b'\t' | b'\r' | 0x0c => i += 1,
+                    b'/' if b.get(i + 1) == Some(&b'*') => {
+                        let Some(end) = find(b, i + 2, b"*/") else {
+                            return Err(err(line, "a comment '/*' is never closed by '*/'".into()));
+                        };
+                        line += count_lines(&b[i..end]);
+                        if let Some(k) = b[i..end].iter().rposition(|&x| x == b'\n') {
+                            line_start = i + k + 1;
+                        }
+                        i = end + 2;
+                    }
+                    b'(' | b')' | b',' | b';' | b'=' | b'$' | b'*' => {
+                        push(
+                            &mut out,
+                            match c {
+                                b'(' => Kind::Open,
+                                b')' => Kind::Close,
+                                b',' => Kind::Comma,
+                                b';' => Kind::Semicolon,
+                                b'=' => Kind::Equals,
+                                b'$' => Kind::Unset,
+                                _ => Kind::Derived,
+                            },
+                        );
+                        i += 1;
+                    }
+                    b'\'' => {
+                        // A string: '' is one quote; it may run over lines.
+                        let mut s = Vec::new();
+                        let mut j = i + 1;
+                        loop {
+                            match b.get(j) {
+                                None => {
+                                    return Err(err(
+                                        start_line,
+                                        "a string is never closed: a quote (') is missing".into(),
+                                    ))
+                                }
+                                Some(b'\'') if b.get(j + 1) == Some(&b'\'') => {
+                                    s.push(b'\'');
+                                    j += 2;
+                                }
+                                Some(b'\'') => break,
+                                Some(&x) => {
+                                    if x == b'\n' {
+                                        line += 1;
+                                        line_start = j + 1;
+                                    }
+                                    s.push(x);
+                                    j += 1;
+                                }
+                            }
+                        }
+                        push(
+                            &mut out,
+                            Kind::Str(String::from_utf8_lossy(&s).into_owned()),
+                        );
+                        i = j + 1;
+                    }
+                    b'"' => {
+                        let j = b[i + 1..]
+                            .iter()
+                            .position(|&x| x == b'"')
+                            .map(|k| i + 1 + k)
+                            .ok_or_else(|| {
+                                err(line, "a binary value is never closed by '\"'".into())
+                            })?;
+                        let digits = &b[i + 1..j];
+                        if !digits.iter().all(u8::is_ascii_hexdigit) {
+                            return Err(err(
+                                line,
+                                "a binary value holds other than hexadecimal digits".into(),
+                            ));
+                        }
+                        push(
+                            &mut out,
+                            Kind::Binary(String::from_utf8_lossy(digits).into_owned()),
+                        );
+                        i = j + 1;
+                    }
+                    b'#' => {
+                        let j = scan(b, i + 1, |x| x.is_ascii_digit());
+                        let n = std::str::from_utf8(&b[i + 1..j])
+                            .ok()
+                            .and_then(|s| s.parse::<u64>().ok())
+                            .ok_or_else(|| {
+                                err(
+                                    line,
+                                    "'#' must be followed by an instance number, e.g. #12".into(),
+                                )
+                            })?;
+                        push(&mut out, Kind::Instance(n));
+                        i = j;
+                    }
+                    b'.' if b
+                        .get(i + 1)
+                        .is_some_and(|x| x.is_ascii_alphabetic() || *x == b'_') =>
+                    {
+                        let j = scan(b, i + 1, |x| x.is_ascii_alphanumeric() || x == b'_');
+                        if b.get(j) != Some(&b'.') {
+                            return Err(err(
+                                line,
+                                "an enumeration '.NAME' is not closed by '.'".into(),
+                            ));
+                        }
+                        let name = String::from_utf8_lossy(&b[i + 1..j]).to_ascii_uppercase();
+                        push(&mut out, Kind::Enum(name));
+                        i = j + 1;
+                    }
+                    b'0'..=b'9' | b'+' | b'-' | b'.' => {
+                        let (kind, j) = number(b, i).ok_or_else(|| {
+                            err(
+                                line,
+                                format!(
+                                    "'{}' is not a number",
+                                    show(&b[i..scan(b, i + 1, is_number_byte)])
+                                ),
+                            )
+                        })?;
+                        push(&mut out, kind);
+                        i = j;
+                    }
+                    b'A'..=b'Z' | b'a'..=b'z' | b'_' | b'!' => {
+                        // Section keywords contain hyphens (ISO-10303-21, END-ISO-10303-21).
+                        let j = scan(b, i + 1, |x| {
+                            x.is_ascii_alphanumeric() || x == b'_' || x == b'-'
+                        });
+                        let word = String::from_utf8_lossy(&b[i..j]).to_ascii_uppercase();
+                        push(&mut out, Kind::Keyword(word));
+                        i = j;
+                    }
+                    _ => {
+                        let ch = text[i..].chars().next().unwrap_or('?');
+                        return Err(err(line, format!("unexpected character {ch:?}")));
+                    }
+                }
+            }
+            Ok(())
+        })();
+        (self.i, self.line, self.line_start) = (i, line, line_start);
+        match r {
+            Err(e) => Some(Err(e)),
+            Ok(()) => out.map(Ok),
+        }
+    }
 }
 
 fn is_number_byte(x: u8) -> bool {

@@ -1,6 +1,6 @@
 //! The instances of an exchange file: `#n = NAME(params);` and complex `#n = (A(..) B(..));`.
 
-use super::lexer::{tokens, Kind, Token};
+use super::lexer::{Kind, Lexer, Token};
 use std::collections::BTreeMap;
 
 /// A parameter value.
@@ -142,13 +142,60 @@ pub struct SyntaxError {
 /// Aggregates nested deeper than this are refused (a defence against stack exhaustion).
 pub const MAX_DEPTH: usize = 64;
 
+/// The tokens of the statement being read (up to its `;`), lexed as the parser reaches them:
+/// memory for one instance, not for the file.
 struct Parser<'t> {
-    t: &'t [Token],
+    t: Vec<Token>,
     i: usize,
     instance: Option<u64>,
+    lexer: Lexer<'t>,
+    ended: bool,
+    /// The lexical error that ended the file early: the error any parse error becomes.
+    lex_error: Option<SyntaxError>,
 }
 
 impl Parser<'_> {
+    /// Lexes the next statement (its tokens up to and including a `;`) when the parser has
+    /// read every token held.
+    fn fill(&mut self) -> Result<(), SyntaxError> {
+        if self.i < self.t.len() || self.ended {
+            return Ok(());
+        }
+        loop {
+            match self.lexer.next() {
+                None => {
+                    self.ended = true;
+                    return Ok(());
+                }
+                Some(Err(e)) => {
+                    self.ended = true;
+                    let e = SyntaxError {
+                        line: e.line,
+                        column: e.column,
+                        instance: self.instance,
+                        message: e.message,
+                    };
+                    self.lex_error = Some(e.clone());
+                    return Err(e);
+                }
+                Some(Ok(t)) => {
+                    let end = t.kind == Kind::Semicolon;
+                    self.t.push(t);
+                    if end {
+                        return Ok(());
+                    }
+                }
+            }
+        }
+    }
+    /// Forgets the tokens read, but the last (a missing terminator is reported after it).
+    fn forget(&mut self) {
+        if self.i > 1 {
+            let keep = self.i - 1;
+            self.t.drain(..keep);
+            self.i -= keep;
+        }
+    }
     fn line(&self) -> usize {
         self.position().0
     }
@@ -160,6 +207,9 @@ impl Parser<'_> {
             .map_or((1, 1), |t| (t.line, t.column))
     }
     fn err(&self, message: impl Into<String>) -> SyntaxError {
+        if let Some(e) = &self.lex_error {
+            return e.clone();
+        }
         SyntaxError {
             line: self.line(),
             column: self.position().1,
@@ -167,10 +217,17 @@ impl Parser<'_> {
             message: message.into(),
         }
     }
-    fn peek(&self) -> Option<&Kind> {
+    fn peek(&mut self) -> Option<&Kind> {
+        // A lexical error ends the file here; it is reported when the parser moves past it.
+        if self.fill().is_err() {
+            return None;
+        }
         self.t.get(self.i).map(|t| &t.kind)
     }
     fn next(&mut self) -> Option<&Kind> {
+        if self.fill().is_err() {
+            return None;
+        }
         let k = self.t.get(self.i).map(|t| &t.kind);
         self.i += 1;
         k
@@ -181,7 +238,10 @@ impl Parser<'_> {
                 self.i += 1;
                 Ok(())
             }
-            Some(k) => Err(self.err(format!("expected {what}, found {}", describe(k)))),
+            Some(k) => {
+                let k = describe(k);
+                Err(self.err(format!("expected {what}, found {k}")))
+            }
             None => Err(self.err(format!("expected {what}, found the end of the file"))),
         }
     }
@@ -202,7 +262,10 @@ impl Parser<'_> {
                 self.i += 1;
                 Ok(k)
             }
-            Some(k) => Err(self.err(format!("expected {what}, found {}", describe(k)))),
+            Some(k) => {
+                let k = describe(k);
+                Err(self.err(format!("expected {what}, found {k}")))
+            }
             None => Err(self.err(format!("expected {what}, found the end of the file"))),
         }
     }
@@ -297,16 +360,13 @@ fn describe(k: &Kind) -> String {
 /// Parses an exchange file: `ISO-10303-21;`, the header section, one or more data sections,
 /// `END-ISO-10303-21;`. Instance numbers must be unique.
 pub fn parse(text: &str) -> Result<Exchange, SyntaxError> {
-    let toks = tokens(text).map_err(|e| SyntaxError {
-        line: e.line,
-        column: e.column,
-        instance: None,
-        message: e.message,
-    })?;
     let mut p = Parser {
-        t: &toks,
+        t: Vec::new(),
         i: 0,
         instance: None,
+        lexer: Lexer::new(text),
+        ended: false,
+        lex_error: None,
     };
     let section = |p: &mut Parser<'_>, word: &str| -> Result<(), SyntaxError> {
         match p.peek() {
@@ -368,6 +428,8 @@ pub fn parse(text: &str) -> Result<Exchange, SyntaxError> {
 fn data(p: &mut Parser<'_>, out: &mut Exchange) -> Result<(), SyntaxError> {
     loop {
         p.instance = None;
+        p.forget();
+        p.fill()?;
         let (line, column) = p.position();
         match p.next().cloned() {
             Some(Kind::Keyword(k)) if k == "ENDSEC" => {
