@@ -578,3 +578,40 @@ fn assembly_components_picked_by_solid() {
         "{err}"
     );
 }
+
+/// A loop whose edges end 0.01 mm apart at the vertex they share (ten times the default
+/// tolerance): imported, the gap listed per face as a warning by `cas model info` (its table
+/// and its JSON) and on stderr by a command that reads the model.
+#[test]
+fn gaps_beyond_the_tolerance_are_warned_per_face() {
+    let text = std::fs::read_to_string(corpus("block-bore")).unwrap();
+    let vertex = "#374 = CARTESIAN_POINT('',(36.,20.,0.));";
+    assert!(text.contains(vertex));
+    let moved = text.replacen(vertex, "#374 = CARTESIAN_POINT('',(36.01,20.,0.));", 1);
+    let path = temp("gap.step", &moved);
+    let path = path.to_str().unwrap();
+    let j = cas_json(&["model", "info", path, "--json"]);
+    let warnings = j["warnings"].as_array().unwrap();
+    assert!(!warnings.is_empty(), "{j}");
+    for w in warnings {
+        let w = w.as_str().unwrap();
+        assert!(w.starts_with("face f") && w.contains("1.000e-2 mm"), "{w}");
+    }
+    let table = cas(&["model", "info", path]);
+    assert_eq!(table.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&table.stdout).contains("warning: face f"));
+    let csv = temp("gap-points.csv", "x,y,z\n10,10,15\n");
+    let out = cas(&[
+        "deviations",
+        "--model",
+        path,
+        "--points",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cas: warning:") && err.contains("1.000e-2 mm"),
+        "{err}"
+    );
+}

@@ -4,7 +4,8 @@
 //! at (36, 20, 0)) moved radially out by d. The circle then starts and ends at the vertex's
 //! projection onto it, d from where the seam line that shares the vertex ends: taken as closed
 //! up to the file's tolerance (1e-3 mm when it states none, else its
-//! UNCERTAINTY_MEASURE_WITH_UNIT), refused beyond it, naming the tolerance.
+//! UNCERTAINTY_MEASURE_WITH_UNIT); beyond it, up to 100 times it, closed across the gap with a
+//! warning; refused further, naming the tolerance.
 
 #![cfg(feature = "step")]
 
@@ -31,12 +32,17 @@ fn block(d: f64, uncertainty: Option<f64>) -> String {
 }
 
 fn areas(text: &str) -> Result<Vec<f64>, String> {
+    read(text).map(|r| r.0)
+}
+
+/// The areas and the warnings.
+fn read(text: &str) -> Result<(Vec<f64>, Vec<String>), String> {
     import(
         &parse(text).map_err(|e| e.to_string())?,
         "block",
         &ImportOptions::default(),
     )
-    .map(|i| i.areas)
+    .map(|i| (i.areas, i.warnings))
     .map_err(|e| e.to_string())
 }
 
@@ -53,11 +59,30 @@ fn loops_close_at_a_shared_vertex_within_the_files_tolerance() {
             "area {a} where the exact block has {b}"
         );
     }
-    // 0.01 mm: refused, with the gap and the tolerance named.
-    let err = areas(&block(0.01, None)).unwrap_err();
+    assert!(read(&block(5e-4, None)).unwrap().1.is_empty());
+    // 0.01 mm, ten times the tolerance: closed across the gap, with a warning that names the
+    // face, the gap and the tolerance; the areas within 1e-4 of the exact block's.
+    let (far, warnings) = read(&block(0.01, None)).unwrap();
+    assert_eq!(far.len(), exact.len());
+    for (a, b) in far.iter().zip(&exact) {
+        assert!(
+            (a - b).abs() <= 1e-4 * b,
+            "area {a} where the exact block has {b}"
+        );
+    }
+    assert!(!warnings.is_empty());
+    for w in &warnings {
+        assert!(w.starts_with("face "), "{w}");
+        assert!(w.contains("1.000e-2 mm"), "{w}");
+        assert!(w.contains("tolerance 0.001 mm"), "{w}");
+    }
+    // 0.2 mm, beyond 100 times it: refused, with the gap and the tolerance named.
+    let err = areas(&block(0.2, None)).unwrap_err();
     assert!(err.contains("the loop does not close"), "{err}");
-    assert!(err.contains("1.000e-2 mm"), "{err}");
+    assert!(err.contains("2.000e-1 mm"), "{err}");
     assert!(err.contains("tolerance 0.001 mm"), "{err}");
-    // The same file stating a tolerance of 0.02 mm closes them.
-    assert_eq!(areas(&block(0.01, Some(0.02))).unwrap().len(), exact.len());
+    // The same file stating a tolerance of 0.02 mm closes 0.01 mm without a word.
+    let (stated, warnings) = read(&block(0.01, Some(0.02))).unwrap();
+    assert_eq!(stated.len(), exact.len());
+    assert!(warnings.is_empty(), "{warnings:?}");
 }

@@ -72,6 +72,11 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 options = options.solid(sel.clone());
             }
             let imported = load_step(file, &options)?;
+            if name != "info" {
+                for w in &imported.warnings {
+                    eprintln!("cas: warning: {file}: {w}");
+                }
+            }
             if name == "info" {
                 info(&imported, file, a.json, io)
             } else {
@@ -176,6 +181,7 @@ fn info(
             "unit": {"name": imp.unit.0, "mm": imp.unit.1},
             "faces": rows,
             "skipped": imp.skipped,
+            "warnings": imp.warnings,
             "solids": solids,
         });
         print(io, &format!("{doc}\n"))?;
@@ -237,6 +243,9 @@ fn info(
     }
     for k in &imp.skipped {
         let _ = writeln!(s, "skipped: {k}");
+    }
+    for w in &imp.warnings {
+        let _ = writeln!(s, "warning: {w}");
     }
     print(io, &s)?;
     Ok(0)

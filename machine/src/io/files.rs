@@ -72,6 +72,9 @@ pub fn load_model(arg: &str, options: &ImportOptions) -> Result<Model, InputErro
         for k in &imported.skipped {
             eprintln!("cas: skipped: {k}");
         }
+        for w in &imported.warnings {
+            eprintln!("cas: warning: {arg}: {w}");
+        }
         return Ok(imported.model);
     }
     Model::from_json_str(&read_file(arg)?).map_err(|e| InputError::new(arg, 0, e.to_string()))

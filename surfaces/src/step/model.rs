@@ -124,6 +124,9 @@ pub struct Imported {
     pub areas: Vec<f64>,
     /// The faces skipped (with `skip_unsupported`) and why.
     pub skipped: Vec<String>,
+    /// What was imported despite the file (a loop closed across a gap at a shared vertex
+    /// beyond the file's tolerance), face by face.
+    pub warnings: Vec<String>,
     /// The file's length unit and its size in millimetres.
     pub unit: (String, f64),
     /// How many of the faces' edge uses took their (u, v) polygon from a PCURVE on the face's
@@ -263,6 +266,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
     let mut types = Vec::new();
     let mut areas = Vec::new();
     let mut skipped = Vec::new();
+    let mut warnings = Vec::new();
     let mut ids: HashSet<String> = HashSet::new();
     let (mut edges_from_pcurves, mut edge_uses) = (0, 0);
     let stated = uncertainty(x);
@@ -320,13 +324,19 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         .collect();
     for ((_, f, _, _), res) in jobs.iter().zip(read) {
         match res {
-            Ok((face, ty, area, (given, all))) => {
-                edges_from_pcurves += given;
-                edge_uses += all;
-                out.push(face);
+            Ok(read) => {
+                let id = read.face.id().to_string();
+                warnings.extend(
+                    read.warnings
+                        .into_iter()
+                        .map(|w| format!("face {id} (#{f}): {w}")),
+                );
+                edges_from_pcurves += read.edges.0;
+                edge_uses += read.edges.1;
+                out.push(read.face);
                 instances.push(*f);
-                types.push(ty);
-                areas.push(area);
+                types.push(read.surface_type);
+                areas.push(read.area);
             }
             Err(e) if options.skip_unsupported && e.message.contains("not supported") => {
                 skipped.push(e.to_string());
@@ -345,6 +355,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         surface_types: types,
         areas,
         skipped,
+        warnings,
         unit: file_units.0,
         edges_from_pcurves,
         edge_uses,

@@ -26,12 +26,7 @@ use nalgebra::Vector3;
 /// loops seen from its outward normal: above a loop that runs towards +u when the face agrees
 /// with ψ_u × ψ_v). Its area is the sum of the closed polygons' signed areas (the levels
 /// cancel), less the holes'.
-pub(crate) fn face(
-    r: &Reader<'_>,
-    f: u64,
-    p: &[Value],
-    id: &str,
-) -> R<(Face, String, f64, (usize, usize))> {
+pub(crate) fn face(r: &Reader<'_>, f: u64, p: &[Value], id: &str) -> R<ReadFace> {
     let bounds = r.list(f, p, 1)?;
     let surface_ref = r.reference(f, p, 2)?;
     let (ty, placed) = surface(r, surface_ref)?;
@@ -217,7 +212,27 @@ pub(crate) fn face(
         .reversed(!same_sense)
         .bounded(boundary)
         .map_err(|e| r.err(Some(f), e.to_string()))?;
-    Ok((face, ty, area, edges))
+    let warnings = raws
+        .iter()
+        .flat_map(|l| l.snapped.iter().cloned())
+        .collect();
+    Ok(ReadFace {
+        face,
+        surface_type: ty,
+        area,
+        edges,
+        warnings,
+    })
+}
+
+/// A face read from the file: the face, its STEP surface type, its area, (its edge uses whose
+/// (u, v) came from a PCURVE, all its edge uses), and the warnings about it.
+pub(crate) struct ReadFace {
+    pub(crate) face: Face,
+    pub(crate) surface_type: String,
+    pub(crate) area: f64,
+    pub(crate) edges: (usize, usize),
+    pub(crate) warnings: Vec<String>,
 }
 
 /// The level V at which the loops that go round u are closed (none without such loops), and

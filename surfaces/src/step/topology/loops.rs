@@ -24,6 +24,9 @@ pub(crate) struct RawLoop {
     pub(crate) uses: Vec<EdgeUse>,
     pub(crate) outer: bool,
     pub(crate) sense: bool,
+    /// Gaps at shared vertices beyond the file's tolerance that the loop was closed across
+    /// (the edges joined by a straight step), described for a warning.
+    pub(crate) snapped: Vec<String>,
 }
 
 /// The loop of a face bound `b` (none for a VERTEX_LOOP, which has no extent), with the
@@ -52,17 +55,44 @@ pub(crate) fn read_loop(r: &Reader<'_>, f: u64, b: &Value, surface: u64) -> R<Op
         return Err(r.err(Some(lp), "an edge loop without edges"));
     }
     // Closed: each edge starts where the previous ended, or, within the writer's tolerance
-    // ([`Reader::tolerance`]), at the vertex they share.
+    // ([`Reader::tolerance`]), at the vertex they share. Beyond it, up to 100 times it and a
+    // hundredth of the loop's extent, the loop is closed across the gap with a warning (the
+    // topology says the edges meet: the writer's geometry is off by more than it states).
     let allowed = r.tolerance;
+    let extent = {
+        let (mut lo, mut hi) = (
+            nalgebra::Vector3::repeat(f64::INFINITY),
+            nalgebra::Vector3::repeat(f64::NEG_INFINITY),
+        );
+        for e in &edges {
+            for t in [0.0, 0.5, 1.0] {
+                let p = e.point(t);
+                lo = lo.inf(&p);
+                hi = hi.sup(&p);
+            }
+        }
+        (hi - lo).norm()
+    };
+    let snap = (100.0 * allowed).min(0.01 * extent);
+    let mut snapped = Vec::new();
     for (k, gap) in gaps(&edges) {
         let next = (k + 1) % edges.len();
         let shared = uses[k].vertices.1 == uses[next].vertices.0;
         if shared && gap <= allowed {
             continue;
         }
+        if shared && gap <= snap {
+            snapped.push(format!(
+                "loop #{lp}: edge {} ends {gap:.3e} mm from where edge {} starts at the vertex they share, beyond the file's tolerance {} mm: closed across the gap",
+                k + 1,
+                next + 1,
+                crate::limits::short(allowed)
+            ));
+            continue;
+        }
         let hint = if shared {
             format!(
-                " (at the vertex they share, further apart than the file's tolerance {} mm): the file is corrupt",
+                " (at the vertex they share, more than 100 times the file's tolerance {} mm or a hundredth of the loop's extent apart): the file is corrupt",
                 crate::limits::short(allowed)
             )
         } else {
@@ -83,6 +113,7 @@ pub(crate) fn read_loop(r: &Reader<'_>, f: u64, b: &Value, surface: u64) -> R<Op
         uses,
         outer: kind == "FACE_OUTER_BOUND",
         sense,
+        snapped,
     }))
 }
 
