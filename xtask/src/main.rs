@@ -124,6 +124,19 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("step-memory") => match args.get(1) {
+            Some(file) => match step_corpus::import_memory(std::path::Path::new(file)) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("xtask: step-memory: {e}");
+                    ExitCode::FAILURE
+                }
+            },
+            None => {
+                eprintln!("xtask: step-memory needs a STEP file");
+                ExitCode::from(2)
+            }
+        },
         Some("step-corpus") => {
             let Some(dir) = args.get(1) else {
                 eprintln!("xtask: step-corpus needs the corpus folder, e.g. cargo xtask step-corpus ../shared/step-corpus");

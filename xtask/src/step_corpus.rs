@@ -44,6 +44,8 @@ struct Row {
     worst: f64,
     seconds: f64,
     occt_seconds: f64,
+    /// (ours, OCCT's) solids.
+    solids: (usize, usize),
 }
 
 fn study(step: &Path, reference: &Value) -> Row {
@@ -60,6 +62,7 @@ fn study(step: &Path, reference: &Value) -> Row {
         worst: 0.0,
         seconds: 0.0,
         occt_seconds: reference["t_read"].as_f64().unwrap_or(f64::NAN),
+        solids: (0, reference["solids"].as_u64().unwrap_or(0) as usize),
     };
     for f in reference["faces"].as_array().into_iter().flatten() {
         let k = f["kind"].as_str().unwrap_or("?").to_string();
@@ -91,6 +94,7 @@ fn study(step: &Path, reference: &Value) -> Row {
         format!("{} faces skipped", imp.skipped.len())
     };
     row.faces.0 = imp.model.faces().len();
+    row.solids.0 = imp.solids.len();
     for (t, a) in imp.surface_types.iter().zip(&imp.areas) {
         row.areas.entry(kind(t).to_string()).or_insert((0.0, 0.0)).0 += a;
     }
@@ -148,10 +152,11 @@ pub fn run(dir: &Path, only: Option<&str>) -> Result<(), String> {
         .collect();
     names.sort();
     let (mut full, mut right, mut refused) = (0, 0, 0);
+    let systems = systems(dir);
     println!(
-        "| file | outcome | faces ours/OCCT | points off (of) | worst mm | area ours/OCCT per kind off by > 1e-4 | import s ours/OCCT |"
+        "| file | system | outcome | faces ours/OCCT | solids ours/OCCT | points off (of) | worst mm | area ours/OCCT per kind off by > 1e-4 | import s ours/OCCT | peak MB |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for n in &names {
         let step = dir.join(n.trim_end_matches(".json"));
         let reference: Value = std::fs::read_to_string(refs.join(n))
@@ -174,17 +179,21 @@ pub fn run(dir: &Path, only: Option<&str>) -> Result<(), String> {
             refused += 1;
         }
         println!(
-            "| {} | {} | {}/{} | {} ({}) | {:.2e} | {} | {:.2}/{:.2} |",
+            "| {} | {} | {} | {}/{} | {}/{} | {} ({}) | {:.2e} | {} | {:.2}/{:.2} | {} |",
             r.file,
+            systems.get(&r.file).map_or("?", String::as_str),
             r.outcome,
             r.faces.0,
             r.faces.1,
+            r.solids.0,
+            r.solids.1,
             r.wrong_points,
             r.points,
             r.worst,
             areas.join(", "),
             r.seconds,
-            r.occt_seconds
+            r.occt_seconds,
+            peak_of(&step).map_or("?".into(), |b| format!("{:.0}", b as f64 / 1e6)),
         );
     }
     println!(
@@ -229,5 +238,44 @@ pub fn parse_memory(file: &Path) -> Result<(), String> {
         peak as f64 / 1e6,
         peak.saturating_sub(with_text) / n
     );
+    Ok(())
+}
+
+/// The writing system of each file, from the corpus's MANIFEST.md table (its fourth column).
+fn systems(dir: &Path) -> BTreeMap<String, String> {
+    std::fs::read_to_string(dir.join("MANIFEST.md"))
+        .unwrap_or_default()
+        .lines()
+        .filter_map(|l| {
+            let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+            (cells.len() > 5 && cells[1].contains('.'))
+                .then(|| (cells[1].to_string(), cells[4].to_string()))
+        })
+        .collect()
+}
+
+/// The peak resident memory of reading `step` (parse and import) in a process of its own:
+/// this program run as `xtask step-memory FILE`.
+fn peak_of(step: &Path) -> Option<u64> {
+    let out = std::process::Command::new(std::env::current_exe().ok()?)
+        .arg("step-memory")
+        .arg(step)
+        .output()
+        .ok()?;
+    String::from_utf8_lossy(&out.stdout).trim().parse().ok()
+}
+
+/// `xtask step-memory FILE`: reads the file (parse and import, as `cas` does) and prints the
+/// process's peak resident memory in bytes.
+pub fn import_memory(file: &Path) -> Result<(), String> {
+    let bytes = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let text = String::from_utf8_lossy(&bytes).into_owned();
+    drop(bytes);
+    let x = parse(&text).map_err(|e| e.to_string())?;
+    let imp = import(&x, "part", &ImportOptions::default().skipping_unsupported())
+        .map_err(|e| e.to_string())?;
+    drop(x);
+    println!("{}", peak_rss());
+    drop(imp);
     Ok(())
 }
