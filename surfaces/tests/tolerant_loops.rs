@@ -86,3 +86,29 @@ fn loops_close_at_a_shared_vertex_within_the_files_tolerance() {
     assert_eq!(stated.len(), exact.len());
     assert!(warnings.is_empty(), "{warnings:?}");
 }
+
+/// The model of a file whose loops close within its tolerance reads back from its model JSON:
+/// each such loop states the largest gap it is closed across (`closure`); without it the loop
+/// is refused, naming the field.
+#[test]
+fn a_model_closed_across_gaps_reads_back_from_json() {
+    let text = block(5e-4, None);
+    let imp = import(&parse(&text).unwrap(), "block", &ImportOptions::default()).unwrap();
+    let json = imp.model.to_json_string();
+    assert!(json.contains("\"closure\""));
+    let back = surfaces::Model::from_json_str(&json).unwrap();
+    assert_eq!(back.faces().len(), imp.model.faces().len());
+    let mut doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    for f in doc["faces"].as_array_mut().unwrap() {
+        for l in f["boundary"]["loops"].as_array_mut().into_iter().flatten() {
+            l.as_object_mut().unwrap().remove("closure");
+        }
+    }
+    let err = surfaces::Model::from_json_str(&doc.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("a loop must close") && err.contains("closure"),
+        "{err}"
+    );
+}

@@ -3,14 +3,9 @@
 
 use super::edge::EdgeCurve;
 
-/// The first place where a loop of edges does not close: (k, gap) when edge k (from 0) ends
-/// more than 1e-6 (relative to the loop's size, and at least 1e-6 mm) from where edge k + 1
+/// Every place where a loop of edges does not close: (k, gap) when edge k (from 0) ends more
+/// than 1e-6 (relative to the loop's size, and at least 1e-6 mm) from where edge k + 1
 /// (cyclically) starts.
-pub fn first_gap(edges: &[EdgeCurve]) -> Option<(usize, f64)> {
-    gaps(edges).next()
-}
-
-/// Every place where a loop of edges does not close, as [`first_gap`] finds the first.
 pub fn gaps(edges: &[EdgeCurve]) -> impl Iterator<Item = (usize, f64)> + '_ {
     let size = edges
         .iter()

@@ -16,7 +16,8 @@
 //! ```
 //!
 //! Edges are in the model frame, traversed in the loop's direction, each starting where the
-//! previous one ends (checked); an arc is center + radius (cos t · x_axis + sin t · y_axis) for t
+//! previous one ends (checked; a loop closed across gaps, as STEP files' loops close at shared
+//! vertices within their tolerance, states the largest as `"closure": mm`); an arc is center + radius (cos t · x_axis + sin t · y_axis) for t
 //! from `t0` to `t1` (orthonormal axes, checked), an ellipse the same with semi-axes `a` and `b`,
 //! a `nurbs` edge the span from `t0` to `t1` of its curve. `uv` is the closed polygon of the loop
 //! in the surface's local parameters (unwrapped along periodic directions) on which the
@@ -26,7 +27,7 @@
 
 use super::check::Check;
 use super::document::{BoundaryDoc, EdgeDoc, LoopDoc, V3};
-use crate::boundary::periodic::{first_gap, periods};
+use crate::boundary::periodic::{gaps, periods};
 use crate::boundary::{BoundaryLoop, EdgeCurve, FaceBoundary};
 use crate::error::Result;
 use crate::nurbs::NurbsCurve;
@@ -178,10 +179,24 @@ pub(super) fn read(c: &Check<'_>, doc: &BoundaryDoc, domain: &Domain) -> Result<
             .enumerate()
             .map(|(k, e)| edge(c, &format!("{at}.edges[{k}]"), e))
             .collect::<Result<Vec<_>>>()?;
-        if let Some((k, gap)) = first_gap(&edges) {
+        let closure = match l.closure {
+            None => 0.0,
+            Some(g) if g.is_finite() && g >= 0.0 => g,
+            Some(_) => {
+                return Err(c.err(
+                    &format!("{at}.closure"),
+                    "must be a finite gap in mm, zero or more",
+                ))
+            }
+        };
+        if let Some((k, gap)) = gaps(&edges).find(|(_, gap)| !(*gap <= closure)) {
+            let stated = match l.closure {
+                Some(g) => format!(", beyond the loop's closure {g:.3e} mm"),
+                None => String::new(),
+            };
             return Err(c.err(
                 &format!("{at}.edges[{k}]"),
-                format!("ends {gap:.3e} mm from where the next edge starts: a loop must close"),
+                format!("ends {gap:.3e} mm from where the next edge starts{stated}: a loop must close (\"closure\": the largest gap in mm it is closed across)"),
             ));
         }
         if l.uv.len() < 3 || !l.uv.iter().flatten().all(|x| x.is_finite()) {
@@ -264,6 +279,8 @@ pub(super) fn write(b: &FaceBoundary) -> BoundaryDoc {
                 outer: l.outer,
                 edges: l.edges.iter().map(edge).collect(),
                 uv: l.uv.clone(),
+                // (The largest gap the loop was closed across, when its edges do not meet.)
+                closure: gaps(&l.edges).map(|(_, g)| g).reduce(f64::max),
             })
             .collect(),
     }

@@ -316,6 +316,11 @@ pub(super) struct LoopDoc {
     pub(super) outer: bool,
     pub(super) edges: Vec<EdgeDoc>,
     pub(super) uv: Vec<[f64; 2]>,
+    /// The largest gap (mm) between an edge's end and the next edge's start that the loop is
+    /// closed across (a STEP file's loops close at shared vertices within its tolerance);
+    /// without it the edges must meet to 1e-6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) closure: Option<f64>,
 }
 
 /// One edge of a loop.
