@@ -615,3 +615,43 @@ fn gaps_beyond_the_tolerance_are_warned_per_face() {
         "{err}"
     );
 }
+
+/// A scan of numbers only (x,y,z per line, no header: as scanners export it) is read by
+/// `cas deviations` and `cas localize` as the same points in an XYZ file.
+#[test]
+fn a_headerless_csv_is_a_scan_of_unlabelled_points() {
+    let rows = "10,10,15\n20,20,15\n50,30,5\n";
+    let csv = temp("scan-nohdr.csv", rows);
+    let xyz = temp("scan-nohdr.xyz", &rows.replace(',', " "));
+    let model = corpus("block-bore");
+    let model = model.as_str();
+    let a = cas_json(&[
+        "deviations",
+        "--model",
+        model,
+        "--points",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
+    let b = cas_json(&[
+        "deviations",
+        "--model",
+        model,
+        "--points",
+        xyz.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(a["points"], b["points"]);
+    assert_eq!(a["points"].as_array().unwrap().len(), 3);
+    // Too few for a pose, and said so (not a header complaint).
+    let out = cas(&[
+        "localize",
+        "--model",
+        model,
+        "--points",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cannot determine a pose"), "{err}");
+}

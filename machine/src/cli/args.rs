@@ -70,7 +70,9 @@ pub struct Inputs {
     /// come from it.
     #[arg(long)]
     pub model: String,
-    /// The measured points: CSV with columns x,y,z,face and optionally weight (machine frame).
+    /// The measured points (machine frame): CSV with a header naming x,y,z,face and optionally
+    /// weight. `cas localize` also takes points without a face (an empty or absent face column,
+    /// XYZ text, PLY, or a CSV of numbers only), assigned to their nearest face.
     #[arg(long)]
     pub points: String,
     /// A STEP assembly: only these solids (a number from `cas model info`'s list, a path of

@@ -31,7 +31,7 @@ pub struct Args {
     /// failing.
     #[arg(long)]
     skip_unsupported: bool,
-    /// The points (machine frame): CSV with x,y,z and optionally face; PLY; XYZ.
+    /// The points (machine frame): CSV with a header x,y,z and optionally face (numbers only, no header: unlabelled x,y,z); PLY; XYZ.
     #[arg(long)]
     points: String,
     /// The pose (a JSON object with a `transform`, e.g. the output of cas localize --json);

@@ -19,7 +19,7 @@ use nalgebra::Vector3;
 
 /// Whether `line` is a CSV header: one of its fields is not a number (`nan` and `inf` are
 /// numbers here, so that such data is refused as not finite rather than read as a header).
-fn is_header(line: &str) -> bool {
+pub(crate) fn is_header(line: &str) -> bool {
     line.split(|c: char| c == ',' || c.is_whitespace())
         .filter(|t| !t.is_empty())
         .any(|t| t.parse::<f64>().is_err())
@@ -141,7 +141,7 @@ fn csv_cloud(text: &str, file: &str, face: Option<&str>) -> Result<Vec<Vector3<f
     Ok(out)
 }
 
-fn xyz(text: &str, file: &str) -> Result<Vec<Vector3<f64>>, InputError> {
+pub(crate) fn xyz(text: &str, file: &str) -> Result<Vec<Vector3<f64>>, InputError> {
     let mut out = Vec::new();
     let mut count: Option<(usize, usize)> = None;
     let mut seen_data = false;
