@@ -19,10 +19,20 @@ use nalgebra::Vector3;
 
 /// Whether `line` is a CSV header: one of its fields is not a number (`nan` and `inf` are
 /// numbers here, so that such data is refused as not finite rather than read as a header).
-pub(crate) fn is_header(line: &str) -> bool {
+fn is_header(line: &str) -> bool {
     line.split(|c: char| c == ',' || c.is_whitespace())
         .filter(|t| !t.is_empty())
         .any(|t| t.parse::<f64>().is_err())
+}
+
+/// Whether the text starts with a header (its first line that is not blank or a comment has a
+/// field that is not a number); a CSV without one is numbers only, read as XYZ text.
+pub fn has_header(text: &str) -> bool {
+    strip_bom(text)
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .is_some_and(is_header)
 }
 
 /// Whether the text is a CSV whose header names a `face` column (labelled points).
@@ -141,7 +151,7 @@ fn csv_cloud(text: &str, file: &str, face: Option<&str>) -> Result<Vec<Vector3<f
     Ok(out)
 }
 
-pub(crate) fn xyz(text: &str, file: &str) -> Result<Vec<Vector3<f64>>, InputError> {
+fn xyz(text: &str, file: &str) -> Result<Vec<Vector3<f64>>, InputError> {
     let mut out = Vec::new();
     let mut count: Option<(usize, usize)> = None;
     let mut seen_data = false;

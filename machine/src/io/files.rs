@@ -116,8 +116,8 @@ pub fn load_points(path: &str) -> Result<Vec<Measurement>, InputError> {
     parse_points(&read_file(path)?, path)
 }
 
-/// Points that may omit their face (`cas localize`): a CSV (faces optional), or a scan in XYZ
-/// or PLY (no faces).
+/// Points that may omit their face (`cas localize`): a CSV (faces optional; numbers only
+/// without a header: no faces), or a scan in XYZ or PLY (no faces).
 pub fn load_scan_points(
     path: &str,
     format: Option<PointFormat>,
@@ -128,7 +128,16 @@ pub fn load_scan_points(
             .collect()
     };
     Ok(match PointFormat::of(path, format) {
-        PointFormat::Csv => parse_scan_points(&read_file(path)?, path)?,
+        PointFormat::Csv => {
+            let text = read_file(path)?;
+            // Numbers only (x,y,z per line, no header, as scanners export it): unlabelled
+            // points, read as XYZ text.
+            if super::cloud::has_header(&text) {
+                parse_scan_points(&text, path)?
+            } else {
+                unlabelled(parse_cloud(&text, path, None)?)
+            }
+        }
         PointFormat::Xyz => {
             let text = read_file(path)?;
             if super::cloud::has_face_column(&text) {

@@ -4,8 +4,7 @@
 //! an error naming the line, the column and what is expected. The columns that `cas probe-plan`
 //! writes besides (`nx,ny,nz` and `start_x,start_y,start_z`) are read past; any other column
 //! name is an error, so that a misspelled `weight` is not silently dropped. For `cas localize`
-//! ([`parse_scan_points`]) the `face` column may be absent or empty: those points are unlabelled;
-//! and a file of numbers only (`x,y,z` per line, no header) is a scan of unlabelled points.
+//! ([`parse_scan_points`]) the `face` column may be absent or empty: those points are unlabelled.
 
 use super::error::{check_coordinate, InputError};
 use super::table::{show, Table};
@@ -24,20 +23,6 @@ pub fn parse_scan_points(text: &str, file: &str) -> Result<Vec<Measurement>, Inp
 }
 
 fn read_points(text: &str, file: &str, unlabelled: bool) -> Result<Vec<Measurement>, InputError> {
-    // A scan written as numbers only (x,y,z per line, no header), as many scanners export it:
-    // unlabelled points, read as XYZ text.
-    if unlabelled {
-        let first = super::table::strip_bom(text)
-            .lines()
-            .map(str::trim)
-            .find(|l| !l.is_empty() && !l.starts_with('#'));
-        if first.is_some_and(|l| !super::cloud::is_header(l)) {
-            return Ok(super::cloud::xyz(super::table::strip_bom(text), file)?
-                .into_iter()
-                .map(|p| Measurement::new(p, String::new()))
-                .collect());
-        }
-    }
     let table = Table::read(text, file)?;
     let find = |name: &str| table.column(name);
     let iface = find("face");
