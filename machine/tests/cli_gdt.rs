@@ -256,3 +256,20 @@ fn the_report_shows_the_gdt_results() {
     assert!(html2.contains("<td>pos-1</td><td>position</td>"));
     assert!(html2.contains("class=\"verdict fail\">FAIL"));
 }
+
+/// Material modifiers as drawings write them: "MMC" reads as "mmc" (the same results), and a
+/// modifier that is neither is refused naming the ones there are.
+#[test]
+fn modifiers_in_upper_case() {
+    let pts = points(0.03, 0.04, 4.02);
+    let (c, lower, _) = run(&model(), &pts, Some(&spec(0.07)));
+    let mut s = spec(0.07);
+    s["controls"][0]["modifier"] = json!("MMC");
+    let (c_upper, upper, err) = run(&model(), &pts, Some(&s));
+    assert_eq!((c, c_upper), (Some(0), Some(0)), "{err}");
+    assert_eq!(lower, upper);
+    s["controls"][0]["modifier"] = json!("MCC");
+    let (c, _, err) = run(&model(), &pts, Some(&s));
+    assert_eq!(c, Some(2));
+    assert!(err.contains("MCC") && err.contains("mmc"), "{err}");
+}

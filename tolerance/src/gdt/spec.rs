@@ -84,11 +84,15 @@ pub struct DatumSpec {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Modifier {
-    /// Maximum material condition: bonus tolerance as the size departs from MMC.
+    /// Maximum material condition: bonus tolerance as the size departs from MMC (`"mmc"`, or
+    /// as drawings write it, `"MMC"`).
+    #[cfg_attr(feature = "serde", serde(alias = "MMC"))]
     Mmc,
-    /// Least material condition.
+    /// Least material condition (`"lmc"` or `"LMC"`).
+    #[cfg_attr(feature = "serde", serde(alias = "LMC"))]
     Lmc,
-    /// Regardless of feature size (no bonus).
+    /// Regardless of feature size, no bonus (`"rfs"` or `"RFS"`).
+    #[cfg_attr(feature = "serde", serde(alias = "RFS"))]
     Rfs,
 }
 
