@@ -502,3 +502,61 @@ fn labels_are_not_dropped() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Argument mistakes name what is wrong: the missing arguments, and clap's "did you mean".
+#[test]
+fn argument_errors_name_the_arguments() {
+    let out = cas(&["localize", "--model", "block-bore"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--points"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    let out = cas(&["localize", "--modle", "block-bore"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("'--modle'") && err.contains("'--model'"),
+        "{err}"
+    );
+}
+
+/// A reader that stops reading (`cas … | head`) ends the run quietly: status 0, nothing on
+/// stderr (it was "cannot write: Broken pipe", status 1).
+#[test]
+fn a_closed_pipe_ends_the_run_quietly() {
+    let mut rows = String::new();
+    for i in 0..5000 {
+        rows += &format!(
+            "{} {} 15\n",
+            1.0 + (i % 70) as f64,
+            1.0 + (i / 70) as f64 * 0.5
+        );
+    }
+    let pts = temp("many.xyz", &rows);
+    let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../surfaces/tests/step/block-bore.step");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cas"))
+        .args([
+            "deviations",
+            "--model",
+            model.to_str().unwrap(),
+            "--points",
+            pts.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -111,11 +111,33 @@ where
                 let _ = write!(out, "{text}");
                 return 0;
             }
-            // One line: clap's first line, without its "error: " prefix.
+            // One line: clap's first line, without its "error: " prefix, with what it lists
+            // under it (the missing arguments) and its tip ("a similar argument exists").
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
+            let mut lines = text.lines();
+            let first = lines.next().unwrap_or("invalid arguments");
             let first = first.strip_prefix("error: ").unwrap_or(first);
-            let _ = writeln!(err, "cas: {first} (see cas --help)");
+            let mut listed = Vec::new();
+            let mut tip = None;
+            for l in lines {
+                let t = l.trim();
+                if t.starts_with("Usage:") || t.starts_with("For more information") {
+                    break;
+                }
+                if let Some(rest) = t.strip_prefix("tip: ") {
+                    tip = Some(rest.to_string());
+                } else if !t.is_empty() {
+                    listed.push(t.to_string());
+                }
+            }
+            let mut line = first.trim_end_matches(':').to_string();
+            if !listed.is_empty() {
+                line = format!("{line}: {}", listed.join(", "));
+            }
+            if let Some(t) = tip {
+                line = format!("{line}; {t}");
+            }
+            let _ = writeln!(err, "cas: {line} (see cas --help)");
             return 2;
         }
     };
@@ -136,7 +158,9 @@ where
     match result {
         Ok(code) => code,
         Err(Failure(code, message)) => {
-            let _ = writeln!(io.err, "cas: {message}");
+            if !message.is_empty() {
+                let _ = writeln!(io.err, "cas: {message}");
+            }
             code
         }
     }

@@ -36,10 +36,21 @@ pub(crate) fn print_json<T: serde::Serialize>(
 ) -> Result<(), Failure> {
     let text = serde_json::to_string(value)
         .map_err(|e| Failure(1, format!("cannot write the result as JSON: {e}")))?;
-    writeln!(io.out, "{text}").map_err(|e| Failure(1, format!("cannot write: {e}")))
+    writeln!(io.out, "{text}").map_err(write_failure)
+}
+
+/// A failed write of the results: the reader gone (a closed pipe, as `cas … | head` closes it)
+/// ends the run quietly with status 0, as the reader asked for no more; anything else is an
+/// error (status 1).
+fn write_failure(e: std::io::Error) -> Failure {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        Failure(0, String::new())
+    } else {
+        Failure(1, format!("cannot write: {e}"))
+    }
 }
 
 /// Writes text.
 pub(crate) fn print(io: &mut Streams<'_>, text: &str) -> Result<(), Failure> {
-    write!(io.out, "{text}").map_err(|e| Failure(1, format!("cannot write: {e}")))
+    write!(io.out, "{text}").map_err(write_failure)
 }
