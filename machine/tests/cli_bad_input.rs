@@ -560,3 +560,41 @@ fn a_closed_pipe_ends_the_run_quietly() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Inputs of the wrong kind are named for what they are: a mesh given as the model, a CSV
+/// separated by semicolons or tabs, `cas gdt` on a STEP model without a specification.
+#[test]
+fn wrong_kinds_of_input_say_what_to_give() {
+    let stl = temp("part.stl", "solid part\nendsolid part\n");
+    let pts = temp("pts.csv", "x,y,z,face\n1,2,3,f1\n");
+    let out = cas(&[
+        "localize",
+        "--model",
+        stl.to_str().unwrap(),
+        "--points",
+        pts.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("mesh") && err.contains("STEP"), "{err}");
+    let step = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../surfaces/tests/step/block-bore.step");
+    let step = step.to_str().unwrap();
+    for (text, name) in [
+        ("x;y;z\n1;2;3\n", "semicolons"),
+        ("x\ty\tz\n1\t2\t3\n", "tabs"),
+    ] {
+        let p = temp("sep.csv", text);
+        let out = cas(&["localize", "--model", step, "--points", p.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("commas") && err.contains(name), "{err}");
+    }
+    let out = cas(&["gdt", "--model", step, "--points", pts.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--spec") && !err.contains("invalid JSON"),
+        "{err}"
+    );
+}

@@ -53,7 +53,19 @@ fn load_spec(a: &Args) -> Result<Spec, Failure> {
                     a.input.model
                 )));
             }
-            (read_file(&a.input.model)?, a.input.model.clone(), true)
+            if crate::io::step::is_step(&a.input.model) {
+                // A STEP model: its sidecar PART.step.json may hold the gdt section.
+                let side = format!("{}.json", a.input.model);
+                if !std::path::Path::new(&side).exists() {
+                    return Err(Failure::input(format!(
+                        "no --spec, and {} is a STEP file (its AP242 PMI is not read yet) with no sidecar {side}: give --spec SPEC.json",
+                        a.input.model
+                    )));
+                }
+                (read_file(&side)?, side, true)
+            } else {
+                (read_file(&a.input.model)?, a.input.model.clone(), true)
+            }
         }
     };
     Ok(crate::io::parse_spec(&text, &path, section)?)

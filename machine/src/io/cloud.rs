@@ -14,7 +14,7 @@
 
 use super::error::{check_coordinate, InputError};
 use super::points::coordinates;
-use super::table::{show, strip_bom, Table};
+use super::table::{separator_hint, show, strip_bom, Table};
 use nalgebra::Vector3;
 
 /// Whether `line` is a CSV header: one of its fields is not a number (`nan` and `inf` are
@@ -83,8 +83,9 @@ fn csv_cloud(text: &str, file: &str, face: Option<&str>) -> Result<Vec<Vector3<f
             file,
             table.header_line,
             format!(
-                "the header must name the columns x,y,z (and optionally face); got '{}'",
-                show(&table.header.join(","))
+                "the header must name the columns x,y,z (and optionally face); got '{}'{}",
+                show(&table.header.join(",")),
+                separator_hint(&table.header.join(","))
             ),
         ));
     };

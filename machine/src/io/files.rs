@@ -57,6 +57,17 @@ pub fn read_file(path: &str) -> Result<String, InputError> {
 /// listed on stderr).
 pub fn load_model(arg: &str, options: &ImportOptions) -> Result<Model, InputError> {
     let step = super::step::is_step(arg);
+    let lower = arg.to_ascii_lowercase();
+    if [".stl", ".obj", ".off", ".3mf"]
+        .iter()
+        .any(|e| lower.ends_with(e))
+    {
+        return Err(InputError::new(
+            arg,
+            0,
+            "a mesh is not CAD input here: the localization works on exact surfaces. Export the part as STEP (AP203, AP214 or AP242) from the CAD system, or give a model JSON",
+        ));
+    }
     if let (Some(sel), false) = (&options.solid, step) {
         return Err(InputError::new(
             arg,

@@ -7,7 +7,7 @@
 //! ([`parse_scan_points`]) the `face` column may be absent or empty: those points are unlabelled.
 
 use super::error::{check_coordinate, InputError};
-use super::table::{show, Table};
+use super::table::{separator_hint, show, Table};
 use localize::Measurement;
 use nalgebra::Vector3;
 
@@ -36,8 +36,9 @@ fn read_points(text: &str, file: &str, unlabelled: bool) -> Result<Vec<Measureme
             file,
             table.header_line,
             format!(
-                "the header must name the columns x,y,z,face (and optionally weight); got '{}'",
-                show(&table.header.join(","))
+                "the header must name the columns x,y,z,face (and optionally weight); got '{}'{}",
+                show(&table.header.join(",")),
+                separator_hint(&table.header.join(","))
             ),
         ));
     };

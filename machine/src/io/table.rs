@@ -205,3 +205,14 @@ mod tests {
         assert_eq!(e.line, 4);
     }
 }
+
+/// A hint for a header whose columns are not separated by commas: the separator it uses
+/// (semicolon, tab), or nothing.
+pub(crate) fn separator_hint(header: &str) -> String {
+    for (c, name) in [(';', "semicolons"), ('\t', "tabs"), ('|', "bars")] {
+        if header.contains(c) {
+            return format!(": separate the columns with commas (this header uses {name}; a decimal comma is not read either)");
+        }
+    }
+    String::new()
+}
