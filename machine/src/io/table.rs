@@ -184,6 +184,17 @@ impl<'t> LineIndex<'t> {
     }
 }
 
+/// A hint for a header whose columns are not separated by commas: the separator it uses
+/// (semicolon, tab), or nothing.
+pub(crate) fn separator_hint(header: &str) -> String {
+    for (c, name) in [(';', "semicolons"), ('\t', "tabs"), ('|', "bars")] {
+        if header.contains(c) {
+            return format!(": separate the columns with commas (this header uses {name}; a decimal comma is not read either)");
+        }
+    }
+    String::new()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -204,15 +215,4 @@ mod tests {
         let e = Table::read("a,b\n1,2\n\n3\n", "t.csv").unwrap_err();
         assert_eq!(e.line, 4);
     }
-}
-
-/// A hint for a header whose columns are not separated by commas: the separator it uses
-/// (semicolon, tab), or nothing.
-pub(crate) fn separator_hint(header: &str) -> String {
-    for (c, name) in [(';', "semicolons"), ('\t', "tabs"), ('|', "bars")] {
-        if header.contains(c) {
-            return format!(": separate the columns with commas (this header uses {name}; a decimal comma is not read either)");
-        }
-    }
-    String::new()
 }
