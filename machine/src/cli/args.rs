@@ -66,8 +66,9 @@ value_enum!(
 /// The model and the measured points, as every fitting subcommand takes them.
 #[derive(clap::Args)]
 pub struct Inputs {
-    /// The model JSON file (or the name of a catalog model); roles, allowances and tolerances
-    /// come from it.
+    /// The model: a model JSON file, a STEP file (.step/.stp; roles, allowances and
+    /// tolerances from its sidecar PART.step.json when present), or the name of a catalog
+    /// model (`cas model --list`).
     #[arg(long)]
     pub model: String,
     /// The measured points (machine frame): CSV with a header naming x,y,z,face and optionally

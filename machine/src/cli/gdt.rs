@@ -17,7 +17,9 @@ pub struct Args {
     /// --spec is not given).
     #[command(flatten)]
     input: super::args::Inputs,
-    /// The specification: {"datums": {...}, "controls": [...]}.
+    /// The specification, a JSON file: {"datums": {...}, "controls": [...]} (the format in the
+    /// tolerance crate's gdt docs); without it, the model JSON's (or the STEP sidecar's) "gdt"
+    /// section.
     #[arg(long)]
     spec: Option<String>,
     /// Print exactly one JSON object on stdout.

@@ -41,7 +41,8 @@ pub(crate) use streams::{Failure, Streams};
 #[command(
     name = "cas",
     version,
-    about = "Computer-aided setup: workpiece localization against exact CAD surfaces"
+    about = "Computer-aided setup: workpiece localization against exact CAD surfaces",
+    after_help = "Poses: a point x of the model is R x + p in the machine frame; the printed angles are yaw, pitch, roll about the fixed z, y and x axes, R = Rz(yaw)·Ry(pitch)·Rx(roll), in degrees; lengths in the model's unit (mm for STEP)."
 )]
 struct Cli {
     #[command(subcommand)]
