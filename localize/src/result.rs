@@ -234,6 +234,24 @@ impl LocalizeResult {
         self.objective_history.last().copied().unwrap_or(f64::NAN)
     }
 
+    /// The root mean square of the residuals of the points kept: all but [`Self::outliers`]
+    /// (the plain [`Self::rms`] without weighting).
+    pub fn inlier_rms(&self) -> f64 {
+        let mut out = self.outliers.clone();
+        out.sort_unstable();
+        let kept: Vec<f64> = self
+            .residuals
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| out.binary_search(i).is_err())
+            .map(|(_, r)| r * r)
+            .collect();
+        if kept.is_empty() {
+            return 0.0;
+        }
+        (kept.iter().sum::<f64>() / kept.len() as f64).sqrt()
+    }
+
     /// The root mean square of the residuals.
     pub fn rms(&self) -> f64 {
         if self.residuals.is_empty() {

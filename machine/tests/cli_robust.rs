@@ -56,6 +56,12 @@ fn robust_localization_through_the_command_line() {
     assert_eq!(rb["residuals"].as_array().unwrap().len(), 240);
     assert!(r["bounds_from"].as_str().unwrap().contains("kept points"));
     assert_eq!(rb["outliers"], r["outliers"], "the top-level outliers");
+    // The rms counts every point (the outliers 0.5-3 mm off); the inliers' rms is the noise
+    // (σ = 0.002 mm).
+    assert!(rb["rms"].as_f64().unwrap() > 0.1, "{}", rb["rms"]);
+    let inliers = rb["inlier_rms"].as_f64().unwrap();
+    assert!(inliers > 0.001 && inliers < 0.004, "{inliers}");
+    assert!(ls["inlier_rms"].is_null(), "no weighting, no inlier rms");
     // A given scale and a distance gate, from a start near the truth (a fixed scale from a far
     // start would reject every point, and says so).
     let near_pose = truth * SE3::from_yaw_pitch_roll(1e-4, 0.0, 0.0, Vector3::new(0.01, 0.0, 0.0));

@@ -32,8 +32,12 @@ pub struct LocalizeJson<'a> {
     pub iterations: usize,
     /// The final objective Σ w d².
     pub objective: f64,
-    /// The RMS of the residuals.
+    /// The RMS of the residuals (every point, outliers included).
     pub rms: f64,
+    /// With weighting (--robust, --trim, --max-distance): the RMS of the points kept, the
+    /// outliers left out.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inlier_rms: Option<f64>,
     /// The twists the points do not determine (model frame), [v, ω].
     pub free_twists: &'a [Twist<f64>],
     /// Signed distances per point, input order.

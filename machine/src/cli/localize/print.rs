@@ -164,6 +164,7 @@ fn document<'a>(
         iterations: r.iterations,
         objective: r.objective(),
         rms: r.rms(),
+        inlier_rms: robust.is_some().then(|| r.inlier_rms()),
         free_twists: &r.free_twists,
         residuals: &r.residuals,
         g0_dim: symmetric.map(|s| s.g0().dim()),
@@ -219,6 +220,15 @@ fn report(
         r.objective(),
         r.residuals.len()
     );
+    if !r.outliers.is_empty() {
+        let _ = writeln!(
+            s,
+            "inliers rms {:.6}  ({} points kept, {} outliers left out)",
+            r.inlier_rms(),
+            r.residuals.len() - r.outliers.len(),
+            r.outliers.len()
+        );
+    }
     for t in &r.free_twists {
         let _ = writeln!(
             s,
