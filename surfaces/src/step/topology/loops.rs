@@ -59,20 +59,11 @@ pub(crate) fn read_loop(r: &Reader<'_>, f: u64, b: &Value, surface: u64) -> R<Op
     // hundredth of the loop's extent, the loop is closed across the gap with a warning (the
     // topology says the edges meet: the writer's geometry is off by more than it states).
     let allowed = r.tolerance;
-    let extent = {
-        let (mut lo, mut hi) = (
-            nalgebra::Vector3::repeat(f64::INFINITY),
-            nalgebra::Vector3::repeat(f64::NEG_INFINITY),
-        );
-        for e in &edges {
-            for t in [0.0, 0.5, 1.0] {
-                let p = e.point(t);
-                lo = lo.inf(&p);
-                hi = hi.sup(&p);
-            }
-        }
-        (hi - lo).norm()
-    };
+    let extent = edges
+        .iter()
+        .map(EdgeCurve::bounding_box)
+        .reduce(|(a, b), (c, d)| (a.inf(&c), b.sup(&d)))
+        .map_or(0.0, |(lo, hi)| (hi - lo).norm());
     let snap = (100.0 * allowed).min(0.01 * extent);
     let mut snapped = Vec::new();
     for (k, gap) in gaps(&edges) {
