@@ -63,7 +63,9 @@ pub use options::{
     Acceptance, LocalizeOptions, Lock, LockFrame, Motion, RelativeTest, DEFAULT_RANK_TOLERANCE,
 };
 pub use problem::{measured_symmetry, Measurement, Problem, MAX_WEIGHT};
-pub use result::{ConvergedBy, Iteration, LocalizeResult, Observer, Status, StopWhen, Timings};
+pub use result::{
+    ConvergedBy, Iteration, LocalizeResult, Observer, ResidualSpread, Status, StopWhen, Timings,
+};
 pub use robust::{robust_localize, RobustOptions, RobustResult};
 pub use strategies::{HongTan, Icp, Menq, Regular, Tangent, Variational};
 pub use strategy::{Correspondences, Feedback, IterState, MeritKind, Proposal, UpdateStrategy};

@@ -252,11 +252,158 @@ impl LocalizeResult {
         (kept.iter().sum::<f64>() / kept.len() as f64).sqrt()
     }
 
+    /// How the residuals of the points kept (all but [`Self::outliers`]) spread, with the
+    /// robust spread never below `floor` (e.g. 10⁻⁶ of the part's size, so that an exact fit
+    /// is not judged by its rounding): [`ResidualSpread::of`].
+    pub fn residual_spread(&self, floor: f64) -> ResidualSpread {
+        ResidualSpread::of(&self.residuals, &self.outliers, floor)
+    }
+
     /// The root mean square of the residuals.
     pub fn rms(&self) -> f64 {
         if self.residuals.is_empty() {
             return 0.0;
         }
         (self.residuals.iter().map(|r| r * r).sum::<f64>() / self.residuals.len() as f64).sqrt()
+    }
+}
+
+/// How a result's residuals spread ([`LocalizeResult::residual_spread`]): their rms beside the
+/// robust spread of the typical point (s = 1.4826·median |d|, the standard deviation of
+/// Gaussian residuals) and the number of points beyond [`ResidualSpread::FAR`]·s. A
+/// least-squares fit pulled by outliers has an rms many times s (a scan with 10 % of its points
+/// 1-20 mm off: rms 6.7, s 0.64), Gaussian noise gives rms ≈ s and uniform form error
+/// rms ≈ 0.78 s (over ±a: rms a/√3, s 0.74 a): [`ResidualSpread::suggests_outliers`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct ResidualSpread {
+    /// The points counted (those kept, with a finite residual).
+    pub points: usize,
+    /// Their root mean square residual.
+    pub rms: f64,
+    /// The robust spread s = max(1.4826·median |d|, floor).
+    pub scale: f64,
+    /// The points with |d| > [`Self::FAR`]·s.
+    pub far: usize,
+}
+
+impl ResidualSpread {
+    /// A residual beyond this many robust spreads is far (Gaussian noise: probability 5.7e-7).
+    pub const FAR: f64 = 5.0;
+
+    /// The spread of `residuals` but those indexed by `outliers` (any order), non-finite
+    /// residuals left out, the robust spread never below `floor` (a negative or non-finite
+    /// floor counts as 0).
+    pub fn of(residuals: &[f64], outliers: &[usize], floor: f64) -> Self {
+        let mut out = outliers.to_vec();
+        out.sort_unstable();
+        let kept: Vec<f64> = residuals
+            .iter()
+            .enumerate()
+            .filter(|(i, r)| out.binary_search(i).is_err() && r.is_finite())
+            .map(|(_, r)| r.abs())
+            .collect();
+        let n = kept.len();
+        let rms = if n == 0 {
+            0.0
+        } else {
+            (kept.iter().map(|r| r * r).sum::<f64>() / n as f64).sqrt()
+        };
+        let floor = if floor.is_finite() {
+            floor.max(0.0)
+        } else {
+            0.0
+        };
+        let scale = (1.4826 * crate::weighting::median(&kept)).max(floor);
+        let far = kept.iter().filter(|r| **r > Self::FAR * scale).count();
+        ResidualSpread {
+            points: n,
+            rms,
+            scale,
+            far,
+        }
+    }
+
+    /// The rms is more than three robust spreads and more than one point in a thousand (at
+    /// least one) lies beyond [`Self::FAR`]·s: the residuals are not noise about a good fit
+    /// but the pull of outliers on it (the least-squares pose is biased; a robust fit, a trim
+    /// or a distance gate is the remedy). False for Gaussian noise (rms ≈ s, far ≈ 0), for
+    /// uniform form error (rms ≈ 0.78 s) and for an exact fit (rms below the floor).
+    pub fn suggests_outliers(&self) -> bool {
+        self.scale > 0.0
+            && self.rms > 3.0 * self.scale
+            && self.far >= 1
+            && self.far as f64 >= 1e-3 * self.points as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ResidualSpread;
+
+    /// Deterministic standard normal deviates (an LCG and Box–Muller).
+    fn gaussian(n: usize, seed: u64) -> Vec<f64> {
+        let mut state = seed;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let (a, b) = (uniform(), uniform());
+                (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn gaussian_noise_is_not_outliers_and_its_spread_is_sigma() {
+        let r: Vec<f64> = gaussian(20_000, 7).iter().map(|x| 0.002 * x).collect();
+        let s = ResidualSpread::of(&r, &[], 1e-9);
+        assert!((s.scale / 0.002 - 1.0).abs() < 0.03, "{s:?}");
+        assert!((s.rms / 0.002 - 1.0).abs() < 0.03, "{s:?}");
+        assert!(!s.suggests_outliers(), "{s:?}");
+    }
+
+    #[test]
+    fn uniform_form_error_is_not_outliers() {
+        // Residuals evenly over [-a, a]: rms a/√3, s = 1.4826 a/2.
+        let r: Vec<f64> = (0..1001)
+            .map(|i| -0.01 + 0.02 * i as f64 / 1000.0)
+            .collect();
+        let s = ResidualSpread::of(&r, &[], 0.0);
+        assert!((s.rms - 0.01 / 3f64.sqrt()).abs() < 1e-5, "{s:?}");
+        assert!((s.scale - 1.4826 * 0.005).abs() < 1e-6, "{s:?}");
+        assert_eq!(s.far, 0);
+        assert!(!s.suggests_outliers());
+    }
+
+    #[test]
+    fn a_tenth_of_gross_outliers_is_seen_and_leaving_them_out_clears_it() {
+        let mut r: Vec<f64> = gaussian(10_000, 3).iter().map(|x| 0.002 * x).collect();
+        let outliers: Vec<usize> = (0..r.len()).step_by(10).collect();
+        for &i in &outliers {
+            r[i] = 1.0 + (i % 19) as f64;
+        }
+        let s = ResidualSpread::of(&r, &[], 1e-9);
+        assert!(s.suggests_outliers(), "{s:?}");
+        assert_eq!(s.far, 1000);
+        let kept = ResidualSpread::of(&r, &outliers, 1e-9);
+        assert!(!kept.suggests_outliers(), "{kept:?}");
+        assert_eq!(kept.points, 9000);
+    }
+
+    #[test]
+    fn an_exact_fit_is_judged_by_its_floor_not_its_rounding() {
+        let mut r = vec![1e-16; 100];
+        r[3] = 1e-13;
+        assert!(ResidualSpread::of(&r, &[], 1e-9).far == 0);
+        assert!(!ResidualSpread::of(&r, &[], 1e-9).suggests_outliers());
+        // Nothing finite, nothing counted.
+        let s = ResidualSpread::of(&[f64::NAN, f64::INFINITY], &[], f64::NAN);
+        assert_eq!((s.points, s.far), (0, 0));
+        assert!(!s.suggests_outliers());
     }
 }

@@ -1,8 +1,10 @@
-//! `cas hybrid` and `cas inspect`: results (including infeasible ones) exit 0 with their status
-//! and the violated faces.
+//! `cas hybrid` and `cas inspect`: results (including infeasible ones) are printed with their
+//! status and the violated faces; the exit status follows the policy of every subcommand (0
+//! satisfactory, 3 out of tolerance, insufficient allowance or infeasible, 4 a stage that did not
+//! converge).
 
 mod common;
-use common::{cas, cas_json, points_csv, temp};
+use common::{cas, cas_exit_json, cas_json_exit, points_csv, temp};
 
 use envelope::simulate::{measurements, Sampling};
 use envelope::thesis::{blade_example_4_3_3, exact_pose, initial_pose};
@@ -13,7 +15,7 @@ use serde_json::{json, Value};
 use surfaces::Model;
 
 #[test]
-fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
+fn hybrid_reports_satisfactory_and_infeasible_results_with_their_exit_status() {
     let init = temp(
         "init.json",
         &json!({"transform": pose_json(&initial_pose().unwrap())}).to_string(),
@@ -25,7 +27,7 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
             &format!("p{extra}.csv"),
             &points_csv(&measurements(&model, &exact_pose(), &s, 3)),
         );
-        let v = cas_json(&[
+        let (code, v) = cas_exit_json(&[
             "hybrid",
             "--model",
             "one-finished-plane",
@@ -35,6 +37,8 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
             init.to_str().unwrap(),
             "--json",
         ]);
+        // 0.5 mm of stock missing below a 0.3 allowance: out of tolerance (3); else 0.
+        assert_eq!(code, if status.is_some() { 3 } else { 0 }, "{v}");
         for k in [
             "representative",
             "transform",
@@ -77,16 +81,19 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
         "binit.json",
         &json!({"transform": pose_json(&truth)}).to_string(),
     );
-    let v = cas_json(&[
-        "hybrid",
-        "--model",
-        mpath.to_str().unwrap(),
-        "--points",
-        pts.to_str().unwrap(),
-        "--init",
-        binit.to_str().unwrap(),
-        "--json",
-    ]);
+    let v = cas_json_exit(
+        &[
+            "hybrid",
+            "--model",
+            mpath.to_str().unwrap(),
+            "--points",
+            pts.to_str().unwrap(),
+            "--init",
+            binit.to_str().unwrap(),
+            "--json",
+        ],
+        3,
+    );
     assert_eq!(v["status"], "infeasible");
     assert!(!v["violated"].as_array().unwrap().is_empty());
 }
@@ -94,12 +101,13 @@ fn hybrid_reports_satisfactory_and_infeasible_results_with_exit_0() {
 #[test]
 fn inspect_gives_zones_by_either_method() {
     let model = Model::catalog("two-finished-planes").unwrap();
+    // σ = 0.01 on faces toleranced 0.03: 40 points spread beyond it (exit 3).
     let s = Sampling::new(40, 10, 0.0, 0.0, 0.01);
     let pts = temp(
         "two.csv",
         &points_csv(&measurements(&model, &exact_pose(), &s, 5)),
     );
-    let ls = cas_json(&[
+    let (code, ls) = cas_exit_json(&[
         "inspect",
         "--model",
         "two-finished-planes",
@@ -107,7 +115,7 @@ fn inspect_gives_zones_by_either_method() {
         pts.to_str().unwrap(),
         "--json",
     ]);
-    let mm = cas_json(&[
+    let (mm_code, mm) = cas_exit_json(&[
         "inspect",
         "--model",
         "two-finished-planes",
@@ -131,6 +139,15 @@ fn inspect_gives_zones_by_either_method() {
         "the finished faces only"
     );
     assert!(sum(&mm) <= sum(&ls) + 1e-12, "{} vs {}", sum(&mm), sum(&ls));
+    for (code, v) in [(code, &ls), (mm_code, &mm)] {
+        let beyond = v["faces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f["profile_zone"].as_f64().unwrap() > 0.03);
+        assert!(beyond, "{v}");
+        assert_eq!(code, 3, "a zone beyond the catalog's 0.03: {v}");
+    }
 }
 
 #[test]
@@ -217,9 +234,10 @@ fn stages_that_did_not_converge_are_visible_in_hybrid_and_inspect() {
                 "--json",
             ];
             args.extend(extra);
-            cas_json(&args)
+            cas_exit_json(&args)
         };
-        let full = run(&[]);
+        let (code, full) = run(&[]);
+        assert_eq!(code, 0, "{full}");
         let stages = full["stages"].as_array().unwrap();
         let names: Vec<&str> = stages
             .iter()
@@ -236,8 +254,9 @@ fn stages_that_did_not_converge_are_visible_in_hybrid_and_inspect() {
             assert_ne!(st["reason"], "no_descent");
         }
         assert_eq!(full["converged"], true);
-        let cut = run(&["--max-iterations", "1"]);
+        let (code, cut) = run(&["--max-iterations", "1"]);
         assert_eq!(cut["converged"], false, "{method}: {cut}");
+        assert_eq!(code, 4, "a stage that did not converge");
         assert!(
             cut["stages"]
                 .as_array()
@@ -261,13 +280,14 @@ fn stages_that_did_not_converge_are_visible_in_hybrid_and_inspect() {
                 "--json",
             ];
             args.extend(extra);
-            cas_json(&args)
+            cas_exit_json(&args)
         };
-        let full = run(&[]);
+        let (_, full) = run(&[]);
         let n = if method == "ls" { 1 } else { 2 };
         assert_eq!(full["stages"].as_array().unwrap().len(), n, "{full}");
-        let cut = run(&["--max-iterations", "1"]);
+        let (code, cut) = run(&["--max-iterations", "1"]);
         assert_eq!(cut["converged"], false, "{method}: {cut}");
+        assert_eq!(code, 4, "inspect {method}: a stage that did not converge");
         eprintln!("inspect {method}: {} / {}", full["stages"], cut["stages"]);
     }
 }

@@ -5,7 +5,7 @@
 //! about the machine z axis and a shift in x, y.
 
 mod common;
-use common::{cas_json, points_csv, pose_file, pose_of, temp};
+use common::{cas_json, cas_json_exit, points_csv, pose_file, pose_of, temp};
 use lie::random::Rng;
 use lie::{SE2, SE3};
 use localize::planar::PlanarFrame;
@@ -67,7 +67,17 @@ fn a_machine_frame_lock_through_the_command_line_is_the_2_5d_fit() {
         "0.99",
     ]);
     let p = cas_json(&planar);
-    let l = cas_json(&locked);
+    // The locked fit cannot reach the truth: a face's zone exceeds its tolerance (exit 3).
+    let l = cas_json_exit(&locked, 3);
+    assert!(
+        l["faces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f["within_tolerance"] == false),
+        "{}",
+        l["faces"]
+    );
     let e = pose_of(&p).error_to(&pose_of(&l));
     assert!(e.rotation < 1e-9 && e.translation < 1e-7, "{e:?}");
     assert!(truth.error_to(&pose_of(&l)).translation > 1e-4);

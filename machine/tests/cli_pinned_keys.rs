@@ -350,14 +350,18 @@ fn every_pinned_key_of_every_subcommand_is_still_printed() {
     let p = partial.to_str().unwrap();
     check(
         "hybrid",
-        &cas_json(&[
-            "hybrid",
-            "--model",
-            "one-finished-plane",
-            "--points",
-            p,
-            "--json",
-        ]),
+        // The keys, whatever the verdict (these points leave a face out of tolerance: 3).
+        &cas_json_exit(
+            &[
+                "hybrid",
+                "--model",
+                "one-finished-plane",
+                "--points",
+                p,
+                "--json",
+            ],
+            3,
+        ),
         HYBRID,
     );
     check(

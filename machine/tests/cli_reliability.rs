@@ -1,5 +1,6 @@
 //! `cas localize --confidence C`: the `reliability` and `faces` fields of the contract, and exit
-//! status 3 when a bound misses `--require-translation` / `--require-rotation-deg`.
+//! status 3 when a bound misses `--require-translation` / `--require-rotation-deg` or a face's
+//! profile zone exceeds its tolerance (the bracket's faces: 0.02, its bore 0.01).
 
 mod common;
 use common::{cas, points_csv, temp};
@@ -13,11 +14,11 @@ use serde_json::{json, Value};
 use std::path::PathBuf;
 use surfaces::Model;
 
-fn setup() -> (PathBuf, PathBuf) {
+fn setup(sigma: f64) -> (PathBuf, PathBuf) {
     let model = Model::catalog("bracket").unwrap();
     let truth = SE3::from_yaw_pitch_roll(0.4, -0.1, 0.2, Vector3::new(200.0, 100.0, 30.0));
     let mut rng = Rng::new(9);
-    let m = sample(&model, &truth, 70, &mut rng, 0.0, 0.01);
+    let m = sample(&model, &truth, 70, &mut rng, 0.0, sigma);
     let csv = points_csv(&m);
     let init = json!({"transform": pose_json(&(truth * SE3::from_translation(Vector3::new(1.0, -1.0, 0.5))))});
     (
@@ -26,8 +27,13 @@ fn setup() -> (PathBuf, PathBuf) {
     )
 }
 
+/// A run on 70 points with noise σ = 0.001 (every face within its tolerance).
 fn run(extra: &[&str]) -> (Option<i32>, Value, String) {
-    let (points, init) = setup();
+    run_with(0.001, extra)
+}
+
+fn run_with(sigma: f64, extra: &[&str]) -> (Option<i32>, Value, String) {
+    let (points, init) = setup(sigma);
     let mut args = vec![
         "localize",
         "--model",
@@ -53,6 +59,11 @@ fn run(extra: &[&str]) -> (Option<i32>, Value, String) {
 fn confidence_adds_the_reliability_and_face_fields() {
     let (code, v, err) = run(&["--confidence", "0.99"]);
     assert_eq!(code, Some(0), "{err}");
+    assert!(v["faces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|f| f["within_tolerance"] == true));
     let r = &v["reliability"];
     assert_eq!(r["confidence"], 0.99);
     assert_eq!(r["dof"], 64);
@@ -98,6 +109,22 @@ fn confidence_adds_the_reliability_and_face_fields() {
     // Without --confidence the fields are absent.
     let (_, v, _) = run(&[]);
     assert!(v.get("reliability").is_none() && v.get("faces").is_none());
+    // σ = 0.01 against tolerances of 0.02: faces beyond their zone, exit 3 (it was 0 while the
+    // text said OUT OF TOLERANCE).
+    let (code, v, err) = run_with(0.01, &["--confidence", "0.99"]);
+    let beyond: Vec<&str> = v["faces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| {
+            let (min, max) = (f["min"].as_f64().unwrap(), f["max"].as_f64().unwrap());
+            let tolerance = if f["id"] == "bore" { 0.01 } else { 0.02 };
+            2.0 * min.abs().max(max.abs()) > tolerance
+        })
+        .map(|f| f["id"].as_str().unwrap())
+        .collect();
+    assert!(!beyond.is_empty(), "{v}");
+    assert_eq!(code, Some(3), "{beyond:?} {err}");
 }
 
 #[test]
@@ -149,12 +176,21 @@ fn symmetric_results_get_bounds_on_the_determined_directions() {
         "0.99",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    // σ = 0.01 against s1's tolerance 0.03: the exit status says whether the zone holds.
+    let f = &v["faces"][0];
+    let zone = 2.0
+        * f["min"]
+            .as_f64()
+            .unwrap()
+            .abs()
+            .max(f["max"].as_f64().unwrap().abs());
+    assert_eq!(
+        out.status.code(),
+        Some(if zone > 0.03 { 3 } else { 0 }),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     let r = &v["reliability"];
     assert_eq!(r["determined_only"], true);
     assert_eq!(r["dof"], 27);

@@ -4,7 +4,7 @@
 //! `report_browser.rs`.)
 
 mod common;
-use common::{cas, cas_json, points_csv, temp};
+use common::{cas, cas_exit_json, cas_json, points_csv, temp};
 
 use lie::random::Rng;
 use lie::SE3;
@@ -31,7 +31,7 @@ fn bracket_points(n: usize, seed: u64) -> (SE3<f64>, std::path::PathBuf) {
 fn localize_writes_the_report_of_its_result() {
     let (_, pts) = bracket_points(300, 5);
     let page = pts.with_file_name("localize.html");
-    let j = cas_json(&[
+    let (code, j) = cas_exit_json(&[
         "localize",
         "--model",
         "bracket",
@@ -43,6 +43,14 @@ fn localize_writes_the_report_of_its_result() {
         page.to_str().unwrap(),
         "--json",
     ]);
+    // The page is written whatever the verdict; the status is 3 when a face is out of
+    // tolerance.
+    let out_of_tolerance = j["faces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|f| f["within_tolerance"] == false);
+    assert_eq!(code, if out_of_tolerance { 3 } else { 0 });
     let html = std::fs::read_to_string(&page).expect("the page was written");
     let data = data_island(&html);
     assert_eq!(data["points_total"], 300);

@@ -3,7 +3,7 @@
 //! bounds formed on the kept points, and bad robust options as exit 2.
 
 mod common;
-use common::{cas, cas_json, points_csv, pose_of as pose, temp};
+use common::{cas, cas_json, cas_json_exit, points_csv, pose_of as pose, temp};
 use lie::random::Rng;
 use lie::SE3;
 use nalgebra::Vector3;
@@ -20,7 +20,18 @@ fn robust_localization_through_the_command_line() {
     }
     let pts = temp("robust.csv", &points_csv(&m));
     let p = pts.to_str().unwrap();
-    let ls = cas_json(&["localize", "--model", "bracket", "--points", p, "--json"]);
+    // The plain fit converges, pulled by the outliers: a warning says so and the exit status
+    // is 4 (no answer to trust), where it was 0 with no hint.
+    let ls = cas_json_exit(
+        &["localize", "--model", "bracket", "--points", p, "--json"],
+        4,
+    );
+    assert_eq!(ls["status"], "converged");
+    let warning = ls["warnings"][0].as_str().unwrap();
+    assert!(
+        warning.contains("outliers") && warning.contains("--robust"),
+        "{warning}"
+    );
     let rb = cas_json(&[
         "localize",
         "--model",
@@ -254,7 +265,7 @@ fn robust_fit_of_an_unlabelled_scan() {
         "robust-start.json",
         &serde_json::json!({"transform": machine::io::pose_json(&start)}).to_string(),
     );
-    let run = |extra: &[&str]| {
+    let run = |extra: &[&str], code: i32| {
         let mut args = vec![
             "localize",
             "--model",
@@ -266,10 +277,12 @@ fn robust_fit_of_an_unlabelled_scan() {
             "--json",
         ];
         args.extend(extra);
-        cas_json(&args)
+        cas_json_exit(&args, code)
     };
-    let ls = run(&[]);
-    let rb = run(&["--robust", "tukey"]);
+    let ls = run(&[], 4);
+    assert!(ls["warnings"][0].as_str().unwrap().contains("outliers"));
+    let rb = run(&["--robust", "tukey"], 0);
+    assert_eq!(rb["warnings"], serde_json::json!([]));
     let (e_ls, e_rb) = (truth.error_to(&pose(&ls)), truth.error_to(&pose(&rb)));
     assert!(
         e_rb.translation < 1e-3 && e_rb.rotation.to_degrees() < 1e-3,

@@ -4,7 +4,7 @@
 //! `"status": "diverged"`, and bad symmetric options exit 2.
 
 mod common;
-use common::{cas, cas_json, points_csv, temp};
+use common::{cas, cas_json, cas_json_exit, points_csv, temp};
 
 use lie::random::Rng;
 use lie::{Subalgebra, Twist, SE3};
@@ -110,7 +110,7 @@ fn free_twists_are_a_basis_of_g0_for_every_feature() {
 }
 
 #[test]
-fn divergence_is_a_result_and_bad_symmetric_options_are_errors() {
+fn divergence_is_printed_with_exit_4_and_bad_symmetric_options_are_errors() {
     let csv = points_csv(&symmetric::paper::section4_measurements());
     let points = temp("section4.csv", &csv);
     let identity = temp(
@@ -131,7 +131,8 @@ fn divergence_is_a_result_and_bad_symmetric_options_are_errors() {
     ];
     let mut args = base.to_vec();
     args.extend(["--algorithm", "fsl", "--json"]);
-    let v = cas_json(&args);
+    // The result is printed, and the exit status says it is no answer.
+    let v = cas_json_exit(&args, 4);
     assert_eq!(v["status"], "diverged");
     let mut args = base.to_vec();
     args.extend(["--algorithm", "sfsl", "--json"]);

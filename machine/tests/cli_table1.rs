@@ -62,12 +62,20 @@ fn every_row_of_table_1_through_cas_equals_the_library_and_the_paper() {
         }
         let refs: Vec<&str> = args.iter().map(String::as_str).collect();
         let out = cas(&refs);
-        assert_eq!(out.status.code(), Some(0), "{row}");
         let v: Value = serde_json::from_slice(&out.stdout).unwrap();
         // The library with the paper's δ.
         let mut o = SymmetricOptions::default().with_ball_radius(ball);
         o.local.relative_decrease = 1e-6;
         let lib = symmetric_localize(&problem, alg, &SE3::identity(), &o, None).unwrap();
+        // Exit 0 for the rows that converge, 4 for those that do not (FSL diverges).
+        let settled =
+            lib.run.status.is_converged() || lib.run.status == localize::Status::Degenerate;
+        assert_eq!(
+            out.status.code(),
+            Some(if settled { 0 } else { 4 }),
+            "{row}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         assert_eq!(v["status"], lib.run.status.as_str(), "{row}");
         assert_eq!(v["iterations"], lib.run.iterations, "{row}");
         let last = parse_pose(&json!({"transform": v["last_iterate"]}).to_string(), "out").unwrap();

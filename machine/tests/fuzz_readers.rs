@@ -159,7 +159,10 @@ fn run_cas(args: &[String]) -> Result<(), String> {
     })?;
     let err = String::from_utf8_lossy(&err);
     match code {
-        0 | 3 => Ok(()),
+        0 => Ok(()),
+        // Out of tolerance, or no answer to trust: after the result is printed.
+        3 | 4 if !out.is_empty() => Ok(()),
+        3 | 4 => Err(format!("exit {code} with nothing printed: {err}")),
         2 if err.trim_end().lines().count() == 1 => Ok(()),
         2 => Err(format!("exit 2 without a one-line message: {err:?}")),
         c => Err(format!("exit {c}: {err}")),

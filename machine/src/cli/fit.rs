@@ -1,7 +1,8 @@
 //! `cas fit --element E --points P [--method ls|minimax|inscribed|circumscribed] [--face F]
 //! [--json]`: a geometric element with free size fitted to points ([`tolerance::elements`]):
 //! its parameters, size, form error (peak to valley of the residuals), RMS and, for a Gaussian
-//! fit, standard uncertainties.
+//! fit, standard uncertainties. Exit status 4 when the fit did not converge (the iteration limit
+//! or no descent of a zone fit), 0 otherwise (a degenerate fit names its free parameters).
 //!
 //! The points: a CSV with columns x,y,z (face optional; `--face` keeps one face's rows) or plain
 //! XYZ text such as the NIST ATS `.ds` files ([`crate::io::parse_cloud`]).
@@ -166,8 +167,9 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         _ => parse_cloud(&read_file(&a.points)?, &a.points, a.face.as_deref())?,
     };
     let r = fit(kind, &points, method).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
+    let code = super::verdict::exit_status(super::verdict::settled(r.status), true);
     if a.json {
-        return print_json(io, &fit_json(kind, points.len(), &r)).map(|_| 0);
+        return print_json(io, &fit_json(kind, points.len(), &r)).map(|_| code);
     }
     let mut s = String::new();
     let _ = writeln!(
@@ -211,5 +213,5 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         );
     }
     print(io, &s)?;
-    Ok(0)
+    Ok(code)
 }

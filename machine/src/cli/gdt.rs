@@ -1,7 +1,8 @@
 //! `cas gdt --model M --points P.csv [--spec SPEC.json] [--json]`: the datum reference frame and
 //! a result per control of a GD&T specification ([`tolerance::gdt`]); the specification is
-//! `SPEC.json` or the `gdt` section of the model file. Exit status 3 when a control fails (after
-//! printing), 2 for a bad specification (the message names the datum or control and what to do).
+//! `SPEC.json` or the `gdt` section of the model file. Exit status (after printing): 3 when a
+//! control fails, 4 when a feature's fit did not converge (its control fails closed), 2 for a
+//! bad specification (the message names the datum or control and what to do).
 
 use super::streams::{print, print_json, Failure, Streams};
 use crate::io::files::{import_options, load_model, load_points, read_file};
@@ -174,5 +175,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         }
         print(io, &s)?;
     }
-    Ok(if failed { 3 } else { 0 })
+    Ok(super::verdict::exit_status(
+        r.controls.iter().all(|c| super::verdict::settled(c.status)),
+        !failed,
+    ))
 }

@@ -1,6 +1,8 @@
 //! `cas hybrid --model M --points P [--method ls|minimax] [--envelopment balanced|surface|stock]
 //! [--init POSE.json] [--json]`: hybrid localization/envelopment (status satisfactory,
-//! out_of_tolerance, insufficient_allowance or infeasible; exit 0 for each: they are results).
+//! out_of_tolerance, insufficient_allowance or infeasible). Exit status (after printing, the
+//! policy of every subcommand): 0 satisfactory, 3 for the other three, 4 when a stage did not
+//! converge (its optimum is not certified).
 //!
 //! Every iterative stage (fit, minimum zone, machinability, envelopment, satisfactory
 //! transformation) is listed with how it ended: JSON `stages` (stage, status, reason, iterations,
@@ -125,6 +127,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     }
     let r = hybrid_with_options(&problem, a.method.0, &start, &options)
         .map_err(|e| Failure::input(e.to_string()))?;
+    let code = super::verdict::exit_status(
+        r.stages.iter().all(|s| super::verdict::settled(s.status)),
+        r.status == envelope::hybrid::HybridStatus::Satisfactory,
+    );
     if let Some(out) = &a.report {
         use super::report::{write_page, Bounds, Run};
         let options = [
@@ -169,10 +175,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 converged: r.converged(),
             },
         )
-        .map(|_| 0);
+        .map(|_| code);
     }
     print(io, &text(&r))?;
-    Ok(0)
+    Ok(code)
 }
 
 fn text(r: &HybridResult) -> String {

@@ -5,7 +5,9 @@
 //! minimax, the minimum zone: stage, status, reason, iterations, almost_solved) and `converged`
 //! (every stage converged, or is degenerate in motions the zones do not depend on; a minimum
 //! zone that did not converge leaves its zones an upper bound). The text
-//! names a stage that did not converge. `--max-iterations N` limits each stage.
+//! names a stage that did not converge. `--max-iterations N` limits each stage. Exit status
+//! (after printing): 3 when a face's profile zone exceeds its tolerance, 4 when a stage did not
+//! converge, 0 otherwise.
 
 use super::args::MethodArg;
 use super::streams::{print, print_json, Failure, Streams};
@@ -47,7 +49,7 @@ struct InspectJson<'a> {
 /// Whether a stage's result may be used as it is: converged, or degenerate (a fit that leaves
 /// motions free the zones do not depend on).
 fn settled(s: &StageRun) -> bool {
-    s.status.is_converged() || s.status == localize::Status::Degenerate
+    super::verdict::settled(s.status)
 }
 
 /// Runs `cas inspect`.
@@ -109,6 +111,10 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 .map_err(|e| Failure::input(e.to_string()))?,
         )
     };
+    let code = super::verdict::exit_status(
+        stages.iter().all(settled),
+        zones.iter().all(|z| z.within_tolerance != Some(false)),
+    );
     if a.json {
         return print_json(
             io,
@@ -120,7 +126,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 converged: stages.iter().all(settled),
             },
         )
-        .map(|_| 0);
+        .map(|_| code);
     }
     let mut s = String::new();
     let _ = writeln!(s, "method      {}", method.as_str());
@@ -146,5 +152,5 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         );
     }
     print(io, &s)?;
-    Ok(0)
+    Ok(code)
 }

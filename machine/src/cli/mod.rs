@@ -11,9 +11,10 @@
 //! - `cas report`: the inspection report of a result as a self-contained HTML page (module `report`);
 //! - `cas model`, `cas probe-plan`, `cas toolpath` (module `model`, `probe_plan`, `toolpath`).
 //!
-//! Exit status: 0 for a result (a diverged or degenerate run is a result and says so), 2 for bad
-//! input (a one-line message on stderr naming the file, line and problem), 3 when a requirement
-//! was not met (after printing the result).
+//! Exit status, the same policy for every subcommand (module `verdict`): 0 converged and within
+//! tolerance, 2 bad input (a one-line message on stderr naming the file, line and problem), 3 out
+//! of tolerance, 4 not converged or converged to a pose its residuals contradict (a warning on
+//! stderr says why), always after printing the result.
 
 mod args;
 mod demo;
@@ -26,9 +27,11 @@ mod localize;
 mod model;
 mod output;
 mod probe_plan;
+mod progress;
 mod report;
 mod streams;
 mod toolpath;
+mod verdict;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -36,13 +39,19 @@ use std::io::Write;
 
 pub(crate) use streams::{Failure, Streams};
 
+/// The text after `cas --help`: the pose convention and the exit-status policy (module
+/// `verdict`; the README states the same).
+const AFTER_HELP: &str = "Poses: a point x of the model is R x + p in the machine frame; the printed angles are yaw, pitch, roll about the fixed z, y and x axes, R = Rz(yaw)·Ry(pitch)·Rx(roll), in degrees; lengths in the model's unit (mm for STEP).
+
+Exit status, every subcommand: 0 converged and within tolerance; 2 bad input (nothing computed); 3 out of tolerance (a failed GD&T control, a face zone beyond its tolerance, a required bound not met); 4 not converged (max_iterations, diverged, no_descent, time_limit, stopped) or converged to a pose its residuals contradict (outliers, units; a warning on stderr says which). 4 wins over 3.";
+
 /// The command line.
 #[derive(Parser)]
 #[command(
     name = "cas",
     version,
     about = "Computer-aided setup: workpiece localization against exact CAD surfaces",
-    after_help = "Poses: a point x of the model is R x + p in the machine frame; the printed angles are yaw, pitch, roll about the fixed z, y and x axes, R = Rz(yaw)·Ry(pitch)·Rx(roll), in degrees; lengths in the model's unit (mm for STEP)."
+    after_help = AFTER_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -89,7 +98,23 @@ enum Command {
 }
 
 /// Runs `cas` with these arguments (the first is the program name); returns the exit status.
+/// `out` is taken for a pipe or a file ([`run_attached`] when it is a terminal).
 pub fn run<I, T>(args: I, out: &mut dyn Write, err: &mut dyn Write) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    run_attached(args, out, err, false)
+}
+
+/// Runs `cas` as [`run`], told whether `out` is a terminal (progress lines of `--progress auto`
+/// are then written for `--json` output too).
+pub fn run_attached<I, T>(
+    args: I,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+    out_is_terminal: bool,
+) -> u8
 where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
@@ -142,7 +167,11 @@ where
             return 2;
         }
     };
-    let mut io = Streams { out, err };
+    let mut io = Streams {
+        out,
+        err,
+        out_is_terminal,
+    };
     let result = match cli.command {
         Command::Model(a) => model::run(a, &mut io),
         Command::Demo(a) => demo::run(a, &mut io),

@@ -27,6 +27,8 @@ pub struct Streams<'a> {
     pub out: &'a mut dyn Write,
     /// Progress and messages.
     pub err: &'a mut dyn Write,
+    /// `out` is a terminal (a person reads it), not a pipe or a file.
+    pub out_is_terminal: bool,
 }
 
 /// Writes a value as one line of JSON.

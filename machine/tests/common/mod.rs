@@ -15,10 +15,28 @@ pub fn cas(args: &[&str]) -> Output {
 
 /// Runs `cas`, requires exit status 0, and parses its stdout as one JSON document.
 pub fn cas_json(args: &[&str]) -> serde_json::Value {
+    cas_json_exit(args, 0)
+}
+
+/// Runs `cas` and parses its stdout as one JSON document: (exit status, document).
+pub fn cas_exit_json(args: &[&str]) -> (i32, serde_json::Value) {
+    let out = cas(args);
+    let text = String::from_utf8(out.stdout).expect("cas writes UTF-8");
+    let doc = serde_json::from_str(&text).unwrap_or_else(|e| {
+        panic!(
+            "{args:?}: {e}: {text} {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    (out.status.code().expect("an exit status"), doc)
+}
+
+/// Runs `cas`, requires exit status `code`, and parses its stdout as one JSON document.
+pub fn cas_json_exit(args: &[&str], code: i32) -> serde_json::Value {
     let out = cas(args);
     assert_eq!(
         out.status.code(),
-        Some(0),
+        Some(code),
         "{args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );

@@ -97,6 +97,15 @@ pub struct Args {
     /// reported).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) time_limit: Option<f64>,
+    /// Progress lines on stderr (iteration, objective, weighting level, elapsed): `auto`
+    /// once a run has taken a second, then once a second (silent for --json to a pipe);
+    /// `always` every iteration; `never`.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub(super) progress: crate::cli::progress::ProgressArg,
+    /// No progress lines and no warnings on stderr (the JSON keeps its `warnings`; the exit
+    /// status is unchanged).
+    #[arg(long)]
+    pub(super) quiet: bool,
     /// The points file's format (default: from its extension; .ply and .xyz/.asc scans have no
     /// faces, and each point is assigned to its nearest face).
     #[arg(long, value_enum)]

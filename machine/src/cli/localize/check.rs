@@ -102,11 +102,10 @@ impl Check {
         }))
     }
 
-    pub(super) fn exit_code(&self, extra: Option<&Extra>) -> u8 {
-        match extra {
-            Some(e) if !e.met => 3,
-            _ => 0,
-        }
+    /// Everything checked is within tolerance: the required bounds met and no face's zone
+    /// beyond its tolerance (true when nothing was checked).
+    pub(super) fn within(&self, extra: Option<&Extra>) -> bool {
+        extra.is_none_or(|e| e.met && e.zones.iter().all(|z| z.within_tolerance != Some(false)))
     }
 }
 

@@ -40,6 +40,7 @@ pub(super) fn fit(
     a: &Args,
     problem: &Problem,
     options: &LocalizeOptions,
+    observer: &mut dyn localize::Observer,
 ) -> Result<Fitted, Failure> {
     let algorithm = a.algorithm.0;
     let failed = |e: localize::Error| Failure::input(format!("{}: {e}", a.input.points));
@@ -75,7 +76,7 @@ pub(super) fn fit(
                 SymmetryArg::Auto => Symmetry::Auto,
             })
             .with_ball_radius(a.ball_radius);
-        let r = symmetric_localize(problem, alg, &start, &o, None)
+        let r = symmetric_localize(problem, alg, &start, &o, Some(observer))
             .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
         let mut result = r.run.clone();
         result.pose = r.representative;
@@ -91,7 +92,8 @@ pub(super) fn fit(
         (None, Localizer::Regular(r)) => r.strategy(),
         (None, other) => return Err(Failure::input(format!("unknown algorithm '{other}'"))),
     };
-    let result = localize(problem, strategy.as_mut(), &start, options, None).map_err(failed)?;
+    let result =
+        localize(problem, strategy.as_mut(), &start, options, Some(observer)).map_err(failed)?;
     Ok(Fitted {
         result,
         symmetric: None,

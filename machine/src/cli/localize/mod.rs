@@ -12,14 +12,20 @@
 //! bounds are those of the kept points with their robust weights. Points without a face add
 //! `assignment` (the face of every point). `--lock z,rx,ry [--lock-frame model|machine]` keeps
 //! motions fixed (`lock`); `--time-limit S` stops the fit with status `time_limit`. Every
-//! algorithm takes every option: one run of the executor, one status.
+//! algorithm takes every option: one run of the executor, one status. Progress goes to stderr
+//! (`--progress`, `--quiet`); a converged fit its residuals contradict (outliers pulling a
+//! least-squares fit, points in other units than the model) gains `warnings` (also on stderr)
+//! and exits 4, as a run that did not converge; out of tolerance (a bound beyond a requirement,
+//! a face zone beyond its tolerance) exits 3.
 
 mod args;
 mod check;
 mod fit;
 mod print;
 
+use super::progress::Progress;
 use super::streams::{Failure, Streams};
+use super::verdict;
 use crate::cli::output::RobustJson;
 use crate::io::files::{import_options, load_model, load_scan_points};
 pub use args::Args;
@@ -45,9 +51,19 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let measurements = load_scan_points(&a.input.points, a.format)?;
     let problem = Problem::new(model, &measurements)
         .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
-    let fitted = fit::fit(&a, &problem, &options)?;
+    let fitted = {
+        let mut progress = Progress::new(
+            &mut *io.err,
+            "localize",
+            a.progress,
+            a.quiet,
+            a.json && !io.out_is_terminal,
+        );
+        fit::fit(&a, &problem, &options, &mut progress)?
+    };
     let result = &fitted.result;
     let weighted = options.weighting.is_some();
+    let warnings = verdict::localization_warnings(&problem, result, weighted);
     // The bounds are formed on the points as the fit ended: each at its face (the assignment
     // of points without one) with its final weight (the kept points of a robust fit).
     let bounds_problem = problem
@@ -86,8 +102,18 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         assignment: unlabelled.then(|| problem.model()),
         search: fitted.search.as_ref(),
         lock,
+        warnings: &warnings,
     };
     report_all(io, result, a.json, fitted.symmetric.as_ref(), extras)?;
+    // The text carries its warnings; beside a JSON document they go to stderr too.
+    if a.json && !a.quiet {
+        for w in &warnings {
+            let _ = writeln!(io.err, "cas localize: warning: {w}");
+        }
+    }
     page(&a, &bounds_problem, result, extra.as_ref(), io)?;
-    Ok(check.exit_code(extra.as_ref()))
+    Ok(verdict::exit_status(
+        verdict::settled(result.status) && warnings.is_empty(),
+        check.within(extra.as_ref()),
+    ))
 }

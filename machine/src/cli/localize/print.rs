@@ -65,6 +65,8 @@ pub(super) struct Extras<'a> {
     pub(super) search: Option<&'a Search>,
     /// `--lock`: the locked motions and their frame.
     pub(super) lock: Option<(&'a [String], &'static str)>,
+    /// Why the converged pose is not to be trusted (outliers, units): the exit status is 4.
+    pub(super) warnings: &'a [String],
 }
 
 /// Prints a result with its extras: one JSON object, or the text.
@@ -105,6 +107,7 @@ pub(super) fn report_all(
         if let Some((locked, frame)) = x.lock {
             doc["lock"] = serde_json::json!({"locked": locked, "frame": frame});
         }
+        doc["warnings"] = serde_json::json!(x.warnings);
         return print_json(io, &doc);
     }
     report(io, r, false, symmetric, x.check, None)?;
@@ -145,6 +148,9 @@ pub(super) fn report_all(
             "AMBIGUOUS   other poses fit the scan as well (the part's symmetry): this pose is one of {} candidates; see --json global.candidates",
             g.candidates.len()
         );
+    }
+    for w in x.warnings {
+        let _ = writeln!(s, "WARNING     {w} (exit status 4)");
     }
     print(io, &s)
 }
