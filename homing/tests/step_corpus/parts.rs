@@ -114,3 +114,10 @@ fn b_spline_faces_trimmed_inside_their_box() {
     );
     check("freeform-holed");
 }
+
+/// The probe-plan plate of issue 29: a top face with a pocket's opening, four holes and a
+/// boss's footprint as inner loops, a blind bore in the boss.
+#[test]
+fn plate_with_a_pocket_holes_and_a_bored_boss() {
+    check("plate");
+}

@@ -1,10 +1,13 @@
-//! `cas probe-plan --model M --face ID --grid NxM [--init POSE.json] [--clearance C]`: planned
-//! probe points as CSV (points, outward normals, approach starts and the face), in the machine
-//! frame of the pose estimate, or the model frame without one.
+//! `cas probe-plan --model M --face ID --grid NxM [--init POSE.json] [--clearance C]
+//! [--edge-margin D]`: planned probe points as CSV (points, outward normals, approach starts and
+//! the face), in the machine frame of the pose estimate, or the model frame without one. Every
+//! point lies on the trimmed face, at least D from its edges, and its approach (start → touch)
+//! is clear of every face of the model ([`crate::plan::plan_face`]); a face with room for fewer
+//! points is an error (exit 2) that says how many fit.
 
 use super::streams::{print, Failure, Streams};
 use crate::io::files::{import_options, load_model, load_pose};
-use crate::plan::{face_plan, Sampling};
+use crate::plan::{plan_face, PlanLimits, Sampling};
 use std::fmt::Write as _;
 
 /// The arguments of `cas probe-plan`.
@@ -30,9 +33,15 @@ pub struct Args {
     /// The pose estimate: a JSON object with a `transform` field.
     #[arg(long)]
     init: Option<String>,
-    /// Approach clearance outside the material.
+    /// Approach clearance outside the material (model units; halved, down to an eighth, where
+    /// the path would pass near the part).
     #[arg(long, default_value_t = 5.0)]
     clearance: f64,
+    /// The least distance of a point from the face's edges (model units; default: 5 % of the
+    /// face's size, at most 2). Faces of a catalog model keep a tenth of their parameter box
+    /// instead.
+    #[arg(long)]
+    edge_margin: Option<f64>,
 }
 
 /// Runs `cas probe-plan`.
@@ -82,20 +91,19 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     };
     let solvers: Vec<homing::HomeSurface> =
         m.faces().iter().map(homing::HomeSurface::new).collect();
-    let plan = face_plan(
-        &m,
-        &solvers,
-        index,
-        Sampling::Grid(nu, nv),
-        0.1,
-        a.clearance,
-    );
-    if plan.is_empty() {
-        return Err(Failure::input(format!(
-            "{}: no probe point can be planned on face '{}' (its parameter box is unbounded or has no extent): plan the points by hand",
-            a.model, a.face
-        )));
-    }
+    let edge_margin = match a.edge_margin {
+        Some(d) if !(d.is_finite() && d >= 0.0 && d <= crate::io::MAX_COORDINATE) => {
+            return Err(Failure::input(format!(
+                "--edge-margin {}: must be a distance of at least 0",
+                surfaces::limits::short(d)
+            )));
+        }
+        Some(d) => d,
+        None => (0.05 * m.faces()[index].size()).min(2.0),
+    };
+    let limits = PlanLimits::new(0.1, edge_margin, a.clearance);
+    let plan = plan_face(&m, &solvers, index, Sampling::Grid(nu, nv), &limits)
+        .map_err(|e| Failure::input(format!("{}: {e}", a.model)))?;
     let mut s = String::from("x,y,z,nx,ny,nz,start_x,start_y,start_z,face\n");
     for (k, p) in plan.iter().enumerate() {
         let x = pose.act_point(&p.point);

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The STEP test corpus and its reference distances, by OpenCASCADE (pip install cadquery-ocp).
 
-    python3 surfaces/tests/step/make_corpus.py
+    python3 surfaces/tests/step/make_corpus.py           # every part
+    python3 surfaces/tests/step/make_corpus.py --plate   # the probe-plan plate alone
 
 Writes, beside this script, for each part NAME: NAME.step (AP214, millimetres unless noted) and
 NAME.ref.json: for 600 random points (around the part, beyond its edges, inside its holes) the
@@ -264,6 +265,34 @@ def reference(name, shape, scale=1.0, box=((-15, 75), (-15, 55), (-12, 32)), hol
         json.dump({"part": name, "faces": info, "points": rows}, f)
 
 
+PLATE = {
+    "size": (120.0, 80.0, 15.0),
+    "pocket": ((15.0, 55.0), (15.0, 45.0), 6.0),  # x, y ranges and depth, from the top
+    "holes": [(70.0, 12.0), (70.0, 68.0), (108.0, 12.0), (108.0, 68.0)],  # through, radius 4
+    "hole_radius": 4.0,
+    "boss": ((92.0, 40.0), 10.0, 10.0),  # centre, radius, height above the top
+    "bore": (4.0, 8.0),  # the boss's blind bore: radius and depth from the boss's top
+}
+
+
+def plate():
+    """The probe-plan part of issue 29: a 120 × 80 × 15 plate with a 40 × 30 × 6 pocket, four
+    ⌀8 through holes and a ⌀20 × 10 boss with a ⌀8 × 8 blind bore; its top face carries the
+    pocket's opening, the holes and the boss's footprint (the numbers are in PLATE, and the
+    machine test's point-in-solid classifier repeats them)."""
+    sx, sy, sz = PLATE["size"]
+    s = BRepPrimAPI_MakeBox(sx, sy, sz).Shape()
+    (x0, x1), (y0, y1), depth = PLATE["pocket"]
+    s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeBox(gp_Pnt(x0, y0, sz - depth), gp_Pnt(x1, y1, sz + 1)).Shape()).Shape()
+    for (x, y) in PLATE["holes"]:
+        s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, -1), gp_Dir(0, 0, 1)), PLATE["hole_radius"], sz + 2).Shape()).Shape()
+    (bx, by), br, bh = PLATE["boss"]
+    s = BRepAlgoAPI_Fuse(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(bx, by, sz), gp_Dir(0, 0, 1)), br, bh).Shape()).Shape()
+    rr, rd = PLATE["bore"]
+    s = BRepAlgoAPI_Cut(s, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(bx, by, sz + bh - rd), gp_Dir(0, 0, 1)), rr, rd + 1).Shape()).Shape()
+    return s
+
+
 def perforated_plate(n=22):
     """A 230 × 230 × 5 plate with n × n through holes ⌀4 (n² + 6 faces): the import-time
     benchmark part (not committed; `python3 make_corpus.py --large OUT.step`)."""
@@ -283,6 +312,11 @@ if __name__ == "__main__":
     import sys
     if len(sys.argv) == 3 and sys.argv[1] == "--large":
         write(perforated_plate(), sys.argv[2])
+        sys.exit(0)
+    if len(sys.argv) == 2 and sys.argv[1] == "--plate":
+        # The probe-plan part alone (the other files keep their bytes).
+        write(plate(), os.path.join(HERE, "plate.step"))
+        reference("plate", None, box=((-10, 130), (-10, 90), (-5, 30)), hole=(92, 40))
         sys.exit(0)
     a = block_with_bore()
     write(a, os.path.join(HERE, "block-bore.step"))
@@ -309,4 +343,6 @@ if __name__ == "__main__":
     reference("knob", None, box=((-22, 22), (-22, 22), (-6, 36)), hole=(0, 0))
     write(offsets(), os.path.join(HERE, "offsets.step"))
     reference("offsets", None, box=((-15, 60), (-15, 100), (-8, 20)), hole=(40, 40))
+    write(plate(), os.path.join(HERE, "plate.step"))
+    reference("plate", None, box=((-10, 130), (-10, 90), (-5, 30)), hole=(92, 40))
     print("wrote", HERE)
