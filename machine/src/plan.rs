@@ -281,7 +281,9 @@ fn plan_points(
     if plan.len() < wanted && boundary.is_some() {
         // The candidates, then the farthest from the plan, one at a time.
         let m = (64 * wanted).clamp(4096, 200_000);
-        let mut candidates: Vec<((f64, f64), Vector3<f64>, Vector3<f64>, f64)> = (0..m)
+        // (parameters, point, normal, distance to the nearest planned point)
+        type Candidate = ((f64, f64), Vector3<f64>, Vector3<f64>, f64);
+        let mut candidates: Vec<Candidate> = (0..m)
             .filter_map(|i| {
                 let uv = at(hammersley(i, m));
                 let (x, n) = on_face(uv)?;

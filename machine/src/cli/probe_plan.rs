@@ -92,7 +92,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let solvers: Vec<homing::HomeSurface> =
         m.faces().iter().map(homing::HomeSurface::new).collect();
     let edge_margin = match a.edge_margin {
-        Some(d) if !(d.is_finite() && d >= 0.0 && d <= crate::io::MAX_COORDINATE) => {
+        Some(d) if !(0.0..=crate::io::MAX_COORDINATE).contains(&d) => {
             return Err(Failure::input(format!(
                 "--edge-margin {}: must be a distance of at least 0",
                 surfaces::limits::short(d)
