@@ -377,6 +377,21 @@ impl Stage {
     }
 }
 
+/// The empirical p-quantile of `values` by nearest rank: the smallest value with at least a
+/// fraction `p` of the values at or below it (p clamped to [0, 1]; the smallest value for
+/// p = 0; 0 for no values). Non-finite values sort by `total_cmp`. The one percentile of the
+/// workspace (report statistics, the studies).
+pub fn percentile(values: &[f64], p: f64) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let p = if p.is_nan() { 0.5 } else { p.clamp(0.0, 1.0) };
+    let k = ((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1;
+    v[k]
+}
+
 /// The median of `values` (the mean of the two middle values for an even count; 0 for none):
 /// the one median of the workspace (robust scales, outlier rejection of probing, the
 /// studies).
@@ -391,5 +406,24 @@ pub fn median(values: &[f64]) -> f64 {
         v[n / 2]
     } else {
         0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+#[cfg(test)]
+mod quantile_tests {
+    use super::{median, percentile};
+
+    #[test]
+    fn percentiles_by_nearest_rank() {
+        let v: Vec<f64> = (1..=100).rev().map(f64::from).collect();
+        assert_eq!(percentile(&v, 0.05), 5.0);
+        assert_eq!(percentile(&v, 0.5), 50.0);
+        assert_eq!(percentile(&v, 0.95), 95.0);
+        assert_eq!(percentile(&v, 0.0), 1.0);
+        assert_eq!(percentile(&v, 1.0), 100.0);
+        assert_eq!(percentile(&v, 7.0), 100.0);
+        assert_eq!(percentile(&[], 0.5), 0.0);
+        assert_eq!(percentile(&[3.0], 0.99), 3.0);
+        assert_eq!(median(&[1.0, 2.0, 3.0, 4.0]), 2.5);
     }
 }

@@ -598,3 +598,70 @@ fn wrong_kinds_of_input_say_what_to_give() {
         "{err}"
     );
 }
+
+#[test]
+fn a_points_file_too_large_for_the_memory_is_refused_before_it_is_read() {
+    // Issue 29, item 3: a 5 GB CSV was read whole until the kernel killed the process. A sparse
+    // file of 1 TB whose first 64 KiB are ordinary x,y,z,face lines: about 1.6·10¹⁰ points,
+    // far beyond any machine's memory; refused from its size and head alone.
+    let dir = temp("huge.csv", "");
+    let head: String = std::iter::once("x,y,z,face\n".to_string())
+        .chain((0..2000).map(|i| format!("{}.125,{}.5,{}.25,base-top\n", i, i + 1, i + 2)))
+        .collect();
+    {
+        use std::io::Write as _;
+        let mut f = std::fs::File::create(&dir).unwrap();
+        f.write_all(head.as_bytes()).unwrap();
+        f.set_len(1 << 40).unwrap();
+    }
+    let p = dir.to_str().unwrap();
+    for cmd in [
+        vec!["localize", "--model", "bracket", "--points", p],
+        vec!["deviations", "--model", "bracket", "--points", p],
+        vec!["fit", "--element", "plane", "--points", p],
+    ] {
+        let out = cas(&cmd);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{cmd:?}: {err}");
+        assert!(
+            err.contains("huge.csv") && err.contains("of memory") && err.contains("available"),
+            "{err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    }
+    let _ = std::fs::remove_file(&dir);
+    // A file that is no text of lines at all (one "line" of 5 GB).
+    let blob = temp("blob.xyz", "");
+    std::fs::File::create(&blob)
+        .unwrap()
+        .set_len(5 << 30)
+        .unwrap();
+    let out = cas(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        blob.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("line breaks"), "{err}");
+    let _ = std::fs::remove_file(&blob);
+    // A small file against a small limit (CAS_MEMORY_LIMIT, bytes): the same refusal, naming
+    // the thinning that would fit.
+    let small = temp("small.csv", &head);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cas"))
+        .args([
+            "localize",
+            "--model",
+            "bracket",
+            "--points",
+            small.to_str().unwrap(),
+        ])
+        .env("CAS_MEMORY_LIMIT", "100000")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("every") && err.contains("th point"), "{err}");
+}

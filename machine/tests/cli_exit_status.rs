@@ -156,3 +156,40 @@ fn the_policy_is_in_cas_help() {
         assert!(help.contains(needle), "{needle}: {help}");
     }
 }
+
+#[test]
+fn deviations_beyond_a_faces_tolerance_exit_3() {
+    // The bracket's faces are toleranced 0.02 (the bore 0.01): noise σ = 0.01 spreads 300
+    // points beyond, σ = 0.001 keeps them within.
+    let model = Model::catalog("bracket").unwrap();
+    let pose = pose_file(&truth());
+    for (sigma, code) in [(0.01, 3), (0.001, 0)] {
+        let mut rng = Rng::new(8);
+        let m = sample(&model, &truth(), 300, &mut rng, 0.0, sigma);
+        let pts = common::temp("dev.csv", &points_csv(&m));
+        let (got, v) = cas_exit_json(&[
+            "deviations",
+            "--model",
+            "bracket",
+            "--points",
+            pts.to_str().unwrap(),
+            "--transform",
+            pose.to_str().unwrap(),
+            "--json",
+        ]);
+        let faces = v["faces"].as_array().unwrap();
+        // Each face's verdict from its own min and max against the catalog's tolerance.
+        let beyond = faces.iter().any(|f| {
+            let t = if f["id"] == "bore" { 0.01 } else { 0.02 };
+            2.0 * f["min"]
+                .as_f64()
+                .unwrap()
+                .abs()
+                .max(f["max"].as_f64().unwrap().abs())
+                > t
+        });
+        assert_eq!(beyond, code == 3, "σ = {sigma}");
+        assert_eq!(got, code, "σ = {sigma}: {}", v["faces"]);
+        assert!(faces.iter().all(|f| f["within_tolerance"].is_boolean()));
+    }
+}

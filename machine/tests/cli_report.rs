@@ -180,3 +180,148 @@ fn bad_inputs_exit_2_with_the_reason() {
         60
     );
 }
+
+/// A scan of the bracket without faces: `n` points with noise σ and a tenth more 1-20 mm off
+/// the part, as a binary PLY (machine frame), and a start near the truth.
+fn scan_with_outliers(n: usize, sigma: f64) -> (SE3<f64>, std::path::PathBuf, std::path::PathBuf) {
+    let model = Model::catalog("bracket").unwrap();
+    let truth = SE3::from_yaw_pitch_roll(0.3, 0.1, -0.2, Vector3::new(60.0, 10.0, -5.0));
+    let mut rng = Rng::new(21);
+    let m = localize::simulate::sample(&model, &truth, n, &mut rng, 0.0, sigma);
+    let mut pts: Vec<Vector3<f64>> = m.iter().map(|p| p.point).collect();
+    for i in 0..n / 10 {
+        let base = pts[(i * 7919) % n];
+        pts.push(base + rng.unit_vector() * rng.range(1.0, 20.0));
+    }
+    let ply = temp("scan.ply", "");
+    std::fs::write(&ply, machine::io::write_ply(&pts)).unwrap();
+    let start = truth * SE3::from_yaw_pitch_roll(0.01, -0.01, 0.01, Vector3::new(0.3, 0.2, -0.2));
+    let init = temp(
+        "start.json",
+        &serde_json::json!({"transform": machine::io::pose_json(&start)}).to_string(),
+    );
+    (truth, ply, init)
+}
+
+/// The cells of a row of the page's faces table.
+fn face_row(html: &str, face: &str) -> Vec<String> {
+    let open = format!("<tr><td>{face}</td>");
+    let start = html.find(&open).expect("the face's row") + "<tr>".len();
+    let end = start + html[start..].find("</tr>").unwrap();
+    html[start..end]
+        .split("</td>")
+        .filter_map(|c| c.rsplit('>').next())
+        .filter(|c| !c.is_empty())
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn a_scan_gets_a_report_with_its_outliers_apart_and_robust_percentiles() {
+    // Issue 29, item 4: `--report` on a robust fit of a scan, and `cas report` of a scan (it
+    // refused points without faces).
+    let sigma = 0.002;
+    let (_, ply, init) = scan_with_outliers(20_000, sigma);
+    let page = ply.with_file_name("scan.html");
+    let j = cas_json(&[
+        "localize",
+        "--model",
+        "bracket",
+        "--points",
+        ply.to_str().unwrap(),
+        "--init",
+        init.to_str().unwrap(),
+        "--robust",
+        "tukey",
+        "--report",
+        page.to_str().unwrap(),
+        "--json",
+    ]);
+    let outliers = j["outliers"].as_array().unwrap().len();
+    assert!((1900..=2200).contains(&outliers), "{outliers}");
+    let html = std::fs::read_to_string(&page).unwrap();
+    let data = data_island(&html);
+    assert_eq!(data["outliers_total"], outliers);
+    assert_eq!(data["points_total"], 22_000 - outliers);
+    assert!(html.contains(&format!("{outliers} left out by the robust fit")));
+    // The percentiles of a face with many points: Gaussian noise, so the 5 % and 95 % points
+    // are ∓1.645 σ (within the sampling error of ~2,000 points) and the median 0.
+    let head = "<th>5 % (mm)</th><th>median (mm)</th><th>95 % (mm)</th>";
+    assert!(html.contains(head));
+    let cells = face_row(&html, "base-bottom");
+    let (p5, p50, p95): (f64, f64, f64) = (
+        cells[6].parse().unwrap(),
+        cells[7].parse().unwrap(),
+        cells[8].parse().unwrap(),
+    );
+    assert!((p5 / (-1.645 * sigma) - 1.0).abs() < 0.15, "{cells:?}");
+    assert!((p95 / (1.645 * sigma) - 1.0).abs() < 0.15, "{cells:?}");
+    assert!(p50.abs() < 0.3 * sigma, "{cells:?}");
+    // `cas report` of the same scan and result: the same split.
+    let result = temp("result.json", &j.to_string());
+    let again = ply.with_file_name("again.html");
+    let out = cas(&[
+        "report",
+        "--model",
+        "bracket",
+        "--points",
+        ply.to_str().unwrap(),
+        "--transform",
+        result.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let d2 = data_island(&std::fs::read_to_string(&again).unwrap());
+    assert_eq!(d2["outliers_total"], outliers);
+    assert_eq!(d2["points_total"], data["points_total"]);
+    // A pose alone: every point at its nearest face, none left out.
+    let pose_only = temp(
+        "pose.json",
+        &serde_json::json!({"transform": j["transform"]}).to_string(),
+    );
+    let out = cas(&[
+        "report",
+        "--model",
+        "bracket",
+        "--points",
+        ply.to_str().unwrap(),
+        "--transform",
+        pose_only.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let d3 = data_island(&std::fs::read_to_string(&again).unwrap());
+    assert_eq!(
+        (d3["points_total"].as_u64(), d3["outliers_total"].as_u64()),
+        (Some(22_000), Some(0))
+    );
+    // An outlier index beyond the points: bad input naming the file.
+    let bad = temp(
+        "bad.json",
+        &serde_json::json!({"transform": j["transform"], "outliers": [22_000]}).to_string(),
+    );
+    let out = cas(&[
+        "report",
+        "--model",
+        "bracket",
+        "--points",
+        ply.to_str().unwrap(),
+        "--transform",
+        bad.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.json") && err.contains("outliers"),
+        "{err}"
+    );
+}

@@ -66,4 +66,6 @@ pub mod zones;
 
 pub use error::{Error, Result};
 pub use reliability::{reliability, reliability_in, Bounds, CovarianceRegion, Reliability};
-pub use zones::{minimum_zone_fit, minimum_zones, tolerance_weighted, tolerance_zones, FaceZone};
+pub use zones::{
+    face_zone, minimum_zone_fit, minimum_zones, tolerance_weighted, tolerance_zones, FaceZone,
+};

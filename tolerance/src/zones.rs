@@ -59,24 +59,33 @@ pub fn tolerance_zones(problem: &Problem, pose: &SE3<f64>) -> Result<Vec<FaceZon
         if d.is_empty() {
             continue;
         }
-        let min = d.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let profile_zone = 2.0 * min.abs().max(max.abs());
-        let tolerance = face.tolerance();
-        out.push(FaceZone {
-            id: face.id().to_string(),
-            points: d.len(),
-            min,
-            max,
-            mean: d.iter().sum::<f64>() / d.len() as f64,
-            rms: (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt(),
-            form_zone: max - min,
-            profile_zone,
-            tolerance,
-            within_tolerance: tolerance.map(|t| profile_zone <= t),
-        });
+        out.push(face_zone(face, &d));
     }
     Ok(out)
+}
+
+/// The zone of face `face` from the signed deviations `d` of its points (at least one): min,
+/// max, mean, rms, the form zone max − min, the profile zone 2·max |d| and, when the face has a
+/// profile tolerance, whether the profile zone is within it. The one place a face's zone is
+/// formed ([`tolerance_zones`], `cas deviations`).
+pub fn face_zone(face: &surfaces::Face, d: &[f64]) -> FaceZone {
+    let n = d.len().max(1) as f64;
+    let min = d.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let profile_zone = 2.0 * min.abs().max(max.abs());
+    let tolerance = face.tolerance();
+    FaceZone {
+        id: face.id().to_string(),
+        points: d.len(),
+        min,
+        max,
+        mean: d.iter().sum::<f64>() / n,
+        rms: (d.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+        form_zone: max - min,
+        profile_zone,
+        tolerance,
+        within_tolerance: tolerance.map(|t| profile_zone <= t),
+    }
 }
 
 /// The problem with each point weighted by its face's tolerance, w = (t_min / t_face)², t_min the

@@ -47,12 +47,6 @@ fn trial(model: &Model, n: usize, mu: f64, sigma: f64, fraction: f64, rng: &mut 
     })
 }
 
-fn percentile(v: &mut [f64], p: f64) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let k = ((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1;
-    v[k]
-}
-
 fn median(v: &[f64]) -> f64 {
     localize::robust::median(v)
 }
@@ -68,10 +62,10 @@ fn calibration(md: &mut String, trials: usize) -> Res<()> {
             for _ in 0..trials {
                 ts.push(trial(&model, 70, mu, sigma, 1.0, &mut rng)?);
             }
-            let mut et: Vec<f64> = ts.iter().map(|t| t.err_t).collect();
-            let mut er: Vec<f64> = ts.iter().map(|t| t.err_r_deg).collect();
-            let p99t = percentile(&mut et, 0.99);
-            let p99r = percentile(&mut er, 0.99);
+            let et: Vec<f64> = ts.iter().map(|t| t.err_t).collect();
+            let er: Vec<f64> = ts.iter().map(|t| t.err_r_deg).collect();
+            let p99t = localize::weighting::percentile(&et, 0.99);
+            let p99r = localize::weighting::percentile(&er, 0.99);
             for (method, bt, br) in [
                 (
                     "F-test (thesis)",

@@ -4,12 +4,15 @@
 //! without it), its face (the labelled one, or for a point without a face the nearest face of
 //! the model), the foot point on that face (exact trimmed faces included), the outward normal
 //! there and the signed distance, positive outside the material; then a summary per face
-//! (count, min, max, mean, RMS). With `--max-distance` the points farther than D from their
-//! face are listed as `outliers` and left out of the summary.
+//! (count, min, max, mean, RMS; for a finished face with a profile tolerance, its profile zone
+//! 2·max |d| and whether it is within the tolerance: exit status 3 when one is not). With
+//! `--max-distance` the points farther than D from their face are listed as `outliers` and left
+//! out of the summary.
 //!
 //! JSON (keys pinned): `transform`, `points` [{`index`, `face`, `point` (q), `foot`, `normal`,
 //! `distance` (the signed distance; also as `deviation`)}], `faces` [{`id`, `points` (the
-//! count; also as `count`), `min`, `max`, `mean`, `rms`}], `outliers` (indices).
+//! count; also as `count`), `min`, `max`, `mean`, `rms`, and with a tolerance `tolerance`,
+//! `profile_zone`, `within_tolerance`}], `outliers` (indices).
 
 use super::args::FormatArg;
 use super::streams::{print, Failure, Streams};
@@ -131,7 +134,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             .collect(),
         None => Vec::new(),
     };
-    // The summary per face, in model order, of the points kept.
+    // The summary per face, in model order, of the points kept; a finished face with a
+    // profile tolerance says whether its zone holds (exit 3 when one does not).
     let mut summary = Vec::new();
     for (f, face) in model.faces().iter().enumerate() {
         let d: Vec<f64> = rows
@@ -143,16 +147,17 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         if d.is_empty() {
             continue;
         }
-        let n = d.len() as f64;
-        summary.push((
-            face.id(),
-            d.len(),
-            d.iter().copied().fold(f64::INFINITY, f64::min),
-            d.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            d.iter().sum::<f64>() / n,
-            (d.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
-        ));
+        let mut z = tolerance::face_zone(face, &d);
+        if face.role() != surfaces::Role::Finished {
+            z.tolerance = None;
+            z.within_tolerance = None;
+        }
+        summary.push(z);
     }
+    let code = super::verdict::exit_status(
+        true,
+        summary.iter().all(|z| z.within_tolerance != Some(false)),
+    );
     if a.json {
         let points: Vec<serde_json::Value> = rows
             .iter()
@@ -171,8 +176,14 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             .collect();
         let faces: Vec<serde_json::Value> = summary
             .iter()
-            .map(|(id, n, lo, hi, mean, rms)| {
-                serde_json::json!({"id": id, "points": n, "count": n, "min": lo, "max": hi, "mean": mean, "rms": rms})
+            .map(|z| {
+                let mut v = serde_json::json!({"id": z.id, "points": z.points, "count": z.points, "min": z.min, "max": z.max, "mean": z.mean, "rms": z.rms});
+                if let Some(t) = z.tolerance {
+                    v["tolerance"] = t.into();
+                    v["profile_zone"] = z.profile_zone.into();
+                    v["within_tolerance"] = z.within_tolerance.into();
+                }
+                v
             })
             .collect();
         let doc = serde_json::json!({
@@ -182,16 +193,23 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             "outliers": outliers,
         });
         print(io, &format!("{doc}\n"))?;
-        return Ok(0);
+        return Ok(code);
     }
     let mut s = format!(
         "{:<16} {:>8} {:>12} {:>12} {:>12} {:>12}\n",
         "face", "points", "min", "max", "mean", "rms"
     );
-    for (id, n, lo, hi, mean, rms) in &summary {
+    for z in &summary {
         let _ = writeln!(
             s,
-            "{id:<16} {n:>8} {lo:>12.6} {hi:>12.6} {mean:>12.6} {rms:>12.6}"
+            "{:<16} {:>8} {:>12.6} {:>12.6} {:>12.6} {:>12.6}{}",
+            z.id,
+            z.points,
+            z.min,
+            z.max,
+            z.mean,
+            z.rms,
+            super::output::tolerance_verdict(z.within_tolerance)
         );
     }
     if !outliers.is_empty() {
@@ -223,5 +241,5 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         );
     }
     print(io, &s)?;
-    Ok(0)
+    Ok(code)
 }

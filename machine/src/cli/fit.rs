@@ -152,6 +152,7 @@ fn free_groups(kind: ElementKind, free: &[usize]) -> Vec<&'static str> {
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let kind = a.element.0;
     let method = a.method.0;
+    crate::io::budget::check_points_file(&a.points)?;
     let points = match super::args::FormatArg::of(&a.points, a.format) {
         super::args::FormatArg::Ply => {
             if a.face.is_some() {

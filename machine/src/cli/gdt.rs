@@ -109,6 +109,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             ),
             &options,
             &r.controls,
+            Vec::new(),
             io,
         )?;
     }

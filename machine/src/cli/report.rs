@@ -2,10 +2,13 @@
 //! [--title T]`: the inspection report of a result as one self-contained HTML page
 //! ([`crate::report`]). `RESULT.json` is any JSON object with a `transform` (4×4 rows, model →
 //! machine), such as the output of `cas localize --json`; its `algorithm`, `iterations` and
-//! `status`, when present, go into the page's summary.
+//! `status`, when present, go into the page's summary. The points may be a scan without faces
+//! (PLY, XYZ, a CSV without a face column): each is then at the face of the result's
+//! `assignment` (as `cas localize --json` prints it for a scan), or else its nearest face at the
+//! pose; the result's `outliers` (indices) are shown apart and left out of the statistics.
 
 use super::streams::{Failure, Streams};
-use crate::io::files::{import_options, load_model, load_points, read_file};
+use crate::io::files::{import_options, load_model, load_scan_points, read_file};
 use crate::io::parse_pose;
 use crate::report::Report;
 use localize::Problem;
@@ -46,7 +49,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         &a.input.model,
         &import_options(a.input.solid.as_deref(), a.input.skip_unsupported),
     )?;
-    let points = load_points(&a.input.points)?;
+    let points = load_scan_points(&a.input.points, None)?;
     let text = read_file(&a.transform)?;
     let pose = parse_pose(&text, &a.transform)?;
     // The summary fields of a `cas localize --json` result, when present (the pose file may be
@@ -58,6 +61,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         .unwrap_or_else(|| format!("Inspection report: {}", model.name()));
     let problem = Problem::new(model, &points)
         .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
+    let (problem, outliers) = split_outliers(problem, &pose, &result, &a)?;
     let run = match (
         result["algorithm"].as_str(),
         result["iterations"].as_u64(),
@@ -96,9 +100,105 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         Bounds::Compute(a.confidence),
         &options,
         &gdt,
+        outliers,
         io,
     )?;
     Ok(0)
+}
+
+/// The points labelled (a scan's by the result's `assignment`, or by their nearest faces at
+/// `pose`) less the result's `outliers`, and the outliers as the page shows them.
+fn split_outliers(
+    problem: Problem,
+    pose: &lie::SE3<f64>,
+    result: &serde_json::Value,
+    a: &Args,
+) -> Result<(Problem, Vec<crate::report::ReportPoint>), Failure> {
+    let failed = |e: localize::Error| Failure::input(format!("{}: {e}", a.input.points));
+    let n = problem.len();
+    let faces: Vec<usize> = if problem.unlabelled().is_empty() {
+        problem.faces().to_vec()
+    } else {
+        match result["assignment"].as_array() {
+            Some(ids) => {
+                if ids.len() != n {
+                    return Err(Failure::input(format!(
+                        "{}: its assignment has {} faces for the {n} points of {}: give the result of these points",
+                        a.transform,
+                        ids.len(),
+                        a.input.points
+                    )));
+                }
+                ids.iter()
+                    .enumerate()
+                    .map(|(i, id)| {
+                        let id = id.as_str().unwrap_or_default();
+                        problem.model().face_index(id).ok_or_else(|| {
+                            Failure::input(format!(
+                                "{}: assignment[{i}] names no face of the model: '{id}'",
+                                a.transform
+                            ))
+                        })
+                    })
+                    .collect::<Result<_, _>>()?
+            }
+            None => {
+                let q: Vec<_> = problem
+                    .points()
+                    .iter()
+                    .map(|y| pose.inverse_act_point(y))
+                    .collect();
+                problem.assigned_feet(&q, None, &[]).map_err(failed)?.0
+            }
+        }
+    };
+    let labelled = problem.labelled_as(&faces, None).map_err(failed)?;
+    let mut out: Vec<usize> = match result.get("outliers") {
+        None | Some(serde_json::Value::Null) => Vec::new(),
+        Some(serde_json::Value::Array(v)) => v
+            .iter()
+            .map(|x| {
+                x.as_u64()
+                    .map(|i| i as usize)
+                    .filter(|&i| i < n)
+                    .ok_or_else(|| {
+                        Failure::input(format!(
+                            "{}: outliers holds {x}, not the index of one of the {n} points of {}",
+                            a.transform, a.input.points
+                        ))
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+        Some(other) => {
+            return Err(Failure::input(format!(
+                "{}: outliers must be a list of point indices, not {other}",
+                a.transform
+            )))
+        }
+    };
+    out.sort_unstable();
+    out.dedup();
+    if out.is_empty() {
+        return Ok((labelled, Vec::new()));
+    }
+    let (q, feet) = labelled.feet_at(pose).map_err(failed)?;
+    let shown = out
+        .iter()
+        .map(|&i| crate::report::ReportPoint::new(q[i], faces[i], feet[i].signed_distance))
+        .collect();
+    let factors: Vec<f64> = (0..n)
+        .map(|i| {
+            if out.binary_search(&i).is_ok() {
+                0.0
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let kept = labelled
+        .labelled_as(&faces, Some(&factors))
+        .map_err(failed)?;
+    Ok((kept, shown))
 }
 
 /// What the page says of the run that produced the pose.
@@ -120,7 +220,8 @@ pub(crate) enum Bounds<'a> {
 }
 
 /// Writes the report page of `problem` at `pose` to `out` and says so on stderr (the
-/// `--report` of `cas localize` and `cas hybrid`, and `cas report`).
+/// `--report` of `cas localize` and `cas hybrid`, and `cas report`); `outliers` (the points a
+/// robust fit left out, not in `problem`) are shown apart.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn write_page(
     out: &str,
@@ -131,10 +232,13 @@ pub(crate) fn write_page(
     bounds: Bounds<'_>,
     options: &[(&str, String)],
     gdt: &[tolerance::gdt::ControlResult],
+    outliers: Vec<crate::report::ReportPoint>,
     io: &mut Streams<'_>,
 ) -> Result<(), Failure> {
-    let mut report =
-        Report::new(title, problem, pose).map_err(|e| Failure::input(e.to_string()))?;
+    let n_out = outliers.len();
+    let mut report = Report::new(title, problem, pose)
+        .map_err(|e| Failure::input(e.to_string()))?
+        .with_outliers(outliers);
     if let Some(r) = run {
         report = report
             .with_run(r.algorithm, r.iterations, r.status)
@@ -156,8 +260,13 @@ pub(crate) fn write_page(
     std::fs::write(out, &html).map_err(|e| Failure::input(format!("{out}: cannot write: {e}")))?;
     let _ = writeln!(
         io.err,
-        "cas: wrote the report {out} ({} points, {} bytes)",
+        "cas: wrote the report {out} ({} points{}, {} bytes)",
         problem.len(),
+        if n_out > 0 {
+            format!(" and {n_out} outliers")
+        } else {
+            String::new()
+        },
         html.len()
     );
     Ok(())

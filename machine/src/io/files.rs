@@ -122,8 +122,10 @@ pub fn load_step(
     )
 }
 
-/// A points CSV with a face per point.
+/// A points CSV with a face per point (refused before reading when its points would not fit
+/// in memory: [`super::budget`]).
 pub fn load_points(path: &str) -> Result<Vec<Measurement>, InputError> {
+    super::budget::check_points_file(path)?;
     parse_points(&read_file(path)?, path)
 }
 
@@ -138,6 +140,7 @@ pub fn load_scan_points(
             .map(|p| Measurement::new(p, String::new()))
             .collect()
     };
+    super::budget::check_points_file(path)?;
     Ok(match PointFormat::of(path, format) {
         PointFormat::Csv => {
             let text = read_file(path)?;

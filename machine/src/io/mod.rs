@@ -11,9 +11,13 @@
 //!   matrix (rows) of the pose y = R x + p (the output of `cas localize --json` is such an
 //!   object).
 //!
+//! A points file whose points would not fit in the memory available is refused before it is
+//! read ([`budget`]).
+//!
 //! Coordinates beyond [`MAX_COORDINATE`] in magnitude are refused: no machine measures there, and
 //! such values only come from corrupted files.
 
+pub mod budget;
 pub mod cloud;
 mod error;
 pub mod files;

@@ -20,6 +20,17 @@ pub struct ReportPoint {
     pub deviation: f64,
 }
 
+impl ReportPoint {
+    /// A point at `position` (model frame) on face `face` with signed deviation `deviation`.
+    pub fn new(position: nalgebra::Vector3<f64>, face: usize, deviation: f64) -> Self {
+        Self {
+            position,
+            face,
+            deviation,
+        }
+    }
+}
+
 /// What a report page shows. Build it with [`Report::new`] and the `with_` methods.
 #[derive(Debug, Clone)]
 #[non_exhaustive]
@@ -36,8 +47,11 @@ pub struct Report {
     pub meshes: Vec<FaceMesh>,
     /// The pose (model → machine).
     pub pose: SE3<f64>,
-    /// Every measured point.
+    /// Every measured point the statistics count.
     pub points: Vec<ReportPoint>,
+    /// The points a robust fit left out (outliers): drawn apart (grey) in the 3-D view, counted
+    /// in the summary, and kept out of the zones, percentiles, colour scale and histogram.
+    pub outliers: Vec<ReportPoint>,
     /// The per-face zones ([`tolerance::tolerance_zones`]).
     pub zones: Vec<FaceZone>,
     /// (algorithm, iterations, status) of the run, when known.
@@ -96,6 +110,7 @@ impl Report {
             meshes,
             pose: *pose,
             points,
+            outliers: Vec::new(),
             zones,
             run: None,
             reliability: None,
@@ -135,6 +150,28 @@ impl Report {
     pub fn with_gdt(mut self, controls: &[tolerance::gdt::ControlResult]) -> Self {
         self.gdt = controls.to_vec();
         self
+    }
+
+    /// Sets the points a robust fit left out, shown apart ([`Report::outliers`]).
+    pub fn with_outliers(mut self, outliers: Vec<ReportPoint>) -> Self {
+        self.outliers = outliers;
+        self
+    }
+
+    /// The 5th percentile, the median and the 95th percentile of the signed deviations of the
+    /// points of face `face` (model index), by nearest rank; None without points there.
+    pub fn percentiles(&self, face: usize) -> Option<[f64; 3]> {
+        let d: Vec<f64> = self
+            .points
+            .iter()
+            .filter(|p| p.face == face)
+            .map(|p| p.deviation)
+            .collect();
+        if d.is_empty() {
+            return None;
+        }
+        let q = |p| localize::weighting::percentile(&d, p);
+        Some([q(0.05), q(0.5), q(0.95)])
     }
 
     /// Adds an option of the run.

@@ -33,12 +33,28 @@ pub(crate) fn data_json(r: &Report) -> String {
             })
         })
         .collect();
+    // The outliers shown apart: every one up to a sixth of the display budget, then every k-th.
+    let step = r
+        .outliers
+        .len()
+        .div_ceil(super::content::DISPLAY_POINTS / 6)
+        .max(1);
+    let mut oxyz = Vec::new();
+    let mut odev = Vec::new();
+    let mut oface = Vec::new();
+    for p in r.outliers.iter().step_by(step) {
+        oxyz.extend(p.position.iter().map(|x| display(*x)));
+        odev.push(p.deviation);
+        oface.push(p.face);
+    }
     let doc = serde_json::json!({
         "units": r.units,
         "faces": r.face_ids,
         "meshes": meshes,
         "points": {"xyz": xyz, "deviation": dev, "face": face, "index": shown},
         "points_total": r.points.len(),
+        "outliers": {"xyz": oxyz, "deviation": odev, "face": oface},
+        "outliers_total": r.outliers.len(),
         "deviation_min": lo,
         "deviation_max": hi,
         "tolerance": r.tightest_tolerance(),

@@ -52,6 +52,16 @@ fn summary(s: &mut String, r: &Report) {
     row(s, "model", &r.model);
     row(s, "units", &r.units);
     row(s, "points", &r.points.len().to_string());
+    if !r.outliers.is_empty() {
+        row(
+            s,
+            "outliers",
+            &format!(
+                "{} left out by the robust fit (grey in the map; not in the statistics)",
+                r.outliers.len()
+            ),
+        );
+    }
     let measured = {
         let mut f: Vec<usize> = r.points.iter().map(|p| p.face).collect();
         f.sort_unstable();
@@ -78,13 +88,21 @@ fn view(s: &mut String, r: &Report) {
     let shown = r.displayed().len();
     let _ = writeln!(
         s,
-        "<section><h2>Deviation map</h2>\n<div class=\"controls\"><button data-view=\"iso\">Isometric</button><button data-view=\"top\">Top</button><button data-view=\"front\">Front</button><span class=\"hint\">drag: rotate · shift-drag or right-drag: pan · wheel: zoom · hover a point for its face and deviation</span></div>\n<div class=\"viewport\"><canvas id=\"view\" width=\"960\" height=\"600\"></canvas><div id=\"tooltip\" hidden></div></div>\n<img id=\"view-print\" class=\"print-only\" alt=\"deviation map\">\n<div class=\"legend\"><canvas id=\"legend\" width=\"960\" height=\"64\"></canvas></div>\n<p class=\"note\">{} of {} points drawn{}; faces tessellated from the exact surfaces for display, deviations computed on the exact surfaces. Points are drawn over the faces.</p></section>",
+        "<section><h2>Deviation map</h2>\n<div class=\"controls\"><button data-view=\"iso\">Isometric</button><button data-view=\"top\">Top</button><button data-view=\"front\">Front</button><span class=\"hint\">drag: rotate · shift-drag or right-drag: pan · wheel: zoom · hover a point for its face and deviation</span></div>\n<div class=\"viewport\"><canvas id=\"view\" width=\"960\" height=\"600\"></canvas><div id=\"tooltip\" hidden></div></div>\n<img id=\"view-print\" class=\"print-only\" alt=\"deviation map\">\n<div class=\"legend\"><canvas id=\"legend\" width=\"960\" height=\"64\"></canvas></div>\n<p class=\"note\">{} of {} points drawn{}{}; faces tessellated from the exact surfaces for display, deviations computed on the exact surfaces. Points are drawn over the faces.</p></section>",
         shown,
         r.points.len(),
         if shown < r.points.len() {
             " (display decimated; the table and charts use every point)"
         } else {
             ""
+        },
+        if r.outliers.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", and {} outliers in grey (left out of the statistics)",
+                r.outliers.len()
+            )
         }
     );
 }
@@ -167,9 +185,18 @@ fn faces(s: &mut String, r: &Report) {
     let u = escape(&r.units);
     let _ = writeln!(
         s,
-        "<section><h2>Faces</h2><table class=\"grid\" id=\"faces\"><tr><th>face</th><th>points</th><th>min ({u})</th><th>max ({u})</th><th>mean ({u})</th><th>RMS ({u})</th><th>form zone ({u})</th><th>profile zone ({u})</th><th>tolerance ({u})</th><th>result</th></tr>"
+        "<section><h2>Faces</h2><table class=\"grid\" id=\"faces\"><tr><th>face</th><th>points</th><th>min ({u})</th><th>max ({u})</th><th>mean ({u})</th><th>RMS ({u})</th><th>5 % ({u})</th><th>median ({u})</th><th>95 % ({u})</th><th>form zone ({u})</th><th>profile zone ({u})</th><th>tolerance ({u})</th><th>result</th></tr>"
     );
     for z in &r.zones {
+        let [p5, p50, p95] = r
+            .face_ids
+            .iter()
+            .position(|id| *id == z.id)
+            .and_then(|f| r.percentiles(f))
+            .map_or(
+                ["—".to_string(), "—".to_string(), "—".to_string()],
+                |q| q.map(num),
+            );
         let (result, class) = match z.within_tolerance {
             Some(true) => ("pass", "pass"),
             Some(false) => ("fail", "fail"),
@@ -177,7 +204,7 @@ fn faces(s: &mut String, r: &Report) {
         };
         let _ = writeln!(
             s,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{class}\">{result}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{p5}</td><td>{p50}</td><td>{p95}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{class}\">{result}</td></tr>",
             escape(&z.id),
             z.points,
             num(z.min),
@@ -189,7 +216,7 @@ fn faces(s: &mut String, r: &Report) {
             z.tolerance.map(num).unwrap_or_else(|| "—".into()),
         );
     }
-    s.push_str("</table><p class=\"note\">Finished faces with points; form zone = max − min, profile zone = 2·max |d| (least-squares pose).</p></section>\n");
+    s.push_str("</table><p class=\"note\">Finished faces with points; 5 %, median and 95 %: percentiles of the signed deviations (robust to a few stray points, where min and max are not); form zone = max − min, profile zone = 2·max |d| (least-squares pose).</p></section>\n");
 }
 
 fn options(s: &mut String, r: &Report) {

@@ -24,9 +24,17 @@
   function css(c) { return "rgb(" + c[0] + "," + c[1] + "," + c[2] + ")"; }
 
   // Geometry: triangles with model-frame centroids and unit normals, points with colours.
-  var P = D.points, np = P.deviation.length;
+  // The outliers of a robust fit follow the points, drawn grey (they are not in the colour
+  // scale).
+  var O = D.outliers || { xyz: [], deviation: [], face: [] }, nin = D.points.deviation.length;
+  var P = {
+    xyz: D.points.xyz.concat(O.xyz), deviation: D.points.deviation.concat(O.deviation),
+    face: D.points.face.concat(O.face), index: D.points.index.concat(O.deviation.map(function () { return -1; }))
+  };
+  var np = P.deviation.length, GREY = [150, 150, 150];
+  function pointColor(i) { return i < nin ? color(P.deviation[i]) : GREY; }
   var pcolor = new Array(np);
-  for (var i = 0; i < np; i++) pcolor[i] = css(color(P.deviation[i]));
+  for (var i = 0; i < np; i++) pcolor[i] = css(pointColor(i));
   var tris = [];
   D.meshes.forEach(function (m, f) {
     var v = m.vertices, t = m.triangles;
@@ -100,6 +108,12 @@
     pd.sort(function (a, b) { return depth[a] - depth[b]; });
     for (k = 0; k < pd.length; k++) {
       i = pd[k];
+      if (i >= nin) {
+        // An outlier: small, grey, no outline (the measured points stay readable over them).
+        ctx.fillStyle = pcolor[i];
+        ctx.fillRect(screen[2 * i] - 1.5, screen[2 * i + 1] - 1.5, 3, 3);
+        continue;
+      }
       ctx.fillStyle = "#404040";
       ctx.fillRect(screen[2 * i] - 3.5, screen[2 * i + 1] - 3.5, 7, 7);
       ctx.fillStyle = pcolor[i];
@@ -139,7 +153,7 @@
     faceCount = Object.keys(faceCount).length;
     var pp = new Float32Array(3 * np), pc = new Uint8Array(3 * np);
     for (var i = 0; i < np; i++) {
-      var c = color(P.deviation[i]);
+      var c = pointColor(i);
       for (var q = 0; q < 3; q++) { pp[3 * i + q] = P.xyz[3 * i + q] - C[q]; pc[3 * i + q] = c[q]; }
     }
     function buffer(data) { var b = gl.createBuffer(); gl.bindBuffer(gl.ARRAY_BUFFER, b); gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW); return b; }
@@ -205,7 +219,7 @@
     }
     var n = glr ? glr(s, cx, cy, r, u, o) : draw2d(s, cx, cy, r, u, o);
     var box = canvas.getBoundingClientRect();
-    stats = { renderer: glr ? "webgl" : "canvas2d", view: cam.name, points_drawn: n.points, faces_drawn: n.faces,
+    stats = { renderer: glr ? "webgl" : "canvas2d", view: cam.name, points_drawn: n.points, outliers_drawn: np - nin, faces_drawn: n.faces,
       triangles_drawn: n.triangles, canvas: { left: box.left + window.scrollX, top: box.top + window.scrollY, width: W, height: H },
       render_ms: performance.now() - t0 };
     report();
@@ -286,7 +300,7 @@
       if (d < bd) { bd = d; best = i; }
     }
     if (best < 0) { tip.hidden = true; return; }
-    tip.textContent = "face " + D.faces[P.face[best]] + "\ndeviation " + P.deviation[best].toPrecision(4) + " " + D.units + "\npoint #" + P.index[best];
+    tip.textContent = (best < nin ? "" : "outlier (left out of the fit)\n") + "face " + D.faces[P.face[best]] + "\ndeviation " + P.deviation[best].toPrecision(4) + " " + D.units + (best < nin ? "\npoint #" + P.index[best] : "");
     tip.style.left = (x + 12) + "px"; tip.style.top = (y + 12) + "px"; tip.hidden = false;
   }
   document.querySelectorAll("button[data-view]").forEach(function (b) {

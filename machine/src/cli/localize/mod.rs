@@ -111,7 +111,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             let _ = writeln!(io.err, "cas localize: warning: {w}");
         }
     }
-    page(&a, &bounds_problem, result, extra.as_ref(), io)?;
+    page(&a, &problem, result, extra.as_ref(), io)?;
     Ok(verdict::exit_status(
         verdict::settled(result.status) && warnings.is_empty(),
         check.within(extra.as_ref()),

@@ -10,10 +10,11 @@ use std::fmt::Write as _;
 use symmetric::SymmetricResult;
 
 /// `--report`: the page of the result, with the bounds already computed for `--confidence`, or
-/// at 0.99 without it (none for a diverged run).
+/// at 0.99 without it (none for a diverged run). `measured` is the problem as read: the page
+/// counts the points at the faces the fit ended with, but for its outliers (shown apart).
 pub(super) fn page(
     a: &Args,
-    problem: &Problem,
+    measured: &Problem,
     r: &LocalizeResult,
     extra: Option<&Extra>,
     io: &mut Streams<'_>,
@@ -21,6 +22,16 @@ pub(super) fn page(
     let Some(out) = &a.report else {
         return Ok(());
     };
+    let mut factors = r.weights.clone();
+    for &i in &r.outliers {
+        if let Some(f) = factors.get_mut(i) {
+            *f = 0.0;
+        }
+    }
+    let kept = measured
+        .labelled_as(&r.faces, Some(&factors))
+        .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
+    let problem = &kept;
     use crate::cli::report::{write_page, Bounds, Run};
     let bounds = match (r.status, extra.and_then(|e| e.reliability.as_ref())) {
         (Status::Diverged, _) => Bounds::None("none: the run diverged"),
@@ -49,8 +60,27 @@ pub(super) fn page(
         bounds,
         &options,
         &[],
+        outlier_points(measured.points(), r),
         io,
     )
+}
+
+/// The points a weighted fit left out, as the report shows them: in the model frame, at the
+/// face the fit ended with, with their residual there.
+fn outlier_points(
+    measured: &[nalgebra::Vector3<f64>],
+    r: &LocalizeResult,
+) -> Vec<crate::report::ReportPoint> {
+    r.outliers
+        .iter()
+        .filter_map(|&i| {
+            Some(crate::report::ReportPoint::new(
+                r.pose.inverse_act_point(measured.get(i)?),
+                *r.faces.get(i)?,
+                *r.residuals.get(i)?,
+            ))
+        })
+        .collect()
 }
 
 /// What a run prints besides the result itself.
