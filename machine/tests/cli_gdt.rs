@@ -273,3 +273,38 @@ fn modifiers_in_upper_case() {
     assert_eq!(c, Some(2));
     assert!(err.contains("MCC") && err.contains("mmc"), "{err}");
 }
+
+/// Issue 29, item 9: the LMC bonus from the minimum material envelope (ASME Y14.5), not the
+/// mating size. H1 (⌀8 +0.1/−0.1) probed on a three-lobed hole r = 4 + 0.02 cos 3θ whose
+/// axis is 0.1 off along x: position 0.2; by its threefold symmetry the largest inscribed
+/// cylinder is ⌀7.96 and the smallest circumscribed ⌀8.04. LMC bonus 8.1 − 8.04 = 0.06: with
+/// tolerance 0.1 it fails (0.2 > 0.16), where the mating size's 0.14 passed it.
+#[test]
+fn the_lmc_bonus_is_the_minimum_material_envelopes() {
+    let mut pts = points(0.0, 0.0, 4.0)
+        .lines()
+        .filter(|l| !l.ends_with(",H1"))
+        .map(|l| format!("{l}\n"))
+        .collect::<String>();
+    for z in [2.0, 5.0, 8.0] {
+        for k in 0..36 {
+            let t = TAU * k as f64 / 36.0;
+            let r = 4.0 + 0.02 * (3.0 * t).cos();
+            pts += &format!("{:?},{:?},{z},H1\n", 30.1 + r * t.cos(), 20.0 + r * t.sin());
+        }
+    }
+    let s = json!({
+        "datums": {"A": {"faces": ["A"], "method": "minmax"}, "B": {"faces": ["B"], "method": "minmax"}, "C": {"faces": ["C"], "method": "ls"}},
+        "controls": [
+            {"id": "pos-lmc", "characteristic": "position", "faces": ["H1"], "tolerance": 0.1, "modifier": "lmc", "datums": ["A", "B", "C"], "size": {"nominal": 8.0, "plus": 0.1, "minus": 0.1}}
+        ]
+    });
+    let (code, out, err) = run(&model(), &pts, Some(&s));
+    assert_eq!(code, Some(3), "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let c = &v["controls"][0];
+    assert!((c["value"].as_f64().unwrap() - 0.2).abs() < 1e-7, "{c}");
+    assert!((c["size"].as_f64().unwrap() - 8.04).abs() < 1e-7, "{c}");
+    assert!((c["bonus"].as_f64().unwrap() - 0.06).abs() < 1e-7, "{c}");
+    assert_eq!(c["pass"], false);
+}

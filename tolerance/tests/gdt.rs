@@ -727,3 +727,47 @@ fn parallelism_of_the_top_to_a() {
     );
     assert!(!r.controls[0].pass);
 }
+
+/// Points on a three-lobed section r(θ) = r₀ + ε cos 3θ about (cx, cy), 3 heights × 36 angles:
+/// by its threefold symmetry the largest inscribed cylinder is r₀ − ε and the smallest
+/// circumscribed r₀ + ε, both on the axis through (cx, cy).
+fn lobed_points(face: &str, cx: f64, cy: f64, r0: f64, eps: f64) -> Vec<Measurement> {
+    let mut m = Vec::new();
+    for h in [1.0, 5.0, 9.0] {
+        for k in 0..36 {
+            let t = TAU * k as f64 / 36.0;
+            let r = r0 + eps * (3.0 * t).cos();
+            m.push(Measurement::new(
+                Vector3::new(cx + r * t.cos(), cy + r * t.sin(), h),
+                face,
+            ));
+        }
+    }
+    m
+}
+
+#[test]
+fn the_lmc_bonus_comes_from_the_minimum_material_envelope() {
+    // Issue 29, item 9. H2 (⌀10 +0.1/−0.1) probed on a three-lobed hole r = 5 + 0.02 cos 3θ,
+    // its axis 0.1 off the true position along x: position 0.2. The mating envelope (largest
+    // inscribed) is ⌀9.96, the minimum material envelope (smallest circumscribed, the hole seen
+    // from the material) ⌀10.04. ASME Y14.5: the LMC bonus is LMC − 10.04 = 10.1 − 10.04 =
+    // 0.06, and 0.2 > 0.1 + 0.06 fails; from the mating size it would be 0.14 and pass. The MMC
+    // bonus stays with the mating size: 9.96 − 9.9 = 0.06.
+    let mut m = datum_points();
+    m.extend(lobed_points("H2", 70.1, 40.0, 5.0, 0.02));
+    let size = Size::new(10.0, 0.1, 0.1);
+    let base = ControlSpec::new("pos", Characteristic::Position, &["H2"], 0.1)
+        .with_datums(&["A", "B", "C"]);
+    let lmc = base.clone().with_modifier(Modifier::Lmc, size);
+    let mmc = base.clone().with_modifier(Modifier::Mmc, size);
+    let spec = Spec::new(abc(), vec![lmc, mmc]);
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
+    let (l, mm) = (&r.controls[0], &r.controls[1]);
+    assert!((l.value - 0.2).abs() < 1e-7, "{}", l.value);
+    assert!((l.size.unwrap() - 10.04).abs() < 1e-7, "{:?}", l.size);
+    assert!((l.bonus - 0.06).abs() < 1e-7, "{}", l.bonus);
+    assert!(!l.pass, "0.2 exceeds 0.1 + 0.06");
+    assert!((mm.size.unwrap() - 9.96).abs() < 1e-7, "{:?}", mm.size);
+    assert!((mm.bonus - 0.06).abs() < 1e-7 && !mm.pass);
+}

@@ -98,6 +98,22 @@ fn fail(c: &ControlSpec, what: &str) -> Error {
 /// The names of the fits a control's value may come from, for its note.
 const ZONE: &str = "minimum-zone fit";
 const MATING: &str = "mating-envelope fit";
+const MINIMUM_MATERIAL: &str = "minimum-material-envelope fit";
+
+/// The envelope a control's size and derived axis come from (ASME Y14.5-2018 §1.3): the
+/// unrelated actual mating envelope (the largest cylinder inscribed in a hole, the smallest
+/// circumscribed about a pin), or under LMC the unrelated actual minimum material envelope,
+/// the counterpart from the material side (the smallest cylinder circumscribed about a hole's
+/// surface, the largest inscribed in a pin's). The fit's name for notes.
+fn envelope_of(c: &ControlSpec, internal: bool) -> (FitMethod, &'static str) {
+    let lmc = c.modifier == Some(Modifier::Lmc);
+    let method = if internal != lmc {
+        FitMethod::Inscribed
+    } else {
+        FitMethod::Circumscribed
+    };
+    (method, if lmc { MINIMUM_MATERIAL } else { MATING })
+}
 
 fn zone_fit(
     kind: ElementKind,
@@ -133,19 +149,15 @@ fn sections(
     out
 }
 
-/// The derived axis of a hole or pin: the axis of its unrelated mating envelope (largest
-/// inscribed cylinder of a hole, smallest circumscribed of a pin) between the extreme stations
-/// of the points, the envelope's diameter, and how its fit ended.
+/// The derived axis of a hole or pin: the axis of the control's envelope ([`envelope_of`]:
+/// the unrelated mating envelope, or the minimum material envelope under LMC) between the
+/// extreme stations of the points, the envelope's diameter, and how its fit ended.
 pub(super) fn mating_axis(
     q: &[Vector3<f64>],
     internal: bool,
     c: &ControlSpec,
 ) -> Result<(Vector3<f64>, Vector3<f64>, f64, Status)> {
-    let m = if internal {
-        FitMethod::Inscribed
-    } else {
-        FitMethod::Circumscribed
-    };
+    let (m, _) = envelope_of(c, internal);
     let f = fit(ElementKind::Cylinder, q, m).map_err(|e| failed_fit(c, e))?;
     let (point, direction, radius) = f.element.as_cylinder().ok_or_else(Error::wrong_element)?;
     let ts = q.iter().map(|p| (p - point).dot(&direction));
@@ -172,7 +184,9 @@ pub(super) fn position_value(e: &[Vector3<f64>; 2], p: &Vector3<f64>, a: &Vector
     2.0 * to_line(&e[0], p, a).max(to_line(&e[1], p, a))
 }
 
-/// The bonus tolerance of a feature of size with measured mating size `size` (diameter).
+/// The bonus tolerance of a feature of size with measured size `size` (diameter): under MMC
+/// the departure of the actual mating envelope from MMC, under LMC that of the actual minimum
+/// material envelope from LMC (the size [`mating_axis`] gives for the control).
 pub(super) fn bonus(c: &ControlSpec, size: f64, internal: bool) -> Result<f64> {
     let Some(m) = c.modifier.filter(|m| *m != Modifier::Rfs) else {
         return Ok(0.0);
@@ -295,6 +309,7 @@ pub(super) fn measure(
                 ..
             } => {
                 let (e1, e2, size, status) = mating_axis(q, internal, c)?;
+                let fit_name = envelope_of(c, internal).1;
                 let w = e2 - e1;
                 let across = |a: &Vector3<f64>| (w - a * w.dot(a)).norm();
                 let a = best_turn(&direction, free_rotation, across);
@@ -302,7 +317,7 @@ pub(super) fn measure(
                     size: Some(size),
                     ..Measured::of(across(&a), worst_of(idx, &[]))
                 }
-                .by(MATING, status))
+                .by(fit_name, status))
             }
             _ => Err(fail(
                 c,
@@ -329,6 +344,7 @@ pub(super) fn measure(
                 ));
             };
             let (e1, e2, size, status) = mating_axis(q, internal, c)?;
+            let fit_name = envelope_of(c, internal).1;
             let value = position_value(&[e1, e2], &point, &direction);
             let worst = Worst {
                 index: idx.first().copied().unwrap_or(0),
@@ -338,7 +354,7 @@ pub(super) fn measure(
                 size: Some(size),
                 ..Measured::of(value, worst)
             }
-            .by(MATING, status))
+            .by(fit_name, status))
         }
         Characteristic::Profile => {
             let d = deviations.ok_or_else(|| fail(c, "no deviations"))?;

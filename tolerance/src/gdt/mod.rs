@@ -33,8 +33,11 @@
 //!   (value max nᵀq − min nᵀq), an axis in a cylinder of its nominal direction (the derived
 //!   axis's ends across it);
 //! - position: the derived axis (the unrelated mating envelope's axis, between the points'
-//!   extreme stations) in a cylinder about the true position, value 2·max distance of its ends,
-//!   with MMC/LMC bonus |size − MMC| from the mating size;
+//!   extreme stations; under LMC the unrelated minimum material envelope's, ASME Y14.5-2018:
+//!   the smallest cylinder about a hole's surface, the largest inside a pin's) in a cylinder
+//!   about the true position, value 2·max distance of its ends, with the MMC bonus (the mating
+//!   size's departure from MMC) or the LMC bonus (the minimum material size's departure from
+//!   LMC);
 //! - profile of a surface: signed distances d to the nominal face in the datum frame (or after
 //!   a best fit without datums), value 2·max |d| (equal-bilateral) or the scaled disposed zone;
 //! - circular and total runout about the primary datum axis (radial for cylinders, axial for
