@@ -139,7 +139,8 @@ pub struct GlobalScanResult {
 /// 256 of the points from the principal-axis alignments of the scan with the model (4 proper
 /// rotations), the 16 orientations of thesis Table 2.1 and an SO(3) cover of `cover`
 /// orientations (each with the centroids matched), every one through [`localize_unlabelled`];
-/// then the fine fit of every point from the best. Distinct near-best solutions make the result
+/// then the near-best solutions (RMS within twice the best) refined on the subsample, and the
+/// fine fit of every point from the best. Distinct near-best solutions make the result
 /// `ambiguous` rather than a guess.
 pub fn localize_scan_global(
     model: &Model,
@@ -230,6 +231,7 @@ pub fn localize_scan_global(
     }
     results.sort_by(|a, b| a.1.total_cmp(&b.1));
     let scale = model.size().max(1e-9);
+
     let all: Vec<usize> = (0..model.faces().len()).collect();
     let g0 = crate::measured_symmetry(model, &all, scale).map_err(Error::Metric)?;
     // Distinct solutions: the relative motion has a part outside G0.
@@ -238,12 +240,29 @@ pub fn localize_scan_global(
         let rest = xi - g0.project(&xi);
         rest.omega.norm() + rest.v.norm() / scale > 1e-4
     };
-    let mut candidates: Vec<(SE3<f64>, f64)> = Vec::new();
-    for (g, rms) in &results {
-        if candidates.iter().all(|(c, _)| distinct(c, g)) {
-            candidates.push((*g, *rms));
+    let dedup = |sorted: &[(SE3<f64>, f64)]| {
+        let mut out: Vec<(SE3<f64>, f64)> = Vec::new();
+        for (g, rms) in sorted {
+            if out.iter().all(|(c, _)| distinct(c, g)) {
+                out.push((*g, *rms));
+            }
+        }
+        out
+    };
+    let mut candidates = dedup(&results);
+    // The distinct near-best solutions refined on the subsample with the full options: coarse
+    // runs into one basin stop at different points after 20 iterations, and two of them would
+    // pass for distinct poses that fit as well (an asymmetric part called ambiguous).
+    let near = 2.0 * candidates[0].1 + 1e-9 * scale;
+    for c in candidates.iter_mut().filter(|c| c.1 <= near) {
+        if let Ok(fit) = localize(&sub_problem, strategy, &c.0, options, None) {
+            if fit.rms() <= c.1 {
+                *c = (fit.pose, fit.rms());
+            }
         }
     }
+    candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let candidates = dedup(&candidates);
     let best_rms = candidates[0].1;
     let ambiguous = candidates
         .iter()

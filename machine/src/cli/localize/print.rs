@@ -175,7 +175,7 @@ pub(super) fn report_all(
     if let Some(g) = x.search.filter(|g| g.ambiguous) {
         let _ = writeln!(
             s,
-            "AMBIGUOUS   other poses fit the scan as well (the part's symmetry): this pose is one of {} candidates; see --json global.candidates",
+            "AMBIGUOUS   other poses fit the scan as well (a symmetry of the part, or of the region scanned): this pose is one of {} candidates; see --json global.candidates",
             g.candidates.len()
         );
     }
