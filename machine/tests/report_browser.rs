@@ -323,7 +323,9 @@ fn the_report_in_headless_chromium() {
         .iter()
         .flat_map(|v| [(*v, "webgl"), (*v, "canvas")])
     {
-        let l = load(&browser, &page, view_name, renderer);
+        // Every point drawn (the points behind the part shown too): the counts of the data.
+        let hash = format!("{view_name}&hidden=show");
+        let l = load(&browser, &page, &hash, renderer);
         let s = &l.selftest;
         let want = if renderer == "canvas" {
             "canvas2d"
@@ -358,14 +360,16 @@ fn the_report_in_headless_chromium() {
         assert_eq!(s["legend_min"].as_f64().unwrap(), dmin, "{view}");
         assert_eq!(s["legend_max"].as_f64().unwrap(), dmax, "{view}");
         let png = dir.join(format!("view-{view_name}-{renderer}.png"));
-        let (w, h, rgb) = screenshot(&browser, &page, view_name, renderer, &png);
+        let (w, h, rgb) = screenshot(&browser, &page, &hash, renderer, &png);
         eprintln!("screenshot of the {view} view: {}", png.display());
         if view_name != "top" {
             continue;
         }
         // The point of largest deviation is nearest the viewer from the top, so drawn last.
         let (p, _, d) = pts.iter().max_by(|a, b| a.2.total_cmp(&b.2)).unwrap();
-        // The documented fit: the box of the face corners and the points.
+        // The documented fit: c the centre of the box of the face corners and the points, the
+        // scale 0.9 min(W / 2a_r, H / 2a_u) with a_r, a_u their largest distances from c along
+        // the view's right and up (here x and y: half the box).
         let mut lo = [0.0f64, 0.0, -20.0];
         let mut hi = [100.0f64, 60.0, 0.0];
         for (x, _, _) in &pts {
@@ -375,13 +379,12 @@ fn the_report_in_headless_chromium() {
             }
         }
         let c: Vec<f64> = (0..3).map(|k| (lo[k] + hi[k]) / 2.0).collect();
-        let r = ((0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>()).sqrt() / 2.0;
         let canvas = &s["canvas"];
         let (cw, ch) = (
             canvas["width"].as_f64().unwrap(),
             canvas["height"].as_f64().unwrap(),
         );
-        let scale = 0.45 * cw.min(ch) / r;
+        let scale = 0.9 * (cw / (hi[0] - lo[0])).min(ch / (hi[1] - lo[1]));
         let sx = canvas["left"].as_f64().unwrap() + cw / 2.0 + scale * (p[0] - c[0]);
         let sy = canvas["top"].as_f64().unwrap() + ch / 2.0 - scale * (p[1] - c[1]);
         let (px, py) = (sx.floor() as u32, sy.floor() as u32);
@@ -433,7 +436,17 @@ fn the_demo_report_in_headless_chromium() {
     let l = load(&browser, &page, "iso", "webgl");
     assert!(l.console.is_empty(), "console output {:?}", l.console);
     assert!(l.page_requests.is_empty(), "requests {:?}", l.page_requests);
-    assert_eq!(l.selftest["points_drawn"], report["points"]);
+    // The blade's points on its far side are behind it from the isometric view: drawn and
+    // hidden make every point, and all are drawn with #hidden=show.
+    let count = |v: &Value, k: &str| v[k].as_u64().unwrap();
+    let points = report["points"].as_u64().unwrap();
+    assert_eq!(
+        count(&l.selftest, "points_drawn") + count(&l.selftest, "points_hidden"),
+        points
+    );
+    assert!(count(&l.selftest, "points_drawn") > points / 3);
+    let all = load(&browser, &page, "iso&hidden=show", "webgl");
+    assert_eq!(count(&all.selftest, "points_drawn"), points);
     let model: Value =
         serde_json::from_str(&String::from_utf8(cas(&["model", "turbine-blade"]).stdout).unwrap())
             .unwrap();
@@ -514,5 +527,152 @@ fn large_report_size_and_render_time() {
             l.selftest["points_drawn"],
             l.selftest["points_total"]
         );
+    }
+}
+
+/// Issue 29, item 6: a plate of two planes 10 apart (top z = 0, bottom z = −10 facing down, over
+/// [0, 100] × [0, 60]) and a side y = 0 (facing −y, toward the isometric viewer): seen from the top, the bottom's points lie
+/// 10 under the top face and are hidden (unless `#hidden=show`); every face's trim box is
+/// outlined (4 sides of 32 pieces each); and the faces are shaded by the documented light fixed
+/// to the camera, l ∝ −0.35 r + 0.5 u + 0.8 o, grey round(205 (0.3 + 0.7 |n·l|)), so that the
+/// isometric view's top and side differ.
+#[test]
+fn hidden_points_edges_and_shading_in_headless_chromium() {
+    let Some(browser) = browser_or_skip("hidden_points_edges_and_shading_in_headless_chromium")
+    else {
+        return;
+    };
+    let dir = out_dir("report-browser-hidden");
+    let plane = |id: &str, n: [f64; 3], o: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| serde_json::json!({"id": id, "surface": {"type": "plane", "origin": o, "normal": n, "x_axis": x}, "trim": {"u": u, "v": v}});
+    let model = serde_json::json!({"name": "plates", "units": "mm", "faces": [
+        plane("top", [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
+        plane("bottom", [0.0, 0.0, -1.0], [0.0, 0.0, -10.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
+        plane("side", [0.0, -1.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-10.0, 0.0]),
+    ]});
+    let mpath = dir.join("model.json");
+    std::fs::write(&mpath, model.to_string()).unwrap();
+    let mut csv = String::from("x,y,z,face\n");
+    for i in 0..5 {
+        for j in 0..4 {
+            let (x, y) = (20.0 + 15.0 * i as f64, 12.0 + 12.0 * j as f64);
+            csv += &format!("{x},{y},0.001,top\n");
+        }
+    }
+    for i in 0..4 {
+        for j in 0..3 {
+            let (x, y) = (25.0 + 15.0 * i as f64, 15.0 + 12.0 * j as f64);
+            csv += &format!("{x},{y},-10.001,bottom\n");
+        }
+    }
+    let pts = dir.join("points.csv");
+    std::fs::write(&pts, csv).unwrap();
+    let pose = dir.join("pose.json");
+    std::fs::write(
+        &pose,
+        r#"{"transform": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}"#,
+    )
+    .unwrap();
+    let page = dir.join("report.html");
+    let out = cas(&[
+        "report",
+        "--model",
+        mpath.to_str().unwrap(),
+        "--points",
+        pts.to_str().unwrap(),
+        "--transform",
+        pose.to_str().unwrap(),
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    for renderer in ["webgl", "canvas"] {
+        let s = load(&browser, &page, "top", renderer).selftest;
+        assert_eq!(s["errors"], serde_json::json!([]), "{renderer}");
+        assert_eq!(s["hide_occluded"], true);
+        assert_eq!(
+            (s["points_drawn"].as_u64(), s["points_hidden"].as_u64()),
+            (Some(20), Some(12)),
+            "{renderer}: {s}"
+        );
+        assert_eq!(s["edges_drawn"], 3 * 4 * 32, "{renderer}");
+        let all = load(&browser, &page, "top&hidden=show", renderer).selftest;
+        assert_eq!(
+            (all["points_drawn"].as_u64(), all["points_hidden"].as_u64()),
+            (Some(32), Some(0)),
+            "{renderer}"
+        );
+    }
+    // The isometric view: the top's and the side's greys by the documented light. The box of
+    // the drawn geometry is [0, 100] × [0, 60] × [−10.001, 0.001]; a pixel of each face away
+    // from the points and edges.
+    let s2 = 2f64.sqrt();
+    let s6 = 6f64.sqrt();
+    let r = [1.0 / s2, 1.0 / s2, 0.0];
+    let u = [-1.0 / s6, 1.0 / s6, 2.0 / s6];
+    let o = [
+        r[1] * u[2] - r[2] * u[1],
+        r[2] * u[0] - r[0] * u[2],
+        r[0] * u[1] - r[1] * u[0],
+    ];
+    let mut l: Vec<f64> = (0..3)
+        .map(|k| -0.35 * r[k] + 0.5 * u[k] + 0.8 * o[k])
+        .collect();
+    let ln = l.iter().map(|x| x * x).sum::<f64>().sqrt();
+    l.iter_mut().for_each(|x| *x /= ln);
+    let grey = |n: [f64; 3]| {
+        (205.0 * (0.3 + 0.7 * (n[0] * l[0] + n[1] * l[1] + n[2] * l[2]).abs())).round()
+    };
+    let (g_top, g_side) = (grey([0.0, 0.0, 1.0]), grey([0.0, -1.0, 0.0]));
+    assert!((g_top - g_side).abs() > 30.0, "{g_top} {g_side}");
+    let (lo, hi) = ([0.0, 0.0, -10.001], [100.0, 60.0, 0.001]);
+    let c: Vec<f64> = (0..3).map(|k| 0.5 * (lo[k] + hi[k])).collect();
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|m| {
+            [
+                if m & 1 == 0 { lo[0] } else { hi[0] },
+                if m & 2 == 0 { lo[1] } else { hi[1] },
+                if m & 4 == 0 { lo[2] } else { hi[2] },
+            ]
+        })
+        .collect();
+    let along = |a: [f64; 3]| {
+        corners
+            .iter()
+            .map(|p| ((p[0] - c[0]) * a[0] + (p[1] - c[1]) * a[1] + (p[2] - c[2]) * a[2]).abs())
+            .fold(0.0, f64::max)
+    };
+    for renderer in ["webgl", "canvas"] {
+        let s = load(&browser, &page, "iso", renderer).selftest;
+        let canvas = &s["canvas"];
+        let (cw, ch) = (
+            canvas["width"].as_f64().unwrap(),
+            canvas["height"].as_f64().unwrap(),
+        );
+        let scale = 0.9 * (cw / (2.0 * along(r))).min(ch / (2.0 * along(u)));
+        let png = dir.join(format!("iso-{renderer}.png"));
+        let (w, _, rgb) = screenshot(&browser, &page, "iso", renderer, &png);
+        let at = |p: [f64; 3]| {
+            let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            let x = canvas["left"].as_f64().unwrap()
+                + cw / 2.0
+                + scale * (d[0] * r[0] + d[1] * r[1] + d[2] * r[2]);
+            let y = canvas["top"].as_f64().unwrap() + ch / 2.0
+                - scale * (d[0] * u[0] + d[1] * u[1] + d[2] * u[2]);
+            let i = 3 * (y as u32 * w + x as u32) as usize;
+            [rgb[i], rgb[i + 1], rgb[i + 2]]
+        };
+        // A pixel of the top at (90, 5, 0) and of the side at (50, 0, −5), away from the points
+        // and the edges: each the grey of its normal (blue 8 higher).
+        for (p, g, face) in [
+            ([90.0, 5.0, 0.0], g_top, "top"),
+            ([50.0, 0.0, -5.0], g_side, "side"),
+        ] {
+            let px = at(p);
+            assert!(
+                (px[0] as f64 - g).abs() <= 3.0 && (px[2] as f64 - g - 8.0).abs() <= 3.0,
+                "{renderer}: the {face}'s pixel {px:?}, the light gives {g}"
+            );
+        }
+        assert!(s["scale"].as_f64().unwrap() > 0.0);
     }
 }

@@ -33,6 +33,12 @@ pub(crate) fn data_json(r: &Report) -> String {
             })
         })
         .collect();
+    let edges: Vec<Vec<f64>> = r
+        .meshes
+        .iter()
+        .flat_map(|m| &m.edges)
+        .map(|l| l.iter().map(|x| display(*x)).collect())
+        .collect();
     // The outliers shown apart: every one up to a sixth of the display budget, then every k-th.
     let step = r
         .outliers
@@ -51,6 +57,7 @@ pub(crate) fn data_json(r: &Report) -> String {
         "units": r.units,
         "faces": r.face_ids,
         "meshes": meshes,
+        "edges": edges,
         "points": {"xyz": xyz, "deviation": dev, "face": face, "index": shown},
         "points_total": r.points.len(),
         "outliers": {"xyz": oxyz, "deviation": odev, "face": oface},

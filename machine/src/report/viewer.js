@@ -49,6 +49,13 @@
         m: [(v[a] + v[b] + v[c]) / 3, (v[a + 1] + v[b + 1] + v[c + 1]) / 3, (v[a + 2] + v[b + 2] + v[c + 2]) / 3] });
     }
   });
+  // The B-rep edges: polylines in the model frame, drawn as segments.
+  var segs = [];
+  (D.edges || []).forEach(function (l) {
+    for (var k = 0; k + 5 < l.length; k += 3) {
+      segs.push({ v: l, a: k, m: [(l[k] + l[k + 3]) / 2, (l[k + 1] + l[k + 4]) / 2, (l[k + 2] + l[k + 5]) / 2] });
+    }
+  });
   var lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
   function grow(x, y, z) {
     lo[0] = Math.min(lo[0], x); lo[1] = Math.min(lo[1], y); lo[2] = Math.min(lo[2], z);
@@ -70,11 +77,24 @@
     iso: { r: [1 / S2, 1 / S2, 0], u: [-1 / S6, 1 / S6, 2 / S6] }
   };
   var cam = null;
+  // #hidden=show draws the points behind the part too (a checkbox toggles it).
+  var hideOccluded = !/hidden=show/.test(location.hash);
+  // The extents of everything drawn along a direction, from the centre: for the fit.
+  function extent(a) {
+    var e = 0, k;
+    tris.forEach(function (t) {
+      [t.a, t.b, t.c].forEach(function (q) { e = Math.max(e, Math.abs((t.v[q] - C[0]) * a[0] + (t.v[q + 1] - C[1]) * a[1] + (t.v[q + 2] - C[2]) * a[2])); });
+    });
+    for (k = 0; k < np; k++) e = Math.max(e, Math.abs((P.xyz[3 * k] - C[0]) * a[0] + (P.xyz[3 * k + 1] - C[1]) * a[1] + (P.xyz[3 * k + 2] - C[2]) * a[2]));
+    return e > 0 ? e : R;
+  }
   function cross(a, b) { return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]; }
   function dot(a, b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
   function preset(name) {
     var p = PRESETS[name] || PRESETS.iso;
     cam = { name: PRESETS[name] ? name : "iso", r: p.r.slice(), u: p.u.slice(), o: cross(p.r, p.u), zoom: 1, px: 0, py: 0 };
+    // The fit: what is drawn fills 90 % of the canvas along its limiting direction.
+    cam.fit = 0.9 * Math.min(W / (2 * extent(cam.r)), H / (2 * extent(cam.u)));
     draw();
   }
   function rotate(v, axis, ang) {
@@ -83,20 +103,73 @@
   }
   function turn(axis, ang) { cam.r = rotate(cam.r, axis, ang); cam.u = rotate(cam.u, axis, ang); cam.o = cross(cam.r, cam.u); }
 
-  var screen = new Float64Array(2 * np), depth = new Float64Array(np), stats = {}, extra = {};
-  function shade(n, o) { return Math.round(205 * (0.3 + 0.7 * Math.abs(dot(n, o)))); }
+  var screen = new Float64Array(2 * np), depth = new Float64Array(np), hidden = new Uint8Array(np), stats = {}, extra = {};
+  // A key light from the viewer's upper left (fixed to the camera): faces of different
+  // orientation take different greys in every view (a headlight greys the isometric view's
+  // top, walls and floor alike).
+  function light(r, u, o) {
+    var l = [-0.35 * r[0] + 0.5 * u[0] + 0.8 * o[0], -0.35 * r[1] + 0.5 * u[1] + 0.8 * o[1], -0.35 * r[2] + 0.5 * u[2] + 0.8 * o[2]];
+    var n = Math.hypot(l[0], l[1], l[2]);
+    return [l[0] / n, l[1] / n, l[2] / n];
+  }
+  function shade(n, l) { return Math.round(205 * (0.3 + 0.7 * Math.abs(dot(n, l)))); }
+  // Points behind the part: a point is hidden when a face covers it on screen more than a
+  // hundredth of the part's size nearer the viewer (deviations are far smaller, so the points
+  // on a face are never hidden by it). Triangles are binned by their screen boxes.
+  function occlusion(s, cx, cy, r, u, o) {
+    var B = 64, bins = new Array(B * B), eps = 0.01 * R, count = 0, k, i;
+    hidden.fill(0);
+    if (!hideOccluded) return 0;
+    var tx = [], ty = [], tz = [];
+    function px(v, a) { return cx + s * ((v[a] - C[0]) * r[0] + (v[a + 1] - C[1]) * r[1] + (v[a + 2] - C[2]) * r[2]); }
+    function py(v, a) { return cy - s * ((v[a] - C[0]) * u[0] + (v[a + 1] - C[1]) * u[1] + (v[a + 2] - C[2]) * u[2]); }
+    function pz(v, a) { return (v[a] - C[0]) * o[0] + (v[a + 1] - C[1]) * o[1] + (v[a + 2] - C[2]) * o[2]; }
+    tris.forEach(function (t, j) {
+      var xs = [px(t.v, t.a), px(t.v, t.b), px(t.v, t.c)], ys = [py(t.v, t.a), py(t.v, t.b), py(t.v, t.c)];
+      tx.push(xs); ty.push(ys); tz.push([pz(t.v, t.a), pz(t.v, t.b), pz(t.v, t.c)]);
+      var x0 = Math.max(0, Math.floor(Math.min.apply(null, xs) / W * B)), x1 = Math.min(B - 1, Math.floor(Math.max.apply(null, xs) / W * B));
+      var y0 = Math.max(0, Math.floor(Math.min.apply(null, ys) / H * B)), y1 = Math.min(B - 1, Math.floor(Math.max.apply(null, ys) / H * B));
+      for (var bx = x0; bx <= x1; bx++) for (var by = y0; by <= y1; by++) (bins[by * B + bx] = bins[by * B + bx] || []).push(j);
+    });
+    for (i = 0; i < np; i++) {
+      var x = screen[2 * i], y = screen[2 * i + 1];
+      if (x < 0 || y < 0 || x >= W || y >= H) continue;
+      var list = bins[Math.floor(y / H * B) * B + Math.floor(x / W * B)] || [];
+      for (k = 0; k < list.length; k++) {
+        var j = list[k], X = tx[j], Y = ty[j], Z = tz[j];
+        var det = (Y[1] - Y[2]) * (X[0] - X[2]) + (X[2] - X[1]) * (Y[0] - Y[2]);
+        if (Math.abs(det) < 1e-9) continue;
+        var l1 = ((Y[1] - Y[2]) * (x - X[2]) + (X[2] - X[1]) * (y - Y[2])) / det;
+        var l2 = ((Y[2] - Y[0]) * (x - X[2]) + (X[0] - X[2]) * (y - Y[2])) / det, l3 = 1 - l1 - l2;
+        if (l1 < 0 || l2 < 0 || l3 < 0) continue;
+        if (l1 * Z[0] + l2 * Z[1] + l3 * Z[2] > depth[i] + eps) { hidden[i] = 1; count++; break; }
+      }
+    }
+    return count;
+  }
 
   // The 2-D canvas: faces painted far to near, then the points, nearest last.
   function draw2d(s, cx, cy, r, u, o) {
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.fillStyle = "#ffffff"; ctx.fillRect(0, 0, W, H);
+    var lt = light(r, u, o), lift = 1e-3 * R;
+    // Faces and edges far to near; an edge a little nearer than the faces it bounds.
     var order = tris.map(function (t, k) { return [dot(t.m, o), k]; });
+    segs.forEach(function (e, k) { order.push([dot(e.m, o) + lift, -1 - k]); });
     order.sort(function (a, b) { return a[0] - b[0]; });
     function sx(v, a) { return cx + s * ((v[a] - C[0]) * r[0] + (v[a + 1] - C[1]) * r[1] + (v[a + 2] - C[2]) * r[2]); }
     function sy(v, a) { return cy - s * ((v[a] - C[0]) * u[0] + (v[a + 1] - C[1]) * u[1] + (v[a + 2] - C[2]) * u[2]); }
-    var faceDrawn = {};
+    var faceDrawn = {}, nt = 0;
     for (var k = 0; k < order.length; k++) {
-      var t = tris[order[k][1]], g = shade(t.n, o);
+      if (order[k][1] < 0) {
+        var e = segs[-1 - order[k][1]];
+        ctx.strokeStyle = "#2a2a2a"; ctx.lineWidth = 1.2;
+        ctx.beginPath(); ctx.moveTo(sx(e.v, e.a), sy(e.v, e.a)); ctx.lineTo(sx(e.v, e.a + 3), sy(e.v, e.a + 3)); ctx.stroke();
+        ctx.lineWidth = 1;
+        continue;
+      }
+      nt++;
+      var t = tris[order[k][1]], g = shade(t.n, lt);
       faceDrawn[t.f] = true;
       ctx.fillStyle = ctx.strokeStyle = "rgb(" + g + "," + g + "," + (g + 8) + ")";
       ctx.beginPath();
@@ -104,7 +177,7 @@
       ctx.closePath(); ctx.fill(); ctx.stroke();
     }
     var pd = [];
-    for (var i = 0; i < np; i++) pd.push(i);
+    for (var i = 0; i < np; i++) if (!hidden[i]) pd.push(i);
     pd.sort(function (a, b) { return depth[a] - depth[b]; });
     for (k = 0; k < pd.length; k++) {
       i = pd[k];
@@ -119,7 +192,7 @@
       ctx.fillStyle = pcolor[i];
       ctx.fillRect(screen[2 * i] - 2.5, screen[2 * i + 1] - 2.5, 5, 5);
     }
-    return { points: pd.length, triangles: order.length, faces: Object.keys(faceDrawn).length };
+    return { points: pd.length, triangles: nt, faces: Object.keys(faceDrawn).length };
   }
 
   // WebGL: the same picture (flat-shaded faces with a depth buffer, then the points over them,
@@ -138,10 +211,14 @@
     }
     var common = "uniform vec3 r, u, o; uniform vec2 halfsize, pan; uniform float s, depth; attribute vec3 p;" +
       "vec4 place() { return vec4((s * dot(p, r) + pan.x) / halfsize.x, (s * dot(p, u) - pan.y) / halfsize.y, -dot(p, o) / depth, 1.0); }";
-    var faces = program(common + "attribute vec3 n; varying float g; void main() { gl_Position = place(); g = floor(205.0 * (0.3 + 0.7 * abs(dot(n, o))) + 0.5); }",
+    var faces = program(common + "uniform vec3 l; attribute vec3 n; varying float g; void main() { gl_Position = place(); g = floor(205.0 * (0.3 + 0.7 * abs(dot(n, l))) + 0.5); }",
       "precision mediump float; varying float g; void main() { gl_FragColor = vec4(g / 255.0, g / 255.0, (g + 8.0) / 255.0, 1.0); }");
     var dots = program(common + "uniform float size; attribute vec3 c; varying vec3 col; void main() { gl_Position = place(); gl_PointSize = size; col = c; }",
       "precision mediump float; varying vec3 col; void main() { vec2 q = abs(gl_PointCoord - 0.5) * 7.0; gl_FragColor = max(q.x, q.y) > 2.5 ? vec4(0.251, 0.251, 0.251, 1.0) : vec4(col, 1.0); }");
+    var lines = program(common + "void main() { gl_Position = place(); }",
+      "precision mediump float; void main() { gl_FragColor = vec4(0.165, 0.165, 0.165, 1.0); }");
+    var ep = new Float32Array(6 * segs.length);
+    segs.forEach(function (e, k) { for (var q = 0; q < 6; q++) ep[6 * k + q] = e.v[e.a + q] - C[q % 3]; });
     var fp = new Float32Array(9 * tris.length), fn = new Float32Array(9 * tris.length);
     tris.forEach(function (t, k) {
       [t.a, t.b, t.c].forEach(function (a, j) {
@@ -157,7 +234,7 @@
       for (var q = 0; q < 3; q++) { pp[3 * i + q] = P.xyz[3 * i + q] - C[q]; pc[3 * i + q] = c[q]; }
     }
     function buffer(data) { var b = gl.createBuffer(); gl.bindBuffer(gl.ARRAY_BUFFER, b); gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW); return b; }
-    var bufs = { fp: buffer(fp), fn: buffer(fn), pp: buffer(pp), pc: buffer(pc) };
+    var bufs = { fp: buffer(fp), fn: buffer(fn), pp: buffer(pp), pc: buffer(pc), ep: buffer(ep) };
     function attrib(prog, name, buf, type, norm) {
       var loc = gl.getAttribLocation(prog, name);
       gl.bindBuffer(gl.ARRAY_BUFFER, buf); gl.enableVertexAttribArray(loc);
@@ -177,17 +254,36 @@
       gl.clearColor(1, 1, 1, 1); gl.enable(gl.DEPTH_TEST); gl.depthFunc(gl.LEQUAL);
       gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
       uniforms(faces, s, r, u, o);
+      gl.uniform3fv(gl.getUniformLocation(faces, "l"), light(r, u, o));
+      // Faces pushed back a little in depth, so that their edges draw over them.
+      gl.enable(gl.POLYGON_OFFSET_FILL); gl.polygonOffset(1, 1);
       var l1 = attrib(faces, "p", bufs.fp, gl.FLOAT, false), l2 = attrib(faces, "n", bufs.fn, gl.FLOAT, false);
       gl.drawArrays(gl.TRIANGLES, 0, 3 * tris.length);
       gl.disableVertexAttribArray(l1); gl.disableVertexAttribArray(l2);
+      gl.disable(gl.POLYGON_OFFSET_FILL);
+      if (segs.length) {
+        uniforms(lines, s, r, u, o);
+        l1 = attrib(lines, "p", bufs.ep, gl.FLOAT, false);
+        gl.drawArrays(gl.LINES, 0, 2 * segs.length);
+        gl.disableVertexAttribArray(l1);
+      }
+      // The points over everything (those behind the part were left out by occlusion()).
       gl.clear(gl.DEPTH_BUFFER_BIT);
       uniforms(dots, s, r, u, o);
       gl.uniform1f(gl.getUniformLocation(dots, "size"), 7 * dpr);
+      var shown = 0;
+      for (var i = 0; i < np; i++) {
+        // A hidden point is moved far behind the view volume (clipped).
+        var far = hidden[i] ? 1e9 : 0;
+        for (var q = 0; q < 3; q++) pp[3 * i + q] = P.xyz[3 * i + q] - C[q] - far * o[q];
+        if (!hidden[i]) shown++;
+      }
+      gl.bindBuffer(gl.ARRAY_BUFFER, bufs.pp); gl.bufferData(gl.ARRAY_BUFFER, pp, gl.DYNAMIC_DRAW);
       l1 = attrib(dots, "p", bufs.pp, gl.FLOAT, false); l2 = attrib(dots, "c", bufs.pc, gl.UNSIGNED_BYTE, true);
       gl.drawArrays(gl.POINTS, 0, np);
       gl.disableVertexAttribArray(l1); gl.disableVertexAttribArray(l2);
       if (gl.getError() !== gl.NO_ERROR) errors.push("WebGL error while drawing");
-      return { points: np, triangles: tris.length, faces: faceCount };
+      return { points: shown, triangles: tris.length, faces: faceCount };
     };
   }
   if (!forced || forced[1] !== "canvas") {
@@ -209,7 +305,7 @@
 
   function draw() {
     var t0 = performance.now();
-    var s = cam.zoom * 0.45 * Math.min(W, H) / R, cx = W / 2 + cam.px, cy = H / 2 + cam.py;
+    var s = cam.zoom * cam.fit, cx = W / 2 + cam.px, cy = H / 2 + cam.py;
     var r = cam.r, u = cam.u, o = cam.o;
     for (var i = 0; i < np; i++) {
       var x = P.xyz[3 * i] - C[0], y = P.xyz[3 * i + 1] - C[1], z = P.xyz[3 * i + 2] - C[2];
@@ -217,9 +313,10 @@
       screen[2 * i + 1] = cy - s * (x * u[0] + y * u[1] + z * u[2]);
       depth[i] = x * o[0] + y * o[1] + z * o[2];
     }
+    var nh = occlusion(s, cx, cy, r, u, o);
     var n = glr ? glr(s, cx, cy, r, u, o) : draw2d(s, cx, cy, r, u, o);
     var box = canvas.getBoundingClientRect();
-    stats = { renderer: glr ? "webgl" : "canvas2d", view: cam.name, points_drawn: n.points, outliers_drawn: np - nin, faces_drawn: n.faces,
+    stats = { renderer: glr ? "webgl" : "canvas2d", view: cam.name, points_drawn: n.points, points_hidden: nh, hide_occluded: hideOccluded, outliers_drawn: np - nin, faces_drawn: n.faces, edges_drawn: segs.length, scale: s,
       triangles_drawn: n.triangles, canvas: { left: box.left + window.scrollX, top: box.top + window.scrollY, width: W, height: H },
       render_ms: performance.now() - t0 };
     report();
@@ -296,12 +393,18 @@
     var b = canvas.getBoundingClientRect(), x = e.clientX - b.left, y = e.clientY - b.top, best = -1, bd = 64;
     if (x < 0 || y < 0 || x > W || y > H) { tip.hidden = true; return; }
     for (var i = 0; i < np; i++) {
+      if (hidden[i]) continue;
       var d = Math.pow(screen[2 * i] - x, 2) + Math.pow(screen[2 * i + 1] - y, 2);
       if (d < bd) { bd = d; best = i; }
     }
     if (best < 0) { tip.hidden = true; return; }
     tip.textContent = (best < nin ? "" : "outlier (left out of the fit)\n") + "face " + D.faces[P.face[best]] + "\ndeviation " + P.deviation[best].toPrecision(4) + " " + D.units + (best < nin ? "\npoint #" + P.index[best] : "");
     tip.style.left = (x + 12) + "px"; tip.style.top = (y + 12) + "px"; tip.hidden = false;
+  }
+  var hideBox = document.getElementById("hide-occluded");
+  if (hideBox) {
+    hideBox.checked = hideOccluded;
+    hideBox.addEventListener("change", function () { hideOccluded = hideBox.checked; redraw(); });
   }
   document.querySelectorAll("button[data-view]").forEach(function (b) {
     b.addEventListener("click", function () { preset(b.getAttribute("data-view")); });
