@@ -79,6 +79,12 @@ fn a_plain_fit_of_a_1e5_point_scan_with_outliers_says_so_prints_progress_and_exi
         "{}",
         text(&out.stderr)
     );
+    // --accept-outliers keeps the plain fit without the verdict (a face's real form error).
+    let mut args = base.to_vec();
+    args.extend(["--accept-outliers", "--json"]);
+    let (code, v) = cas_exit_json(&args);
+    assert_eq!((code, &v["warnings"]), (0, &serde_json::json!([])));
+    assert_eq!(v["status"], "converged");
     // --quiet silences even --progress always.
     let mut args = base.to_vec();
     args.extend(["--robust", "tukey", "--progress", "always", "--quiet"]);

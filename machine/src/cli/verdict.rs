@@ -36,23 +36,23 @@ pub(crate) fn settled(status: Status) -> bool {
 
 /// Why a localization is not to be trusted, one sentence each (empty: nothing seen): points in
 /// other units than the model (whatever the status: such a run often ends at its iteration
-/// limit); for a converged plain least-squares fit (`weighted` false: no --robust, --trim or
-/// --max-distance), outliers pulling it. A weighted fit has chosen what
-/// to leave out (its kernel's tails keep far points at small weights): it is judged by its
-/// outliers list, not here.
+/// limit); with `outlier_check` and a converged run, outliers pulling it. The caller turns the
+/// check off for a weighted fit (--robust, --trim, --max-distance: it has chosen what to leave
+/// out, and its kernel's tails keep far points at small weights; it is judged by its outliers
+/// list) and for --accept-outliers (residuals the user knows for the part's real form).
 pub(crate) fn localization_warnings(
     problem: &Problem,
     r: &LocalizeResult,
-    weighted: bool,
+    outlier_check: bool,
 ) -> Vec<String> {
     let mut w = Vec::new();
     let l = problem.length_scale();
     let spread = r.residual_spread(1e-6 * l);
     if let Some(units) = units_warning(problem.spread(), l, spread.rms, problem.model().units()) {
         w.push(units);
-    } else if settled(r.status) && !weighted && spread.suggests_outliers() {
+    } else if outlier_check && settled(r.status) && spread.suggests_outliers() {
         w.push(format!(
-            "the residuals hold outliers: rms {:.6} is {:.0}× the spread {:.6} of the typical point and {} of {} points lie beyond {}× it; the least-squares pose is pulled by them: fit robustly (--robust tukey, or --max-distance D)",
+            "the residuals hold outliers: rms {:.6} is {:.0}× the spread {:.6} of the typical point and {} of {} points lie beyond {}× it; the least-squares pose is pulled by them: fit robustly (--robust tukey, or --max-distance D), or give --accept-outliers if these residuals are the part's real form",
             spread.rms,
             spread.rms / spread.scale,
             spread.scale,

@@ -102,6 +102,10 @@ pub struct Args {
     /// `always` every iteration; `never`.
     #[arg(long, value_enum, default_value = "auto")]
     pub(super) progress: crate::cli::progress::ProgressArg,
+    /// Keep a plain least-squares fit whose residuals look like outliers (a face with real form
+    /// error among exact ones): no warning and no exit status 4 for it (the units check stays).
+    #[arg(long)]
+    pub(super) accept_outliers: bool,
     /// No progress lines and no warnings on stderr (the JSON keeps its `warnings`; the exit
     /// status is unchanged).
     #[arg(long)]

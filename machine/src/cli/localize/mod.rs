@@ -63,7 +63,8 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     };
     let result = &fitted.result;
     let weighted = options.weighting.is_some();
-    let warnings = verdict::localization_warnings(&problem, result, weighted);
+    let warnings =
+        verdict::localization_warnings(&problem, result, !weighted && !a.accept_outliers);
     // The bounds are formed on the points as the fit ended: each at its face (the assignment
     // of points without one) with its final weight (the kept points of a robust fit).
     let bounds_problem = problem
