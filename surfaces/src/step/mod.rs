@@ -11,7 +11,9 @@
 //! 4. topology: edges, loops (closed, as polygons in the surface's parameters) and faces
 //!    (bounded, with their areas);
 //! 5. model: the faces of every solid and shell as a [`crate::Model`] ([`import`]), with their
-//!    ids, types and areas ([`Imported`]).
+//!    ids, types and areas ([`Imported`]);
+//! 6. PMI: the drawing's semantic GD&T (datums, tolerances, dimensions) on those faces
+//!    ([`pmi`], [`Imported::pmi`]).
 //!
 //! Every layer returns the one error type, [`ImportError`], defined at the bottom.
 //!
@@ -44,6 +46,7 @@ mod geometry;
 mod lexer;
 mod model;
 pub mod part21;
+pub mod pmi;
 mod reader;
 mod topology;
 mod units;
@@ -51,3 +54,4 @@ mod units;
 pub use error::ImportError;
 pub use model::{import, ImportOptions, Imported, Solid};
 pub use part21::{parse, Entity, Exchange, Instance, Value};
+pub use pmi::Pmi;

@@ -138,6 +138,9 @@ pub struct Imported {
     /// The file's solids, each at its placement (a component placed twice is two solids), in
     /// the order of the product tree.
     pub solids: Vec<Solid>,
+    /// The file's semantic PMI (AP242 datums, geometric tolerances, dimensions) on the
+    /// imported faces ([`super::pmi::read`]); empty for a file without.
+    pub pmi: super::pmi::Pmi,
 }
 
 /// Imports the faces of every solid and shell of `x` as a model named `name`: the solids of
@@ -349,7 +352,9 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         face: None,
         message: e.to_string(),
     })?;
+    let pmi = super::pmi::read(x, &model, &instances);
     Ok(Imported {
+        pmi,
         model,
         instances,
         surface_types: types,

@@ -160,7 +160,7 @@ fn conversion(
 }
 
 /// The length unit `n`: its name and size in millimetres.
-fn length_unit(x: &Exchange, n: u64, depth: usize) -> Result<Length, ImportError> {
+pub(crate) fn length_unit(x: &Exchange, n: u64, depth: usize) -> Result<Length, ImportError> {
     let i = x
         .instances
         .get(&n)
@@ -216,7 +216,7 @@ fn length_unit(x: &Exchange, n: u64, depth: usize) -> Result<Length, ImportError
 }
 
 /// The plane-angle unit `n` in radians.
-fn angle_unit(x: &Exchange, n: u64, depth: usize) -> Result<f64, ImportError> {
+pub(crate) fn angle_unit(x: &Exchange, n: u64, depth: usize) -> Result<f64, ImportError> {
     let Some(i) = x.instances.get(&n) else {
         return Err(error(
             x,
