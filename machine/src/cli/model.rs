@@ -1,6 +1,7 @@
 //! `cas model --list` lists the catalog models; `cas model NAME` prints one as JSON;
 //! `cas model info PART.step` lists the faces of a STEP file (id, surface type, STEP instance,
-//! area, bounding box); `cas model import PART.step [--out PART.json]` converts it to the model
+//! area, bounding box) and its semantic PMI (datums, feature control frames, dimensions, each
+//! with its faces: the JSON's `pmi`); `cas model import PART.step [--out PART.json]` converts it to the model
 //! JSON (every face with its exact surface, its edge loops as `boundary`, and the roles and
 //! tolerances of the sidecar `PART.step.json` when there is one), ready for a user to add
 //! roles and tolerances; with `--sidecar` it writes a sidecar `PART.step.json` listing the faces
@@ -183,6 +184,7 @@ fn info(
             "skipped": imp.skipped,
             "warnings": imp.warnings,
             "solids": solids,
+            "pmi": imp.pmi,
         });
         print(io, &format!("{doc}\n"))?;
         return Ok(0);
@@ -247,8 +249,131 @@ fn info(
     for w in &imp.warnings {
         let _ = writeln!(s, "warning: {w}");
     }
+    pmi_table(&imp.pmi, &mut s);
     print(io, &s)?;
     Ok(0)
+}
+
+/// A list of faces, the first few by id.
+fn face_list(faces: &[String]) -> String {
+    match faces.len() {
+        0 => "none".into(),
+        n if n <= 4 => faces.join(", "),
+        n => format!("{}, … ({n} faces)", faces[..3].join(", ")),
+    }
+}
+
+/// The text form of the PMI: the datums, a feature control frame per tolerance, the
+/// dimensions with their limits, and what could not be mapped.
+fn pmi_table(pmi: &surfaces::step::Pmi, s: &mut String) {
+    if pmi.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "PMI (AP242 semantic): {} datums, {} tolerances, {} dimensions",
+        pmi.datums.len(),
+        pmi.tolerances.len(),
+        pmi.dimensions.len()
+    );
+    for d in &pmi.datums {
+        let targets = match d.targets {
+            0 => String::new(),
+            1 => " (1 datum target)".to_string(),
+            n => format!(" ({n} datum targets)"),
+        };
+        let _ = writeln!(s, "datum {}{targets}: {}", d.label, face_list(&d.faces));
+    }
+    if !pmi.tolerances.is_empty() {
+        let _ = writeln!(
+            s,
+            "{:<28} {:<17} {:<36} faces",
+            "tolerance", "characteristic", "frame"
+        );
+    }
+    for t in &pmi.tolerances {
+        let zone = match t.zone.as_str() {
+            "diameter" => "⌀",
+            "spherical_diameter" => "S⌀",
+            _ => "",
+        };
+        let mut frame = format!("{zone}{}", surfaces::limits::short(t.value));
+        for m in &t.modifiers {
+            frame += &match m.as_str() {
+                "mmc" => " (M)".to_string(),
+                "lmc" => " (L)".to_string(),
+                "unequally_disposed" => format!(
+                    " UZ {}",
+                    surfaces::limits::short(t.displacement.unwrap_or(0.0))
+                ),
+                "projected" => match t.projected_length {
+                    Some(l) => format!(" (P) {}", surfaces::limits::short(l)),
+                    None => " (P)".to_string(),
+                },
+                other => format!(" {other}"),
+            };
+        }
+        if let Some(u) = t.per_unit.first() {
+            frame += &format!(" / {}", surfaces::limits::short(*u));
+        }
+        for d in &t.datums {
+            frame += &format!(" | {d}");
+        }
+        if let Some(up) = &t.composite_of {
+            frame += &format!(" (below {up})");
+        }
+        let _ = writeln!(
+            s,
+            "{:<28} {:<17} {:<36} {}",
+            t.id,
+            t.characteristic,
+            frame,
+            face_list(&t.faces)
+        );
+    }
+    if !pmi.dimensions.is_empty() {
+        let _ = writeln!(
+            s,
+            "{:<28} {:<17} {:<36} faces",
+            "dimension", "kind", "value"
+        );
+    }
+    for d in &pmi.dimensions {
+        let value = match d.nominal {
+            None => "(no value)".to_string(),
+            Some(n) => {
+                let mut v = surfaces::limits::short(n);
+                match (d.plus, d.minus) {
+                    (Some(p), Some(m)) if (p - m).abs() <= 1e-12 * n.abs().max(1.0) => {
+                        v += &format!(" ±{}", surfaces::limits::short(p));
+                    }
+                    (Some(p), Some(m)) => {
+                        v += &format!(
+                            " +{} −{}",
+                            surfaces::limits::short(p),
+                            surfaces::limits::short(m)
+                        );
+                    }
+                    _ => {}
+                }
+                if let Some(f) = &d.fit {
+                    v += &format!(" {f}");
+                }
+                format!("{v} {}", d.unit)
+            }
+        };
+        let _ = writeln!(
+            s,
+            "{:<28} {:<17} {:<36} {}",
+            d.id,
+            d.kind,
+            value,
+            face_list(&d.faces)
+        );
+    }
+    for u in &pmi.unmapped {
+        let _ = writeln!(s, "unmapped #{} ({}): {}", u.instance, u.entity, u.reason);
+    }
 }
 
 /// `cas model import`: the model JSON of the imported faces (exact surfaces, edge loops,

@@ -1,0 +1,190 @@
+//! `cas model info` on AP242 files with semantic PMI: the pinned keys of `pmi`, the
+//! tolerances and dimensions of NIST's CTC 02 as OpenCASCADE reads them (its XCAF reader, an
+//! independent implementation: `surfaces/tests/pmi/*.occ-pmi.json`), the feature control
+//! frames in the text form, and an empty `pmi` for a file without.
+
+mod common;
+use common::*;
+use std::collections::BTreeMap;
+
+fn nist(name: &str) -> String {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../surfaces/tests/pmi/{name}"))
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+fn occt(name: &str) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(nist(&format!("{name}.occ-pmi.json"))).unwrap())
+        .unwrap()
+}
+
+const CTC_02: &str = "nist_ctc_02_asme1_ap242-e2.stp";
+
+#[test]
+fn model_info_json_has_the_pinned_pmi_keys() {
+    let j = cas_json(&["model", "info", &nist(CTC_02), "--json"]);
+    let pmi = &j["pmi"];
+    for d in pmi["datums"].as_array().unwrap() {
+        assert!(d["label"].is_string(), "{d}");
+        assert!(!d["faces"].as_array().unwrap().is_empty(), "{d}");
+    }
+    for t in pmi["tolerances"].as_array().unwrap() {
+        for k in ["id", "characteristic", "zone"] {
+            assert!(t[k].is_string(), "{k}: {t}");
+        }
+        assert!(t["value"].is_number(), "{t}");
+        for k in ["modifiers", "datums", "faces"] {
+            assert!(t[k].is_array(), "{k}: {t}");
+        }
+        assert!(!t["faces"].as_array().unwrap().is_empty(), "{t}");
+    }
+    for d in pmi["dimensions"].as_array().unwrap() {
+        assert!(d["id"].is_string() && d["kind"].is_string(), "{d}");
+        for k in ["nominal", "plus", "minus"] {
+            assert!(d[k].is_number() || d[k].is_null(), "{k}: {d}");
+        }
+        assert!(d["faces"].is_array(), "{d}");
+    }
+    assert_eq!(pmi["unmapped"].as_array().unwrap().len(), 0, "{pmi}");
+    // Every face named is a face of the model.
+    let ids: Vec<&str> = j["faces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["id"].as_str().unwrap())
+        .collect();
+    for group in ["datums", "tolerances", "dimensions"] {
+        for x in pmi[group].as_array().unwrap() {
+            for f in x["faces"].as_array().unwrap() {
+                assert!(ids.contains(&f.as_str().unwrap()), "{group}: {f}");
+            }
+        }
+    }
+}
+
+#[test]
+fn model_info_lists_the_tolerances_and_dimensions_opencascade_reads() {
+    let j = cas_json(&["model", "info", &nist(CTC_02), "--json"]);
+    let o = occt(CTC_02);
+    let count = |it: Vec<String>| {
+        let mut m: BTreeMap<String, usize> = BTreeMap::new();
+        for k in it {
+            *m.entry(k).or_default() += 1;
+        }
+        m
+    };
+    let name = |c: &str| match c {
+        "profile" => "ProfileOfSurface",
+        "profile_line" => "ProfileOfLine",
+        "position" => "Position",
+        "flatness" => "Flatness",
+        "perpendicularity" => "Perpendicularity",
+        other => panic!("CTC 02 has no {other}"),
+    };
+    let ours = count(
+        j["pmi"]["tolerances"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| {
+                let m: Vec<&str> = t["modifiers"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter_map(|m| m.as_str())
+                    .filter(|m| *m == "mmc" || *m == "lmc")
+                    .collect();
+                format!(
+                    "{} {:.6} {} {}",
+                    name(t["characteristic"].as_str().unwrap()),
+                    t["value"].as_f64().unwrap(),
+                    match m.first() {
+                        Some(&"mmc") => "M",
+                        Some(_) => "L",
+                        None => "None",
+                    },
+                    if t["zone"] == "diameter" {
+                        "Diameter"
+                    } else {
+                        "None"
+                    }
+                )
+            })
+            .collect(),
+    );
+    let last = |v: &serde_json::Value| v.as_str().unwrap().rsplit('_').next().unwrap().to_string();
+    let theirs = count(
+        o["tolerances"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| {
+                format!(
+                    "{} {:.6} {} {}",
+                    last(&t["type"]),
+                    t["value"].as_f64().unwrap(),
+                    last(&t["material"]),
+                    last(&t["zone"])
+                )
+            })
+            .collect(),
+    );
+    assert_eq!(ours, theirs);
+    let dims = |v: &serde_json::Value, value: &str| {
+        count(
+            v.as_array()
+                .unwrap()
+                .iter()
+                .filter(|d| {
+                    d.get("type")
+                        .is_none_or(|t| t == "XCAFDimTolObjects_DimensionType_Size_Diameter")
+                })
+                .map(|d| {
+                    format!(
+                        "{:.6} {:.6} {:.6}",
+                        d[value].as_f64().unwrap(),
+                        d["plus"].as_f64().unwrap(),
+                        d["minus"].as_f64().unwrap()
+                    )
+                })
+                .collect(),
+        )
+    };
+    assert_eq!(
+        dims(&j["pmi"]["dimensions"], "nominal"),
+        dims(&o["dimensions"], "value")
+    );
+}
+
+#[test]
+fn model_info_text_prints_the_feature_control_frames() {
+    let out = cas(&["model", "info", &nist(CTC_02)]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("PMI (AP242 semantic): 10 datums, 22 tolerances, 7 dimensions"),
+        "{text}"
+    );
+    // Position.1: ⌀1.5 at MMC to A, B, C; Perpendicularity.3: ⌀0.1 at LMC to G; the
+    // unequally disposed profile of 2.5 with 0.5 outside; a ±0.15 diameter.
+    for frame in [
+        "⌀1.5 (M) | A | B | C",
+        "⌀0.1 (L) | G",
+        "2.5 UZ 0.5 | A | B | C",
+        "100 ±0.15 mm",
+    ] {
+        assert!(text.contains(frame), "{frame}: {text}");
+    }
+}
+
+#[test]
+fn a_file_without_pmi_has_an_empty_pmi() {
+    let j = cas_json(&["model", "info", &corpus("block-bore"), "--json"]);
+    for k in ["datums", "tolerances", "dimensions", "unmapped"] {
+        assert_eq!(j["pmi"][k].as_array().map(Vec::len), Some(0), "{k}");
+    }
+    let out = cas(&["model", "info", &corpus("block-bore")]);
+    assert!(!String::from_utf8(out.stdout).unwrap().contains("PMI"));
+}
