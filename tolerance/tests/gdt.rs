@@ -771,3 +771,73 @@ fn the_lmc_bonus_comes_from_the_minimum_material_envelope() {
     assert!((mm.size.unwrap() - 9.96).abs() < 1e-7, "{:?}", mm.size);
     assert!((mm.bonus - 0.06).abs() < 1e-7 && !mm.pass);
 }
+
+#[test]
+fn a_control_or_datum_on_two_features_is_refused() {
+    // Two holes under one position, the bottom and the top under one flatness, two
+    // holes as one datum: each named, as two features, instead of a value for one feature
+    // standing for both (the first face's axis stood for the pair: 2·√(40² + 20²)).
+    let mut m = datum_points();
+    m.extend(hole_points("H1", 30.0, 20.0, 4.0));
+    m.extend(hole_points("H2", 70.0, 40.0, 5.0));
+    for i in 0..4 {
+        m.push(Measurement::new(
+            Vector3::new(10.0 + 20.0 * i as f64, 30.0, 10.0),
+            "top",
+        ));
+    }
+    let m = placed(&m);
+    let cases = [
+        (
+            Spec::new(
+                abc(),
+                vec![
+                    ControlSpec::new("pos", Characteristic::Position, &["H1", "H2"], 0.1)
+                        .with_datums(&["A", "B", "C"]),
+                ],
+            ),
+            "control pos (position): faces H1 and H2 are two features",
+        ),
+        (
+            Spec::new(
+                Default::default(),
+                vec![ControlSpec::new(
+                    "flat",
+                    Characteristic::Flatness,
+                    &["A", "top"],
+                    0.1,
+                )],
+            ),
+            "control flat (flatness): faces A and top are two features",
+        ),
+        (
+            Spec::new(
+                [(
+                    "D".to_string(),
+                    DatumSpec::new(&["H1", "H2"], DatumMethod::Ls),
+                )]
+                .into_iter()
+                .collect(),
+                vec![
+                    ControlSpec::new("run", Characteristic::TotalRunout, &["top"], 0.1)
+                        .with_datums(&["D"]),
+                ],
+            ),
+            "datum D: faces H1 and H2 are two features",
+        ),
+    ];
+    for (spec, want) in cases {
+        let e = evaluate(&plate(), &m, &spec).unwrap_err().to_string();
+        assert!(e.starts_with(want), "{e}");
+    }
+    // A profile spans features: the bottom and the top in one zone, 0 on the nominal.
+    let spec = Spec::new(
+        abc(),
+        vec![
+            ControlSpec::new("prof", Characteristic::Profile, &["A", "top"], 0.1)
+                .with_datums(&["A", "B", "C"]),
+        ],
+    );
+    let r = evaluate(&plate(), &m, &spec).unwrap();
+    assert!(r.controls[0].value.abs() < 1e-9);
+}

@@ -1,15 +1,18 @@
 //! `cas gdt --model M --points P.csv [--spec SPEC.json] [--json]`: the datum reference frame and
 //! a result per control of a GD&T specification ([`tolerance::gdt`]); the specification is
-//! `SPEC.json` or the `gdt` section of the model file. Exit status (after printing): 3 when a
+//! `SPEC.json` or the `gdt` section of the model file, or, for a STEP model without either,
+//! the drawing's own GD&T: its AP242 semantic PMI (`Spec::from_pmi`), evaluated for the faces
+//! measured, with the tolerances not evaluated listed and why (JSON `not_evaluated`). Exit status (after printing): 3 when a
 //! control fails, 4 when a feature's fit did not converge (its control fails closed), 2 for a
 //! bad specification (the message names the datum or control and what to do).
 
 use super::streams::{print, print_json, Failure, Streams};
-use crate::io::files::{import_options, load_model, load_points, read_file};
+use crate::io::files::{import_options, load_model, load_points, load_step, read_file};
 use lie::{Twist, SE3};
 use serde::Serialize;
+use std::collections::BTreeSet;
 use std::fmt::Write as _;
-use tolerance::gdt::{evaluate, ControlResult, DatumResult, Spec};
+use tolerance::gdt::{evaluate, ControlResult, DatumResult, NotEvaluated, Spec};
 
 /// The arguments of `cas gdt`.
 #[derive(clap::Args)]
@@ -20,7 +23,7 @@ pub struct Args {
     input: super::args::Inputs,
     /// The specification, a JSON file: {"datums": {...}, "controls": [...]} (the format in the
     /// tolerance crate's gdt docs); without it, the model JSON's (or the STEP sidecar's) "gdt"
-    /// section.
+    /// section, or a STEP file's own GD&T (its AP242 semantic PMI).
     #[arg(long)]
     spec: Option<String>,
     /// Print exactly one JSON object on stdout.
@@ -43,46 +46,167 @@ struct FrameJson<'a> {
 struct GdtJson<'a> {
     frame: FrameJson<'a>,
     controls: &'a [ControlResult],
+    /// The drawing's tolerances not evaluated (PMI only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    not_evaluated: Option<&'a [NotEvaluated]>,
 }
 
-/// Reads the specification: a file, or the model file's `gdt` section.
-fn load_spec(a: &Args) -> Result<Spec, Failure> {
-    let (text, path, section) = match &a.spec {
-        Some(p) => (read_file(p)?, p.clone(), false),
-        None => {
-            if !std::path::Path::new(&a.input.model).exists() {
-                return Err(Failure::input(format!(
-                    "no --spec, and {} is not a model file with a \"gdt\" section: give --spec SPEC.json",
-                    a.input.model
-                )));
-            }
-            if crate::io::step::is_step(&a.input.model) {
-                // A STEP model: its sidecar PART.step.json may hold the gdt section.
-                let side = format!("{}.json", a.input.model);
-                if !std::path::Path::new(&side).exists() {
-                    return Err(Failure::input(format!(
-                        "no --spec, and {} is a STEP file (its AP242 PMI is not read yet) with no sidecar {side}: give --spec SPEC.json",
-                        a.input.model
-                    )));
-                }
-                (read_file(&side)?, side, true)
-            } else {
-                (read_file(&a.input.model)?, a.input.model.clone(), true)
+/// Where the specification comes from.
+enum Source {
+    /// `--spec`, or a model file's (or STEP sidecar's) `gdt` section.
+    Written(Spec),
+    /// The STEP file's own semantic PMI, with what of it is not evaluated.
+    Drawing(Spec, Vec<NotEvaluated>),
+}
+
+/// Whether a STEP model's sidecar has a `gdt` section.
+fn sidecar_has_gdt(model: &str) -> bool {
+    let side = format!("{model}.json");
+    std::fs::read_to_string(&side)
+        .ok()
+        .and_then(|t| {
+            serde_json::from_str::<serde_json::Value>(t.trim_start_matches('\u{feff}')).ok()
+        })
+        .is_some_and(|v| v.get("gdt").is_some())
+}
+
+/// Reads the specification: a file, or the model file's `gdt` section, or (a STEP model
+/// without either) the file's PMI.
+fn load_spec(
+    a: &Args,
+    pmi: Option<&surfaces::step::Pmi>,
+    model: &surfaces::Model,
+) -> Result<Source, Failure> {
+    if let Some(p) = &a.spec {
+        return Ok(Source::Written(crate::io::parse_spec(
+            &read_file(p)?,
+            p,
+            false,
+        )?));
+    }
+    if !std::path::Path::new(&a.input.model).exists() {
+        return Err(Failure::input(format!(
+            "no --spec, and {} is not a model file with a \"gdt\" section: give --spec SPEC.json",
+            a.input.model
+        )));
+    }
+    if let Some(pmi) = pmi {
+        if pmi.tolerances.is_empty() {
+            return Err(Failure::input(format!(
+                "no --spec, and {} is a STEP file with no geometric tolerances in its PMI (AP242 semantic PMI) and no sidecar {}.json with a \"gdt\" section: give --spec SPEC.json",
+                a.input.model, a.input.model
+            )));
+        }
+        let (spec, skipped) = Spec::from_pmi(pmi, model);
+        return Ok(Source::Drawing(spec, skipped));
+    }
+    let (path, section) = if crate::io::step::is_step(&a.input.model) {
+        (format!("{}.json", a.input.model), true)
+    } else {
+        (a.input.model.clone(), true)
+    };
+    Ok(Source::Written(crate::io::parse_spec(
+        &read_file(&path)?,
+        &path,
+        section,
+    )?))
+}
+
+/// The controls and datums an evaluation error names: `control ID (…)` or `datum L`.
+fn named_by(spec: &Spec, e: &tolerance::Error) -> Option<Vec<String>> {
+    let tolerance::Error::Gdt { what, .. } = e else {
+        return None;
+    };
+    if let Some(c) = spec.controls.iter().find(|c| {
+        what == &format!("control {}", c.id) || what.starts_with(&format!("control {} (", c.id))
+    }) {
+        return Some(vec![c.id.clone()]);
+    }
+    let label = what.strip_prefix("datum ")?;
+    let users: Vec<String> = spec
+        .controls
+        .iter()
+        .filter(|c| {
+            c.datums
+                .iter()
+                .any(|d| tolerance::gdt::DatumRef::parse(d).is_ok_and(|r| r.label == label))
+        })
+        .map(|c| c.id.clone())
+        .collect();
+    (!users.is_empty()).then_some(users)
+}
+
+/// Evaluates the drawing's specification: the measured part of it, and, when a control or
+/// datum cannot be evaluated here, the rest without it (each listed with the reason).
+fn evaluate_drawing(
+    model: &surfaces::Model,
+    points: &[localize::Measurement],
+    spec: &Spec,
+    skipped: &mut Vec<NotEvaluated>,
+) -> Result<tolerance::gdt::GdtResult, Failure> {
+    let measured: BTreeSet<&str> = points.iter().map(|m| m.face.as_str()).collect();
+    let (mut spec, unmeasured) = spec.restricted(&measured);
+    skipped.extend(unmeasured);
+    loop {
+        if spec.controls.is_empty() {
+            return Err(Failure::input(format!(
+                "none of the drawing's {} tolerances can be evaluated with these points: {}",
+                skipped.len(),
+                skipped
+                    .iter()
+                    .take(8)
+                    .map(|s| format!("{}: {}", s.id, s.reason))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )));
+        }
+        match evaluate(model, points, &spec) {
+            Ok(r) => return Ok(r),
+            Err(e) => {
+                let Some(ids) = named_by(&spec, &e) else {
+                    return Err(Failure::input(e.to_string()));
+                };
+                let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
+                let (rest, dropped) = spec.without(&ids, &e.to_string());
+                skipped.extend(dropped);
+                spec = rest;
             }
         }
-    };
-    Ok(crate::io::parse_spec(&text, &path, section)?)
+    }
 }
 
 /// Runs `cas gdt`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
-    let model = load_model(
-        &a.input.model,
-        &import_options(a.input.solid.as_deref(), a.input.skip_unsupported),
-    )?;
-    let spec = load_spec(&a)?;
+    let options = import_options(a.input.solid.as_deref(), a.input.skip_unsupported);
+    // A STEP model without a written specification: its own PMI.
+    let drawing = a.spec.is_none()
+        && crate::io::step::is_step(&a.input.model)
+        && std::path::Path::new(&a.input.model).exists()
+        && !sidecar_has_gdt(&a.input.model);
+    let (model, pmi) = if drawing {
+        let imported = load_step(&a.input.model, &options)?;
+        for k in &imported.skipped {
+            eprintln!("cas: skipped: {k}");
+        }
+        for w in &imported.warnings {
+            eprintln!("cas: warning: {}: {w}", a.input.model);
+        }
+        (imported.model, Some(imported.pmi))
+    } else {
+        (load_model(&a.input.model, &options)?, None)
+    };
+    let source = load_spec(&a, pmi.as_ref(), &model)?;
     let points = load_points(&a.input.points)?;
-    let r = evaluate(&model, &points, &spec).map_err(|e| Failure::input(e.to_string()))?;
+    let mut not_evaluated = Vec::new();
+    let r = match &source {
+        Source::Written(spec) => {
+            evaluate(&model, &points, spec).map_err(|e| Failure::input(e.to_string()))?
+        }
+        Source::Drawing(spec, skipped) => {
+            not_evaluated.extend(skipped.iter().cloned());
+            evaluate_drawing(&model, &points, spec, &mut not_evaluated)?
+        }
+    };
     let failed = r.controls.iter().any(|c| !c.pass);
     if let Some(out) = &a.report {
         let problem = localize::Problem::new(model.clone(), &points)
@@ -93,9 +217,13 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             ("points", a.input.points.clone()),
             (
                 "spec",
-                a.spec
-                    .clone()
-                    .unwrap_or_else(|| "the model's gdt section".into()),
+                a.spec.clone().unwrap_or_else(|| {
+                    if matches!(source, Source::Drawing(..)) {
+                        "the STEP file's PMI".into()
+                    } else {
+                        "the model's gdt section".into()
+                    }
+                }),
             ),
         ];
         super::report::write_page(
@@ -123,6 +251,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                     free: &r.free,
                 },
                 controls: &r.controls,
+                not_evaluated: matches!(source, Source::Drawing(..)).then_some(&not_evaluated[..]),
             },
         )?;
     } else {
@@ -173,6 +302,9 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                     .map(|n| format!("  ({n})"))
                     .unwrap_or_default()
             );
+        }
+        for n in &not_evaluated {
+            let _ = writeln!(s, "not evaluated {}: {}", n.id, n.reason);
         }
         print(io, &s)?;
     }

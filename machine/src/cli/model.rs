@@ -5,7 +5,8 @@
 //! JSON (every face with its exact surface, its edge loops as `boundary`, and the roles and
 //! tolerances of the sidecar `PART.step.json` when there is one), ready for a user to add
 //! roles and tolerances; with `--sidecar` it writes a sidecar `PART.step.json` listing the faces
-//! instead (the STEP file then stays the model: `--model PART.step` reads both).
+//! instead (the STEP file then stays the model: `--model PART.step` reads both); with
+//! `--spec-out SPEC.json` it also writes the drawing's GD&T (the PMI) as a GD&T specification.
 
 use super::streams::{print, Failure, Streams};
 use crate::io::files::load_step;
@@ -30,6 +31,10 @@ pub struct Args {
     /// `import`: write the sidecar of the faces' roles and tolerances instead of the model.
     #[arg(long)]
     sidecar: bool,
+    /// `import`: also write the drawing's GD&T (the file's AP242 semantic PMI) as a GD&T
+    /// specification JSON to this file, for `cas gdt --spec` (what it cannot hold is listed).
+    #[arg(long, value_name = "SPEC.json")]
+    spec_out: Option<String>,
     /// Import the faces that are supported and list the others instead of failing.
     #[arg(long)]
     skip_unsupported: bool,
@@ -79,14 +84,23 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 }
             }
             if name == "info" {
+                if a.spec_out.is_some() {
+                    return Err(Failure::input(
+                        "--spec-out goes with cas model import PART.step, not info",
+                    ));
+                }
                 info(&imported, file, a.json, io)
             } else {
                 let out = a.out.clone();
-                if a.sidecar {
-                    sidecar(&imported, file, out.as_deref(), io)
+                let code = if a.sidecar {
+                    sidecar(&imported, file, out.as_deref(), io)?
                 } else {
-                    import(&imported, file, out.as_deref(), io)
+                    import(&imported, file, out.as_deref(), io)?
+                };
+                if let Some(path) = &a.spec_out {
+                    spec_out(&imported, file, path, io)?;
                 }
+                Ok(code)
             }
         }
         _ => {
@@ -402,6 +416,34 @@ fn import(
         ),
     )?;
     Ok(0)
+}
+
+/// `cas model import --spec-out`: the drawing's GD&T as a specification JSON, and what of it
+/// the specification does not hold.
+fn spec_out(
+    imp: &surfaces::step::Imported,
+    file: &str,
+    path: &str,
+    io: &mut Streams<'_>,
+) -> Result<(), Failure> {
+    if imp.pmi.tolerances.is_empty() {
+        return Err(Failure::input(format!(
+            "--spec-out: {file} has no geometric tolerances in its PMI (AP242 semantic PMI): there is no specification to write"
+        )));
+    }
+    let (spec, skipped) = tolerance::gdt::Spec::from_pmi(&imp.pmi, &imp.model);
+    let value = serde_json::to_value(&spec)
+        .map_err(|e| Failure::input(format!("{path}: cannot write the specification: {e}")))?;
+    write_json(path, &value)?;
+    let mut s = format!(
+        "{path}: the GD&T of {file}'s PMI, {} datums and {} controls (read by cas gdt --spec {path})\n",
+        spec.datums.len(),
+        spec.controls.len()
+    );
+    for n in &skipped {
+        let _ = writeln!(s, "not in the specification {}: {}", n.id, n.reason);
+    }
+    print(io, &s)
 }
 
 /// `cas model import --sidecar`: the faces' ids with the fields a user adds (role, tolerance,

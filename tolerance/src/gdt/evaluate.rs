@@ -105,7 +105,7 @@ pub fn evaluate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Res
             .iter()
             .map(|f| model.face(f))
             .collect::<std::result::Result<_, _>>()?;
-        nominal::of_faces(&fs, what)
+        nominal::of_feature(&fs, what, scale)
     };
     let mut frames: BTreeMap<Vec<String>, Evaluated> = BTreeMap::new();
     let mut build = |labels: &[String]| -> Result<()> {
@@ -373,7 +373,12 @@ fn control(
         .iter()
         .map(|f| model.face(f))
         .collect::<std::result::Result<_, _>>()?;
-    let nominal = nominal::of_faces(&fs, &what)?;
+    // A profile may span features (all around a contour); every other control is of one.
+    let nominal = if c.characteristic == Characteristic::Profile {
+        nominal::of_faces(&fs, &what)?
+    } else {
+        nominal::of_feature(&fs, &what, scale)?
+    };
     let free_rotation = free_rotation(c, refs, ev, face, &nominal, scale, &what)?;
     let idx = indices(measurements, &c.faces);
     let transform = if refs.is_empty() { g0 } else { ev.transform };

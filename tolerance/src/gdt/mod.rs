@@ -43,6 +43,10 @@
 //! - circular and total runout about the primary datum axis (radial for cylinders, axial for
 //!   faces across the axis).
 //!
+//! **The drawing's own GD&T** (feature `step`): `Spec::from_pmi` makes the specification of an
+//! AP242 file's semantic PMI (`surfaces::step::Pmi`), with what it cannot evaluate yet listed
+//! (`NotEvaluated`); `Spec::restricted` keeps what the measured faces allow.
+//!
 //! **Datum shift** (datum features of size at MMB): the frame may move within the simulator;
 //! position is evaluated at the most favourable admissible shift, reported, and never added to
 //! the tolerance (`shift`).
@@ -170,6 +174,8 @@ mod datum;
 mod evaluate;
 mod frame;
 mod nominal;
+#[cfg(feature = "step")]
+mod pmi;
 mod result;
 mod shift;
 mod spec;
@@ -178,6 +184,8 @@ mod validate;
 pub use control::Worst;
 pub use evaluate::evaluate;
 pub use nominal::Nominal;
+#[cfg(feature = "step")]
+pub use pmi::NotEvaluated;
 pub use result::{ControlResult, DatumResult, GdtResult};
 pub use spec::{
     Boundary, Characteristic, ControlSpec, DatumMethod, DatumRef, DatumSpec, Modifier, Size, Spec,

@@ -125,3 +125,75 @@ pub fn of_faces(faces: &[&Face], what: &str) -> Result<Nominal> {
     }
     Ok(n)
 }
+
+/// Whether two nominal geometries are one feature: one plane (the same outward normal and
+/// offset), one cylinder (one axis, radius and side), one sphere, to `tol` (model units; free
+/// forms cannot be told apart and count as one).
+pub fn same_feature(a: &Nominal, b: &Nominal, tol: f64) -> bool {
+    const PARALLEL: f64 = 1.0 - 1e-9;
+    match (a, b) {
+        (
+            Nominal::Plane { point, normal },
+            Nominal::Plane {
+                point: q,
+                normal: m,
+            },
+        ) => normal.dot(m) > PARALLEL && normal.dot(&(q - point)).abs() <= tol,
+        (
+            Nominal::Axis {
+                point,
+                direction,
+                radius,
+                internal,
+            },
+            Nominal::Axis {
+                point: q,
+                direction: e,
+                radius: r,
+                internal: i,
+            },
+        ) => {
+            let off = q - point;
+            direction.dot(e).abs() > PARALLEL
+                && (off - direction * off.dot(direction)).norm() <= tol
+                && (radius - r).abs() <= tol
+                && internal == i
+        }
+        (
+            Nominal::Point {
+                center,
+                radius,
+                internal,
+            },
+            Nominal::Point {
+                center: c,
+                radius: r,
+                internal: i,
+            },
+        ) => (center - c).norm() <= tol && (radius - r).abs() <= tol && internal == i,
+        (Nominal::Other, Nominal::Other) => true,
+        _ => false,
+    }
+}
+
+/// The one nominal geometry of the faces of one feature ([`of_faces`], and every face
+/// [`same_feature`] as the first to 1e-6 of `scale`): faces of several features (a pattern of
+/// holes, two parallel planes) under one control or datum are refused, naming two of them.
+pub fn of_feature(faces: &[&Face], what: &str, scale: f64) -> Result<Nominal> {
+    let n = of_faces(faces, what)?;
+    let tol = 1e-6 * scale.max(1e-300);
+    for f in &faces[1..] {
+        if !same_feature(&n, &Nominal::of(f), tol) {
+            return Err(Error::gdt(
+                what,
+                format!(
+                    "faces {} and {} are two features (not one {}): a control or datum applies to one feature; give one per feature",
+                    faces[0].id(),
+                    f.id(),
+                    n.kind()
+                ),
+            ));
+        }
+    }
+    Ok(n)
+}
