@@ -1,12 +1,14 @@
 //! Developer tasks: `cargo xtask ci` runs the checks CI runs (fmt, clippy with warnings denied,
 //! the README's test command, and the docs with warnings as errors); `cargo xtask reproduce
 //! localize` regenerates the localization study under docs/localize/, `cargo xtask reproduce
-//! symmetric` the symmetric-localization reproduction under docs/symmetric/; `cargo xtask
+//! symmetric` the symmetric-localization reproduction under docs/symmetric/, `cargo xtask
+//! reproduce gdt` the worked example of the drawing's own GD&T under docs/gdt/; `cargo xtask
 //! generate elements [--count N]` writes a sample of the element-fit reference sets with known
 //! exact solutions to docs/elements/.
 
 mod element_sets;
 mod envelope_study;
+mod gdt_example;
 mod house;
 mod localize_study;
 mod reliability_study;
@@ -105,6 +107,19 @@ fn main() -> ExitCode {
                 }
                 Err(e) => {
                     eprintln!("xtask: could not write docs/symmetric: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        Some("reproduce") if args.get(1).map(String::as_str) == Some("gdt") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            match gdt_example::run(&root) {
+                Ok(()) => {
+                    eprintln!("xtask: wrote docs/gdt/ (points, expected values, README)");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("xtask: reproduce gdt: {e}");
                     ExitCode::FAILURE
                 }
             }
@@ -212,7 +227,7 @@ fn main() -> ExitCode {
             }
         }
         _ => {
-            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  house               import cycles between modules, public types without #[non_exhaustive]\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/\n  generate scan [--points N,M] [--out DIR]  the data of docs/scan-benchmark/run.py (default 100000,1000000 into target/scan-benchmark)\n  step-corpus DIR [PART]  import every STEP file of DIR with an OCCT reading in DIR/reference and compare faces, areas, distances");
+            eprintln!("usage: cargo xtask <task>\n\ntasks:\n  ci                  fmt check, clippy -D warnings, tests, docs with warnings as errors\n  house               import cycles between modules, public types without #[non_exhaustive]\n  reproduce localize  the study of thesis §2.8 into docs/localize/\n  reproduce symmetric the paper's Table 1 and thesis §4.3.5 into docs/symmetric/\n  reproduce reliability  the calibration of the error bounds into docs/reliability/\n  reproduce envelope  thesis §4.3-4.5 (hybrid, minimax, satisfactory) into docs/envelope/\n  reproduce gdt       the drawing's own GD&T on two NIST parts into docs/gdt/\n  generate elements [--count N]  element-fit reference sets (seeds 0..N, default 2) into docs/elements/\n  generate scan [--points N,M] [--out DIR]  the data of docs/scan-benchmark/run.py (default 100000,1000000 into target/scan-benchmark)\n  step-corpus DIR [PART]  import every STEP file of DIR with an OCCT reading in DIR/reference and compare faces, areas, distances");
             ExitCode::from(2)
         }
     }

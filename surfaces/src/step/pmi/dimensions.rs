@@ -1,8 +1,8 @@
 //! Size and location dimensions: their values and limits.
 
 use super::aspects::Graph;
+use super::entries::{no_face, snake, Pmi, PmiDimension, Unmapped};
 use super::values::{Measure, Quantity, Units};
-use super::{snake, Pmi, PmiDimension, Unmapped};
 use crate::step::part21::Value;
 use std::collections::{BTreeSet, HashMap};
 
@@ -155,7 +155,7 @@ pub(super) fn dimensions(g: &Graph<'_>, units: &Units, pmi: &mut Pmi) {
             ));
         }
         if faces.is_empty() {
-            pmi.unmapped.push(unmapped(super::no_face(
+            pmi.unmapped.push(unmapped(no_face(
                 "its shape aspect",
                 aspects.first().copied(),
                 &construction,

@@ -1,8 +1,8 @@
 //! Datums, datum systems and geometric tolerances.
 
 use super::aspects::{is_target, Graph};
+use super::entries::{no_face, snake, Pmi, PmiDatum, PmiTolerance, Unmapped};
 use super::values::{Quantity, Units};
-use super::{snake, Pmi, PmiDatum, PmiTolerance, Unmapped};
 use crate::step::part21::{Entity, Instance, Value};
 use std::collections::{BTreeMap, HashMap};
 
@@ -376,7 +376,7 @@ pub(super) fn tolerances(g: &Graph<'_>, units: &Units, pmi: &mut Pmi) {
             .and_then(|m| units.measure(g.x, m))
             .map(|m| m.value);
         if faces.is_empty() {
-            pmi.unmapped.push(unmapped(super::no_face(
+            pmi.unmapped.push(unmapped(no_face(
                 "its toleranced shape aspect",
                 aspect,
                 &construction,
