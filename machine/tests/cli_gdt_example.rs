@@ -7,19 +7,10 @@
 mod common;
 use common::*;
 
-fn root(p: &str) -> String {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join(p)
-        .to_str()
-        .unwrap()
-        .to_string()
-}
-
 #[test]
 fn the_worked_example_computes_the_values_its_construction_gives() {
     let expected: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(root("docs/gdt/expected.json")).unwrap())
+        serde_json::from_str(&std::fs::read_to_string(in_repo("docs/gdt/expected.json")).unwrap())
             .unwrap();
     for (name, file) in [
         ("ctc02", "nist_ctc_02_asme1_ap242-e2.stp"),
@@ -29,9 +20,9 @@ fn the_worked_example_computes_the_values_its_construction_gives() {
         let (code, j) = cas_exit_json(&[
             "gdt",
             "--model",
-            &root(&format!("surfaces/tests/pmi/{file}")),
+            &in_repo(&format!("surfaces/tests/pmi/{file}")),
             "--points",
-            &root(&format!("docs/gdt/{name}.csv")),
+            &in_repo(&format!("docs/gdt/{name}.csv")),
             "--json",
         ]);
         let want = expected[name].as_object().unwrap();

@@ -17,18 +17,25 @@ use std::fmt::Write as _;
 const CTC_01: &str = "nist_ctc_01_asme1_ap242-e1.stp";
 const PERPENDICULAR: &str = "1103|3312045138";
 
-fn nist(name: &str) -> String {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../surfaces/tests/pmi/{name}"))
-        .to_str()
-        .unwrap()
-        .to_string()
+/// `cas gdt --model MODEL --points POINTS --json` without a spec, its exit status `code`.
+fn gdt(model: &str, points: &std::path::Path, code: i32) -> serde_json::Value {
+    cas_json_exit(
+        &[
+            "gdt",
+            "--model",
+            model,
+            "--points",
+            points.to_str().unwrap(),
+            "--json",
+        ],
+        code,
+    )
 }
 
 /// 30 points on every face of CTC 01, those of the perpendicular face at two levels `delta`
 /// apart along its normal (every other point raised).
 fn points(delta: f64, name: &str) -> std::path::PathBuf {
-    let m = model(&nist(CTC_01));
+    let m = model(&nist_pmi(CTC_01));
     let mut rng = lie::random::Rng::new(7);
     let mut s = String::from("x,y,z,face\n");
     let mut k = 0;
@@ -55,16 +62,9 @@ fn control<'a>(j: &'a serde_json::Value, id: &str) -> &'a serde_json::Value {
 
 #[test]
 fn the_drawings_gdt_is_evaluated_without_a_spec() {
-    let model = nist(CTC_01);
+    let model = nist_pmi(CTC_01);
     let nominal = points(0.0, "ctc01-nominal.csv");
-    let j = cas_json(&[
-        "gdt",
-        "--model",
-        &model,
-        "--points",
-        nominal.to_str().unwrap(),
-        "--json",
-    ]);
+    let j = gdt(&model, &nominal, 0);
     let controls = j["controls"].as_array().unwrap();
     // Perpendicularity.1 and Flatness.1; the two positions (no ⌀ zone in this edition-1
     // file), a profile across a cylinder and a plane, and a profile to A alone (free
@@ -88,14 +88,7 @@ fn the_drawings_gdt_is_evaluated_without_a_spec() {
 
     let delta = 0.02;
     let raised = points(delta, "ctc01-raised.csv");
-    let j = cas_json(&[
-        "gdt",
-        "--model",
-        &model,
-        "--points",
-        raised.to_str().unwrap(),
-        "--json",
-    ]);
+    let j = gdt(&model, &raised, 0);
     let perp = control(&j, "Perpendicularity.1");
     assert!(
         (perp["value"].as_f64().unwrap() - delta).abs() < 1e-6,
@@ -107,17 +100,7 @@ fn the_drawings_gdt_is_evaluated_without_a_spec() {
         }
     }
     let far = points(2.0, "ctc01-far.csv");
-    let j = cas_json_exit(
-        &[
-            "gdt",
-            "--model",
-            &model,
-            "--points",
-            far.to_str().unwrap(),
-            "--json",
-        ],
-        3,
-    );
+    let j = gdt(&model, &far, 3);
     let perp = control(&j, "Perpendicularity.1");
     assert!((perp["value"].as_f64().unwrap() - 2.0).abs() < 1e-6);
     assert_eq!(perp["pass"], false);
@@ -125,7 +108,7 @@ fn the_drawings_gdt_is_evaluated_without_a_spec() {
 
 #[test]
 fn controls_of_faces_not_measured_are_listed() {
-    let m = model(&nist(CTC_01));
+    let m = model(&nist_pmi(CTC_01));
     let mut rng = lie::random::Rng::new(3);
     // Only datum A's face and the perpendicular face.
     let mut s = String::from("x,y,z,face\n");
@@ -135,14 +118,7 @@ fn controls_of_faces_not_measured_are_listed() {
         }
     }
     let path = temp("ctc01-two-faces.csv", &s);
-    let j = cas_json(&[
-        "gdt",
-        "--model",
-        &nist(CTC_01),
-        "--points",
-        path.to_str().unwrap(),
-        "--json",
-    ]);
+    let j = gdt(&nist_pmi(CTC_01), &path, 0);
     let ids: Vec<&str> = j["controls"]
         .as_array()
         .unwrap()
@@ -162,7 +138,7 @@ fn controls_of_faces_not_measured_are_listed() {
     let out = cas(&[
         "gdt",
         "--model",
-        &nist(CTC_01),
+        &nist_pmi(CTC_01),
         "--points",
         path.to_str().unwrap(),
     ]);
@@ -177,7 +153,7 @@ const CTC_03: &str = "nist_ctc_03_asme1_ap242-e2.stp";
 
 /// 24 points on every face of CTC 03, those of the faces `moved` translated by `by`.
 fn points_03(moved: &[&str], by: nalgebra::Vector3<f64>, name: &str) -> std::path::PathBuf {
-    let m = model(&nist(CTC_03));
+    let m = model(&nist_pmi(CTC_03));
     let mut rng = lie::random::Rng::new(11);
     let mut s = String::from("x,y,z,face\n");
     for (p, _, f) in on_faces(&m, 24, &mut rng) {
@@ -193,16 +169,9 @@ fn points_03(moved: &[&str], by: nalgebra::Vector3<f64>, name: &str) -> std::pat
 
 #[test]
 fn a_hole_moved_off_its_true_position_measures_twice_the_move() {
-    let model_path = nist(CTC_03);
+    let model_path = nist_pmi(CTC_03);
     let nominal = points_03(&[], nalgebra::Vector3::zeros(), "ctc03-nominal.csv");
-    let j = cas_json(&[
-        "gdt",
-        "--model",
-        &model_path,
-        "--points",
-        nominal.to_str().unwrap(),
-        "--json",
-    ]);
+    let j = gdt(&model_path, &nominal, 0);
     let controls = j["controls"].as_array().unwrap();
     assert!(controls.len() >= 10, "{j}");
     for c in controls {
@@ -234,14 +203,7 @@ fn a_hole_moved_off_its_true_position_measures_twice_the_move() {
         across.normalize() * d,
         "ctc03-moved.csv",
     );
-    let j = cas_json(&[
-        "gdt",
-        "--model",
-        &model_path,
-        "--points",
-        moved.to_str().unwrap(),
-        "--json",
-    ]);
+    let j = gdt(&model_path, &moved, 0);
     let c = control(&j, "Position.5");
     assert!((c["value"].as_f64().unwrap() - 2.0 * d).abs() < 1e-6, "{c}");
     for c in j["controls"].as_array().unwrap() {

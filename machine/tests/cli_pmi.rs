@@ -7,24 +7,18 @@ mod common;
 use common::*;
 use std::collections::BTreeMap;
 
-fn nist(name: &str) -> String {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../surfaces/tests/pmi/{name}"))
-        .to_str()
-        .unwrap()
-        .to_string()
-}
-
 fn occt(name: &str) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(nist(&format!("{name}.occ-pmi.json"))).unwrap())
-        .unwrap()
+    serde_json::from_str(
+        &std::fs::read_to_string(nist_pmi(&format!("{name}.occ-pmi.json"))).unwrap(),
+    )
+    .unwrap()
 }
 
 const CTC_02: &str = "nist_ctc_02_asme1_ap242-e2.stp";
 
 #[test]
 fn model_info_json_has_the_pinned_pmi_keys() {
-    let j = cas_json(&["model", "info", &nist(CTC_02), "--json"]);
+    let j = cas_json(&["model", "info", &nist_pmi(CTC_02), "--json"]);
     let pmi = &j["pmi"];
     for d in pmi["datums"].as_array().unwrap() {
         assert!(d["label"].is_string(), "{d}");
@@ -66,7 +60,7 @@ fn model_info_json_has_the_pinned_pmi_keys() {
 
 #[test]
 fn model_info_lists_the_tolerances_and_dimensions_opencascade_reads() {
-    let j = cas_json(&["model", "info", &nist(CTC_02), "--json"]);
+    let j = cas_json(&["model", "info", &nist_pmi(CTC_02), "--json"]);
     let o = occt(CTC_02);
     let count = |it: Vec<String>| {
         let mut m: BTreeMap<String, usize> = BTreeMap::new();
@@ -160,7 +154,7 @@ fn model_info_lists_the_tolerances_and_dimensions_opencascade_reads() {
 
 #[test]
 fn model_info_text_prints_the_feature_control_frames() {
-    let out = cas(&["model", "info", &nist(CTC_02)]);
+    let out = cas(&["model", "info", &nist_pmi(CTC_02)]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(

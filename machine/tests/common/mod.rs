@@ -83,13 +83,24 @@ pub fn points_csv(m: &[Measurement]) -> String {
     s
 }
 
-/// A file of the STEP corpus of `surfaces/tests/step`.
-pub fn corpus(name: &str) -> String {
+/// A file of the repository by its path from the root.
+pub fn in_repo(path: &str) -> String {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../surfaces/tests/step/{name}.step"))
+        .join("..")
+        .join(path)
         .to_str()
         .unwrap()
         .to_string()
+}
+
+/// A file of the STEP corpus of `surfaces/tests/step`.
+pub fn corpus(name: &str) -> String {
+    in_repo(&format!("surfaces/tests/step/{name}.step"))
+}
+
+/// A NIST AP242 PMI test part of `surfaces/tests/pmi` (or its OCCT reading, `NAME.occ-pmi.json`).
+pub fn nist_pmi(name: &str) -> String {
+    in_repo(&format!("surfaces/tests/pmi/{name}"))
 }
 
 /// The model of a STEP file.
