@@ -11,7 +11,8 @@ use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::TAU;
 use surfaces::Model;
 use tolerance::gdt::{
-    evaluate, Characteristic, ControlSpec, DatumMethod, DatumSpec, Modifier, Size, Spec, Zone,
+    evaluate, Characteristic, ControlSpec, DatumMethod, DatumSpec, Modifier, Size, SizeSpec, Spec,
+    Zone,
 };
 
 /// A plate 100 × 60 × 10: A the bottom (z = 0), B the side x = 0, C the side y = 0, the top
@@ -840,4 +841,27 @@ fn a_control_or_datum_on_two_features_is_refused() {
     );
     let r = evaluate(&plate(), &m, &spec).unwrap();
     assert!(r.controls[0].value.abs() < 1e-9);
+}
+
+#[test]
+fn size_checks_read_the_envelopes_against_the_limits() {
+    // H1 (⌀8 drawn, 8 +0.1/−0) probed on true cylinders of ⌀8.06, ⌀8.12 and ⌀7.98: every
+    // envelope is the probed diameter, so the first passes, the second passes its least
+    // material limit 8.1 and the third its maximum material limit 8.
+    for (d, pass) in [(8.06, true), (8.12, false), (7.98, false)] {
+        let mut m = datum_points();
+        m.extend(hole_points("H1", 30.0, 20.0, d / 2.0));
+        let spec = Spec::default().with_sizes(vec![SizeSpec::new(
+            "d1",
+            &["H1"],
+            Size::new(8.0, 0.1, 0.0),
+        )]);
+        let r = evaluate(&plate(), &placed(&m), &spec).unwrap();
+        let z = &r.sizes[0];
+        for v in [z.mating, z.minimum_material, z.least_squares] {
+            assert!((v - d).abs() < 1e-7, "{d}: {z:?}");
+        }
+        assert_eq!((z.lower, z.upper), (8.0, 8.1));
+        assert_eq!(z.pass, pass, "{d}: {z:?}");
+    }
 }

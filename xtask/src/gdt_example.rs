@@ -10,8 +10,9 @@
 //!   normal is δ from the face, δ below its curvature radii: deviations 0 and δ in a zone
 //!   centred on the nominal);
 //! - a hole *moved* d across its axis: its position is 2d (both ends of the derived axis d
-//!   from the true axis), its orientation and form stay 0, its size (and so an MMC bonus, the
-//!   mating size's departure from MMC: the lower deviation of a hole) stays the nominal's.
+//!   from the true axis), its orientation and form stay 0, its sizes (mating, minimum
+//!   material, least squares: the size checks) stay the nominal, and so does an MMC bonus
+//!   (the mating size's departure from MMC: the lower deviation of a hole).
 //!
 //! A deviation is kept only where every control on the faces it changes has a closed form for
 //! it (not an unequally disposed profile, a profile without datums, runout, a stepped hole's
@@ -28,7 +29,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::Path;
 use surfaces::step::{import, parse, ImportOptions};
-use tolerance::gdt::{Characteristic, ControlSpec, Nominal, Spec};
+use tolerance::gdt::{Characteristic, ControlSpec, Nominal, SizeSpec, Spec};
 
 /// The parts: (file under surfaces/tests/pmi, name of the example).
 const PARTS: &[(&str, &str)] = &[
@@ -120,6 +121,15 @@ fn closed_form(c: &ControlSpec, dev: &BTreeMap<String, Deviation>) -> Option<f64
     })
 }
 
+/// The closed form of a size check's sizes (mating, minimum material, least squares: the
+/// nominal, for a feature nominal or moved whole), or `None` for a stepped one.
+fn size_form(z: &SizeSpec, dev: &BTreeMap<String, Deviation>) -> Option<f64> {
+    z.faces
+        .iter()
+        .all(|f| !matches!(dev.get(f), Some(Deviation::Stepped { .. })))
+        .then_some(z.size.nominal)
+}
+
 /// Writes the example of one part: its points, and its expected values into `expected`.
 fn part(
     root: &Path,
@@ -195,7 +205,12 @@ fn part(
             .controls
             .iter()
             .filter(|o| o.faces.iter().any(|f| c.faces.contains(f)))
-            .all(|o| closed_form(o, &trial).is_some());
+            .all(|o| closed_form(o, &trial).is_some())
+            && spec
+                .sizes
+                .iter()
+                .filter(|z| z.faces.iter().any(|f| c.faces.contains(f)))
+                .all(|z| size_form(z, &trial).is_some());
         if all {
             dev = trial;
             k += 1;
@@ -289,6 +304,41 @@ fn part(
             if c["pass"] == true { "pass" } else { "FAIL" }
         );
     }
+    let mut sizes = serde_json::Map::new();
+    let checks = result["sizes"].as_array().cloned().unwrap_or_default();
+    if !checks.is_empty() {
+        let _ = writeln!(
+            readme,
+            "\n| size check | limits | deviation built | expected | mating | minimum material | least squares | verdict |\n|---|---|---|---|---|---|---|---|"
+        );
+    }
+    for z in &checks {
+        let id = z["id"].as_str().unwrap_or_default();
+        let Some(spec_z) = spec.sizes.iter().find(|s| s.id == id) else {
+            return Err(format!("{name}: cas gdt checked {id}, not in the spec"));
+        };
+        let value = size_form(spec_z, &dev)
+            .ok_or_else(|| format!("{name}: {id} has no closed form for its deviations"))?;
+        sizes.insert(id.to_string(), serde_json::json!(value));
+        let built = spec_z.faces.iter().find_map(|f| dev.get(f)).map_or(
+            "none (nominal)".to_string(),
+            |d| match d {
+                Deviation::Stepped { by, .. } => format!("stepped {by:.6}"),
+                Deviation::Moved(v) => format!("hole moved {:.6}", v.norm()),
+            },
+        );
+        let f = |k: &str| z[k].as_f64().unwrap_or(f64::NAN);
+        let _ = writeln!(
+            readme,
+            "| {id} | [{:.6}, {:.6}] | {built} | {value:.6} | {:.6} | {:.6} | {:.6} | {} |",
+            f("lower"),
+            f("upper"),
+            f("mating"),
+            f("minimum_material"),
+            f("least_squares"),
+            if z["pass"] == true { "pass" } else { "FAIL" }
+        );
+    }
     let skipped = result["not_evaluated"]
         .as_array()
         .cloned()
@@ -306,7 +356,10 @@ fn part(
             n["reason"].as_str().unwrap_or_default()
         );
     }
-    expected.insert(name.to_string(), serde_json::Value::Object(want));
+    expected.insert(
+        name.to_string(),
+        serde_json::json!({"controls": want, "sizes": sizes}),
+    );
     Ok(())
 }
 

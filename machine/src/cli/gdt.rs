@@ -12,7 +12,7 @@ use lie::{Twist, SE3};
 use serde::Serialize;
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
-use tolerance::gdt::{evaluate, ControlResult, DatumResult, NotEvaluated, Spec};
+use tolerance::gdt::{evaluate, ControlResult, DatumResult, NotEvaluated, SizeResult, Spec};
 
 /// The arguments of `cas gdt`.
 #[derive(clap::Args)]
@@ -46,6 +46,9 @@ struct FrameJson<'a> {
 struct GdtJson<'a> {
     frame: FrameJson<'a>,
     controls: &'a [ControlResult],
+    /// The size checks (when the specification has any).
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    sizes: &'a [SizeResult],
     /// The drawing's tolerances not evaluated (PMI only).
     #[serde(skip_serializing_if = "Option::is_none")]
     not_evaluated: Option<&'a [NotEvaluated]>,
@@ -117,6 +120,13 @@ fn named_by(spec: &Spec, e: &tolerance::Error) -> Option<Vec<String>> {
     let tolerance::Error::Gdt { what, .. } = e else {
         return None;
     };
+    if let Some(z) = spec
+        .sizes
+        .iter()
+        .find(|z| what == &format!("size {}", z.id))
+    {
+        return Some(vec![z.id.clone()]);
+    }
     if let Some(c) = spec.controls.iter().find(|c| {
         what == &format!("control {}", c.id) || what.starts_with(&format!("control {} (", c.id))
     }) {
@@ -148,7 +158,7 @@ fn evaluate_drawing(
     let (mut spec, unmeasured) = spec.restricted(&measured);
     skipped.extend(unmeasured);
     loop {
-        if spec.controls.is_empty() {
+        if spec.controls.is_empty() && spec.sizes.is_empty() {
             return Err(Failure::input(format!(
                 "none of the drawing's {} tolerances can be evaluated with these points: {}",
                 skipped.len(),
@@ -207,7 +217,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             evaluate_drawing(&model, &points, spec, &mut not_evaluated)?
         }
     };
-    let failed = r.controls.iter().any(|c| !c.pass);
+    let failed = r.controls.iter().any(|c| !c.pass) || r.sizes.iter().any(|z| !z.pass);
     if let Some(out) = &a.report {
         let problem = localize::Problem::new(model.clone(), &points)
             .map_err(|e| Failure::input(format!("{}: {e}", a.input.points)))?;
@@ -251,6 +261,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                     free: &r.free,
                 },
                 controls: &r.controls,
+                sizes: &r.sizes,
                 not_evaluated: matches!(source, Source::Drawing(..)).then_some(&not_evaluated[..]),
             },
         )?;
@@ -301,6 +312,21 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                     .as_ref()
                     .map(|n| format!("  ({n})"))
                     .unwrap_or_default()
+            );
+        }
+        for z in &r.sizes {
+            let _ = writeln!(
+                s,
+                "size {:<13} ⌀{} [{}, {}]  mating {:.6}  minimum material {:.6}  least squares {:.6}  {}{}",
+                z.id,
+                surfaces::limits::short(z.nominal),
+                surfaces::limits::short(z.lower),
+                surfaces::limits::short(z.upper),
+                z.mating,
+                z.minimum_material,
+                z.least_squares,
+                if z.pass { "pass" } else { "FAIL" },
+                z.note.as_ref().map(|n| format!("  ({n})")).unwrap_or_default()
             );
         }
         for n in &not_evaluated {

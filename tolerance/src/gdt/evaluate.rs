@@ -7,6 +7,7 @@ use super::frame::{self, Frame};
 use super::nominal::{self, Nominal};
 use super::result::{ControlResult, DatumResult, GdtResult};
 use super::shift;
+use super::size;
 use super::spec::{Boundary, Characteristic, ControlSpec, DatumRef, Modifier, Spec};
 use super::validate::validate;
 use crate::error::{Error, Result};
@@ -171,11 +172,17 @@ pub fn evaluate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Res
         ),
         _ => (g0, Vec::new(), Vec::new()),
     };
+    let sizes = spec
+        .sizes
+        .iter()
+        .map(|s| size::check(model, measurements, s))
+        .collect::<Result<Vec<_>>>()?;
     Ok(GdtResult {
         transform,
         datums,
         free,
         controls,
+        sizes,
     })
 }
 

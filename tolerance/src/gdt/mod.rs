@@ -47,6 +47,11 @@
 //! AP242 file's semantic PMI (`surfaces::step::Pmi`), with what it cannot evaluate yet listed
 //! (`NotEvaluated`); `Spec::restricted` keeps what the measured faces allow.
 //!
+//! **Size checks** ([`SizeSpec`], [`SizeResult`]): a hole, pin or sphere against its drawn
+//! limits, read as Rule #1's envelope (ASME Y14.5): the actual mating envelope within the
+//! maximum material limit, the actual minimum material envelope within the least material
+//! limit, the least-squares size beside them.
+//!
 //! **Datum shift** (datum features of size at MMB): the frame may move within the simulator;
 //! position is evaluated at the most favourable admissible shift, reported, and never added to
 //! the tolerance (`shift`).
@@ -178,6 +183,7 @@ mod nominal;
 mod pmi;
 mod result;
 mod shift;
+mod size;
 mod spec;
 mod validate;
 
@@ -187,7 +193,8 @@ pub use nominal::Nominal;
 #[cfg(feature = "step")]
 pub use pmi::NotEvaluated;
 pub use result::{ControlResult, DatumResult, GdtResult};
+pub use size::SizeResult;
 pub use spec::{
-    Boundary, Characteristic, ControlSpec, DatumMethod, DatumRef, DatumSpec, Modifier, Size, Spec,
-    Zone,
+    Boundary, Characteristic, ControlSpec, DatumMethod, DatumRef, DatumSpec, Modifier, Size,
+    SizeSpec, Spec, Zone,
 };

@@ -15,7 +15,8 @@
 
 use super::nominal::{same_feature, Nominal};
 use super::spec::{
-    Characteristic, ControlSpec, DatumMethod, DatumRef, DatumSpec, Modifier, Size, Spec, Zone,
+    Characteristic, ControlSpec, DatumMethod, DatumRef, DatumSpec, Modifier, Size, SizeSpec, Spec,
+    Zone,
 };
 use std::collections::{BTreeMap, BTreeSet};
 use surfaces::step::pmi::{PmiDimension, PmiTolerance};
@@ -177,6 +178,51 @@ fn control(t: &PmiTolerance, dimensions: &[PmiDimension]) -> Result<ControlSpec,
     Ok(out)
 }
 
+/// The size checks of the drawing's diameter and radius dimensions with limits, one per
+/// feature (`dID/1`, … for a dimension on several); the other toleranced dimensions listed.
+fn sizes(pmi: &Pmi, model: &Model, skipped: &mut Vec<NotEvaluated>) -> Vec<SizeSpec> {
+    let mut out = Vec::new();
+    for d in &pmi.dimensions {
+        let toleranced = d.nominal.is_some() && (d.plus.is_some() || d.fit.is_some());
+        if !toleranced || d.faces.is_empty() {
+            // A basic or reference dimension (no limits), or one on no face: not a check.
+            continue;
+        }
+        let k = match d.kind.as_str() {
+            "diameter" | "spherical_diameter" => 1.0,
+            "radius" | "spherical_radius" => 2.0,
+            other => {
+                skipped.push(NotEvaluated::new(
+                    &d.id,
+                    format!("a {other} dimension is not checked yet (only diameters and radii of holes, pins and spheres are)"),
+                ));
+                continue;
+            }
+        };
+        let (Some(n), Some(p), Some(m)) = (d.nominal, d.plus, d.minus) else {
+            skipped.push(NotEvaluated::new(
+                &d.id,
+                "limits given as a fit designation are not checked yet",
+            ));
+            continue;
+        };
+        let size = Size::new(k * n, k * p, k * m);
+        let groups = features(model, &d.faces);
+        let many = groups.len() > 1;
+        for (j, g) in groups.into_iter().enumerate() {
+            let id = if many {
+                format!("{}/{}", d.id, j + 1)
+            } else {
+                d.id.clone()
+            };
+            let mut z = SizeSpec::new(&id, &[], size);
+            z.faces = g;
+            out.push(z);
+        }
+    }
+    out
+}
+
 impl Spec {
     /// The specification of a drawing's PMI on `model` (the faces it was read with): its
     /// datums and the controls this crate evaluates, with the tolerances it does not (and
@@ -232,7 +278,7 @@ impl Spec {
             spec.size = size_of(&pmi.dimensions, &d.faces);
             datums.insert(d.label.clone(), spec);
         }
-        let mut spec = Self::new(datums, controls);
+        let mut spec = Self::new(datums, controls).with_sizes(sizes(pmi, model, &mut skipped));
         spec.drop_undefined(&unavailable, &mut skipped);
         (spec, skipped)
     }
@@ -253,6 +299,17 @@ impl Spec {
         for (l, d) in &self.datums {
             if unmeasured(&d.faces).is_empty() {
                 out.datums.insert(l.clone(), d.clone());
+            }
+        }
+        for z in &self.sizes {
+            let missing = unmeasured(&z.faces);
+            if missing.is_empty() {
+                out.sizes.push(z.clone());
+            } else {
+                skipped.push(NotEvaluated::new(
+                    &z.id,
+                    format!("no points on face {}", missing.join(", ")),
+                ));
             }
         }
         for c in &self.controls {
@@ -276,11 +333,18 @@ impl Spec {
         (out, skipped)
     }
 
-    /// Without the controls `ids`: each listed with `reason`, and the datums no control uses
-    /// any more.
+    /// Without the controls and size checks `ids`: each listed with `reason`, and the datums
+    /// no control uses any more.
     pub fn without(&self, ids: &[&str], reason: &str) -> (Self, Vec<NotEvaluated>) {
         let mut out = self.clone();
         let mut skipped = Vec::new();
+        out.sizes.retain(|z| {
+            let keep = !ids.contains(&z.id.as_str());
+            if !keep {
+                skipped.push(NotEvaluated::new(&z.id, reason));
+            }
+            keep
+        });
         out.controls.retain(|c| {
             let keep = !ids.contains(&c.id.as_str());
             if !keep {

@@ -71,4 +71,6 @@ pub struct GdtResult {
     pub free: Vec<Twist<f64>>,
     /// Every control, in the specification's order.
     pub controls: Vec<ControlResult>,
+    /// Every size check, in the specification's order.
+    pub sizes: Vec<super::size::SizeResult>,
 }

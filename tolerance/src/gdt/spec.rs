@@ -193,6 +193,31 @@ pub struct ControlSpec {
     pub zone: Option<Zone>,
 }
 
+/// A size check of a feature of size (a hole, pin or sphere): its faces and drawn limits.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct SizeSpec {
+    /// The check's id (reported back).
+    pub id: String,
+    /// The faces of the feature.
+    pub faces: Vec<String>,
+    /// The drawn size (diameter) and its limits.
+    pub size: Size,
+}
+
+impl SizeSpec {
+    /// A size check of the feature on `faces`.
+    pub fn new(id: &str, faces: &[&str], size: Size) -> Self {
+        Self {
+            id: id.into(),
+            faces: faces.iter().map(|f| f.to_string()).collect(),
+            size,
+        }
+    }
+}
+
 /// A datum reference of a control, parsed from `"B"` / `"B|mmb"`.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -248,12 +273,28 @@ pub struct Spec {
     /// The controls, evaluated in order.
     #[cfg_attr(feature = "serde", serde(default))]
     pub controls: Vec<ControlSpec>,
+    /// The size checks of features of size, in order.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    pub sizes: Vec<SizeSpec>,
 }
 
 impl Spec {
     /// The datums by label and the controls in order.
     pub fn new(datums: BTreeMap<String, DatumSpec>, controls: Vec<ControlSpec>) -> Self {
-        Self { datums, controls }
+        Self {
+            datums,
+            controls,
+            sizes: Vec::new(),
+        }
+    }
+
+    /// With these size checks.
+    pub fn with_sizes(mut self, sizes: Vec<SizeSpec>) -> Self {
+        self.sizes = sizes;
+        self
     }
 }
 

@@ -63,7 +63,12 @@ pub(crate) fn validate(model: &Model, measurements: &[Measurement], spec: &Spec)
             check_size(s, &format!("datum {l}"))?;
         }
     }
-    if spec.controls.is_empty() {
+    for s in &spec.sizes {
+        let what = format!("size {}", s.id);
+        check_faces(&s.faces, &what)?;
+        check_size(&s.size, &what)?;
+    }
+    if spec.controls.is_empty() && spec.sizes.is_empty() {
         return Err(Error::gdt(
             "the specification",
             "has no controls: give at least one in \"controls\": [{\"id\": …, \"characteristic\": …, \"faces\": […], \"tolerance\": …}]",

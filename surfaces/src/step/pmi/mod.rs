@@ -7,8 +7,8 @@
 //! - a *shape aspect* (SHAPE_ASPECT, COMPOSITE_SHAPE_ASPECT, ALL_AROUND_SHAPE_ASPECT,
 //!   DATUM_FEATURE, …) names a feature of the part; GEOMETRIC_ITEM_SPECIFIC_USAGE and
 //!   ITEM_IDENTIFIED_REPRESENTATION_USAGE tie it to the B-rep items it is (ADVANCED_FACEs, or
-//!   edges, points, axes), and SHAPE_ASPECT_RELATIONSHIP to its components
-//!   ([`aspects`]: the faces of an aspect);
+//!   edges, points, axes), and SHAPE_ASPECT_RELATIONSHIP to its components: the faces of an
+//!   aspect are its own and its components';
 //! - a DATUM (its label `A`) is established by datum features or datum targets related to it;
 //!   a DATUM_SYSTEM lists DATUM_REFERENCE_COMPARTMENTs in order of precedence, each a datum
 //!   (or a common datum `A-B` of DATUM_REFERENCE_ELEMENTs) with its modifiers (MMB, LMB, …);
@@ -17,16 +17,30 @@
 //!   …_WITH_DEFINED_UNIT, UNEQUALLY_DISPOSED_GEOMETRIC_TOLERANCE, has a magnitude (a length
 //!   measure with its unit) and the shape aspect it tolerances; a TOLERANCE_ZONE gives the
 //!   zone's form (cylindrical, spherical), a PROJECTED_ZONE_DEFINITION its projection, a
-//!   GEOMETRIC_TOLERANCE_RELATIONSHIP `composite` the lower segment of a composite frame
-//!   ([`tolerances`]);
+//!   GEOMETRIC_TOLERANCE_RELATIONSHIP `composite` the lower segment of a composite frame;
 //! - a DIMENSIONAL_SIZE (of one aspect) or DIMENSIONAL_LOCATION (between two), angular ones too,
 //!   has its value in a SHAPE_DIMENSION_REPRESENTATION (nominal, or upper and lower limits)
 //!   reached through DIMENSIONAL_CHARACTERISTIC_REPRESENTATION, and its limits in a
-//!   PLUS_MINUS_TOLERANCE ([`dimensions`]).
+//!   PLUS_MINUS_TOLERANCE.
 //!
 //! [`read`] turns them into a [`Pmi`]: values in millimetres (angles in degrees), whatever the
 //! file's units; faces by their pinned ids. What it cannot map is listed in [`Pmi::unmapped`]
 //! with the instance and the reason, never dropped.
+//!
+//! NIST's CTC 01: a flatness of 0.2 on datum A's face, two positions to A|B|C.
+//! ```
+//! use surfaces::step::{import, parse, ImportOptions};
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/pmi/nist_ctc_01_asme1_ap242-e1.stp");
+//! let text = std::fs::read_to_string(path)?;
+//! let imported = import(&parse(&text)?, "ctc01", &ImportOptions::default())?;
+//! let pmi = &imported.pmi;
+//! let flat = pmi.tolerances.iter().find(|t| t.characteristic == "flatness").unwrap();
+//! let a = pmi.datums.iter().find(|d| d.label == "A").unwrap();
+//! assert_eq!((flat.value, &flat.faces), (0.2, &a.faces));
+//! let positions = pmi.tolerances.iter().filter(|t| t.characteristic == "position");
+//! assert!(positions.clone().count() == 2 && positions.into_iter().all(|t| t.datums == ["A", "B", "C"]));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod aspects;
 mod construction;
