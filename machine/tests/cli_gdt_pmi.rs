@@ -80,11 +80,35 @@ fn the_drawings_gdt_is_evaluated_without_a_spec() {
         let reason = n["reason"].as_str().unwrap();
         assert!(!reason.is_empty() && !reason.contains("no points"), "{n}");
     }
+    // The tolerances (the dimensions' entries are `d` and their instance).
+    let dimension = |id: &str| {
+        id.strip_prefix('d')
+            .is_some_and(|n| n.split('/').next().unwrap().parse::<u64>().is_ok())
+    };
+    let skipped_tolerances = j["not_evaluated"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|n| !dimension(n["id"].as_str().unwrap()))
+        .count();
     assert_eq!(
-        controls.len() + j["not_evaluated"].as_array().unwrap().len(),
+        controls.len() + skipped_tolerances,
         6,
         "CTC 01's six tolerances: {j}"
     );
+    // Its diameters with limits are size checks, each at its nominal on the exact faces
+    // (⌀35 −0.2/+0, ⌀35 +0.2/−0, ⌀20, ⌀20, ⌀35 ±0.2 twice, ⌀25 ±0.15), and pass.
+    let sizes = j["sizes"].as_array().unwrap();
+    assert_eq!(sizes.len(), 7, "{j}");
+    for z in sizes {
+        for k in ["mating", "minimum_material", "least_squares"] {
+            assert!(
+                (z[k].as_f64().unwrap() - z["nominal"].as_f64().unwrap()).abs() < 1e-6,
+                "{z}"
+            );
+        }
+        assert_eq!(z["pass"], true, "{z}");
+    }
 
     let delta = 0.02;
     let raised = points(delta, "ctc01-raised.csv");

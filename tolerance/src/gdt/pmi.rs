@@ -301,28 +301,29 @@ impl Spec {
                 out.datums.insert(l.clone(), d.clone());
             }
         }
-        for z in &self.sizes {
-            let missing = unmeasured(&z.faces);
-            if missing.is_empty() {
-                out.sizes.push(z.clone());
-            } else {
+        // A check (id, faces) is kept when its faces are all measured, else listed.
+        let mut keep = |id: &str, faces: &[String]| {
+            let missing = unmeasured(faces);
+            if !missing.is_empty() {
                 skipped.push(NotEvaluated::new(
-                    &z.id,
+                    id,
                     format!("no points on face {}", missing.join(", ")),
                 ));
             }
-        }
-        for c in &self.controls {
-            let missing = unmeasured(&c.faces);
-            if missing.is_empty() {
-                out.controls.push(c.clone());
-            } else {
-                skipped.push(NotEvaluated::new(
-                    &c.id,
-                    format!("no points on face {}", missing.join(", ")),
-                ));
-            }
-        }
+            missing.is_empty()
+        };
+        out.sizes = self
+            .sizes
+            .iter()
+            .filter(|z| keep(&z.id, &z.faces))
+            .cloned()
+            .collect();
+        out.controls = self
+            .controls
+            .iter()
+            .filter(|c| keep(&c.id, &c.faces))
+            .cloned()
+            .collect();
         let unmeasured_datums = self
             .datums
             .keys()
