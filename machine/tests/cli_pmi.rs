@@ -182,3 +182,63 @@ fn a_file_without_pmi_has_an_empty_pmi() {
     let out = cas(&["model", "info", &corpus("block-bore")]);
     assert!(!String::from_utf8(out.stdout).unwrap().contains("PMI"));
 }
+
+/// CTC 01 or 02 with `from` replaced by `to` (one line of its PMI), as a temporary file.
+fn edited(part: &str, from: &str, to: &str, name: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(nist_pmi(part)).unwrap();
+    assert!(text.contains(from), "{from}");
+    temp(name, &text.replacen(from, to, 1))
+}
+
+#[test]
+fn invalid_pmi_is_refused_naming_the_instance() {
+    let cases = [
+        // A usage naming a face the file does not have.
+        (
+            edited(
+                "nist_ctc_01_asme1_ap242-e1.stp",
+                "#245=GEOMETRIC_ITEM_SPECIFIC_USAGE('','GDT',#297,#643,#861);",
+                "#245=GEOMETRIC_ITEM_SPECIFIC_USAGE('','GDT',#297,#643,#99861);",
+                "dangling.stp",
+            ),
+            ":398: #245 (GEOMETRIC_ITEM_SPECIFIC_USAGE): it references #99861, which the file does not define",
+        ),
+        // Datum feature A's relationship turned back onto the feature's own aspect: a cycle.
+        (
+            edited(
+                "nist_ctc_01_asme1_ap242-e1.stp",
+                "#187=SHAPE_ASPECT_RELATIONSHIP('',$,#34,#37);",
+                "#187=SHAPE_ASPECT_RELATIONSHIP('',$,#34,#34);",
+                "cycle.stp",
+            ),
+            "#34 (DATUM_FEATURE): shape aspects or datum references contain themselves: #34 → #34",
+        ),
+        // A material modifier AP242 does not have.
+        (
+            edited(
+                CTC_02,
+                "GEOMETRIC_TOLERANCE_WITH_MODIFIERS((.LEAST_MATERIAL_REQUIREMENT.))",
+                "GEOMETRIC_TOLERANCE_WITH_MODIFIERS((.LEAST_MATERIAL.))",
+                "modifier.stp",
+            ),
+            "the tolerance modifier .LEAST_MATERIAL. is not one of AP242's",
+        ),
+    ];
+    for (file, want) in cases {
+        for args in [
+            vec!["model", "info", file.to_str().unwrap()],
+            vec![
+                "gdt",
+                "--model",
+                file.to_str().unwrap(),
+                "--points",
+                file.to_str().unwrap(),
+            ],
+        ] {
+            let out = cas(&args);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+            assert!(err.contains(want), "{args:?}: {err}");
+        }
+    }
+}

@@ -189,6 +189,7 @@ fn check(file: &str, replaced: &[(&str, &str)], extra: &[&str], faceless: &[u64]
         "{file}: unmapped: {:?}",
         imp.pmi.unmapped
     );
+    assert!(imp.pmi.invalid.is_empty(), "{file}: {:?}", imp.pmi.invalid);
     assert!(
         imp.pmi.datums.iter().all(|d| !d.faces.is_empty()),
         "{file}: every datum has faces: {:?}",

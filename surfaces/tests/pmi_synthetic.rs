@@ -133,6 +133,45 @@ fn the_pmi_written_is_the_pmi_read() {
         .any(|u| u.instance == 1077 && u.reason.contains("construction geometry (TRIMMED_CURVE)")));
 }
 
+#[test]
+fn invalid_pmi_is_named_by_its_instance() {
+    let read = |block: &str| {
+        let text = with_pmi(block);
+        import(&parse(&text).unwrap(), "box", &ImportOptions::default())
+            .unwrap()
+            .pmi
+    };
+    assert!(read(PMI).invalid.is_empty());
+    // A usage naming a face the file does not have.
+    let p = read(&PMI.replace(
+        "#1021 = GEOMETRIC_ITEM_SPECIFIC_USAGE('','',#1020,#10,#237);",
+        "#1021 = GEOMETRIC_ITEM_SPECIFIC_USAGE('','',#1020,#10,#9237);",
+    ));
+    assert_eq!(p.invalid.len(), 1, "{:?}", p.invalid);
+    assert_eq!(p.invalid[0].instance, 1021);
+    assert!(p.invalid[0]
+        .reason
+        .contains("#9237, which the file does not define"));
+    // Datum feature A related to itself through a second aspect: a cycle.
+    let p = read(&format!(
+        "{PMI}\n#1090 = SHAPE_ASPECT_RELATIONSHIP('',$,#1020,#1001);\n#1091 = SHAPE_ASPECT_RELATIONSHIP('',$,#1001,#1020);"
+    ));
+    assert_eq!(p.invalid.len(), 1, "{:?}", p.invalid);
+    assert!(
+        p.invalid[0].reason.contains("contain themselves"),
+        "{:?}",
+        p.invalid
+    );
+    // A modifier AP242 does not have.
+    let p = read(&PMI.replace(
+        ".MAXIMUM_MATERIAL_REQUIREMENT.)) PERPENDICULARITY",
+        ".MAXIMAL_MATERIAL.)) PERPENDICULARITY",
+    ));
+    assert_eq!(p.invalid.len(), 1, "{:?}", p.invalid);
+    assert_eq!(p.invalid[0].instance, 1024);
+    assert!(p.invalid[0].reason.contains(".MAXIMAL_MATERIAL."));
+}
+
 /// A small generator (SplitMix64).
 struct Mix(u64);
 impl Mix {

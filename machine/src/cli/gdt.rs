@@ -201,6 +201,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         for w in &imported.warnings {
             eprintln!("cas: warning: {}: {w}", a.input.model);
         }
+        crate::io::step::valid_pmi(&a.input.model, &imported.pmi)?;
         (imported.model, Some(imported.pmi))
     } else {
         (load_model(&a.input.model, &options)?, None)

@@ -89,6 +89,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                         "--spec-out goes with cas model import PART.step, not info",
                     ));
                 }
+                crate::io::step::valid_pmi(file, &imported.pmi)?;
                 info(&imported, file, a.json, io)
             } else {
                 let out = a.out.clone();
@@ -426,6 +427,7 @@ fn spec_out(
     path: &str,
     io: &mut Streams<'_>,
 ) -> Result<(), Failure> {
+    crate::io::step::valid_pmi(file, &imp.pmi)?;
     if imp.pmi.tolerances.is_empty() {
         return Err(Failure::input(format!(
             "--spec-out: {file} has no geometric tolerances in its PMI (AP242 semantic PMI): there is no specification to write"

@@ -131,3 +131,36 @@ pub fn apply_sidecar(model: &Model, text: &str, file: &str) -> Result<Model, Inp
     Model::new(model.name(), model.units(), faces)
         .map_err(|e| InputError::new(file, 0, e.to_string()))
 }
+
+/// The file's PMI, refused when it is not valid AP242 (a reference to an instance the file
+/// does not define, aspects or datum references containing themselves, an unknown modifier):
+/// the error names the first problems by line and instance.
+pub fn valid_pmi<'a>(
+    file: &str,
+    pmi: &'a surfaces::step::Pmi,
+) -> Result<&'a surfaces::step::Pmi, InputError> {
+    let Some(first) = pmi.invalid.first() else {
+        return Ok(pmi);
+    };
+    let more = match pmi.invalid.len() {
+        1 => String::new(),
+        n => format!(
+            "; and {} more: {}",
+            n - 1,
+            pmi.invalid[1..]
+                .iter()
+                .take(4)
+                .map(|u| format!("line {}, #{}", u.line, u.instance))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    Err(InputError::new(
+        file,
+        first.line,
+        format!(
+            "#{} ({}): {}: the file's PMI is not valid AP242{more}; fix the file (or export it again)",
+            first.instance, first.entity, first.reason
+        ),
+    ))
+}

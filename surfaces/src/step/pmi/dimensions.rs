@@ -40,12 +40,7 @@ pub(super) fn dimensions(g: &Graph<'_>, units: &Units, pmi: &mut Pmi) {
         let Some(e) = DIMENSIONS.iter().find_map(|d| i.part(d)) else {
             continue;
         };
-        let entity = i.type_name();
-        let unmapped = |reason: String| Unmapped {
-            instance: n,
-            entity: entity.clone(),
-            reason,
-        };
+        let unmapped = |reason: String| Unmapped::of(n, i, reason);
         let location = e.name.ends_with("LOCATION");
         let angular = e.name.starts_with("ANGULAR");
         let kind = match (angular, location) {

@@ -15,6 +15,10 @@ pub struct Pmi {
     pub dimensions: Vec<PmiDimension>,
     /// What is PMI but could not be mapped, and why.
     pub unmapped: Vec<Unmapped>,
+    /// What breaks the schema: a reference to an instance the file does not define, shape
+    /// aspects or datum references that contain themselves, a modifier AP242 does not know.
+    /// A file with any is not valid PMI.
+    pub invalid: Vec<Unmapped>,
 }
 
 impl Pmi {
@@ -24,6 +28,7 @@ impl Pmi {
             && self.tolerances.is_empty()
             && self.dimensions.is_empty()
             && self.unmapped.is_empty()
+            && self.invalid.is_empty()
     }
 }
 
@@ -119,10 +124,24 @@ pub struct PmiDimension {
 pub struct Unmapped {
     /// Its instance.
     pub instance: u64,
+    /// The instance's line in the file.
+    pub line: usize,
     /// Its entity type.
     pub entity: String,
     /// Why.
     pub reason: String,
+}
+
+impl Unmapped {
+    /// Instance `n`, `i`, and why.
+    pub(super) fn of(n: u64, i: &crate::step::part21::Instance, reason: impl Into<String>) -> Self {
+        Self {
+            instance: n,
+            line: i.line,
+            entity: i.type_name(),
+            reason: reason.into(),
+        }
+    }
 }
 
 /// Why a tolerance or dimension names no face: its aspect names no geometry, or only

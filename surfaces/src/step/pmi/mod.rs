@@ -25,7 +25,9 @@
 //!
 //! [`read`] turns them into a [`Pmi`]: values in millimetres (angles in degrees), whatever the
 //! file's units; faces by their pinned ids. What it cannot map is listed in [`Pmi::unmapped`]
-//! with the instance and the reason, never dropped.
+//! with the instance and the reason, never dropped; what breaks the schema (a reference to an
+//! instance the file does not define, aspects or datum references containing themselves, a
+//! modifier AP242 does not have) in [`Pmi::invalid`].
 //!
 //! NIST's CTC 01: a flatness of 0.2 on datum A's face, two positions to A|B|C.
 //! ```
@@ -47,6 +49,7 @@ mod construction;
 mod dimensions;
 mod entries;
 mod tolerances;
+mod validity;
 mod values;
 
 use super::part21::Exchange;
@@ -70,5 +73,6 @@ pub fn read(x: &Exchange, model: &Model, instances: &[u64]) -> Pmi {
     tolerances::datums(&graph, &mut pmi);
     tolerances::tolerances(&graph, &units, &mut pmi);
     dimensions::dimensions(&graph, &units, &mut pmi);
+    pmi.invalid = validity::check(x);
     pmi
 }

@@ -38,11 +38,11 @@ pub(super) fn datums(g: &Graph<'_>, pmi: &mut Pmi) {
         let Some(d) = i.part("DATUM") else { continue };
         let label = d.params.get(4).and_then(Value::as_str).unwrap_or("");
         if label.is_empty() {
-            pmi.unmapped.push(Unmapped {
-                instance: *n,
-                entity: i.type_name(),
-                reason: "a DATUM without an identification (its label)".into(),
-            });
+            pmi.unmapped.push(Unmapped::of(
+                *n,
+                i,
+                "a DATUM without an identification (its label)",
+            ));
             continue;
         }
         let (faces, _) = g.faces(*n);
@@ -52,13 +52,9 @@ pub(super) fn datums(g: &Graph<'_>, pmi: &mut Pmi) {
             .filter(|&&o| g.get(o).is_some_and(is_target))
             .count();
         if faces.is_empty() {
-            pmi.unmapped.push(Unmapped {
-                instance: *n,
-                entity: i.type_name(),
-                reason: format!(
+            pmi.unmapped.push(Unmapped::of(*n, i, format!(
                     "datum {label}: no face of the model is related to it (no datum feature or target whose items are faces)"
-                ),
-            });
+                )));
         }
         pmi.datums.push(PmiDatum {
             label: label.to_string(),
@@ -238,12 +234,7 @@ pub(super) fn tolerances(g: &Graph<'_>, units: &Units, pmi: &mut Pmi) {
     let ids: HashMap<u64, String> = found.iter().map(|(n, i)| (*n, id_of(*n, i))).collect();
     for (n, i) in &found {
         let n = *n;
-        let entity = i.type_name();
-        let unmapped = |reason: String| Unmapped {
-            instance: n,
-            entity: entity.clone(),
-            reason,
-        };
+        let unmapped = |reason: String| Unmapped::of(n, i, reason);
         let Some(b) = base(i) else {
             pmi.unmapped
                 .push(unmapped("no GEOMETRIC_TOLERANCE parameters".into()));
