@@ -233,9 +233,9 @@ impl<'x> Graph<'x> {
     }
 }
 
-/// The references in a usage's identified item: one, a list, or a typed
-/// SET_REPRESENTATION_ITEM.
-fn collect_refs(v: &Value, out: &mut Vec<u64>) {
+/// The references in a parameter (a usage's identified item: one, a list, or a typed
+/// SET_REPRESENTATION_ITEM), however nested.
+pub(super) fn collect_refs(v: &Value, out: &mut Vec<u64>) {
     match v {
         Value::Ref(r) => out.push(*r),
         Value::List(l) => l.iter().for_each(|v| collect_refs(v, out)),

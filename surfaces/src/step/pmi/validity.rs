@@ -4,6 +4,7 @@
 //! themselves (a cycle), and modifiers the AP242 enumerations do not have
 //! (geometric_tolerance_modifier, simple_datum_reference_modifier).
 
+use super::aspects::collect_refs as refs;
 use super::entries::Unmapped;
 use crate::step::part21::{Exchange, Instance, Value};
 use std::collections::{HashMap, HashSet};
@@ -64,15 +65,6 @@ fn is_pmi(name: &str) -> bool {
         || name == "ITEM_IDENTIFIED_REPRESENTATION_USAGE"
         || name == "SHAPE_DIMENSION_REPRESENTATION"
         || name == "PROJECTED_ZONE_DEFINITION"
-}
-
-fn refs(v: &Value, out: &mut Vec<u64>) {
-    match v {
-        Value::Ref(r) => out.push(*r),
-        Value::List(l) => l.iter().for_each(|v| refs(v, out)),
-        Value::Typed(_, v) => refs(v, out),
-        _ => {}
-    }
 }
 
 fn enums<'a>(v: &'a Value, out: &mut Vec<&'a str>) {
