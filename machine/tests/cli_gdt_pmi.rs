@@ -228,6 +228,27 @@ fn a_hole_moved_off_its_true_position_measures_twice_the_move() {
         "ctc03-moved.csv",
     );
     let j = gdt(&model_path, &moved, 0);
+    // The report shows the size checks under the GD&T, judged in its verdict.
+    let page = std::env::temp_dir().join(format!("cas-ctc03-{}.html", std::process::id()));
+    let out = cas(&[
+        "gdt",
+        "--model",
+        &model_path,
+        "--points",
+        moved.to_str().unwrap(),
+        "--report",
+        page.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("<table class=\"grid\" id=\"sizes\">"));
+    for z in j["sizes"].as_array().unwrap() {
+        assert!(
+            html.contains(&format!("<tr><td>{}</td>", z["id"].as_str().unwrap())),
+            "{z}"
+        );
+    }
+    assert!(html.contains("class=\"verdict pass\">PASS"));
     let c = control(&j, "Position.5");
     assert!((c["value"].as_f64().unwrap() - 2.0 * d).abs() < 1e-6, "{c}");
     for c in j["controls"].as_array().unwrap() {

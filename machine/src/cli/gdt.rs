@@ -247,7 +247,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
                 "not computed: the pose is the datum reference frame, not a least-squares fit",
             ),
             &options,
-            &r.controls,
+            (&r.controls, &r.sizes),
             Vec::new(),
             io,
         )?;

@@ -154,7 +154,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             }),
             Bounds::None("not computed for hybrid localization (the envelopment constraints are not part of the F-test or covariance model)"),
             &options,
-            &[],
+            (&[], &[]),
             Vec::new(),
             io,
         )?;

@@ -82,14 +82,14 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         ("transform", a.transform.clone()),
         ("confidence", a.confidence.to_string()),
     ];
-    let gdt = match &a.spec {
+    let (gdt, sizes) = match &a.spec {
         Some(path) => {
             let spec = crate::io::files::read_spec(path)?;
-            tolerance::gdt::evaluate(problem.model(), &points, &spec)
-                .map_err(|e| Failure::input(e.to_string()))?
-                .controls
+            let r = tolerance::gdt::evaluate(problem.model(), &points, &spec)
+                .map_err(|e| Failure::input(e.to_string()))?;
+            (r.controls, r.sizes)
         }
-        None => Vec::new(),
+        None => (Vec::new(), Vec::new()),
     };
     write_page(
         &a.out,
@@ -99,7 +99,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         run,
         Bounds::Compute(a.confidence),
         &options,
-        &gdt,
+        (&gdt, &sizes),
         outliers,
         io,
     )?;
@@ -231,7 +231,10 @@ pub(crate) fn write_page(
     run: Option<Run<'_>>,
     bounds: Bounds<'_>,
     options: &[(&str, String)],
-    gdt: &[tolerance::gdt::ControlResult],
+    gdt: (
+        &[tolerance::gdt::ControlResult],
+        &[tolerance::gdt::SizeResult],
+    ),
     outliers: Vec<crate::report::ReportPoint>,
     io: &mut Streams<'_>,
 ) -> Result<(), Failure> {
@@ -255,7 +258,7 @@ pub(crate) fn write_page(
     for (k, v) in options {
         report = report.with_option(k, v);
     }
-    report = report.with_gdt(gdt);
+    report = report.with_gdt(gdt.0).with_sizes(gdt.1);
     let html = report.to_html();
     std::fs::write(out, &html).map_err(|e| Failure::input(format!("{out}: cannot write: {e}")))?;
     let _ = writeln!(

@@ -66,6 +66,8 @@ pub struct Report {
     pub options: Vec<(String, String)>,
     /// GD&T results ([`tolerance::gdt`]), when a specification was evaluated.
     pub gdt: Vec<tolerance::gdt::ControlResult>,
+    /// Size checks ([`tolerance::gdt::SizeResult`]), when the specification has any.
+    pub sizes: Vec<tolerance::gdt::SizeResult>,
 }
 
 impl Report {
@@ -118,6 +120,7 @@ impl Report {
             convergence: Vec::new(),
             options: Vec::new(),
             gdt: Vec::new(),
+            sizes: Vec::new(),
         })
     }
 
@@ -149,6 +152,12 @@ impl Report {
     /// control fails).
     pub fn with_gdt(mut self, controls: &[tolerance::gdt::ControlResult]) -> Self {
         self.gdt = controls.to_vec();
+        self
+    }
+
+    /// Sets the size checks (shown under the GD&T controls, and judged in the verdict).
+    pub fn with_sizes(mut self, sizes: &[tolerance::gdt::SizeResult]) -> Self {
+        self.sizes = sizes.to_vec();
         self
     }
 
@@ -224,12 +233,17 @@ impl Report {
 }
 
 /// The verdict: Some(true) when every toleranced face is within its tolerance and every GD&T
-/// control passes, Some(false) when one does not, None with nothing to judge.
-pub fn verdict(zones: &[FaceZone], gdt: &[tolerance::gdt::ControlResult]) -> Option<bool> {
+/// control and size check passes, Some(false) when one does not, None with nothing to judge.
+pub fn verdict(
+    zones: &[FaceZone],
+    gdt: &[tolerance::gdt::ControlResult],
+    sizes: &[tolerance::gdt::SizeResult],
+) -> Option<bool> {
     let judged: Vec<bool> = zones
         .iter()
         .filter_map(|z| z.within_tolerance)
         .chain(gdt.iter().map(|c| c.pass))
+        .chain(sizes.iter().map(|z| z.pass))
         .collect();
     (!judged.is_empty()).then(|| judged.iter().all(|&b| b))
 }

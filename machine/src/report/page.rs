@@ -16,7 +16,7 @@ pub(super) fn render(r: &Report) -> String {
         s,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>{title}</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n"
     );
-    let (badge, class) = match verdict(&r.zones, &r.gdt) {
+    let (badge, class) = match verdict(&r.zones, &r.gdt, &r.sizes) {
         Some(true) => ("PASS", "pass"),
         Some(false) => ("FAIL", "fail"),
         None => ("no tolerances", "none"),
@@ -233,6 +233,7 @@ fn options(s: &mut String, r: &Report) {
 }
 
 fn gdt(s: &mut String, r: &Report) {
+    sizes(s, r);
     if r.gdt.is_empty() {
         return;
     }
@@ -242,23 +243,13 @@ fn gdt(s: &mut String, r: &Report) {
         "<section><h2>GD&amp;T</h2><table class=\"grid\" id=\"gdt\"><tr><th>control</th><th>characteristic</th><th>value ({u})</th><th>tolerance ({u})</th><th>bonus ({u})</th><th>worst point</th><th>datum shift</th><th>result</th></tr>"
     );
     for c in &r.gdt {
-        let (result, class) = if c.pass {
-            ("pass", "pass")
-        } else {
-            ("fail", "fail")
-        };
         let shift = c
             .shift
             .map(|v| format!("({}, {}, {})", num(v.x), num(v.y), num(v.z)))
             .unwrap_or_else(|| "—".into());
-        let note = c
-            .note
-            .as_ref()
-            .map(|n| format!(" ({})", escape(n)))
-            .unwrap_or_default();
         let _ = writeln!(
             s,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>#{} ({})</td><td>{}</td><td class=\"{class}\">{result}{note}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>#{} ({})</td><td>{}</td>{}</tr>",
             escape(&c.id),
             escape(c.characteristic),
             num(c.value),
@@ -267,6 +258,46 @@ fn gdt(s: &mut String, r: &Report) {
             c.worst.index,
             num(c.worst.deviation),
             shift,
+            result_cell(c.pass, c.note.as_deref()),
+        );
+    }
+    s.push_str("</table></section>\n");
+}
+
+/// A table's result cell: pass or fail (styled), and why when there is a note.
+fn result_cell(pass: bool, note: Option<&str>) -> String {
+    let (result, class) = if pass {
+        ("pass", "pass")
+    } else {
+        ("fail", "fail")
+    };
+    let note = note
+        .map(|n| format!(" ({})", escape(n)))
+        .unwrap_or_default();
+    format!("<td class=\"{class}\">{result}{note}</td>")
+}
+
+/// The size checks: limits, the envelopes' sizes, the verdict.
+fn sizes(s: &mut String, r: &Report) {
+    if r.sizes.is_empty() {
+        return;
+    }
+    let u = escape(&r.units);
+    let _ = writeln!(
+        s,
+        "<section><h2>Sizes</h2><table class=\"grid\" id=\"sizes\"><tr><th>check</th><th>lower ({u})</th><th>upper ({u})</th><th>mating ({u})</th><th>minimum material ({u})</th><th>least squares ({u})</th><th>result</th></tr>"
+    );
+    for z in &r.sizes {
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{}</tr>",
+            escape(&z.id),
+            num(z.lower),
+            num(z.upper),
+            num(z.mating),
+            num(z.minimum_material),
+            num(z.least_squares),
+            result_cell(z.pass, z.note.as_deref()),
         );
     }
     s.push_str("</table></section>\n");

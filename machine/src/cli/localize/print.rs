@@ -59,7 +59,7 @@ pub(super) fn page(
         }),
         bounds,
         &options,
-        &[],
+        (&[], &[]),
         outlier_points(measured.points(), r),
         io,
     )
