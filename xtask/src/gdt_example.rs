@@ -1,6 +1,6 @@
 //! `cargo xtask reproduce gdt`: the worked example of the drawing's own GD&T (docs/gdt/).
 //!
-//! Three NIST parts (CTC 02 in mm, CTC 03 and FTC 07 in inches) are "measured" by points on a grid of each
+//! NIST's seven parts (CTC 01, 02, 04 in mm; CTC 03, 05, FTC 06, 07 in inches) are "measured" by points on a grid of each
 //! exact face (inside its loops), and some faces are then given deviations whose effect on
 //! each control is known in closed form:
 //!
@@ -33,8 +33,12 @@ use tolerance::gdt::{Characteristic, ControlSpec, Nominal, SizeSpec, Spec};
 
 /// The parts: (file under surfaces/tests/pmi, name of the example).
 const PARTS: &[(&str, &str)] = &[
+    ("nist_ctc_01_asme1_ap242-e1.stp", "ctc01"),
     ("nist_ctc_02_asme1_ap242-e2.stp", "ctc02"),
     ("nist_ctc_03_asme1_ap242-e2.stp", "ctc03"),
+    ("nist_ctc_04_asme1_ap242-e1.stp", "ctc04"),
+    ("nist_ctc_05_asme1_ap242-e1.stp", "ctc05"),
+    ("nist_ftc_06_asme1_ap242-e2.stp", "ftc06"),
     ("nist_ftc_07_asme1_ap242-e2.stp", "ftc07"),
 ];
 
@@ -367,10 +371,10 @@ fn part(
 pub fn run(root: &Path) -> Result<(), String> {
     let mut expected = serde_json::Map::new();
     let mut readme = String::from(
-        "# The drawing's own GD&T, worked on three NIST parts\n\n\
+        "# The drawing's own GD&T, worked on NIST's seven PMI test parts\n\n\
 Regenerate with `cargo xtask reproduce gdt` (`xtask/src/gdt_example.rs`); \
 `machine/tests/cli_gdt_example.rs` checks every computed value against `expected.json`.\n\n\
-NIST's CTC 02 (mm), CTC 03 and FTC 07 (inches; values here in mm) carry their GD&T as AP242 semantic PMI. \
+NIST's CTC 01-05 and FTC 06, 07 (some in mm, some in inches; values here in mm) carry their GD&T as AP242 semantic PMI. \
 Each is \"measured\" by points on a 9 × 9 grid of every exact face a datum or tolerance \
 names (those inside its loops), and some faces are given deviations whose effect is known in \
 closed form: a face *stepped* (every other point raised δ along its normal: a plane's \
