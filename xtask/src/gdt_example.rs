@@ -223,7 +223,7 @@ fn part(
     // The points.
     let mut csv = String::from("x,y,z,face\n");
     let mut parity: BTreeMap<String, usize> = BTreeMap::new();
-    // The faces the datums and controls name, but for a profile all over the part (FTC 07's
+    // The faces the datums, controls and size checks name, but for a profile all over the part (FTC 07's
     // 300 faces of planes, spheres and free forms: not evaluated, a zone of several kinds).
     let half = model.faces().len() / 2;
     let named: BTreeSet<&str> = spec
@@ -236,6 +236,7 @@ fn part(
                 .filter(|c| c.faces.len() <= half)
                 .flat_map(|c| c.faces.iter()),
         )
+        .chain(spec.sizes.iter().flat_map(|z| z.faces.iter()))
         .map(String::as_str)
         .collect();
     for (p, n, f) in grid(model, &named) {
