@@ -171,6 +171,12 @@ fn controls_of_faces_not_measured_are_listed() {
         text.contains("not evaluated Position surfacic profile.3: no points on face"),
         "{text}"
     );
+    // The verdict says it covers only what was evaluated.
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("were not evaluated") && err.contains("covers the rest only"),
+        "{err}"
+    );
 }
 
 const CTC_03: &str = "nist_ctc_03_asme1_ap242-e2.stp";

@@ -125,6 +125,17 @@ fn closed_form(c: &ControlSpec, dev: &BTreeMap<String, Deviation>) -> Option<f64
     })
 }
 
+/// What the example built into `faces`, for the tables.
+fn built(faces: &[String], dev: &BTreeMap<String, Deviation>) -> String {
+    faces
+        .iter()
+        .find_map(|f| dev.get(f))
+        .map_or("none (nominal)".to_string(), |d| match d {
+            Deviation::Stepped { by, .. } => format!("stepped {by:.6}"),
+            Deviation::Moved(v) => format!("hole moved {:.6}", v.norm()),
+        })
+}
+
 /// The closed form of a size check's sizes (mating, minimum material, least squares: the
 /// nominal, for a feature nominal or moved whole), or `None` for a stepped one.
 fn size_form(z: &SizeSpec, dev: &BTreeMap<String, Deviation>) -> Option<f64> {
@@ -290,13 +301,7 @@ fn part(
         let Some(spec_c) = spec.controls.iter().find(|s| s.id == id) else {
             return Err(format!("{name}: cas gdt evaluated {id}, not in the spec"));
         };
-        let built = spec_c.faces.iter().find_map(|f| dev.get(f)).map_or(
-            "none (nominal)".to_string(),
-            |d| match d {
-                Deviation::Stepped { by, .. } => format!("stepped {by:.6}"),
-                Deviation::Moved(v) => format!("hole moved {:.6}", v.norm()),
-            },
-        );
+        let built = built(&spec_c.faces, &dev);
         let value = closed_form(spec_c, &dev)
             .ok_or_else(|| format!("{name}: {id} has no closed form for its deviations"))?;
         want.insert(id.to_string(), serde_json::json!(value));
@@ -325,13 +330,7 @@ fn part(
         let value = size_form(spec_z, &dev)
             .ok_or_else(|| format!("{name}: {id} has no closed form for its deviations"))?;
         sizes.insert(id.to_string(), serde_json::json!(value));
-        let built = spec_z.faces.iter().find_map(|f| dev.get(f)).map_or(
-            "none (nominal)".to_string(),
-            |d| match d {
-                Deviation::Stepped { by, .. } => format!("stepped {by:.6}"),
-                Deviation::Moved(v) => format!("hole moved {:.6}", v.norm()),
-            },
-        );
+        let built = built(&spec_z.faces, &dev);
         let f = |k: &str| z[k].as_f64().unwrap_or(f64::NAN);
         let _ = writeln!(
             readme,

@@ -10,7 +10,6 @@ use super::streams::{print, print_json, Failure, Streams};
 use crate::io::files::{import_options, load_model, load_points, load_step, read_file};
 use lie::{Twist, SE3};
 use serde::Serialize;
-use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use tolerance::gdt::{evaluate, ControlResult, DatumResult, NotEvaluated, SizeResult, Spec};
 
@@ -115,76 +114,6 @@ fn load_spec(
     )?))
 }
 
-/// The controls and datums an evaluation error names: `control ID (…)` or `datum L`.
-fn named_by(spec: &Spec, e: &tolerance::Error) -> Option<Vec<String>> {
-    let tolerance::Error::Gdt { what, .. } = e else {
-        return None;
-    };
-    if let Some(z) = spec
-        .sizes
-        .iter()
-        .find(|z| what == &format!("size {}", z.id))
-    {
-        return Some(vec![z.id.clone()]);
-    }
-    if let Some(c) = spec.controls.iter().find(|c| {
-        what == &format!("control {}", c.id) || what.starts_with(&format!("control {} (", c.id))
-    }) {
-        return Some(vec![c.id.clone()]);
-    }
-    let label = what.strip_prefix("datum ")?;
-    let users: Vec<String> = spec
-        .controls
-        .iter()
-        .filter(|c| {
-            c.datums
-                .iter()
-                .any(|d| tolerance::gdt::DatumRef::parse(d).is_ok_and(|r| r.label == label))
-        })
-        .map(|c| c.id.clone())
-        .collect();
-    (!users.is_empty()).then_some(users)
-}
-
-/// Evaluates the drawing's specification: the measured part of it, and, when a control or
-/// datum cannot be evaluated here, the rest without it (each listed with the reason).
-fn evaluate_drawing(
-    model: &surfaces::Model,
-    points: &[localize::Measurement],
-    spec: &Spec,
-    skipped: &mut Vec<NotEvaluated>,
-) -> Result<tolerance::gdt::GdtResult, Failure> {
-    let measured: BTreeSet<&str> = points.iter().map(|m| m.face.as_str()).collect();
-    let (mut spec, unmeasured) = spec.restricted(&measured);
-    skipped.extend(unmeasured);
-    loop {
-        if spec.controls.is_empty() && spec.sizes.is_empty() {
-            return Err(Failure::input(format!(
-                "none of the drawing's {} tolerances can be evaluated with these points: {}",
-                skipped.len(),
-                skipped
-                    .iter()
-                    .take(8)
-                    .map(|s| format!("{}: {}", s.id, s.reason))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            )));
-        }
-        match evaluate(model, points, &spec) {
-            Ok(r) => return Ok(r),
-            Err(e) => {
-                let Some(ids) = named_by(&spec, &e) else {
-                    return Err(Failure::input(e.to_string()));
-                };
-                let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
-                let (rest, dropped) = spec.without(&ids, &e.to_string());
-                skipped.extend(dropped);
-                spec = rest;
-            }
-        }
-    }
-}
-
 /// Runs `cas gdt`.
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let options = import_options(a.input.solid.as_deref(), a.input.skip_unsupported);
@@ -214,8 +143,18 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             evaluate(&model, &points, spec).map_err(|e| Failure::input(e.to_string()))?
         }
         Source::Drawing(spec, skipped) => {
+            let (r, left) = spec
+                .evaluate_available(&model, &points)
+                .map_err(|e| Failure::input(e.to_string()))?;
             not_evaluated.extend(skipped.iter().cloned());
-            evaluate_drawing(&model, &points, spec, &mut not_evaluated)?
+            not_evaluated.extend(left);
+            if !not_evaluated.is_empty() {
+                eprintln!(
+                    "cas: warning: {} of the drawing's tolerances and dimensions were not evaluated (listed as not_evaluated, with why): the verdict covers the rest only",
+                    not_evaluated.len()
+                );
+            }
+            r
         }
     };
     let failed = r.controls.iter().any(|c| !c.pass) || r.sizes.iter().any(|z| !z.pass);

@@ -13,11 +13,15 @@
 //! unit length or area, projected zones, the lower segments of composite frames, and controls
 //! whose faces (or whose datums' faces) were not measured ([`Spec::restricted`]).
 
+use super::evaluate::evaluate;
 use super::nominal::{same_feature, Nominal};
+use super::result::GdtResult;
 use super::spec::{
     Characteristic, ControlSpec, DatumMethod, DatumRef, DatumSpec, Modifier, Size, SizeSpec, Spec,
     Zone,
 };
+use crate::error::{Error, Result};
+use localize::Measurement;
 use std::collections::{BTreeMap, BTreeSet};
 use surfaces::step::pmi::{PmiDimension, PmiTolerance};
 use surfaces::step::Pmi;
@@ -115,7 +119,10 @@ fn datum_ref(written: &str) -> Option<String> {
 }
 
 /// One tolerance as a control, or why it is not evaluated.
-fn control(t: &PmiTolerance, dimensions: &[PmiDimension]) -> Result<ControlSpec, String> {
+fn control(
+    t: &PmiTolerance,
+    dimensions: &[PmiDimension],
+) -> std::result::Result<ControlSpec, String> {
     if t.faces.is_empty() {
         return Err("it names no face of the model (see the PMI's unmapped)".into());
     }
@@ -390,5 +397,79 @@ impl Spec {
             .map(|r| r.label)
             .collect();
         self.datums.retain(|l, _| used.contains(l));
+    }
+
+    /// The controls and size checks an evaluation error names (`control ID (…)`, `size ID`,
+    /// or `datum L`: the controls that reference it), as the evaluator names them.
+    fn named_by(&self, e: &Error) -> Option<Vec<&str>> {
+        let Error::Gdt { what, .. } = e else {
+            return None;
+        };
+        if let Some(z) = self
+            .sizes
+            .iter()
+            .find(|z| *what == format!("size {}", z.id))
+        {
+            return Some(vec![z.id.as_str()]);
+        }
+        if let Some(c) = self.controls.iter().find(|c| {
+            *what == format!("control {}", c.id) || what.starts_with(&format!("control {} (", c.id))
+        }) {
+            return Some(vec![c.id.as_str()]);
+        }
+        let label = what.strip_prefix("datum ")?;
+        let users: Vec<&str> = self
+            .controls
+            .iter()
+            .filter(|c| {
+                c.datums
+                    .iter()
+                    .any(|d| DatumRef::parse(d).is_ok_and(|r| r.label == label))
+            })
+            .map(|c| c.id.as_str())
+            .collect();
+        (!users.is_empty()).then_some(users)
+    }
+
+    /// Evaluates what of this specification (a drawing's, [`Spec::from_pmi`]) the
+    /// measurements allow: restricted to the measured faces ([`Spec::restricted`]), then, each
+    /// time the evaluator refuses a control, size check or datum (its error names it), the rest
+    /// without it. The result, and what was left out and why. An error when nothing is left to
+    /// evaluate, or when the error names none of them (the approximate localization failed).
+    pub fn evaluate_available(
+        &self,
+        model: &Model,
+        measurements: &[Measurement],
+    ) -> Result<(GdtResult, Vec<NotEvaluated>)> {
+        let measured: BTreeSet<&str> = measurements.iter().map(|m| m.face.as_str()).collect();
+        let (mut spec, mut skipped) = self.restricted(&measured);
+        loop {
+            if spec.controls.is_empty() && spec.sizes.is_empty() {
+                return Err(Error::gdt(
+                    "the specification",
+                    format!(
+                        "none of its {} tolerances can be evaluated with these points: {}",
+                        skipped.len(),
+                        skipped
+                            .iter()
+                            .take(8)
+                            .map(|s| format!("{}: {}", s.id, s.reason))
+                            .collect::<Vec<_>>()
+                            .join("; ")
+                    ),
+                ));
+            }
+            match evaluate(model, measurements, &spec) {
+                Ok(r) => return Ok((r, skipped)),
+                Err(e) => {
+                    let Some(ids) = spec.named_by(&e) else {
+                        return Err(e);
+                    };
+                    let (rest, dropped) = spec.without(&ids, &e.to_string());
+                    skipped.extend(dropped);
+                    spec = rest;
+                }
+            }
+        }
     }
 }

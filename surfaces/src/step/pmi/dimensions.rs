@@ -6,7 +6,7 @@ use super::values::{Measure, Quantity, Units};
 use crate::step::part21::Value;
 use std::collections::{BTreeSet, HashMap};
 
-/// The dimension entities: (entity, whether a location, the parameter of the aspect(s)).
+/// The dimension entities (sizes of one aspect, locations between two).
 const DIMENSIONS: &[&str] = &[
     "DIMENSIONAL_SIZE",
     "ANGULAR_SIZE",
