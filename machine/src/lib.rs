@@ -42,6 +42,7 @@ pub mod report;
 #[cfg(feature = "fixtures")]
 pub mod simulated;
 // The plots of the report; public with `fixtures` for the studies of `cargo xtask`.
+pub mod qif;
 #[cfg(feature = "fixtures")]
 pub mod svg;
 #[cfg(not(feature = "fixtures"))]

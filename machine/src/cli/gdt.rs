@@ -32,6 +32,10 @@ pub struct Args {
     /// table) to this HTML file.
     #[arg(long)]
     report: Option<String>,
+    /// Also write the results as a QIF 3.0 document (features, characteristics with their
+    /// values and verdicts, datums, the datum reference frame, the measured points).
+    #[arg(long, value_name = "FILE")]
+    qif: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -190,6 +194,20 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
             Vec::new(),
             io,
         )?;
+    }
+    if let Some(out) = &a.qif {
+        let spec = match &source {
+            Source::Written(s) | Source::Drawing(s, _) => s,
+        };
+        let ins = crate::qif::Inspection::new("cas gdt")
+            .with_model(&model, &a.input.model)
+            .with_points(
+                points.iter().map(|m| m.point).collect(),
+                super::qif::face_indices(&model, &points),
+            )
+            .with_pose(r.transform)
+            .with_gdt(spec, &r);
+        super::qif::write_file(out, &ins)?;
     }
     if a.json {
         print_json(

@@ -28,6 +28,7 @@ mod model;
 mod output;
 mod probe_plan;
 mod progress;
+mod qif;
 mod report;
 mod streams;
 mod toolpath;
