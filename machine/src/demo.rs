@@ -331,12 +331,34 @@ pub fn write_outputs(
     let page = dir.join("report.html");
     std::fs::write(&page, report_page(run, options)?)?;
     files.push(page);
+    let qif = dir.join("results.qif");
+    std::fs::write(&qif, results_qif(run, options)?)?;
+    files.push(qif);
     if let Some(tp) = &run.toolpath {
         let p = dir.join("part_machine.nc");
         std::fs::write(&p, tp)?;
         files.push(p);
     }
     Ok(files)
+}
+
+/// The QIF 3.0 results of the run ([`crate::qif`]): the compensated surface points of the final
+/// localization per face with their deviations, the pose, the reliability bounds.
+pub fn results_qif(run: &DemoRun, options: &DemoOptions) -> std::io::Result<String> {
+    let ms = &run.setup.measurements;
+    let rel = &run.setup.reliability;
+    let ins = crate::qif::Inspection::new("cas demo")
+        .with_model(&run.model, &format!("catalog:{}", options.workpiece))
+        .with_points(
+            ms.iter().map(|m| m.point).collect(),
+            ms.iter().map(|m| run.model.face_index(&m.face)).collect(),
+        )
+        .with_deviations(run.setup.residuals.clone())
+        .with_pose(run.setup.pose)
+        .with_attribute("confidence", rel.confidence)
+        .with_attribute("translation_bound", rel.f_test.translation_bound)
+        .with_attribute("rotation_bound_deg", rel.f_test.rotation_bound.to_degrees());
+    crate::qif::write(&ins).map_err(|e| std::io::Error::other(e.to_string()))
 }
 
 /// The inspection report page of the run: the compensated surface points of the final

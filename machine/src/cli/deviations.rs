@@ -50,6 +50,10 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Also write the results as a QIF 3.0 document (a feature per face with its points and
+    /// deviations, a profile characteristic per toleranced face, the pose).
+    #[arg(long, value_name = "FILE")]
+    qif: Option<String>,
 }
 
 struct Row {
@@ -158,6 +162,24 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         true,
         summary.iter().all(|z| z.within_tolerance != Some(false)),
     );
+    if let Some(out) = &a.qif {
+        let mut ins = crate::qif::Inspection::new("cas deviations")
+            .with_model(&model, &a.model)
+            .with_model_frame_points(
+                rows.iter().map(|r| r.q).collect(),
+                rows.iter().map(|r| Some(r.face)).collect(),
+            )
+            .with_deviations(rows.iter().map(|r| r.foot.signed_distance).collect())
+            .with_pose(pose);
+        for z in &summary {
+            if let (Some(t), Some(w), Some(f)) =
+                (z.tolerance, z.within_tolerance, model.face_index(&z.id))
+            {
+                ins = ins.with_face_tolerance(f, t, z.profile_zone, w);
+            }
+        }
+        super::qif::write_file(out, &ins)?;
+    }
     if a.json {
         let points: Vec<serde_json::Value> = rows
             .iter()

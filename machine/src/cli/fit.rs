@@ -52,6 +52,9 @@ pub struct Args {
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     json: bool,
+    /// Also write the fitted element as a QIF 3.0 measured feature with its points.
+    #[arg(long, value_name = "FILE")]
+    qif: Option<String>,
 }
 
 /// The reported parameters of an element: (key, how many numbers, factor from the values of
@@ -169,6 +172,13 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     };
     let r = fit(kind, &points, method).map_err(|e| Failure::input(format!("{}: {e}", a.points)))?;
     let code = super::verdict::exit_status(super::verdict::settled(r.status), true);
+    if let Some(out) = &a.qif {
+        let ins = crate::qif::Inspection::new("cas fit")
+            .with_attribute("method", r.method.as_str())
+            .with_attribute("status", r.status.as_str())
+            .with_element(kind, &r, points.clone());
+        super::qif::write_file(out, &ins)?;
+    }
     if a.json {
         return print_json(io, &fit_json(kind, points.len(), &r)).map(|_| code);
     }

@@ -28,6 +28,7 @@ pub struct Inspection<'a> {
     model: Option<(&'a Model, String)>,
     points: Vec<Vector3<f64>>,
     faces: Vec<Option<usize>>,
+    in_model_frame: bool,
     deviations: Option<Vec<f64>>,
     pose: Option<SE3<f64>>,
     attributes: Vec<(String, String)>,
@@ -44,6 +45,7 @@ impl<'a> Inspection<'a> {
             model: None,
             points: Vec::new(),
             faces: Vec::new(),
+            in_model_frame: false,
             deviations: None,
             pose: None,
             attributes: Vec::new(),
@@ -64,6 +66,18 @@ impl<'a> Inspection<'a> {
     pub fn with_points(mut self, points: Vec<Vector3<f64>>, faces: Vec<Option<usize>>) -> Self {
         self.points = points;
         self.faces = faces;
+        self
+    }
+
+    /// The points already in the model frame (not mapped by the pose), with their faces.
+    pub fn with_model_frame_points(
+        mut self,
+        points: Vec<Vector3<f64>>,
+        faces: Vec<Option<usize>>,
+    ) -> Self {
+        self.points = points;
+        self.faces = faces;
+        self.in_model_frame = true;
         self
     }
 
@@ -204,7 +218,11 @@ impl Inspection<'_> {
                 .flatten()
                 .is_some_and(|f| faces.contains(&f))
             {
-                points.push(pose.inverse_act_point(y));
+                points.push(if self.in_model_frame {
+                    *y
+                } else {
+                    pose.inverse_act_point(y)
+                });
                 if let Some(d) = self.deviations.as_ref().and_then(|d| d.get(i)) {
                     deviations.push(*d);
                 }

@@ -67,6 +67,10 @@ pub struct Args {
     /// Also write the inspection report of the result to this HTML file (as `cas report`).
     #[arg(long)]
     pub(super) report: Option<String>,
+    /// Also write the result as a QIF 3.0 document (a feature per face with its points and
+    /// residuals, the pose as the actual transform, the status and bounds as attributes).
+    #[arg(long, value_name = "FILE")]
+    pub(super) qif: Option<String>,
     /// Robust estimation by iteratively reweighted least squares with this M-estimator,
     /// `KERNEL[:SCALE]`: huber, cauchy, tukey or geman-mcclure, with the scale s in model units
     /// (default: the MAD of the residuals at each level; a given scale is reached by annealing from

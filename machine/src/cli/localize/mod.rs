@@ -31,7 +31,7 @@ use crate::io::files::{import_options, load_model, load_scan_points};
 pub use args::Args;
 use check::Check;
 use localize::{LockFrame, Problem};
-use print::{page, report_all, Extras};
+use print::{page, qif, report_all, Extras};
 use symmetric::Localizer;
 
 /// Runs `cas localize`.
@@ -113,6 +113,7 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         }
     }
     page(&a, &problem, result, extra.as_ref(), io)?;
+    qif(&a, &problem, result, extra.as_ref())?;
     Ok(verdict::exit_status(
         verdict::settled(result.status) && warnings.is_empty(),
         check.within(extra.as_ref()),

@@ -65,6 +65,39 @@ pub(super) fn page(
     )
 }
 
+/// `--qif`: the result as a QIF document: each point at the face the fit ended with, its
+/// residual as its deviation, the pose, and the run's status, algorithm, iterations and
+/// bounds as attributes.
+pub(super) fn qif(
+    a: &Args,
+    measured: &Problem,
+    r: &LocalizeResult,
+    extra: Option<&Extra>,
+) -> Result<(), Failure> {
+    let Some(out) = &a.qif else {
+        return Ok(());
+    };
+    let mut ins = crate::qif::Inspection::new("cas localize")
+        .with_model(measured.model(), &a.input.model)
+        .with_points(
+            measured.points().to_vec(),
+            r.faces.iter().map(|&f| Some(f)).collect(),
+        )
+        .with_deviations(r.residuals.clone())
+        .with_pose(r.pose)
+        .with_attribute("status", r.status.as_str())
+        .with_attribute("algorithm", &r.algorithm)
+        .with_attribute("iterations", r.iterations)
+        .with_attribute("rms", r.rms());
+    if let Some(rel) = extra.and_then(|e| e.reliability.as_ref()) {
+        ins = ins
+            .with_attribute("confidence", rel.confidence)
+            .with_attribute("translation_bound", rel.f_test.translation_bound)
+            .with_attribute("rotation_bound_deg", rel.f_test.rotation_bound.to_degrees());
+    }
+    crate::cli::qif::write_file(out, &ins)
+}
+
 /// The points a weighted fit left out, as the report shows them: in the model frame, at the
 /// face the fit ended with, with their residual there.
 fn outlier_points(
