@@ -578,3 +578,39 @@ fn step_reader() {
         }
     }
 }
+
+/// The QIF results reader (`machine::qif::read_results`, a library function): mutations of a
+/// document `cas` writes read back or fail with a message, never a panic.
+#[test]
+fn qif_results_reader() {
+    use tolerance::elements::{fit, ElementKind, FitMethod};
+    let pts: Vec<nalgebra::Vector3<f64>> = (0..12)
+        .map(|i| {
+            let a = i as f64 * 0.5;
+            nalgebra::Vector3::new(a.cos() * 5.0, a.sin() * 5.0, 1e-3 * (3.0 * a).sin())
+        })
+        .collect();
+    let f = fit(ElementKind::Plane, &pts, FitMethod::LeastSquares).unwrap();
+    let ins = machine::qif::Inspection::new("cas fit")
+        .with_attribute("status", f.status.as_str())
+        .with_pose(lie::SE3::from_translation(nalgebra::Vector3::new(
+            1.0, 2.0, 3.0,
+        )))
+        .with_element(ElementKind::Plane, &f, pts.clone());
+    let seed_text = machine::qif::write(&ins).unwrap();
+    assert!(machine::qif::read_results(&seed_text, "seed").is_ok());
+    let mut rng = Rng::new(seed());
+    let mut findings = Vec::new();
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    for k in 0..budget() {
+        let text = mutate(&seed_text, &mut rng);
+        match catch_unwind(|| machine::qif::read_results(&text, "fuzz.qif")) {
+            Err(_) => findings.push(format!("qif #{k}: panic")),
+            Ok(Err(e)) if e.message.is_empty() => findings.push(format!("qif #{k}: no message")),
+            Ok(_) => {}
+        }
+    }
+    std::panic::set_hook(hook);
+    assert!(findings.is_empty(), "{}", findings.join("\n"));
+}

@@ -22,7 +22,7 @@ struct FaceZone {
 
 /// What a run gives a QIF document: the model and its file, the measured points (machine
 /// frame) with their faces, the pose, and the results (a GD&T evaluation, face tolerances,
-/// element fits). Built with the `with_*` methods, written by [`write`].
+/// element fits). Built with the `with_*` methods, written by [`write()`].
 pub struct Inspection<'a> {
     command: String,
     model: Option<(&'a Model, String)>,

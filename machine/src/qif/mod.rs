@@ -2,7 +2,7 @@
 //! `cas gdt`, `cas localize`, `cas deviations`, `cas fit` (`--qif FILE`) and `cas demo`
 //! (`results.qif` beside its report), for the CMM suites, SPC systems and PLM that read QIF.
 //!
-//! What a document holds ([`write`], from an [`Inspection`]):
+//! What a document holds ([`write()`], from an [`Inspection`]):
 //! - `Header` (the application and its version, the command), `FileUnits` (the model's length
 //!   unit: an inch model writes inches; angles in degrees);
 //! - `DatumDefinitions` and `DatumReferenceFrames` (one per distinct datum reference list of the
@@ -37,7 +37,7 @@ mod read;
 mod xml;
 
 pub use document::{write, Inspection};
-pub use read::{read_results, MeasuredCharacteristic, QifResults};
+pub use read::{read_results, MeasuredCharacteristic, PointSet, QifResults};
 
 /// Why a QIF document could not be written or read: the file's line (1-based, 0 when not
 /// known), the element and what is wrong.

@@ -35,6 +35,9 @@ pub struct MeasuredCharacteristic {
     pub texts: BTreeMap<String, String>,
 }
 
+/// A measured point set: its points and, when written, their deviations.
+pub type PointSet = (Vec<Vector3<f64>>, Option<Vec<f64>>);
+
 /// What a results document says.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -46,7 +49,7 @@ pub struct QifResults {
     /// The characteristic measurements in document order.
     pub characteristics: Vec<MeasuredCharacteristic>,
     /// The measured point sets by id, each with its points and deviations (if any).
-    pub point_sets: BTreeMap<u64, (Vec<Vector3<f64>>, Option<Vec<f64>>)>,
+    pub point_sets: BTreeMap<u64, PointSet>,
     /// The attributes of the measurement results (`cas.status`, `cas.algorithm`, …).
     pub attributes: BTreeMap<String, String>,
 }
