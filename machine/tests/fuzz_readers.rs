@@ -1,5 +1,6 @@
 //! Mutation fuzzing of every reader through `cas` itself (in-process, `machine::cli::run`): the
-//! model JSON, the points CSV, the pose JSON and the G-code and CL programs. Each target starts
+//! model JSON, the points CSV, the pose JSON, the G-code and CL programs, the GD&T specification
+//! (JSON and QIF) and the QIF results reader. Each target starts
 //! from valid files, mutates them (bytes flipped, inserted or deleted, lines repeated, dropped or
 //! swapped, numbers replaced by extreme values: 1e308, 01e308, -0, 1e-320, NaN, inf, 20 nines,
 //! tokens cut), runs the subcommand, and requires: no panic, an exit status of 0, 2 or 3, and for
@@ -426,6 +427,26 @@ fn gdt_spec_and_points_readers() {
     campaign("gdt spec", &spec, &sp, &args, &mut rng);
     std::fs::write(&sp, &spec).unwrap();
     campaign("gdt points", &csv, &p, &args, &mut rng);
+    // The QIF document of the seed run, mutated, as the specification (`--spec X.qif`).
+    std::fs::write(&p, &csv).unwrap();
+    let q = d.join("spec.qif");
+    let mut with_qif = args.clone();
+    with_qif.extend(["--qif".to_string(), q.to_str().unwrap().to_string()]);
+    let code = machine::cli::run(with_qif, &mut Vec::new(), &mut Vec::new());
+    assert!(
+        code == 0 || code == 3,
+        "the seed writes its QIF: exit {code}"
+    );
+    let qif = std::fs::read_to_string(&q).unwrap();
+    let mut qif_args = args.clone();
+    let at = qif_args.iter().position(|a| a == "--spec").unwrap() + 1;
+    qif_args[at] = q.to_str().unwrap().to_string();
+    let code = machine::cli::run(qif_args.iter().cloned(), &mut Vec::new(), &mut Vec::new());
+    assert!(
+        code == 0 || code == 3,
+        "the seed QIF runs as the specification: exit {code}"
+    );
+    campaign("gdt qif spec", &qif, &q, &qif_args, &mut rng);
 }
 
 #[test]

@@ -1,6 +1,7 @@
-//! `cas gdt --model M --points P.csv [--spec SPEC.json] [--json]`: the datum reference frame and
-//! a result per control of a GD&T specification ([`tolerance::gdt`]); the specification is
-//! `SPEC.json` or the `gdt` section of the model file, or, for a STEP model without either,
+//! `cas gdt --model M --points P.csv [--spec SPEC.json|PART.qif] [--json] [--qif OUT.qif]`: the
+//! datum reference frame and a result per control of a GD&T specification ([`tolerance::gdt`]);
+//! the specification is `SPEC.json`, a QIF document's characteristics
+//! ([`crate::qif::read_drawing`]), or the `gdt` section of the model file, or, for a STEP model without either,
 //! the drawing's own GD&T: its AP242 semantic PMI (`Spec::from_pmi`), evaluated for the faces
 //! measured, with the tolerances not evaluated listed and why (JSON `not_evaluated`). Exit status (after printing): 3 when a
 //! control fails, 4 when a feature's fit did not converge (its control fails closed), 2 for a
@@ -21,8 +22,9 @@ pub struct Args {
     #[command(flatten)]
     input: super::args::Inputs,
     /// The specification, a JSON file: {"datums": {...}, "controls": [...]} (the format in the
-    /// tolerance crate's gdt docs); without it, the model JSON's (or the STEP sidecar's) "gdt"
-    /// section, or a STEP file's own GD&T (its AP242 semantic PMI).
+    /// tolerance crate's gdt docs), or a QIF 3.0 document (.qif: its datums and
+    /// characteristics); without it, the model JSON's (or the STEP sidecar's) "gdt" section,
+    /// or a STEP file's own GD&T (its AP242 semantic PMI).
     #[arg(long)]
     spec: Option<String>,
     /// Print exactly one JSON object on stdout.
@@ -76,14 +78,60 @@ fn sidecar_has_gdt(model: &str) -> bool {
         .is_some_and(|v| v.get("gdt").is_some())
 }
 
+/// Whether a specification file is a QIF document (by its extension, or its first element).
+fn is_qif(path: &str) -> bool {
+    let ext = std::path::Path::new(path)
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    ext.as_deref() == Some("qif")
+        || std::fs::read(path).is_ok_and(|b| {
+            let head = String::from_utf8_lossy(&b[..b.len().min(512)]).to_string();
+            head.contains("<QIFDocument")
+        })
+}
+
+/// A QIF document's datums and characteristics as the drawing ([`crate::qif::read_drawing`]):
+/// the specification of what is evaluated, with what is not (and why).
+fn qif_spec(path: &str, model: &surfaces::Model, names: &[String]) -> Result<Source, Failure> {
+    let text = read_file(path)?;
+    let pmi = crate::qif::read_drawing(&text, path, &crate::qif::FaceNames::new(model, names))
+        .map_err(|e| Failure::input(format!("{path}: {e}")))?;
+    if pmi.tolerances.is_empty() && pmi.dimensions.is_empty() {
+        return Err(Failure::input(format!(
+            "{path}: the QIF document has no characteristic on a face of the model{}",
+            pmi.unmapped
+                .first()
+                .map(|u| format!(
+                    " ({} of them not mapped, e.g. {})",
+                    pmi.unmapped.len(),
+                    u.reason
+                ))
+                .unwrap_or_default()
+        )));
+    }
+    let (spec, mut skipped) = Spec::from_pmi(&pmi, model);
+    skipped.extend(pmi.unmapped.iter().map(|u| {
+        NotEvaluated::new(
+            u.reason.split(':').next().unwrap_or(""),
+            format!("{} (QIF line {})", u.reason, u.line),
+        )
+    }));
+    Ok(Source::Drawing(spec, skipped))
+}
+
 /// Reads the specification: a file, or the model file's `gdt` section, or (a STEP model
 /// without either) the file's PMI.
 fn load_spec(
     a: &Args,
     pmi: Option<&surfaces::step::Pmi>,
     model: &surfaces::Model,
+    names: &[String],
 ) -> Result<Source, Failure> {
     if let Some(p) = &a.spec {
+        if is_qif(p) {
+            return qif_spec(p, model, names);
+        }
         return Ok(Source::Written(crate::io::parse_spec(
             &read_file(p)?,
             p,
@@ -122,11 +170,13 @@ fn load_spec(
 pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
     let options = import_options(a.input.solid.as_deref(), a.input.skip_unsupported);
     // A STEP model without a written specification: its own PMI.
-    let drawing = a.spec.is_none()
-        && crate::io::step::is_step(&a.input.model)
-        && std::path::Path::new(&a.input.model).exists()
-        && !sidecar_has_gdt(&a.input.model);
-    let (model, pmi) = if drawing {
+    let step =
+        crate::io::step::is_step(&a.input.model) && std::path::Path::new(&a.input.model).exists();
+    let drawing = a.spec.is_none() && step && !sidecar_has_gdt(&a.input.model);
+    // A QIF specification finds its faces by the STEP file's face names.
+    let qif = a.spec.as_deref().is_some_and(is_qif);
+    let mut names = Vec::new();
+    let (model, pmi) = if drawing || (qif && step) {
         let imported = load_step(&a.input.model, &options)?;
         for k in &imported.skipped {
             eprintln!("cas: skipped: {k}");
@@ -134,12 +184,17 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         for w in &imported.warnings {
             eprintln!("cas: warning: {}: {w}", a.input.model);
         }
-        crate::io::step::valid_pmi(&a.input.model, &imported.pmi)?;
-        (imported.model, Some(imported.pmi))
+        names = imported.names.clone();
+        if qif {
+            (imported.model, None)
+        } else {
+            crate::io::step::valid_pmi(&a.input.model, &imported.pmi)?;
+            (imported.model, Some(imported.pmi))
+        }
     } else {
         (load_model(&a.input.model, &options)?, None)
     };
-    let source = load_spec(&a, pmi.as_ref(), &model)?;
+    let source = load_spec(&a, pmi.as_ref(), &model, &names)?;
     let points = load_points(&a.input.points)?;
     let mut not_evaluated = Vec::new();
     let r = match &source {

@@ -1,4 +1,6 @@
-//! QIF 3.0 (ANSI/DMSC QIF 3.0, ISO 23952:2020) results out: one `QIFDocument` per run of
+//! QIF 3.0 (ANSI/DMSC QIF 3.0, ISO 23952:2020) in and out. In: a QIF document's datums and
+//! characteristics as the drawing's GD&T ([`read_drawing`], `cas gdt --spec PART.qif`); a
+//! results document's values ([`read_results`]). Out: one `QIFDocument` per run of
 //! `cas gdt`, `cas localize`, `cas deviations`, `cas fit` (`--qif FILE`) and `cas demo`
 //! (`results.qif` beside its report), for the CMM suites, SPC systems and PLM that read QIF.
 //!
@@ -32,11 +34,13 @@
 
 mod characteristics;
 mod document;
+mod drawing;
 mod features;
 mod read;
 mod xml;
 
 pub use document::{write, Inspection};
+pub use drawing::{read_drawing, FaceNames};
 pub use read::{read_results, MeasuredCharacteristic, PointSet, QifResults};
 
 /// Why a QIF document could not be written or read: the file's line (1-based, 0 when not

@@ -59,21 +59,96 @@ fn line(doc: &Document<'_>, n: Node<'_, '_>) -> u32 {
     doc.text_pos_at(n.range().start).row
 }
 
-struct Reader<'a, 'i> {
+/// Parses a document's XML; the error names the line and column.
+pub(super) fn parse<'i>(text: &'i str, file: &str) -> Result<Document<'i>, QifError> {
+    Document::parse(text.trim_start_matches('\u{feff}'))
+        .map_err(|e| QifError::new(e.pos().row, file, format!("not well-formed XML: {e}")))
+}
+
+/// A parsed QIF document with its elements by id.
+pub(super) struct Reader<'a, 'i> {
     doc: &'a Document<'i>,
+    by_id: HashMap<u64, Node<'a, 'i>>,
 }
 
 impl<'a, 'i> Reader<'a, 'i> {
-    fn fail(&self, n: Node<'a, 'i>, message: impl Into<String>) -> QifError {
+    /// The reader of `doc`: its root must be `QIFDocument`, its ids unique positive integers.
+    pub(super) fn new(doc: &'a Document<'i>) -> Result<Self, QifError> {
+        let mut r = Self {
+            doc,
+            by_id: HashMap::new(),
+        };
+        let root = doc.root_element();
+        if root.tag_name().name() != "QIFDocument" {
+            return Err(r.fail(
+                root,
+                "the root element is not <QIFDocument>: this is not a QIF 3.0 file",
+            ));
+        }
+        for n in root.descendants().filter(|n| n.is_element()) {
+            if let Some(v) = n.attribute("id") {
+                let id = v.parse().map_err(|_| {
+                    r.fail(n, format!("id '{v}' is not a QIF id (a positive integer)"))
+                })?;
+                if r.by_id.insert(id, n).is_some() {
+                    return Err(r.fail(n, format!("id {id} is used twice")));
+                }
+            }
+        }
+        Ok(r)
+    }
+
+    /// The root element.
+    pub(super) fn root(&self) -> Node<'a, 'i> {
+        self.doc.root_element()
+    }
+
+    /// The element with `id` (referred to from `from`).
+    pub(super) fn find(&self, from: Node<'a, 'i>, id: u64) -> Result<Node<'a, 'i>, QifError> {
+        self.by_id.get(&id).copied().ok_or_else(|| {
+            self.fail(
+                from,
+                format!("refers to id {id}, which the document does not have"),
+            )
+        })
+    }
+
+    /// The element that the child `<tag>` of `n` refers to.
+    pub(super) fn follow(&self, n: Node<'a, 'i>, tag: &str) -> Result<Node<'a, 'i>, QifError> {
+        let c = self.need(n, tag)?;
+        self.find(c, self.id(c)?)
+    }
+
+    /// The ids listed in the child `<tag>` of `n` (`<tag n="k"><Id>…</Id>…</tag>`), none when
+    /// it is absent.
+    pub(super) fn id_list(&self, n: Node<'a, 'i>, tag: &str) -> Result<Vec<u64>, QifError> {
+        match self.child(n, tag) {
+            None => Ok(Vec::new()),
+            Some(l) => l
+                .children()
+                .filter(|c| c.is_element())
+                .map(|c| self.id(c))
+                .collect(),
+        }
+    }
+
+    /// The elements `e` of `from` (descendants, document order) with tag `tag`.
+    pub(super) fn all(&self, tag: &'static str) -> impl Iterator<Item = Node<'a, 'i>> + '_ {
+        self.root()
+            .descendants()
+            .filter(move |n| n.is_element() && n.tag_name().name() == tag)
+    }
+
+    pub(super) fn fail(&self, n: Node<'a, 'i>, message: impl Into<String>) -> QifError {
         QifError::new(line(self.doc, n), n.tag_name().name(), message)
     }
 
-    fn child(&self, n: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
+    pub(super) fn child(&self, n: Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
         n.children()
             .find(|c| c.is_element() && c.tag_name().name() == tag)
     }
 
-    fn need(&self, n: Node<'a, 'i>, tag: &str) -> Result<Node<'a, 'i>, QifError> {
+    pub(super) fn need(&self, n: Node<'a, 'i>, tag: &str) -> Result<Node<'a, 'i>, QifError> {
         self.child(n, tag).ok_or_else(|| {
             self.fail(
                 n,
@@ -82,11 +157,11 @@ impl<'a, 'i> Reader<'a, 'i> {
         })
     }
 
-    fn text(&self, n: Node<'a, 'i>) -> &'a str {
+    pub(super) fn text(&self, n: Node<'a, 'i>) -> &'a str {
         n.text().unwrap_or("").trim()
     }
 
-    fn number(&self, n: Node<'a, 'i>) -> Result<f64, QifError> {
+    pub(super) fn number(&self, n: Node<'a, 'i>) -> Result<f64, QifError> {
         let t = self.text(n);
         t.parse::<f64>()
             .ok()
@@ -94,7 +169,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             .ok_or_else(|| self.fail(n, format!("'{t}' is not a finite number")))
     }
 
-    fn numbers(&self, n: Node<'a, 'i>) -> Result<Vec<f64>, QifError> {
+    pub(super) fn numbers(&self, n: Node<'a, 'i>) -> Result<Vec<f64>, QifError> {
         self.text(n)
             .split_ascii_whitespace()
             .map(|t| {
@@ -106,7 +181,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             .collect()
     }
 
-    fn vector(&self, n: Node<'a, 'i>) -> Result<Vector3<f64>, QifError> {
+    pub(super) fn vector(&self, n: Node<'a, 'i>) -> Result<Vector3<f64>, QifError> {
         match self.numbers(n)?.as_slice() {
             [a, b, c] => Ok(Vector3::new(*a, *b, *c)),
             v => Err(self.fail(
@@ -116,13 +191,13 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
     }
 
-    fn id(&self, n: Node<'a, 'i>) -> Result<u64, QifError> {
+    pub(super) fn id(&self, n: Node<'a, 'i>) -> Result<u64, QifError> {
         let t = self.text(n);
         t.parse()
             .map_err(|_| self.fail(n, format!("'{t}' is not a QIF id (a positive integer)")))
     }
 
-    fn optional(&self, n: Node<'a, 'i>, tag: &str) -> Result<Option<f64>, QifError> {
+    pub(super) fn optional(&self, n: Node<'a, 'i>, tag: &str) -> Result<Option<f64>, QifError> {
         self.child(n, tag).map(|c| self.number(c)).transpose()
     }
 }
@@ -131,35 +206,9 @@ impl<'a, 'i> Reader<'a, 'i> {
 /// (the line and column), a root that is not `QIFDocument`, a required part missing, a number
 /// that is not finite, a reference to an id the document does not have.
 pub fn read_results(text: &str, file: &str) -> Result<QifResults, QifError> {
-    let doc = Document::parse(text.trim_start_matches('\u{feff}'))
-        .map_err(|e| QifError::new(e.pos().row, file, format!("not well-formed XML: {e}")))?;
-    let r = Reader { doc: &doc };
-    let root = doc.root_element();
-    if root.tag_name().name() != "QIFDocument" {
-        return Err(r.fail(
-            root,
-            "the root element is not <QIFDocument>: this is not a QIF 3.0 file",
-        ));
-    }
-    let mut by_id: HashMap<u64, Node<'_, '_>> = HashMap::new();
-    for n in root.descendants().filter(|n| n.is_element()) {
-        if let Some(v) = n.attribute("id") {
-            let id = v
-                .parse()
-                .map_err(|_| r.fail(n, format!("id '{v}' is not a QIF id (a positive integer)")))?;
-            if by_id.insert(id, n).is_some() {
-                return Err(r.fail(n, format!("id {id} is used twice")));
-            }
-        }
-    }
-    let find = |from: Node<'_, '_>, id: u64| {
-        by_id.get(&id).copied().ok_or_else(|| {
-            r.fail(
-                from,
-                format!("refers to id {id}, which the document does not have"),
-            )
-        })
-    };
+    let doc = parse(text, file)?;
+    let r = Reader::new(&doc)?;
+    let root = r.root();
     let results = root
         .descendants()
         .find(|n| n.has_tag_name(("http://qifstandards.org/xsd/qif3", "MeasurementResults")))
@@ -225,16 +274,13 @@ pub fn read_results(text: &str, file: &str) -> Result<QifResults, QifError> {
                 .strip_suffix("CharacteristicMeasurement")
                 .unwrap_or(tag)
                 .to_string();
-            let item = find(m, r.id(r.need(m, "CharacteristicItemId")?)?)?;
+            let item = r.follow(m, "CharacteristicItemId")?;
             let name = r
                 .child(item, "Name")
                 .map(|n| r.text(n).to_string())
                 .unwrap_or_default();
-            let nominal = find(item, r.id(r.need(item, "CharacteristicNominalId")?)?)?;
-            let definition = find(
-                nominal,
-                r.id(r.need(nominal, "CharacteristicDefinitionId")?)?,
-            )?;
+            let nominal = r.follow(item, "CharacteristicNominalId")?;
+            let definition = r.follow(nominal, "CharacteristicDefinitionId")?;
             let (values, texts) = attributes(m)?;
             let st = r.need(m, "Status")?;
             characteristics.push(MeasuredCharacteristic {

@@ -116,6 +116,10 @@ pub struct Imported {
     pub model: Model,
     /// The STEP instance number of each face of the model, in order.
     pub instances: Vec<u64>,
+    /// The name of each face's ADVANCED_FACE as the file writes it (empty when it has none), in
+    /// order: the face's id when unique, and what other readings of the file (a QIF
+    /// document's face labels) name the face by.
+    pub names: Vec<String>,
     /// The STEP type of each face's surface, in order (PLANE, CYLINDRICAL_SURFACE, …).
     pub surface_types: Vec<String>,
     /// The area of each face (mm²), in order: Green's theorem over its loops in the parameter
@@ -266,6 +270,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
     }
     let mut out = Vec::new();
     let mut instances = Vec::new();
+    let mut face_names = Vec::new();
     let mut types = Vec::new();
     let mut areas = Vec::new();
     let mut skipped = Vec::new();
@@ -325,7 +330,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         .par_iter()
         .map(|(r, f, p, unique)| face(r, *f, p, unique))
         .collect();
-    for ((_, f, _, _), res) in jobs.iter().zip(read) {
+    for ((_, f, p, _), res) in jobs.iter().zip(read) {
         match res {
             Ok(read) => {
                 let id = read.face.id().to_string();
@@ -338,6 +343,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
                 edge_uses += read.edges.1;
                 out.push(read.face);
                 instances.push(*f);
+                face_names.push(p.first().and_then(Value::as_str).unwrap_or("").to_string());
                 types.push(read.surface_type);
                 areas.push(read.area);
             }
@@ -357,6 +363,7 @@ pub fn import(x: &Exchange, name: &str, options: &ImportOptions) -> Result<Impor
         pmi,
         model,
         instances,
+        names: face_names,
         surface_types: types,
         areas,
         skipped,

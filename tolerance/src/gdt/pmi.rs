@@ -58,7 +58,8 @@ pub struct NotEvaluated {
 }
 
 impl NotEvaluated {
-    fn new(id: &str, reason: impl Into<String>) -> Self {
+    /// The tolerance `id`, not evaluated because of `reason`.
+    pub fn new(id: &str, reason: impl Into<String>) -> Self {
         Self {
             id: id.to_string(),
             reason: reason.into(),

@@ -146,6 +146,127 @@ impl Unmapped {
 
 /// Why a tolerance or dimension names no face: its aspect names no geometry, or only
 /// construction geometry that lies on no face.
+impl Pmi {
+    /// A drawing read from another source than a STEP file (a QIF document's characteristics):
+    /// its datums, tolerances and dimensions on the faces of a model.
+    pub fn new(
+        datums: Vec<PmiDatum>,
+        tolerances: Vec<PmiTolerance>,
+        dimensions: Vec<PmiDimension>,
+    ) -> Self {
+        Self {
+            datums,
+            tolerances,
+            dimensions,
+            unmapped: Vec::new(),
+            invalid: Vec::new(),
+        }
+    }
+
+    /// With these entries that could not be mapped.
+    pub fn with_unmapped(mut self, unmapped: Vec<Unmapped>) -> Self {
+        self.unmapped = unmapped;
+        self
+    }
+}
+
+impl PmiDatum {
+    /// A datum on `faces` (no targets); `instance` is where the source defines it.
+    pub fn new(label: &str, faces: Vec<String>, instance: u64) -> Self {
+        Self {
+            label: label.into(),
+            faces,
+            targets: 0,
+            instance,
+        }
+    }
+}
+
+impl PmiTolerance {
+    /// A tolerance of `characteristic` (the names of [`PmiTolerance::characteristic`]) with
+    /// its value, datum references as written (`A`, `B(M)`, `A-B`) and faces; zone `width`,
+    /// no modifiers. `entity` and `instance` say where the source defines it.
+    pub fn new(
+        id: &str,
+        characteristic: &'static str,
+        value: f64,
+        datums: Vec<String>,
+        faces: Vec<String>,
+        entity: &str,
+        instance: u64,
+    ) -> Self {
+        Self {
+            id: id.into(),
+            characteristic,
+            value,
+            zone: "width".into(),
+            modifiers: Vec::new(),
+            datums,
+            faces,
+            displacement: None,
+            projected_length: None,
+            per_unit: Vec::new(),
+            maximum: None,
+            composite_of: None,
+            entity: entity.into(),
+            instance,
+        }
+    }
+
+    /// With this zone form (`width`, `diameter`, `spherical_diameter`).
+    pub fn with_zone(mut self, zone: &str) -> Self {
+        self.zone = zone.into();
+        self
+    }
+
+    /// With these modifiers (`mmc`, `lmc`, `all_around`, …).
+    pub fn with_modifiers(mut self, modifiers: Vec<String>) -> Self {
+        self.modifiers = modifiers;
+        self
+    }
+}
+
+impl PmiDimension {
+    /// A dimension of `kind` (`diameter`, `radius`, `linear_distance`, `angular_size`, …)
+    /// with its nominal and deviations in `unit` (`mm` or `deg`) on `faces`; `entity` and
+    /// `instance` say where the source defines it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        id: &str,
+        kind: &str,
+        (nominal, plus, minus): (Option<f64>, Option<f64>, Option<f64>),
+        unit: &'static str,
+        faces: Vec<String>,
+        entity: &str,
+        instance: u64,
+    ) -> Self {
+        Self {
+            id: id.into(),
+            kind: kind.into(),
+            nominal,
+            plus,
+            minus,
+            fit: None,
+            unit,
+            faces,
+            entity: entity.into(),
+            instance,
+        }
+    }
+}
+
+impl Unmapped {
+    /// An entry of `entity` (at `instance`, `line` of its file) not mapped, and why.
+    pub fn new(instance: u64, line: usize, entity: &str, reason: impl Into<String>) -> Self {
+        Self {
+            instance,
+            line,
+            entity: entity.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
 pub(super) fn no_face(what: &str, aspect: Option<u64>, construction: &BTreeSet<String>) -> String {
     let at = aspect.map_or(String::new(), |a| format!(" #{a}"));
     if construction.is_empty() {
