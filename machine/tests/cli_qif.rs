@@ -2,8 +2,8 @@
 //! against the QIF 3.0 schema with libxml2's `xmllint` (which enforces the schema's key and
 //! keyref constraints: a reference to an id of the wrong kind fails; the test shows it on a
 //! broken copy), for the demo, a labelled localization with bounds, a GD&T evaluation with
-//! datums, an MMC bonus and a failed control, a face tolerance of `cas deviations`, and element
-//! fits of each kind. The values and verdicts read back from the file equal `cas --json`'s to
+//! datums, an MMC bonus and a failed control, a face tolerance of `cas deviations`, `cas
+//! report`, and element fits of each kind. The values and verdicts read back from the file equal `cas --json`'s to
 //! the last bit; ids are unique and the same across runs; an inch model writes inches.
 //!
 //! The schema (QIF 3.0, Boost licence) is kept in `tests/qif/schema` with W3C's XML-signature
@@ -416,6 +416,29 @@ fn localization_deviations_demo_and_fits_validate() {
         assert_eq!(m.status == "PASS", f["within_tolerance"].as_bool().unwrap());
     }
 
+    // cas report at that pose.
+    let rq = p.with_file_name("report.qif");
+    let out = cas(&[
+        "report",
+        "--model",
+        "bracket",
+        "--points",
+        p.to_str().unwrap(),
+        "--transform",
+        pose_file.to_str().unwrap(),
+        "--out",
+        p.with_file_name("report.html").to_str().unwrap(),
+        "--qif",
+        rq.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let (_, rr) = read(&rq);
+    same(
+        rr.pose.unwrap().to_homogeneous()[(0, 3)],
+        &j["transform"][0][3],
+        "report pose",
+    );
+
     // The demo writes results.qif beside its report.
     let demo = p.with_file_name("demo");
     let out = cas(&["demo", "--out", demo.to_str().unwrap()]);
@@ -465,7 +488,7 @@ fn localization_deviations_demo_and_fits_validate() {
         same(written.parse::<f64>().unwrap(), &json!(form), kind);
         fits.push(q);
     }
-    let mut all: Vec<&Path> = vec![&lq, &dq, &demo_qif];
+    let mut all: Vec<&Path> = vec![&lq, &dq, &rq, &demo_qif];
     all.extend(fits.iter().map(PathBuf::as_path));
     validates(&all);
 }
@@ -505,4 +528,60 @@ fn element_points(kind: &str) -> String {
         s += &format!("{:?} {:?} {:?}\n", p.x, p.y, p.z);
     }
     s
+}
+
+#[test]
+fn the_element_list_is_the_schemas() {
+    // machine/src/qif/elements.txt (the names a QIF document may use; a misspelled element is
+    // refused) against every xs:element name of the schema's files.
+    let mut names = std::collections::BTreeSet::new();
+    for dir in ["QIFApplications", "QIFLibrary"] {
+        let d = PathBuf::from(in_repo(&format!("machine/tests/qif/schema/{dir}")));
+        for f in std::fs::read_dir(d).unwrap() {
+            let f = f.unwrap().path();
+            if f.extension().and_then(|e| e.to_str()) != Some("xsd")
+                || f.to_string_lossy().contains("xmldsig")
+            {
+                continue;
+            }
+            let text = std::fs::read_to_string(&f).unwrap();
+            let doc = roxmltree::Document::parse(&text).unwrap();
+            for n in doc.descendants().filter(|n| n.has_tag_name("element")) {
+                if let Some(name) = n.attribute("name") {
+                    names.insert(name.to_string());
+                }
+            }
+        }
+    }
+    let listed: std::collections::BTreeSet<String> =
+        std::fs::read_to_string(in_repo("machine/src/qif/elements.txt"))
+            .unwrap()
+            .lines()
+            .map(str::to_string)
+            .collect();
+    assert_eq!(listed, names);
+    let sorted: Vec<String> = listed.iter().cloned().collect();
+    let file: Vec<String> = std::fs::read_to_string(in_repo("machine/src/qif/elements.txt"))
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    assert_eq!(file, sorted, "sorted (the reader searches it by bisection)");
+}
+
+#[test]
+fn a_misspelled_element_is_refused_with_its_line() {
+    let (_, _, q) = gdt("mm");
+    let text = std::fs::read_to_string(&q).unwrap();
+    let bad = text
+        .replacen("<ToleranceValue>", "<ToleranceValu>", 1)
+        .replacen("</ToleranceValue>", "</ToleranceValu>", 1);
+    let line = bad
+        .lines()
+        .position(|l| l.contains("<ToleranceValu>"))
+        .unwrap() as u32
+        + 1;
+    let e = read_results(&bad, "bad.qif").unwrap_err();
+    assert_eq!((e.line, e.element.as_str()), (line, "ToleranceValu"), "{e}");
+    assert!(e.message.contains("not an element of QIF"), "{e}");
 }

@@ -35,6 +35,10 @@ pub struct Args {
     /// A GD&T specification to evaluate and show (as `cas gdt --spec`).
     #[arg(long)]
     spec: Option<String>,
+    /// Also write the results as a QIF 3.0 document (the points at their faces, the pose, the
+    /// GD&T results of --spec).
+    #[arg(long, value_name = "FILE")]
+    qif: Option<String>,
 }
 
 /// Runs `cas report`.
@@ -82,13 +86,31 @@ pub fn run(a: Args, io: &mut Streams<'_>) -> Result<u8, Failure> {
         ("transform", a.transform.clone()),
         ("confidence", a.confidence.to_string()),
     ];
-    let (gdt, sizes) = match &a.spec {
+    let evaluated = match &a.spec {
         Some(path) => {
             let spec = crate::io::files::read_spec(path)?;
             let r = tolerance::gdt::evaluate(problem.model(), &points, &spec)
                 .map_err(|e| Failure::input(e.to_string()))?;
-            (r.controls, r.sizes)
+            Some((spec, r))
         }
+        None => None,
+    };
+    if let Some(out) = &a.qif {
+        let model = problem.model();
+        let mut ins = crate::qif::Inspection::new("cas report")
+            .with_model(model, &a.input.model)
+            .with_points(
+                points.iter().map(|m| m.point).collect(),
+                super::qif::face_indices(model, &points),
+            )
+            .with_pose(pose);
+        if let Some((spec, r)) = &evaluated {
+            ins = ins.with_gdt(spec, r);
+        }
+        super::qif::write_file(out, &ins)?;
+    }
+    let (gdt, sizes) = match evaluated {
+        Some((_, r)) => (r.controls, r.sizes),
         None => (Vec::new(), Vec::new()),
     };
     write_page(

@@ -59,6 +59,22 @@ fn line(doc: &Document<'_>, n: Node<'_, '_>) -> u32 {
     doc.text_pos_at(n.range().start).row
 }
 
+/// The names of the elements QIF 3.0 declares (every `xs:element name` of its schema, sorted;
+/// the test `cli_qif` checks the list against the schema).
+const ELEMENTS: &str = include_str!("elements.txt");
+
+/// Whether QIF 3.0 declares an element of this name.
+fn declared(name: &str) -> bool {
+    static SORTED: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    SORTED
+        .get_or_init(|| ELEMENTS.lines().collect())
+        .binary_search(&name)
+        .is_ok()
+}
+
+/// The QIF namespace.
+const QIF: &str = "http://qifstandards.org/xsd/qif3";
+
 /// Parses a document's XML; the error names the line and column.
 pub(super) fn parse<'i>(text: &'i str, file: &str) -> Result<Document<'i>, QifError> {
     Document::parse(text.trim_start_matches('\u{feff}'))
@@ -86,6 +102,14 @@ impl<'a, 'i> Reader<'a, 'i> {
             ));
         }
         for n in root.descendants().filter(|n| n.is_element()) {
+            // A misspelled element is an error, not something silently passed over.
+            let ns = n.tag_name().namespace();
+            if (ns.is_none() || ns == Some(QIF)) && !declared(n.tag_name().name()) {
+                return Err(r.fail(
+                    n,
+                    "is not an element of QIF 3.0 (misspelled? the schema declares no element of this name)",
+                ));
+            }
             if let Some(v) = n.attribute("id") {
                 let id = v.parse().map_err(|_| {
                     r.fail(n, format!("id '{v}' is not a QIF id (a positive integer)"))
