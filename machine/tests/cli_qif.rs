@@ -18,7 +18,7 @@
 //! (`PlaneFeatureItem` for `FeatureItem`); xmllint collects them and catches a wrong reference.
 
 mod common;
-use common::{cas, cas_exit_json, in_repo, points_csv, temp};
+use common::{cas, cas_exit_json, in_repo, points_csv, temp, validates, xmllint_on};
 use lie::random::Rng;
 use lie::SE3;
 use machine::qif::read_results;
@@ -26,68 +26,6 @@ use nalgebra::Vector3;
 use serde_json::{json, Value};
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-/// The xmllint binary, or None (then the validation is skipped, unless required).
-fn xmllint() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("XMLLINT") {
-        return Some(PathBuf::from(p));
-    }
-    let found = Command::new("xmllint").arg("--version").output().is_ok();
-    if found {
-        Some(PathBuf::from("xmllint"))
-    } else {
-        assert!(
-            std::env::var_os("CAS_REQUIRE_XMLLINT").is_none(),
-            "CAS_REQUIRE_XMLLINT is set but no xmllint was found (apt-get install libxml2-utils)"
-        );
-        eprintln!("SKIPPED the QIF schema validation: no xmllint (install Debian's libxml2-utils, or set XMLLINT=/path)");
-        None
-    }
-}
-
-/// Runs xmllint on `files` against the QIF 3.0 schema: (success, its messages).
-fn xmllint_on(files: &[&Path]) -> Option<(bool, String)> {
-    let lint = xmllint()?;
-    let schema = PathBuf::from(in_repo("machine/tests/qif/schema"));
-    let dsig = schema.join("xmldsig-core-schema.xsd");
-    let catalog = temp(
-        "catalog.xml",
-        &format!(
-            r#"<?xml version="1.0"?>
-<catalog xmlns="urn:oasis:names:tc:entity:xmlns:xml:catalog">
-  <system systemId="http://www.w3.org/TR/2002/REC-xmldsig-core-20020212/xmldsig-core-schema.xsd" uri="file://{0}"/>
-  <uri name="http://www.w3.org/TR/2002/REC-xmldsig-core-20020212/xmldsig-core-schema.xsd" uri="file://{0}"/>
-</catalog>
-"#,
-            dsig.display()
-        ),
-    );
-    let out = Command::new(lint)
-        .env("XML_CATALOG_FILES", &catalog)
-        .args(["--nonet", "--noout", "--schema"])
-        .arg(schema.join("QIFApplications/QIFDocument.xsd"))
-        .args(files)
-        .output()
-        .expect("run xmllint");
-    Some((
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    ))
-}
-
-/// Requires every file to validate.
-fn validates(files: &[&Path]) {
-    if let Some((ok, messages)) = xmllint_on(files) {
-        assert!(ok, "{messages}");
-        for f in files {
-            assert!(
-                messages.contains(&format!("{} validates", f.display())),
-                "{messages}"
-            );
-        }
-    }
-}
 
 /// A value read from QIF equals the JSON's to the last bit; one below 1e-7 in magnitude is
 /// written with 23 decimals (libxml2's decimals hold 24 digits), so within 5e-24.

@@ -7,7 +7,7 @@
 //! input exits 2 naming the line and element.
 
 mod common;
-use common::{cas, cas_exit_json, in_repo, nist_pmi, temp};
+use common::{cas, cas_exit_json, in_repo, nist_pmi, temp, validates};
 use serde_json::{json, Value};
 use std::collections::BTreeSet;
 use std::f64::consts::TAU;
@@ -105,7 +105,33 @@ fn the_qif_reading_of_ctc01_has_the_tolerances_of_its_ap242_pmi() {
 #[test]
 fn cas_gdt_gives_the_same_results_from_the_qif_file_and_the_pmi() {
     let points = in_repo("docs/gdt/ctc01.csv");
-    let (c1, pmi) = cas_exit_json(&["gdt", "--model", &ctc01(), "--points", &points, "--json"]);
+    // The PMI run writes its QIF results too: they validate, and read back as the
+    // specification they came from (the faces by the model's ids this time).
+    let ours = temp("ctc01.qif", "");
+    let (c1, pmi) = cas_exit_json(&[
+        "gdt",
+        "--model",
+        &ctc01(),
+        "--points",
+        &points,
+        "--json",
+        "--qif",
+        ours.to_str().unwrap(),
+    ]);
+    validates(&[&ours]);
+    let (c0, back) = cas_exit_json(&[
+        "gdt",
+        "--model",
+        &ctc01(),
+        "--points",
+        &points,
+        "--spec",
+        ours.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(c0, c1);
+    assert_eq!(back["controls"], pmi["controls"]);
+    assert_eq!(back["sizes"], pmi["sizes"]);
     let (c2, qif) = cas_exit_json(&[
         "gdt",
         "--model",

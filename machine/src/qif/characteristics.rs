@@ -19,14 +19,16 @@ pub(super) struct CharacteristicIds {
 #[derive(Debug, Clone, PartialEq)]
 pub(super) enum Limits {
     /// A geometric tolerance: the zone, the material condition (features of size), the datum
-    /// reference frame (an index into the document's frames), a diametral zone (position of
-    /// an axis), and the basic angle of an angularity control (degrees).
+    /// reference frame (an index into the document's frames), the zone's shape, the basic
+    /// angle of an angularity control (degrees), and the part of a profile zone outside the
+    /// material when it is not equally disposed.
     Geometric {
         tolerance: f64,
         modifier: Option<Modifier>,
         frame: Option<usize>,
         zone: Zone,
         angle: Option<f64>,
+        outside: Option<f64>,
     },
     /// A size: the nominal and its deviations (limits nominal + plus, nominal − minus).
     Size { nominal: f64, plus: f64, minus: f64 },
@@ -106,6 +108,19 @@ fn orientation_or_location(qif: &str) -> bool {
     )
 }
 
+/// Whether the QIF measurement type has a `Bonus`.
+fn has_bonus(qif: &str) -> bool {
+    matches!(
+        qif,
+        "Flatness"
+            | "Straightness"
+            | "Parallelism"
+            | "Perpendicularity"
+            | "Angularity"
+            | "Position"
+    )
+}
+
 impl Characteristic {
     /// `CharacteristicDefinitions` entry; `frames` gives the QIF id of a frame index.
     pub fn write_definition(&self, x: &mut Xml, frames: &dyn Fn(usize) -> u64) {
@@ -130,20 +145,36 @@ impl Characteristic {
                 modifier,
                 frame,
                 zone,
+                outside,
                 ..
             } => {
                 x.leaf_num("ToleranceValue", *tolerance);
+                if let Some(o) = outside.filter(|_| self.qif == "SurfaceProfile") {
+                    // QIF's outer disposition: 0 inside the material … the tolerance outside.
+                    x.leaf_num("OuterDisposition", o);
+                }
                 if let Some(f) = frame {
                     x.leaf("DatumReferenceFrameId", &frames(*f).to_string());
                 }
-                if orientation_or_location(self.qif) {
+                if self.qif == "Straightness" {
+                    if modifier.is_some() {
+                        x.leaf("MaterialCondition", material(*modifier));
+                    }
+                    x.open("ZoneShape", &[]);
+                    x.empty(if *zone == Zone::Cylindrical {
+                        "DiametricalZone"
+                    } else {
+                        "NonDiametricalZone"
+                    });
+                    x.close();
+                } else if orientation_or_location(self.qif) {
                     x.leaf("MaterialCondition", material(*modifier));
                     x.open("ZoneShape", &[]);
                     match (self.qif, zone) {
                         ("Position", Zone::Cylindrical) => x.empty("DiametricalZone"),
                         ("Position", Zone::Spherical) => x.empty("SphericalZone"),
                         ("Position", Zone::Planar) => x.empty("NonDiametricalZone"),
-                        (_, Zone::Cylindrical) => x.empty("CylindricalZone"),
+                        (_, Zone::Cylindrical) => x.empty("DiametricalZone"),
                         _ => x.empty("PlanarZone"),
                     }
                     x.close();
@@ -226,7 +257,8 @@ impl Characteristic {
             x.leaf_num("MaxValue", hi);
             x.leaf_num("MinValue", lo);
         }
-        if let Some(b) = self.bonus {
+        // QIF has a bonus for the characteristics a material condition applies to.
+        if let Some(b) = self.bonus.filter(|_| has_bonus(self.qif)) {
             x.leaf_num("Bonus", b);
         }
         x.close();

@@ -2,9 +2,9 @@
 //! with their ids, then written in the schema's order.
 
 use super::characteristics::{qif_name, Characteristic, CharacteristicIds, Limits, Zone};
-use super::features::{ids, Feature};
+use super::error::QifError;
+use super::features::{ids, ConeNominal, Feature};
 use super::xml::Xml;
-use super::QifError;
 use lie::SE3;
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
@@ -236,7 +236,32 @@ impl Inspection<'_> {
         let deviations =
             (self.deviations.is_some() && deviations.len() == points.len()).then_some(deviations);
         let nominal = group_nominal(model, &faces);
-        features.push(Feature::of_faces(name, faces, nominal, points, deviations));
+        // A cone (one face, or faces of one cone) where the GD&T nominal sees a free form.
+        let cones: Vec<Option<ConeNominal>> = faces
+            .iter()
+            .map(|&f| ConeNominal::of(&model.faces()[f]))
+            .collect();
+        let cone = match (nominal, cones.first()) {
+            (Nominal::Other, Some(Some(c)))
+                if cones.iter().all(|k| {
+                    k.is_some_and(|k| {
+                        (k.direction - c.direction).norm() < 1e-9
+                            && (k.half_angle - c.half_angle).abs() < 1e-12
+                            && (k.point - c.point).cross(&c.direction).norm() < 1e-9 * model.size()
+                    })
+                }) =>
+            {
+                Some(*c)
+            }
+            _ => None,
+        };
+        features.push(Feature::of_faces(
+            name,
+            faces,
+            (nominal, cone),
+            points,
+            deviations,
+        ));
         features.len() - 1
     }
 
@@ -274,12 +299,13 @@ impl Inspection<'_> {
                 };
                 let nominal = features[f].nominal;
                 let zone = match (c.characteristic, nominal) {
-                    (_, Some(Nominal::Point { .. })) => Zone::Spherical,
+                    (Kind::Position, Some(Nominal::Point { .. })) => Zone::Spherical,
                     (
                         Kind::Position
                         | Kind::Parallelism
                         | Kind::Perpendicularity
-                        | Kind::Angularity,
+                        | Kind::Angularity
+                        | Kind::Straightness,
                         Some(Nominal::Axis { .. }),
                     ) => Zone::Cylindrical,
                     _ => Zone::Planar,
@@ -312,6 +338,7 @@ impl Inspection<'_> {
                         frame,
                         zone,
                         angle,
+                        outside: c.zone.map(|z| z.outside),
                     },
                     value: r.value,
                     range: None,
@@ -374,6 +401,7 @@ impl Inspection<'_> {
                         frame: None,
                         zone: Zone::Planar,
                         angle: None,
+                        outside: None,
                     },
                     value: z.zone,
                     range: None,
@@ -390,6 +418,7 @@ impl Inspection<'_> {
                 name: kind.as_str().to_string(),
                 faces: Vec::new(),
                 nominal: None,
+                cone: None,
                 points: points.clone(),
                 deviations: Some(fit.residuals.clone()).filter(|r| r.len() == points.len()),
                 actual: Some((fit.element, fit.form_error)),

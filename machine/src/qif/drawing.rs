@@ -15,8 +15,8 @@
 //! Units: lengths are converted from the document's primary linear unit to millimetres (the
 //! unit of an imported STEP model), angles from its (PMI) angular unit to degrees.
 
+use super::error::QifError;
 use super::read::{parse, Reader};
-use super::QifError;
 use roxmltree::Node;
 use std::collections::{BTreeMap, BTreeSet};
 use surfaces::step::pmi::{PmiDatum, PmiDimension, PmiTolerance, Unmapped};
@@ -320,11 +320,17 @@ pub fn read_drawing(text: &str, file: &str, faces: &FaceNames) -> Result<Pmi, Qi
                 Some(z) if z.tag_name().name() == "SphericalZone" => "spherical_diameter",
                 _ => "width",
             };
-            tolerances.push(
-                PmiTolerance::new(&id, characteristic, value, refs, fs, tag, qid(nominal))
-                    .with_zone(zone)
-                    .with_modifiers(modifiers),
-            );
+            let mut t = PmiTolerance::new(&id, characteristic, value, refs, fs, tag, qid(nominal))
+                .with_zone(zone)
+                .with_modifiers(modifiers);
+            // A profile zone not equally disposed: its outer part (OuterDisposition), or its
+            // centre's offset outward (ISO's UZ, UnequallyDisposedZone).
+            if let Some(o) = r.optional(def, "OuterDisposition")? {
+                t = t.with_displacement(o * mm);
+            } else if let Some(c) = r.optional(def, "UnequallyDisposedZone")? {
+                t = t.with_displacement(0.5 * value + c * mm);
+            }
+            tolerances.push(t);
         } else if let Some((kind, angle)) = dimensional(kind) {
             let scale = if angle { deg } else { mm };
             let nominal_value = r.optional(nominal, "TargetValue")?.map(|v| v * scale);

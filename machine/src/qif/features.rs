@@ -17,6 +17,54 @@ pub(super) struct FeatureIds {
     pub points: u64,
 }
 
+/// The nominal of a conical face: its axis (the point at the middle of the face's height),
+/// the half-angle, the diameter at that point, and whether it is a hole.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct ConeNominal {
+    pub point: Vector3<f64>,
+    pub direction: Vector3<f64>,
+    pub half_angle: f64,
+    pub diameter: f64,
+    pub internal: bool,
+}
+
+impl ConeNominal {
+    /// The nominal of `face` when it is a cone.
+    pub fn of(face: &surfaces::Face) -> Option<Self> {
+        let surfaces::AnySurface::Cone(c) = face.surface() else {
+            return None;
+        };
+        let g = face.placement();
+        let d = face.domain();
+        let mid = |i: &surfaces::Interval| {
+            if i.min.is_finite() && i.max.is_finite() {
+                0.5 * (i.min + i.max)
+            } else {
+                0.0
+            }
+        };
+        let (u, v) = (mid(&d.u), mid(&d.v));
+        let apex = g.act_point(&Vector3::zeros());
+        let mut direction = g.act_vector(&Vector3::z());
+        let p = face.point(u, v);
+        let mut h = (p - apex).dot(&direction);
+        // The axis points toward the wider end, as the cone's fitted element does.
+        if h < 0.0 {
+            direction = -direction;
+            h = -h;
+        }
+        let point = apex + direction * h;
+        let n = face.outward_normal(u, v)?;
+        Some(Self {
+            point,
+            direction,
+            half_angle: c.half_angle(),
+            diameter: 2.0 * (p - point).norm(),
+            internal: n.dot(&(p - point)) < 0.0,
+        })
+    }
+}
+
 /// One feature of the document.
 pub(super) struct Feature {
     /// Its name (`FeatureName`): the face ids joined by `+`, or the element's kind.
@@ -25,6 +73,8 @@ pub(super) struct Feature {
     pub faces: Vec<usize>,
     /// The nominal geometry (None without a model).
     pub nominal: Option<Nominal>,
+    /// A cone's nominal (the model's `Nominal` has no cones: it is `Other` then).
+    pub cone: Option<ConeNominal>,
     /// The measured points, model frame.
     pub points: Vec<Vector3<f64>>,
     /// Their signed deviations, when the run computed them.
@@ -62,6 +112,9 @@ fn element_type(e: &Element) -> &'static str {
 impl Feature {
     /// The QIF type name (`Plane`, `Cylinder`, …).
     pub fn qif_type(&self) -> &'static str {
+        if self.cone.is_some() {
+            return "Cone";
+        }
         match (&self.nominal, &self.actual) {
             (Some(n), _) => nominal_type(n),
             (None, Some((e, _))) => element_type(e),
@@ -75,7 +128,7 @@ impl Feature {
     pub fn of_faces(
         name: String,
         faces: Vec<usize>,
-        nominal: Nominal,
+        (nominal, cone): (Nominal, Option<ConeNominal>),
         points: Vec<Vector3<f64>>,
         deviations: Option<Vec<f64>>,
     ) -> Self {
@@ -83,6 +136,7 @@ impl Feature {
             Nominal::Plane { .. } => Some(ElementKind::Plane),
             Nominal::Axis { .. } => Some(ElementKind::Cylinder),
             Nominal::Point { .. } => Some(ElementKind::Sphere),
+            _ if cone.is_some() => Some(ElementKind::Cone),
             _ => None,
         };
         let actual = kind
@@ -93,6 +147,7 @@ impl Feature {
             name,
             faces,
             nominal: Some(nominal),
+            cone,
             points,
             deviations,
             actual,
@@ -103,6 +158,20 @@ impl Feature {
     /// `FeatureDefinitions` entry.
     pub fn write_definition(&self, x: &mut Xml) {
         let Some(n) = &self.nominal else { return };
+        if let Some(c) = &self.cone {
+            x.open(
+                "ConeFeatureDefinition",
+                &[("id", self.ids.definition.to_string())],
+            );
+            x.leaf(
+                "InternalExternal",
+                if c.internal { "INTERNAL" } else { "EXTERNAL" },
+            );
+            x.leaf_num("Diameter", c.diameter);
+            x.leaf_num("HalfAngle", c.half_angle.to_degrees());
+            x.close();
+            return;
+        }
         let tag = match n {
             Nominal::Plane { .. } => "PlaneFeatureDefinition",
             Nominal::Axis { .. } => "CylinderFeatureDefinition",
@@ -131,10 +200,11 @@ impl Feature {
     /// `FeatureNominals` entry; `entities` gives the QIF id of each model face's entity.
     pub fn write_nominal(&self, x: &mut Xml, entities: &dyn Fn(usize) -> u64) {
         let Some(n) = &self.nominal else { return };
-        let tag = match n {
-            Nominal::Plane { .. } => "PlaneFeatureNominal",
-            Nominal::Axis { .. } => "CylinderFeatureNominal",
-            Nominal::Point { .. } => "SphereFeatureNominal",
+        let tag = match (n, &self.cone) {
+            (_, Some(_)) => "ConeFeatureNominal",
+            (Nominal::Plane { .. }, _) => "PlaneFeatureNominal",
+            (Nominal::Axis { .. }, _) => "CylinderFeatureNominal",
+            (Nominal::Point { .. }, _) => "SphereFeatureNominal",
             _ => "OtherSurfaceFeatureNominal",
         };
         x.open(tag, &[("id", self.ids.nominal.to_string())]);
@@ -159,7 +229,14 @@ impl Feature {
                 x.close();
             }
             Nominal::Point { center, .. } => x.leaf_vec("Location", center),
-            _ => {}
+            _ => {
+                if let Some(c) = &self.cone {
+                    x.open("Axis", &[]);
+                    x.leaf_vec("AxisPoint", &c.point);
+                    x.leaf_vec("Direction", &c.direction);
+                    x.close();
+                }
+            }
         }
         x.close();
     }
@@ -173,6 +250,7 @@ impl Feature {
             "Plane" => "PlaneFeatureItem",
             "Cylinder" => "CylinderFeatureItem",
             "Sphere" => "SphereFeatureItem",
+            "Cone" => "ConeFeatureItem",
             _ => "OtherSurfaceFeatureItem",
         };
         x.open(tag, &[("id", self.ids.item.to_string())]);

@@ -3,7 +3,7 @@
 //! point sets. Every number is read with Rust's correctly rounded parser, so the values `cas`
 //! wrote come back to the last bit.
 
-use super::QifError;
+use super::error::QifError;
 use lie::{SE3, SO3};
 use nalgebra::{Matrix3, Vector3};
 use roxmltree::{Document, Node};

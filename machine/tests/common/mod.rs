@@ -158,3 +158,67 @@ pub fn pose_file(g: &lie::SE3<f64>) -> std::path::PathBuf {
         &serde_json::json!({"transform": machine::io::pose_json(g)}).to_string(),
     )
 }
+
+/// The xmllint binary, or None (then the validation is skipped, unless required).
+pub fn xmllint() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("XMLLINT") {
+        return Some(PathBuf::from(p));
+    }
+    let found = std::process::Command::new("xmllint")
+        .arg("--version")
+        .output()
+        .is_ok();
+    if found {
+        Some(PathBuf::from("xmllint"))
+    } else {
+        assert!(
+            std::env::var_os("CAS_REQUIRE_XMLLINT").is_none(),
+            "CAS_REQUIRE_XMLLINT is set but no xmllint was found (apt-get install libxml2-utils)"
+        );
+        eprintln!("SKIPPED the QIF schema validation: no xmllint (install Debian's libxml2-utils, or set XMLLINT=/path)");
+        None
+    }
+}
+
+/// Runs xmllint on `files` against the QIF 3.0 schema: (success, its messages).
+pub fn xmllint_on(files: &[&std::path::Path]) -> Option<(bool, String)> {
+    let lint = xmllint()?;
+    let schema = PathBuf::from(in_repo("machine/tests/qif/schema"));
+    let dsig = schema.join("xmldsig-core-schema.xsd");
+    let catalog = temp(
+        "catalog.xml",
+        &format!(
+            r#"<?xml version="1.0"?>
+<catalog xmlns="urn:oasis:names:tc:entity:xmlns:xml:catalog">
+  <system systemId="http://www.w3.org/TR/2002/REC-xmldsig-core-20020212/xmldsig-core-schema.xsd" uri="file://{0}"/>
+  <uri name="http://www.w3.org/TR/2002/REC-xmldsig-core-20020212/xmldsig-core-schema.xsd" uri="file://{0}"/>
+</catalog>
+"#,
+            dsig.display()
+        ),
+    );
+    let out = std::process::Command::new(lint)
+        .env("XML_CATALOG_FILES", &catalog)
+        .args(["--nonet", "--noout", "--schema"])
+        .arg(schema.join("QIFApplications/QIFDocument.xsd"))
+        .args(files)
+        .output()
+        .expect("run xmllint");
+    Some((
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    ))
+}
+
+/// Requires every file to validate.
+pub fn validates(files: &[&std::path::Path]) {
+    if let Some((ok, messages)) = xmllint_on(files) {
+        assert!(ok, "{messages}");
+        for f in files {
+            assert!(
+                messages.contains(&format!("{} validates", f.display())),
+                "{messages}"
+            );
+        }
+    }
+}

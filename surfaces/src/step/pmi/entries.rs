@@ -219,6 +219,12 @@ impl PmiTolerance {
         self
     }
 
+    /// An unequally disposed profile: `outside` of the zone lies outside the material.
+    pub fn with_displacement(mut self, outside: f64) -> Self {
+        self.displacement = Some(outside);
+        self
+    }
+
     /// With these modifiers (`mmc`, `lmc`, `all_around`, …).
     pub fn with_modifiers(mut self, modifiers: Vec<String>) -> Self {
         self.modifiers = modifiers;
