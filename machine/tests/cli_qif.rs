@@ -470,8 +470,9 @@ fn element_points(kind: &str) -> String {
 
 #[test]
 fn the_element_list_is_the_schemas() {
-    // machine/src/qif/elements.txt (the names a QIF document may use; a misspelled element is
-    // refused) against every xs:element name of the schema's files.
+    // machine/src/qif/children.txt (made by tests/qif/children.py from the schema: the
+    // elements a QIF document may use, each with what it may contain) names every
+    // xs:element of the schema's files, and nothing else.
     let mut names = std::collections::BTreeSet::new();
     for dir in ["QIFApplications", "QIFLibrary"] {
         let d = PathBuf::from(in_repo(&format!("machine/tests/qif/schema/{dir}")));
@@ -491,20 +492,47 @@ fn the_element_list_is_the_schemas() {
             }
         }
     }
-    let listed: std::collections::BTreeSet<String> =
-        std::fs::read_to_string(in_repo("machine/src/qif/elements.txt"))
-            .unwrap()
-            .lines()
-            .map(str::to_string)
-            .collect();
-    assert_eq!(listed, names);
-    let sorted: Vec<String> = listed.iter().cloned().collect();
-    let file: Vec<String> = std::fs::read_to_string(in_repo("machine/src/qif/elements.txt"))
-        .unwrap()
+    let text = std::fs::read_to_string(in_repo("machine/src/qif/children.txt")).unwrap();
+    let listed: std::collections::BTreeSet<String> = text
         .lines()
-        .map(str::to_string)
+        .map(|l| l.split(' ').next().unwrap().to_string())
         .collect();
-    assert_eq!(file, sorted, "sorted (the reader searches it by bisection)");
+    assert_eq!(listed, names);
+    // Both community samples (a results file and CTC 01's MBD file) use only what it allows.
+    let sample =
+        |f: &str| std::fs::read_to_string(in_repo(&format!("machine/tests/qif/{f}"))).unwrap();
+    let widget = read_results(&sample("WIDGET_QIF_RESULTS.QIF"), "widget").unwrap();
+    assert_eq!(
+        (widget.status.as_str(), widget.characteristics.len()),
+        ("FAIL", 42)
+    );
+    // CTC 01's MBD file has no results: refused for that reason only.
+    let e = read_results(&sample("nist_ctc_01_asme1_ap242.qif"), "ctc01").unwrap_err();
+    assert!(e.message.contains("no <MeasurementResults>"), "{e}");
+}
+
+#[test]
+fn a_misplaced_element_is_refused_with_its_line() {
+    let (_, _, q) = gdt("mm");
+    let text = std::fs::read_to_string(&q).unwrap();
+    // A tolerance value moved into a feature nominal.
+    let bad = text.replacen(
+        "<Location>",
+        "<ToleranceValue>1</ToleranceValue>\n<Location>",
+        1,
+    );
+    let line = bad
+        .lines()
+        .position(|l| l.contains("<ToleranceValue>1<"))
+        .unwrap() as u32
+        + 1;
+    let e = read_results(&bad, "bad.qif").unwrap_err();
+    assert_eq!(
+        (e.line, e.element.as_str()),
+        (line, "ToleranceValue"),
+        "{e}"
+    );
+    assert!(e.message.contains("cannot stand inside"), "{e}");
 }
 
 #[test]

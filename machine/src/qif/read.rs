@@ -59,17 +59,47 @@ fn line(doc: &Document<'_>, n: Node<'_, '_>) -> u32 {
     doc.text_pos_at(n.range().start).row
 }
 
-/// The names of the elements QIF 3.0 declares (every `xs:element name` of its schema, sorted;
-/// the test `cli_qif` checks the list against the schema).
-const ELEMENTS: &str = include_str!("elements.txt");
+/// For every element QIF 3.0 declares, the elements it may contain (its types' content
+/// models, substitution groups included; `*` for a wildcard), from the schema by
+/// `tests/qif/children.py`; the test `cli_qif` checks its names against the schema.
+const CHILDREN: &str = include_str!("children.txt");
 
-/// Whether QIF 3.0 declares an element of this name.
-fn declared(name: &str) -> bool {
-    static SORTED: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
-    SORTED
-        .get_or_init(|| ELEMENTS.lines().collect())
-        .binary_search(&name)
-        .is_ok()
+/// The elements QIF declares, each with the sorted names it may contain.
+fn children() -> &'static std::collections::HashMap<&'static str, Vec<&'static str>> {
+    static MAP: std::sync::OnceLock<std::collections::HashMap<&'static str, Vec<&'static str>>> =
+        std::sync::OnceLock::new();
+    MAP.get_or_init(|| {
+        CHILDREN
+            .lines()
+            .filter_map(|l| {
+                let mut w = l.split(' ');
+                let name = w.next()?;
+                let mut kids: Vec<&str> = w.collect();
+                kids.sort_unstable();
+                Some((name, kids))
+            })
+            .collect()
+    })
+}
+
+/// Why `name` cannot stand under `parent` (None: it can).
+fn misplaced(name: &str, parent: Option<&str>) -> Option<String> {
+    let map = children();
+    if !map.contains_key(name) {
+        return Some(
+            "is not an element of QIF 3.0 (misspelled? the schema declares no element of this name)"
+                .into(),
+        );
+    }
+    let parent = parent?;
+    let kids = map.get(parent)?;
+    if kids.binary_search(&name).is_ok() || kids.binary_search(&"*").is_ok() {
+        None
+    } else {
+        Some(format!(
+            "cannot stand inside <{parent}> (QIF 3.0's {parent} holds no {name}: misplaced?)"
+        ))
+    }
 }
 
 /// The QIF namespace.
@@ -102,13 +132,16 @@ impl<'a, 'i> Reader<'a, 'i> {
             ));
         }
         for n in root.descendants().filter(|n| n.is_element()) {
-            // A misspelled element is an error, not something silently passed over.
+            // A misspelled or misplaced element is an error, not something passed over.
             let ns = n.tag_name().namespace();
-            if (ns.is_none() || ns == Some(QIF)) && !declared(n.tag_name().name()) {
-                return Err(r.fail(
-                    n,
-                    "is not an element of QIF 3.0 (misspelled? the schema declares no element of this name)",
-                ));
+            if ns.is_none() || ns == Some(QIF) {
+                let parent = n
+                    .parent_element()
+                    .filter(|p| matches!(p.tag_name().namespace(), None | Some(QIF)))
+                    .map(|p| p.tag_name().name());
+                if let Some(why) = misplaced(n.tag_name().name(), parent) {
+                    return Err(r.fail(n, why));
+                }
             }
             if let Some(v) = n.attribute("id") {
                 let id = v.parse().map_err(|_| {
