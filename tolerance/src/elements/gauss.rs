@@ -97,8 +97,9 @@ fn accumulate<const K: usize>(e: &Element, pts: &[Vector3<f64>]) -> (f64, [[f64;
     let mut a = [[0.0f64; 7]; 7];
     let mut g = [0.0f64; 7];
     let mut ss = 0.0;
+    let rows = e.rows();
     for x in pts {
-        let (d, row) = e.row(x);
+        let (d, row) = rows.row(x);
         ss += d * d;
         for i in 0..K {
             g[i] += row[i] * d;

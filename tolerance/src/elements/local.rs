@@ -17,16 +17,16 @@ fn axis_distance_gradient(
     x: &Vector3<f64>,
     point: &Vector3<f64>,
     a: &Vector3<f64>,
+    (t1, t2): (&Vector3<f64>, &Vector3<f64>),
     g: &mut [f64; 7],
 ) -> f64 {
-    let (t1, t2) = tangents(a);
     let xt = x - point;
     let (rho, u) = radial(&xt, a);
     let t = xt.dot(a);
-    g[0] = -t * u.dot(&t1);
-    g[1] = -t * u.dot(&t2);
-    g[2] = -u.dot(&t1);
-    g[3] = -u.dot(&t2);
+    g[0] = -t * u.dot(t1);
+    g[1] = -t * u.dot(t2);
+    g[2] = -u.dot(t1);
+    g[3] = -u.dot(t2);
     rho
 }
 
@@ -60,8 +60,9 @@ impl Element {
         let k = self.local_dof();
         let mut d = DVector::zeros(pts.len());
         let mut j = DMatrix::zeros(pts.len(), k);
+        let rows = self.rows();
         for (i, x) in pts.iter().enumerate() {
-            let (di, row) = self.row(x);
+            let (di, row) = rows.row(x);
             d[i] = di;
             for c in 0..k {
                 j[(i, c)] = row[c];
@@ -71,9 +72,51 @@ impl Element {
     }
 
     /// One residual and its gradient with respect to the local parameters (≤ 7 entries).
+    #[cfg(test)]
+    pub(crate) fn row(&self, x: &Vector3<f64>) -> (f64, [f64; 7]) {
+        self.rows().row(x)
+    }
+
+    /// What every row at this element shares (the tangents of its direction, a cone's
+    /// sin/cos), computed once for a pass over the points.
+    pub(crate) fn rows(&self) -> Rows {
+        let direction = match *self {
+            Element::Line3 { direction, .. }
+            | Element::Cylinder { direction, .. }
+            | Element::Cone { direction, .. } => Some(direction),
+            Element::Plane { normal, .. } | Element::Torus { normal, .. } => Some(normal),
+            _ => None,
+        };
+        let (t1, t2) = direction.map_or((Vector3::x(), Vector3::y()), |a| tangents(&a));
+        let (sin, cos) = match *self {
+            Element::Cone { half_angle, .. } => half_angle.sin_cos(),
+            _ => (0.0, 1.0),
+        };
+        Rows {
+            element: *self,
+            t1,
+            t2,
+            sin,
+            cos,
+        }
+    }
+}
+
+/// The rows of one element's linearization: the element with what its rows share.
+pub(crate) struct Rows {
+    element: Element,
+    t1: Vector3<f64>,
+    t2: Vector3<f64>,
+    sin: f64,
+    cos: f64,
+}
+
+impl Rows {
+    /// One residual and its gradient with respect to the local parameters (≤ 7 entries).
     pub(crate) fn row(&self, x: &Vector3<f64>) -> (f64, [f64; 7]) {
         let mut g = [0.0; 7];
-        match *self {
+        let (t1, t2) = (self.t1, self.t2);
+        match self.element {
             Element::Line2 { point, direction } => {
                 // Parameters: the normal's angle, the offset along the normal.
                 let n = Vector3::new(-direction.y, direction.x, 0.0);
@@ -82,11 +125,11 @@ impl Element {
                 g[1] = -1.0;
                 (xt.dot(&n.xy()), g)
             }
-            Element::Line3 { point, direction } => {
-                (axis_distance_gradient(x, &point, &direction, &mut g), g)
-            }
+            Element::Line3 { point, direction } => (
+                axis_distance_gradient(x, &point, &direction, (&t1, &t2), &mut g),
+                g,
+            ),
             Element::Plane { point, normal } => {
-                let (t1, t2) = tangents(&normal);
                 let xt = x - point;
                 g[0] = xt.dot(&t1);
                 g[1] = xt.dot(&t2);
@@ -121,7 +164,7 @@ impl Element {
                 direction,
                 radius,
             } => {
-                let rho = axis_distance_gradient(x, &point, &direction, &mut g);
+                let rho = axis_distance_gradient(x, &point, &direction, (&t1, &t2), &mut g);
                 g[4] = -1.0;
                 (rho - radius, g)
             }
@@ -132,11 +175,11 @@ impl Element {
                 distance,
             } => {
                 let a = direction;
-                let (t1, t2) = tangents(&a);
                 let xt = x - point;
                 let (rho, u) = radial(&xt, &a);
                 let t = xt.dot(&a);
-                let (s, c) = half_angle.sin_cos();
+                let _ = half_angle;
+                let (s, c) = (self.sin, self.cos);
                 g[0] = c * (-t * u.dot(&t1)) - s * xt.dot(&t1);
                 g[1] = c * (-t * u.dot(&t2)) - s * xt.dot(&t2);
                 g[2] = -c * u.dot(&t1);
@@ -152,7 +195,6 @@ impl Element {
                 minor_radius,
             } => {
                 let n = normal;
-                let (t1, t2) = tangents(&n);
                 let xt = x - center;
                 let (rho, u) = radial(&xt, &n);
                 let h = xt.dot(&n);
@@ -176,7 +218,9 @@ impl Element {
             }
         }
     }
+}
 
+impl Element {
     /// The element moved by the local parameters δ (scaled: positions and sizes in length units,
     /// direction changes in radians).
     pub(crate) fn updated(&self, delta: &[f64]) -> Self {
