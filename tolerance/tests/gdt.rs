@@ -865,3 +865,88 @@ fn size_checks_read_the_envelopes_against_the_limits() {
         assert_eq!(z.pass, pass, "{d}: {z:?}");
     }
 }
+
+#[test]
+fn position_of_a_ball_in_a_spherical_zone() {
+    // A ball ⌀10 on the plate, its centre at (50, 30, 15), probed on a true sphere of radius
+    // 5.02 whose centre is (0.03, −0.02, 0.06) off: the mating (smallest circumscribed) sphere
+    // is that sphere, its centre 0.07 away, the spherical zone S⌀0.14. Under MMC (⌀10 +0.1/−0,
+    // MMC 10.1 for a ball) the bonus is 10.1 − 10.04 = 0.06.
+    let mut j: serde_json::Value = serde_json::from_str(&plate().to_json_string()).unwrap();
+    j["faces"].as_array_mut().unwrap().push(serde_json::json!(
+        {"id": "ball", "surface": {"type": "sphere", "center": [50.0, 30.0, 15.0], "radius": 5.0}}
+    ));
+    let model = Model::from_json_str(&j.to_string()).unwrap();
+    let mut m = datum_points();
+    let (c, r) = (Vector3::new(50.03, 29.98, 15.06), 5.02);
+    for i in 0..5 {
+        for k in 0..10 {
+            let lat = -0.6 + 0.3 * i as f64;
+            let lon = TAU * k as f64 / 10.0 + 0.2 * i as f64;
+            let u = Vector3::new(lat.cos() * lon.cos(), lat.cos() * lon.sin(), lat.sin());
+            m.push(Measurement::new(c + u * r, "ball"));
+        }
+    }
+    let rfs = ControlSpec::new("pos", Characteristic::Position, &["ball"], 0.1)
+        .with_datums(&["A", "B", "C"]);
+    let mmc = rfs
+        .clone()
+        .with_modifier(Modifier::Mmc, Size::new(10.0, 0.1, 0.0));
+    let spec = Spec::new(abc(), vec![rfs, mmc]);
+    let r = certified(evaluate(&model, &placed(&m), &spec).unwrap());
+    for c in &r.controls {
+        assert!((c.value - 0.14).abs() < 1e-9, "{}: {}", c.id, c.value);
+        assert!((c.size.unwrap() - 10.04).abs() < 1e-9, "{:?}", c.size);
+    }
+    assert!(!r.controls[0].pass && r.controls[0].bonus == 0.0);
+    assert!((r.controls[1].bonus - 0.06).abs() < 1e-9 && r.controls[1].pass);
+}
+
+/// A drawing's position zone must fit its feature: S⌀ about a ball's centre is evaluated, S⌀
+/// on a hole is listed as not evaluated with why (and ⌀ on a ball likewise).
+#[cfg(feature = "step")]
+#[test]
+fn a_drawings_position_zone_must_fit_its_feature() {
+    use surfaces::step::pmi::{PmiDatum, PmiTolerance};
+    let mut j: serde_json::Value = serde_json::from_str(&plate().to_json_string()).unwrap();
+    j["faces"].as_array_mut().unwrap().push(serde_json::json!(
+        {"id": "ball", "surface": {"type": "sphere", "center": [50.0, 30.0, 15.0], "radius": 5.0}}
+    ));
+    let model = Model::from_json_str(&j.to_string()).unwrap();
+    let datums = ["A", "B", "C"]
+        .iter()
+        .map(|l| PmiDatum::new(l, vec![l.to_string()], 0))
+        .collect();
+    let pos = |id: &str, face: &str, zone: &str| {
+        PmiTolerance::new(
+            id,
+            "position",
+            0.1,
+            vec!["A".into(), "B".into(), "C".into()],
+            vec![face.into()],
+            "POSITION_TOLERANCE",
+            0,
+        )
+        .with_zone(zone)
+    };
+    let pmi = surfaces::step::Pmi::new(
+        datums,
+        vec![
+            pos("ball-s", "ball", "spherical_diameter"),
+            pos("hole-s", "H1", "spherical_diameter"),
+            pos("ball-d", "ball", "diameter"),
+            pos("hole-d", "H1", "diameter"),
+        ],
+        Vec::new(),
+    );
+    let (spec, skipped) = Spec::from_pmi(&pmi, &model);
+    let ids: Vec<&str> = spec.controls.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, ["ball-s", "hole-d"]);
+    let why: Vec<(&str, &str)> = skipped
+        .iter()
+        .map(|n| (n.id.as_str(), n.reason.as_str()))
+        .collect();
+    assert_eq!(why.len(), 2, "{why:?}");
+    assert!(why[0].0 == "hole-s" && why[0].1.contains("spherical zone is about a sphere"));
+    assert!(why[1].0 == "ball-d" && why[1].1.contains("cylindrical zone is about a hole"));
+}

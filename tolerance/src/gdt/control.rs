@@ -328,6 +328,27 @@ pub(super) fn measure(
             )),
         },
         Characteristic::Position => {
+            if let Nominal::Point {
+                center, internal, ..
+            } = *nominal
+            {
+                // A sphere: the centre of its envelope (the unrelated mating sphere, or the
+                // minimum material one under LMC) in a spherical zone about the true centre,
+                // value the zone's diameter 2·|c − c₀| (ASME Y14.5 S⌀).
+                let (m, fit_name) = envelope_of(c, internal);
+                let f = fit(ElementKind::Sphere, q, m).map_err(|e| failed_fit(c, e))?;
+                let (cq, r) = f.element.as_sphere().ok_or_else(Error::wrong_element)?;
+                let value = 2.0 * (cq - center).norm();
+                let worst = Worst {
+                    index: idx.first().copied().unwrap_or(0),
+                    deviation: 0.5 * value,
+                };
+                return Ok(Measured {
+                    size: Some(2.0 * r),
+                    ..Measured::of(value, worst)
+                }
+                .by(fit_name, f.status));
+            }
             let Nominal::Axis {
                 point,
                 direction,
@@ -338,7 +359,7 @@ pub(super) fn measure(
                 return Err(fail(
                     c,
                     &format!(
-                        "position applies to a hole or pin (a cylinder), not a {}",
+                        "position applies to a hole or pin (a cylinder) or a sphere, not a {}",
                         nominal.kind()
                     ),
                 ));

@@ -37,7 +37,8 @@
 //!   the smallest cylinder about a hole's surface, the largest inside a pin's) in a cylinder
 //!   about the true position, value 2·max distance of its ends, with the MMC bonus (the mating
 //!   size's departure from MMC) or the LMC bonus (the minimum material size's departure from
-//!   LMC);
+//!   LMC); a sphere's centre (its mating sphere's) in a spherical zone about the true centre,
+//!   value 2·|c − c₀|;
 //! - profile of a surface: signed distances d to the nominal face in the datum frame (or after
 //!   a best fit without datums), value 2·max |d| (equal-bilateral) or the scaled disposed zone;
 //! - circular and total runout about the primary datum axis (radial for cylinders, axial for

@@ -9,7 +9,8 @@
 //! dimension on the same faces), datum references (`B(M)` as `B|mmb`) and, for an unequally
 //! disposed profile, the zone outside the material. What this crate does not evaluate yet is
 //! listed instead ([`NotEvaluated`]): line profile, coaxiality and symmetry, common datums
-//! (`A-B`) and other datum modifiers, position in a zone other than a cylinder, tolerances per
+//! (`A-B`) and other datum modifiers, position in a zone other than a cylinder about an axis or a
+//! sphere about a centre (a width's two planes), tolerances per
 //! unit length or area, projected zones, the lower segments of composite frames, and controls
 //! whose faces (or whose datums' faces) were not measured ([`Spec::restricted`]).
 
@@ -152,9 +153,9 @@ fn control(
     if c == Characteristic::Straightness {
         return Err("straightness of line elements is not evaluated from the PMI yet (each element needs points of its own; the face's points are not one line)".into());
     }
-    if c == Characteristic::Position && t.zone != "diameter" {
+    if c == Characteristic::Position && t.zone != "diameter" && t.zone != "spherical_diameter" {
         return Err(format!(
-            "a position zone of form {} (only a cylindrical zone, ⌀, is evaluated yet)",
+            "a position zone of form {} (only a cylindrical zone ⌀ about an axis and a spherical zone S⌀ about a centre are evaluated yet)",
             t.zone
         ));
     }
@@ -184,6 +185,39 @@ fn control(
         out = out.with_zone(Zone::new(d));
     }
     Ok(out)
+}
+
+/// Why a position zone's form does not fit its features (a ⌀ zone needs an axis, an S⌀ zone a
+/// sphere's centre), if it does not.
+fn zone_mismatch(
+    t: &PmiTolerance,
+    c: &ControlSpec,
+    model: &Model,
+    groups: &[Vec<String>],
+) -> Option<String> {
+    if c.characteristic != Characteristic::Position {
+        return None;
+    }
+    let kind = |g: &Vec<String>| model.face(g.first()?).ok().map(Nominal::of);
+    let fits = |n: &Nominal| match t.zone.as_str() {
+        "spherical_diameter" => matches!(n, Nominal::Point { .. }),
+        _ => matches!(n, Nominal::Axis { .. }),
+    };
+    groups.iter().find_map(|g| match kind(g) {
+        Some(n) if fits(&n) => None,
+        Some(n) => Some(format!(
+            "a position zone of form {} on a {} ({}): {}",
+            t.zone,
+            n.kind(),
+            g.join(", "),
+            if t.zone == "spherical_diameter" {
+                "a spherical zone is about a sphere's centre"
+            } else {
+                "a cylindrical zone is about a hole's or pin's axis"
+            }
+        )),
+        None => None,
+    })
 }
 
 /// The size checks of the drawing's diameter and radius dimensions with limits, one per
@@ -243,6 +277,10 @@ impl Spec {
             match control(t, &pmi.dimensions) {
                 Ok(c) => {
                     let groups = features(model, &c.faces);
+                    if let Some(why) = zone_mismatch(t, &c, model, &groups) {
+                        skipped.push(NotEvaluated::new(&t.id, why));
+                        continue;
+                    }
                     if c.characteristic == Characteristic::Profile || groups.len() == 1 {
                         controls.push(c);
                         continue;
