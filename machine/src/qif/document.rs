@@ -266,6 +266,12 @@ impl Inspection<'_> {
     }
 
     fn plan(&self) -> Result<Plan, QifError> {
+        if self.model.is_none() && (self.gdt.is_some() || !self.zones.is_empty()) {
+            return Err(err(
+                "Inspection",
+                "GD&T results and face tolerances need the model (Inspection::with_model)",
+            ));
+        }
         let mut features = Vec::new();
         let mut characteristics = Vec::new();
         let mut datums = BTreeMap::new();
@@ -622,9 +628,18 @@ pub fn write(ins: &Inspection<'_>) -> Result<String, QifError> {
             &[("n", plan.frames.len().to_string())],
         );
         for (refs, fid) in &plan.frames {
-            x.open("DatumReferenceFrame", &[("id", fid.to_string())]);
-            x.open("Datums", &[("n", refs.len().min(5).to_string())]);
             let precedence = ["PRIMARY", "SECONDARY", "TERTIARY", "QUATERNARY", "QUINARY"];
+            if refs.len() > precedence.len() {
+                return Err(err(
+                    "DatumReferenceFrame",
+                    format!(
+                        "the datum references {} are more than the 5 a QIF frame holds",
+                        refs.join(", ")
+                    ),
+                ));
+            }
+            x.open("DatumReferenceFrame", &[("id", fid.to_string())]);
+            x.open("Datums", &[("n", refs.len().to_string())]);
             for (r, p) in refs.iter().zip(precedence) {
                 let d = DatumRef::parse(r).map_err(|e| err("DatumReferenceFrame", e))?;
                 let def = plan.datums.get(&d.label).ok_or_else(|| {
