@@ -908,6 +908,13 @@ mod tests {
     }
 
     #[test]
+    fn face_tolerances_without_a_model_are_an_error() {
+        let ins = Inspection::new("cas deviations").with_face_tolerance(0, 0.1, 0.05, true);
+        let e = write(&ins).unwrap_err();
+        assert!(e.message.contains("need the model"), "{e}");
+    }
+
+    #[test]
     fn units_are_named_with_their_size_in_metres() {
         assert_eq!(length_unit("mm"), ("mm".to_string(), Some(0.001)));
         assert_eq!(length_unit("inch"), ("inch".to_string(), Some(0.0254)));
