@@ -12,6 +12,7 @@
 //! - [`toolpath`]: G-code and CL data in the machine frame;
 //! - `demo` (feature `fixtures`): `cas demo`; [`io`]: the file formats of `cas`;
 //! - [`report`]: the inspection report, one self-contained HTML page with a 3-D deviation map;
+//! - [`qif`]: QIF 3.0 (ISO 23952) results out, a QIF document's characteristics in;
 //! - [`cli`]: the `cas` command line, one module per subcommand, runnable in-process.
 //!
 //! Stylus compensation: a probe triggers with the stylus center c on the offset surface of the
