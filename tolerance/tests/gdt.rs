@@ -528,6 +528,61 @@ fn datum_shift_rescues_one_part_and_not_another() {
 }
 
 #[test]
+fn datum_shift_at_lmb_rescues_one_part_and_not_another() {
+    // B = H2 at LMB (⌀10 + 0.2/−0: a hole's LMB is its largest size, 10.2); H2 made ⌀10.0, so
+    // its surface may shift 0.1 inside the LMB boundary. H1 0.06 off in x: ⌀0.12 without the
+    // shift, 0 with (0.06, 0). Made 0.3 off, the best admissible shift is found by a
+    // brute-force grid (H2's points stay within 5.1 of the shifted axis).
+    for (offset, pass) in [(0.06, true), (0.3, false)] {
+        let mut m = datum_points();
+        let h2 = hole_points("H2", 70.0, 40.0, 5.0);
+        m.extend(h2.clone());
+        m.extend(hole_points("H1", 30.0 + offset, 20.0, 4.0));
+        let mut datums = abc();
+        datums.insert(
+            "B".to_string(),
+            DatumSpec::new(&["H2"], DatumMethod::Minmax).with_size(Size::new(10.0, 0.2, 0.0)),
+        );
+        let spec = Spec::new(
+            datums,
+            vec![
+                ControlSpec::new("pos", Characteristic::Position, &["H1"], 0.05)
+                    .with_datums(&["A", "B|lmb", "C"]),
+            ],
+        );
+        let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
+        let c = &r.controls[0];
+        assert_eq!(c.pass, pass, "offset {offset}: {c:?}");
+        assert!((c.unshifted_value.unwrap() - 2.0 * offset).abs() < 1e-9);
+        let step = 0.0005;
+        let mut brute = f64::INFINITY;
+        for i in -400..=400 {
+            for j in -400..=400 {
+                let (tx, ty) = (i as f64 * step, j as f64 * step);
+                let ok = h2.iter().all(|p| {
+                    ((p.point.x - tx - 70.0).powi(2) + (p.point.y - ty - 40.0).powi(2)).sqrt()
+                        <= 5.1
+                });
+                if ok {
+                    brute = brute.min(2.0 * ((offset - tx).powi(2) + ty.powi(2)).sqrt());
+                }
+            }
+        }
+        assert!(
+            c.value <= brute + 1e-9 && c.value >= brute - 4.0 * step,
+            "offset {offset}: {} vs brute force {brute}",
+            c.value
+        );
+        if pass {
+            assert!(c.value < 1e-9, "{}", c.value);
+        } else {
+            // Within 0.1 (a little more toward the gaps between the 12 points): about ⌀0.4.
+            assert!(c.value > 0.39 && c.value < 0.41, "{}", c.value);
+        }
+    }
+}
+
+#[test]
 fn bad_specifications_say_what_is_wrong() {
     let model = plate();
     let mut m = datum_points();

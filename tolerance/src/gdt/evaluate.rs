@@ -268,7 +268,7 @@ struct Shifted {
     unshifted: Option<f64>,
 }
 
-/// Datum shift for position with a datum feature of size at MMB: the frame moves within the
+/// Datum shift for position with a datum feature of size at MMB or LMB: the frame moves within the
 /// simulator to the most favourable admissible place (`m.value` then is the shifted value).
 #[allow(clippy::too_many_arguments)]
 fn datum_shift(
@@ -289,11 +289,15 @@ fn datum_shift(
     if c.characteristic != Characteristic::Position {
         return Ok(none);
     }
-    let Some((r, (_, n, _))) = refs.iter().zip(&ev.simulated).find(|(r, (_, n, _))| {
-        r.boundary == Some(Boundary::Mmb) && matches!(n, Nominal::Axis { .. })
-    }) else {
+    let Some((r, (_, n, _))) = refs
+        .iter()
+        .zip(&ev.simulated)
+        .find(|(r, (_, n, _))| r.boundary.is_some() && matches!(n, Nominal::Axis { .. }))
+    else {
         return Ok(none);
     };
+    let mmb = r.boundary == Some(Boundary::Mmb);
+    let name = if mmb { "MMB" } else { "LMB" };
     let (
         Nominal::Axis {
             point: dp,
@@ -314,10 +318,11 @@ fn datum_shift(
     let Some(size) = spec.datums[&r.label].size else {
         return Err(Error::gdt(
             format!("control {}", c.id),
-            format!("datum {} at MMB needs its size limits", r.label),
+            format!("datum {} at {name} needs its size limits", r.label),
         ));
     };
-    let mmb = if din {
+    // MMB: a hole's smallest size, a pin's largest; LMB the other limit.
+    let boundary = if din == mmb {
         size.nominal - size.minus
     } else {
         size.nominal + size.plus
@@ -330,8 +335,8 @@ fn datum_shift(
         point: dp,
         axis: da,
         points: &dpts,
-        radius: 0.5 * mmb,
-        internal: din,
+        radius: 0.5 * boundary,
+        outside: din == mmb,
     };
     let (e1, e2, _, _) = control::mating_axis(q, internal, c)?;
     let (tau, v) = shift::best_shift(&sim, &[e1, e2], &point, &direction);
@@ -344,8 +349,9 @@ fn datum_shift(
         })
     } else {
         m.note_failure = Some(format!(
-            "datum {} does not admit its MMB simulator ({mmb}): the feature is smaller than its boundary",
-            r.label
+            "datum {} does not admit its {name} simulator ({boundary}): the feature is {} than its boundary",
+            r.label,
+            if din == mmb { "smaller" } else { "larger" }
         ));
         Ok(none)
     }

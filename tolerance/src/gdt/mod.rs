@@ -53,9 +53,11 @@
 //! maximum material limit, the actual minimum material envelope within the least material
 //! limit, the least-squares size beside them.
 //!
-//! **Datum shift** (datum features of size at MMB): the frame may move within the simulator;
-//! position is evaluated at the most favourable admissible shift, reported, and never added to
-//! the tolerance (`shift`).
+//! **Datum shift** (datum features of size at MMB or LMB): the frame may move within the
+//! simulator (at MMB a pin of MMB size in a hole; at LMB a boundary of LMB size in the material
+//! around it); position is evaluated at the most favourable admissible shift, reported, and
+//! never added to the tolerance (`shift`). Other controls are evaluated without the shift: a
+//! conservative value, since no shift is 0 and admissible.
 //!
 //! ## Example: flatness
 //! ```

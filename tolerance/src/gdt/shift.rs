@@ -1,8 +1,10 @@
-//! Datum shift: a datum feature of size referenced at its maximum material boundary may move
-//! within its simulator (a pin of MMB size in a hole, a ring of MMB size about a pin). The
-//! controlled feature is evaluated at the most favourable admissible shift: a translation τ
-//! across the datum axis such that the datum feature's points stay clear of the simulator
-//! (hole: every point at least the MMB radius from the shifted axis; pin: at most). The
+//! Datum shift: a datum feature of size referenced at its maximum or least material boundary
+//! may move within its simulator (at MMB a pin of MMB size in a hole, a ring about a pin; at
+//! LMB a boundary of LMB size in the material: around a hole, inside a pin, ASME Y14.5-2009
+//! 4.11.10). The controlled feature is evaluated at the most favourable admissible shift: a
+//! translation τ across the datum axis such that the datum feature's points stay clear of the
+//! simulator (a hole at MMB and a pin at LMB: every point at least the boundary's radius from
+//! the shifted axis; a pin at MMB and a hole at LMB: at most). The
 //! objective (the position zone's diameter) is convex in τ, the admissible set is not in general
 //! (a feature probed at discrete points admits more shift between them): it is searched along
 //! 144 rays to their admissible reach and refined by a compass search with the exact
@@ -13,13 +15,14 @@ use super::control::{position_value, to_line};
 use nalgebra::{Vector2, Vector3};
 
 /// The datum feature: its nominal axis, its points (model frame), the simulator radius, and
-/// whether it is a hole.
+/// whether the points must stay outside the simulator (a hole at MMB, a pin at LMB) rather
+/// than inside it.
 pub(super) struct Simulator<'a> {
     pub point: Vector3<f64>,
     pub axis: Vector3<f64>,
     pub points: &'a [Vector3<f64>],
     pub radius: f64,
-    pub internal: bool,
+    pub outside: bool,
 }
 
 impl Simulator<'_> {
@@ -27,7 +30,7 @@ impl Simulator<'_> {
     fn admits(&self, tau: &Vector3<f64>) -> bool {
         self.points.iter().all(|q| {
             let r = to_line(&(q - tau), &self.point, &self.axis);
-            if self.internal {
+            if self.outside {
                 r >= self.radius - 1e-12 * self.radius.max(1.0)
             } else {
                 r <= self.radius + 1e-12 * self.radius.max(1.0)

@@ -3,7 +3,7 @@
 //! datums that are defined and referenced once.
 
 use super::nominal::Nominal;
-use super::spec::{Boundary, Characteristic, DatumRef, Modifier, Size, Spec};
+use super::spec::{Characteristic, DatumRef, Modifier, Size, Spec};
 use crate::error::{Error, Result};
 use localize::Measurement;
 use surfaces::Model;
@@ -162,9 +162,6 @@ pub(crate) fn validate(model: &Model, measurements: &[Measurement], spec: &Spec)
                     return Err(Error::gdt(&what, format!("{d:?} needs the size limits of datum {} (\"size\": {{\"nominal\": …, \"plus\": …, \"minus\": …}} in its definition)",
                         r.label
                     )));
-                }
-                if r.boundary == Some(Boundary::Lmb) {
-                    return Err(Error::gdt(&what, format!("{d:?}: datum shift at LMB is not supported yet; use mmb or no modifier")));
                 }
             }
         }
