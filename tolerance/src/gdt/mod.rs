@@ -57,7 +57,7 @@
 //! simulator (at MMB a pin of MMB size in a hole; at LMB a boundary of LMB size in the material
 //! around it); position is evaluated at the most favourable admissible shift, reported, and
 //! never added to the tolerance (`shift`). Other controls are evaluated without the shift: a
-//! conservative value, since no shift is 0 and admissible.
+//! conservative value (the zero shift is admissible, so a shift could only lower it).
 //!
 //! ## Example: flatness
 //! ```
