@@ -282,27 +282,8 @@ fn a_hole_moved_off_its_true_position_measures_twice_the_move() {
     assert!(String::from_utf8(out.stdout)
         .unwrap()
         .contains("not in the specification Flatness.1: a tolerance per unit"));
-    // Position.1 (its datums A, B leave the rotation about A free) is refused by the
-    // evaluator, which the drawing's evaluation lists as not evaluated: a user editing the
-    // written specification takes it out. The rest evaluates to the same results.
-    let written = cas(&[
-        "gdt",
-        "--model",
-        &model_path,
-        "--points",
-        moved.to_str().unwrap(),
-        "--spec",
-        spec.to_str().unwrap(),
-    ]);
-    assert_eq!(written.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&written.stderr).contains("control Position.1 (position)"));
-    let mut edited: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&spec).unwrap()).unwrap();
-    edited["controls"]
-        .as_array_mut()
-        .unwrap()
-        .retain(|c| c["id"] != "Position.1");
-    std::fs::write(&spec, edited.to_string()).unwrap();
+    // Every control of the written specification evaluates (Position.1's datums A, B leave
+    // the rotation about B's axis free: its zone turns about it) to the same results.
     let k = cas_json(&[
         "gdt",
         "--model",

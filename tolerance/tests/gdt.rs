@@ -1005,3 +1005,50 @@ fn a_drawings_position_zone_must_fit_its_feature() {
     assert!(why[0].0 == "hole-s" && why[0].1.contains("spherical zone is about a sphere"));
     assert!(why[1].0 == "ball-d" && why[1].1.contains("cylindrical zone is about a hole"));
 }
+
+#[test]
+fn position_to_a_plane_and_one_hole_turns_about_the_hole() {
+    // Datums A (the bottom) and B = H2 (⌀10 at (70, 40)) leave the rotation about H2's axis
+    // free: H1's zone may turn about it (ASME Y14.5: the datums do not locate the zone in that
+    // freedom). H1 (true position (30, 20), 44.72 from H2) probed 0.03, −0.04 off: only the
+    // change of its distance from H2's axis counts, ⌀ 2·| |c − e| − R |, where without the
+    // free rotation (C fixing it) the zone is ⌀ 2·|d| = 0.1.
+    let (e, t): (Vector3<f64>, Vector3<f64>) =
+        (Vector3::new(70.0, 40.0, 0.0), Vector3::new(30.0, 20.0, 0.0));
+    let d = Vector3::new(0.03, -0.04, 0.0);
+    let c = t + d;
+    let expected: f64 = 2.0 * ((c - e).norm() - (t - e).norm()).abs();
+    let mut m = datum_points();
+    m.extend(hole_points("H2", 70.0, 40.0, 5.0));
+    m.extend(hole_points("H1", c.x, c.y, 4.0));
+    let mut datums = abc();
+    datums.insert(
+        "E".to_string(),
+        DatumSpec::new(&["H2"], DatumMethod::Minmax),
+    );
+    let spec = Spec::new(
+        datums,
+        vec![
+            ControlSpec::new("free", Characteristic::Position, &["H1"], 0.05)
+                .with_datums(&["A", "E"]),
+            ControlSpec::new("fixed", Characteristic::Position, &["H1"], 0.05)
+                .with_datums(&["A", "E", "C"]),
+        ],
+    );
+    let r = certified(evaluate(&plate(), &placed(&m), &spec).unwrap());
+    assert!(expected < 0.1 && expected > 0.0, "{expected}");
+    assert!(
+        (r.controls[0].value - expected).abs() < 1e-9,
+        "{} vs {expected}",
+        r.controls[0].value
+    );
+    assert!(r.controls[0].pass);
+    // With C the rotation is fixed: H1 is 0.05 from its true position (the frame's origin set
+    // by E's axis and C).
+    assert!(
+        (r.controls[1].value - 0.1).abs() < 1e-9,
+        "{}",
+        r.controls[1].value
+    );
+    assert!(!r.controls[1].pass);
+}

@@ -184,6 +184,44 @@ pub(super) fn position_value(e: &[Vector3<f64>; 2], p: &Vector3<f64>, a: &Vector
     2.0 * to_line(&e[0], p, a).max(to_line(&e[1], p, a))
 }
 
+/// What a control's zone may turn about: the free rotation of an orientation zone (its
+/// direction), or the free rotation of a position zone (its axis: point, direction).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Free {
+    pub rotation: Option<Vector3<f64>>,
+    pub axis: Option<(Vector3<f64>, Vector3<f64>)>,
+}
+
+/// The least of `value` over the true position turned by θ about `axis` (point, direction), a
+/// rotation the datum reference frame leaves free (ASME Y14.5: the zone is not located in the
+/// degrees of freedom the datums do not constrain); `value` itself without such an axis.
+/// `value` is given the map of a model point under the rotation. A scan of 720 angles, then a
+/// golden-section search about the best.
+fn turned(
+    axis: Option<(Vector3<f64>, Vector3<f64>)>,
+    value: impl Fn(&dyn Fn(&Vector3<f64>) -> Vector3<f64>) -> f64,
+) -> f64 {
+    let Some((p0, w)) = axis else {
+        return value(&|x: &Vector3<f64>| *x);
+    };
+    let at = |t: f64| {
+        let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(w), t);
+        value(&move |x: &Vector3<f64>| p0 + rot * (x - p0))
+    };
+    let n = 720;
+    let h = std::f64::consts::TAU / n as f64;
+    let (mut bt, mut bv) = (0.0, at(0.0));
+    for k in 1..n {
+        let t = -std::f64::consts::PI + k as f64 * h;
+        let v = at(t);
+        if v < bv {
+            (bt, bv) = (t, v);
+        }
+    }
+    let t = lie::scalar::golden_section(at, bt - h, bt + h, 1e-15);
+    at(t).min(bv)
+}
+
 /// The bonus tolerance of a feature of size with measured size `size` (diameter): under MMC
 /// the departure of the actual mating envelope from MMC, under LMC that of the actual minimum
 /// material envelope from LMC (the size [`mating_axis`] gives for the control).
@@ -208,7 +246,8 @@ pub(super) fn bonus(c: &ControlSpec, size: f64, internal: bool) -> Result<f64> {
 
 /// Evaluates `c` on its points `q` (model frame) with indices `idx` into the measurement list.
 /// `datum_axis`: the primary datum axis (point, direction) for runout; `deviations`: the signed
-/// distances of the points from their nominal faces (profile).
+/// distances of the points from their nominal faces (profile); `free`: what the datums leave
+/// free for the zone to turn about ([`Free`]).
 pub(super) fn measure(
     c: &ControlSpec,
     nominal: &Nominal,
@@ -216,8 +255,9 @@ pub(super) fn measure(
     idx: &[usize],
     datum_axis: Option<(Vector3<f64>, Vector3<f64>)>,
     deviations: Option<&[f64]>,
-    free_rotation: Option<Vector3<f64>>,
+    free: &Free,
 ) -> Result<Measured> {
+    let (free_rotation, free_axis) = (free.rotation, free.axis);
     let plain = |value: f64, d: &[f64]| Measured::of(value, worst_of(idx, d));
     match c.characteristic {
         Characteristic::Flatness => {
@@ -338,7 +378,7 @@ pub(super) fn measure(
                 let (m, fit_name) = envelope_of(c, internal);
                 let f = fit(ElementKind::Sphere, q, m).map_err(|e| failed_fit(c, e))?;
                 let (cq, r) = f.element.as_sphere().ok_or_else(Error::wrong_element)?;
-                let value = 2.0 * (cq - center).norm();
+                let value = turned(free_axis, |r| 2.0 * (cq - r(&center)).norm());
                 let worst = Worst {
                     index: idx.first().copied().unwrap_or(0),
                     deviation: 0.5 * value,
@@ -366,7 +406,10 @@ pub(super) fn measure(
             };
             let (e1, e2, size, status) = mating_axis(q, internal, c)?;
             let fit_name = envelope_of(c, internal).1;
-            let value = position_value(&[e1, e2], &point, &direction);
+            let value = turned(free_axis, |r| {
+                let a = r(&(point + direction)) - r(&point);
+                position_value(&[e1, e2], &r(&point), &a)
+            });
             let worst = Worst {
                 index: idx.first().copied().unwrap_or(0),
                 deviation: 0.5 * value,

@@ -1,7 +1,7 @@
 //! The evaluation of a specification: the approximate pose, each control's datum reference
 //! frame (the datums simulated in order of precedence), then each control in its frame.
 
-use super::control;
+use super::control::{self, Free};
 use super::datum::{self, Simulated};
 use super::frame::{self, Frame};
 use super::nominal::{self, Nominal};
@@ -188,7 +188,9 @@ pub fn evaluate(model: &Model, measurements: &[Measurement], spec: &Spec) -> Res
 
 /// The motions a control needs fixed that the datums leave free: an error naming one that
 /// moves the controlled feature, or the one free rotation an orientation zone may turn about
-/// (perpendicularity to A alone).
+/// (perpendicularity to A alone), or the one free rotation about an axis a position zone may
+/// turn about (a hole positioned to a plane and one datum hole: ASME Y14.5 leaves the
+/// unconstrained rotation free).
 fn free_rotation(
     c: &ControlSpec,
     refs: &[DatumRef],
@@ -197,12 +199,14 @@ fn free_rotation(
     nominal: &Nominal,
     scale: f64,
     what: &str,
-) -> Result<Option<Vector3<f64>>> {
+) -> Result<Free> {
     let orientation = matches!(
         c.characteristic,
         Characteristic::Parallelism | Characteristic::Perpendicularity | Characteristic::Angularity
     );
     let mut free_rotation = None;
+    let mut free_axis = None;
+    let position = c.characteristic == Characteristic::Position;
     // Runout is measured about the datum axis itself: the motions along and about it, which a
     // lone datum axis leaves free, do not change it.
     let runout = matches!(
@@ -210,7 +214,10 @@ fn free_rotation(
         Characteristic::CircularRunout | Characteristic::TotalRunout
     );
     if refs.is_empty() || runout {
-        return Ok(None);
+        return Ok(Free {
+            rotation: None,
+            axis: None,
+        });
     }
     for xi in &ev.frame.free {
         if orientation
@@ -220,6 +227,26 @@ fn free_rotation(
         {
             free_rotation = Some(xi.omega.normalize());
             continue;
+        }
+        // A free rotation of a position zone: about the datum axis (or through the datum
+        // centre) that left it free — the frame states the direction; the axis is the datum's.
+        if position && free_axis.is_none() && xi.omega.norm() > 1e-12 {
+            let w = xi.omega.normalize();
+            let through = ev.simulated.iter().find_map(|(_, n, _)| match n {
+                Nominal::Axis {
+                    point, direction, ..
+                } if direction.cross(&w).norm() < 1e-9 => Some(*point),
+                Nominal::Point { center, .. } => Some(*center),
+                _ => None,
+            });
+            if let Some(p) = through {
+                // The rotation about the line through p: v = −ω × p.
+                let about = Twist::new(-w.cross(&p), w);
+                if moves(face, &about, scale, false, nominal)? {
+                    free_axis = Some((p, w));
+                }
+                continue;
+            }
         }
         if moves(face, xi, scale, orientation, nominal)? {
             return Err(Error::gdt(
@@ -232,7 +259,10 @@ fn free_rotation(
             ));
         }
     }
-    Ok(free_rotation)
+    Ok(Free {
+        rotation: free_rotation,
+        axis: free_axis,
+    })
 }
 
 /// The signed deviations of a profile control's points: at the datum frame's pose, or without
@@ -392,7 +422,7 @@ fn control(
     } else {
         nominal::of_feature(&fs, &what, scale)?
     };
-    let free_rotation = free_rotation(c, refs, ev, face, &nominal, scale, &what)?;
+    let free = free_rotation(c, refs, ev, face, &nominal, scale, &what)?;
     let idx = indices(measurements, &c.faces);
     let transform = if refs.is_empty() { g0 } else { ev.transform };
     let q: Vec<Vector3<f64>> = idx
@@ -423,7 +453,7 @@ fn control(
         &idx,
         datum_axis,
         deviations.as_deref(),
-        free_rotation,
+        &free,
     )?;
     let internal = matches!(
         nominal,
@@ -433,17 +463,26 @@ fn control(
         Some(s) => control::bonus(c, s, internal)?,
         None => 0.0,
     };
-    let Shifted { shift, unshifted } = datum_shift(
-        c,
-        refs,
-        ev,
-        spec,
-        measurements,
-        &transform,
-        &nominal,
-        &q,
-        &mut m,
-    )?;
+    // A zone that turns about a free axis is not also shifted (the shift is not explored then:
+    // a conservative value).
+    let Shifted { shift, unshifted } = if free.axis.is_some() {
+        Shifted {
+            shift: None,
+            unshifted: None,
+        }
+    } else {
+        datum_shift(
+            c,
+            refs,
+            ev,
+            spec,
+            measurements,
+            &transform,
+            &nominal,
+            &q,
+            &mut m,
+        )?
+    };
     let mut note = m.note_failure.take();
     let mut pass = match m.within {
         Some(w) => w,

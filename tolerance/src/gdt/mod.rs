@@ -38,7 +38,9 @@
 //!   about the true position, value 2·max distance of its ends, with the MMC bonus (the mating
 //!   size's departure from MMC) or the LMC bonus (the minimum material size's departure from
 //!   LMC); a sphere's centre (its mating sphere's) in a spherical zone about the true centre,
-//!   value 2·|c − c₀|;
+//!   value 2·|c − c₀|; where the datums leave a rotation free about a datum axis (a plane and
+//!   one hole), the zone turns about it to its most favourable place (the datums do not
+//!   locate it in that freedom; the datum shift is then not explored);
 //! - profile of a surface: signed distances d to the nominal face in the datum frame (or after
 //!   a best fit without datums), value 2·max |d| (equal-bilateral) or the scaled disposed zone;
 //! - circular and total runout about the primary datum axis (radial for cylinders, axial for
