@@ -1051,4 +1051,25 @@ fn position_to_a_plane_and_one_hole_turns_about_the_hole() {
         r.controls[1].value
     );
     assert!(!r.controls[1].pass);
+    // A pattern split per feature (`pat/1`, `pat/2`, as the drawing's reader names them) would
+    // turn as one: refused, naming the control and why, rather than turned feature by feature.
+    let mut datums = abc();
+    datums.insert(
+        "E".to_string(),
+        DatumSpec::new(&["H2"], DatumMethod::Minmax),
+    );
+    let pattern = Spec::new(
+        datums,
+        ["pat/1", "pat/2"]
+            .iter()
+            .map(|id| {
+                ControlSpec::new(id, Characteristic::Position, &["H1"], 0.05)
+                    .with_datums(&["A", "E"])
+            })
+            .collect(),
+    );
+    let e = evaluate(&plate(), &placed(&m), &pattern)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pat/1") && e.contains("pattern pat"), "{e}");
 }

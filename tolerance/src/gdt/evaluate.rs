@@ -423,6 +423,23 @@ fn control(
         nominal::of_feature(&fs, &what, scale)?
     };
     let free = free_rotation(c, refs, ev, face, &nominal, scale, &what)?;
+    // A pattern (the drawing's control on several features, split into `ID/1`, `ID/2`, …)
+    // turns as one about a free axis: its features' zones may not turn each on its own.
+    if free.axis.is_some() {
+        if let Some((stem, _)) = c.id.rsplit_once('/') {
+            let sibling = spec.controls.iter().any(|o| {
+                o.id != c.id
+                    && o.id.rsplit_once('/').is_some_and(|(s, _)| s == stem)
+                    && o.datums == c.datums
+            });
+            if sibling {
+                return Err(Error::gdt(
+                    &what,
+                    format!("the datums [{}] leave a rotation free, and the features of the pattern {stem} would turn together about it: a pattern's common rotation is not evaluated yet", c.datums.join(", ")),
+                ));
+            }
+        }
+    }
     let idx = indices(measurements, &c.faces);
     let transform = if refs.is_empty() { g0 } else { ev.transform };
     let q: Vec<Vector3<f64>> = idx
