@@ -1073,3 +1073,43 @@ fn position_to_a_plane_and_one_hole_turns_about_the_hole() {
         .to_string();
     assert!(e.contains("pat/1") && e.contains("pattern pat"), "{e}");
 }
+
+#[test]
+fn coaxiality_of_a_counterbore_to_its_hole() {
+    // A counterbore ⌀16 coaxial with H2 (⌀10 at (70, 40)), probed on a true cylinder whose
+    // axis is (0.02, 0.01) off: coaxiality to datum E = H2 is ⌀ 2·|d| = 0.0447…; H1, off E's
+    // axis, is refused (position is the control for it).
+    let mut j: serde_json::Value = serde_json::from_str(&plate().to_json_string()).unwrap();
+    j["faces"].as_array_mut().unwrap().push(serde_json::json!(
+        {"id": "cb", "reversed": true, "surface": {"type": "cylinder", "origin": [70.0, 40.0, 0.0], "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": 8.0}, "trim": {"u": [0.0, TAU], "v": [6.0, 10.0]}}
+    ));
+    let model = Model::from_json_str(&j.to_string()).unwrap();
+    let d = Vector3::new(0.02, 0.01, 0.0);
+    let mut m = datum_points();
+    m.extend(hole_points("H2", 70.0, 40.0, 5.0));
+    m.extend(hole_points("H1", 30.0, 20.0, 4.0));
+    for h in [6.5, 8.0, 9.5] {
+        for k in 0..12 {
+            let t = TAU * k as f64 / 12.0 + 0.3;
+            let p = Vector3::new(70.0 + 8.0 * t.cos(), 40.0 + 8.0 * t.sin(), h) + d;
+            m.push(Measurement::new(p, "cb"));
+        }
+    }
+    let mut datums = abc();
+    datums.insert(
+        "E".to_string(),
+        DatumSpec::new(&["H2"], DatumMethod::Minmax),
+    );
+    let coax = |id: &str, face: &str| {
+        ControlSpec::new(id, Characteristic::Coaxiality, &[face], 0.05).with_datums(&["E"])
+    };
+    let spec = Spec::new(datums.clone(), vec![coax("coax", "cb")]);
+    let r = certified(evaluate(&model, &placed(&m), &spec).unwrap());
+    let c = &r.controls[0];
+    assert_eq!(c.characteristic, "coaxiality");
+    assert!((c.value - 2.0 * d.norm()).abs() < 1e-9, "{}", c.value);
+    assert!(c.pass);
+    let off = Spec::new(datums, vec![coax("off", "H1")]);
+    let e = evaluate(&model, &placed(&m), &off).unwrap_err().to_string();
+    assert!(e.contains("not coaxial"), "{e}");
+}

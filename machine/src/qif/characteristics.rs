@@ -82,6 +82,7 @@ pub(super) fn qif_name(k: Kind) -> &'static str {
         Kind::Perpendicularity => "Perpendicularity",
         Kind::Angularity => "Angularity",
         Kind::Position => "Position",
+        Kind::Coaxiality => "Coaxiality",
         Kind::Profile => "SurfaceProfile",
         Kind::CircularRunout => "CircularRunout",
         Kind::TotalRunout => "TotalRunout",
@@ -166,6 +167,10 @@ impl Characteristic {
                     } else {
                         "NonDiametricalZone"
                     });
+                    x.close();
+                } else if self.qif == "Coaxiality" {
+                    x.open("ZoneShape", &[]);
+                    x.empty("DiametricalZone");
                     x.close();
                 } else if orientation_or_location(self.qif) {
                     x.leaf("MaterialCondition", material(*modifier));

@@ -367,7 +367,7 @@ pub(super) fn measure(
                 ),
             )),
         },
-        Characteristic::Position => {
+        Characteristic::Position | Characteristic::Coaxiality => {
             if let Nominal::Point {
                 center, internal, ..
             } = *nominal

@@ -422,6 +422,39 @@ fn control(
     } else {
         nominal::of_feature(&fs, &what, scale)?
     };
+    let datum_axis = ev.simulated.first().and_then(|(_, n, _)| match n {
+        Nominal::Axis {
+            point, direction, ..
+        } => Some((*point, *direction)),
+        _ => None,
+    });
+    if c.characteristic == Characteristic::Coaxiality {
+        // The zone is coaxial with the datum axis: the feature must be so nominally.
+        let Nominal::Axis {
+            point, direction, ..
+        } = nominal
+        else {
+            return Err(Error::gdt(
+                &what,
+                format!(
+                    "coaxiality applies to a hole or pin, not a {}",
+                    nominal.kind()
+                ),
+            ));
+        };
+        let Some((dp, da)) = datum_axis else {
+            return Err(Error::gdt(
+                &what,
+                "coaxiality needs a datum axis (a hole or pin) as its primary datum",
+            ));
+        };
+        if da.cross(&direction).norm() > 1e-9 || control::to_line(&point, &dp, &da) > 1e-6 * scale {
+            return Err(Error::gdt(
+                &what,
+                "the feature is not coaxial with its datum axis (use position for a feature off the axis)",
+            ));
+        }
+    }
     let free = free_rotation(c, refs, ev, face, &nominal, scale, &what)?;
     // A pattern (the drawing's control on several features, split into `ID/1`, `ID/2`, …)
     // turns as one about a free axis: its features' zones may not turn each on its own.
@@ -457,12 +490,6 @@ fn control(
     } else {
         None
     };
-    let datum_axis = ev.simulated.first().and_then(|(_, n, _)| match n {
-        Nominal::Axis {
-            point, direction, ..
-        } => Some((*point, *direction)),
-        _ => None,
-    });
     let mut m = control::measure(
         c,
         &nominal,
@@ -526,7 +553,10 @@ fn control(
         && shift.is_none()
         && unshifted.is_none()
         && m.within.is_none()
-        && c.characteristic == Characteristic::Position
+        && matches!(
+            c.characteristic,
+            Characteristic::Position | Characteristic::Coaxiality
+        )
     {
         pass = false;
     }

@@ -41,6 +41,8 @@
 //!   value 2·|c − c₀|; where the datums leave a rotation free about a datum axis (a plane and
 //!   one hole), the zone turns about it to its most favourable place (the datums do not
 //!   locate it in that freedom; the datum shift is then not explored);
+//! - coaxiality: a hole's or pin's derived axis (as for position) in a cylinder coaxial with
+//!   the primary datum axis, for a feature nominally coaxial with it;
 //! - profile of a surface: signed distances d to the nominal face in the datum frame (or after
 //!   a best fit without datums), value 2·max |d| (equal-bilateral) or the scaled disposed zone;
 //! - circular and total runout about the primary datum axis (radial for cylinders, axial for

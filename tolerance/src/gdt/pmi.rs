@@ -8,7 +8,7 @@
 //! faces with its value, material condition (and the size of its feature from the size
 //! dimension on the same faces), datum references (`B(M)` as `B|mmb`) and, for an unequally
 //! disposed profile, the zone outside the material. What this crate does not evaluate yet is
-//! listed instead ([`NotEvaluated`]): line profile, coaxiality and symmetry, common datums
+//! listed instead ([`NotEvaluated`]): line profile and symmetry, common datums
 //! (`A-B`) and other datum modifiers, position in a zone other than a cylinder about an axis or a
 //! sphere about a centre (a width's two planes), tolerances per
 //! unit length or area, projected zones, the lower segments of composite frames, and controls
@@ -79,6 +79,7 @@ fn characteristic(name: &str) -> Option<Characteristic> {
         "perpendicularity" => Characteristic::Perpendicularity,
         "angularity" => Characteristic::Angularity,
         "position" => Characteristic::Position,
+        "coaxiality" => Characteristic::Coaxiality,
         "profile" => Characteristic::Profile,
         "circular_runout" => Characteristic::CircularRunout,
         "total_runout" => Characteristic::TotalRunout,
@@ -130,7 +131,7 @@ fn control(
     }
     let c = characteristic(t.characteristic).ok_or_else(|| {
         format!(
-            "{} is not evaluated yet (line profile, coaxiality and symmetry are read, not evaluated)",
+            "{} is not evaluated yet (line profile and symmetry are read, not evaluated)",
             t.characteristic
         )
     })?;
@@ -152,6 +153,12 @@ fn control(
     }
     if c == Characteristic::Straightness {
         return Err("straightness of line elements is not evaluated from the PMI yet (each element needs points of its own; the face's points are not one line)".into());
+    }
+    if c == Characteristic::Coaxiality && t.zone != "diameter" {
+        return Err(format!(
+            "a coaxiality zone of form {} (only a cylindrical zone ⌀ is evaluated)",
+            t.zone
+        ));
     }
     if c == Characteristic::Position && t.zone != "diameter" && t.zone != "spherical_diameter" {
         return Err(format!(
@@ -195,7 +202,10 @@ fn zone_mismatch(
     model: &Model,
     groups: &[Vec<String>],
 ) -> Option<String> {
-    if c.characteristic != Characteristic::Position {
+    if !matches!(
+        c.characteristic,
+        Characteristic::Position | Characteristic::Coaxiality
+    ) {
         return None;
     }
     let kind = |g: &Vec<String>| model.face(g.first()?).ok().map(Nominal::of);

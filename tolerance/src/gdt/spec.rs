@@ -118,6 +118,9 @@ pub enum Characteristic {
     Angularity,
     /// Location of a hole or pin axis in a cylindrical zone about its true position.
     Position,
+    /// Location of a hole or pin axis in a cylindrical zone coaxial with the datum axis (the
+    /// feature nominally coaxial with it): evaluated as position to that axis.
+    Coaxiality,
     /// Profile of a surface about its nominal, with or without datums.
     Profile,
     /// Circular runout about the datum axis (each cross-section).
@@ -138,6 +141,7 @@ impl Characteristic {
             Self::Perpendicularity => "perpendicularity",
             Self::Angularity => "angularity",
             Self::Position => "position",
+            Self::Coaxiality => "coaxiality",
             Self::Profile => "profile",
             Self::CircularRunout => "circular_runout",
             Self::TotalRunout => "total_runout",

@@ -124,6 +124,7 @@ pub(crate) fn validate(model: &Model, measurements: &[Measurement], spec: &Spec)
                 | Characteristic::Perpendicularity
                 | Characteristic::Angularity
                 | Characteristic::Position
+                | Characteristic::Coaxiality
                 | Characteristic::CircularRunout
                 | Characteristic::TotalRunout
         );
