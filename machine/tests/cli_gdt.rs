@@ -8,48 +8,14 @@ use common::{cas, temp};
 use serde_json::{json, Value};
 use std::f64::consts::TAU;
 
-/// A plate: A the bottom z = 0, B the side x = 0, C the side y = 0, the top z = 10, hole H1
-/// ⌀8 at (30, 20).
+/// The plate of `common::plate_json`.
 fn model() -> Value {
-    let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| json!({"id": id, "surface": {"type": "plane", "origin": o, "normal": n, "x_axis": x}, "trim": {"u": u, "v": v}});
-    json!({"name": "plate", "units": "mm", "faces": [
-        plane("A", [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
-        plane("B", [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 60.0], [-10.0, 0.0]),
-        plane("C", [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 10.0]),
-        plane("top", [0.0, 0.0, 10.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
-        {"id": "H1", "reversed": true, "surface": {"type": "cylinder", "origin": [30.0, 20.0, 0.0], "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": 4.0}, "trim": {"u": [0.0, TAU], "v": [0.0, 10.0]}}
-    ]})
+    common::plate_json("mm")
 }
 
 /// Datum planes on nominal, the top at z = 10, H1 of radius r centred (30 + dx, 20 + dy).
 fn points(dx: f64, dy: f64, r: f64) -> String {
-    let mut s = String::from("x,y,z,face\n");
-    for i in 0..5 {
-        for j in 0..3 {
-            let (x, y) = (10.0 + 20.0 * i as f64, 10.0 + 20.0 * j as f64);
-            s += &format!("{x},{y},0,A\n{x},{y},10,top\n");
-        }
-    }
-    for i in 0..4 {
-        for z in [3.0, 7.0] {
-            s += &format!(
-                "0,{},{z},B\n{},0,{z},C\n",
-                8.0 + 15.0 * i as f64,
-                8.0 + 25.0 * i as f64
-            );
-        }
-    }
-    for z in [2.0, 8.0] {
-        for k in 0..10 {
-            let t = TAU * k as f64 / 10.0;
-            s += &format!(
-                "{:?},{:?},{z},H1\n",
-                30.0 + dx + r * t.cos(),
-                20.0 + dy + r * t.sin()
-            );
-        }
-    }
-    s
+    common::plate_csv(dx, dy, r, |_, _, _| 10.0)
 }
 
 fn spec(tolerance: f64) -> Value {

@@ -38,6 +38,16 @@ fn same(qif: f64, json: &Value, what: &str) {
     }
 }
 
+/// The pose of a QIF file equals a JSON `transform` (4×4 rows), entry by entry.
+fn same_pose(r: &machine::qif::QifResults, transform: &Value) {
+    let pose = r.pose.unwrap().to_homogeneous();
+    for (row, jr) in transform.as_array().unwrap().iter().enumerate() {
+        for (col, v) in jr.as_array().unwrap().iter().enumerate() {
+            same(pose[(row, col)], v, "the pose");
+        }
+    }
+}
+
 fn read(path: &Path) -> (String, machine::qif::QifResults) {
     let text = std::fs::read_to_string(path).unwrap();
     let r = read_results(&text, &path.display().to_string()).unwrap();
@@ -66,50 +76,17 @@ fn ids_unique(text: &str) {
     assert_eq!(Some(&max), ids.last());
 }
 
-/// The plate of cli_gdt: datums A (z = 0), B (x = 0), C (y = 0), the top, hole H1 ⌀8 at
-/// (30, 20), in `units`.
+/// The plate of `common::plate_json` in `units`.
 fn plate(units: &str) -> Value {
-    let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| json!({"id": id, "surface": {"type": "plane", "origin": o, "normal": n, "x_axis": x}, "trim": {"u": u, "v": v}});
-    json!({"name": "plate", "units": units, "faces": [
-        plane("A", [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
-        plane("B", [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 60.0], [-10.0, 0.0]),
-        plane("C", [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 10.0]),
-        plane("top", [0.0, 0.0, 10.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
-        {"id": "H1", "reversed": true, "surface": {"type": "cylinder", "origin": [30.0, 20.0, 0.0], "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": 4.0}, "trim": {"u": [0.0, TAU], "v": [0.0, 10.0]}}
-    ]})
+    common::plate_json(units)
 }
 
 /// The plate's points with H1 of radius 4.02 centred 0.03, 0.04 off, the top tilted by 0.016
 /// over its length with one point 0.02 high.
 fn plate_points() -> String {
-    let mut s = String::from("x,y,z,face\n");
-    for i in 0..5 {
-        for j in 0..3 {
-            let (x, y) = (10.0 + 20.0 * i as f64, 10.0 + 20.0 * j as f64);
-            let bump = if (i, j) == (2, 1) { 0.02 } else { 0.0 };
-            s += &format!("{x},{y},0,A\n{x},{y},{:?},top\n", 10.0 + 0.0002 * x + bump);
-        }
-    }
-    for i in 0..4 {
-        for z in [3.0, 7.0] {
-            s += &format!(
-                "0,{},{z},B\n{},0,{z},C\n",
-                8.0 + 15.0 * i as f64,
-                8.0 + 25.0 * i as f64
-            );
-        }
-    }
-    for z in [2.0, 8.0] {
-        for k in 0..10 {
-            let t = TAU * k as f64 / 10.0;
-            s += &format!(
-                "{:?},{:?},{z},H1\n",
-                30.03 + 4.02 * t.cos(),
-                20.04 + 4.02 * t.sin()
-            );
-        }
-    }
-    s
+    common::plate_csv(0.03, 0.04, 4.02, |x, i, j| {
+        10.0 + 0.0002 * x + if (i, j) == (2, 1) { 0.02 } else { 0.0 }
+    })
 }
 
 /// Position ⌀0.05 at MMC to A, B, C (fails: ⌀0.1 against 0.05 + bonus 0.04), flatness of the
@@ -209,17 +186,7 @@ fn gdt_results_validate_and_read_back_to_the_last_bit() {
         }
     }
     // The datum frame: the pose of the QIF file is the frame's transform, every bit.
-    let pose = r.pose.unwrap().to_homogeneous();
-    for (row, jr) in j["frame"]["transform"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .enumerate()
-    {
-        for (col, v) in jr.as_array().unwrap().iter().enumerate() {
-            same(pose[(row, col)], v, "the pose");
-        }
-    }
+    same_pose(&r, &j["frame"]["transform"]);
     // The datums and the MMC reference frame are written, the faces as the model's ids.
     assert!(
         text.contains("<DatumLabel>A</DatumLabel>")
@@ -297,12 +264,7 @@ fn localization_deviations_demo_and_fits_validate() {
     ]);
     let (text, r) = read(&lq);
     ids_unique(&text);
-    let pose = r.pose.unwrap().to_homogeneous();
-    for (row, jr) in j["transform"].as_array().unwrap().iter().enumerate() {
-        for (col, v) in jr.as_array().unwrap().iter().enumerate() {
-            same(pose[(row, col)], v, "the pose");
-        }
-    }
+    same_pose(&r, &j["transform"]);
     assert_eq!(r.attributes["cas.status"], j["status"].as_str().unwrap());
     assert_eq!(
         r.attributes["cas.translation_bound"]

@@ -10,7 +10,6 @@ mod common;
 use common::{cas, cas_exit_json, in_repo, nist_pmi, temp, validates};
 use serde_json::{json, Value};
 use std::collections::BTreeSet;
-use std::f64::consts::TAU;
 
 fn ctc01() -> String {
     nist_pmi("nist_ctc_01_asme1_ap242-e1.stp")
@@ -179,41 +178,10 @@ fn cas_gdt_gives_the_same_results_from_the_qif_file_and_the_pmi() {
 
 /// The plate of cli_gdt with every datum simulated on the material side (as a drawing's are).
 fn plate() -> (Value, String, Value) {
-    let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| json!({"id": id, "surface": {"type": "plane", "origin": o, "normal": n, "x_axis": x}, "trim": {"u": u, "v": v}});
-    let model = json!({"name": "plate", "units": "mm", "faces": [
-        plane("A", [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
-        plane("B", [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 60.0], [-10.0, 0.0]),
-        plane("C", [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 10.0]),
-        plane("top", [0.0, 0.0, 10.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
-        {"id": "H1", "reversed": true, "surface": {"type": "cylinder", "origin": [30.0, 20.0, 0.0], "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": 4.0}, "trim": {"u": [0.0, TAU], "v": [0.0, 10.0]}}
-    ]});
-    let mut s = String::from("x,y,z,face\n");
-    for i in 0..5 {
-        for j in 0..3 {
-            let (x, y) = (10.0 + 20.0 * i as f64, 10.0 + 20.0 * j as f64);
-            let bump = if (i, j) == (2, 1) { 0.02 } else { 0.0 };
-            s += &format!("{x},{y},0,A\n{x},{y},{:?},top\n", 10.0 + 0.0002 * x + bump);
-        }
-    }
-    for i in 0..4 {
-        for z in [3.0, 7.0] {
-            s += &format!(
-                "0,{},{z},B\n{},0,{z},C\n",
-                8.0 + 15.0 * i as f64,
-                8.0 + 25.0 * i as f64
-            );
-        }
-    }
-    for z in [2.0, 8.0] {
-        for k in 0..10 {
-            let t = TAU * k as f64 / 10.0;
-            s += &format!(
-                "{:?},{:?},{z},H1\n",
-                30.03 + 4.02 * t.cos(),
-                20.04 + 4.02 * t.sin()
-            );
-        }
-    }
+    let model = common::plate_json("mm");
+    let s = common::plate_csv(0.03, 0.04, 4.02, |x, i, j| {
+        10.0 + 0.0002 * x + if (i, j) == (2, 1) { 0.02 } else { 0.0 }
+    });
     let spec = json!({
         "datums": {"A": {"faces": ["A"], "method": "minmax"}, "B": {"faces": ["B"], "method": "minmax"}, "C": {"faces": ["C"], "method": "minmax"}},
         "controls": [

@@ -457,6 +457,30 @@ fn least_squares_datums_equal_a_direct_solve() {
     assert!((g.inverse_act_point(&cb).x).abs() < 1e-9);
 }
 
+/// The least position value ⌀ 2|(offset, 0) − τ| over shifts τ on a grid of `step` (±0.2)
+/// that H2's points admit (`admits` of each point's distance from the shifted axis at
+/// (70, 40)).
+fn brute_force_shift(
+    h2: &[Measurement],
+    offset: f64,
+    admits: impl Fn(f64) -> bool,
+    step: f64,
+) -> f64 {
+    let mut brute = f64::INFINITY;
+    for i in -400..=400 {
+        for j in -400..=400 {
+            let (tx, ty) = (i as f64 * step, j as f64 * step);
+            let ok = h2.iter().all(|p| {
+                admits(((p.point.x - tx - 70.0).powi(2) + (p.point.y - ty - 40.0).powi(2)).sqrt())
+            });
+            if ok {
+                brute = brute.min(2.0 * ((offset - tx).powi(2) + ty.powi(2)).sqrt());
+            }
+        }
+    }
+    brute
+}
+
 #[test]
 fn datum_shift_rescues_one_part_and_not_another() {
     // Datums A (bottom), B = H2 at MMB (⌀10 + 0.2/−0: MMB 10; H2 made ⌀10.2, so the pin
@@ -493,19 +517,7 @@ fn datum_shift_rescues_one_part_and_not_another() {
         // Brute force: τ on a 0.0005 grid, admissible when every H2 point stays ≥ 5 from the
         // shifted axis; the value 2|(offset, 0) − τ|.
         let step = 0.0005;
-        let mut brute = f64::INFINITY;
-        for i in -400..=400 {
-            for j in -400..=400 {
-                let (tx, ty) = (i as f64 * step, j as f64 * step);
-                let ok = h2.iter().all(|p| {
-                    ((p.point.x - tx - 70.0).powi(2) + (p.point.y - ty - 40.0).powi(2)).sqrt()
-                        >= 5.0
-                });
-                if ok {
-                    brute = brute.min(2.0 * ((offset - tx).powi(2) + ty.powi(2)).sqrt());
-                }
-            }
-        }
+        let brute = brute_force_shift(&h2, offset, |r| r >= 5.0, step);
         assert!(
             c.value <= brute + 1e-9 && c.value >= brute - 4.0 * step,
             "offset {offset}: {} vs brute force {brute}",
@@ -555,19 +567,7 @@ fn datum_shift_at_lmb_rescues_one_part_and_not_another() {
         assert_eq!(c.pass, pass, "offset {offset}: {c:?}");
         assert!((c.unshifted_value.unwrap() - 2.0 * offset).abs() < 1e-9);
         let step = 0.0005;
-        let mut brute = f64::INFINITY;
-        for i in -400..=400 {
-            for j in -400..=400 {
-                let (tx, ty) = (i as f64 * step, j as f64 * step);
-                let ok = h2.iter().all(|p| {
-                    ((p.point.x - tx - 70.0).powi(2) + (p.point.y - ty - 40.0).powi(2)).sqrt()
-                        <= 5.1
-                });
-                if ok {
-                    brute = brute.min(2.0 * ((offset - tx).powi(2) + ty.powi(2)).sqrt());
-                }
-            }
-        }
+        let brute = brute_force_shift(&h2, offset, |r| r <= 5.1, step);
         assert!(
             c.value <= brute + 1e-9 && c.value >= brute - 4.0 * step,
             "offset {offset}: {} vs brute force {brute}",

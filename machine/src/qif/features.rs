@@ -36,14 +36,7 @@ impl ConeNominal {
         };
         let g = face.placement();
         let d = face.domain();
-        let mid = |i: &surfaces::Interval| {
-            if i.min.is_finite() && i.max.is_finite() {
-                0.5 * (i.min + i.max)
-            } else {
-                0.0
-            }
-        };
-        let (u, v) = (mid(&d.u), mid(&d.v));
+        let (u, v) = (d.u.middle(), d.v.middle());
         let apex = g.act_point(&Vector3::zeros());
         let mut direction = g.act_vector(&Vector3::z());
         let p = face.point(u, v);

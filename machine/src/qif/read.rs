@@ -189,7 +189,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
     }
 
-    /// The elements `e` of `from` (descendants, document order) with tag `tag`.
+    /// The document's elements named `tag`, in document order.
     pub(super) fn all(&self, tag: &'static str) -> impl Iterator<Item = Node<'a, 'i>> + '_ {
         self.root()
             .descendants()

@@ -222,3 +222,50 @@ pub fn validates(files: &[&std::path::Path]) {
         }
     }
 }
+
+/// The plate of the GD&T tests in `units`: A the bottom z = 0, B the side x = 0, C the side
+/// y = 0, the top z = 10, hole H1 ⌀8 at (30, 20).
+pub fn plate_json(units: &str) -> serde_json::Value {
+    use std::f64::consts::TAU;
+    let plane = |id: &str, o: [f64; 3], n: [f64; 3], x: [f64; 3], u: [f64; 2], v: [f64; 2]| serde_json::json!({"id": id, "surface": {"type": "plane", "origin": o, "normal": n, "x_axis": x}, "trim": {"u": u, "v": v}});
+    serde_json::json!({"name": "plate", "units": units, "faces": [
+        plane("A", [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [-60.0, 0.0]),
+        plane("B", [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 60.0], [-10.0, 0.0]),
+        plane("C", [0.0, 0.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 10.0]),
+        plane("top", [0.0, 0.0, 10.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 100.0], [0.0, 60.0]),
+        {"id": "H1", "reversed": true, "surface": {"type": "cylinder", "origin": [30.0, 20.0, 0.0], "axis": [0.0, 0.0, 1.0], "x_axis": [1.0, 0.0, 0.0], "radius": 4.0}, "trim": {"u": [0.0, TAU], "v": [0.0, 10.0]}}
+    ]})
+}
+
+/// The plate's points as a CSV: the datum planes on nominal, the top at `top(x, i, j)` over a
+/// 5 × 3 grid, H1 probed on a circle of radius `r` centred (30 + dx, 20 + dy) at two heights.
+pub fn plate_csv(dx: f64, dy: f64, r: f64, top: impl Fn(f64, usize, usize) -> f64) -> String {
+    use std::f64::consts::TAU;
+    let mut s = String::from("x,y,z,face\n");
+    for i in 0..5 {
+        for j in 0..3 {
+            let (x, y) = (10.0 + 20.0 * i as f64, 10.0 + 20.0 * j as f64);
+            s += &format!("{x},{y},0,A\n{x},{y},{:?},top\n", top(x, i, j));
+        }
+    }
+    for i in 0..4 {
+        for z in [3.0, 7.0] {
+            s += &format!(
+                "0,{},{z},B\n{},0,{z},C\n",
+                8.0 + 15.0 * i as f64,
+                8.0 + 25.0 * i as f64
+            );
+        }
+    }
+    for z in [2.0, 8.0] {
+        for k in 0..10 {
+            let t = TAU * k as f64 / 10.0;
+            s += &format!(
+                "{:?},{:?},{z},H1\n",
+                30.0 + dx + r * t.cos(),
+                20.0 + dy + r * t.sin()
+            );
+        }
+    }
+    s
+}

@@ -44,14 +44,7 @@ impl Nominal {
     pub fn of(face: &Face) -> Self {
         let g = face.placement();
         let d = face.domain();
-        let mid = |i: &surfaces::Interval| {
-            if i.min.is_finite() && i.max.is_finite() {
-                0.5 * (i.min + i.max)
-            } else {
-                0.0
-            }
-        };
-        let (u, v) = (mid(&d.u), mid(&d.v));
+        let (u, v) = (d.u.middle(), d.v.middle());
         // Internal when the outward normal points toward the axis or centre.
         let inward = |c: &Vector3<f64>| {
             let p = face.point(u, v);
